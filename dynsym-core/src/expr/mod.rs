@@ -1,0 +1,741 @@
+//! The computer-algebra core: a hash-consed expression DAG in an arena.
+//!
+//! Invariants of a [`Pool`]:
+//! - Structurally equal expressions share one [`ExprId`] (hash-consing through `memo`).
+//! - A node's children have smaller ids than the node, so every pass can walk ids in order.
+//! - Every node is canonical: sums are `constant + Σ cᵢ·tᵢ` with the terms sorted by id and no
+//!   term a number or a sum; products are `Π bᵢ^eᵢ` with integer powers, bases sorted by id, no
+//!   base a number or a product, and no coefficient (coefficients live in sums, so `2·x·y` is a
+//!   one-term sum over the product `x·y`).
+//! - The pool is passed explicitly; there is no global state.
+//!
+//! [`Pool::mul`] does not distribute; [`Pool::expand`] and [`Pool::mul_expanded`] give the
+//! expanded sum of monomials that the derivation works in, where like terms collect exactly.
+
+mod diff;
+mod display;
+mod eval;
+mod number;
+mod trig;
+
+pub use eval::Tape;
+pub use number::{FLOAT_MATCH_TOLERANCE, Number};
+
+use rustc_hash::FxHashMap;
+use std::fmt;
+
+/// The id of an expression in a [`Pool`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct ExprId(u32);
+
+impl ExprId {
+    /// The index of this expression in its pool.
+    pub fn index(self) -> usize {
+        self.0 as usize
+    }
+}
+
+impl fmt::Display for ExprId {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "e{}", self.0)
+    }
+}
+
+/// A named symbol of a [`Pool`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct Symbol(u32);
+
+impl Symbol {
+    /// The index of this symbol in its pool's symbol table.
+    pub fn index(self) -> usize {
+        self.0 as usize
+    }
+}
+
+/// One node of the DAG. See the module docs for the canonical-form invariants.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub enum Node {
+    /// A constant.
+    Num(Number),
+    /// A symbol.
+    Sym(Symbol),
+    /// The constant π.
+    Pi,
+    /// `constant + Σ coefficient · term`.
+    Add(Number, Box<[(ExprId, Number)]>),
+    /// `Π base ^ power`.
+    Mul(Box<[(ExprId, i32)]>),
+    /// `sin(x)`.
+    Sin(ExprId),
+    /// `cos(x)`.
+    Cos(ExprId),
+}
+
+/// Counts of what a pool has done, for benchmarks and notes.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Stats {
+    /// Distinct nodes interned.
+    pub nodes: usize,
+    /// Constructions that found an existing node.
+    pub shared: usize,
+}
+
+/// The arena of expressions.
+#[derive(Debug)]
+pub struct Pool {
+    nodes: Vec<Node>,
+    memo: FxHashMap<Node, ExprId>,
+    symbols: Vec<String>,
+    symbol_ids: FxHashMap<String, Symbol>,
+    expand_memo: FxHashMap<ExprId, ExprId>,
+    monomial_memo: FxHashMap<(ExprId, ExprId), ExprId>,
+    diff_memo: FxHashMap<(ExprId, Symbol), ExprId>,
+    trig_memo: FxHashMap<ExprId, ExprId>,
+    shared: usize,
+    zero: ExprId,
+    one: ExprId,
+}
+
+impl Default for Pool {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+/// A linear combination under construction: `constant + Σ c·term`.
+#[derive(Clone, Debug, Default)]
+pub struct LinComb {
+    constant: Option<Number>,
+    terms: FxHashMap<ExprId, Number>,
+}
+
+impl LinComb {
+    /// An empty (zero) combination.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    fn add_constant(&mut self, c: Number) {
+        self.constant = Some(match self.constant {
+            Some(k) => k.add(c),
+            None => c,
+        });
+    }
+
+    fn add_term(&mut self, term: ExprId, c: Number) {
+        self.terms
+            .entry(term)
+            .and_modify(|k| *k = k.add(c))
+            .or_insert(c);
+    }
+}
+
+impl Pool {
+    /// An empty pool (holding only 0 and 1).
+    pub fn new() -> Self {
+        let mut pool = Pool {
+            nodes: Vec::new(),
+            memo: FxHashMap::default(),
+            symbols: Vec::new(),
+            symbol_ids: FxHashMap::default(),
+            expand_memo: FxHashMap::default(),
+            monomial_memo: FxHashMap::default(),
+            diff_memo: FxHashMap::default(),
+            trig_memo: FxHashMap::default(),
+            shared: 0,
+            zero: ExprId(0),
+            one: ExprId(0),
+        };
+        pool.zero = pool.intern(Node::Num(Number::ZERO));
+        pool.one = pool.intern(Node::Num(Number::ONE));
+        pool
+    }
+
+    fn intern(&mut self, node: Node) -> ExprId {
+        if let Some(&id) = self.memo.get(&node) {
+            self.shared += 1;
+            return id;
+        }
+        let id = ExprId(u32::try_from(self.nodes.len()).expect("expression pool overflow"));
+        debug_assert!(self.children(&node).iter().all(|c| *c < id));
+        self.nodes.push(node.clone());
+        self.memo.insert(node, id);
+        id
+    }
+
+    fn children(&self, node: &Node) -> Vec<ExprId> {
+        match node {
+            Node::Num(_) | Node::Sym(_) | Node::Pi => Vec::new(),
+            Node::Add(_, ts) => ts.iter().map(|t| t.0).collect(),
+            Node::Mul(fs) => fs.iter().map(|f| f.0).collect(),
+            Node::Sin(x) | Node::Cos(x) => vec![*x],
+        }
+    }
+
+    /// The node of an id.
+    pub fn node(&self, id: ExprId) -> &Node {
+        &self.nodes[id.index()]
+    }
+
+    /// Number of nodes in the pool.
+    pub fn len(&self) -> usize {
+        self.nodes.len()
+    }
+
+    /// Whether the pool is empty (it never is: it always holds 0 and 1).
+    pub fn is_empty(&self) -> bool {
+        self.nodes.is_empty()
+    }
+
+    /// What the pool has done so far.
+    pub fn stats(&self) -> Stats {
+        Stats {
+            nodes: self.nodes.len(),
+            shared: self.shared,
+        }
+    }
+
+    // ----- leaves -----
+
+    /// The constant 0.
+    pub fn zero(&self) -> ExprId {
+        self.zero
+    }
+
+    /// The constant 1.
+    pub fn one(&self) -> ExprId {
+        self.one
+    }
+
+    /// A constant.
+    pub fn num(&mut self, n: Number) -> ExprId {
+        self.intern(Node::Num(n))
+    }
+
+    /// An integer constant.
+    pub fn int(&mut self, n: i64) -> ExprId {
+        self.num(Number::int(n))
+    }
+
+    /// The constant π.
+    pub fn pi(&mut self) -> ExprId {
+        self.intern(Node::Pi)
+    }
+
+    /// The symbol of this name, created on first use.
+    pub fn symbol(&mut self, name: &str) -> Symbol {
+        if let Some(&s) = self.symbol_ids.get(name) {
+            return s;
+        }
+        let s = Symbol(self.symbols.len() as u32);
+        self.symbols.push(name.to_owned());
+        self.symbol_ids.insert(name.to_owned(), s);
+        s
+    }
+
+    /// The expression of a symbol of this name.
+    pub fn var(&mut self, name: &str) -> ExprId {
+        let s = self.symbol(name);
+        self.intern(Node::Sym(s))
+    }
+
+    /// The expression of a symbol.
+    pub fn sym(&mut self, s: Symbol) -> ExprId {
+        self.intern(Node::Sym(s))
+    }
+
+    /// A symbol's name.
+    pub fn symbol_name(&self, s: Symbol) -> &str {
+        &self.symbols[s.index()]
+    }
+
+    /// The symbol of this name, if it exists.
+    pub fn find_symbol(&self, name: &str) -> Option<Symbol> {
+        self.symbol_ids.get(name).copied()
+    }
+
+    /// The constant value of an expression, if it is a number.
+    pub fn as_number(&self, id: ExprId) -> Option<Number> {
+        match self.node(id) {
+            Node::Num(n) => Some(*n),
+            _ => None,
+        }
+    }
+
+    /// Whether an expression is the constant zero.
+    pub fn is_zero(&self, id: ExprId) -> bool {
+        id == self.zero || matches!(self.node(id), Node::Num(n) if n.is_zero())
+    }
+
+    // ----- sums -----
+
+    /// Adds `c · id` into a combination, flattening sums.
+    pub fn accumulate(&self, acc: &mut LinComb, id: ExprId, c: Number) {
+        if c.is_zero() {
+            return;
+        }
+        match self.node(id) {
+            Node::Num(n) => acc.add_constant(n.mul(c)),
+            Node::Add(k, ts) => {
+                if !k.is_zero() {
+                    acc.add_constant(k.mul(c));
+                }
+                for &(t, tc) in ts.iter() {
+                    acc.add_term(t, tc.mul(c));
+                }
+            }
+            _ => acc.add_term(id, c),
+        }
+    }
+
+    /// The canonical expression of a combination.
+    pub fn finish(&mut self, acc: LinComb) -> ExprId {
+        let constant = acc.constant.unwrap_or(Number::ZERO);
+        let mut terms: Vec<(ExprId, Number)> =
+            acc.terms.into_iter().filter(|(_, c)| !c.is_zero()).collect();
+        terms.sort_unstable_by_key(|t| t.0);
+        self.make_sum(constant, terms)
+    }
+
+    fn make_sum(&mut self, constant: Number, terms: Vec<(ExprId, Number)>) -> ExprId {
+        match terms.len() {
+            0 => self.num(constant),
+            1 if constant.is_zero() && terms[0].1.is_one() => terms[0].0,
+            _ => self.intern(Node::Add(constant, terms.into_boxed_slice())),
+        }
+    }
+
+    /// `Σ items`.
+    pub fn add_all(&mut self, items: &[ExprId]) -> ExprId {
+        let mut acc = LinComb::new();
+        for &x in items {
+            self.accumulate(&mut acc, x, Number::ONE);
+        }
+        self.finish(acc)
+    }
+
+    /// `a + b`.
+    pub fn add(&mut self, a: ExprId, b: ExprId) -> ExprId {
+        if self.is_zero(a) {
+            return b;
+        }
+        if self.is_zero(b) {
+            return a;
+        }
+        self.add_all(&[a, b])
+    }
+
+    /// `a − b`.
+    pub fn sub(&mut self, a: ExprId, b: ExprId) -> ExprId {
+        let mut acc = LinComb::new();
+        self.accumulate(&mut acc, a, Number::ONE);
+        self.accumulate(&mut acc, b, Number::MINUS_ONE);
+        self.finish(acc)
+    }
+
+    /// `c · x`.
+    pub fn scale(&mut self, x: ExprId, c: Number) -> ExprId {
+        if c.is_one() {
+            return x;
+        }
+        let mut acc = LinComb::new();
+        self.accumulate(&mut acc, x, c);
+        self.finish(acc)
+    }
+
+    /// `−x`.
+    pub fn neg(&mut self, x: ExprId) -> ExprId {
+        self.scale(x, Number::MINUS_ONE)
+    }
+
+    // ----- products -----
+
+    /// Splits an expression into a coefficient and the factors of its monomial part:
+    /// `c · Π bᵢ^eᵢ`. A sum of several terms is one factor.
+    fn factors_of(&self, id: ExprId) -> (Number, Vec<(ExprId, i32)>) {
+        match self.node(id) {
+            Node::Num(n) => (*n, Vec::new()),
+            Node::Add(k, ts) if k.is_zero() && ts.len() == 1 => {
+                let (t, c) = ts[0];
+                let (c2, fs) = self.factors_of(t);
+                (c.mul(c2), fs)
+            }
+            Node::Mul(fs) => (Number::ONE, fs.to_vec()),
+            _ => (Number::ONE, vec![(id, 1)]),
+        }
+    }
+
+    /// The monomial `Π bᵢ^eᵢ` of sorted, merged factors (no coefficient).
+    fn make_monomial(&mut self, mut factors: Vec<(ExprId, i32)>) -> ExprId {
+        factors.retain(|f| f.1 != 0);
+        match factors.as_slice() {
+            [] => self.one,
+            [(b, 1)] => *b,
+            _ => self.intern(Node::Mul(factors.into_boxed_slice())),
+        }
+    }
+
+    fn merge_factors(a: &[(ExprId, i32)], b: &[(ExprId, i32)]) -> Vec<(ExprId, i32)> {
+        let mut out = Vec::with_capacity(a.len() + b.len());
+        let (mut i, mut j) = (0, 0);
+        while i < a.len() && j < b.len() {
+            match a[i].0.cmp(&b[j].0) {
+                std::cmp::Ordering::Less => {
+                    out.push(a[i]);
+                    i += 1;
+                }
+                std::cmp::Ordering::Greater => {
+                    out.push(b[j]);
+                    j += 1;
+                }
+                std::cmp::Ordering::Equal => {
+                    let e = a[i].1 + b[j].1;
+                    if e != 0 {
+                        out.push((a[i].0, e));
+                    }
+                    i += 1;
+                    j += 1;
+                }
+            }
+        }
+        out.extend_from_slice(&a[i..]);
+        out.extend_from_slice(&b[j..]);
+        out
+    }
+
+    fn coef_times(&mut self, c: Number, mono: ExprId) -> ExprId {
+        if c.is_zero() {
+            self.zero
+        } else if mono == self.one {
+            self.num(c)
+        } else if c.is_one() {
+            mono
+        } else {
+            self.make_sum(Number::ZERO, vec![(mono, c)])
+        }
+    }
+
+    /// `Π items`, without distributing over sums.
+    pub fn mul_all(&mut self, items: &[ExprId]) -> ExprId {
+        let mut coef = Number::ONE;
+        let mut factors: Vec<(ExprId, i32)> = Vec::new();
+        for &x in items {
+            let (c, fs) = self.factors_of(x);
+            coef = coef.mul(c);
+            if coef.is_zero() {
+                return self.zero;
+            }
+            factors = Self::merge_factors(&factors, &fs);
+        }
+        let mono = self.make_monomial(factors);
+        self.coef_times(coef, mono)
+    }
+
+    /// `a · b`, without distributing over sums.
+    pub fn mul(&mut self, a: ExprId, b: ExprId) -> ExprId {
+        self.mul_all(&[a, b])
+    }
+
+    /// `x ^ n`, without expanding sums.
+    pub fn pow(&mut self, x: ExprId, n: i32) -> ExprId {
+        let (c, fs) = self.factors_of(x);
+        if c.is_zero() {
+            return if n == 0 { self.one } else { self.zero };
+        }
+        let fs = fs.into_iter().map(|(b, e)| (b, e * n)).collect();
+        let mono = self.make_monomial(fs);
+        self.coef_times(c.powi(n), mono)
+    }
+
+    // ----- trigonometry -----
+
+    /// Splits an angle into `rest + k·π` with `k` rational.
+    fn split_pi(&mut self, x: ExprId) -> (ExprId, Number) {
+        let pi = self.pi();
+        if x == pi {
+            return (self.zero, Number::ONE);
+        }
+        if let Node::Add(k, ts) = self.node(x) {
+            if let Some(pos) = ts.iter().position(|t| t.0 == pi) {
+                let coef = ts[pos].1;
+                let (k, mut rest) = (*k, ts.to_vec());
+                rest.remove(pos);
+                let rest = self.make_sum(k, rest);
+                return (rest, coef);
+            }
+        }
+        (x, Number::ZERO)
+    }
+
+    /// Whether the canonical form of an angle reads as negative (its first term, or its
+    /// constant when it has none, is negative).
+    fn reads_negative(&self, x: ExprId) -> bool {
+        match self.node(x) {
+            Node::Num(n) => n.is_negative(),
+            Node::Add(k, ts) => ts.first().map_or(k.is_negative(), |t| t.1.is_negative()),
+            _ => false,
+        }
+    }
+
+    /// Reduces `k·π` to a quarter turn count in `0..4` if `k` is a multiple of ½.
+    fn quarter_turns(k: Number) -> Option<i128> {
+        let twice = k.mul(Number::int(2)).as_integer()?;
+        Some(twice.rem_euclid(4))
+    }
+
+    /// `sin(x)`, with `sin(−x) = −sin x`, shifts by multiples of π/2 and numbers folded.
+    pub fn sin(&mut self, x: ExprId) -> ExprId {
+        self.trig(x, false)
+    }
+
+    /// `cos(x)`, with `cos(−x) = cos x`, shifts by multiples of π/2 and numbers folded.
+    pub fn cos(&mut self, x: ExprId) -> ExprId {
+        self.trig(x, true)
+    }
+
+    fn trig(&mut self, x: ExprId, cosine: bool) -> ExprId {
+        let (rest, k) = self.split_pi(x);
+        if !k.is_zero() {
+            if let Some(turns) = Self::quarter_turns(k) {
+                // sin(u + π/2) = cos u, sin(u + π) = −sin u, sin(u + 3π/2) = −cos u; cos likewise.
+                let (use_cos, negate) = match (cosine, turns) {
+                    (false, 0) => (false, false),
+                    (false, 1) => (true, false),
+                    (false, 2) => (false, true),
+                    (false, _) => (true, true),
+                    (true, 0) => (true, false),
+                    (true, 1) => (false, true),
+                    (true, 2) => (true, true),
+                    (true, _) => (false, false),
+                };
+                let base = self.trig(rest, use_cos);
+                return if negate { self.neg(base) } else { base };
+            }
+            let value = self.as_number(rest).map(|r| r.to_f64() + k.to_f64() * std::f64::consts::PI);
+            if let Some(v) = value {
+                return self.num(Number::float(if cosine { v.cos() } else { v.sin() }));
+            }
+        }
+        if let Some(n) = self.as_number(x) {
+            if n.is_zero() {
+                return if cosine { self.one } else { self.zero };
+            }
+            let v = n.to_f64();
+            return self.num(Number::float(if cosine { v.cos() } else { v.sin() }));
+        }
+        if self.reads_negative(x) {
+            let pos = self.neg(x);
+            let t = self.trig(pos, cosine);
+            return if cosine { t } else { self.neg(t) };
+        }
+        self.intern(if cosine { Node::Cos(x) } else { Node::Sin(x) })
+    }
+
+    // ----- expansion -----
+
+    /// The terms `(monomial, coefficient)` of an expanded expression; the constant's monomial is
+    /// [`Pool::one`].
+    pub fn terms(&self, id: ExprId) -> Vec<(ExprId, Number)> {
+        match self.node(id) {
+            Node::Num(n) => {
+                if n.is_zero() {
+                    Vec::new()
+                } else {
+                    vec![(self.one, *n)]
+                }
+            }
+            Node::Add(k, ts) => {
+                let mut out = Vec::with_capacity(ts.len() + 1);
+                if !k.is_zero() {
+                    out.push((self.one, *k));
+                }
+                out.extend_from_slice(ts);
+                out
+            }
+            _ => vec![(id, Number::ONE)],
+        }
+    }
+
+    /// The product of two monomials (memoised).
+    pub fn monomial_mul(&mut self, a: ExprId, b: ExprId) -> ExprId {
+        if a == self.one {
+            return b;
+        }
+        if b == self.one {
+            return a;
+        }
+        let key = if a <= b { (a, b) } else { (b, a) };
+        if let Some(&m) = self.monomial_memo.get(&key) {
+            return m;
+        }
+        let (_, fa) = self.factors_of(a);
+        let (_, fb) = self.factors_of(b);
+        let merged = Self::merge_factors(&fa, &fb);
+        let m = self.make_monomial(merged);
+        self.monomial_memo.insert(key, m);
+        m
+    }
+
+    /// `a · b` for expanded `a` and `b`, expanded.
+    pub fn mul_expanded(&mut self, a: ExprId, b: ExprId) -> ExprId {
+        if self.is_zero(a) || self.is_zero(b) {
+            return self.zero;
+        }
+        if let Some(c) = self.as_number(a) {
+            return self.scale(b, c);
+        }
+        if let Some(c) = self.as_number(b) {
+            return self.scale(a, c);
+        }
+        let ta = self.terms(a);
+        let tb = self.terms(b);
+        let mut acc = LinComb::new();
+        acc.terms.reserve(ta.len() * tb.len());
+        for &(ma, ca) in &ta {
+            for &(mb, cb) in &tb {
+                let m = self.monomial_mul(ma, mb);
+                let c = ca.mul(cb);
+                if m == self.one {
+                    acc.add_constant(c);
+                } else {
+                    acc.add_term(m, c);
+                }
+            }
+        }
+        self.finish(acc)
+    }
+
+    /// The expanded form: a sum of coefficient·monomial terms, where a monomial is a product of
+    /// symbols, π, sines and cosines (of expanded arguments) and negative powers. Memoised.
+    pub fn expand(&mut self, id: ExprId) -> ExprId {
+        if let Some(&e) = self.expand_memo.get(&id) {
+            return e;
+        }
+        let result = match self.node(id).clone() {
+            Node::Num(_) | Node::Sym(_) | Node::Pi => id,
+            Node::Sin(x) => {
+                let x = self.expand(x);
+                self.sin(x)
+            }
+            Node::Cos(x) => {
+                let x = self.expand(x);
+                self.cos(x)
+            }
+            Node::Add(k, ts) => {
+                let mut acc = LinComb::new();
+                acc.add_constant(k);
+                for (t, c) in ts.iter() {
+                    let e = self.expand(*t);
+                    self.accumulate(&mut acc, e, *c);
+                }
+                self.finish(acc)
+            }
+            Node::Mul(fs) => {
+                let mut result = self.one;
+                for &(b, e) in fs.iter() {
+                    let eb = self.expand(b);
+                    if e > 0 {
+                        for _ in 0..e {
+                            result = self.mul_expanded(result, eb);
+                        }
+                    } else {
+                        let p = self.pow(eb, e);
+                        result = self.mul_expanded(result, p);
+                    }
+                }
+                result
+            }
+        };
+        self.expand_memo.insert(id, result);
+        self.expand_memo.insert(result, result);
+        result
+    }
+
+    /// Expands, then simplifies trigonometric pairs ([`Pool::simplify_trig`]).
+    pub fn simplify(&mut self, id: ExprId) -> ExprId {
+        let e = self.expand(id);
+        self.simplify_trig(e)
+    }
+
+    /// Replaces every occurrence of a symbol with an expression (the result is not expanded).
+    pub fn substitute(&mut self, id: ExprId, map: &FxHashMap<Symbol, ExprId>) -> ExprId {
+        let mut memo: FxHashMap<ExprId, ExprId> = FxHashMap::default();
+        self.substitute_memo(id, map, &mut memo)
+    }
+
+    fn substitute_memo(
+        &mut self,
+        id: ExprId,
+        map: &FxHashMap<Symbol, ExprId>,
+        memo: &mut FxHashMap<ExprId, ExprId>,
+    ) -> ExprId {
+        if let Some(&r) = memo.get(&id) {
+            return r;
+        }
+        let r = match self.node(id).clone() {
+            Node::Num(_) | Node::Pi => id,
+            Node::Sym(s) => map.get(&s).copied().unwrap_or(id),
+            Node::Sin(x) => {
+                let x = self.substitute_memo(x, map, memo);
+                self.sin(x)
+            }
+            Node::Cos(x) => {
+                let x = self.substitute_memo(x, map, memo);
+                self.cos(x)
+            }
+            Node::Add(k, ts) => {
+                let mut acc = LinComb::new();
+                acc.add_constant(k);
+                for (t, c) in ts.iter() {
+                    let e = self.substitute_memo(*t, map, memo);
+                    self.accumulate(&mut acc, e, *c);
+                }
+                self.finish(acc)
+            }
+            Node::Mul(fs) => {
+                let parts: Vec<ExprId> = fs
+                    .iter()
+                    .map(|&(b, e)| {
+                        let b = self.substitute_memo(b, map, memo);
+                        self.pow(b, e)
+                    })
+                    .collect();
+                self.mul_all(&parts)
+            }
+        };
+        memo.insert(id, r);
+        r
+    }
+
+    /// Every node reachable from the roots, in increasing id order.
+    pub fn reachable(&self, roots: &[ExprId]) -> Vec<ExprId> {
+        let mut seen = vec![false; self.nodes.len()];
+        let mut stack: Vec<ExprId> = roots.to_vec();
+        while let Some(id) = stack.pop() {
+            if std::mem::replace(&mut seen[id.index()], true) {
+                continue;
+            }
+            stack.extend(self.children(self.node(id)));
+        }
+        seen.iter()
+            .enumerate()
+            .filter(|(_, s)| **s)
+            .map(|(i, _)| ExprId(i as u32))
+            .collect()
+    }
+
+    /// The number of distinct nodes reachable from the roots.
+    pub fn count_nodes(&self, roots: &[ExprId]) -> usize {
+        self.reachable(roots).len()
+    }
+
+    /// Whether an expression mentions a symbol.
+    pub fn depends_on(&self, id: ExprId, s: Symbol) -> bool {
+        self.reachable(&[id])
+            .into_iter()
+            .any(|n| matches!(self.node(n), Node::Sym(t) if *t == s))
+    }
+}
+
+#[cfg(test)]
+mod tests;

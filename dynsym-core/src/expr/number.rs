@@ -1,0 +1,319 @@
+//! Exact rational constants, with a floating-point fallback.
+//!
+//! Robot data are decimals (`0.4318`, `17.4`), so they are read as exact rationals and the whole
+//! derivation cancels exactly (`½`, `a1 − a1`, `sin² + cos²`). Numerator and denominator are
+//! `i128`; an operation that would overflow them gives a [`Number::Float`] instead, which is
+//! still exact to double precision and only loses the guarantee of exact cancellation.
+
+use std::cmp::Ordering;
+use std::fmt;
+use std::hash::{Hash, Hasher};
+
+/// A constant: an exact rational `num/den` (`den > 0`, lowest terms) or a finite float.
+#[derive(Clone, Copy, Debug)]
+pub enum Number {
+    /// `num / den`, `den > 0`, `gcd(num, den) = 1`.
+    Rat(i128, i128),
+    /// A finite float (never NaN; `-0.0` is stored as `0.0`).
+    Float(f64),
+}
+
+impl PartialEq for Number {
+    fn eq(&self, other: &Self) -> bool {
+        match (self, other) {
+            (Number::Rat(a, b), Number::Rat(c, d)) => a == c && b == d,
+            (Number::Float(x), Number::Float(y)) => x.to_bits() == y.to_bits(),
+            _ => false,
+        }
+    }
+}
+
+impl Eq for Number {}
+
+impl Hash for Number {
+    fn hash<H: Hasher>(&self, state: &mut H) {
+        match self {
+            Number::Rat(a, b) => {
+                0u8.hash(state);
+                a.hash(state);
+                b.hash(state);
+            }
+            Number::Float(x) => {
+                1u8.hash(state);
+                x.to_bits().hash(state);
+            }
+        }
+    }
+}
+
+fn gcd(mut a: i128, mut b: i128) -> i128 {
+    a = a.abs();
+    b = b.abs();
+    while b != 0 {
+        let t = a % b;
+        a = b;
+        b = t;
+    }
+    a
+}
+
+/// Relative tolerance under which two float coefficients count as equal when simplifying.
+pub const FLOAT_MATCH_TOLERANCE: f64 = 1e-13;
+
+impl Number {
+    /// Zero.
+    pub const ZERO: Number = Number::Rat(0, 1);
+    /// One.
+    pub const ONE: Number = Number::Rat(1, 1);
+    /// Minus one.
+    pub const MINUS_ONE: Number = Number::Rat(-1, 1);
+
+    /// An integer.
+    pub fn int(n: i64) -> Number {
+        Number::Rat(n as i128, 1)
+    }
+
+    /// `num / den` in lowest terms; `den` must not be zero.
+    pub fn rational(num: i128, den: i128) -> Number {
+        debug_assert!(den != 0, "zero denominator");
+        Self::make(num, den).unwrap_or(Number::Float(num as f64 / den as f64))
+    }
+
+    fn make(num: i128, den: i128) -> Option<Number> {
+        if den == 0 {
+            return None;
+        }
+        let g = gcd(num, den);
+        let (mut n, mut d) = (num / g, den / g);
+        if d < 0 {
+            n = n.checked_neg()?;
+            d = d.checked_neg()?;
+        }
+        Some(Number::Rat(n, d))
+    }
+
+    /// A float, kept as a float (`-0.0` becomes `0.0`).
+    pub fn float(x: f64) -> Number {
+        debug_assert!(x.is_finite(), "non-finite constant {x}");
+        Number::Float(if x == 0.0 { 0.0 } else { x })
+    }
+
+    /// The exact rational of the shortest decimal that reads back as `x` (`0.1` is `1/10`), or
+    /// the float itself when that decimal does not fit.
+    pub fn from_decimal(x: f64) -> Number {
+        if x == 0.0 {
+            return Number::ZERO;
+        }
+        let text = format!("{x:e}");
+        let (mantissa, exponent) = text.split_once('e').unwrap_or((&text, "0"));
+        let exponent: i32 = exponent.parse().unwrap_or(0);
+        let negative = mantissa.starts_with('-');
+        let mantissa = mantissa.trim_start_matches('-');
+        let (int_part, frac_part) = mantissa.split_once('.').unwrap_or((mantissa, ""));
+        let digits = format!("{int_part}{frac_part}");
+        let scale = exponent - frac_part.len() as i32;
+        let Ok(mut num) = digits.parse::<i128>() else {
+            return Number::float(x);
+        };
+        if negative {
+            num = -num;
+        }
+        let pow10 = |k: u32| 10i128.checked_pow(k);
+        let result = if scale >= 0 {
+            pow10(scale as u32).and_then(|p| num.checked_mul(p)).map(|n| Number::Rat(n, 1))
+        } else {
+            pow10((-scale) as u32).and_then(|p| Self::make(num, p))
+        };
+        result.unwrap_or(Number::float(x))
+    }
+
+    /// The value as a float.
+    pub fn to_f64(self) -> f64 {
+        match self {
+            Number::Rat(n, d) => n as f64 / d as f64,
+            Number::Float(x) => x,
+        }
+    }
+
+    /// Whether this is exactly zero.
+    pub fn is_zero(self) -> bool {
+        match self {
+            Number::Rat(n, _) => n == 0,
+            Number::Float(x) => x == 0.0,
+        }
+    }
+
+    /// Whether this is exactly one.
+    pub fn is_one(self) -> bool {
+        match self {
+            Number::Rat(n, d) => n == 1 && d == 1,
+            Number::Float(x) => x == 1.0,
+        }
+    }
+
+    /// Whether this is negative.
+    pub fn is_negative(self) -> bool {
+        match self {
+            Number::Rat(n, _) => n < 0,
+            Number::Float(x) => x < 0.0,
+        }
+    }
+
+    /// Whether this is an exact integer, and which.
+    pub fn as_integer(self) -> Option<i128> {
+        match self {
+            Number::Rat(n, 1) => Some(n),
+            _ => None,
+        }
+    }
+
+    /// `-self`.
+    pub fn neg(self) -> Number {
+        match self {
+            Number::Rat(n, d) => match n.checked_neg() {
+                Some(m) => Number::Rat(m, d),
+                None => Number::float(-(n as f64) / d as f64),
+            },
+            Number::Float(x) => Number::float(-x),
+        }
+    }
+
+    /// `self + other`.
+    pub fn add(self, other: Number) -> Number {
+        if let (Number::Rat(a, b), Number::Rat(c, d)) = (self, other) {
+            if b == 1 && d == 1 {
+                if let Some(s) = a.checked_add(c) {
+                    return Number::Rat(s, 1);
+                }
+            } else {
+                let g = gcd(b, d);
+                let exact = (|| {
+                    let n = a.checked_mul(d / g)?.checked_add(c.checked_mul(b / g)?)?;
+                    let den = (b / g).checked_mul(d)?;
+                    Self::make(n, den)
+                })();
+                if let Some(r) = exact {
+                    return r;
+                }
+            }
+        }
+        Number::float(self.to_f64() + other.to_f64())
+    }
+
+    /// `self - other`.
+    pub fn sub(self, other: Number) -> Number {
+        self.add(other.neg())
+    }
+
+    /// `self · other`.
+    pub fn mul(self, other: Number) -> Number {
+        if let (Number::Rat(a, b), Number::Rat(c, d)) = (self, other) {
+            if b == 1 && d == 1 {
+                if let Some(p) = a.checked_mul(c) {
+                    return Number::Rat(p, 1);
+                }
+            } else {
+                let g1 = gcd(a, d).max(1);
+                let g2 = gcd(c, b).max(1);
+                let exact = (|| {
+                    let n = (a / g1).checked_mul(c / g2)?;
+                    let den = (b / g2).checked_mul(d / g1)?;
+                    Self::make(n, den)
+                })();
+                if let Some(r) = exact {
+                    return r;
+                }
+            }
+        }
+        Number::float(self.to_f64() * other.to_f64())
+    }
+
+    /// `1 / self`; `self` must not be zero.
+    pub fn recip(self) -> Number {
+        match self {
+            Number::Rat(n, d) => Self::make(d, n).unwrap_or(Number::float(d as f64 / n as f64)),
+            Number::Float(x) => Number::float(1.0 / x),
+        }
+    }
+
+    /// `self / other`; `other` must not be zero.
+    pub fn div(self, other: Number) -> Number {
+        self.mul(other.recip())
+    }
+
+    /// `self ^ n`.
+    pub fn powi(self, n: i32) -> Number {
+        let base = if n < 0 { self.recip() } else { self };
+        let mut result = Number::ONE;
+        for _ in 0..n.unsigned_abs() {
+            result = result.mul(base);
+        }
+        result
+    }
+
+    /// Equality for simplification: exact for rationals, within [`FLOAT_MATCH_TOLERANCE`]
+    /// (relative) when either side is a float.
+    pub fn matches(self, other: Number) -> bool {
+        match (self, other) {
+            (Number::Rat(..), Number::Rat(..)) => self == other,
+            _ => {
+                let (x, y) = (self.to_f64(), other.to_f64());
+                (x - y).abs() <= FLOAT_MATCH_TOLERANCE * x.abs().max(y.abs())
+            }
+        }
+    }
+
+    /// A total order used only to make output deterministic.
+    pub fn total_cmp(&self, other: &Number) -> Ordering {
+        self.to_f64().total_cmp(&other.to_f64())
+    }
+}
+
+impl fmt::Display for Number {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Number::Rat(n, 1) => write!(f, "{n}"),
+            Number::Rat(n, d) => {
+                // A decimal denominator (2^a 5^b) prints as a decimal, others as a fraction.
+                let mut rest = *d;
+                while rest % 2 == 0 {
+                    rest /= 2;
+                }
+                while rest % 5 == 0 {
+                    rest /= 5;
+                }
+                if rest == 1 && *d > 2 {
+                    write!(f, "{}", *n as f64 / *d as f64)
+                } else {
+                    write!(f, "{n}/{d}")
+                }
+            }
+            Number::Float(x) => write!(f, "{x:?}"),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn decimals_are_exact() {
+        assert_eq!(Number::from_decimal(0.1), Number::Rat(1, 10));
+        assert_eq!(Number::from_decimal(-0.4318), Number::Rat(-2159, 5000));
+        assert_eq!(Number::from_decimal(17.4), Number::Rat(87, 5));
+        assert_eq!(Number::from_decimal(1.5e-4), Number::Rat(3, 20000));
+        assert_eq!(Number::from_decimal(2500.0), Number::Rat(2500, 1));
+    }
+
+    #[test]
+    fn arithmetic_is_exact_and_falls_back() {
+        let half = Number::rational(1, 2);
+        assert_eq!(half.add(half), Number::ONE);
+        assert_eq!(half.mul(Number::int(4)), Number::int(2));
+        assert_eq!(Number::rational(2, -4), Number::Rat(-1, 2));
+        let big = Number::Rat(i128::MAX / 3, 1);
+        assert!(matches!(big.mul(big), Number::Float(_)));
+        assert_eq!(Number::rational(3, 7).powi(-2), Number::Rat(49, 9));
+    }
+}

@@ -1,0 +1,180 @@
+use super::*;
+
+fn sym(p: &mut Pool, name: &str) -> ExprId {
+    p.var(name)
+}
+
+/// `sin(x)^2 + cos(x)^2` style checks through one helper: build both sides, simplify, compare ids.
+fn check_simplify(p: &mut Pool, lhs: ExprId, rhs: ExprId) {
+    let l = p.simplify(lhs);
+    let r = p.simplify(rhs);
+    assert_eq!(p.to_text(l), p.to_text(r));
+    assert_eq!(l, r);
+}
+
+#[test]
+fn hash_consing_shares_equal_expressions() {
+    let mut p = Pool::new();
+    let x = sym(&mut p, "x");
+    let y = sym(&mut p, "y");
+    let a = p.add(x, y);
+    let b = p.add(y, x);
+    assert_eq!(a, b);
+    let m1 = p.mul(x, y);
+    let m2 = p.mul(y, x);
+    assert_eq!(m1, m2);
+    assert!(p.stats().shared > 0);
+}
+
+#[test]
+fn constants_fold_and_like_terms_collect() {
+    let mut p = Pool::new();
+    let x = sym(&mut p, "x");
+    let half = p.num(Number::rational(1, 2));
+    let hx = p.mul(half, x);
+    let s = p.add(hx, hx);
+    assert_eq!(s, x);
+    let d = p.sub(x, x);
+    assert_eq!(d, p.zero());
+    let two = p.int(2);
+    let three = p.int(3);
+    let five = p.add(two, three);
+    assert_eq!(p.as_number(five), Some(Number::int(5)));
+    let xx = p.mul(x, x);
+    let x2 = p.pow(x, 2);
+    assert_eq!(xx, x2);
+    let xinv = p.pow(x, -1);
+    assert_eq!(p.mul(x, xinv), p.one());
+}
+
+#[test]
+fn pythagoras_collapses() {
+    let mut p = Pool::new();
+    let q = sym(&mut p, "q");
+    let m = sym(&mut p, "m");
+    let s = p.sin(q);
+    let c = p.cos(q);
+    let s2 = p.pow(s, 2);
+    let c2 = p.pow(c, 2);
+    let sum = p.add(s2, c2);
+    let one = p.one();
+    check_simplify(&mut p, sum, one);
+    // m s² + m c² + m → 2m
+    let ms2 = p.mul(m, s2);
+    let mc2 = p.mul(m, c2);
+    let lhs = p.add_all(&[ms2, mc2, m]);
+    let rhs = p.scale(m, Number::int(2));
+    check_simplify(&mut p, lhs, rhs);
+    // m − m s² → m c²
+    let lhs = p.sub(m, ms2);
+    check_simplify(&mut p, lhs, mc2);
+    // nested: s2² s3² + s2² c3² + c2² → 1
+    let r = sym(&mut p, "r");
+    let sr = p.sin(r);
+    let cr = p.cos(r);
+    let sr2 = p.pow(sr, 2);
+    let cr2 = p.pow(cr, 2);
+    let t1 = p.mul(s2, sr2);
+    let t2 = p.mul(s2, cr2);
+    let lhs = p.add_all(&[t1, t2, c2]);
+    check_simplify(&mut p, lhs, one);
+}
+
+#[test]
+fn trig_of_special_angles() {
+    let mut p = Pool::new();
+    let q = sym(&mut p, "q");
+    let pi = p.pi();
+    let half_pi = p.scale(pi, Number::rational(1, 2));
+    let arg = p.add(q, half_pi);
+    let sin_shifted = p.sin(arg);
+    let cos_q = p.cos(q);
+    assert_eq!(sin_shifted, cos_q);
+    let cos_shifted = p.cos(arg);
+    let sin_q = p.sin(q);
+    let minus_sin = p.neg(sin_q);
+    assert_eq!(cos_shifted, minus_sin);
+    let negq = p.neg(q);
+    let s = p.sin(negq);
+    assert_eq!(s, minus_sin);
+    let c = p.cos(negq);
+    assert_eq!(c, cos_q);
+    let zero = p.zero();
+    assert_eq!(p.cos(zero), p.one());
+    let pi_2 = p.sin(half_pi);
+    assert_eq!(pi_2, p.one());
+    assert_eq!(p.cos(pi), p.int(-1));
+}
+
+#[test]
+fn expansion_distributes() {
+    let mut p = Pool::new();
+    let x = sym(&mut p, "x");
+    let y = sym(&mut p, "y");
+    let s = p.add(x, y);
+    let sq = p.pow(s, 2);
+    let e = p.expand(sq);
+    let xx = p.mul(x, x);
+    let yy = p.mul(y, y);
+    let xy = p.mul(x, y);
+    let xy2 = p.scale(xy, Number::int(2));
+    let want = p.add_all(&[xx, yy, xy2]);
+    assert_eq!(e, want);
+    assert_eq!(p.mul_expanded(s, s), want);
+}
+
+#[test]
+fn derivatives() {
+    let mut p = Pool::new();
+    let q1 = sym(&mut p, "q1");
+    let q2 = sym(&mut p, "q2");
+    let a = sym(&mut p, "a");
+    let s1 = p.symbol("q1");
+    let sum = p.add(q1, q2);
+    let c12 = p.cos(sum);
+    let term = p.mul(a, c12);
+    let d = p.diff(term, s1);
+    let d = p.simplify(d);
+    let s12 = p.sin(sum);
+    let want = p.mul(a, s12);
+    let want = p.neg(want);
+    assert_eq!(d, want);
+    // d/dq1 (q1^3) = 3 q1^2
+    let cube = p.pow(q1, 3);
+    let d = p.diff(cube, s1);
+    let sq = p.pow(q1, 2);
+    let want = p.scale(sq, Number::int(3));
+    assert_eq!(d, want);
+}
+
+#[test]
+fn tape_evaluates() {
+    let mut p = Pool::new();
+    let x = sym(&mut p, "x");
+    let y = sym(&mut p, "y");
+    let sx = p.sin(x);
+    let prod = p.mul(sx, y);
+    let y2 = p.pow(y, 2);
+    let e = p.add_all(&[prod, y2]);
+    let half = p.num(Number::rational(1, 2));
+    let e = p.add(e, half);
+    let tape = Tape::new(&p, &[e, prod]);
+    let vals = tape.eval(&[0.3, 2.0]);
+    assert!((vals[0] - (0.3f64.sin() * 2.0 + 4.0 + 0.5)).abs() < 1e-15);
+    assert!((vals[1] - 0.3f64.sin() * 2.0).abs() < 1e-15);
+}
+
+#[test]
+fn display_is_readable() {
+    let mut p = Pool::new();
+    let m = sym(&mut p, "m");
+    let a = sym(&mut p, "a");
+    let q = sym(&mut p, "q");
+    let c = p.cos(q);
+    let t = p.mul_all(&[m, a, c]);
+    let t = p.scale(t, Number::int(-2));
+    let a2 = p.pow(a, 2);
+    let e = p.add(a2, t);
+    let text = p.to_text(e);
+    assert!(text == "a^2 - 2*m*a*cos(q)" || text == "-2*m*a*cos(q) + a^2", "{text}");
+}

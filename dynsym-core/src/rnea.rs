@@ -1,0 +1,1090 @@
+//! Numeric recursive Newton–Euler: the independent oracle for the symbolic derivation.
+//!
+//! [`Rnea`] folds a [`Robot`] at given parameter values into plain `f64` data once and then
+//! evaluates the inverse dynamics `tau = ID(q, qd, qdd, gravity)` by the recursive Newton–Euler
+//! algorithm of `MATH.md`, in link-frame coordinates. From it follow the mass matrix
+//! `D(q)` (columns `ID(q, 0, e_j, 0)`), the Coriolis/centrifugal torque `C(q, qd)·qd =
+//! ID(q, qd, 0, 0)` and the gravity torque `g(q) = ID(q, 0, 0, gravity)`, so that
+//! `tau = D qdd + C qd + g`.
+//!
+//! The kinematics are built here, from the model, and share no code with the rest of the crate:
+//!
+//! - standard DH: `A = Rz(θ) Tz(d) Tx(a) Rx(α)`, joint axis `z_{i−1}`;
+//! - modified DH: `A = Rx(α) Tx(a) Rz(θ) Tz(d)`, joint axis `z_i`;
+//! - general origin: `A = T(xyz) Rz(yaw) Ry(pitch) Rx(roll) M(q)`, `M` a rotation about (Rodrigues)
+//!   or a translation along `axis`, given in the joint frame;
+//!
+//! with `θ = theta + q + offset` for a revolute joint and `d = d + q + offset` for a prismatic
+//! one. Each link's centre of mass and inertia (about the centre of mass, `Ixy = −∫xy dm`) are in
+//! its own frame `i` (the distal frame for standard DH).
+//!
+//! Every joint transform is written as `A_i = B_i · M_i(q_i) · F_i`, with constant `B_i`
+//! (previous frame to the joint frame), the joint motion `M_i` about or along a unit axis through
+//! the joint frame's origin, and constant `F_i` (moved joint frame to link frame `i`):
+//!
+//! | frame       | revolute `B`, `M`, `F`               | prismatic `B`, `M`, `F`             |
+//! |-------------|--------------------------------------|-------------------------------------|
+//! | standard DH | `1`, `Rz(θ)`, `Tz(d) Tx(a) Rx(α)`    | `1`, `Tz(d)`, `Rz(θ) Tx(a) Rx(α)`   |
+//! | modified DH | `Rx(α) Tx(a)`, `Rz(θ)`, `Tz(d)`      | `Rx(α) Tx(a)`, `Tz(d)`, `Rz(θ)`     |
+//! | origin      | `T(xyz) R(rpy)`, `Rot(axis, θ)`, `1` | `T(xyz) R(rpy)`, `Tr(axis, d)`, `1` |
+//!
+//! (`Rz(θ)` and `Tz(d)` commute.) The joint axis is invariant under `M`, so its direction `u_i`
+//! and, for a revolute joint, a point `c_i` on it are constants in link frame `i`.
+
+use nalgebra::{Matrix3, Vector3};
+
+use crate::robot::model::{Inertia, JointFrame, JointKind, Quantity, Robot};
+
+/// A rigid transform `x ↦ rot·x + pos` (child coordinates to parent coordinates).
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Rigid {
+    rot: Matrix3<f64>,
+    pos: Vector3<f64>,
+}
+
+impl Rigid {
+    fn identity() -> Self {
+        Rigid {
+            rot: Matrix3::identity(),
+            pos: Vector3::zeros(),
+        }
+    }
+
+    fn rotation(rot: Matrix3<f64>) -> Self {
+        Rigid {
+            rot,
+            pos: Vector3::zeros(),
+        }
+    }
+
+    fn translation(pos: Vector3<f64>) -> Self {
+        Rigid {
+            rot: Matrix3::identity(),
+            pos,
+        }
+    }
+
+    /// `self · other`: first `self`, then `other` in the moved frame.
+    fn then(&self, other: &Rigid) -> Rigid {
+        Rigid {
+            rot: self.rot * other.rot,
+            pos: self.pos + self.rot * other.pos,
+        }
+    }
+}
+
+fn rot_x(angle: f64) -> Matrix3<f64> {
+    let (s, c) = angle.sin_cos();
+    Matrix3::new(1.0, 0.0, 0.0, 0.0, c, -s, 0.0, s, c)
+}
+
+fn rot_y(angle: f64) -> Matrix3<f64> {
+    let (s, c) = angle.sin_cos();
+    Matrix3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c)
+}
+
+fn rot_z(angle: f64) -> Matrix3<f64> {
+    let (s, c) = angle.sin_cos();
+    Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0)
+}
+
+/// Rotation by `angle` about the unit vector `u`: `cos θ·1 + sin θ·[u]× + (1 − cos θ)·u uᵀ`.
+fn rodrigues(u: &Vector3<f64>, angle: f64) -> Matrix3<f64> {
+    let (s, c) = angle.sin_cos();
+    let k = Matrix3::new(0.0, -u.z, u.y, u.z, 0.0, -u.x, -u.y, u.x, 0.0);
+    Matrix3::identity() * c + k * s + (u * u.transpose()) * (1.0 - c)
+}
+
+/// The joint's motion as a rigid transform, for the joint value `v` (angle or displacement).
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Motion {
+    /// Rotation about `z` (the DH variants).
+    RotZ,
+    /// Translation along `z` (the DH variants).
+    TransZ,
+    /// Rotation about a unit axis (general origin).
+    Rot(Vector3<f64>),
+    /// Translation along a unit axis (general origin).
+    Trans(Vector3<f64>),
+}
+
+impl Motion {
+    fn at(&self, v: f64) -> Rigid {
+        match self {
+            Motion::RotZ => Rigid::rotation(rot_z(v)),
+            Motion::TransZ => Rigid::translation(Vector3::new(0.0, 0.0, v)),
+            Motion::Rot(u) => Rigid::rotation(rodrigues(u, v)),
+            Motion::Trans(u) => Rigid::translation(u * v),
+        }
+    }
+
+    /// The unit axis in the joint frame.
+    fn axis(&self) -> Vector3<f64> {
+        match self {
+            Motion::RotZ | Motion::TransZ => Vector3::z(),
+            Motion::Rot(u) | Motion::Trans(u) => *u,
+        }
+    }
+}
+
+/// The constant data of one joint and the link it carries, folded to numbers.
+#[derive(Clone, Debug, PartialEq)]
+struct JointData {
+    kind: JointKind,
+    /// Previous link frame to the joint frame.
+    before: Rigid,
+    /// The joint's motion.
+    motion: Motion,
+    /// Moved joint frame to link frame.
+    after: Rigid,
+    /// The constant added to the coordinate: `theta + offset` or `d + offset`.
+    bias: f64,
+    /// Unit joint axis in the link frame.
+    axis: Vector3<f64>,
+    /// A point of the joint axis in the link frame (the moved joint frame's origin).
+    axis_point: Vector3<f64>,
+    mass: f64,
+    com: Vector3<f64>,
+    inertia: Matrix3<f64>,
+}
+
+impl JointData {
+    /// `A_i(q)`: the link frame in the previous link frame.
+    fn transform(&self, q: f64) -> Rigid {
+        self.before
+            .then(&self.motion.at(self.bias + q))
+            .then(&self.after)
+    }
+}
+
+fn vector(v: &[Quantity; 3], params: &[f64]) -> Vector3<f64> {
+    Vector3::new(v[0].eval(params), v[1].eval(params), v[2].eval(params))
+}
+
+fn inertia_matrix(inertia: &Inertia, params: &[f64]) -> Matrix3<f64> {
+    let m = inertia.matrix();
+    Matrix3::from_fn(|r, c| m[r][c].eval(params))
+}
+
+/// Numeric model: constant per-joint data precomputed from a Robot at given parameter values.
+///
+/// Built once by [`Rnea::new`]; every evaluation is then plain `f64` arithmetic.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Rnea {
+    joints: Vec<JointData>,
+    gravity: [f64; 3],
+}
+
+impl Rnea {
+    /// Folds `robot` at the parameter values `params` (indexed like [`Robot::parameters`]; for
+    /// example [`Robot::parameter_values`]).
+    ///
+    /// General-origin axes are normalised here (they are unit already in a validated model).
+    ///
+    /// # Panics
+    ///
+    /// If a quantity refers to a parameter index outside `params`.
+    pub fn new(robot: &Robot, params: &[f64]) -> Rnea {
+        let joints = robot
+            .links
+            .iter()
+            .map(|link| {
+                let joint = &link.joint;
+                let kind = joint.kind;
+                let offset = joint.offset.eval(params);
+                let revolute = kind == JointKind::Revolute;
+                let (before, motion, after, bias) = match &joint.frame {
+                    JointFrame::Dh(dh) => {
+                        let (a, alpha) = (dh.a.eval(params), dh.alpha.eval(params));
+                        let (d, theta) = (dh.d.eval(params), dh.theta.eval(params));
+                        let tail = Rigid::translation(Vector3::new(a, 0.0, 0.0))
+                            .then(&Rigid::rotation(rot_x(alpha)));
+                        if revolute {
+                            let after = Rigid::translation(Vector3::new(0.0, 0.0, d)).then(&tail);
+                            (Rigid::identity(), Motion::RotZ, after, theta + offset)
+                        } else {
+                            let after = Rigid::rotation(rot_z(theta)).then(&tail);
+                            (Rigid::identity(), Motion::TransZ, after, d + offset)
+                        }
+                    }
+                    JointFrame::ModifiedDh(dh) => {
+                        let (a, alpha) = (dh.a.eval(params), dh.alpha.eval(params));
+                        let (d, theta) = (dh.d.eval(params), dh.theta.eval(params));
+                        let before = Rigid::rotation(rot_x(alpha))
+                            .then(&Rigid::translation(Vector3::new(a, 0.0, 0.0)));
+                        if revolute {
+                            let after = Rigid::translation(Vector3::new(0.0, 0.0, d));
+                            (before, Motion::RotZ, after, theta + offset)
+                        } else {
+                            let after = Rigid::rotation(rot_z(theta));
+                            (before, Motion::TransZ, after, d + offset)
+                        }
+                    }
+                    JointFrame::Origin { xyz, rpy, axis } => {
+                        let [roll, pitch, yaw] = [0, 1, 2].map(|k| rpy[k].eval(params));
+                        let rot = rot_z(yaw) * rot_y(pitch) * rot_x(roll);
+                        let before = Rigid {
+                            rot,
+                            pos: vector(xyz, params),
+                        };
+                        let u = vector(axis, params).normalize();
+                        let motion = if revolute {
+                            Motion::Rot(u)
+                        } else {
+                            Motion::Trans(u)
+                        };
+                        (before, motion, Rigid::identity(), offset)
+                    }
+                };
+                // The axis passes through the moved joint frame's origin with direction
+                // `motion.axis()` there; `after` maps that frame to the link frame.
+                let after_inv = after.rot.transpose();
+                JointData {
+                    kind,
+                    before,
+                    motion,
+                    after,
+                    bias,
+                    axis: after_inv * motion.axis(),
+                    axis_point: -(after_inv * after.pos),
+                    mass: link.mass.eval(params),
+                    com: vector(&link.com, params),
+                    inertia: inertia_matrix(&link.inertia, params),
+                }
+            })
+            .collect();
+        Rnea {
+            joints,
+            gravity: robot.gravity.each_ref().map(|g| g.eval(params)),
+        }
+    }
+
+    /// Degrees of freedom: one per joint.
+    pub fn dof(&self) -> usize {
+        self.joints.len()
+    }
+
+    /// The robot's gravity vector at these parameter values.
+    pub fn gravity(&self) -> [f64; 3] {
+        self.gravity
+    }
+
+    /// ID(q, qd, qdd, gravity): joint forces/torques.
+    ///
+    /// `gravity` is the gravity acceleration in the base frame (for example `[0, 0, −9.81]`).
+    /// Entry `i` is the torque about joint `i`'s axis (revolute) or the force along it
+    /// (prismatic) that link `i − 1` exerts on link `i`, with no external force at the tip.
+    ///
+    /// # Panics
+    ///
+    /// If `q`, `qd` or `qdd` does not have [`Rnea::dof`] entries.
+    pub fn inverse_dynamics(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+        gravity: [f64; 3],
+    ) -> Vec<f64> {
+        let n = self.dof();
+        assert_eq!(q.len(), n, "q has {} entries, expected {n}", q.len());
+        assert_eq!(qd.len(), n, "qd has {} entries, expected {n}", qd.len());
+        assert_eq!(qdd.len(), n, "qdd has {} entries, expected {n}", qdd.len());
+
+        // Forward: angular velocity and acceleration of link i and linear acceleration of the
+        // origin of frame i, in frame i; the base accelerates at −g so that gravity is included.
+        let mut omega = Vector3::zeros();
+        let mut omega_dot = Vector3::zeros();
+        let mut accel = -Vector3::from(gravity);
+        let mut transforms = Vec::with_capacity(n);
+        let mut forces = Vec::with_capacity(n);
+        let mut moments = Vec::with_capacity(n);
+        for (i, joint) in self.joints.iter().enumerate() {
+            let t = joint.transform(q[i]);
+            let rt = t.rot.transpose();
+            let w = rt * omega;
+            let wd = rt * omega_dot;
+            let a = rt * accel;
+            // Origin of frame i seen from the origin of frame i − 1, in frame i.
+            let r = rt * t.pos;
+            let u = joint.axis;
+            match joint.kind {
+                JointKind::Revolute => {
+                    let c = joint.axis_point;
+                    omega = w + u * qd[i];
+                    omega_dot = wd + u * qdd[i] + w.cross(&(u * qd[i]));
+                    // The axis point c is fixed in both links: carry the acceleration from
+                    // o_{i−1} to c on link i − 1, then from c to o_i on link i.
+                    let to_c = r + c;
+                    let a_c = a + wd.cross(&to_c) + w.cross(&w.cross(&to_c));
+                    let from_c = -c;
+                    accel = a_c + omega_dot.cross(&from_c) + omega.cross(&omega.cross(&from_c));
+                }
+                JointKind::Prismatic => {
+                    omega = w;
+                    omega_dot = wd;
+                    accel = a
+                        + wd.cross(&r)
+                        + w.cross(&w.cross(&r))
+                        + u * qdd[i]
+                        + w.cross(&(u * qd[i])) * 2.0;
+                }
+            }
+            let com = joint.com;
+            let a_com = accel + omega_dot.cross(&com) + omega.cross(&omega.cross(&com));
+            forces.push(a_com * joint.mass);
+            moments.push(joint.inertia * omega_dot + omega.cross(&(joint.inertia * omega)));
+            transforms.push(t);
+        }
+
+        // Backward: f, n = force and moment (about o_i) that link i − 1 exerts on link i, in
+        // frame i; nothing acts on the tip.
+        let mut tau = vec![0.0; n];
+        let mut f = Vector3::zeros();
+        let mut m = Vector3::zeros();
+        for i in (0..n).rev() {
+            let joint = &self.joints[i];
+            let (f_child, m_child) = match transforms.get(i + 1) {
+                Some(t) => {
+                    let fc = t.rot * f;
+                    (fc, t.rot * m + t.pos.cross(&fc))
+                }
+                None => (Vector3::zeros(), Vector3::zeros()),
+            };
+            f = forces[i] + f_child;
+            m = moments[i] + joint.com.cross(&forces[i]) + m_child;
+            tau[i] = match joint.kind {
+                JointKind::Revolute => (m - joint.axis_point.cross(&f)).dot(&joint.axis),
+                JointKind::Prismatic => f.dot(&joint.axis),
+            };
+        }
+        tau
+    }
+
+    /// tau with the robot's own gravity.
+    ///
+    /// # Panics
+    ///
+    /// As [`Rnea::inverse_dynamics`].
+    pub fn torques(&self, q: &[f64], qd: &[f64], qdd: &[f64]) -> Vec<f64> {
+        self.inverse_dynamics(q, qd, qdd, self.gravity)
+    }
+
+    /// D(q), column j = ID(q, 0, e_j, 0); returned as rows (Vec of rows), symmetric up to roundoff.
+    ///
+    /// # Panics
+    ///
+    /// If `q` does not have [`Rnea::dof`] entries.
+    pub fn mass_matrix(&self, q: &[f64]) -> Vec<Vec<f64>> {
+        let n = self.dof();
+        let zero = vec![0.0; n];
+        let mut rows = vec![vec![0.0; n]; n];
+        for j in 0..n {
+            let mut e = zero.clone();
+            e[j] = 1.0;
+            let column = self.inverse_dynamics(q, &zero, &e, [0.0; 3]);
+            for (row, value) in rows.iter_mut().zip(column) {
+                row[j] = value;
+            }
+        }
+        rows
+    }
+
+    /// C(q,qd)·qd = ID(q, qd, 0, 0).
+    ///
+    /// # Panics
+    ///
+    /// If `q` or `qd` does not have [`Rnea::dof`] entries.
+    pub fn coriolis_torque(&self, q: &[f64], qd: &[f64]) -> Vec<f64> {
+        self.inverse_dynamics(q, qd, &vec![0.0; self.dof()], [0.0; 3])
+    }
+
+    /// g(q) = ID(q, 0, 0, gravity).
+    ///
+    /// Uses the robot's own gravity ([`Rnea::gravity`]).
+    ///
+    /// # Panics
+    ///
+    /// If `q` does not have [`Rnea::dof`] entries.
+    pub fn gravity_torque(&self, q: &[f64]) -> Vec<f64> {
+        let zero = vec![0.0; self.dof()];
+        self.inverse_dynamics(q, &zero, &zero, self.gravity)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::robot::model::{DhParams, Joint, Link, Parameter};
+    use std::f64::consts::{FRAC_PI_2, PI};
+
+    /// Deterministic splitmix64 generator for random states.
+    struct SplitMix64(u64);
+
+    impl SplitMix64 {
+        fn next_u64(&mut self) -> u64 {
+            self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+            let mut z = self.0;
+            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+            z ^ (z >> 31)
+        }
+
+        /// Uniform in `[lo, hi)`.
+        fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
+            let unit = (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64;
+            lo + (hi - lo) * unit
+        }
+
+        fn vector(&mut self, n: usize, lo: f64, hi: f64) -> Vec<f64> {
+            (0..n).map(|_| self.uniform(lo, hi)).collect()
+        }
+    }
+
+    fn num(x: f64) -> Quantity {
+        Quantity::Number(x)
+    }
+
+    fn nums(v: [f64; 3]) -> [Quantity; 3] {
+        v.map(num)
+    }
+
+    fn param(i: usize) -> Quantity {
+        Quantity::Param(i)
+    }
+
+    fn dh(a: Quantity, alpha: Quantity, d: Quantity, theta: Quantity) -> DhParams {
+        DhParams { a, alpha, d, theta }
+    }
+
+    fn origin(xyz: [f64; 3], rpy: [f64; 3], axis: [f64; 3]) -> JointFrame {
+        JointFrame::Origin {
+            xyz: nums(xyz),
+            rpy: nums(rpy),
+            axis: nums(axis),
+        }
+    }
+
+    fn inertia_diag(ixx: Quantity, iyy: Quantity, izz: Quantity) -> Inertia {
+        Inertia {
+            ixx,
+            iyy,
+            izz,
+            ..Inertia::zero()
+        }
+    }
+
+    fn link(
+        kind: JointKind,
+        frame: JointFrame,
+        offset: f64,
+        mass: Quantity,
+        com: [Quantity; 3],
+        inertia: Inertia,
+    ) -> Link {
+        Link {
+            name: "link".into(),
+            joint: Joint {
+                kind,
+                frame,
+                offset: num(offset),
+            },
+            mass,
+            com,
+            inertia,
+        }
+    }
+
+    fn robot(parameters: Vec<Parameter>, gravity: [Quantity; 3], links: Vec<Link>) -> Robot {
+        Robot {
+            name: "test".into(),
+            parameters,
+            gravity,
+            links,
+        }
+    }
+
+    fn max_abs(v: &[f64]) -> f64 {
+        v.iter().fold(0.0, |m, x| f64::max(m, x.abs()))
+    }
+
+    /// Max |got − want| divided by max |want| (by 1 if `want` is zero).
+    fn rel_err(got: &[f64], want: &[f64]) -> f64 {
+        assert_eq!(got.len(), want.len());
+        let scale = match max_abs(want) {
+            s if s > 0.0 => s,
+            _ => 1.0,
+        };
+        let err = got
+            .iter()
+            .zip(want)
+            .fold(0.0, |m, (a, b)| f64::max(m, (a - b).abs()));
+        err / scale
+    }
+
+    fn flat(m: &[Vec<f64>]) -> Vec<f64> {
+        m.iter().flatten().copied().collect()
+    }
+
+    #[track_caller]
+    fn assert_close(got: &[f64], want: &[f64], tol: f64, what: &str) {
+        let e = rel_err(got, want);
+        assert!(
+            e <= tol,
+            "{what}: relative error {e:e} > {tol:e}\n got {got:?}\nwant {want:?}"
+        );
+    }
+
+    // ---------------------------------------------------------------- planar RR of MATH.md
+
+    /// Parameter values of the planar RR: m1, m2, a1, ac1, ac2, Izz1, Izz2, g.
+    const RR: [f64; 8] = [1.3, 0.7, 0.9, 0.4, 0.35, 0.11, 0.05, 9.81];
+
+    /// The RR with standard DH, its numbers as parameters (whose defaults are deliberately wrong,
+    /// so that the test also checks that `Rnea::new` evaluates at the values it is given).
+    fn rr_dh() -> Robot {
+        let names = ["m1", "m2", "a1", "ac1", "ac2", "Izz1", "Izz2", "g"];
+        let parameters = names
+            .iter()
+            .map(|n| Parameter {
+                name: n.to_string(),
+                value: 1.0,
+            })
+            .collect();
+        let [m1, m2, a1, ac1, ac2, izz1, izz2, g] = [0, 1, 2, 3, 4, 5, 6, 7].map(param);
+        // Link 2's length is arbitrary (it only places the tip frame); take a2 = 1.1 · a1.
+        let a2 = Quantity::Mul(Box::new(num(1.1)), Box::new(a1.clone()));
+        let sub =
+            |x: &Quantity, y: &Quantity| Quantity::Sub(Box::new(x.clone()), Box::new(y.clone()));
+        let z = Quantity::zero;
+        robot(
+            parameters,
+            [z(), Quantity::Neg(Box::new(g)), z()],
+            vec![
+                link(
+                    JointKind::Revolute,
+                    JointFrame::Dh(dh(a1.clone(), z(), z(), z())),
+                    0.0,
+                    m1,
+                    [sub(&ac1, &a1), z(), z()],
+                    inertia_diag(z(), z(), izz1),
+                ),
+                link(
+                    JointKind::Revolute,
+                    JointFrame::Dh(dh(a2.clone(), z(), z(), z())),
+                    0.0,
+                    m2,
+                    [sub(&ac2, &a2), z(), z()],
+                    inertia_diag(z(), z(), izz2),
+                ),
+            ],
+        )
+    }
+
+    fn rr_gravity() -> [Quantity; 3] {
+        nums([0.0, -RR[7], 0.0])
+    }
+
+    /// The RR with modified DH: frame i at joint i, so the COM is at `ac_i` along `x_i`.
+    fn rr_modified_dh() -> Robot {
+        let [m1, m2, a1, ac1, ac2, izz1, izz2, _] = RR;
+        let z = Quantity::zero;
+        let links = [(0.0, m1, ac1, izz1), (a1, m2, ac2, izz2)].map(|(a, m, ac, izz)| {
+            link(
+                JointKind::Revolute,
+                JointFrame::ModifiedDh(dh(num(a), z(), z(), z())),
+                0.0,
+                num(m),
+                nums([ac, 0.0, 0.0]),
+                inertia_diag(z(), z(), num(izz)),
+            )
+        });
+        robot(vec![], rr_gravity(), links.into())
+    }
+
+    /// The RR with general origins and axis z: frame i at joint i, as for modified DH.
+    fn rr_origin() -> Robot {
+        let [m1, m2, a1, ac1, ac2, izz1, izz2, _] = RR;
+        let z = Quantity::zero;
+        let links = [(0.0, m1, ac1, izz1), (a1, m2, ac2, izz2)].map(|(a, m, ac, izz)| {
+            link(
+                JointKind::Revolute,
+                origin([a, 0.0, 0.0], [0.0; 3], [0.0, 0.0, 1.0]),
+                0.0,
+                num(m),
+                nums([ac, 0.0, 0.0]),
+                inertia_diag(z(), z(), num(izz)),
+            )
+        });
+        robot(vec![], rr_gravity(), links.into())
+    }
+
+    /// The RR with general origins whose first joint frame is rolled by π/2: its y axis is the
+    /// base z, so both axes are y and the inertias about them are `iyy`.
+    fn rr_origin_rolled() -> Robot {
+        let [m1, m2, a1, ac1, ac2, izz1, izz2, _] = RR;
+        let z = Quantity::zero;
+        let links = [(0.0, FRAC_PI_2, m1, ac1, izz1), (a1, 0.0, m2, ac2, izz2)].map(
+            |(a, roll, m, ac, izz)| {
+                link(
+                    JointKind::Revolute,
+                    origin([a, 0.0, 0.0], [roll, 0.0, 0.0], [0.0, 1.0, 0.0]),
+                    0.0,
+                    num(m),
+                    nums([ac, 0.0, 0.0]),
+                    inertia_diag(z(), num(izz), z()),
+                )
+            },
+        );
+        robot(vec![], rr_gravity(), links.into())
+    }
+
+    /// MATH.md's closed forms of the planar RR: (D, C qd, g).
+    fn rr_closed_form(q: &[f64], qd: &[f64]) -> (Vec<Vec<f64>>, Vec<f64>, Vec<f64>) {
+        let [m1, m2, a1, ac1, ac2, izz1, izz2, g] = RR;
+        let (c1, c2, s2, c12) = (q[0].cos(), q[1].cos(), q[1].sin(), (q[0] + q[1]).cos());
+        let d11 = m1 * ac1 * ac1 + m2 * (a1 * a1 + ac2 * ac2 + 2.0 * a1 * ac2 * c2) + izz1 + izz2;
+        let d12 = m2 * (ac2 * ac2 + a1 * ac2 * c2) + izz2;
+        let d22 = m2 * ac2 * ac2 + izz2;
+        let h = m2 * a1 * ac2 * s2;
+        let cqd = vec![
+            -h * (2.0 * qd[0] * qd[1] + qd[1] * qd[1]),
+            h * qd[0] * qd[0],
+        ];
+        let grav = vec![
+            (m1 * ac1 + m2 * a1) * g * c1 + m2 * ac2 * g * c12,
+            m2 * ac2 * g * c12,
+        ];
+        (vec![vec![d11, d12], vec![d12, d22]], cqd, grav)
+    }
+
+    fn rr_states() -> Vec<(Vec<f64>, Vec<f64>, Vec<f64>)> {
+        let mut states = vec![
+            (vec![0.0, 0.0], vec![0.0, 0.0], vec![0.0, 0.0]),
+            (vec![0.3, -1.1], vec![0.8, -1.7], vec![0.5, 2.0]),
+            (vec![FRAC_PI_2, FRAC_PI_2], vec![-2.0, 1.0], vec![0.0, -1.0]),
+            (vec![-2.5, 3.0], vec![1.3, 0.4], vec![-0.7, 0.2]),
+        ];
+        let mut rng = SplitMix64(11);
+        for _ in 0..16 {
+            states.push((
+                rng.vector(2, -PI, PI),
+                rng.vector(2, -3.0, 3.0),
+                rng.vector(2, -3.0, 3.0),
+            ));
+        }
+        states
+    }
+
+    fn check_rr(robot: &Robot, params: &[f64], what: &str) {
+        let rnea = Rnea::new(robot, params);
+        assert_eq!(rnea.dof(), 2);
+        assert_close(&rnea.gravity(), &[0.0, -RR[7], 0.0], 0.0, what);
+        for (q, qd, qdd) in rr_states() {
+            let (d, cqd, grav) = rr_closed_form(&q, &qd);
+            let what = format!("{what} at q={q:?} qd={qd:?}");
+            assert_close(
+                &flat(&rnea.mass_matrix(&q)),
+                &flat(&d),
+                1e-12,
+                &format!("{what}: D"),
+            );
+            assert_close(
+                &rnea.coriolis_torque(&q, &qd),
+                &cqd,
+                1e-12,
+                &format!("{what}: Cqd"),
+            );
+            assert_close(
+                &rnea.gravity_torque(&q),
+                &grav,
+                1e-12,
+                &format!("{what}: g"),
+            );
+            let tau: Vec<f64> = (0..2)
+                .map(|i| d[i][0] * qdd[0] + d[i][1] * qdd[1] + cqd[i] + grav[i])
+                .collect();
+            assert_close(
+                &rnea.torques(&q, &qd, &qdd),
+                &tau,
+                1e-12,
+                &format!("{what}: tau"),
+            );
+        }
+    }
+
+    #[test]
+    fn planar_rr_standard_dh_matches_closed_form() {
+        check_rr(&rr_dh(), &RR, "RR standard DH");
+    }
+
+    #[test]
+    fn planar_rr_modified_dh_and_origins_match_closed_form() {
+        check_rr(&rr_modified_dh(), &[], "RR modified DH");
+        check_rr(&rr_origin(), &[], "RR origin");
+        check_rr(&rr_origin_rolled(), &[], "RR rolled origin");
+    }
+
+    /// A revolute joint's angle is `theta + q + offset`: shifting both joints of the RR by
+    /// constants must equal the closed form at the shifted angles.
+    #[test]
+    fn revolute_angle_adds_theta_and_offset() {
+        let (theta, offset) = ([0.5, -0.9], [0.2, 0.15]);
+        let shift = [theta[0] + offset[0], theta[1] + offset[1]];
+        let mut robots = [rr_modified_dh(), rr_origin(), rr_dh()];
+        for r in &mut robots {
+            for (i, l) in r.links.iter_mut().enumerate() {
+                l.joint.offset = num(offset[i]);
+                match &mut l.joint.frame {
+                    JointFrame::Dh(p) | JointFrame::ModifiedDh(p) => p.theta = num(theta[i]),
+                    JointFrame::Origin { .. } => l.joint.offset = num(shift[i]),
+                }
+            }
+        }
+        for (r, params) in robots.iter().zip([&[][..], &[], &RR]) {
+            let rnea = Rnea::new(r, params);
+            for (q, qd, _) in rr_states() {
+                let shifted = [q[0] + shift[0], q[1] + shift[1]];
+                let (d, cqd, grav) = rr_closed_form(&shifted, &qd);
+                assert_close(&flat(&rnea.mass_matrix(&q)), &flat(&d), 1e-12, "shifted D");
+                assert_close(&rnea.coriolis_torque(&q, &qd), &cqd, 1e-12, "shifted Cqd");
+                assert_close(&rnea.gravity_torque(&q), &grav, 1e-12, "shifted g");
+            }
+        }
+    }
+
+    // ---------------------------------------------------------------- prismatic joints
+
+    /// An inertia with every entry non-zero: it must not matter for a pure translation.
+    fn full_inertia() -> Inertia {
+        Inertia {
+            ixx: num(0.3),
+            iyy: num(0.25),
+            izz: num(0.2),
+            ixy: num(-0.01),
+            ixz: num(0.02),
+            iyz: num(-0.03),
+        }
+    }
+
+    /// One prismatic joint of mass `m`: tau must be `m (qdd + 9.81 cos β)`, β the axis tilt.
+    fn check_prismatic(frame: JointFrame, offset: f64, cos_tilt: f64, what: &str) {
+        let m = 2.5;
+        let r = robot(
+            vec![],
+            nums([0.0, 0.0, -9.81]),
+            vec![link(
+                JointKind::Prismatic,
+                frame,
+                offset,
+                num(m),
+                nums([0.1, -0.2, 0.3]),
+                full_inertia(),
+            )],
+        );
+        let rnea = Rnea::new(&r, &[]);
+        let mut rng = SplitMix64(5);
+        for _ in 0..10 {
+            let (q, qd, qdd) = (
+                rng.uniform(-1.0, 1.0),
+                rng.uniform(-2.0, 2.0),
+                rng.uniform(-2.0, 2.0),
+            );
+            let want = m * (qdd + 9.81 * cos_tilt);
+            assert_close(&rnea.torques(&[q], &[qd], &[qdd]), &[want], 1e-13, what);
+            assert_close(&rnea.mass_matrix(&[q])[0], &[m], 1e-15, what);
+            assert_close(&rnea.coriolis_torque(&[q], &[qd]), &[0.0], 1e-15, what);
+            assert_close(
+                &rnea.gravity_torque(&[q]),
+                &[m * 9.81 * cos_tilt],
+                1e-13,
+                what,
+            );
+        }
+    }
+
+    #[test]
+    fn single_prismatic_joint() {
+        let z = Quantity::zero;
+        // Vertical axis.
+        check_prismatic(
+            JointFrame::Dh(dh(z(), z(), z(), z())),
+            0.0,
+            1.0,
+            "DH vertical",
+        );
+        // Standard DH moves along the previous z whatever a, α, θ and the offset.
+        let frame = JointFrame::Dh(dh(num(0.4), num(0.8), z(), num(0.6)));
+        check_prismatic(frame, 0.25, 1.0, "DH vertical, tilted distal frame");
+        check_prismatic(
+            origin([0.0; 3], [0.0; 3], [0.0, 0.0, 1.0]),
+            0.0,
+            1.0,
+            "origin vertical",
+        );
+        // Tilted axes.
+        let (beta, gamma): (f64, f64) = (0.7, 1.9);
+        let axis = [
+            beta.sin() * gamma.cos(),
+            beta.sin() * gamma.sin(),
+            beta.cos(),
+        ];
+        check_prismatic(
+            origin([0.3, -0.2, 0.1], [0.0; 3], axis),
+            0.1,
+            beta.cos(),
+            "origin tilted",
+        );
+        // Modified DH moves along its own z = Rx(α) z: cos tilt = cos α.
+        let alpha: f64 = 0.45;
+        let frame = JointFrame::ModifiedDh(dh(num(0.2), num(alpha), z(), num(1.2)));
+        check_prismatic(frame, -0.3, alpha.cos(), "modified DH tilted");
+        // A tilted joint frame (pitch) with axis x: the axis in the base is Ry(pitch) x.
+        let pitch: f64 = -1.1;
+        let frame = origin([0.0; 3], [0.4, pitch, 0.9], [1.0, 0.0, 0.0]);
+        check_prismatic(frame, 0.0, -pitch.sin(), "origin rpy axis x");
+    }
+
+    /// A polar RP arm in the vertical plane (gravity −y): joint 1 revolute about the base z,
+    /// joint 2 prismatic along the radial direction, with offsets and a full inertia on both.
+    #[test]
+    fn polar_rp_arm_matches_closed_form() {
+        let (m1, m2, ac1, i1, i2, g) = (1.7, 0.9, 0.3, 0.12, 0.04, 9.81);
+        let (r0, b) = (0.2, -0.15);
+        let z = Quantity::zero;
+        let full = |iyy: f64| Inertia {
+            iyy: num(iyy),
+            ..full_inertia()
+        };
+        // DH: α1 = π/2 and θ1 = q1 + π/2 make z1 = (cos q1, sin q1, 0), the radial direction; the
+        // base z is y1 = y2.
+        let alpha1 = Quantity::Div(Box::new(Quantity::Pi), Box::new(num(2.0)));
+        let mut l1 = link(
+            JointKind::Revolute,
+            JointFrame::Dh(dh(z(), alpha1, z(), z())),
+            0.0,
+            num(m1),
+            nums([0.0, 0.0, ac1]),
+            full(i1),
+        );
+        l1.joint.offset = Quantity::Div(Box::new(Quantity::Pi), Box::new(num(2.0)));
+        let l2 = link(
+            JointKind::Prismatic,
+            JointFrame::Dh(dh(z(), z(), z(), z())),
+            r0,
+            num(m2),
+            nums([0.0, 0.0, b]),
+            full(i2),
+        );
+        let rnea = Rnea::new(&robot(vec![], nums([0.0, -g, 0.0]), vec![l1, l2]), &[]);
+        let mut rng = SplitMix64(99);
+        for _ in 0..20 {
+            let q = rng.vector(2, -PI, PI);
+            let qd = rng.vector(2, -2.0, 2.0);
+            let qdd = rng.vector(2, -2.0, 2.0);
+            let rho = q[1] + r0 + b;
+            let d11 = i1 + m1 * ac1 * ac1 + i2 + m2 * rho * rho;
+            let d = [d11, 0.0, 0.0, m2];
+            let cqd = [2.0 * m2 * rho * qd[0] * qd[1], -m2 * rho * qd[0] * qd[0]];
+            let grav = [(m1 * ac1 + m2 * rho) * g * q[0].cos(), m2 * g * q[0].sin()];
+            let tau = [
+                d11 * qdd[0] + cqd[0] + grav[0],
+                m2 * qdd[1] + cqd[1] + grav[1],
+            ];
+            assert_close(&flat(&rnea.mass_matrix(&q)), &d, 1e-12, "RP D");
+            assert_close(&rnea.coriolis_torque(&q, &qd), &cqd, 1e-12, "RP Cqd");
+            assert_close(&rnea.gravity_torque(&q), &grav, 1e-12, "RP g");
+            assert_close(&rnea.torques(&q, &qd, &qdd), &tau, 1e-12, "RP tau");
+        }
+    }
+
+    // ---------------------------------------------------------------- UR5 against Pinocchio
+
+    fn reference() -> serde_json::Value {
+        let path = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../tests/data/ur5_pinocchio.json"
+        );
+        let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{path}: {e}"));
+        serde_json::from_str(&text).expect("reference JSON")
+    }
+
+    fn json_vec(v: &serde_json::Value) -> Vec<f64> {
+        v.as_array()
+            .expect("array")
+            .iter()
+            .map(|x| x.as_f64().expect("number"))
+            .collect()
+    }
+
+    fn json_mat(v: &serde_json::Value) -> Vec<Vec<f64>> {
+        v.as_array().expect("array").iter().map(json_vec).collect()
+    }
+
+    fn json3(v: &serde_json::Value) -> [f64; 3] {
+        json_vec(v).try_into().expect("three entries")
+    }
+
+    /// `[roll, pitch, yaw]` with `rot = Rz(yaw) Ry(pitch) Rx(roll)`.
+    fn rpy_of(rot: &Matrix3<f64>) -> [f64; 3] {
+        let cos_pitch = rot[(0, 0)].hypot(rot[(1, 0)]);
+        let pitch = (-rot[(2, 0)]).atan2(cos_pitch);
+        if cos_pitch > 1e-9 {
+            let roll = rot[(2, 1)].atan2(rot[(2, 2)]);
+            let yaw = rot[(1, 0)].atan2(rot[(0, 0)]);
+            [roll, pitch, yaw]
+        } else {
+            // Gimbal lock: only roll ∓ yaw is defined; take yaw = 0.
+            [(-rot[(1, 2)]).atan2(rot[(1, 1)]), pitch, 0.0]
+        }
+    }
+
+    /// The UR5 of the reference, one general origin per joint, and the reference's gravity.
+    fn ur5() -> Robot {
+        let reference = reference();
+        let links = reference["joints"]
+            .as_array()
+            .expect("joints")
+            .iter()
+            .map(|j| {
+                assert_eq!(j["type"], "revolute");
+                let rows = json_mat(&j["placement"]["rotation"]);
+                let rot = Matrix3::from_fn(|r, c| rows[r][c]);
+                let rpy = rpy_of(&rot);
+                // Round trip through nalgebra's own roll–pitch–yaw (Rz(yaw) Ry(pitch) Rx(roll)).
+                let back = nalgebra::Rotation3::from_euler_angles(rpy[0], rpy[1], rpy[2]);
+                let err = (back.matrix() - rot).abs().max();
+                assert!(err < 1e-15, "rpy round trip of {rot}: {err:e}");
+                let inertia = &j["inertia"];
+                let i = json_mat(&inertia["inertia_com"]);
+                link(
+                    JointKind::Revolute,
+                    origin(
+                        json3(&j["placement"]["translation"]),
+                        rpy,
+                        json3(&j["axis"]),
+                    ),
+                    0.0,
+                    num(inertia["mass"].as_f64().expect("mass")),
+                    nums(json3(&inertia["com"])),
+                    Inertia {
+                        ixx: num(i[0][0]),
+                        iyy: num(i[1][1]),
+                        izz: num(i[2][2]),
+                        ixy: num(i[0][1]),
+                        ixz: num(i[0][2]),
+                        iyz: num(i[1][2]),
+                    },
+                )
+            })
+            .collect();
+        robot(vec![], nums(json3(&reference["gravity"])), links)
+    }
+
+    #[test]
+    fn rpy_extraction_round_trips() {
+        let mut rng = SplitMix64(3);
+        let mut cases: Vec<[f64; 3]> = (0..200)
+            .map(|_| {
+                [
+                    rng.uniform(-PI, PI),
+                    rng.uniform(-FRAC_PI_2, FRAC_PI_2),
+                    rng.uniform(-PI, PI),
+                ]
+            })
+            .collect();
+        cases.extend([[0.3, FRAC_PI_2, 0.0], [-1.2, -FRAC_PI_2, 0.0], [0.0; 3]]);
+        for [roll, pitch, yaw] in cases {
+            let rot = rot_z(yaw) * rot_y(pitch) * rot_x(roll);
+            let [r, p, y] = rpy_of(&rot);
+            let back = rot_z(y) * rot_y(p) * rot_x(r);
+            let err = (back - rot).abs().max();
+            assert!(err < 1e-14, "rpy {roll} {pitch} {yaw}: {err:e}");
+        }
+    }
+
+    #[test]
+    fn ur5_matches_pinocchio() {
+        let reference = reference();
+        let robot = ur5();
+        let rnea = Rnea::new(&robot, &[]);
+        assert_eq!(rnea.dof(), 6);
+        assert_eq!(rnea.gravity(), json3(&reference["gravity"]));
+        let states = reference["states"].as_array().expect("states");
+        assert_eq!(states.len(), 20);
+        let mut worst = [0.0f64; 4];
+        for (k, s) in states.iter().enumerate() {
+            let (q, qd, qdd) = (json_vec(&s["q"]), json_vec(&s["qd"]), json_vec(&s["qdd"]));
+            let g_ref = json_vec(&s["g"]);
+            let cqd_ref: Vec<f64> = json_vec(&s["nle"])
+                .iter()
+                .zip(&g_ref)
+                .map(|(n, g)| n - g)
+                .collect();
+            let errors = [
+                rel_err(&flat(&rnea.mass_matrix(&q)), &flat(&json_mat(&s["M"]))),
+                rel_err(&rnea.gravity_torque(&q), &g_ref),
+                rel_err(&rnea.torques(&q, &qd, &qdd), &json_vec(&s["tau"])),
+                rel_err(&rnea.coriolis_torque(&q, &qd), &cqd_ref),
+            ];
+            for (w, e) in worst.iter_mut().zip(errors) {
+                assert!(
+                    e <= 1e-9,
+                    "state {k}: relative errors (M, g, tau, Cqd) {errors:?}"
+                );
+                *w = w.max(e);
+            }
+        }
+        eprintln!(
+            "UR5 vs Pinocchio, max relative error: M {:e}, g {:e}, tau {:e}, C qd {:e}",
+            worst[0], worst[1], worst[2], worst[3]
+        );
+    }
+
+    #[test]
+    fn ur5_mass_matrix_symmetric_positive_definite() {
+        let rnea = Rnea::new(&ur5(), &[]);
+        let mut rng = SplitMix64(2024);
+        let mut worst_asym = 0.0f64;
+        for _ in 0..200 {
+            let q = rng.vector(6, -PI, PI);
+            let rows = rnea.mass_matrix(&q);
+            let d = nalgebra::DMatrix::from_fn(6, 6, |r, c| rows[r][c]);
+            let asym = (&d - d.transpose()).abs().max() / d.abs().max();
+            assert!(asym <= 1e-13, "asymmetry {asym:e} at q={q:?}");
+            worst_asym = worst_asym.max(asym);
+            let sym = (&d + d.transpose()) * 0.5;
+            let eig = nalgebra::SymmetricEigen::new(sym.clone());
+            let min = eig.eigenvalues.min();
+            assert!(min > 1e-6, "smallest eigenvalue {min:e} at q={q:?}");
+            assert!(
+                nalgebra::Cholesky::new(sym).is_some(),
+                "Cholesky fails at q={q:?}"
+            );
+        }
+        eprintln!("UR5 D max relative asymmetry {worst_asym:e}");
+    }
+
+    /// tau = D qdd + C qd + g at random states, and ID is linear in qdd.
+    #[test]
+    fn ur5_torque_decomposes() {
+        let rnea = Rnea::new(&ur5(), &[]);
+        let mut rng = SplitMix64(7);
+        for _ in 0..50 {
+            let q = rng.vector(6, -PI, PI);
+            let qd = rng.vector(6, -2.0, 2.0);
+            let qdd = rng.vector(6, -2.0, 2.0);
+            let d = rnea.mass_matrix(&q);
+            let cqd = rnea.coriolis_torque(&q, &qd);
+            let g = rnea.gravity_torque(&q);
+            let want: Vec<f64> = (0..6)
+                .map(|i| (0..6).map(|j| d[i][j] * qdd[j]).sum::<f64>() + cqd[i] + g[i])
+                .collect();
+            assert_close(
+                &rnea.torques(&q, &qd, &qdd),
+                &want,
+                1e-13,
+                "tau = D qdd + C qd + g",
+            );
+        }
+    }
+}

@@ -1,0 +1,219 @@
+//! The validated robot model: what every algorithm of dynsym reads.
+//!
+//! A [`Robot`] is only ever built by a loader (`robot::yaml`), which checks it once; everything
+//! after takes a `&Robot` and cannot fail on it. Numeric fields are [`Quantity`] expressions over
+//! the robot's named [`Parameter`]s, so the same model serves the symbolic derivation (parameters
+//! kept as symbols), the numeric one (parameters folded) and the numeric Newton–Euler.
+//!
+//! Conventions are those of `MATH.md`: standard DH `A = Rz(θ) Tz(d) Tx(a) Rx(α)`, modified DH
+//! `A = Rx(α) Tx(a) Rz(θ) Tz(d)`, a general origin `A = T(xyz) Rz(yaw) Ry(pitch) Rx(roll)` followed
+//! by the joint's motion about or along `axis`. Revolute: `θ = q + offset`; prismatic:
+//! `d = q + offset` (along `axis` for a general origin).
+
+/// A serial manipulator: links in chain order from the base, each carried by its joint.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Robot {
+    /// The robot's name.
+    pub name: String,
+    /// Named parameters with their default values, in file order.
+    pub parameters: Vec<Parameter>,
+    /// Gravity acceleration vector in the base frame, for example `(0, 0, -9.81)`.
+    pub gravity: [Quantity; 3],
+    /// The links, base to tip; link `i` is moved by joint `i` (coordinate `q_{i+1}`).
+    pub links: Vec<Link>,
+}
+
+/// A named parameter and its default value.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Parameter {
+    /// Its name, as written in the description (`m1`, `ac2`, `g`).
+    pub name: String,
+    /// Its default value.
+    pub value: f64,
+}
+
+/// One rigid link and the joint that moves it relative to the previous link.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Link {
+    /// The link's name.
+    pub name: String,
+    /// The joint between the previous link (or the base) and this one.
+    pub joint: Joint,
+    /// Mass, positive or zero.
+    pub mass: Quantity,
+    /// Centre of mass in the link frame.
+    pub com: [Quantity; 3],
+    /// Inertia tensor about the centre of mass, in the link frame.
+    pub inertia: Inertia,
+}
+
+/// A joint: its kind, where its frame sits, and a constant offset added to its coordinate.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Joint {
+    /// Revolute or prismatic.
+    pub kind: JointKind,
+    /// How the link frame is placed relative to the previous one.
+    pub frame: JointFrame,
+    /// Constant added to the joint coordinate: `θ = q + offset` or `d = q + offset`.
+    pub offset: Quantity,
+}
+
+/// The kind of a one-degree-of-freedom joint.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum JointKind {
+    /// Rotation about the joint axis by `q + offset`.
+    Revolute,
+    /// Translation along the joint axis by `q + offset`.
+    Prismatic,
+}
+
+/// Where the link frame sits relative to the previous link frame.
+///
+/// In the DH variants the entry that is the joint variable (`theta` of a revolute joint, `d` of a
+/// prismatic one) is stored as zero: its value is `q + offset`.
+#[derive(Clone, Debug, PartialEq)]
+pub enum JointFrame {
+    /// Standard DH: `A = Rz(θ) Tz(d) Tx(a) Rx(α)`, the joint axis is the previous frame's z.
+    Dh(DhParams),
+    /// Modified DH (Craig): `A = Rx(α) Tx(a) Rz(θ) Tz(d)`, the joint axis is this frame's z.
+    ModifiedDh(DhParams),
+    /// A general origin: `A = T(xyz) R(rpy) M(q)`, where `M` rotates about or translates along
+    /// `axis` (a unit vector in the joint frame).
+    Origin {
+        /// Translation of the joint frame in the previous link frame.
+        xyz: [Quantity; 3],
+        /// Roll, pitch, yaw: `R = Rz(yaw) Ry(pitch) Rx(roll)`.
+        rpy: [Quantity; 3],
+        /// Unit joint axis in the joint frame.
+        axis: [Quantity; 3],
+    },
+}
+
+/// The four Denavit–Hartenberg numbers of one link.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DhParams {
+    /// Link length `a` (standard) or `a_{i-1}` (modified).
+    pub a: Quantity,
+    /// Link twist `α` (standard) or `α_{i-1}` (modified).
+    pub alpha: Quantity,
+    /// Link offset `d`; zero for a prismatic joint (its variable).
+    pub d: Quantity,
+    /// Joint angle `θ`; zero for a revolute joint (its variable).
+    pub theta: Quantity,
+}
+
+/// An inertia tensor about the centre of mass, with `MATH.md`'s signs: the off-diagonal entries
+/// are `Ixy = −∫xy dm` and so on (URDF's `ixy`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Inertia {
+    /// `∫(y²+z²) dm`.
+    pub ixx: Quantity,
+    /// `∫(x²+z²) dm`.
+    pub iyy: Quantity,
+    /// `∫(x²+y²) dm`.
+    pub izz: Quantity,
+    /// `−∫xy dm`.
+    pub ixy: Quantity,
+    /// `−∫xz dm`.
+    pub ixz: Quantity,
+    /// `−∫yz dm`.
+    pub iyz: Quantity,
+}
+
+impl Inertia {
+    /// The zero tensor of a point mass.
+    pub fn zero() -> Self {
+        Inertia {
+            ixx: Quantity::zero(),
+            iyy: Quantity::zero(),
+            izz: Quantity::zero(),
+            ixy: Quantity::zero(),
+            ixz: Quantity::zero(),
+            iyz: Quantity::zero(),
+        }
+    }
+
+    /// The tensor as a symmetric 3×3 array of its entries.
+    pub fn matrix(&self) -> [[&Quantity; 3]; 3] {
+        [
+            [&self.ixx, &self.ixy, &self.ixz],
+            [&self.ixy, &self.iyy, &self.iyz],
+            [&self.ixz, &self.iyz, &self.izz],
+        ]
+    }
+}
+
+/// A numeric field of a description: a number, a parameter, or arithmetic of them.
+///
+/// `Number` holds the value as written; the derivation turns it into an exact decimal rational.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Quantity {
+    /// A literal number.
+    Number(f64),
+    /// The parameter of this index in [`Robot::parameters`].
+    Param(usize),
+    /// The constant π.
+    Pi,
+    /// `−x`.
+    Neg(Box<Quantity>),
+    /// `x + y`.
+    Add(Box<Quantity>, Box<Quantity>),
+    /// `x − y`.
+    Sub(Box<Quantity>, Box<Quantity>),
+    /// `x · y`.
+    Mul(Box<Quantity>, Box<Quantity>),
+    /// `x / y`.
+    Div(Box<Quantity>, Box<Quantity>),
+    /// `x ^ n` for an integer `n`.
+    Pow(Box<Quantity>, i32),
+    /// `sin x`.
+    Sin(Box<Quantity>),
+    /// `cos x`.
+    Cos(Box<Quantity>),
+}
+
+impl Quantity {
+    /// The number zero.
+    pub fn zero() -> Self {
+        Quantity::Number(0.0)
+    }
+
+    /// Whether this is the literal zero.
+    pub fn is_zero(&self) -> bool {
+        matches!(self, Quantity::Number(x) if *x == 0.0)
+    }
+
+    /// The value with the given parameter values (indexed like [`Robot::parameters`]).
+    pub fn eval(&self, params: &[f64]) -> f64 {
+        match self {
+            Quantity::Number(x) => *x,
+            Quantity::Param(i) => params[*i],
+            Quantity::Pi => std::f64::consts::PI,
+            Quantity::Neg(x) => -x.eval(params),
+            Quantity::Add(x, y) => x.eval(params) + y.eval(params),
+            Quantity::Sub(x, y) => x.eval(params) - y.eval(params),
+            Quantity::Mul(x, y) => x.eval(params) * y.eval(params),
+            Quantity::Div(x, y) => x.eval(params) / y.eval(params),
+            Quantity::Pow(x, n) => x.eval(params).powi(*n),
+            Quantity::Sin(x) => x.eval(params).sin(),
+            Quantity::Cos(x) => x.eval(params).cos(),
+        }
+    }
+}
+
+impl Robot {
+    /// Degrees of freedom: one per link.
+    pub fn dof(&self) -> usize {
+        self.links.len()
+    }
+
+    /// The parameters' default values, indexed like [`Robot::parameters`].
+    pub fn parameter_values(&self) -> Vec<f64> {
+        self.parameters.iter().map(|p| p.value).collect()
+    }
+
+    /// Evaluates a quantity at the parameters' default values.
+    pub fn value(&self, q: &Quantity) -> f64 {
+        q.eval(&self.parameter_values())
+    }
+}
