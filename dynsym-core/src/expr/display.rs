@@ -80,7 +80,13 @@ fn write_sign(c: Number, first: bool, f: &mut fmt::Formatter<'_>) -> fmt::Result
     }
 }
 
-fn write_term(pool: &Pool, t: ExprId, c: Number, first: bool, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+fn write_term(
+    pool: &Pool,
+    t: ExprId,
+    c: Number,
+    first: bool,
+    f: &mut fmt::Formatter<'_>,
+) -> fmt::Result {
     write_sign(c, first, f)?;
     let a = abs(c);
     if !a.is_one() {

@@ -35,7 +35,10 @@ impl Tape {
                 Node::Num(n) => Op::Const(n.to_f64()),
                 Node::Pi => Op::Const(std::f64::consts::PI),
                 Node::Sym(sym) => Op::Sym(sym.index()),
-                Node::Add(k, ts) => Op::Add(k.to_f64(), ts.iter().map(|(t, c)| (s(t), c.to_f64())).collect()),
+                Node::Add(k, ts) => Op::Add(
+                    k.to_f64(),
+                    ts.iter().map(|(t, c)| (s(t), c.to_f64())).collect(),
+                ),
                 Node::Mul(fs) => Op::Mul(fs.iter().map(|(b, e)| (s(b), *e)).collect()),
                 Node::Sin(x) => Op::Sin(s(x)),
                 Node::Cos(x) => Op::Cos(s(x)),
@@ -56,7 +59,9 @@ impl Tape {
                 Op::Const(c) => *c,
                 Op::Sym(i) => symbols.get(*i).copied().unwrap_or(f64::NAN),
                 Op::Add(k, ts) => ts.iter().fold(*k, |acc, (t, c)| acc + c * v[*t as usize]),
-                Op::Mul(fs) => fs.iter().fold(1.0, |acc, (b, e)| acc * f64::powi(v[*b as usize], *e)),
+                Op::Mul(fs) => fs
+                    .iter()
+                    .fold(1.0, |acc, (b, e)| acc * f64::powi(v[*b as usize], *e)),
                 Op::Sin(x) => v[*x as usize].sin(),
                 Op::Cos(x) => v[*x as usize].cos(),
             };

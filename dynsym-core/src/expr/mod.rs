@@ -244,6 +244,11 @@ impl Pool {
         self.intern(Node::Sym(s))
     }
 
+    /// Number of symbols created so far.
+    pub fn symbol_count(&self) -> usize {
+        self.symbols.len()
+    }
+
     /// A symbol's name.
     pub fn symbol_name(&self, s: Symbol) -> &str {
         &self.symbols[s.index()]
@@ -291,8 +296,11 @@ impl Pool {
     /// The canonical expression of a combination.
     pub fn finish(&mut self, acc: LinComb) -> ExprId {
         let constant = acc.constant.unwrap_or(Number::ZERO);
-        let mut terms: Vec<(ExprId, Number)> =
-            acc.terms.into_iter().filter(|(_, c)| !c.is_zero()).collect();
+        let mut terms: Vec<(ExprId, Number)> = acc
+            .terms
+            .into_iter()
+            .filter(|(_, c)| !c.is_zero())
+            .collect();
         terms.sort_unstable_by_key(|t| t.0);
         self.make_sum(constant, terms)
     }
@@ -511,7 +519,9 @@ impl Pool {
                 let base = self.trig(rest, use_cos);
                 return if negate { self.neg(base) } else { base };
             }
-            let value = self.as_number(rest).map(|r| r.to_f64() + k.to_f64() * std::f64::consts::PI);
+            let value = self
+                .as_number(rest)
+                .map(|r| r.to_f64() + k.to_f64() * std::f64::consts::PI);
             if let Some(v) = value {
                 return self.num(Number::float(if cosine { v.cos() } else { v.sin() }));
             }

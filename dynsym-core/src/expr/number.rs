@@ -120,7 +120,9 @@ impl Number {
         }
         let pow10 = |k: u32| 10i128.checked_pow(k);
         let result = if scale >= 0 {
-            pow10(scale as u32).and_then(|p| num.checked_mul(p)).map(|n| Number::Rat(n, 1))
+            pow10(scale as u32)
+                .and_then(|p| num.checked_mul(p))
+                .map(|n| Number::Rat(n, 1))
         } else {
             pow10((-scale) as u32).and_then(|p| Self::make(num, p))
         };

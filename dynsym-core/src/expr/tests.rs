@@ -176,5 +176,8 @@ fn display_is_readable() {
     let a2 = p.pow(a, 2);
     let e = p.add(a2, t);
     let text = p.to_text(e);
-    assert!(text == "a^2 - 2*m*a*cos(q)" || text == "-2*m*a*cos(q) + a^2", "{text}");
+    assert!(
+        text == "a^2 - 2*m*a*cos(q)" || text == "-2*m*a*cos(q) + a^2",
+        "{text}"
+    );
 }

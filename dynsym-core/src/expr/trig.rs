@@ -58,7 +58,12 @@ impl Pool {
     }
 
     /// Tries the pair rules on the term `a·m`; applies the first that fits.
-    fn apply_pair_rule(&mut self, m: ExprId, a: Number, map: &mut FxHashMap<ExprId, Number>) -> bool {
+    fn apply_pair_rule(
+        &mut self,
+        m: ExprId,
+        a: Number,
+        map: &mut FxHashMap<ExprId, Number>,
+    ) -> bool {
         let (_, factors) = self.factors_of(m);
         for (pos, &(base, power)) in factors.iter().enumerate() {
             if power < 2 {
@@ -69,7 +74,11 @@ impl Pool {
                 Node::Cos(u) => (*u, false),
                 _ => continue,
             };
-            let other = self.intern(if is_sin { Node::Cos(arg) } else { Node::Sin(arg) });
+            let other = self.intern(if is_sin {
+                Node::Cos(arg)
+            } else {
+                Node::Sin(arg)
+            });
             let mut rest = factors.clone();
             rest[pos].1 -= 2;
             let rest_mono = self.make_monomial(rest.clone());

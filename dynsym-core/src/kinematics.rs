@@ -1,0 +1,483 @@
+//! Symbolic kinematics: a robot's quantities lowered into a [`Pool`], joint transforms, link
+//! frames, centres of mass and joint motions, all as expanded expressions.
+//!
+//! Every joint `j` is split as `A_j = pre_j · motion_j(q_j) · post_j` (`MATH.md`'s conventions):
+//!
+//! | placement | pre | motion | post |
+//! | --- | --- | --- | --- |
+//! | standard DH | `Tz(d)` or `Rz(θ)` | `Rz(q+offset)` or `Tz(q+offset)` | `Tx(a) Rx(α)` |
+//! | modified DH | `Rx(α) Tx(a)` then `Tz(d)` or `Rz(θ)` | as DH | — |
+//! | origin | `T(xyz) Rz(yaw) Ry(pitch) Rx(roll)` | about / along `axis` | — |
+//!
+//! The *joint frame* `J_j` is the frame after `motion_j`: in it joint `j`'s axis is a constant
+//! vector through the origin. World kinematics compose the elementary rotations lazily, so that
+//! consecutive rotations about the same axis become one rotation by the summed angle: the
+//! planar RR's second frame turns by `q1 + q2`, giving `cos(q1 + q2)`, the lecture's `c12`.
+
+use crate::expr::{ExprId, Number, Pool, Symbol};
+use crate::robot::{JointFrame, JointKind, Quantity, Robot};
+
+/// A 3-vector of expressions.
+pub type V3 = [ExprId; 3];
+/// A 3×3 matrix of expressions, row-major.
+pub type M3 = [[ExprId; 3]; 3];
+
+/// Whether parameters stay symbols or are replaced by their values before deriving.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum Mode {
+    /// Named parameters stay symbols (`m1`, `a1`); literal numbers are folded.
+    #[default]
+    Symbolic,
+    /// Every parameter is replaced by its value: far smaller expressions.
+    Numeric,
+}
+
+/// Angles within this distance of a multiple of π/2 are taken as that exact multiple, so that
+/// `1.5707963267948966` in a file gives `cos = 0` rather than `6.1e-17`.
+pub const RIGHT_ANGLE_SNAP: f64 = 1e-12;
+
+/// An axis of rotation or translation.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Axis {
+    /// The x axis.
+    X,
+    /// The y axis.
+    Y,
+    /// The z axis.
+    Z,
+    /// Any unit vector.
+    General(V3),
+}
+
+/// An elementary rigid transform.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Elem {
+    /// Rotation about an axis by an angle.
+    Rot(Axis, ExprId),
+    /// Translation by a vector.
+    Trans(V3),
+}
+
+/// One joint lowered into a pool: `A = pre · motion · post`.
+#[derive(Clone, Debug)]
+pub struct JointParts {
+    /// Revolute or prismatic.
+    pub kind: JointKind,
+    /// Constant transforms before the motion.
+    pub pre: Vec<Elem>,
+    /// The motion: a rotation about, or translation along, `axis` by `q + offset`.
+    pub motion: Elem,
+    /// The joint axis in the joint frame.
+    pub axis: V3,
+    /// Constant transforms after the motion, to the link frame.
+    pub post: Vec<Elem>,
+}
+
+/// The robot lowered into a pool in one mode: coordinates, joints and inertial data.
+#[derive(Clone, Debug)]
+pub struct Lowered {
+    /// Degrees of freedom.
+    pub dof: usize,
+    /// `q_i`, `qd_i`, `qdd_i` symbols, `i = 1..=n` stored at index `i − 1`.
+    pub q: Vec<Symbol>,
+    /// Joint velocities.
+    pub qd: Vec<Symbol>,
+    /// Joint accelerations.
+    pub qdd: Vec<Symbol>,
+    /// The joints.
+    pub joints: Vec<JointParts>,
+    /// Link masses.
+    pub mass: Vec<ExprId>,
+    /// Centres of mass in the link frames.
+    pub com: Vec<V3>,
+    /// Inertia tensors about the centres of mass, in the link frames.
+    pub inertia: Vec<M3>,
+    /// Gravity in the base frame.
+    pub gravity: V3,
+}
+
+/// Lowers a quantity: parameters become symbols (symbolic mode) or exact decimals (numeric).
+pub fn lower_quantity(pool: &mut Pool, robot: &Robot, mode: Mode, q: &Quantity) -> ExprId {
+    let e = lower_raw(pool, robot, mode, q);
+    pool.expand(e)
+}
+
+fn lower_raw(pool: &mut Pool, robot: &Robot, mode: Mode, q: &Quantity) -> ExprId {
+    let mut go = |pool: &mut Pool, x: &Quantity| lower_raw(pool, robot, mode, x);
+    match q {
+        Quantity::Number(x) => pool.num(Number::from_decimal(*x)),
+        Quantity::Param(i) => {
+            let p = &robot.parameters[*i];
+            match mode {
+                Mode::Symbolic => pool.var(&p.name),
+                Mode::Numeric => pool.num(Number::from_decimal(p.value)),
+            }
+        }
+        Quantity::Pi => pool.pi(),
+        Quantity::Neg(x) => {
+            let x = go(pool, x);
+            pool.neg(x)
+        }
+        Quantity::Add(x, y) => {
+            let (x, y) = (go(pool, x), go(pool, y));
+            pool.add(x, y)
+        }
+        Quantity::Sub(x, y) => {
+            let (x, y) = (go(pool, x), go(pool, y));
+            pool.sub(x, y)
+        }
+        Quantity::Mul(x, y) => {
+            let (x, y) = (go(pool, x), go(pool, y));
+            pool.mul(x, y)
+        }
+        Quantity::Div(x, y) => {
+            let (x, y) = (go(pool, x), go(pool, y));
+            let inv = pool.pow(y, -1);
+            pool.mul(x, inv)
+        }
+        Quantity::Pow(x, n) => {
+            let x = go(pool, x);
+            pool.pow(x, *n)
+        }
+        Quantity::Sin(x) => {
+            let x = go(pool, x);
+            let x = snap_angle(pool, x);
+            pool.sin(x)
+        }
+        Quantity::Cos(x) => {
+            let x = go(pool, x);
+            let x = snap_angle(pool, x);
+            pool.cos(x)
+        }
+    }
+}
+
+/// A numeric angle near a multiple of π/2 becomes that exact multiple (see [`RIGHT_ANGLE_SNAP`]).
+fn snap_angle(pool: &mut Pool, x: ExprId) -> ExprId {
+    let x = pool.expand(x);
+    let Some(n) = pool.as_number(x) else { return x };
+    let v = n.to_f64();
+    let k = (v / std::f64::consts::FRAC_PI_2).round();
+    if (v - k * std::f64::consts::FRAC_PI_2).abs() <= RIGHT_ANGLE_SNAP * v.abs().max(1.0) {
+        let pi = pool.pi();
+        pool.scale(pi, Number::rational(k as i128, 2))
+    } else {
+        x
+    }
+}
+
+fn lower_angle(pool: &mut Pool, robot: &Robot, mode: Mode, q: &Quantity) -> ExprId {
+    let x = lower_quantity(pool, robot, mode, q);
+    snap_angle(pool, x)
+}
+
+impl Lowered {
+    /// Lowers a robot in a mode.
+    pub fn new(pool: &mut Pool, robot: &Robot, mode: Mode) -> Lowered {
+        let n = robot.dof();
+        let sym = |pool: &mut Pool, p: &str, i: usize| pool.symbol(&format!("{p}{}", i + 1));
+        let q: Vec<Symbol> = (0..n).map(|i| sym(pool, "q", i)).collect();
+        let qd: Vec<Symbol> = (0..n).map(|i| sym(pool, "qd", i)).collect();
+        let qdd: Vec<Symbol> = (0..n).map(|i| sym(pool, "qdd", i)).collect();
+        let mut lq = |pool: &mut Pool, x: &Quantity| lower_quantity(pool, robot, mode, x);
+        let (zero, one) = (pool.zero(), pool.one());
+        let z_axis = [zero, zero, one];
+        let mut joints = Vec::with_capacity(n);
+        let (mut mass, mut com, mut inertia) = (Vec::new(), Vec::new(), Vec::new());
+        for (i, link) in robot.links.iter().enumerate() {
+            let qi = pool.sym(q[i]);
+            let offset = lq(pool, &link.joint.offset);
+            let variable = pool.add(qi, offset);
+            let kind = link.joint.kind;
+            let (mut pre, mut post) = (Vec::new(), Vec::new());
+            let (motion, axis) = match &link.joint.frame {
+                JointFrame::Dh(dh) | JointFrame::ModifiedDh(dh) => {
+                    let a = lq(pool, &dh.a);
+                    let alpha = lower_angle(pool, robot, mode, &dh.alpha);
+                    let d = lq(pool, &dh.d);
+                    let theta = lower_angle(pool, robot, mode, &dh.theta);
+                    let twist = [Elem::Rot(Axis::X, alpha), Elem::Trans([a, zero, zero])];
+                    let modified = matches!(link.joint.frame, JointFrame::ModifiedDh(_));
+                    if modified {
+                        pre.extend(twist);
+                    }
+                    let motion = match kind {
+                        JointKind::Revolute => {
+                            pre.push(Elem::Trans([zero, zero, d]));
+                            let angle = pool.add(variable, theta);
+                            Elem::Rot(Axis::Z, snap_angle(pool, angle))
+                        }
+                        JointKind::Prismatic => {
+                            pre.push(Elem::Rot(Axis::Z, theta));
+                            let dist = pool.add(variable, d);
+                            Elem::Trans([zero, zero, dist])
+                        }
+                    };
+                    if !modified {
+                        post.extend([twist[1], twist[0]]);
+                    }
+                    (motion, z_axis)
+                }
+                JointFrame::Origin { xyz, rpy, axis } => {
+                    let xyz = [lq(pool, &xyz[0]), lq(pool, &xyz[1]), lq(pool, &xyz[2])];
+                    let roll = lower_angle(pool, robot, mode, &rpy[0]);
+                    let pitch = lower_angle(pool, robot, mode, &rpy[1]);
+                    let yaw = lower_angle(pool, robot, mode, &rpy[2]);
+                    pre.extend([
+                        Elem::Trans(xyz),
+                        Elem::Rot(Axis::Z, yaw),
+                        Elem::Rot(Axis::Y, pitch),
+                        Elem::Rot(Axis::X, roll),
+                    ]);
+                    let axis = [lq(pool, &axis[0]), lq(pool, &axis[1]), lq(pool, &axis[2])];
+                    let motion = match kind {
+                        JointKind::Revolute => Elem::Rot(axis_of(pool, axis), variable),
+                        JointKind::Prismatic => {
+                            let t = axis.map(|a| pool.mul_expanded(a, variable));
+                            Elem::Trans(t)
+                        }
+                    };
+                    (motion, axis)
+                }
+            };
+            joints.push(JointParts {
+                kind,
+                pre,
+                motion,
+                axis,
+                post,
+            });
+            mass.push(lq(pool, &link.mass));
+            com.push([
+                lq(pool, &link.com[0]),
+                lq(pool, &link.com[1]),
+                lq(pool, &link.com[2]),
+            ]);
+            let m = link.inertia.matrix();
+            inertia.push(std::array::from_fn(|r| {
+                std::array::from_fn(|c| lq(pool, m[r][c]))
+            }));
+        }
+        let gravity = [
+            lq(pool, &robot.gravity[0]),
+            lq(pool, &robot.gravity[1]),
+            lq(pool, &robot.gravity[2]),
+        ];
+        Lowered {
+            dof: n,
+            q,
+            qd,
+            qdd,
+            joints,
+            mass,
+            com,
+            inertia,
+            gravity,
+        }
+    }
+}
+
+/// The coordinate axis a unit vector is, if it is one.
+fn axis_of(pool: &Pool, v: V3) -> Axis {
+    let unit = |i: usize| {
+        (0..3).all(|k| {
+            if k == i {
+                v[k] == pool.one()
+            } else {
+                pool.is_zero(v[k])
+            }
+        })
+    };
+    if unit(0) {
+        Axis::X
+    } else if unit(1) {
+        Axis::Y
+    } else if unit(2) {
+        Axis::Z
+    } else {
+        Axis::General(v)
+    }
+}
+
+// ----- expanded linear algebra -----
+
+/// `a · b`.
+pub fn dot(pool: &mut Pool, a: &V3, b: &V3) -> ExprId {
+    let terms: Vec<ExprId> = (0..3).map(|i| pool.mul_expanded(a[i], b[i])).collect();
+    pool.add_all(&terms)
+}
+
+/// `a × b`.
+pub fn cross(pool: &mut Pool, a: &V3, b: &V3) -> V3 {
+    let mut c = |i: usize, j: usize| {
+        let x = pool.mul_expanded(a[i], b[j]);
+        let y = pool.mul_expanded(a[j], b[i]);
+        pool.sub(x, y)
+    };
+    [c(1, 2), c(2, 0), c(0, 1)]
+}
+
+/// `a + b`.
+pub fn vadd(pool: &mut Pool, a: &V3, b: &V3) -> V3 {
+    std::array::from_fn(|i| pool.add(a[i], b[i]))
+}
+
+/// `s · a` for an expression `s`.
+pub fn vscale(pool: &mut Pool, s: ExprId, a: &V3) -> V3 {
+    std::array::from_fn(|i| pool.mul_expanded(s, a[i]))
+}
+
+/// `M v`.
+pub fn mat_vec(pool: &mut Pool, m: &M3, v: &V3) -> V3 {
+    std::array::from_fn(|i| dot(pool, &m[i], v))
+}
+
+/// `Mᵀ v`.
+pub fn mat_t_vec(pool: &mut Pool, m: &M3, v: &V3) -> V3 {
+    let mt = transpose(m);
+    mat_vec(pool, &mt, v)
+}
+
+/// `Mᵀ`.
+pub fn transpose(m: &M3) -> M3 {
+    std::array::from_fn(|i| std::array::from_fn(|j| m[j][i]))
+}
+
+/// `A B`.
+pub fn mat_mul(pool: &mut Pool, a: &M3, b: &M3) -> M3 {
+    let bt = transpose(b);
+    std::array::from_fn(|i| std::array::from_fn(|j| dot(pool, &a[i], &bt[j])))
+}
+
+/// The identity matrix.
+pub fn identity(pool: &Pool) -> M3 {
+    let (z, o) = (pool.zero(), pool.one());
+    [[o, z, z], [z, o, z], [z, z, o]]
+}
+
+/// The rotation matrix of an elementary rotation (Rodrigues for a general axis).
+pub fn rotation(pool: &mut Pool, axis: Axis, angle: ExprId) -> M3 {
+    let (z, o) = (pool.zero(), pool.one());
+    let c = pool.cos(angle);
+    let s = pool.sin(angle);
+    let ns = pool.neg(s);
+    match axis {
+        Axis::X => [[o, z, z], [z, c, ns], [z, s, c]],
+        Axis::Y => [[c, z, s], [z, o, z], [ns, z, c]],
+        Axis::Z => [[c, ns, z], [s, c, z], [z, z, o]],
+        Axis::General(u) => {
+            // R = c I + s [u]× + (1 − c) u uᵀ
+            let one_minus_c = pool.sub(o, c);
+            std::array::from_fn(|i| {
+                std::array::from_fn(|j| {
+                    let uu = pool.mul_expanded(u[i], u[j]);
+                    let mut e = pool.mul_expanded(one_minus_c, uu);
+                    if i == j {
+                        e = pool.add(e, c);
+                    }
+                    let k = 3 - i - j;
+                    if i != j {
+                        // [u]×[i][j] = −ε_ijk u_k
+                        let sign = if (i + 1) % 3 == j { -1 } else { 1 };
+                        let su = pool.mul_expanded(s, u[k]);
+                        let su = pool.scale(su, Number::int(sign));
+                        e = pool.add(e, su);
+                    }
+                    e
+                })
+            })
+        }
+    }
+}
+
+/// Whether an elementary transform does nothing.
+fn is_identity(pool: &Pool, e: &Elem) -> bool {
+    match e {
+        Elem::Rot(_, angle) => pool.is_zero(*angle),
+        Elem::Trans(v) => v.iter().all(|x| pool.is_zero(*x)),
+    }
+}
+
+/// A rigid transform being composed, with the last rotation kept pending so that rotations
+/// about the same axis merge into one by the summed angle.
+#[derive(Clone, Debug)]
+pub struct Composer {
+    settled: M3,
+    pending: Option<(Axis, ExprId)>,
+    /// Origin of the current frame in the starting frame.
+    pub position: V3,
+}
+
+impl Composer {
+    /// The identity transform.
+    pub fn new(pool: &mut Pool) -> Composer {
+        let z = pool.zero();
+        Composer {
+            settled: identity(pool),
+            pending: None,
+            position: [z, z, z],
+        }
+    }
+
+    /// Appends an elementary transform on the right.
+    pub fn apply(&mut self, pool: &mut Pool, e: &Elem) {
+        if is_identity(pool, e) {
+            return;
+        }
+        match *e {
+            Elem::Rot(axis, angle) => match self.pending {
+                Some((a, phi)) if a == axis => {
+                    let sum = pool.add(phi, angle);
+                    self.pending = Some((axis, sum));
+                }
+                Some(_) => {
+                    self.settle(pool);
+                    self.pending = Some((axis, angle));
+                }
+                None => self.pending = Some((axis, angle)),
+            },
+            Elem::Trans(v) => {
+                let r = self.rotation(pool);
+                let d = mat_vec(pool, &r, &v);
+                self.position = vadd(pool, &self.position, &d);
+            }
+        }
+    }
+
+    fn settle(&mut self, pool: &mut Pool) {
+        if let Some((axis, angle)) = self.pending.take() {
+            let r = rotation(pool, axis, angle);
+            let m = mat_mul(pool, &self.settled, &r);
+            self.settled = m.map(|row| row.map(|x| pool.simplify_trig(x)));
+        }
+    }
+
+    /// The rotation of the current frame in the starting frame.
+    pub fn rotation(&self, pool: &mut Pool) -> M3 {
+        match self.pending {
+            None => self.settled,
+            Some((axis, angle)) => {
+                let r = rotation(pool, axis, angle);
+                let m = mat_mul(pool, &self.settled, &r);
+                m.map(|row| row.map(|x| pool.simplify_trig(x)))
+            }
+        }
+    }
+
+    /// Maps a point of the current frame into the starting frame.
+    pub fn point(&self, pool: &mut Pool, p: &V3) -> V3 {
+        let r = self.rotation(pool);
+        let d = mat_vec(pool, &r, p);
+        vadd(pool, &self.position, &d)
+    }
+}
+
+/// The rotation and translation of a sequence of elementary transforms.
+pub fn compose(pool: &mut Pool, elems: &[Elem]) -> (M3, V3) {
+    let mut c = Composer::new(pool);
+    for e in elems {
+        c.apply(pool, e);
+    }
+    let r = c.rotation(pool);
+    (r, c.position)
+}

@@ -1,0 +1,486 @@
+//! The Euler–Lagrange derivation: `D(q)`, the Christoffel symbols `c_ijk`, `C(q, qd)` and
+//! `g(q)` in closed form (`MATH.md`).
+//!
+//! **Mass matrix.** `D` is the Hessian of the kinetic energy in the joint velocities,
+//! `D = Σ_k m_k J_vc,kᵀ J_vc,k + J_ω,kᵀ R_k I_k R_kᵀ J_ω,k`. Its entries are dot products, so each
+//! is evaluated in the frame where it is smallest: `d_ij` (`i ≤ j`) in joint frame `J_j`, where
+//! joint `j`'s axis is constant, joint `i`'s motion depends only on `q_{i+1..j}` and the links
+//! `k ≥ j` (the only ones both joints move) depend only on `q_{j+1..n}`. The sum over `k` is
+//! taken once per `j` as the links' combined mass `M`, first moment `h` and inertia `K` about
+//! `J_j`'s origin, so that for joint motions `(ω, v)` (angular velocity, velocity of the origin)
+//!
+//! ```text
+//! d_ij = M vᵢ·vⱼ + vᵢ·(ωⱼ × h) + vⱼ·(ωᵢ × h) + ωᵢᵀ K ωⱼ
+//! ```
+//!
+//! which is the Jacobian sum above, term by term, with the dependence on `q_1..q_i` already gone.
+//!
+//! **Gravity.** `P = −Σ_k m_k g⃗ · r_c,k` in the base frame, with rotations about parallel axes
+//! composed into one (the lecture's `c12`), and `g_i = ∂P/∂q_i`.
+//!
+//! **Coriolis.** `c_ijk = ½ (∂d_kj/∂q_i + ∂d_ki/∂q_j − ∂d_ij/∂q_k)`, `C_kj = Σ_i c_ijk qd_i`,
+//! `(C qd)_k = Σ_ij c_ijk qd_i qd_j`.
+//!
+//! Every entry is an expanded sum simplified by [`Pool::simplify_trig`].
+
+use crate::expr::{ExprId, Number, Pool, Symbol};
+use crate::kinematics::{
+    Composer, Lowered, M3, Mode, V3, compose, cross, dot, mat_mul, mat_t_vec, mat_vec, transpose,
+    vadd, vscale,
+};
+use crate::robot::{JointKind, Robot};
+
+/// The derived equations of motion of one robot, as expressions of one pool.
+///
+/// Indices are 0-based: `mass_matrix[i][j]` is `MATH.md`'s `d_{i+1, j+1}`.
+#[derive(Clone, Debug)]
+pub struct Dynamics {
+    /// The mode the parameters were lowered in.
+    pub mode: Mode,
+    /// Degrees of freedom.
+    pub dof: usize,
+    /// Joint coordinates `q1..qn`.
+    pub q: Vec<Symbol>,
+    /// Joint velocities `qd1..qdn`.
+    pub qd: Vec<Symbol>,
+    /// Joint accelerations `qdd1..qddn`.
+    pub qdd: Vec<Symbol>,
+    /// Parameter symbols (symbolic mode; empty in numeric mode), in the description's order.
+    pub parameters: Vec<Symbol>,
+    /// `D(q)`, symmetric (`mass_matrix[i][j] == mass_matrix[j][i]`).
+    pub mass_matrix: Vec<Vec<ExprId>>,
+    /// `christoffel[i][j][k] = c_ijk`, symmetric in `i` and `j`.
+    pub christoffel: Vec<Vec<Vec<ExprId>>>,
+    /// `coriolis[k][j] = C_kj = Σ_i c_ijk qd_i`.
+    pub coriolis: Vec<Vec<ExprId>>,
+    /// `(C qd)_k = Σ_ij c_ijk qd_i qd_j`.
+    pub coriolis_torque: Vec<ExprId>,
+    /// `g(q) = ∂P/∂q`.
+    pub gravity: Vec<ExprId>,
+    /// `K = ½ qdᵀ D qd`.
+    pub kinetic_energy: ExprId,
+    /// `P = −Σ m_i g⃗ · r_c,i`.
+    pub potential_energy: ExprId,
+    /// `tau = D qdd + C qd + g`.
+    pub tau: Vec<ExprId>,
+}
+
+/// Options of a derivation.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Options {
+    /// Keep parameters symbolic or fold their values in.
+    pub mode: Mode,
+}
+
+/// Derives the equations of motion of a robot.
+pub fn derive(pool: &mut Pool, robot: &Robot, options: Options) -> Dynamics {
+    let low = Lowered::new(pool, robot, options.mode);
+    let n = low.dof;
+    let mass_matrix = mass_matrix(pool, &low);
+    let potential_energy = potential_energy(pool, &low);
+    let gravity: Vec<ExprId> = (0..n)
+        .map(|i| {
+            let d = pool.diff(potential_energy, low.q[i]);
+            pool.simplify(d)
+        })
+        .collect();
+    let christoffel = christoffel(pool, &low, &mass_matrix);
+    let qd: Vec<ExprId> = low.qd.iter().map(|s| pool.sym(*s)).collect();
+    let qdd: Vec<ExprId> = low.qdd.iter().map(|s| pool.sym(*s)).collect();
+    let coriolis: Vec<Vec<ExprId>> = (0..n)
+        .map(|k| {
+            (0..n)
+                .map(|j| {
+                    let terms: Vec<ExprId> = (0..n)
+                        .map(|i| pool.mul_expanded(christoffel[i][j][k], qd[i]))
+                        .collect();
+                    pool.add_all(&terms)
+                })
+                .collect()
+        })
+        .collect();
+    let coriolis_torque: Vec<ExprId> = (0..n)
+        .map(|k| {
+            let terms: Vec<ExprId> = (0..n)
+                .map(|j| pool.mul_expanded(coriolis[k][j], qd[j]))
+                .collect();
+            pool.add_all(&terms)
+        })
+        .collect();
+    let kinetic_energy = {
+        let mut terms = Vec::new();
+        for i in 0..n {
+            for j in 0..n {
+                let t = pool.mul_expanded(mass_matrix[i][j], qd[i]);
+                terms.push(pool.mul_expanded(t, qd[j]));
+            }
+        }
+        let twice = pool.add_all(&terms);
+        pool.scale(twice, Number::rational(1, 2))
+    };
+    let tau = (0..n)
+        .map(|k| {
+            let mut terms: Vec<ExprId> = (0..n)
+                .map(|j| pool.mul_expanded(mass_matrix[k][j], qdd[j]))
+                .collect();
+            terms.push(coriolis_torque[k]);
+            terms.push(gravity[k]);
+            pool.add_all(&terms)
+        })
+        .collect();
+    let parameters = match options.mode {
+        Mode::Symbolic => robot
+            .parameters
+            .iter()
+            .filter_map(|p| pool.find_symbol(&p.name))
+            .collect(),
+        Mode::Numeric => Vec::new(),
+    };
+    Dynamics {
+        mode: options.mode,
+        dof: n,
+        q: low.q.clone(),
+        qd: low.qd.clone(),
+        qdd: low.qdd.clone(),
+        parameters,
+        mass_matrix,
+        christoffel,
+        coriolis,
+        coriolis_torque,
+        gravity,
+        kinetic_energy,
+        potential_energy,
+        tau,
+    }
+}
+
+fn simplify3(pool: &mut Pool, v: V3) -> V3 {
+    v.map(|x| pool.simplify_trig(x))
+}
+
+fn simplify33(pool: &mut Pool, m: M3) -> M3 {
+    m.map(|row| row.map(|x| pool.simplify_trig(x)))
+}
+
+/// The mass, first moment and inertia (about the origin) of a set of links, in one frame.
+struct Composite {
+    mass: ExprId,
+    moment: V3,
+    inertia: M3,
+}
+
+/// `|c|² E − c cᵀ`, the inertia about the origin of a unit point mass at `c`.
+fn point_inertia(pool: &mut Pool, c: &V3) -> M3 {
+    let cc = dot(pool, c, c);
+    std::array::from_fn(|i| {
+        std::array::from_fn(|j| {
+            let p = pool.mul_expanded(c[i], c[j]);
+            let p = pool.neg(p);
+            if i == j { pool.add(cc, p) } else { p }
+        })
+    })
+}
+
+fn mat_add(pool: &mut Pool, a: &M3, b: &M3) -> M3 {
+    std::array::from_fn(|i| std::array::from_fn(|j| pool.add(a[i][j], b[i][j])))
+}
+
+/// `s · M` for an expression `s`.
+fn mat_scale(pool: &mut Pool, s: ExprId, m: &M3) -> M3 {
+    m.map(|row| row.map(|x| pool.mul_expanded(s, x)))
+}
+
+/// `D(q)`, entry by entry in joint frames (see the module docs).
+fn mass_matrix(pool: &mut Pool, low: &Lowered) -> Vec<Vec<ExprId>> {
+    let n = low.dof;
+    let zero = pool.zero();
+    // X_j: joint frame j−1 (the base for j = 0) to joint frame j.
+    let mut xf: Vec<(M3, V3)> = Vec::with_capacity(n);
+    for j in 0..n {
+        let mut elems = Vec::new();
+        if j > 0 {
+            elems.extend(low.joints[j - 1].post.iter().copied());
+        }
+        elems.extend(low.joints[j].pre.iter().copied());
+        elems.push(low.joints[j].motion);
+        let (r, t) = compose(pool, &elems);
+        xf.push((simplify33(pool, r), simplify3(pool, t)));
+    }
+    // Each link's own inertia in its joint frame.
+    let own: Vec<Composite> = (0..n)
+        .map(|j| {
+            let (rp, tp) = compose(pool, &low.joints[j].post);
+            let c = mat_vec(pool, &rp, &low.com[j]);
+            let c = vadd(pool, &c, &tp);
+            let c = simplify3(pool, c);
+            let ri = mat_mul(pool, &rp, &low.inertia[j]);
+            let i_j = mat_mul(pool, &ri, &transpose(&rp));
+            let m = low.mass[j];
+            let pi = point_inertia(pool, &c);
+            let pi = mat_scale(pool, m, &pi);
+            let inertia = mat_add(pool, &i_j, &pi);
+            let inertia = simplify33(pool, inertia);
+            Composite {
+                mass: m,
+                moment: vscale(pool, m, &c),
+                inertia,
+            }
+        })
+        .collect();
+    // Composites of links j..n about joint frame j, from the tip back.
+    let mut composite: Vec<Composite> = Vec::with_capacity(n);
+    for j in (0..n).rev() {
+        let c = if j + 1 == n {
+            Composite {
+                mass: own[j].mass,
+                moment: own[j].moment,
+                inertia: own[j].inertia,
+            }
+        } else {
+            let outer = composite.last().expect("the tip's composite exists");
+            let (r, t) = &xf[j + 1];
+            let moved = transform_composite(pool, outer, r, t);
+            let mass = pool.add(own[j].mass, moved.mass);
+            let moment = vadd(pool, &own[j].moment, &moved.moment);
+            let inertia = mat_add(pool, &own[j].inertia, &moved.inertia);
+            Composite {
+                mass,
+                moment: simplify3(pool, moment),
+                inertia: simplify33(pool, inertia),
+            }
+        };
+        composite.push(c);
+    }
+    composite.reverse();
+    // Joint motions (ω, v at the origin) carried into later joint frames.
+    let own_motion = |j: usize| -> (V3, V3) {
+        let a = low.joints[j].axis;
+        match low.joints[j].kind {
+            JointKind::Revolute => (a, [zero; 3]),
+            JointKind::Prismatic => ([zero; 3], a),
+        }
+    };
+    let mut d = vec![vec![zero; n]; n];
+    let mut carried: Vec<(V3, V3)> = Vec::new();
+    for j in 0..n {
+        let (r, t) = xf[j];
+        for m in carried.iter_mut() {
+            let (w, v) = *m;
+            let wt = cross(pool, &w, &t);
+            let v_at = vadd(pool, &v, &wt);
+            let w2 = mat_t_vec(pool, &r, &w);
+            let w2 = simplify3(pool, w2);
+            let v2 = mat_t_vec(pool, &r, &v_at);
+            let v2 = simplify3(pool, v2);
+            *m = (w2, v2);
+        }
+        carried.push(own_motion(j));
+        let (wj, vj) = carried[j];
+        let c = &composite[j];
+        for i in 0..=j {
+            let (wi, vi) = carried[i];
+            let vv = dot(pool, &vi, &vj);
+            let mut terms = vec![pool.mul_expanded(c.mass, vv)];
+            let wjh = cross(pool, &wj, &c.moment);
+            terms.push(dot(pool, &vi, &wjh));
+            let wih = cross(pool, &wi, &c.moment);
+            terms.push(dot(pool, &vj, &wih));
+            let kw = mat_vec(pool, &c.inertia, &wj);
+            terms.push(dot(pool, &wi, &kw));
+            let e = pool.add_all(&terms);
+            let e = pool.simplify_trig(e);
+            d[i][j] = e;
+            d[j][i] = e;
+        }
+    }
+    d
+}
+
+/// A composite given in frame `b` expressed in frame `a`, where `x_a = R x_b + t`.
+fn transform_composite(pool: &mut Pool, c: &Composite, r: &M3, t: &V3) -> Composite {
+    let h_r = mat_vec(pool, r, &c.moment);
+    let mt = vscale(pool, c.mass, t);
+    let moment = vadd(pool, &h_r, &mt);
+    let rk = mat_mul(pool, r, &c.inertia);
+    let rkr = mat_mul(pool, &rk, &transpose(r));
+    // K_a = R K Rᵀ + (2 t·h_r + M |t|²) E − (h_r tᵀ + t h_rᵀ) − M t tᵀ
+    let th = dot(pool, t, &h_r);
+    let tt = dot(pool, t, t);
+    let mtt = pool.mul_expanded(c.mass, tt);
+    let two_th = pool.scale(th, Number::int(2));
+    let diag = pool.add(two_th, mtt);
+    let inertia = std::array::from_fn(|i| {
+        std::array::from_fn(|j| {
+            let a = pool.mul_expanded(h_r[i], t[j]);
+            let b = pool.mul_expanded(t[i], h_r[j]);
+            let tij = pool.mul_expanded(t[i], t[j]);
+            let m = pool.mul_expanded(c.mass, tij);
+            let mut e = pool.sub(rkr[i][j], a);
+            e = pool.sub(e, b);
+            e = pool.sub(e, m);
+            if i == j {
+                e = pool.add(e, diag);
+            }
+            e
+        })
+    });
+    Composite {
+        mass: c.mass,
+        moment,
+        inertia,
+    }
+}
+
+/// `P = −Σ m_k g⃗ · r_c,k` with world kinematics composed through merged rotations.
+fn potential_energy(pool: &mut Pool, low: &Lowered) -> ExprId {
+    let mut frame = Composer::new(pool);
+    let mut terms = Vec::with_capacity(low.dof);
+    for j in 0..low.dof {
+        let joint = &low.joints[j];
+        for e in joint
+            .pre
+            .iter()
+            .chain(std::iter::once(&joint.motion))
+            .chain(joint.post.iter())
+        {
+            frame.apply(pool, e);
+        }
+        let r = frame.point(pool, &low.com[j]);
+        let gr = dot(pool, &low.gravity, &r);
+        let mgr = pool.mul_expanded(low.mass[j], gr);
+        terms.push(pool.neg(mgr));
+    }
+    let p = pool.add_all(&terms);
+    pool.simplify_trig(p)
+}
+
+/// `c_ijk = ½ (∂d_kj/∂q_i + ∂d_ki/∂q_j − ∂d_ij/∂q_k)`.
+fn christoffel(pool: &mut Pool, low: &Lowered, d: &[Vec<ExprId>]) -> Vec<Vec<Vec<ExprId>>> {
+    let n = low.dof;
+    // dd[a][b][c] = ∂d_ab/∂q_c for a ≤ b.
+    let mut dd = vec![vec![vec![pool.zero(); n]; n]; n];
+    for a in 0..n {
+        for b in a..n {
+            for c in 0..n {
+                let x = pool.diff(d[a][b], low.q[c]);
+                let x = pool.expand(x);
+                dd[a][b][c] = x;
+                dd[b][a][c] = x;
+            }
+        }
+    }
+    let half = Number::rational(1, 2);
+    let mut out = vec![vec![vec![pool.zero(); n]; n]; n];
+    for i in 0..n {
+        for j in i..n {
+            for k in 0..n {
+                let s = pool.add(dd[k][j][i], dd[k][i][j]);
+                let s = pool.sub(s, dd[i][j][k]);
+                let s = pool.scale(s, half);
+                let s = pool.simplify_trig(s);
+                out[i][j][k] = s;
+                out[j][i][k] = s;
+            }
+        }
+    }
+    out
+}
+
+/// Numbers of the derived expressions at one state.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Evaluated {
+    /// `D(q)`.
+    pub mass_matrix: Vec<Vec<f64>>,
+    /// `C(q, qd)`.
+    pub coriolis: Vec<Vec<f64>>,
+    /// `C(q, qd) qd`.
+    pub coriolis_torque: Vec<f64>,
+    /// `g(q)`.
+    pub gravity: Vec<f64>,
+    /// `D qdd + C qd + g`.
+    pub tau: Vec<f64>,
+    /// Kinetic energy.
+    pub kinetic_energy: f64,
+    /// Potential energy.
+    pub potential_energy: f64,
+}
+
+/// Evaluates a [`Dynamics`] at states, with parameters at the description's values.
+#[derive(Clone, Debug)]
+pub struct Evaluator {
+    tape: crate::expr::Tape,
+    dof: usize,
+    values: Vec<f64>,
+    q: Vec<usize>,
+    qd: Vec<usize>,
+    qdd: Vec<usize>,
+}
+
+impl Dynamics {
+    /// Every root expression, in the order D (row-major), C (row-major), C·qd, g, tau, K, P.
+    pub fn roots(&self) -> Vec<ExprId> {
+        let mut roots: Vec<ExprId> = self.mass_matrix.iter().flatten().copied().collect();
+        roots.extend(self.coriolis.iter().flatten());
+        roots.extend(&self.coriolis_torque);
+        roots.extend(&self.gravity);
+        roots.extend(&self.tau);
+        roots.push(self.kinetic_energy);
+        roots.push(self.potential_energy);
+        roots
+    }
+
+    /// A compiled evaluator of every derived expression.
+    pub fn evaluator(&self, pool: &Pool, robot: &Robot) -> Evaluator {
+        let tape = crate::expr::Tape::new(pool, &self.roots());
+        let mut values = vec![f64::NAN; pool.symbol_count()];
+        for p in &robot.parameters {
+            if let Some(s) = pool.find_symbol(&p.name) {
+                values[s.index()] = p.value;
+            }
+        }
+        let idx = |v: &[Symbol]| v.iter().map(|s| s.index()).collect();
+        Evaluator {
+            tape,
+            dof: self.dof,
+            values,
+            q: idx(&self.q),
+            qd: idx(&self.qd),
+            qdd: idx(&self.qdd),
+        }
+    }
+}
+
+impl Evaluator {
+    /// Every derived quantity at `(q, qd, qdd)`; each slice has one entry per joint.
+    pub fn eval(&self, q: &[f64], qd: &[f64], qdd: &[f64]) -> Evaluated {
+        let n = self.dof;
+        assert!(
+            q.len() == n && qd.len() == n && qdd.len() == n,
+            "a state needs {n} entries per vector"
+        );
+        let mut values = self.values.clone();
+        for i in 0..n {
+            values[self.q[i]] = q[i];
+            values[self.qd[i]] = qd[i];
+            values[self.qdd[i]] = qdd[i];
+        }
+        let v = self.tape.eval(&values);
+        let mut it = v.into_iter();
+        let mut take = |k: usize| -> Vec<f64> { it.by_ref().take(k).collect() };
+        let mass_matrix = take(n * n).chunks(n).map(<[f64]>::to_vec).collect();
+        let coriolis = take(n * n).chunks(n).map(<[f64]>::to_vec).collect();
+        let coriolis_torque = take(n);
+        let gravity = take(n);
+        let tau = take(n);
+        let energies = take(2);
+        Evaluated {
+            mass_matrix,
+            coriolis,
+            coriolis_torque,
+            gravity,
+            tau,
+            kinetic_energy: energies[0],
+            potential_energy: energies[1],
+        }
+    }
+}

@@ -1,0 +1,634 @@
+//! The YAML loader: parses a description with serde-saphyr (exact line and column), then
+//! validates it into a [`Robot`]. The format is documented in `robots/README.md`.
+//!
+//! This is the only module that knows the YAML library; everything after it takes a `&Robot`.
+
+use super::error::{Diagnostic, Error};
+use super::model::{
+    DhParams, Inertia, Joint, JointFrame, JointKind, Link, Parameter, Quantity, Robot,
+};
+use super::quantity;
+use serde::Deserialize;
+use serde::de::{self, Deserializer, MapAccess, Visitor};
+use serde_saphyr::{Location, Spanned};
+use std::fmt;
+
+/// Relative tolerance of the inertia checks (positive semi-definite, triangle inequality).
+pub const INERTIA_TOLERANCE: f64 = 1e-9;
+/// Tolerance on the length of a joint axis: `| |axis| − 1 | ≤` this.
+pub const AXIS_TOLERANCE: f64 = 1e-9;
+
+/// Parses and validates a YAML description; `file` names it in errors.
+pub fn parse(text: &str, file: &str) -> Result<Robot, Error> {
+    let raw: RawRobot = serde_saphyr::from_str(text).map_err(|e| {
+        let (line, column) = e.location().map_or((0, 0), |l| (l.line(), l.column()));
+        let message = e.without_snippet().to_string();
+        let message = strip_location(&message);
+        invalid(
+            file,
+            line,
+            column,
+            message,
+            Some("see robots/README.md for the format".to_owned()),
+        )
+    })?;
+    Validator { file }.robot(raw)
+}
+
+/// serde-saphyr appends " at line L, column C" to its messages; the diagnostic has its own.
+fn strip_location(message: &str) -> String {
+    let first = message.lines().next().unwrap_or(message);
+    match first.rfind(" at line ") {
+        Some(i) => first[..i].to_owned(),
+        None => first.to_owned(),
+    }
+}
+
+fn invalid(file: &str, line: u64, column: u64, message: String, help: Option<String>) -> Error {
+    Error::Invalid(Box::new(Diagnostic {
+        file: file.to_owned(),
+        line,
+        column,
+        message,
+        help,
+    }))
+}
+
+// ----- the raw, unvalidated form -----
+
+/// A numeric field as written: a number or an expression string.
+#[derive(Clone, Debug)]
+enum RawScalar {
+    Number(f64),
+    Text(String),
+}
+
+impl<'de> Deserialize<'de> for RawScalar {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl Visitor<'_> for V {
+            type Value = RawScalar;
+            fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                f.write_str("a number or an expression such as \"a1/2\"")
+            }
+            fn visit_f64<E: de::Error>(self, v: f64) -> Result<RawScalar, E> {
+                Ok(RawScalar::Number(v))
+            }
+            fn visit_i64<E: de::Error>(self, v: i64) -> Result<RawScalar, E> {
+                Ok(RawScalar::Number(v as f64))
+            }
+            fn visit_u64<E: de::Error>(self, v: u64) -> Result<RawScalar, E> {
+                Ok(RawScalar::Number(v as f64))
+            }
+            fn visit_str<E: de::Error>(self, v: &str) -> Result<RawScalar, E> {
+                Ok(RawScalar::Text(v.to_owned()))
+            }
+        }
+        d.deserialize_any(V)
+    }
+}
+
+type Scalar = Spanned<RawScalar>;
+
+/// The `parameters` map, in file order.
+#[derive(Debug, Default)]
+struct RawParams(Vec<(Spanned<String>, Scalar)>);
+
+impl<'de> Deserialize<'de> for RawParams {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl<'de> Visitor<'de> for V {
+            type Value = RawParams;
+            fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                f.write_str("a map of parameter names to numbers")
+            }
+            fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<RawParams, A::Error> {
+                let mut out = Vec::new();
+                while let Some((k, v)) = map.next_entry::<Spanned<String>, Scalar>()? {
+                    out.push((k, v));
+                }
+                Ok(RawParams(out))
+            }
+            fn visit_unit<E: de::Error>(self) -> Result<RawParams, E> {
+                Ok(RawParams::default())
+            }
+        }
+        d.deserialize_any(V)
+    }
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawRobot {
+    name: Spanned<String>,
+    #[serde(default)]
+    parameters: Option<Spanned<RawParams>>,
+    gravity: Spanned<Vec<Scalar>>,
+    links: Spanned<Vec<RawLink>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawLink {
+    name: Spanned<String>,
+    joint: Spanned<String>,
+    dh: Option<Spanned<RawDh>>,
+    mdh: Option<Spanned<RawDh>>,
+    origin: Option<Spanned<RawOrigin>>,
+    axis: Option<Spanned<Vec<Scalar>>>,
+    offset: Option<Scalar>,
+    mass: Scalar,
+    com: Spanned<Vec<Scalar>>,
+    inertia: Option<Spanned<RawInertia>>,
+    check_triangle_inequality: Option<bool>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawDh {
+    a: Option<Scalar>,
+    alpha: Option<Scalar>,
+    d: Option<Scalar>,
+    theta: Option<Scalar>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawOrigin {
+    xyz: Option<Spanned<Vec<Scalar>>>,
+    rpy: Option<Spanned<Vec<Scalar>>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawInertia {
+    ixx: Option<Scalar>,
+    iyy: Option<Scalar>,
+    izz: Option<Scalar>,
+    ixy: Option<Scalar>,
+    ixz: Option<Scalar>,
+    iyz: Option<Scalar>,
+}
+
+// ----- validation -----
+
+/// Names a numeric field may not take as a parameter name.
+fn reserved(name: &str) -> bool {
+    let coordinate = ["qdd", "qd", "q"].iter().any(|p| {
+        name.strip_prefix(p)
+            .is_some_and(|rest| !rest.is_empty() && rest.chars().all(|c| c.is_ascii_digit()))
+    });
+    coordinate || matches!(name, "pi" | "q" | "sin" | "cos")
+}
+
+fn is_identifier(name: &str) -> bool {
+    let mut chars = name.chars();
+    chars
+        .next()
+        .is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
+        && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
+}
+
+fn edit_distance(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut row: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut prev = row[0];
+        row[0] = i + 1;
+        for j in 0..b.len() {
+            let cur = row[j + 1];
+            row[j + 1] = (prev + usize::from(ca != b[j]))
+                .min(row[j] + 1)
+                .min(cur + 1);
+            prev = cur;
+        }
+    }
+    row[b.len()]
+}
+
+struct Validator<'a> {
+    file: &'a str,
+}
+
+/// The parameters declared so far, for resolving names.
+struct Scope {
+    names: Vec<String>,
+    values: Vec<f64>,
+}
+
+impl Validator<'_> {
+    fn at(&self, loc: &Location, message: String, help: Option<String>) -> Error {
+        invalid(self.file, loc.line(), loc.column(), message, help)
+    }
+
+    fn robot(&self, raw: RawRobot) -> Result<Robot, Error> {
+        let name = raw.name.value.trim().to_owned();
+        if name.is_empty() {
+            return Err(self.at(
+                &raw.name.referenced,
+                "the robot's `name` is empty".into(),
+                None,
+            ));
+        }
+        let scope = self.parameters(raw.parameters)?;
+        let gravity = self.vector3(&raw.gravity, "gravity", &scope)?;
+        if raw.links.value.is_empty() {
+            return Err(self.at(
+                &raw.links.referenced,
+                "`links` is empty: a robot needs at least one link".into(),
+                Some("list the links from the base to the tip, each with its joint".into()),
+            ));
+        }
+        let mut links: Vec<Link> = Vec::new();
+        let mut total_mass = 0.0;
+        for raw_link in raw.links.value {
+            if let Some(prev) = links.iter().find(|l| l.name == raw_link.name.value) {
+                return Err(self.at(
+                    &raw_link.name.referenced,
+                    format!("a second link named `{}`", prev.name),
+                    Some("give every link a unique name".into()),
+                ));
+            }
+            let link = self.link(raw_link, &scope)?;
+            total_mass += link.mass.eval(&scope.values);
+            links.push(link);
+        }
+        if total_mass <= 0.0 {
+            return Err(self.at(
+                &raw.links.referenced,
+                format!("the robot's total mass is {total_mass}: it must be positive"),
+                Some("give at least one link a positive `mass`".into()),
+            ));
+        }
+        let parameters = scope
+            .names
+            .into_iter()
+            .zip(scope.values)
+            .map(|(name, value)| Parameter { name, value })
+            .collect();
+        Ok(Robot {
+            name,
+            parameters,
+            gravity,
+            links,
+        })
+    }
+
+    fn parameters(&self, raw: Option<Spanned<RawParams>>) -> Result<Scope, Error> {
+        let mut scope = Scope {
+            names: Vec::new(),
+            values: Vec::new(),
+        };
+        let Some(raw) = raw else { return Ok(scope) };
+        for (key, value) in raw.value.0 {
+            let name = key.value.as_str();
+            if !is_identifier(name) {
+                return Err(self.at(
+                    &key.referenced,
+                    format!("`{name}` is not a valid parameter name"),
+                    Some("use letters, digits and underscores, starting with a letter".into()),
+                ));
+            }
+            if reserved(name) {
+                return Err(self.at(
+                    &key.referenced,
+                    format!("`{name}` is reserved and cannot name a parameter"),
+                    Some(
+                        "q1, qd1, qdd1, … are the joint coordinates; pi, sin and cos are built in"
+                            .into(),
+                    ),
+                ));
+            }
+            if scope.names.iter().any(|n| n == name) {
+                return Err(self.at(
+                    &key.referenced,
+                    format!("parameter `{name}` is declared twice"),
+                    None,
+                ));
+            }
+            let v = match &value.value {
+                RawScalar::Number(v) => *v,
+                RawScalar::Text(t) => {
+                    return Err(self.at(
+                        &value.referenced,
+                        format!("parameter `{name}` has the value `{t}`, which is not a number"),
+                        Some("a parameter's default value must be a plain number".into()),
+                    ));
+                }
+            };
+            if !v.is_finite() {
+                return Err(self.at(
+                    &value.referenced,
+                    format!("parameter `{name}` is {v}: values must be finite numbers"),
+                    None,
+                ));
+            }
+            scope.names.push(name.to_owned());
+            scope.values.push(v);
+        }
+        Ok(scope)
+    }
+
+    /// A numeric field: parsed, resolved against the parameters, and finite at their values.
+    fn quantity(&self, raw: &Scalar, what: &str, scope: &Scope) -> Result<Quantity, Error> {
+        let loc = &raw.referenced;
+        let q = match &raw.value {
+            RawScalar::Number(v) => Quantity::Number(*v),
+            RawScalar::Text(text) => {
+                let resolve = |name: &str| -> Result<usize, (String, Option<String>)> {
+                    if let Some(i) = scope.names.iter().position(|n| n == name) {
+                        return Ok(i);
+                    }
+                    if name == "q" {
+                        return Err((
+                            "`q` (the joint variable) may only stand alone as the DH variable entry".into(),
+                            Some("a constant part of the joint variable belongs in `offset`".into()),
+                        ));
+                    }
+                    let near = scope
+                        .names
+                        .iter()
+                        .filter(|n| edit_distance(n, name) <= 2)
+                        .min_by_key(|n| edit_distance(n, name));
+                    let help = match near {
+                        Some(n) => format!(
+                            "did you mean `{n}`? Otherwise declare `{name}` under `parameters:`"
+                        ),
+                        None => format!("declare `{name}` under `parameters:` with its value"),
+                    };
+                    Err((format!("unknown parameter `{name}` in {what}"), Some(help)))
+                };
+                quantity::parse(text, &resolve).map_err(|e| {
+                    invalid(
+                        self.file,
+                        loc.line(),
+                        loc.column() + e.offset as u64,
+                        if e.message.starts_with("unknown parameter")
+                            || e.message.starts_with("`q`")
+                        {
+                            e.message
+                        } else {
+                            format!("{} in {what} `{text}`", e.message)
+                        },
+                        e.help,
+                    )
+                })?
+            }
+        };
+        let v = q.eval(&scope.values);
+        if !v.is_finite() {
+            return Err(self.at(
+                loc,
+                format!("{what} is {v}: values must be finite numbers"),
+                Some("check for a division by zero or a .nan/.inf".into()),
+            ));
+        }
+        Ok(q)
+    }
+
+    fn optional(&self, raw: &Option<Scalar>, what: &str, scope: &Scope) -> Result<Quantity, Error> {
+        match raw {
+            Some(r) => self.quantity(r, what, scope),
+            None => Ok(Quantity::zero()),
+        }
+    }
+
+    fn vector3(
+        &self,
+        raw: &Spanned<Vec<Scalar>>,
+        what: &str,
+        scope: &Scope,
+    ) -> Result<[Quantity; 3], Error> {
+        if raw.value.len() != 3 {
+            return Err(self.at(
+                &raw.referenced,
+                format!("`{what}` has {} entries; it needs 3", raw.value.len()),
+                Some(format!("write `{what}: [x, y, z]`")),
+            ));
+        }
+        let mut out = [Quantity::zero(), Quantity::zero(), Quantity::zero()];
+        for (i, r) in raw.value.iter().enumerate() {
+            out[i] = self.quantity(r, &format!("{what}[{i}]"), scope)?;
+        }
+        Ok(out)
+    }
+
+    /// Whether a DH entry is written as the joint variable `q`.
+    fn is_variable(raw: &Option<Scalar>) -> bool {
+        matches!(raw, Some(Spanned { value: RawScalar::Text(t), .. }) if t.trim() == "q")
+    }
+
+    fn dh(
+        &self,
+        raw: &Spanned<RawDh>,
+        kind: JointKind,
+        link: &str,
+        scope: &Scope,
+    ) -> Result<DhParams, Error> {
+        let r = &raw.value;
+        let (variable, constant, var_name, const_name) = match kind {
+            JointKind::Revolute => (&r.theta, &r.d, "theta", "d"),
+            JointKind::Prismatic => (&r.d, &r.theta, "d", "theta"),
+        };
+        let kind_name = match kind {
+            JointKind::Revolute => "revolute",
+            JointKind::Prismatic => "prismatic",
+        };
+        if Self::is_variable(constant) {
+            let loc = constant.as_ref().map_or(&raw.referenced, |c| &c.referenced);
+            return Err(self.at(
+                loc,
+                format!("link `{link}`: a {kind_name} joint's DH variable is `{var_name}`, not `{const_name}`"),
+                Some(format!(
+                    "give `{const_name}` its constant value, and leave `{var_name}` out or write `{var_name}: q`"
+                )),
+            ));
+        }
+        if let Some(v) = variable {
+            if !Self::is_variable(variable) {
+                return Err(self.at(
+                    &v.referenced,
+                    format!("link `{link}`: `{var_name}` of a {kind_name} joint is its variable q, not a constant"),
+                    Some(format!("leave `{var_name}` out or write `{var_name}: q`; put a constant part in `offset`")),
+                ));
+            }
+        }
+        let a = self.optional(&r.a, &format!("link `{link}` dh.a"), scope)?;
+        let alpha = self.optional(&r.alpha, &format!("link `{link}` dh.alpha"), scope)?;
+        let constant = self.optional(constant, &format!("link `{link}` dh.{const_name}"), scope)?;
+        let (d, theta) = match kind {
+            JointKind::Revolute => (constant, Quantity::zero()),
+            JointKind::Prismatic => (Quantity::zero(), constant),
+        };
+        Ok(DhParams { a, alpha, d, theta })
+    }
+
+    fn link(&self, raw: RawLink, scope: &Scope) -> Result<Link, Error> {
+        let name = raw.name.value.clone();
+        let kind = match raw.joint.value.trim() {
+            "revolute" => JointKind::Revolute,
+            "prismatic" => JointKind::Prismatic,
+            other => {
+                let help = match other {
+                    "continuous" => {
+                        "a continuous joint is `revolute` here (joint limits play no part in dynamics)"
+                    }
+                    "fixed" => {
+                        "a fixed joint adds no coordinate: merge this link's mass and inertia into its parent"
+                    }
+                    _ => "dynsym supports one-degree-of-freedom `revolute` and `prismatic` joints",
+                };
+                return Err(self.at(
+                    &raw.joint.referenced,
+                    format!("link `{name}`: unsupported joint type `{other}`"),
+                    Some(help.into()),
+                ));
+            }
+        };
+        let placements = [raw.dh.is_some(), raw.mdh.is_some(), raw.origin.is_some()];
+        let count = placements.iter().filter(|p| **p).count();
+        if count != 1 {
+            return Err(self.at(
+                &raw.name.referenced,
+                format!(
+                    "link `{name}` has {count} joint placements; it needs exactly one of `dh`, `mdh` or `origin`"
+                ),
+                Some("`dh` is standard DH, `mdh` modified DH, `origin` (with `axis`) a general placement".into()),
+            ));
+        }
+        if raw.origin.is_none() {
+            if let Some(axis) = &raw.axis {
+                return Err(self.at(
+                    &axis.referenced,
+                    format!("link `{name}`: `axis` belongs with `origin`; a DH joint's axis is z"),
+                    Some("remove `axis`, or place the joint with `origin` instead".into()),
+                ));
+            }
+        }
+        let frame = if let Some(dh) = &raw.dh {
+            JointFrame::Dh(self.dh(dh, kind, &name, scope)?)
+        } else if let Some(mdh) = &raw.mdh {
+            JointFrame::ModifiedDh(self.dh(mdh, kind, &name, scope)?)
+        } else {
+            let origin = raw.origin.as_ref().expect("one placement is present");
+            let zero3 = || [Quantity::zero(), Quantity::zero(), Quantity::zero()];
+            let xyz = match &origin.value.xyz {
+                Some(v) => self.vector3(v, &format!("link `{name}` origin.xyz"), scope)?,
+                None => zero3(),
+            };
+            let rpy = match &origin.value.rpy {
+                Some(v) => self.vector3(v, &format!("link `{name}` origin.rpy"), scope)?,
+                None => zero3(),
+            };
+            let Some(raw_axis) = &raw.axis else {
+                return Err(self.at(
+                    &origin.referenced,
+                    format!("link `{name}`: a joint placed by `origin` needs an `axis`"),
+                    Some(
+                        "add for example `axis: [0, 0, 1]` (a unit vector in the joint frame)"
+                            .into(),
+                    ),
+                ));
+            };
+            let axis = self.vector3(raw_axis, &format!("link `{name}` axis"), scope)?;
+            let len = axis
+                .iter()
+                .map(|a| a.eval(&scope.values).powi(2))
+                .sum::<f64>()
+                .sqrt();
+            if (len - 1.0).abs() > AXIS_TOLERANCE {
+                return Err(self.at(
+                    &raw_axis.referenced,
+                    format!(
+                        "link `{name}`: the joint axis has length {len}; it must be a unit vector"
+                    ),
+                    Some("divide each entry by the length".into()),
+                ));
+            }
+            JointFrame::Origin { xyz, rpy, axis }
+        };
+        let offset = self.optional(&raw.offset, &format!("link `{name}` offset"), scope)?;
+        let mass = self.quantity(&raw.mass, &format!("link `{name}` mass"), scope)?;
+        let m = mass.eval(&scope.values);
+        if m < 0.0 {
+            return Err(self.at(
+                &raw.mass.referenced,
+                format!("link `{name}` has a negative mass ({m})"),
+                Some("a mass is zero or positive, in kilograms".into()),
+            ));
+        }
+        let com = self.vector3(&raw.com, &format!("link `{name}` com"), scope)?;
+        let inertia = match &raw.inertia {
+            None => Inertia::zero(),
+            Some(i) => {
+                let r = &i.value;
+                let w = |field: &str| format!("link `{name}` inertia.{field}");
+                let inertia = Inertia {
+                    ixx: self.optional(&r.ixx, &w("ixx"), scope)?,
+                    iyy: self.optional(&r.iyy, &w("iyy"), scope)?,
+                    izz: self.optional(&r.izz, &w("izz"), scope)?,
+                    ixy: self.optional(&r.ixy, &w("ixy"), scope)?,
+                    ixz: self.optional(&r.ixz, &w("ixz"), scope)?,
+                    iyz: self.optional(&r.iyz, &w("iyz"), scope)?,
+                };
+                self.check_inertia(
+                    &inertia,
+                    &i.referenced,
+                    &name,
+                    scope,
+                    raw.check_triangle_inequality != Some(false),
+                )?;
+                inertia
+            }
+        };
+        Ok(Link {
+            name,
+            joint: Joint {
+                kind,
+                frame,
+                offset,
+            },
+            mass,
+            com,
+            inertia,
+        })
+    }
+
+    fn check_inertia(
+        &self,
+        inertia: &Inertia,
+        loc: &Location,
+        link: &str,
+        scope: &Scope,
+        triangle: bool,
+    ) -> Result<(), Error> {
+        let m = inertia.matrix();
+        let matrix = nalgebra::Matrix3::from_fn(|i, j| m[i][j].eval(&scope.values));
+        let eig = nalgebra::SymmetricEigen::new(matrix).eigenvalues;
+        let mut p = [eig[0], eig[1], eig[2]];
+        p.sort_by(f64::total_cmp);
+        let scale = p[2].abs().max(f64::MIN_POSITIVE);
+        if p[0] < -INERTIA_TOLERANCE * scale {
+            return Err(self.at(
+                loc,
+                format!(
+                    "link `{link}`: the inertia tensor is not positive semi-definite (principal moments {:.6e}, {:.6e}, {:.6e})",
+                    p[0], p[1], p[2]
+                ),
+                Some("check the signs: off-diagonal entries are ixy = −∫xy dm (as in URDF), and ixx, iyy, izz are positive".into()),
+            ));
+        }
+        if triangle && p[2] > (p[0] + p[1]) * (1.0 + INERTIA_TOLERANCE) + INERTIA_TOLERANCE * scale
+        {
+            return Err(self.at(
+                loc,
+                format!(
+                    "link `{link}`: the principal moments {:.6e}, {:.6e}, {:.6e} break the triangle inequality (the largest exceeds the sum of the others), which no rigid body can",
+                    p[0], p[1], p[2]
+                ),
+                Some("check the values; for published data that are known to break it, add `check_triangle_inequality: false` to the link".into()),
+            ));
+        }
+        Ok(())
+    }
+}

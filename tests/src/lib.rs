@@ -1,0 +1,108 @@
+//! Helpers shared by dynsym's cross-crate tests: bundled robots, a deterministic random
+//! generator, error measures.
+
+use dynsym_core::expr::Pool;
+use dynsym_core::kinematics::Mode;
+use dynsym_core::lagrange::{self, Dynamics, Evaluator, Options};
+use dynsym_core::robot::{self, Robot};
+use std::path::PathBuf;
+
+/// The project's `robots/` folder.
+pub fn robots_dir() -> PathBuf {
+    PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../robots"))
+}
+
+/// Test data carried by the project (`tests/data`).
+pub fn data_dir() -> PathBuf {
+    PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/data"))
+}
+
+/// Every bundled robot description, sorted by file name.
+pub fn bundled() -> Vec<PathBuf> {
+    let mut files: Vec<PathBuf> = std::fs::read_dir(robots_dir())
+        .expect("robots/ exists")
+        .map(|e| e.expect("readable entry").path())
+        .filter(|p| p.extension().is_some_and(|e| e == "yaml"))
+        .collect();
+    files.sort();
+    assert!(
+        files.len() >= 6,
+        "the bundled robots are missing: {files:?}"
+    );
+    files
+}
+
+/// Loads a bundled robot by file stem (`"puma560"`).
+pub fn load(name: &str) -> Robot {
+    let path = robots_dir().join(format!("{name}.yaml"));
+    robot::load(&path).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// A robot derived in one mode, with its pool and an evaluator.
+pub struct Derived {
+    /// The pool holding every expression.
+    pub pool: Pool,
+    /// The derived expressions.
+    pub dynamics: Dynamics,
+    /// Their evaluator at the description's parameter values.
+    pub evaluator: Evaluator,
+}
+
+/// Derives a robot in a mode.
+pub fn derive(robot: &Robot, mode: Mode) -> Derived {
+    let mut pool = Pool::new();
+    let dynamics = lagrange::derive(&mut pool, robot, Options { mode });
+    let evaluator = dynamics.evaluator(&pool, robot);
+    Derived {
+        pool,
+        dynamics,
+        evaluator,
+    }
+}
+
+/// SplitMix64: a small deterministic generator, so failures reproduce.
+pub struct Rng(u64);
+
+impl Rng {
+    /// A generator from a seed.
+    pub fn new(seed: u64) -> Rng {
+        Rng(seed)
+    }
+
+    /// The next 64 random bits.
+    pub fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+
+    /// Uniform in `[lo, hi)`.
+    pub fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    /// `n` values uniform in `[-a, a)`.
+    pub fn vector(&mut self, n: usize, a: f64) -> Vec<f64> {
+        (0..n).map(|_| self.uniform(-a, a)).collect()
+    }
+}
+
+/// `‖a − b‖∞ / max(‖b‖∞, 1e-12)`: the error of `a` relative to the size of the reference `b`.
+pub fn rel_err(a: &[f64], b: &[f64]) -> f64 {
+    assert_eq!(a.len(), b.len());
+    let scale = b.iter().fold(1e-12f64, |m, x| m.max(x.abs()));
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max)
+        / scale
+}
+
+/// [`rel_err`] of two matrices, flattened.
+pub fn rel_err_mat(a: &[Vec<f64>], b: &[Vec<f64>]) -> f64 {
+    let fa: Vec<f64> = a.iter().flatten().copied().collect();
+    let fb: Vec<f64> = b.iter().flatten().copied().collect();
+    rel_err(&fa, &fb)
+}
