@@ -103,7 +103,7 @@ pub fn lower_quantity(pool: &mut Pool, robot: &Robot, mode: Mode, q: &Quantity) 
 }
 
 fn lower_raw(pool: &mut Pool, robot: &Robot, mode: Mode, q: &Quantity) -> ExprId {
-    let mut go = |pool: &mut Pool, x: &Quantity| lower_raw(pool, robot, mode, x);
+    let go = |pool: &mut Pool, x: &Quantity| lower_raw(pool, robot, mode, x);
     match q {
         Quantity::Number(x) => pool.num(Number::from_decimal(*x)),
         Quantity::Param(i) => {
@@ -179,7 +179,7 @@ impl Lowered {
         let q: Vec<Symbol> = (0..n).map(|i| sym(pool, "q", i)).collect();
         let qd: Vec<Symbol> = (0..n).map(|i| sym(pool, "qd", i)).collect();
         let qdd: Vec<Symbol> = (0..n).map(|i| sym(pool, "qdd", i)).collect();
-        let mut lq = |pool: &mut Pool, x: &Quantity| lower_quantity(pool, robot, mode, x);
+        let lq = |pool: &mut Pool, x: &Quantity| lower_quantity(pool, robot, mode, x);
         let (zero, one) = (pool.zero(), pool.one());
         let z_axis = [zero, zero, one];
         let mut joints = Vec::with_capacity(n);

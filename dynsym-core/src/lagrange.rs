@@ -87,12 +87,14 @@ pub fn derive(pool: &mut Pool, robot: &Robot, options: Options) -> Dynamics {
     let christoffel = christoffel(pool, &low, &mass_matrix);
     let qd: Vec<ExprId> = low.qd.iter().map(|s| pool.sym(*s)).collect();
     let qdd: Vec<ExprId> = low.qdd.iter().map(|s| pool.sym(*s)).collect();
+    // C, C·qd, K and tau are sums of products of the simplified entries with velocities and
+    // accelerations, kept unexpanded: they share the entries instead of copying their terms.
     let coriolis: Vec<Vec<ExprId>> = (0..n)
         .map(|k| {
             (0..n)
                 .map(|j| {
                     let terms: Vec<ExprId> = (0..n)
-                        .map(|i| pool.mul_expanded(christoffel[i][j][k], qd[i]))
+                        .map(|i| pool.mul(christoffel[i][j][k], qd[i]))
                         .collect();
                     pool.add_all(&terms)
                 })
@@ -101,27 +103,19 @@ pub fn derive(pool: &mut Pool, robot: &Robot, options: Options) -> Dynamics {
         .collect();
     let coriolis_torque: Vec<ExprId> = (0..n)
         .map(|k| {
-            let terms: Vec<ExprId> = (0..n)
-                .map(|j| pool.mul_expanded(coriolis[k][j], qd[j]))
-                .collect();
+            let terms = symmetric_form(pool, |i, j| christoffel[i][j][k], &qd);
             pool.add_all(&terms)
         })
         .collect();
     let kinetic_energy = {
-        let mut terms = Vec::new();
-        for i in 0..n {
-            for j in 0..n {
-                let t = pool.mul_expanded(mass_matrix[i][j], qd[i]);
-                terms.push(pool.mul_expanded(t, qd[j]));
-            }
-        }
+        let terms = symmetric_form(pool, |i, j| mass_matrix[i][j], &qd);
         let twice = pool.add_all(&terms);
         pool.scale(twice, Number::rational(1, 2))
     };
     let tau = (0..n)
         .map(|k| {
             let mut terms: Vec<ExprId> = (0..n)
-                .map(|j| pool.mul_expanded(mass_matrix[k][j], qdd[j]))
+                .map(|j| pool.mul(mass_matrix[k][j], qdd[j]))
                 .collect();
             terms.push(coriolis_torque[k]);
             terms.push(gravity[k]);
@@ -152,6 +146,27 @@ pub fn derive(pool: &mut Pool, robot: &Robot, options: Options) -> Dynamics {
         potential_energy,
         tau,
     }
+}
+
+/// The terms of `Σ_ij a_ij x_i x_j` for a symmetric `a`: `Σ_{i≤j} (2 − δ_ij) a_ij x_i x_j`.
+fn symmetric_form(
+    pool: &mut Pool,
+    a: impl Fn(usize, usize) -> ExprId,
+    x: &[ExprId],
+) -> Vec<ExprId> {
+    let n = x.len();
+    let mut terms = Vec::with_capacity(n * (n + 1) / 2);
+    for i in 0..n {
+        for j in i..n {
+            let t = pool.mul_all(&[a(i, j), x[i], x[j]]);
+            terms.push(if i == j {
+                t
+            } else {
+                pool.scale(t, Number::int(2))
+            });
+        }
+    }
+    terms
 }
 
 fn simplify3(pool: &mut Pool, v: V3) -> V3 {

@@ -46,15 +46,47 @@ impl Hash for Number {
     }
 }
 
-fn gcd(mut a: i128, mut b: i128) -> i128 {
-    a = a.abs();
-    b = b.abs();
-    while b != 0 {
-        let t = a % b;
-        a = b;
-        b = t;
+/// `gcd(|a|, |b|)` by the binary algorithm (no divisions: this is the hot path of exact
+/// arithmetic), in 64 bits when both fit.
+fn gcd(a: i128, b: i128) -> i128 {
+    let (a, b) = (a.unsigned_abs(), b.unsigned_abs());
+    if a == 0 {
+        return b as i128;
     }
-    a
+    if b == 0 || a == 1 || b == 1 {
+        return if b == 0 { a as i128 } else { 1 };
+    }
+    if let (Ok(x), Ok(y)) = (u64::try_from(a), u64::try_from(b)) {
+        return binary_gcd_u64(x, y) as i128;
+    }
+    let (mut a, mut b) = (a, b);
+    let shift = (a | b).trailing_zeros();
+    a >>= a.trailing_zeros();
+    loop {
+        b >>= b.trailing_zeros();
+        if a > b {
+            std::mem::swap(&mut a, &mut b);
+        }
+        b -= a;
+        if b == 0 {
+            return (a << shift) as i128;
+        }
+    }
+}
+
+fn binary_gcd_u64(mut a: u64, mut b: u64) -> u64 {
+    let shift = (a | b).trailing_zeros();
+    a >>= a.trailing_zeros();
+    loop {
+        b >>= b.trailing_zeros();
+        if a > b {
+            std::mem::swap(&mut a, &mut b);
+        }
+        b -= a;
+        if b == 0 {
+            return a << shift;
+        }
+    }
 }
 
 /// Relative tolerance under which two float coefficients count as equal when simplifying.
@@ -82,6 +114,9 @@ impl Number {
     fn make(num: i128, den: i128) -> Option<Number> {
         if den == 0 {
             return None;
+        }
+        if den == 1 {
+            return Some(Number::Rat(num, 1));
         }
         let g = gcd(num, den);
         let (mut n, mut d) = (num / g, den / g);
@@ -188,14 +223,16 @@ impl Number {
                     return Number::Rat(s, 1);
                 }
             } else {
-                let g = gcd(b, d);
+                // Knuth's form: with g = gcd(b, d) the result reduces by gcd(t, g) alone.
+                let g = if b == d { b } else { gcd(b, d) };
                 let exact = (|| {
-                    let n = a.checked_mul(d / g)?.checked_add(c.checked_mul(b / g)?)?;
-                    let den = (b / g).checked_mul(d)?;
-                    Self::make(n, den)
+                    let t = a.checked_mul(d / g)?.checked_add(c.checked_mul(b / g)?)?;
+                    let g2 = if g == 1 { 1 } else { gcd(t, g).max(1) };
+                    let den = (b / g).checked_mul(d / g2)?;
+                    Some(Number::Rat(t / g2, den))
                 })();
                 if let Some(r) = exact {
-                    return r;
+                    return if r.is_zero() { Number::ZERO } else { r };
                 }
             }
         }
@@ -215,12 +252,17 @@ impl Number {
                     return Number::Rat(p, 1);
                 }
             } else {
-                let g1 = gcd(a, d).max(1);
-                let g2 = gcd(c, b).max(1);
+                let g1 = if d == 1 { 1 } else { gcd(a, d).max(1) };
+                let g2 = if b == 1 { 1 } else { gcd(c, b).max(1) };
                 let exact = (|| {
+                    // Cross-cancelled factors of reduced fractions give a reduced fraction.
                     let n = (a / g1).checked_mul(c / g2)?;
                     let den = (b / g2).checked_mul(d / g1)?;
-                    Self::make(n, den)
+                    Some(if n == 0 {
+                        Number::ZERO
+                    } else {
+                        Number::Rat(n, den)
+                    })
                 })();
                 if let Some(r) = exact {
                     return r;
@@ -317,5 +359,33 @@ mod tests {
         let big = Number::Rat(i128::MAX / 3, 1);
         assert!(matches!(big.mul(big), Number::Float(_)));
         assert_eq!(Number::rational(3, 7).powi(-2), Number::Rat(49, 9));
+    }
+}
+
+#[cfg(test)]
+mod gcd_tests {
+    #[test]
+    fn binary_gcd_agrees_with_euclid() {
+        fn euclid(mut a: i128, mut b: i128) -> i128 {
+            a = a.abs();
+            b = b.abs();
+            while b != 0 {
+                (a, b) = (b, a % b);
+            }
+            a
+        }
+        let cases = [
+            (0, 5),
+            (5, 0),
+            (12, 18),
+            (-12, 18),
+            (1 << 70, 3 << 40),
+            (i128::MAX, 7),
+            (10i128.pow(30), 4 * 10i128.pow(20)),
+            (97, 89),
+        ];
+        for (a, b) in cases {
+            assert_eq!(super::gcd(a, b), euclid(a, b), "gcd({a}, {b})");
+        }
     }
 }

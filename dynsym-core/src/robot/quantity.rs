@@ -9,8 +9,18 @@
 //! power := atom ('^' '-'? integer)?
 //! atom  := number | name | ('sin' | 'cos') '(' expr ')' | '(' expr ')'
 //! ```
+//!
+//! Nesting (parentheses, signs, function calls) and the depth of the resulting tree are both
+//! limited to [`MAX_DEPTH`], so that neither the parser nor the recursive consumers of a
+//! [`Quantity`] can overflow the stack on a pathological field.
 
 use super::model::Quantity;
+
+/// The deepest nesting, and the deepest expression tree, a numeric field may have.
+pub(crate) const MAX_DEPTH: usize = 200;
+
+/// A parsed subexpression and the depth of its tree.
+type Node = (Quantity, usize);
 
 /// Why a field's text is not a quantity; `offset` is the byte offset in the text.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -18,6 +28,8 @@ pub(crate) struct ParseError {
     pub(crate) offset: usize,
     pub(crate) message: String,
     pub(crate) help: Option<String>,
+    /// Whether the message is the resolver's (which names the field itself).
+    pub(crate) from_resolve: bool,
 }
 
 /// Parses `text`; `resolve` maps a name to a parameter index or explains why it cannot.
@@ -28,6 +40,7 @@ pub(crate) fn parse(
     let mut p = Parser {
         text,
         pos: 0,
+        nesting: 0,
         resolve,
     };
     p.skip_ws();
@@ -37,7 +50,7 @@ pub(crate) fn parse(
             Some("write a number, a parameter name or arithmetic of them"),
         ));
     }
-    let q = p.expr()?;
+    let (q, _) = p.expr()?;
     p.skip_ws();
     if p.pos < text.len() {
         return Err(p.error(
@@ -51,6 +64,8 @@ pub(crate) fn parse(
 struct Parser<'a> {
     text: &'a str,
     pos: usize,
+    /// Current recursion depth of `unary`.
+    nesting: usize,
     resolve: &'a dyn Fn(&str) -> Result<usize, (String, Option<String>)>,
 }
 
@@ -60,7 +75,51 @@ impl Parser<'_> {
             offset: self.pos,
             message: message.to_owned(),
             help: help.map(str::to_owned),
+            from_resolve: false,
         }
+    }
+
+    fn too_deep(&self) -> ParseError {
+        self.error(
+            &format!("the expression nests more than {MAX_DEPTH} levels deep"),
+            Some("write the field as a simpler expression"),
+        )
+    }
+
+    /// Enters one level of recursion: every recursive cycle of the grammar passes `unary`.
+    fn enter(&mut self) -> Result<(), ParseError> {
+        self.nesting += 1;
+        if self.nesting > MAX_DEPTH {
+            return Err(self.too_deep());
+        }
+        Ok(())
+    }
+
+    /// `op(left, right)`, checking the depth of the result.
+    fn binary(
+        &self,
+        op: fn(Box<Quantity>, Box<Quantity>) -> Quantity,
+        (left, dl): Node,
+        (right, dr): Node,
+    ) -> Result<Node, ParseError> {
+        let depth = dl.max(dr) + 1;
+        if depth > MAX_DEPTH {
+            return Err(self.too_deep());
+        }
+        Ok((op(Box::new(left), Box::new(right)), depth))
+    }
+
+    /// A node one level above a child of depth `depth`, checking the depth of the result.
+    fn unary_node<T>(
+        &self,
+        make: impl FnOnce(T) -> Quantity,
+        depth: usize,
+        arg: T,
+    ) -> Result<Node, ParseError> {
+        if depth + 1 > MAX_DEPTH {
+            return Err(self.too_deep());
+        }
+        Ok((make(arg), depth + 1))
     }
 
     fn peek(&self) -> Option<char> {
@@ -83,51 +142,54 @@ impl Parser<'_> {
         }
     }
 
-    fn expr(&mut self) -> Result<Quantity, ParseError> {
+    fn expr(&mut self) -> Result<Node, ParseError> {
         let mut left = self.term()?;
         loop {
             if self.eat('+') {
                 let right = self.term()?;
-                left = Quantity::Add(Box::new(left), Box::new(right));
+                left = self.binary(Quantity::Add, left, right)?;
             } else if self.eat('-') {
                 let right = self.term()?;
-                left = Quantity::Sub(Box::new(left), Box::new(right));
+                left = self.binary(Quantity::Sub, left, right)?;
             } else {
                 return Ok(left);
             }
         }
     }
 
-    fn term(&mut self) -> Result<Quantity, ParseError> {
+    fn term(&mut self) -> Result<Node, ParseError> {
         let mut left = self.unary()?;
         loop {
             if self.eat('*') {
                 let right = self.unary()?;
-                left = Quantity::Mul(Box::new(left), Box::new(right));
+                left = self.binary(Quantity::Mul, left, right)?;
             } else if self.eat('/') {
                 let right = self.unary()?;
-                left = Quantity::Div(Box::new(left), Box::new(right));
+                left = self.binary(Quantity::Div, left, right)?;
             } else {
                 return Ok(left);
             }
         }
     }
 
-    fn unary(&mut self) -> Result<Quantity, ParseError> {
-        if self.eat('-') {
-            let x = self.unary()?;
-            return Ok(Quantity::Neg(Box::new(x)));
-        }
-        if self.eat('+') {
-            return self.unary();
-        }
-        self.power()
+    fn unary(&mut self) -> Result<Node, ParseError> {
+        self.enter()?;
+        let node = if self.eat('-') {
+            let (x, depth) = self.unary()?;
+            self.unary_node(|x| Quantity::Neg(Box::new(x)), depth, x)?
+        } else if self.eat('+') {
+            self.unary()?
+        } else {
+            self.power()?
+        };
+        self.nesting -= 1;
+        Ok(node)
     }
 
-    fn power(&mut self) -> Result<Quantity, ParseError> {
-        let base = self.atom()?;
+    fn power(&mut self) -> Result<Node, ParseError> {
+        let (base, depth) = self.atom()?;
         if !self.eat('^') {
-            return Ok(base);
+            return Ok((base, depth));
         }
         self.skip_ws();
         let start = self.pos;
@@ -137,19 +199,27 @@ impl Parser<'_> {
         while self.peek().is_some_and(|c| c.is_ascii_digit()) {
             self.pos += 1;
         }
-        match self.text[start..self.pos].parse::<i32>() {
-            Ok(n) => Ok(Quantity::Pow(Box::new(base), n)),
+        let digits = &self.text[start..self.pos];
+        match digits.parse::<i32>() {
+            Ok(n) => self.unary_node(|b| Quantity::Pow(Box::new(b), n), depth, base),
             Err(_) => {
                 self.pos = start;
-                Err(self.error(
-                    "the exponent after `^` must be an integer",
-                    Some("write for example a1^2"),
-                ))
+                if digits.trim_start_matches('-').is_empty() {
+                    Err(self.error(
+                        "the exponent after `^` must be an integer",
+                        Some("write for example a1^2"),
+                    ))
+                } else {
+                    Err(self.error(
+                        &format!("the exponent `{digits}` after `^` is too large"),
+                        None,
+                    ))
+                }
             }
         }
     }
 
-    fn atom(&mut self) -> Result<Quantity, ParseError> {
+    fn atom(&mut self) -> Result<Node, ParseError> {
         self.skip_ws();
         let start = self.pos;
         match self.peek() {
@@ -157,7 +227,9 @@ impl Parser<'_> {
                 self.pos += 1;
                 let x = self.expr()?;
                 if !self.eat(')') {
-                    return Err(self.error("missing `)`", None));
+                    return Err(
+                        self.error("missing `)`", Some("close every `(` with a matching `)`"))
+                    );
                 }
                 Ok(x)
             }
@@ -180,7 +252,7 @@ impl Parser<'_> {
                     }
                 }
                 match self.text[start..self.pos].parse::<f64>() {
-                    Ok(x) => Ok(Quantity::Number(x)),
+                    Ok(x) => Ok((Quantity::Number(x), 1)),
                     Err(_) => {
                         self.pos = start;
                         Err(self.error("malformed number", None))
@@ -196,36 +268,44 @@ impl Parser<'_> {
                 }
                 let name = &self.text[start..self.pos];
                 match name {
-                    "pi" => Ok(Quantity::Pi),
+                    "pi" => Ok((Quantity::Pi, 1)),
                     "sin" | "cos" => {
                         if !self.eat('(') {
                             return Err(self.error(
                                 &format!("`{name}` needs an argument in parentheses"),
-                                None,
+                                Some(&format!("write for example {name}(pi/2)")),
                             ));
                         }
-                        let x = self.expr()?;
+                        let (x, depth) = self.expr()?;
                         if !self.eat(')') {
-                            return Err(self.error("missing `)`", None));
+                            return Err(self.error(
+                                &format!("missing `)` closing `{name}(`"),
+                                Some("close every `(` with a matching `)`"),
+                            ));
                         }
-                        Ok(if name == "sin" {
-                            Quantity::Sin(Box::new(x))
+                        let f = if name == "sin" {
+                            Quantity::Sin
                         } else {
-                            Quantity::Cos(Box::new(x))
-                        })
+                            Quantity::Cos
+                        };
+                        self.unary_node(|x| f(Box::new(x)), depth, x)
                     }
                     _ => match (self.resolve)(name) {
-                        Ok(i) => Ok(Quantity::Param(i)),
+                        Ok(i) => Ok((Quantity::Param(i), 1)),
                         Err((message, help)) => Err(ParseError {
                             offset: start,
                             message,
                             help,
+                            from_resolve: true,
                         }),
                     },
                 }
             }
             Some(c) => Err(self.error(&format!("unexpected `{c}`"), None)),
-            None => Err(self.error("the expression ends too early", None)),
+            None => Err(self.error(
+                "the expression ends too early",
+                Some("complete it: an operator or `(` needs an operand after it"),
+            )),
         }
     }
 }
@@ -275,5 +355,36 @@ mod tests {
         assert!(e.message.contains(')'));
         let e = parse("1 $ 2", &resolve).unwrap_err();
         assert!(e.message.contains('$'));
+        let e = parse("2^99999999999", &resolve).unwrap_err();
+        assert_eq!(
+            (e.offset, e.message.as_str()),
+            (2, "the exponent `99999999999` after `^` is too large")
+        );
+    }
+
+    #[test]
+    fn deep_nesting_is_an_error_not_a_stack_overflow() {
+        let resolve = |n: &str| Err((format!("unknown parameter `{n}`"), None));
+        let n = 100_000;
+        for text in [
+            format!("{}1{}", "(".repeat(n), ")".repeat(n)),
+            format!("{}1", "-".repeat(n)),
+            format!("{}1", "+".repeat(n)),
+            format!("{}1{}", "sin(".repeat(n), ")".repeat(n)),
+            format!("1{}", "+1".repeat(n)),
+            format!("1{}", "*2".repeat(n)),
+        ] {
+            let e = parse(&text, &resolve).unwrap_err();
+            assert!(e.message.contains("levels deep"), "{}", e.message);
+        }
+        // Within the limit: fine.
+        let ok = format!(
+            "{}1{}",
+            "(".repeat(MAX_DEPTH - 1),
+            ")".repeat(MAX_DEPTH - 1)
+        );
+        assert_eq!(parse(&ok, &resolve).unwrap().eval(&[]), 1.0);
+        let ok = format!("1{}", "+1".repeat(MAX_DEPTH - 1));
+        assert_eq!(parse(&ok, &resolve).unwrap().eval(&[]), MAX_DEPTH as f64);
     }
 }

@@ -10,7 +10,7 @@ use super::model::{
 use super::quantity;
 use serde::Deserialize;
 use serde::de::{self, Deserializer, MapAccess, Visitor};
-use serde_saphyr::{Location, Spanned};
+use serde_saphyr::{Location, MessageFormatter, Spanned, UserMessageFormatter};
 use std::fmt;
 
 /// Relative tolerance of the inertia checks (positive semi-definite, triangle inequality).
@@ -20,19 +20,30 @@ pub const AXIS_TOLERANCE: f64 = 1e-9;
 
 /// Parses and validates a YAML description; `file` names it in errors.
 pub fn parse(text: &str, file: &str) -> Result<Robot, Error> {
-    let raw: RawRobot = serde_saphyr::from_str(text).map_err(|e| {
+    // Non-finite numbers (`.nan`, `.inf`, `1e999`) reach the validator, which names the field.
+    let options = serde_saphyr::options! {
+        non_finite_float_policy: serde_saphyr::NonFiniteFloatPolicy::PassThrough,
+    };
+    let raw: RawRobot = serde_saphyr::from_str_with_options(text, options).map_err(|e| {
         let (line, column) = e.location().map_or((0, 0), |l| (l.line(), l.column()));
-        let message = e.without_snippet().to_string();
+        let mut original = &e;
+        while let serde_saphyr::Error::AliasError { error, .. }
+        | serde_saphyr::Error::WithSnippet { error, .. } = original
+        {
+            original = error;
+        }
+        // The user-facing wording: no advice about the library's options.
+        let message = UserMessageFormatter.format_message(original);
         let message = strip_location(&message);
-        invalid(
-            file,
-            line,
-            column,
-            message,
-            Some("see robots/README.md for the format".to_owned()),
-        )
+        let help = match original {
+            serde_saphyr::Error::DuplicateMappingKey { .. } => {
+                "a key may appear only once in a mapping: remove or rename the repeated one"
+            }
+            _ => "see robots/README.md for the format",
+        };
+        invalid(file, line, column, message, Some(help.to_owned()))
     })?;
-    Validator { file }.robot(raw)
+    Validator { file, text }.robot(raw)
 }
 
 /// serde-saphyr appends " at line L, column C" to its messages; the diagnostic has its own.
@@ -208,6 +219,8 @@ fn edit_distance(a: &str, b: &str) -> usize {
 
 struct Validator<'a> {
     file: &'a str,
+    /// The source, to locate a position inside a scalar.
+    text: &'a str,
 }
 
 /// The parameters declared so far, for resolving names.
@@ -221,6 +234,62 @@ impl Validator<'_> {
         invalid(self.file, loc.line(), loc.column(), message, help)
     }
 
+    /// The line and column of byte `offset` of a scalar's value `value`, the scalar starting at
+    /// `loc`. The value differs from its source by quotes, escapes, folded line breaks and
+    /// block indicators, so its characters are matched in order against the source; where that
+    /// fails (or the source position is unknown) the scalar's own position is given.
+    fn position_in(&self, loc: &Location, value: &str, offset: usize) -> (u64, u64) {
+        let fallback = (loc.line(), loc.column());
+        let span = loc.span();
+        let Some(start) = span.byte_offset().and_then(|b| usize::try_from(b).ok()) else {
+            return fallback;
+        };
+        let end = span
+            .byte_len()
+            .and_then(|l| usize::try_from(l).ok())
+            .map_or(self.text.len(), |l| start.saturating_add(l))
+            .min(self.text.len());
+        let Some(source) = self.text.get(start..end) else {
+            return fallback;
+        };
+        let mut src = source.char_indices();
+        // Byte position in `source` just after the last matched character.
+        let mut pos = 0;
+        let mut find = |c: char, pos: &mut usize| -> bool {
+            for (i, s) in src.by_ref() {
+                if s == c {
+                    *pos = i;
+                    return true;
+                }
+            }
+            false
+        };
+        for (i, c) in value.char_indices() {
+            if !find(c, &mut pos) {
+                return fallback;
+            }
+            if i >= offset {
+                // `pos` is where the offending character sits.
+                return self.line_column(loc, start, start + pos);
+            }
+            pos += c.len_utf8();
+        }
+        // The offset is the end of the value.
+        self.line_column(loc, start, start + pos)
+    }
+
+    /// The line and column of byte `at` of the source, counting from `loc` at byte `start`.
+    fn line_column(&self, loc: &Location, start: usize, at: usize) -> (u64, u64) {
+        let between = &self.text[start..at];
+        match between.rfind('\n') {
+            None => (loc.line(), loc.column() + between.chars().count() as u64),
+            Some(nl) => (
+                loc.line() + between.matches('\n').count() as u64,
+                1 + between[nl + 1..].chars().count() as u64,
+            ),
+        }
+    }
+
     fn robot(&self, raw: RawRobot) -> Result<Robot, Error> {
         let name = raw.name.value.trim().to_owned();
         if name.is_empty() {
@@ -231,7 +300,7 @@ impl Validator<'_> {
             ));
         }
         let scope = self.parameters(raw.parameters)?;
-        let gravity = self.vector3(&raw.gravity, "gravity", &scope)?;
+        let gravity = self.vector3(&raw.gravity, None, "gravity", &scope)?;
         if raw.links.value.is_empty() {
             return Err(self.at(
                 &raw.links.referenced,
@@ -320,7 +389,7 @@ impl Validator<'_> {
                 return Err(self.at(
                     &value.referenced,
                     format!("parameter `{name}` is {v}: values must be finite numbers"),
-                    None,
+                    Some("give the parameter a finite number".into()),
                 ));
             }
             scope.names.push(name.to_owned());
@@ -341,8 +410,14 @@ impl Validator<'_> {
                     }
                     if name == "q" {
                         return Err((
-                            "`q` (the joint variable) may only stand alone as the DH variable entry".into(),
-                            Some("a constant part of the joint variable belongs in `offset`".into()),
+                            format!("`q` (the joint variable) in {what}: it may only stand alone as a DH joint's variable entry"),
+                            Some("a numeric field is a constant; a constant part of the joint variable belongs in `offset`".into()),
+                        ));
+                    }
+                    if reserved(name) {
+                        return Err((
+                            format!("`{name}` in {what} is a joint coordinate, not a parameter"),
+                            Some("numeric fields are constants: use numbers and parameters".into()),
                         ));
                     }
                     let near = scope
@@ -359,19 +434,16 @@ impl Validator<'_> {
                     Err((format!("unknown parameter `{name}` in {what}"), Some(help)))
                 };
                 quantity::parse(text, &resolve).map_err(|e| {
-                    invalid(
-                        self.file,
-                        loc.line(),
-                        loc.column() + e.offset as u64,
-                        if e.message.starts_with("unknown parameter")
-                            || e.message.starts_with("`q`")
-                        {
-                            e.message
-                        } else {
-                            format!("{} in {what} `{text}`", e.message)
-                        },
-                        e.help,
-                    )
+                    // The text is where it is defined (for an alias, at its anchor).
+                    let (line, column) = self.position_in(&raw.defined, text, e.offset);
+                    let message = if e.from_resolve {
+                        e.message
+                    } else if text.trim().is_empty() {
+                        format!("{} in {what}", e.message)
+                    } else {
+                        format!("{} in {what} `{text}`", e.message)
+                    };
+                    invalid(self.file, line, column, message, e.help)
                 })?
             }
         };
@@ -393,17 +465,30 @@ impl Validator<'_> {
         }
     }
 
+    /// A three-vector: `field` is its key (`com`, `origin.xyz`), `link` the link it belongs to.
     fn vector3(
         &self,
         raw: &Spanned<Vec<Scalar>>,
-        what: &str,
+        link: Option<&str>,
+        field: &str,
         scope: &Scope,
     ) -> Result<[Quantity; 3], Error> {
+        let what = match link {
+            Some(link) => format!("link `{link}` {field}"),
+            None => field.to_owned(),
+        };
         if raw.value.len() != 3 {
+            let n = raw.value.len();
+            let entries = if n == 1 { "entry" } else { "entries" };
+            let key = field.rsplit('.').next().unwrap_or(field);
+            let message = match link {
+                Some(link) => format!("link `{link}`: `{field}` has {n} {entries}; it needs 3"),
+                None => format!("`{field}` has {n} {entries}; it needs 3"),
+            };
             return Err(self.at(
                 &raw.referenced,
-                format!("`{what}` has {} entries; it needs 3", raw.value.len()),
-                Some(format!("write `{what}: [x, y, z]`")),
+                message,
+                Some(format!("write `{key}: [x, y, z]`")),
             ));
         }
         let mut out = [Quantity::zero(), Quantity::zero(), Quantity::zero()];
@@ -485,15 +570,34 @@ impl Validator<'_> {
                 ));
             }
         };
-        let placements = [raw.dh.is_some(), raw.mdh.is_some(), raw.origin.is_some()];
-        let count = placements.iter().filter(|p| **p).count();
-        if count != 1 {
+        let mut placements: Vec<(&str, &Location)> = [
+            ("dh", raw.dh.as_ref().map(|p| &p.referenced)),
+            ("mdh", raw.mdh.as_ref().map(|p| &p.referenced)),
+            ("origin", raw.origin.as_ref().map(|p| &p.referenced)),
+        ]
+        .into_iter()
+        .filter_map(|(key, loc)| loc.map(|l| (key, l)))
+        .collect();
+        placements.sort_by_key(|(_, l)| (l.line(), l.column()));
+        if placements.is_empty() {
             return Err(self.at(
                 &raw.name.referenced,
                 format!(
-                    "link `{name}` has {count} joint placements; it needs exactly one of `dh`, `mdh` or `origin`"
+                    "link `{name}` has no joint placement; it needs exactly one of `dh`, `mdh` or `origin`"
                 ),
                 Some("`dh` is standard DH, `mdh` modified DH, `origin` (with `axis`) a general placement".into()),
+            ));
+        }
+        if placements.len() > 1 {
+            let keys: Vec<String> = placements.iter().map(|(k, _)| format!("`{k}`")).collect();
+            return Err(self.at(
+                placements[1].1,
+                format!(
+                    "link `{name}` has {} joint placements ({}); it needs exactly one",
+                    placements.len(),
+                    keys.join(" and ")
+                ),
+                Some("keep one of them: `dh` is standard DH, `mdh` modified DH, `origin` (with `axis`) a general placement".into()),
             ));
         }
         if raw.origin.is_none() {
@@ -513,11 +617,11 @@ impl Validator<'_> {
             let origin = raw.origin.as_ref().expect("one placement is present");
             let zero3 = || [Quantity::zero(), Quantity::zero(), Quantity::zero()];
             let xyz = match &origin.value.xyz {
-                Some(v) => self.vector3(v, &format!("link `{name}` origin.xyz"), scope)?,
+                Some(v) => self.vector3(v, Some(&name), "origin.xyz", scope)?,
                 None => zero3(),
             };
             let rpy = match &origin.value.rpy {
-                Some(v) => self.vector3(v, &format!("link `{name}` origin.rpy"), scope)?,
+                Some(v) => self.vector3(v, Some(&name), "origin.rpy", scope)?,
                 None => zero3(),
             };
             let Some(raw_axis) = &raw.axis else {
@@ -530,7 +634,7 @@ impl Validator<'_> {
                     ),
                 ));
             };
-            let axis = self.vector3(raw_axis, &format!("link `{name}` axis"), scope)?;
+            let axis = self.vector3(raw_axis, Some(&name), "axis", scope)?;
             let len = axis
                 .iter()
                 .map(|a| a.eval(&scope.values).powi(2))
@@ -557,7 +661,7 @@ impl Validator<'_> {
                 Some("a mass is zero or positive, in kilograms".into()),
             ));
         }
-        let com = self.vector3(&raw.com, &format!("link `{name}` com"), scope)?;
+        let com = self.vector3(&raw.com, Some(&name), "com", scope)?;
         let inertia = match &raw.inertia {
             None => Inertia::zero(),
             Some(i) => {

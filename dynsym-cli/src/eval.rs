@@ -1,0 +1,105 @@
+//! `dynsym eval FILE --q … [--qd …] [--qdd …] [--rnea]`: one state in, one JSON object out.
+//!
+//! The keys are `dof`, `D` (rows), `C` (rows; not with `--rnea`), `Cqd`, `g` and `tau`
+//! (`D qdd + C qd + g`), with the file's gravity. Scripts depend on this shape: keep it stable.
+
+use crate::Input;
+use anyhow::{Context, bail};
+use dynsym_core::expr::Pool;
+use dynsym_core::kinematics::Mode;
+use dynsym_core::lagrange::{self, Options};
+use dynsym_core::rnea::Rnea;
+use serde::Serialize;
+
+/// Arguments of `dynsym eval`.
+#[derive(Debug, clap::Args)]
+pub(crate) struct Args {
+    #[command(flatten)]
+    input: Input,
+    /// Joint positions, comma-separated (one per joint).
+    #[arg(long, allow_hyphen_values = true)]
+    q: String,
+    /// Joint velocities (default zero).
+    #[arg(long, allow_hyphen_values = true)]
+    qd: Option<String>,
+    /// Joint accelerations (default zero).
+    #[arg(long, allow_hyphen_values = true)]
+    qdd: Option<String>,
+    /// Compute with the numeric Newton–Euler instead (D by columns; C omitted).
+    #[arg(long)]
+    rnea: bool,
+}
+
+#[derive(Debug, Serialize)]
+struct Output {
+    dof: usize,
+    #[serde(rename = "D")]
+    d: Vec<Vec<f64>>,
+    #[serde(rename = "C", skip_serializing_if = "Option::is_none")]
+    c: Option<Vec<Vec<f64>>>,
+    #[serde(rename = "Cqd")]
+    cqd: Vec<f64>,
+    g: Vec<f64>,
+    tau: Vec<f64>,
+}
+
+fn vector(text: Option<&str>, n: usize, flag: &str) -> anyhow::Result<Vec<f64>> {
+    let Some(text) = text else {
+        return Ok(vec![0.0; n]);
+    };
+    let values: Vec<f64> = text
+        .split(',')
+        .map(|s| {
+            let s = s.trim();
+            s.parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite())
+                .with_context(|| format!("--{flag}: `{s}` is not a finite number"))
+        })
+        .collect::<anyhow::Result<_>>()?;
+    if values.len() != n {
+        bail!(
+            "--{flag} has {} values; the robot has {n} joints",
+            values.len()
+        );
+    }
+    Ok(values)
+}
+
+pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
+    let robot = dynsym_core::robot::load(&args.input.file)?;
+    let n = robot.dof();
+    let q = vector(Some(&args.q), n, "q")?;
+    let qd = vector(args.qd.as_deref(), n, "qd")?;
+    let qdd = vector(args.qdd.as_deref(), n, "qdd")?;
+    let output = if args.rnea {
+        let rnea = Rnea::new(&robot, &robot.parameter_values());
+        Output {
+            dof: n,
+            d: rnea.mass_matrix(&q),
+            c: None,
+            cqd: rnea.coriolis_torque(&q, &qd),
+            g: rnea.gravity_torque(&q),
+            tau: rnea.torques(&q, &qd, &qdd),
+        }
+    } else {
+        let mode = if args.input.numeric {
+            Mode::Numeric
+        } else {
+            Mode::Symbolic
+        };
+        let mut pool = Pool::new();
+        let dy = lagrange::derive(&mut pool, &robot, Options { mode });
+        let e = dy.evaluator(&pool, &robot).eval(&q, &qd, &qdd);
+        Output {
+            dof: n,
+            d: e.mass_matrix,
+            c: Some(e.coriolis),
+            cqd: e.coriolis_torque,
+            g: e.gravity,
+            tau: e.tau,
+        }
+    };
+    println!("{}", serde_json::to_string(&output)?);
+    Ok(())
+}
