@@ -466,8 +466,13 @@ impl Dynamics {
 }
 
 impl Evaluator {
-    /// Every derived quantity at `(q, qd, qdd)`; each slice has one entry per joint.
-    pub fn eval(&self, q: &[f64], qd: &[f64], qdd: &[f64]) -> Evaluated {
+    /// The value of every symbol of the pool at `(q, qd, qdd)`, parameters at the
+    /// description's values, indexed by [`Symbol::index`] (for evaluating other expressions
+    /// of the same pool with a [`crate::expr::Tape`]).
+    ///
+    /// # Panics
+    /// If a slice does not have one entry per joint.
+    pub fn symbol_values(&self, q: &[f64], qd: &[f64], qdd: &[f64]) -> Vec<f64> {
         let n = self.dof;
         assert!(
             q.len() == n && qd.len() == n && qdd.len() == n,
@@ -479,6 +484,16 @@ impl Evaluator {
             values[self.qd[i]] = qd[i];
             values[self.qdd[i]] = qdd[i];
         }
+        values
+    }
+
+    /// Every derived quantity at `(q, qd, qdd)`.
+    ///
+    /// # Panics
+    /// If a slice does not have one entry per joint.
+    pub fn eval(&self, q: &[f64], qd: &[f64], qdd: &[f64]) -> Evaluated {
+        let n = self.dof;
+        let values = self.symbol_values(q, qd, qdd);
         let v = self.tape.eval(&values);
         let mut it = v.into_iter();
         let mut take = |k: usize| -> Vec<f64> { it.by_ref().take(k).collect() };

@@ -106,3 +106,109 @@ pub fn rel_err_mat(a: &[Vec<f64>], b: &[Vec<f64>]) -> f64 {
     let fb: Vec<f64> = b.iter().flatten().copied().collect();
     rel_err(&fa, &fb)
 }
+
+/// Parses a plain-text formula (`m2*(ac2^2 + a1*ac2*cos(q2)) + Izz2`) into a pool, so tests can
+/// state closed forms as they are written in `MATH.md`. Names become symbols; `+ - * / ^`,
+/// parentheses, `sin` and `cos` as usual.
+pub fn formula(pool: &mut Pool, text: &str) -> dynsym_core::expr::ExprId {
+    let tokens = tokenize(text);
+    let mut pos = 0;
+    let e = sum(pool, &tokens, &mut pos);
+    assert_eq!(pos, tokens.len(), "trailing input in formula `{text}`");
+    e
+}
+
+fn tokenize(text: &str) -> Vec<String> {
+    let mut out = Vec::new();
+    let chars: Vec<char> = text.chars().collect();
+    let mut i = 0;
+    while i < chars.len() {
+        let c = chars[i];
+        if c.is_whitespace() {
+            i += 1;
+        } else if c.is_ascii_alphanumeric() || c == '_' || c == '.' {
+            let start = i;
+            while i < chars.len()
+                && (chars[i].is_ascii_alphanumeric() || chars[i] == '_' || chars[i] == '.')
+            {
+                i += 1;
+            }
+            out.push(chars[start..i].iter().collect());
+        } else {
+            out.push(c.to_string());
+            i += 1;
+        }
+    }
+    out
+}
+
+fn sum(pool: &mut Pool, t: &[String], pos: &mut usize) -> dynsym_core::expr::ExprId {
+    let mut left = product(pool, t, pos);
+    while *pos < t.len() && (t[*pos] == "+" || t[*pos] == "-") {
+        let minus = t[*pos] == "-";
+        *pos += 1;
+        let right = product(pool, t, pos);
+        left = if minus {
+            pool.sub(left, right)
+        } else {
+            pool.add(left, right)
+        };
+    }
+    left
+}
+
+fn product(pool: &mut Pool, t: &[String], pos: &mut usize) -> dynsym_core::expr::ExprId {
+    let mut left = unary(pool, t, pos);
+    while *pos < t.len() && (t[*pos] == "*" || t[*pos] == "/") {
+        let div = t[*pos] == "/";
+        *pos += 1;
+        let mut right = unary(pool, t, pos);
+        if div {
+            right = pool.pow(right, -1);
+        }
+        left = pool.mul(left, right);
+    }
+    left
+}
+
+fn unary(pool: &mut Pool, t: &[String], pos: &mut usize) -> dynsym_core::expr::ExprId {
+    if t[*pos] == "-" {
+        *pos += 1;
+        let x = unary(pool, t, pos);
+        return pool.neg(x);
+    }
+    let base = atom(pool, t, pos);
+    if *pos < t.len() && t[*pos] == "^" {
+        *pos += 1;
+        let n: i32 = t[*pos].parse().expect("integer exponent");
+        *pos += 1;
+        return pool.pow(base, n);
+    }
+    base
+}
+
+fn atom(pool: &mut Pool, t: &[String], pos: &mut usize) -> dynsym_core::expr::ExprId {
+    let tok = t[*pos].clone();
+    *pos += 1;
+    if tok == "(" {
+        let e = sum(pool, t, pos);
+        assert_eq!(t[*pos], ")");
+        *pos += 1;
+        return e;
+    }
+    if let Ok(v) = tok.parse::<f64>() {
+        return pool.num(dynsym_core::expr::Number::from_decimal(v));
+    }
+    if (tok == "sin" || tok == "cos") && t.get(*pos).is_some_and(|s| s == "(") {
+        *pos += 1;
+        let arg = sum(pool, t, pos);
+        assert_eq!(t[*pos], ")");
+        *pos += 1;
+        return if tok == "sin" {
+            pool.sin(arg)
+        } else {
+            pool.cos(arg)
+        };
+    }
+    pool.var(&tok)
+}

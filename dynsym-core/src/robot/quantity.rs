@@ -212,7 +212,7 @@ impl Parser<'_> {
                 } else {
                     Err(self.error(
                         &format!("the exponent `{digits}` after `^` is too large"),
-                        None,
+                        Some("write a small integer exponent, for example a1^2"),
                     ))
                 }
             }

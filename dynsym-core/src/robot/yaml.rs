@@ -37,13 +37,70 @@ pub fn parse(text: &str, file: &str) -> Result<Robot, Error> {
         let message = strip_location(&message);
         let help = match original {
             serde_saphyr::Error::DuplicateMappingKey { .. } => {
-                "a key may appear only once in a mapping: remove or rename the repeated one"
+                "a key may appear only once in a mapping: remove or rename the repeated one".into()
             }
-            _ => "see robots/README.md for the format",
+            _ => match open_bracket_before(text, line, column) {
+                // The parser notices an unclosed `[` or `{` only at a later line.
+                Some((c, l, k)) => format!(
+                    "the `{c}` at line {l}, column {k} is still open here: close it with `{}`",
+                    if c == '[' { ']' } else { '}' }
+                ),
+                None => "see robots/README.md for the format".into(),
+            },
         };
-        invalid(file, line, column, message, Some(help.to_owned()))
+        invalid(file, line, column, message, Some(help))
     })?;
     Validator { file, text }.robot(raw)
+}
+
+/// The innermost flow bracket (`[` or `{`, with its line and column) still open at `line`,
+/// `column` of `text` and opened on an earlier line: the likely cause of a syntax error there.
+/// A light scan: quoted scalars and comments are skipped; block scalars are not recognised,
+/// so this only feeds a hint.
+fn open_bracket_before(text: &str, line: u64, column: u64) -> Option<(char, u64, u64)> {
+    if line == 0 {
+        return None;
+    }
+    let mut open: Vec<(char, u64, u64)> = Vec::new();
+    let (mut l, mut k) = (1u64, 0u64);
+    let mut quote: Option<char> = None;
+    let mut escaped = false;
+    let mut comment = false;
+    let mut prev = '\n';
+    for c in text.chars() {
+        if c == '\n' {
+            (l, k) = (l + 1, 0);
+            comment = false;
+            prev = c;
+            continue;
+        }
+        k += 1;
+        if (l, k) >= (line, column) {
+            break;
+        }
+        if comment {
+            continue;
+        }
+        match quote {
+            Some('"') if escaped => escaped = false,
+            Some('"') if c == '\\' => escaped = true,
+            Some(q) if c == q => quote = None,
+            Some(_) => {}
+            None => match c {
+                '#' if prev.is_whitespace() => comment = true,
+                '"' | '\'' if prev.is_whitespace() || matches!(prev, '[' | '{' | ',' | ':') => {
+                    quote = Some(c)
+                }
+                '[' | '{' => open.push((c, l, k)),
+                ']' | '}' => {
+                    open.pop();
+                }
+                _ => {}
+            },
+        }
+        prev = c;
+    }
+    open.pop().filter(|&(_, l, _)| l < line)
 }
 
 /// serde-saphyr appends " at line L, column C" to its messages; the diagnostic has its own.
@@ -52,6 +109,17 @@ fn strip_location(message: &str) -> String {
     match first.rfind(" at line ") {
         Some(i) => first[..i].to_owned(),
         None => first.to_owned(),
+    }
+}
+
+/// A field's text for a message: at most 60 characters.
+fn abbreviate(text: &str) -> String {
+    const MAX: usize = 60;
+    if text.chars().count() <= MAX {
+        text.to_owned()
+    } else {
+        let head: String = text.chars().take(MAX - 1).collect();
+        format!("{head}…")
     }
 }
 
@@ -252,27 +320,18 @@ impl Validator<'_> {
         let Some(source) = self.text.get(start..end) else {
             return fallback;
         };
-        let mut src = source.char_indices();
         // Byte position in `source` just after the last matched character.
         let mut pos = 0;
-        let mut find = |c: char, pos: &mut usize| -> bool {
-            for (i, s) in src.by_ref() {
-                if s == c {
-                    *pos = i;
-                    return true;
-                }
-            }
-            false
-        };
         for (i, c) in value.char_indices() {
-            if !find(c, &mut pos) {
-                return fallback;
-            }
+            // A character written as an escape is not in the source: it is skipped.
+            let found = source[pos..].find(c).map(|j| pos + j);
             if i >= offset {
-                // `pos` is where the offending character sits.
-                return self.line_column(loc, start, start + pos);
+                // Where the offending character sits.
+                return self.line_column(loc, start, start + found.unwrap_or(pos));
             }
-            pos += c.len_utf8();
+            if let Some(j) = found {
+                pos = j + c.len_utf8();
+            }
         }
         // The offset is the end of the value.
         self.line_column(loc, start, start + pos)
@@ -441,7 +500,7 @@ impl Validator<'_> {
                     } else if text.trim().is_empty() {
                         format!("{} in {what}", e.message)
                     } else {
-                        format!("{} in {what} `{text}`", e.message)
+                        format!("{} in {what} `{}`", e.message, abbreviate(text))
                     };
                     invalid(self.file, line, column, message, e.help)
                 })?
