@@ -376,8 +376,8 @@ fn christoffel(pool: &mut Pool, low: &Lowered, d: &[Vec<ExprId>]) -> Vec<Vec<Vec
     let mut dd = vec![vec![vec![pool.zero(); n]; n]; n];
     for a in 0..n {
         for b in a..n {
-            for c in 0..n {
-                let x = pool.diff(d[a][b], low.q[c]);
+            for (c, &qc) in low.q.iter().enumerate() {
+                let x = pool.diff(d[a][b], qc);
                 let x = pool.expand(x);
                 dd[a][b][c] = x;
                 dd[b][a][c] = x;

@@ -68,7 +68,7 @@ fn write_expr(pool: &Pool, id: ExprId, f: &mut fmt::Formatter<'_>) -> fmt::Resul
 }
 
 fn abs(n: Number) -> Number {
-    if n.is_negative() { n.neg() } else { n }
+    if n.is_negative() { -n } else { n }
 }
 
 fn write_sign(c: Number, first: bool, f: &mut fmt::Formatter<'_>) -> fmt::Result {

@@ -117,7 +117,7 @@ impl LinComb {
 
     fn add_constant(&mut self, c: Number) {
         self.constant = Some(match self.constant {
-            Some(k) => k.add(c),
+            Some(k) => k + c,
             None => c,
         });
     }
@@ -125,7 +125,7 @@ impl LinComb {
     fn add_term(&mut self, term: ExprId, c: Number) {
         self.terms
             .entry(term)
-            .and_modify(|k| *k = k.add(c))
+            .and_modify(|k| *k = *k + c)
             .or_insert(c);
     }
 }
@@ -280,13 +280,13 @@ impl Pool {
             return;
         }
         match self.node(id) {
-            Node::Num(n) => acc.add_constant(n.mul(c)),
+            Node::Num(n) => acc.add_constant(*n * c),
             Node::Add(k, ts) => {
                 if !k.is_zero() {
-                    acc.add_constant(k.mul(c));
+                    acc.add_constant(*k * c);
                 }
                 for &(t, tc) in ts.iter() {
-                    acc.add_term(t, tc.mul(c));
+                    acc.add_term(t, tc * c);
                 }
             }
             _ => acc.add_term(id, c),
@@ -366,7 +366,7 @@ impl Pool {
             Node::Add(k, ts) if k.is_zero() && ts.len() == 1 => {
                 let (t, c) = ts[0];
                 let (c2, fs) = self.factors_of(t);
-                (c.mul(c2), fs)
+                (c * c2, fs)
             }
             Node::Mul(fs) => (Number::ONE, fs.to_vec()),
             _ => (Number::ONE, vec![(id, 1)]),
@@ -429,7 +429,7 @@ impl Pool {
         let mut factors: Vec<(ExprId, i32)> = Vec::new();
         for &x in items {
             let (c, fs) = self.factors_of(x);
-            coef = coef.mul(c);
+            coef = coef * c;
             if coef.is_zero() {
                 return self.zero;
             }
@@ -463,14 +463,14 @@ impl Pool {
         if x == pi {
             return (self.zero, Number::ONE);
         }
-        if let Node::Add(k, ts) = self.node(x) {
-            if let Some(pos) = ts.iter().position(|t| t.0 == pi) {
-                let coef = ts[pos].1;
-                let (k, mut rest) = (*k, ts.to_vec());
-                rest.remove(pos);
-                let rest = self.make_sum(k, rest);
-                return (rest, coef);
-            }
+        if let Node::Add(k, ts) = self.node(x)
+            && let Some(pos) = ts.iter().position(|t| t.0 == pi)
+        {
+            let coef = ts[pos].1;
+            let (k, mut rest) = (*k, ts.to_vec());
+            rest.remove(pos);
+            let rest = self.make_sum(k, rest);
+            return (rest, coef);
         }
         (x, Number::ZERO)
     }
@@ -487,7 +487,7 @@ impl Pool {
 
     /// Reduces `k·π` to a quarter turn count in `0..4` if `k` is a multiple of ½.
     fn quarter_turns(k: Number) -> Option<i128> {
-        let twice = k.mul(Number::int(2)).as_integer()?;
+        let twice = (k * Number::int(2)).as_integer()?;
         Some(twice.rem_euclid(4))
     }
 
@@ -604,7 +604,7 @@ impl Pool {
         for &(ma, ca) in &ta {
             for &(mb, cb) in &tb {
                 let m = self.monomial_mul(ma, mb);
-                let c = ca.mul(cb);
+                let c = ca * cb;
                 if m == self.one {
                     acc.add_constant(c);
                 } else {

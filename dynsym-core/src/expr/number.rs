@@ -204,8 +204,45 @@ impl Number {
         }
     }
 
-    /// `-self`.
-    pub fn neg(self) -> Number {
+    /// `1 / self`; `self` must not be zero.
+    pub fn recip(self) -> Number {
+        match self {
+            Number::Rat(n, d) => Self::make(d, n).unwrap_or(Number::float(d as f64 / n as f64)),
+            Number::Float(x) => Number::float(1.0 / x),
+        }
+    }
+
+    /// `self ^ n`.
+    pub fn powi(self, n: i32) -> Number {
+        let base = if n < 0 { self.recip() } else { self };
+        let mut result = Number::ONE;
+        for _ in 0..n.unsigned_abs() {
+            result = result * base;
+        }
+        result
+    }
+
+    /// Equality for simplification: exact for rationals, within [`FLOAT_MATCH_TOLERANCE`]
+    /// (relative) when either side is a float.
+    pub fn matches(self, other: Number) -> bool {
+        match (self, other) {
+            (Number::Rat(..), Number::Rat(..)) => self == other,
+            _ => {
+                let (x, y) = (self.to_f64(), other.to_f64());
+                (x - y).abs() <= FLOAT_MATCH_TOLERANCE * x.abs().max(y.abs())
+            }
+        }
+    }
+
+    /// A total order used only to make output deterministic.
+    pub fn total_cmp(&self, other: &Number) -> Ordering {
+        self.to_f64().total_cmp(&other.to_f64())
+    }
+}
+
+impl std::ops::Neg for Number {
+    type Output = Number;
+    fn neg(self) -> Number {
         match self {
             Number::Rat(n, d) => match n.checked_neg() {
                 Some(m) => Number::Rat(m, d),
@@ -214,9 +251,11 @@ impl Number {
             Number::Float(x) => Number::float(-x),
         }
     }
+}
 
-    /// `self + other`.
-    pub fn add(self, other: Number) -> Number {
+impl std::ops::Add for Number {
+    type Output = Number;
+    fn add(self, other: Number) -> Number {
         if let (Number::Rat(a, b), Number::Rat(c, d)) = (self, other) {
             if b == 1 && d == 1 {
                 if let Some(s) = a.checked_add(c) {
@@ -238,14 +277,18 @@ impl Number {
         }
         Number::float(self.to_f64() + other.to_f64())
     }
+}
 
-    /// `self - other`.
-    pub fn sub(self, other: Number) -> Number {
-        self.add(other.neg())
+impl std::ops::Sub for Number {
+    type Output = Number;
+    fn sub(self, other: Number) -> Number {
+        self + -other
     }
+}
 
-    /// `self · other`.
-    pub fn mul(self, other: Number) -> Number {
+impl std::ops::Mul for Number {
+    type Output = Number;
+    fn mul(self, other: Number) -> Number {
         if let (Number::Rat(a, b), Number::Rat(c, d)) = (self, other) {
             if b == 1 && d == 1 {
                 if let Some(p) = a.checked_mul(c) {
@@ -271,45 +314,13 @@ impl Number {
         }
         Number::float(self.to_f64() * other.to_f64())
     }
+}
 
-    /// `1 / self`; `self` must not be zero.
-    pub fn recip(self) -> Number {
-        match self {
-            Number::Rat(n, d) => Self::make(d, n).unwrap_or(Number::float(d as f64 / n as f64)),
-            Number::Float(x) => Number::float(1.0 / x),
-        }
-    }
-
+impl std::ops::Div for Number {
+    type Output = Number;
     /// `self / other`; `other` must not be zero.
-    pub fn div(self, other: Number) -> Number {
-        self.mul(other.recip())
-    }
-
-    /// `self ^ n`.
-    pub fn powi(self, n: i32) -> Number {
-        let base = if n < 0 { self.recip() } else { self };
-        let mut result = Number::ONE;
-        for _ in 0..n.unsigned_abs() {
-            result = result.mul(base);
-        }
-        result
-    }
-
-    /// Equality for simplification: exact for rationals, within [`FLOAT_MATCH_TOLERANCE`]
-    /// (relative) when either side is a float.
-    pub fn matches(self, other: Number) -> bool {
-        match (self, other) {
-            (Number::Rat(..), Number::Rat(..)) => self == other,
-            _ => {
-                let (x, y) = (self.to_f64(), other.to_f64());
-                (x - y).abs() <= FLOAT_MATCH_TOLERANCE * x.abs().max(y.abs())
-            }
-        }
-    }
-
-    /// A total order used only to make output deterministic.
-    pub fn total_cmp(&self, other: &Number) -> Ordering {
-        self.to_f64().total_cmp(&other.to_f64())
+    fn div(self, other: Number) -> Number {
+        std::ops::Mul::mul(self, other.recip())
     }
 }
 
@@ -353,11 +364,11 @@ mod tests {
     #[test]
     fn arithmetic_is_exact_and_falls_back() {
         let half = Number::rational(1, 2);
-        assert_eq!(half.add(half), Number::ONE);
-        assert_eq!(half.mul(Number::int(4)), Number::int(2));
+        assert_eq!(half + half, Number::ONE);
+        assert_eq!(half * Number::int(4), Number::int(2));
         assert_eq!(Number::rational(2, -4), Number::Rat(-1, 2));
         let big = Number::Rat(i128::MAX / 3, 1);
-        assert!(matches!(big.mul(big), Number::Float(_)));
+        assert!(matches!(big * big, Number::Float(_)));
         assert_eq!(Number::rational(3, 7).powi(-2), Number::Rat(49, 9));
     }
 }

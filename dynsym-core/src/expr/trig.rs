@@ -86,30 +86,29 @@ impl Pool {
             let swapped_mono = self.make_monomial(swapped);
             let take = |map: &mut FxHashMap<ExprId, Number>, k: ExprId, c: Number| {
                 let entry = map.entry(k).or_insert(Number::ZERO);
-                *entry = entry.add(c);
+                *entry = *entry + c;
                 if entry.is_zero() {
                     map.remove(&k);
                 }
             };
             // a·M·s² + a·M·c² → a·M (only from the sine side, so each pair is seen once).
-            if is_sin {
-                if let Some(&b) = map.get(&swapped_mono) {
-                    if a.matches(b) {
-                        map.remove(&m);
-                        map.remove(&swapped_mono);
-                        take(map, rest_mono, a);
-                        return true;
-                    }
-                }
+            if is_sin
+                && let Some(&b) = map.get(&swapped_mono)
+                && a.matches(b)
+            {
+                map.remove(&m);
+                map.remove(&swapped_mono);
+                take(map, rest_mono, a);
+                return true;
             }
             // a·M·x² − a·M → −a·M·y².
-            if let Some(&b) = map.get(&rest_mono) {
-                if a.matches(b.neg()) {
-                    map.remove(&m);
-                    map.remove(&rest_mono);
-                    take(map, swapped_mono, a.neg());
-                    return true;
-                }
+            if let Some(&b) = map.get(&rest_mono)
+                && a.matches(-b)
+            {
+                map.remove(&m);
+                map.remove(&rest_mono);
+                take(map, swapped_mono, -a);
+                return true;
             }
         }
         false
