@@ -16,8 +16,18 @@
 
 use super::model::Quantity;
 
+/// The largest exponent magnitude a field may use: powers are expanded symbolically.
+pub(crate) const MAX_EXPONENT: u32 = 16;
+
 /// The deepest nesting, and the deepest expression tree, a numeric field may have.
 pub(crate) const MAX_DEPTH: usize = 200;
+
+/// How to write a numeric field.
+const SYNTAX_HELP: &str =
+    "numeric fields allow + - * / ^, parentheses, numbers, parameter names, pi, sin() and cos()";
+
+/// Maps a name to a parameter index, or explains (message, help) why it cannot.
+pub(crate) type Resolve<'a> = dyn Fn(&str) -> Result<usize, (String, Option<String>)> + 'a;
 
 /// A parsed subexpression and the depth of its tree.
 type Node = (Quantity, usize);
@@ -33,10 +43,7 @@ pub(crate) struct ParseError {
 }
 
 /// Parses `text`; `resolve` maps a name to a parameter index or explains why it cannot.
-pub(crate) fn parse(
-    text: &str,
-    resolve: &dyn Fn(&str) -> Result<usize, (String, Option<String>)>,
-) -> Result<Quantity, ParseError> {
+pub(crate) fn parse(text: &str, resolve: &Resolve<'_>) -> Result<Quantity, ParseError> {
     let mut p = Parser {
         text,
         pos: 0,
@@ -54,8 +61,11 @@ pub(crate) fn parse(
     p.skip_ws();
     if p.pos < text.len() {
         return Err(p.error(
-            &format!("unexpected `{}`", &text[p.pos..].chars().next().unwrap_or(' ')),
-            Some("numeric fields allow + - * / ^, parentheses, numbers, parameter names, pi, sin() and cos()"),
+            &format!(
+                "unexpected `{}`",
+                &text[p.pos..].chars().next().unwrap_or(' ')
+            ),
+            Some(SYNTAX_HELP),
         ));
     }
     Ok(q)
@@ -66,7 +76,7 @@ struct Parser<'a> {
     pos: usize,
     /// Current recursion depth of `unary`.
     nesting: usize,
-    resolve: &'a dyn Fn(&str) -> Result<usize, (String, Option<String>)>,
+    resolve: &'a Resolve<'a>,
 }
 
 impl Parser<'_> {
@@ -127,8 +137,8 @@ impl Parser<'_> {
     }
 
     fn skip_ws(&mut self) {
-        while self.peek().is_some_and(char::is_whitespace) {
-            self.pos += 1;
+        while let Some(c) = self.peek().filter(|c| c.is_whitespace()) {
+            self.pos += c.len_utf8();
         }
     }
 
@@ -200,9 +210,13 @@ impl Parser<'_> {
             self.pos += 1;
         }
         let digits = &self.text[start..self.pos];
-        match digits.parse::<i32>() {
-            Ok(n) => self.unary_node(|b| Quantity::Pow(Box::new(b), n), depth, base),
-            Err(_) => {
+        match digits
+            .parse::<i32>()
+            .ok()
+            .filter(|n| n.unsigned_abs() <= MAX_EXPONENT)
+        {
+            Some(n) => self.unary_node(|b| Quantity::Pow(Box::new(b), n), depth, base),
+            None => {
                 self.pos = start;
                 if digits.trim_start_matches('-').is_empty() {
                     Err(self.error(
@@ -212,7 +226,7 @@ impl Parser<'_> {
                 } else {
                     Err(self.error(
                         &format!("the exponent `{digits}` after `^` is too large"),
-                        Some("write a small integer exponent, for example a1^2"),
+                        Some("exponents are integers from -16 to 16, for example a1^2"),
                     ))
                 }
             }
@@ -255,7 +269,10 @@ impl Parser<'_> {
                     Ok(x) => Ok((Quantity::Number(x), 1)),
                     Err(_) => {
                         self.pos = start;
-                        Err(self.error("malformed number", None))
+                        Err(self.error(
+                            "malformed number",
+                            Some("write a number such as 0.5 or 1.5e-3"),
+                        ))
                     }
                 }
             }
@@ -301,7 +318,7 @@ impl Parser<'_> {
                     },
                 }
             }
-            Some(c) => Err(self.error(&format!("unexpected `{c}`"), None)),
+            Some(c) => Err(self.error(&format!("unexpected `{c}`"), Some(SYNTAX_HELP))),
             None => Err(self.error(
                 "the expression ends too early",
                 Some("complete it: an operator or `(` needs an operand after it"),
@@ -355,11 +372,17 @@ mod tests {
         assert!(e.message.contains(')'));
         let e = parse("1 $ 2", &resolve).unwrap_err();
         assert!(e.message.contains('$'));
+        // Multi-byte white space (a no-break space) is skipped whole.
+        let e = parse("1\u{a0}+\u{2003}x", &resolve).unwrap_err();
+        assert_eq!((e.offset, e.message.as_str()), (7, "unknown parameter `x`"));
         let e = parse("2^99999999999", &resolve).unwrap_err();
         assert_eq!(
             (e.offset, e.message.as_str()),
             (2, "the exponent `99999999999` after `^` is too large")
         );
+        let e = parse("2^17", &resolve).unwrap_err();
+        assert_eq!(e.message, "the exponent `17` after `^` is too large");
+        assert!(parse("2^-16", &resolve).is_ok());
     }
 
     #[test]

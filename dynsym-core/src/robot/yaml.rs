@@ -588,14 +588,14 @@ impl Validator<'_> {
                 )),
             ));
         }
-        if let Some(v) = variable {
-            if !Self::is_variable(variable) {
-                return Err(self.at(
-                    &v.referenced,
-                    format!("link `{link}`: `{var_name}` of a {kind_name} joint is its variable q, not a constant"),
-                    Some(format!("leave `{var_name}` out or write `{var_name}: q`; put a constant part in `offset`")),
-                ));
-            }
+        if let Some(v) = variable
+            && !Self::is_variable(variable)
+        {
+            return Err(self.at(
+                &v.referenced,
+                format!("link `{link}`: `{var_name}` of a {kind_name} joint is its variable q, not a constant"),
+                Some(format!("leave `{var_name}` out or write `{var_name}: q`; put a constant part in `offset`")),
+            ));
         }
         let a = self.optional(&r.a, &format!("link `{link}` dh.a"), scope)?;
         let alpha = self.optional(&r.alpha, &format!("link `{link}` dh.alpha"), scope)?;
@@ -659,14 +659,14 @@ impl Validator<'_> {
                 Some("keep one of them: `dh` is standard DH, `mdh` modified DH, `origin` (with `axis`) a general placement".into()),
             ));
         }
-        if raw.origin.is_none() {
-            if let Some(axis) = &raw.axis {
-                return Err(self.at(
-                    &axis.referenced,
-                    format!("link `{name}`: `axis` belongs with `origin`; a DH joint's axis is z"),
-                    Some("remove `axis`, or place the joint with `origin` instead".into()),
-                ));
-            }
+        if raw.origin.is_none()
+            && let Some(axis) = &raw.axis
+        {
+            return Err(self.at(
+                &axis.referenced,
+                format!("link `{name}`: `axis` belongs with `origin`; a DH joint's axis is z"),
+                Some("remove `axis`, or place the joint with `origin` instead".into()),
+            ));
         }
         let frame = if let Some(dh) = &raw.dh {
             JointFrame::Dh(self.dh(dh, kind, &name, scope)?)
