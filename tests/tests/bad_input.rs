@@ -367,7 +367,15 @@ fn expression_with_a_huge_exponent() {
         &d,
         (11, 15),
         &["exponent `99999999999` after `^` is too large"],
-        Some(&["small integer"]),
+        Some(&["from -16 to 16"]),
+    );
+    // Powers are expanded symbolically, so even a representable exponent has a limit.
+    let d = expect_error(&base_with("mass: m1", "mass: \"m1^17\""));
+    check(
+        &d,
+        (11, 15),
+        &["exponent `17` after `^` is too large"],
+        Some(&["from -16 to 16"]),
     );
 }
 
