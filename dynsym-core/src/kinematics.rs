@@ -299,19 +299,49 @@ fn axis_of(pool: &Pool, v: V3) -> Axis {
     }
 }
 
-// ----- expanded linear algebra -----
+// ----- linear algebra over expressions -----
+
+/// How products are formed: expanded into sums of monomials (canonical, for the closed forms)
+/// or kept as products of sums (compact, for emitted code, where every shared subexpression is
+/// computed once).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum Algebra {
+    /// Products distribute; sums are simplified with the trigonometric pair rules.
+    #[default]
+    Expanded,
+    /// Products of sums stay products; nothing is expanded.
+    Compact,
+}
+
+impl Algebra {
+    /// `a · b` in this algebra.
+    pub fn mul(self, pool: &mut Pool, a: ExprId, b: ExprId) -> ExprId {
+        match self {
+            Algebra::Expanded => pool.mul_expanded(a, b),
+            Algebra::Compact => pool.mul(a, b),
+        }
+    }
+
+    /// The tidy form of a sum: trigonometric pairs simplified (expanded algebra) or as is.
+    pub fn tidy(self, pool: &mut Pool, x: ExprId) -> ExprId {
+        match self {
+            Algebra::Expanded => pool.simplify_trig(x),
+            Algebra::Compact => x,
+        }
+    }
+}
 
 /// `a · b`.
-pub fn dot(pool: &mut Pool, a: &V3, b: &V3) -> ExprId {
-    let terms: Vec<ExprId> = (0..3).map(|i| pool.mul_expanded(a[i], b[i])).collect();
+pub fn dot(pool: &mut Pool, alg: Algebra, a: &V3, b: &V3) -> ExprId {
+    let terms: Vec<ExprId> = (0..3).map(|i| alg.mul(pool, a[i], b[i])).collect();
     pool.add_all(&terms)
 }
 
 /// `a × b`.
-pub fn cross(pool: &mut Pool, a: &V3, b: &V3) -> V3 {
+pub fn cross(pool: &mut Pool, alg: Algebra, a: &V3, b: &V3) -> V3 {
     let mut c = |i: usize, j: usize| {
-        let x = pool.mul_expanded(a[i], b[j]);
-        let y = pool.mul_expanded(a[j], b[i]);
+        let x = alg.mul(pool, a[i], b[j]);
+        let y = alg.mul(pool, a[j], b[i]);
         pool.sub(x, y)
     };
     [c(1, 2), c(2, 0), c(0, 1)]
@@ -323,19 +353,19 @@ pub fn vadd(pool: &mut Pool, a: &V3, b: &V3) -> V3 {
 }
 
 /// `s · a` for an expression `s`.
-pub fn vscale(pool: &mut Pool, s: ExprId, a: &V3) -> V3 {
-    std::array::from_fn(|i| pool.mul_expanded(s, a[i]))
+pub fn vscale(pool: &mut Pool, alg: Algebra, s: ExprId, a: &V3) -> V3 {
+    std::array::from_fn(|i| alg.mul(pool, s, a[i]))
 }
 
 /// `M v`.
-pub fn mat_vec(pool: &mut Pool, m: &M3, v: &V3) -> V3 {
-    std::array::from_fn(|i| dot(pool, &m[i], v))
+pub fn mat_vec(pool: &mut Pool, alg: Algebra, m: &M3, v: &V3) -> V3 {
+    std::array::from_fn(|i| dot(pool, alg, &m[i], v))
 }
 
 /// `Mᵀ v`.
-pub fn mat_t_vec(pool: &mut Pool, m: &M3, v: &V3) -> V3 {
+pub fn mat_t_vec(pool: &mut Pool, alg: Algebra, m: &M3, v: &V3) -> V3 {
     let mt = transpose(m);
-    mat_vec(pool, &mt, v)
+    mat_vec(pool, alg, &mt, v)
 }
 
 /// `Mᵀ`.
@@ -344,9 +374,9 @@ pub fn transpose(m: &M3) -> M3 {
 }
 
 /// `A B`.
-pub fn mat_mul(pool: &mut Pool, a: &M3, b: &M3) -> M3 {
+pub fn mat_mul(pool: &mut Pool, alg: Algebra, a: &M3, b: &M3) -> M3 {
     let bt = transpose(b);
-    std::array::from_fn(|i| std::array::from_fn(|j| dot(pool, &a[i], &bt[j])))
+    std::array::from_fn(|i| std::array::from_fn(|j| dot(pool, alg, &a[i], &bt[j])))
 }
 
 /// The identity matrix.
@@ -356,7 +386,7 @@ pub fn identity(pool: &Pool) -> M3 {
 }
 
 /// The rotation matrix of an elementary rotation (Rodrigues for a general axis).
-pub fn rotation(pool: &mut Pool, axis: Axis, angle: ExprId) -> M3 {
+pub fn rotation(pool: &mut Pool, alg: Algebra, axis: Axis, angle: ExprId) -> M3 {
     let (z, o) = (pool.zero(), pool.one());
     let c = pool.cos(angle);
     let s = pool.sin(angle);
@@ -370,8 +400,8 @@ pub fn rotation(pool: &mut Pool, axis: Axis, angle: ExprId) -> M3 {
             let one_minus_c = pool.sub(o, c);
             std::array::from_fn(|i| {
                 std::array::from_fn(|j| {
-                    let uu = pool.mul_expanded(u[i], u[j]);
-                    let mut e = pool.mul_expanded(one_minus_c, uu);
+                    let uu = alg.mul(pool, u[i], u[j]);
+                    let mut e = alg.mul(pool, one_minus_c, uu);
                     if i == j {
                         e = pool.add(e, c);
                     }
@@ -379,7 +409,7 @@ pub fn rotation(pool: &mut Pool, axis: Axis, angle: ExprId) -> M3 {
                     if i != j {
                         // [u]×[i][j] = −ε_ijk u_k
                         let sign = if (i + 1) % 3 == j { -1 } else { 1 };
-                        let su = pool.mul_expanded(s, u[k]);
+                        let su = alg.mul(pool, s, u[k]);
                         let su = pool.scale(su, Number::int(sign));
                         e = pool.add(e, su);
                     }
@@ -402,6 +432,7 @@ fn is_identity(pool: &Pool, e: &Elem) -> bool {
 /// about the same axis merge into one by the summed angle.
 #[derive(Clone, Debug)]
 pub struct Composer {
+    alg: Algebra,
     settled: M3,
     pending: Option<(Axis, ExprId)>,
     /// Origin of the current frame in the starting frame.
@@ -410,9 +441,10 @@ pub struct Composer {
 
 impl Composer {
     /// The identity transform.
-    pub fn new(pool: &mut Pool) -> Composer {
+    pub fn new(pool: &mut Pool, alg: Algebra) -> Composer {
         let z = pool.zero();
         Composer {
+            alg,
             settled: identity(pool),
             pending: None,
             position: [z, z, z],
@@ -421,6 +453,7 @@ impl Composer {
 
     /// Appends an elementary transform on the right.
     pub fn apply(&mut self, pool: &mut Pool, e: &Elem) {
+        let alg = self.alg;
         if is_identity(pool, e) {
             return;
         }
@@ -438,43 +471,46 @@ impl Composer {
             },
             Elem::Trans(v) => {
                 let r = self.rotation(pool);
-                let d = mat_vec(pool, &r, &v);
+                let d = mat_vec(pool, alg, &r, &v);
                 self.position = vadd(pool, &self.position, &d);
             }
         }
     }
 
     fn settle(&mut self, pool: &mut Pool) {
+        let alg = self.alg;
         if let Some((axis, angle)) = self.pending.take() {
-            let r = rotation(pool, axis, angle);
-            let m = mat_mul(pool, &self.settled, &r);
-            self.settled = m.map(|row| row.map(|x| pool.simplify_trig(x)));
+            let r = rotation(pool, alg, axis, angle);
+            let m = mat_mul(pool, alg, &self.settled, &r);
+            self.settled = m.map(|row| row.map(|x| alg.tidy(pool, x)));
         }
     }
 
     /// The rotation of the current frame in the starting frame.
     pub fn rotation(&self, pool: &mut Pool) -> M3 {
+        let alg = self.alg;
         match self.pending {
             None => self.settled,
             Some((axis, angle)) => {
-                let r = rotation(pool, axis, angle);
-                let m = mat_mul(pool, &self.settled, &r);
-                m.map(|row| row.map(|x| pool.simplify_trig(x)))
+                let r = rotation(pool, alg, axis, angle);
+                let m = mat_mul(pool, alg, &self.settled, &r);
+                m.map(|row| row.map(|x| alg.tidy(pool, x)))
             }
         }
     }
 
     /// Maps a point of the current frame into the starting frame.
     pub fn point(&self, pool: &mut Pool, p: &V3) -> V3 {
+        let alg = self.alg;
         let r = self.rotation(pool);
-        let d = mat_vec(pool, &r, p);
+        let d = mat_vec(pool, alg, &r, p);
         vadd(pool, &self.position, &d)
     }
 }
 
 /// The rotation and translation of a sequence of elementary transforms.
-pub fn compose(pool: &mut Pool, elems: &[Elem]) -> (M3, V3) {
-    let mut c = Composer::new(pool);
+pub fn compose(pool: &mut Pool, alg: Algebra, elems: &[Elem]) -> (M3, V3) {
+    let mut c = Composer::new(pool, alg);
     for e in elems {
         c.apply(pool, e);
     }

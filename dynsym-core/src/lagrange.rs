@@ -25,7 +25,7 @@
 
 use crate::expr::{ExprId, Number, Pool, Symbol};
 use crate::kinematics::{
-    Composer, Lowered, M3, Mode, V3, compose, cross, dot, mat_mul, mat_t_vec, mat_vec, transpose,
+    Algebra, Composer, Lowered, M3, Mode, V3, compose, cross, dot, mat_mul, mat_t_vec, mat_vec, transpose,
     vadd, vscale,
 };
 use crate::robot::{JointKind, Robot};
@@ -76,8 +76,8 @@ pub struct Options {
 pub fn derive(pool: &mut Pool, robot: &Robot, options: Options) -> Dynamics {
     let low = Lowered::new(pool, robot, options.mode);
     let n = low.dof;
-    let mass_matrix = mass_matrix(pool, &low);
-    let potential_energy = potential_energy(pool, &low);
+    let mass_matrix = mass_matrix(pool, Algebra::Expanded, &low);
+    let potential_energy = potential_energy(pool, Algebra::Expanded, &low);
     let gravity: Vec<ExprId> = (0..n)
         .map(|i| {
             let d = pool.diff(potential_energy, low.q[i]);
@@ -169,12 +169,12 @@ fn symmetric_form(
     terms
 }
 
-fn simplify3(pool: &mut Pool, v: V3) -> V3 {
-    v.map(|x| pool.simplify_trig(x))
+fn simplify3(pool: &mut Pool, alg: Algebra, v: V3) -> V3 {
+    v.map(|x| alg.tidy(pool, x))
 }
 
-fn simplify33(pool: &mut Pool, m: M3) -> M3 {
-    m.map(|row| row.map(|x| pool.simplify_trig(x)))
+fn simplify33(pool: &mut Pool, alg: Algebra, m: M3) -> M3 {
+    m.map(|row| row.map(|x| alg.tidy(pool, x)))
 }
 
 /// The mass, first moment and inertia (about the origin) of a set of links, in one frame.
@@ -185,11 +185,11 @@ struct Composite {
 }
 
 /// `|c|² E − c cᵀ`, the inertia about the origin of a unit point mass at `c`.
-fn point_inertia(pool: &mut Pool, c: &V3) -> M3 {
-    let cc = dot(pool, c, c);
+fn point_inertia(pool: &mut Pool, alg: Algebra, c: &V3) -> M3 {
+    let cc = dot(pool, alg, c, c);
     std::array::from_fn(|i| {
         std::array::from_fn(|j| {
-            let p = pool.mul_expanded(c[i], c[j]);
+            let p = alg.mul(pool, c[i], c[j]);
             let p = pool.neg(p);
             if i == j { pool.add(cc, p) } else { p }
         })
@@ -201,12 +201,12 @@ fn mat_add(pool: &mut Pool, a: &M3, b: &M3) -> M3 {
 }
 
 /// `s · M` for an expression `s`.
-fn mat_scale(pool: &mut Pool, s: ExprId, m: &M3) -> M3 {
-    m.map(|row| row.map(|x| pool.mul_expanded(s, x)))
+fn mat_scale(pool: &mut Pool, alg: Algebra, s: ExprId, m: &M3) -> M3 {
+    m.map(|row| row.map(|x| alg.mul(pool, s, x)))
 }
 
 /// `D(q)`, entry by entry in joint frames (see the module docs).
-fn mass_matrix(pool: &mut Pool, low: &Lowered) -> Vec<Vec<ExprId>> {
+pub(crate) fn mass_matrix(pool: &mut Pool, alg: Algebra, low: &Lowered) -> Vec<Vec<ExprId>> {
     let n = low.dof;
     let zero = pool.zero();
     // X_j: joint frame j−1 (the base for j = 0) to joint frame j.
@@ -218,26 +218,26 @@ fn mass_matrix(pool: &mut Pool, low: &Lowered) -> Vec<Vec<ExprId>> {
         }
         elems.extend(low.joints[j].pre.iter().copied());
         elems.push(low.joints[j].motion);
-        let (r, t) = compose(pool, &elems);
-        xf.push((simplify33(pool, r), simplify3(pool, t)));
+        let (r, t) = compose(pool, alg, &elems);
+        xf.push((simplify33(pool, alg, r), simplify3(pool, alg, t)));
     }
     // Each link's own inertia in its joint frame.
     let own: Vec<Composite> = (0..n)
         .map(|j| {
-            let (rp, tp) = compose(pool, &low.joints[j].post);
-            let c = mat_vec(pool, &rp, &low.com[j]);
+            let (rp, tp) = compose(pool, alg, &low.joints[j].post);
+            let c = mat_vec(pool, alg, &rp, &low.com[j]);
             let c = vadd(pool, &c, &tp);
-            let c = simplify3(pool, c);
-            let ri = mat_mul(pool, &rp, &low.inertia[j]);
-            let i_j = mat_mul(pool, &ri, &transpose(&rp));
+            let c = simplify3(pool, alg, c);
+            let ri = mat_mul(pool, alg, &rp, &low.inertia[j]);
+            let i_j = mat_mul(pool, alg, &ri, &transpose(&rp));
             let m = low.mass[j];
-            let pi = point_inertia(pool, &c);
-            let pi = mat_scale(pool, m, &pi);
+            let pi = point_inertia(pool, alg, &c);
+            let pi = mat_scale(pool, alg, m, &pi);
             let inertia = mat_add(pool, &i_j, &pi);
-            let inertia = simplify33(pool, inertia);
+            let inertia = simplify33(pool, alg, inertia);
             Composite {
                 mass: m,
-                moment: vscale(pool, m, &c),
+                moment: vscale(pool, alg, m, &c),
                 inertia,
             }
         })
@@ -254,14 +254,14 @@ fn mass_matrix(pool: &mut Pool, low: &Lowered) -> Vec<Vec<ExprId>> {
         } else {
             let outer = composite.last().expect("the tip's composite exists");
             let (r, t) = &xf[j + 1];
-            let moved = transform_composite(pool, outer, r, t);
+            let moved = transform_composite(pool, alg, outer, r, t);
             let mass = pool.add(own[j].mass, moved.mass);
             let moment = vadd(pool, &own[j].moment, &moved.moment);
             let inertia = mat_add(pool, &own[j].inertia, &moved.inertia);
             Composite {
                 mass,
-                moment: simplify3(pool, moment),
-                inertia: simplify33(pool, inertia),
+                moment: simplify3(pool, alg, moment),
+                inertia: simplify33(pool, alg, inertia),
             }
         };
         composite.push(c);
@@ -281,12 +281,12 @@ fn mass_matrix(pool: &mut Pool, low: &Lowered) -> Vec<Vec<ExprId>> {
         let (r, t) = xf[j];
         for m in carried.iter_mut() {
             let (w, v) = *m;
-            let wt = cross(pool, &w, &t);
+            let wt = cross(pool, alg, &w, &t);
             let v_at = vadd(pool, &v, &wt);
-            let w2 = mat_t_vec(pool, &r, &w);
-            let w2 = simplify3(pool, w2);
-            let v2 = mat_t_vec(pool, &r, &v_at);
-            let v2 = simplify3(pool, v2);
+            let w2 = mat_t_vec(pool, alg, &r, &w);
+            let w2 = simplify3(pool, alg, w2);
+            let v2 = mat_t_vec(pool, alg, &r, &v_at);
+            let v2 = simplify3(pool, alg, v2);
             *m = (w2, v2);
         }
         carried.push(own_motion(j));
@@ -294,16 +294,16 @@ fn mass_matrix(pool: &mut Pool, low: &Lowered) -> Vec<Vec<ExprId>> {
         let c = &composite[j];
         for i in 0..=j {
             let (wi, vi) = carried[i];
-            let vv = dot(pool, &vi, &vj);
-            let mut terms = vec![pool.mul_expanded(c.mass, vv)];
-            let wjh = cross(pool, &wj, &c.moment);
-            terms.push(dot(pool, &vi, &wjh));
-            let wih = cross(pool, &wi, &c.moment);
-            terms.push(dot(pool, &vj, &wih));
-            let kw = mat_vec(pool, &c.inertia, &wj);
-            terms.push(dot(pool, &wi, &kw));
+            let vv = dot(pool, alg, &vi, &vj);
+            let mut terms = vec![alg.mul(pool, c.mass, vv)];
+            let wjh = cross(pool, alg, &wj, &c.moment);
+            terms.push(dot(pool, alg, &vi, &wjh));
+            let wih = cross(pool, alg, &wi, &c.moment);
+            terms.push(dot(pool, alg, &vj, &wih));
+            let kw = mat_vec(pool, alg, &c.inertia, &wj);
+            terms.push(dot(pool, alg, &wi, &kw));
             let e = pool.add_all(&terms);
-            let e = pool.simplify_trig(e);
+            let e = alg.tidy(pool, e);
             d[i][j] = e;
             d[j][i] = e;
         }
@@ -312,24 +312,24 @@ fn mass_matrix(pool: &mut Pool, low: &Lowered) -> Vec<Vec<ExprId>> {
 }
 
 /// A composite given in frame `b` expressed in frame `a`, where `x_a = R x_b + t`.
-fn transform_composite(pool: &mut Pool, c: &Composite, r: &M3, t: &V3) -> Composite {
-    let h_r = mat_vec(pool, r, &c.moment);
-    let mt = vscale(pool, c.mass, t);
+fn transform_composite(pool: &mut Pool, alg: Algebra, c: &Composite, r: &M3, t: &V3) -> Composite {
+    let h_r = mat_vec(pool, alg, r, &c.moment);
+    let mt = vscale(pool, alg, c.mass, t);
     let moment = vadd(pool, &h_r, &mt);
-    let rk = mat_mul(pool, r, &c.inertia);
-    let rkr = mat_mul(pool, &rk, &transpose(r));
+    let rk = mat_mul(pool, alg, r, &c.inertia);
+    let rkr = mat_mul(pool, alg, &rk, &transpose(r));
     // K_a = R K Rᵀ + (2 t·h_r + M |t|²) E − (h_r tᵀ + t h_rᵀ) − M t tᵀ
-    let th = dot(pool, t, &h_r);
-    let tt = dot(pool, t, t);
-    let mtt = pool.mul_expanded(c.mass, tt);
+    let th = dot(pool, alg, t, &h_r);
+    let tt = dot(pool, alg, t, t);
+    let mtt = alg.mul(pool, c.mass, tt);
     let two_th = pool.scale(th, Number::int(2));
     let diag = pool.add(two_th, mtt);
     let inertia = std::array::from_fn(|i| {
         std::array::from_fn(|j| {
-            let a = pool.mul_expanded(h_r[i], t[j]);
-            let b = pool.mul_expanded(t[i], h_r[j]);
-            let tij = pool.mul_expanded(t[i], t[j]);
-            let m = pool.mul_expanded(c.mass, tij);
+            let a = alg.mul(pool, h_r[i], t[j]);
+            let b = alg.mul(pool, t[i], h_r[j]);
+            let tij = alg.mul(pool, t[i], t[j]);
+            let m = alg.mul(pool, c.mass, tij);
             let mut e = pool.sub(rkr[i][j], a);
             e = pool.sub(e, b);
             e = pool.sub(e, m);
@@ -347,8 +347,8 @@ fn transform_composite(pool: &mut Pool, c: &Composite, r: &M3, t: &V3) -> Compos
 }
 
 /// `P = −Σ m_k g⃗ · r_c,k` with world kinematics composed through merged rotations.
-fn potential_energy(pool: &mut Pool, low: &Lowered) -> ExprId {
-    let mut frame = Composer::new(pool);
+fn potential_energy(pool: &mut Pool, alg: Algebra, low: &Lowered) -> ExprId {
+    let mut frame = Composer::new(pool, alg);
     let mut terms = Vec::with_capacity(low.dof);
     for j in 0..low.dof {
         let joint = &low.joints[j];
@@ -361,12 +361,12 @@ fn potential_energy(pool: &mut Pool, low: &Lowered) -> ExprId {
             frame.apply(pool, e);
         }
         let r = frame.point(pool, &low.com[j]);
-        let gr = dot(pool, &low.gravity, &r);
-        let mgr = pool.mul_expanded(low.mass[j], gr);
+        let gr = dot(pool, alg, &low.gravity, &r);
+        let mgr = alg.mul(pool, low.mass[j], gr);
         terms.push(pool.neg(mgr));
     }
     let p = pool.add_all(&terms);
-    pool.simplify_trig(p)
+    alg.tidy(pool, p)
 }
 
 /// `c_ijk = ½ (∂d_kj/∂q_i + ∂d_ki/∂q_j − ∂d_ij/∂q_k)`.
