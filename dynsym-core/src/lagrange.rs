@@ -25,8 +25,8 @@
 
 use crate::expr::{ExprId, Number, Pool, Symbol};
 use crate::kinematics::{
-    Algebra, Composer, Lowered, M3, Mode, V3, compose, cross, dot, mat_mul, mat_t_vec, mat_vec, transpose,
-    vadd, vscale,
+    Algebra, Composer, Lowered, M3, Mode, V3, compose, cross, dot, mat_mul, mat_t_vec, mat_vec,
+    transpose, vadd, vscale,
 };
 use crate::robot::{JointKind, Robot};
 
@@ -347,7 +347,7 @@ fn transform_composite(pool: &mut Pool, alg: Algebra, c: &Composite, r: &M3, t: 
 }
 
 /// `P = −Σ m_k g⃗ · r_c,k` with world kinematics composed through merged rotations.
-fn potential_energy(pool: &mut Pool, alg: Algebra, low: &Lowered) -> ExprId {
+pub(crate) fn potential_energy(pool: &mut Pool, alg: Algebra, low: &Lowered) -> ExprId {
     let mut frame = Composer::new(pool, alg);
     let mut terms = Vec::with_capacity(low.dof);
     for j in 0..low.dof {

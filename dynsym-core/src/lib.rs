@@ -1,8 +1,11 @@
 #![doc = include_str!("../README.md")]
 #![warn(missing_docs)]
 
+pub mod codegen;
 pub mod expr;
 pub mod kinematics;
 pub mod lagrange;
+pub mod latex;
+pub mod newton_euler;
 pub mod rnea;
 pub mod robot;

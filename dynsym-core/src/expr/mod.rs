@@ -172,6 +172,11 @@ impl Pool {
         }
     }
 
+    /// The id of a node, if the pool holds it.
+    pub fn find(&self, node: &Node) -> Option<ExprId> {
+        self.memo.get(node).copied()
+    }
+
     /// The node of an id.
     pub fn node(&self, id: ExprId) -> &Node {
         &self.nodes[id.index()]

@@ -1,0 +1,159 @@
+//! The expansion of `#[derive(Dynamics)]`, in a normal crate so that the macro, the CLI and the
+//! tests share one code path. Stages: parse the attribute, load the description, expand.
+//!
+//! Errors become `compile_error!`s at the span of what caused them: the attribute, the path
+//! literal (for a missing file or an invalid description, with the file's line and column).
+
+use super::rust::module_tokens;
+use super::{Functions, Shape};
+use crate::expr::Pool;
+use crate::kinematics::Mode;
+use proc_macro2::{Span, TokenStream};
+use quote::{format_ident, quote};
+use std::path::{Path, PathBuf};
+
+/// What `#[dynsym(...)]` says.
+struct Attr {
+    path: syn::LitStr,
+    mode: Mode,
+}
+
+fn parse_attr(input: &syn::DeriveInput) -> syn::Result<Attr> {
+    let mut errors: Option<syn::Error> = None;
+    let mut path = None;
+    let mut mode = Mode::Symbolic;
+    let mut found = false;
+    for attr in input.attrs.iter().filter(|a| a.path().is_ident("dynsym")) {
+        found = true;
+        let result = attr.parse_nested_meta(|meta| {
+            if meta.path.is_ident("path") {
+                let lit: syn::LitStr = meta.value()?.parse()?;
+                if path.is_some() {
+                    return Err(syn::Error::new_spanned(&lit, "`path` is given twice"));
+                }
+                path = Some(lit);
+                Ok(())
+            } else if meta.path.is_ident("numeric") {
+                mode = Mode::Numeric;
+                Ok(())
+            } else {
+                Err(meta.error("unknown option of `dynsym`; expected `path = \"…\"` or `numeric`"))
+            }
+        });
+        if let Err(e) = result {
+            match &mut errors {
+                Some(all) => all.combine(e),
+                None => errors = Some(e),
+            }
+        }
+    }
+    if let Some(e) = errors {
+        return Err(e);
+    }
+    if !found {
+        return Err(syn::Error::new(
+            Span::call_site(),
+            "`#[derive(Dynamics)]` needs `#[dynsym(path = \"robot.yaml\")]` naming the robot description",
+        ));
+    }
+    match path {
+        Some(path) => Ok(Attr { path, mode }),
+        None => Err(syn::Error::new(
+            Span::call_site(),
+            "`#[dynsym(...)]` needs `path = \"robot.yaml\"`",
+        )),
+    }
+}
+
+/// Expands the derive on `input`, resolving the description's path against `manifest_dir`.
+pub fn expand(input: TokenStream, manifest_dir: &Path) -> TokenStream {
+    match try_expand(input, manifest_dir) {
+        Ok(tokens) => tokens,
+        Err(e) => e.into_compile_error(),
+    }
+}
+
+fn try_expand(input: TokenStream, manifest_dir: &Path) -> syn::Result<TokenStream> {
+    let input: syn::DeriveInput = syn::parse2(input)?;
+    if !input.generics.params.is_empty() {
+        return Err(syn::Error::new_spanned(
+            &input.generics,
+            "`Dynamics` cannot be derived for a generic type",
+        ));
+    }
+    let attr = parse_attr(&input)?;
+    let relative = attr.path.value();
+    let file: PathBuf = manifest_dir.join(&relative);
+    let robot = crate::robot::load(&file).map_err(|e| {
+        let message = match &e {
+            crate::robot::Error::Io { source, .. } => {
+                format!(
+                    "cannot read the robot description `{relative}` (looked for {}): {source}",
+                    file.display()
+                )
+            }
+            other => other.to_string(),
+        };
+        syn::Error::new_spanned(&attr.path, message)
+    })?;
+    let mut pool = Pool::new();
+    let functions = Functions::new(&mut pool, &robot, attr.mode);
+    let items = module_tokens(&pool, &functions);
+    let name = &input.ident;
+    let vis = &input.vis;
+    let module = format_ident!("__dynsym_{}", name);
+    let params = format_ident!("{}Params", name);
+    let n = proc_macro2::Literal::usize_unsuffixed(functions.dof);
+    let file_text = file.display().to_string();
+    let params_doc =
+        format!(" The parameters of [`{name}`]; `Default` gives the values of `{relative}`.");
+    let mut inherent = Vec::new();
+    let mut trait_fns = Vec::new();
+    for f in &functions.functions {
+        let fname = format_ident!("{}", f.name);
+        let doc = format!(" {}", f.doc);
+        let args: Vec<_> = f
+            .args
+            .iter()
+            .map(|a| format_ident!("{}", format!("{a:?}").to_lowercase()))
+            .collect();
+        let ret = match f.shape {
+            Shape::Scalar => quote!(f64),
+            Shape::Vector => quote!([f64; #n]),
+            Shape::Matrix => quote!([[f64; #n]; #n]),
+        };
+        inherent.push(quote! {
+            #[doc = #doc]
+            #[must_use]
+            #[inline]
+            pub fn #fname(#(#args: &[f64; #n],)* p: &#params) -> #ret {
+                #module::#fname(#(#args,)* p)
+            }
+        });
+        trait_fns.push(quote! {
+            fn #fname(#(#args: &[f64; #n],)* p: &#params) -> #ret {
+                #module::#fname(#(#args,)* p)
+            }
+        });
+    }
+    Ok(quote! {
+        #[doc(hidden)]
+        #[allow(non_snake_case, missing_docs, unreachable_pub)]
+        #vis mod #module {
+            // Rebuild when the description changes.
+            const _: &[u8] = include_bytes!(#file_text);
+            #items
+        }
+        #[doc = #params_doc]
+        #vis type #params = #module::Params;
+        impl #name {
+            /// Degrees of freedom.
+            pub const DOF: usize = #n;
+            #(#inherent)*
+        }
+        impl ::dynsym::Dynamics<#n> for #name {
+            type Params = #params;
+            #(#trait_fns)*
+        }
+    })
+}

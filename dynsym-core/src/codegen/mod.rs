@@ -1,0 +1,320 @@
+//! Code generation: the functions a controller calls, as straight-line programs.
+//!
+//! [`Functions`] derives, in the compact algebra (products of sums kept, every shared
+//! subexpression one node), the expressions of each generated function:
+//!
+//! | function | how |
+//! | --- | --- |
+//! | `mass_matrix` | the composite-inertia recursion of [`crate::lagrange`], compact |
+//! | `coriolis_torque`, `gravity`, `inverse_dynamics` | symbolic Newton–Euler ([`crate::newton_euler`]) |
+//! | `coriolis_matrix` | `C = ½ (Ḋ + ∂p/∂q − (∂p/∂q)ᵀ)`, `p = D qd`: the Christoffel `C` of `MATH.md` |
+//! | `forward_dynamics` | `D qdd = tau − ID(q, qd, 0)`, by an unrolled `LDLᵀ` solve |
+//! | `kinetic_energy`, `potential_energy` | `½ qdᵀ D qd`, `−Σ m g⃗ · r_c` |
+//!
+//! [`Program::new`] schedules the expressions of one function as straight-line code (every node
+//! once, sines and cosines of one angle together, in id order) and counts its operations;
+//! [`rust`] emits it as Rust.
+
+pub mod derive;
+mod program;
+pub mod rust;
+
+pub use program::{OpCounts, Operand, Program, Rhs, Stmt, Var};
+
+use crate::expr::{ExprId, Number, Pool, Symbol};
+use crate::kinematics::{Algebra, Lowered, Mode};
+use crate::lagrange;
+use crate::newton_euler::Chain;
+use crate::robot::Robot;
+
+/// What each argument of a generated function is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Arg {
+    /// Joint positions `q`.
+    Q,
+    /// Joint velocities `qd`.
+    Qd,
+    /// Joint accelerations `qdd`.
+    Qdd,
+    /// Joint forces and torques `tau`.
+    Tau,
+}
+
+/// The shape of a function's result.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Shape {
+    /// One number.
+    Scalar,
+    /// `[f64; N]`.
+    Vector,
+    /// `[[f64; N]; N]`, row-major.
+    Matrix,
+}
+
+/// One function to generate: its name, arguments, result shape and root expressions.
+#[derive(Clone, Debug)]
+pub struct Function {
+    /// The Rust name.
+    pub name: &'static str,
+    /// One line of documentation.
+    pub doc: &'static str,
+    /// The array arguments, in order (all `&[f64; N]`), before `p: &Params`.
+    pub args: Vec<Arg>,
+    /// The result shape.
+    pub shape: Shape,
+    /// The results, row-major for a matrix.
+    pub roots: Vec<ExprId>,
+}
+
+/// A parameter of the generated `Params` struct.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Param {
+    /// The field name.
+    pub name: String,
+    /// The default value (the description's).
+    pub value: f64,
+    /// Its symbol in the pool.
+    pub symbol: Symbol,
+}
+
+/// Every generated function of one robot, as expressions of one pool.
+#[derive(Clone, Debug)]
+pub struct Functions {
+    /// The robot's name.
+    pub robot: String,
+    /// Degrees of freedom.
+    pub dof: usize,
+    /// Symbolic parameters (fields of `Params`); empty in numeric mode.
+    pub params: Vec<Param>,
+    /// The symbols of each argument array, by [`Arg`].
+    pub symbols: Vec<(Arg, Vec<Symbol>)>,
+    /// The functions, in emission order.
+    pub functions: Vec<Function>,
+}
+
+impl Functions {
+    /// Derives every generated function of a robot. In [`Mode::Symbolic`] the description's
+    /// parameters stay symbols (fields of `Params`); in [`Mode::Numeric`] they are folded.
+    pub fn new(pool: &mut Pool, robot: &Robot, mode: Mode) -> Functions {
+        let low = Lowered::new(pool, robot, mode);
+        let n = low.dof;
+        let tau_syms: Vec<Symbol> = (0..n)
+            .map(|i| pool.symbol(&format!("tau{}", i + 1)))
+            .collect();
+        let vars = |pool: &mut Pool, s: &[Symbol]| -> Vec<ExprId> {
+            s.iter().map(|x| pool.sym(*x)).collect()
+        };
+        let qd = vars(pool, &low.qd);
+        let qdd = vars(pool, &low.qdd);
+        let tau = vars(pool, &tau_syms);
+        let zeros = vec![pool.zero(); n];
+        let z = pool.zero();
+
+        let d = lagrange::mass_matrix(pool, Algebra::Compact, &low);
+        let chain = Chain::new(pool, &low);
+        let gravity = chain.inverse_dynamics(pool, &zeros, &zeros, &low.gravity);
+        let coriolis_torque = chain.inverse_dynamics(pool, &qd, &zeros, &[z, z, z]);
+        let inverse_dynamics = chain.inverse_dynamics(pool, &qd, &qdd, &low.gravity);
+        let bias = chain.inverse_dynamics(pool, &qd, &zeros, &low.gravity);
+        let rhs: Vec<ExprId> = (0..n).map(|i| pool.sub(tau[i], bias[i])).collect();
+        let forward_dynamics = ldlt_solve(pool, &d, &rhs);
+        let coriolis_matrix = christoffel_matrix(pool, &d, &low.q, &qd);
+        let kinetic_energy = {
+            let mut terms = Vec::new();
+            for i in 0..n {
+                for j in i..n {
+                    let t = pool.mul_all(&[d[i][j], qd[i], qd[j]]);
+                    terms.push(if i == j {
+                        pool.scale(t, Number::rational(1, 2))
+                    } else {
+                        t
+                    });
+                }
+            }
+            pool.add_all(&terms)
+        };
+        let potential_energy = lagrange::potential_energy(pool, Algebra::Compact, &low);
+
+        let params = match mode {
+            Mode::Numeric => Vec::new(),
+            Mode::Symbolic => robot
+                .parameters
+                .iter()
+                .map(|p| Param {
+                    name: p.name.clone(),
+                    value: p.value,
+                    symbol: pool.symbol(&p.name),
+                })
+                .collect(),
+        };
+        use Arg::*;
+        let flat = |m: &[Vec<ExprId>]| m.iter().flatten().copied().collect::<Vec<_>>();
+        let functions = vec![
+            Function {
+                name: "mass_matrix",
+                doc: "The mass matrix `D(q)`, symmetric positive definite.",
+                args: vec![Q],
+                shape: Shape::Matrix,
+                roots: flat(&d),
+            },
+            Function {
+                name: "coriolis_matrix",
+                doc: "The Coriolis/centrifugal matrix `C(q, qd)` of the Christoffel symbols: `C_kj = Σ_i c_ijk qd_i`.",
+                args: vec![Q, Qd],
+                shape: Shape::Matrix,
+                roots: flat(&coriolis_matrix),
+            },
+            Function {
+                name: "coriolis_torque",
+                doc: "The Coriolis and centrifugal torques `C(q, qd) qd`.",
+                args: vec![Q, Qd],
+                shape: Shape::Vector,
+                roots: coriolis_torque,
+            },
+            Function {
+                name: "gravity",
+                doc: "The gravity torques `g(q)`.",
+                args: vec![Q],
+                shape: Shape::Vector,
+                roots: gravity,
+            },
+            Function {
+                name: "inverse_dynamics",
+                doc: "Inverse dynamics: `tau = D(q) qdd + C(q, qd) qd + g(q)`.",
+                args: vec![Q, Qd, Qdd],
+                shape: Shape::Vector,
+                roots: inverse_dynamics,
+            },
+            Function {
+                name: "forward_dynamics",
+                doc: "Forward dynamics: `qdd = D(q)⁻¹ (tau − C(q, qd) qd − g(q))`, by an unrolled LDLᵀ solve.",
+                args: vec![Q, Qd, Tau],
+                shape: Shape::Vector,
+                roots: forward_dynamics,
+            },
+            Function {
+                name: "kinetic_energy",
+                doc: "The kinetic energy `½ qdᵀ D(q) qd`.",
+                args: vec![Q, Qd],
+                shape: Shape::Scalar,
+                roots: vec![kinetic_energy],
+            },
+            Function {
+                name: "potential_energy",
+                doc: "The potential energy `−Σ m_i g⃗ · r_c,i` (zero with every centre of mass at the base origin).",
+                args: vec![Q],
+                shape: Shape::Scalar,
+                roots: vec![potential_energy],
+            },
+        ];
+        Functions {
+            robot: robot.name.clone(),
+            dof: n,
+            params,
+            symbols: vec![
+                (Q, low.q.clone()),
+                (Qd, low.qd.clone()),
+                (Qdd, low.qdd.clone()),
+                (Tau, tau_syms),
+            ],
+            functions,
+        }
+    }
+
+    /// The function of this name.
+    pub fn get(&self, name: &str) -> Option<&Function> {
+        self.functions.iter().find(|f| f.name == name)
+    }
+
+    /// The straight-line program of every function.
+    pub fn programs(&self, pool: &Pool) -> Vec<Program> {
+        self.functions
+            .iter()
+            .map(|f| Program::new(pool, self, f))
+            .collect()
+    }
+}
+
+/// `C_kj = ½ (Ḋ_kj + ∂p_k/∂q_j − ∂p_j/∂q_k)` with `p = D qd`, `Ḋ = Σ_i ∂D/∂q_i qd_i`: the
+/// Christoffel matrix `Σ_i c_ijk qd_i` (expand `c_ijk` and the sums regroup term by term).
+fn christoffel_matrix(
+    pool: &mut Pool,
+    d: &[Vec<ExprId>],
+    q: &[Symbol],
+    qd: &[ExprId],
+) -> Vec<Vec<ExprId>> {
+    let n = d.len();
+    let p: Vec<ExprId> = (0..n)
+        .map(|k| {
+            let terms: Vec<ExprId> = (0..n).map(|i| pool.mul(d[k][i], qd[i])).collect();
+            pool.add_all(&terms)
+        })
+        .collect();
+    let dp: Vec<Vec<ExprId>> = (0..n)
+        .map(|k| (0..n).map(|j| pool.diff(p[k], q[j])).collect())
+        .collect();
+    let half = Number::rational(1, 2);
+    let mut c = vec![vec![pool.zero(); n]; n];
+    for k in 0..n {
+        for j in 0..n {
+            let terms: Vec<ExprId> = (0..n)
+                .map(|i| {
+                    let dd = pool.diff(d[k][j], q[i]);
+                    pool.mul(dd, qd[i])
+                })
+                .collect();
+            let d_dot = pool.add_all(&terms);
+            let s = pool.add(d_dot, dp[k][j]);
+            let s = pool.sub(s, dp[j][k]);
+            c[k][j] = pool.scale(s, half);
+        }
+    }
+    c
+}
+
+/// Solves `D x = b` for symmetric positive definite `D` by `D = L diag(e) Lᵀ`, unrolled.
+fn ldlt_solve(pool: &mut Pool, d: &[Vec<ExprId>], b: &[ExprId]) -> Vec<ExprId> {
+    let n = d.len();
+    let z = pool.zero();
+    let mut l = vec![vec![z; n]; n];
+    let mut e = vec![z; n];
+    let mut inv_e = vec![z; n];
+    for j in 0..n {
+        let mut terms = vec![d[j][j]];
+        for k in 0..j {
+            let t = pool.mul_all(&[l[j][k], l[j][k], e[k]]);
+            terms.push(pool.neg(t));
+        }
+        e[j] = pool.add_all(&terms);
+        inv_e[j] = pool.pow(e[j], -1);
+        for i in j + 1..n {
+            let mut terms = vec![d[i][j]];
+            for k in 0..j {
+                let t = pool.mul_all(&[l[i][k], l[j][k], e[k]]);
+                terms.push(pool.neg(t));
+            }
+            let s = pool.add_all(&terms);
+            l[i][j] = pool.mul(s, inv_e[j]);
+        }
+    }
+    // L y = b, then diag(e) Lᵀ x = y.
+    let mut y = vec![z; n];
+    for i in 0..n {
+        let mut terms = vec![b[i]];
+        for k in 0..i {
+            let t = pool.mul(l[i][k], y[k]);
+            terms.push(pool.neg(t));
+        }
+        y[i] = pool.add_all(&terms);
+    }
+    let mut x = vec![z; n];
+    for i in (0..n).rev() {
+        let mut terms = vec![pool.mul(y[i], inv_e[i])];
+        for k in i + 1..n {
+            let t = pool.mul(l[k][i], x[k]);
+            terms.push(pool.neg(t));
+        }
+        x[i] = pool.add_all(&terms);
+    }
+    x
+}

@@ -1,0 +1,360 @@
+//! Straight-line programs: the nodes reachable from a function's results, one statement each,
+//! in id order (children first), with an inspectable text form and operation counts.
+
+use super::{Arg, Function, Functions, Shape};
+use crate::expr::{ExprId, Node, Pool, Symbol};
+use rustc_hash::FxHashMap;
+use std::fmt;
+
+/// A value a statement reads: a temporary, a constant or an input.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Operand {
+    /// The temporary `t{k}`.
+    Temp(u32),
+    /// A constant.
+    Const(f64),
+    /// An input.
+    Var(Var),
+}
+
+/// An input of a generated function.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Var {
+    /// Entry `i` of an argument array.
+    Arg(Arg, usize),
+    /// The parameter of this index (a field of `Params`).
+    Param(usize),
+    /// π.
+    Pi,
+}
+
+/// The right-hand side of a statement.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Rhs {
+    /// `constant + Σ coefficient · operand`.
+    Sum(f64, Vec<(f64, Operand)>),
+    /// `Π operand ^ power` (integer powers, multiplied out; negative powers divide).
+    Product(Vec<(Operand, i32)>),
+    /// `sin x`.
+    Sin(Operand),
+    /// `cos x`.
+    Cos(Operand),
+}
+
+/// One statement: `t{k} = rhs`, or `(t{s}, t{c}) = sin_cos(x)`.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Stmt {
+    /// `t{0} = rhs`.
+    Let(u32, Rhs),
+    /// `(t{sin}, t{cos}) = sin_cos(x)`.
+    SinCos(u32, u32, Operand),
+}
+
+/// Operation counts of a program.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct OpCounts {
+    /// Multiplications.
+    pub mul: usize,
+    /// Additions and subtractions.
+    pub add: usize,
+    /// Divisions.
+    pub div: usize,
+    /// Calls of `sin`, `cos` or `sin_cos` (one per angle).
+    pub trig: usize,
+}
+
+impl OpCounts {
+    /// All arithmetic operations (trigonometric calls not included).
+    pub fn arithmetic(&self) -> usize {
+        self.mul + self.add + self.div
+    }
+}
+
+impl std::ops::AddAssign for OpCounts {
+    fn add_assign(&mut self, o: OpCounts) {
+        self.mul += o.mul;
+        self.add += o.add;
+        self.div += o.div;
+        self.trig += o.trig;
+    }
+}
+
+impl fmt::Display for OpCounts {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "{} mul, {} add, {} div, {} trig",
+            self.mul, self.add, self.div, self.trig
+        )
+    }
+}
+
+/// A function as straight-line code.
+#[derive(Clone, Debug)]
+pub struct Program {
+    /// The function's name.
+    pub name: &'static str,
+    /// Its documentation line.
+    pub doc: &'static str,
+    /// Its array arguments.
+    pub args: Vec<Arg>,
+    /// Its result shape.
+    pub shape: Shape,
+    /// Degrees of freedom.
+    pub dof: usize,
+    /// Parameter names, indexed by [`Var::Param`].
+    pub params: Vec<String>,
+    /// The statements, in order.
+    pub stmts: Vec<Stmt>,
+    /// The results, row-major for a matrix.
+    pub outputs: Vec<Operand>,
+}
+
+impl Program {
+    /// Schedules one function of `functions`.
+    pub fn new(pool: &Pool, functions: &Functions, f: &Function) -> Program {
+        let mut vars: FxHashMap<Symbol, Var> = FxHashMap::default();
+        for (arg, syms) in &functions.symbols {
+            for (i, s) in syms.iter().enumerate() {
+                vars.insert(*s, Var::Arg(*arg, i));
+            }
+        }
+        for (i, p) in functions.params.iter().enumerate() {
+            vars.insert(p.symbol, Var::Param(i));
+        }
+        let order = pool.reachable(&f.roots);
+        let mut operand: FxHashMap<ExprId, Operand> = FxHashMap::default();
+        let mut stmts = Vec::new();
+        let mut recips: FxHashMap<ExprId, Operand> = FxHashMap::default();
+        let mut next = 0u32;
+        let mut fresh = || {
+            next += 1;
+            next - 1
+        };
+        for &id in &order {
+            let node = pool.node(id);
+            let op = match node {
+                Node::Num(n) => Operand::Const(n.to_f64()),
+                Node::Pi => Operand::Var(Var::Pi),
+                Node::Sym(s) => match vars.get(s) {
+                    Some(v) => Operand::Var(*v),
+                    None => panic!(
+                        "symbol `{}` is not an input of `{}`",
+                        pool.symbol_name(*s),
+                        f.name
+                    ),
+                },
+                Node::Sin(x) | Node::Cos(x) => {
+                    if let Some(op) = operand.get(&id) {
+                        // Defined with its partner by one sin_cos.
+                        *op
+                    } else {
+                        let arg = operand[x];
+                        let sin = pool.find(&Node::Sin(*x));
+                        let cos = pool.find(&Node::Cos(*x));
+                        match (sin, cos) {
+                            (Some(s), Some(c))
+                                if order.binary_search(&s).is_ok()
+                                    && order.binary_search(&c).is_ok() =>
+                            {
+                                let (ts, tc) = (fresh(), fresh());
+                                stmts.push(Stmt::SinCos(ts, tc, arg));
+                                operand.insert(s, Operand::Temp(ts));
+                                operand.insert(c, Operand::Temp(tc));
+                                operand[&id]
+                            }
+                            _ => {
+                                let t = fresh();
+                                let rhs = if matches!(node, Node::Sin(_)) {
+                                    Rhs::Sin(arg)
+                                } else {
+                                    Rhs::Cos(arg)
+                                };
+                                stmts.push(Stmt::Let(t, rhs));
+                                Operand::Temp(t)
+                            }
+                        }
+                    }
+                }
+                Node::Add(k, ts) => {
+                    let terms = ts.iter().map(|(t, c)| (c.to_f64(), operand[t])).collect();
+                    let t = fresh();
+                    stmts.push(Stmt::Let(t, Rhs::Sum(k.to_f64(), terms)));
+                    Operand::Temp(t)
+                }
+                Node::Mul(fs) => {
+                    // A negative power reads a reciprocal computed once per base.
+                    let mut factors = Vec::with_capacity(fs.len());
+                    for (b, e) in fs.iter() {
+                        if *e > 0 {
+                            factors.push((operand[b], *e));
+                        } else {
+                            let r = *recips.entry(*b).or_insert_with(|| {
+                                let t = fresh();
+                                stmts.push(Stmt::Let(t, Rhs::Product(vec![(operand[b], -1)])));
+                                Operand::Temp(t)
+                            });
+                            factors.push((r, -*e));
+                        }
+                    }
+                    let t = fresh();
+                    stmts.push(Stmt::Let(t, Rhs::Product(factors)));
+                    Operand::Temp(t)
+                }
+            };
+            operand.insert(id, op);
+        }
+        Program {
+            name: f.name,
+            doc: f.doc,
+            args: f.args.clone(),
+            shape: f.shape,
+            dof: functions.dof,
+            params: functions.params.iter().map(|p| p.name.clone()).collect(),
+            stmts,
+            outputs: f.roots.iter().map(|r| operand[r]).collect(),
+        }
+    }
+
+    /// The operation counts of the whole program.
+    pub fn counts(&self) -> OpCounts {
+        let mut c = OpCounts::default();
+        for s in &self.stmts {
+            c += stmt_counts(s);
+        }
+        c
+    }
+
+    /// The number of temporaries.
+    pub fn temps(&self) -> usize {
+        self.stmts
+            .iter()
+            .map(|s| match s {
+                Stmt::Let(..) => 1,
+                Stmt::SinCos(..) => 2,
+            })
+            .sum()
+    }
+}
+
+/// The operations of one statement.
+pub(crate) fn stmt_counts(s: &Stmt) -> OpCounts {
+    let mut c = OpCounts::default();
+    match s {
+        Stmt::SinCos(..) => c.trig = 1,
+        Stmt::Let(_, Rhs::Sin(_) | Rhs::Cos(_)) => c.trig = 1,
+        Stmt::Let(_, Rhs::Sum(k, terms)) => {
+            c.add = terms.len() - 1 + usize::from(*k != 0.0);
+            c.mul = terms.iter().filter(|(coef, _)| coef.abs() != 1.0).count();
+        }
+        Stmt::Let(_, Rhs::Product(factors)) => {
+            let (mut num, mut den) = (0usize, 0usize);
+            for (_, e) in factors {
+                if *e > 0 {
+                    num += *e as usize;
+                } else {
+                    den += e.unsigned_abs() as usize;
+                }
+            }
+            c.mul = num.saturating_sub(1) + den.saturating_sub(1);
+            c.div = usize::from(den > 0);
+        }
+    }
+    c
+}
+
+impl fmt::Display for Operand {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Operand::Temp(t) => write!(f, "t{t}"),
+            Operand::Const(x) => write!(f, "{x:?}"),
+            Operand::Var(Var::Pi) => f.write_str("pi"),
+            Operand::Var(Var::Param(i)) => write!(f, "p{i}"),
+            Operand::Var(Var::Arg(a, i)) => {
+                let name = match a {
+                    Arg::Q => "q",
+                    Arg::Qd => "qd",
+                    Arg::Qdd => "qdd",
+                    Arg::Tau => "tau",
+                };
+                write!(f, "{name}{}", i + 1)
+            }
+        }
+    }
+}
+
+impl fmt::Display for Program {
+    /// The text form: one statement a line (`t3 = sin(q1)`), then the outputs.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        writeln!(
+            f,
+            "fn {} ({}; {} statements)",
+            self.name,
+            self.counts(),
+            self.stmts.len()
+        )?;
+        let param = |op: &Operand| match op {
+            Operand::Var(Var::Param(i)) => self.params[*i].clone(),
+            other => other.to_string(),
+        };
+        for s in &self.stmts {
+            match s {
+                Stmt::SinCos(ts, tc, x) => writeln!(f, "  (t{ts}, t{tc}) = sin_cos({})", param(x))?,
+                Stmt::Let(t, rhs) => {
+                    write!(f, "  t{t} = ")?;
+                    match rhs {
+                        Rhs::Sin(x) => write!(f, "sin({})", param(x))?,
+                        Rhs::Cos(x) => write!(f, "cos({})", param(x))?,
+                        Rhs::Product(fs) => {
+                            let parts: Vec<String> = fs
+                                .iter()
+                                .map(|(b, e)| {
+                                    if *e == 1 {
+                                        param(b)
+                                    } else {
+                                        format!("{}^{e}", param(b))
+                                    }
+                                })
+                                .collect();
+                            write!(f, "{}", parts.join("*"))?;
+                        }
+                        Rhs::Sum(k, terms) => {
+                            for (i, (c, x)) in terms.iter().enumerate() {
+                                let sign = if *c < 0.0 {
+                                    "-"
+                                } else if i == 0 {
+                                    ""
+                                } else {
+                                    "+"
+                                };
+                                let sep = if i == 0 { "" } else { " " };
+                                let mag = c.abs();
+                                if mag == 1.0 {
+                                    write!(
+                                        f,
+                                        "{sep}{sign}{}{}",
+                                        if i == 0 { "" } else { " " },
+                                        param(x)
+                                    )?;
+                                } else {
+                                    write!(
+                                        f,
+                                        "{sep}{sign}{}{mag:?}*{}",
+                                        if i == 0 { "" } else { " " },
+                                        param(x)
+                                    )?;
+                                }
+                            }
+                            if *k != 0.0 {
+                                write!(f, " {} {:?}", if *k < 0.0 { "-" } else { "+" }, k.abs())?;
+                            }
+                        }
+                    }
+                    writeln!(f)?;
+                }
+            }
+        }
+        let outs: Vec<String> = self.outputs.iter().map(param).collect();
+        writeln!(f, "  return [{}]", outs.join(", "))
+    }
+}

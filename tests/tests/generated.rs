@@ -1,0 +1,150 @@
+//! The derive on every bundled robot: each generated function against the numeric Newton–Euler
+//! at random states (relative error ≤ 1e-9), and `forward_dynamics(q, qd, inverse_dynamics(q,
+//! qd, qdd)) = qdd`.
+
+use dynsym::Dynamics;
+use dynsym_core::rnea::Rnea;
+use dynsym_tests::{Rng, derive, load, rel_err, rel_err_mat};
+
+#[derive(Dynamics)]
+#[dynsym(path = "../robots/planar_rr.yaml")]
+struct PlanarRr;
+
+#[derive(Dynamics)]
+#[dynsym(path = "../robots/double_pendulum.yaml")]
+struct DoublePendulum;
+
+#[derive(Dynamics)]
+#[dynsym(path = "../robots/puma560.yaml")]
+struct Puma560;
+
+#[derive(Dynamics)]
+#[dynsym(path = "../robots/stanford.yaml")]
+struct Stanford;
+
+#[derive(Dynamics)]
+#[dynsym(path = "../robots/scara.yaml")]
+struct Scara;
+
+#[derive(Dynamics)]
+#[dynsym(path = "../robots/panda.yaml")]
+struct Panda;
+
+#[derive(Dynamics)]
+#[dynsym(path = "../robots/planar_rr.yaml", numeric)]
+struct PlanarRrNumeric;
+
+const TOLERANCE: f64 = 1e-9;
+const STATES: usize = 100;
+
+fn mat<const N: usize>(m: [[f64; N]; N]) -> Vec<Vec<f64>> {
+    m.iter().map(|r| r.to_vec()).collect()
+}
+
+/// Every generated function of `R` against the numeric RNEA and the derived closed forms.
+fn check<R: Dynamics<N>, const N: usize>(name: &str, p: &R::Params) {
+    let robot = load(name);
+    let rnea = Rnea::new(&robot, &robot.parameter_values());
+    let closed = derive(&robot, dynsym_core::kinematics::Mode::Numeric);
+    let mut rng = Rng::new(0xd1ce ^ N as u64);
+    let mut worst = [0.0f64; 8];
+    for _ in 0..STATES {
+        let q: [f64; N] = rng.vector(N, std::f64::consts::PI).try_into().unwrap();
+        let qd: [f64; N] = rng.vector(N, 2.0).try_into().unwrap();
+        let qdd: [f64; N] = rng.vector(N, 3.0).try_into().unwrap();
+        let e = closed.evaluator.eval(&q, &qd, &qdd);
+        let tau = R::inverse_dynamics(&q, &qd, &qdd, p);
+        let errs = [
+            rel_err_mat(&mat(R::mass_matrix(&q, p)), &rnea.mass_matrix(&q)),
+            rel_err(
+                &R::coriolis_torque(&q, &qd, p),
+                &rnea.coriolis_torque(&q, &qd),
+            ),
+            rel_err(&R::gravity(&q, p), &rnea.gravity_torque(&q)),
+            rel_err(&tau, &rnea.torques(&q, &qd, &qdd)),
+            rel_err_mat(&mat(R::coriolis_matrix(&q, &qd, p)), &e.coriolis),
+            rel_err(&R::forward_dynamics(&q, &qd, &tau, p), &qdd),
+            rel_err(&[R::kinetic_energy(&q, &qd, p)], &[e.kinetic_energy]),
+            rel_err(&[R::potential_energy(&q, p)], &[e.potential_energy]),
+        ];
+        // C(q, qd) qd from the generated matrix, against the RNEA.
+        let c = R::coriolis_matrix(&q, &qd, p);
+        let cqd: Vec<f64> = c
+            .iter()
+            .map(|row| row.iter().zip(&qd).map(|(a, b)| a * b).sum())
+            .collect();
+        let e_cqd = rel_err(&cqd, &rnea.coriolis_torque(&q, &qd));
+        for (w, e) in worst.iter_mut().zip(errs) {
+            *w = w.max(e);
+        }
+        worst[4] = worst[4].max(e_cqd);
+    }
+    let what = [
+        "mass_matrix",
+        "coriolis_torque",
+        "gravity",
+        "inverse_dynamics",
+        "coriolis_matrix",
+        "forward_dynamics(inverse_dynamics)",
+        "kinetic_energy",
+        "potential_energy",
+    ];
+    for (w, f) in worst.iter().zip(what) {
+        assert!(
+            *w <= TOLERANCE,
+            "{name}: generated {f} off by {w:e} (relative)"
+        );
+    }
+    assert_eq!(R::DOF, robot.dof());
+}
+
+#[test]
+fn planar_rr() {
+    check::<PlanarRr, 2>("planar_rr", &PlanarRrParams::default());
+    check::<PlanarRrNumeric, 2>("planar_rr", &PlanarRrNumericParams::default());
+}
+
+#[test]
+fn double_pendulum() {
+    check::<DoublePendulum, 2>("double_pendulum", &DoublePendulumParams::default());
+}
+
+#[test]
+fn puma560() {
+    check::<Puma560, 6>("puma560", &Puma560Params::default());
+}
+
+#[test]
+fn stanford() {
+    check::<Stanford, 6>("stanford", &StanfordParams::default());
+}
+
+#[test]
+fn scara() {
+    check::<Scara, 4>("scara", &ScaraParams::default());
+}
+
+#[test]
+fn panda() {
+    check::<Panda, 7>("panda", &PandaParams::default());
+}
+
+#[test]
+fn params_change_the_dynamics_at_run_time() {
+    // A heavier second link: the generated function follows the field, and matches the closed
+    // forms of MATH.md evaluated with the new mass.
+    let mut p = PlanarRrParams::default();
+    p.m2 = 2.5;
+    let q = [0.3, -0.7];
+    let d = PlanarRr::mass_matrix(&q, &p);
+    let c2 = q[1].cos();
+    let d11 = p.m1 * p.ac1 * p.ac1
+        + p.m2 * (p.a1 * p.a1 + p.ac2 * p.ac2 + 2.0 * p.a1 * p.ac2 * c2)
+        + p.Izz1
+        + p.Izz2;
+    let d12 = p.m2 * (p.ac2 * p.ac2 + p.a1 * p.ac2 * c2) + p.Izz2;
+    assert!((d[0][0] - d11).abs() < 1e-12 && (d[0][1] - d12).abs() < 1e-12 && d[0][1] == d[1][0]);
+    let g = PlanarRr::gravity(&q, &p);
+    let g2 = p.m2 * p.ac2 * p.g * (q[0] + q[1]).cos();
+    assert!((g[1] - g2).abs() < 1e-12);
+}
