@@ -16,6 +16,7 @@
 //! [`rust`] emits it as Rust.
 
 pub mod derive;
+pub mod krate;
 mod program;
 pub mod rust;
 

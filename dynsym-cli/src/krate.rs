@@ -1,0 +1,33 @@
+//! `dynsym crate FILE -o DIR`: a standalone crate of one robot's generated functions, with tests
+//! against values recorded from the numeric Newton–Euler. Written to a temporary folder and
+//! renamed into place.
+
+use crate::Input;
+use dynsym_core::codegen::krate;
+use std::path::PathBuf;
+
+/// Arguments of `dynsym crate`.
+#[derive(Debug, clap::Args)]
+pub(crate) struct Args {
+    #[command(flatten)]
+    input: Input,
+    /// The crate's folder.
+    #[arg(short, long, value_name = "DIR")]
+    output: PathBuf,
+    /// Replace the folder if it exists.
+    #[arg(long)]
+    force: bool,
+}
+
+pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
+    let robot = args.input.load()?;
+    let (pool, functions, source) = crate::rust::functions(&args.input)?;
+    let files = krate::files(&pool, &functions, &robot, &source);
+    crate::output::write_dir(&args.output, &files, args.force)?;
+    eprintln!(
+        "wrote crate `{}` to {}",
+        krate::package_name(&functions.robot),
+        args.output.display()
+    );
+    Ok(())
+}
