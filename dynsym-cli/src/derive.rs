@@ -18,7 +18,7 @@ pub(crate) struct Args {
 }
 
 pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
-    let robot = dynsym_core::robot::load(&args.input.file)?;
+    let robot = args.input.load()?;
     let mode = if args.input.numeric {
         Mode::Numeric
     } else {

@@ -67,7 +67,7 @@ fn vector(text: Option<&str>, n: usize, flag: &str) -> anyhow::Result<Vec<f64>> 
 }
 
 pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
-    let robot = dynsym_core::robot::load(&args.input.file)?;
+    let robot = args.input.load()?;
     let n = robot.dof();
     let q = vector(Some(&args.q), n, "q")?;
     let qd = vector(args.qd.as_deref(), n, "qd")?;

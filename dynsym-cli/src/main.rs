@@ -1,5 +1,6 @@
 //! `dynsym`: a robot description in, its equations of motion out.
 
+mod convert;
 mod derive;
 mod eval;
 
@@ -21,16 +22,54 @@ enum Command {
     Derive(derive::Args),
     /// Evaluate the derived expressions (or the numeric Newton–Euler) at one state, as JSON.
     Eval(eval::Args),
+    /// Write a description (a URDF) as the equivalent YAML description.
+    Convert(convert::Args),
 }
 
 /// The description file and how to derive it, shared by the subcommands.
 #[derive(Debug, clap::Args)]
 struct Input {
-    /// A robot description (.yaml).
+    /// A robot description (.yaml, or .urdf).
     file: PathBuf,
     /// Substitute the parameters' values before deriving (smaller expressions).
     #[arg(long)]
     numeric: bool,
+    /// URDF: the last link of the serial chain (default: the file's <dynsym tip>, else the
+    /// tree's only chain of movable joints).
+    #[arg(long, value_name = "LINK")]
+    tip: Option<String>,
+    /// URDF: the value of a joint off the chain (rad or m); repeatable. Others are locked at 0.
+    #[arg(long, value_name = "JOINT=VALUE", value_parser = parse_lock)]
+    lock: Vec<(String, f64)>,
+}
+
+impl Input {
+    /// Loads the description with the tip and locks given.
+    fn load(&self) -> Result<dynsym_core::robot::Robot, dynsym_core::robot::Error> {
+        let options = dynsym_core::robot::LoadOptions {
+            tip: self.tip.clone(),
+            lock: self.lock.clone(),
+        };
+        dynsym_core::robot::load_with(&self.file, &options)
+    }
+}
+
+/// `JOINT=VALUE` of `--lock`.
+fn parse_lock(text: &str) -> Result<(String, f64), String> {
+    let (joint, value) = text
+        .split_once('=')
+        .ok_or_else(|| format!("`{text}` is not JOINT=VALUE"))?;
+    let joint = joint.trim();
+    if joint.is_empty() {
+        return Err(format!("`{text}` names no joint; write JOINT=VALUE"));
+    }
+    let value: f64 = value
+        .trim()
+        .parse()
+        .ok()
+        .filter(|v: &f64| v.is_finite())
+        .ok_or_else(|| format!("`{}` in `{text}` is not a finite number", value.trim()))?;
+    Ok((joint.to_owned(), value))
 }
 
 fn main() -> ExitCode {
@@ -38,6 +77,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Derive(args) => derive::run(&args),
         Command::Eval(args) => eval::run(&args),
+        Command::Convert(args) => convert::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

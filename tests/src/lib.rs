@@ -17,12 +17,12 @@ pub fn data_dir() -> PathBuf {
     PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/data"))
 }
 
-/// Every bundled robot description, sorted by file name.
+/// Every bundled robot description (`.yaml` and `.urdf`), sorted by file name.
 pub fn bundled() -> Vec<PathBuf> {
     let mut files: Vec<PathBuf> = std::fs::read_dir(robots_dir())
         .expect("robots/ exists")
         .map(|e| e.expect("readable entry").path())
-        .filter(|p| p.extension().is_some_and(|e| e == "yaml"))
+        .filter(|p| p.extension().is_some_and(|e| e == "yaml" || e == "urdf"))
         .collect();
     files.sort();
     assert!(

@@ -17,7 +17,7 @@ pub enum Error {
         source: std::io::Error,
     },
     /// The file's extension names no format dynsym reads.
-    #[error("{}: unknown description format; expected a .yaml or .yml file", path.display())]
+    #[error("{}: unknown description format; expected a .yaml, .yml or .urdf file (or a URDF document starting with <robot>)", path.display())]
     UnknownFormat {
         /// The file.
         path: PathBuf,

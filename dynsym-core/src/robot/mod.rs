@@ -3,24 +3,85 @@
 mod error;
 pub mod model;
 mod quantity;
+pub mod urdf;
 pub mod yaml;
+pub mod yaml_write;
 
 pub use error::{Diagnostic, Error};
 pub use model::*;
 
 use std::path::Path;
 
-/// Reads and validates a robot description, choosing the format by the file's extension.
-pub fn load(path: &Path) -> Result<Robot, Error> {
-    let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
-        path: path.to_owned(),
-        source,
-    })?;
-    let file = path.display().to_string();
+/// How to turn a tree-shaped description (URDF) into a serial chain. YAML descriptions are
+/// chains already and take the defaults only.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct LoadOptions {
+    /// The chain's last link; `None`: the file's `<dynsym tip="…">`, else the tree's only
+    /// chain of movable joints.
+    pub tip: Option<String>,
+    /// Values of joints off the chain (joint name, value in rad or m); unnamed ones are locked
+    /// at 0 (or, for a mimic joint, as it mimics).
+    pub lock: Vec<(String, f64)>,
+}
+
+/// The formats dynsym reads.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Format {
+    /// dynsym's YAML (`robots/README.md`).
+    Yaml,
+    /// URDF.
+    Urdf,
+}
+
+/// The format of a description: by the extension (`.yaml`, `.yml`, `.urdf`), else a URDF if the
+/// text's first element is `<robot`.
+pub fn format_of(path: &Path, text: &str) -> Option<Format> {
     match path.extension().and_then(|e| e.to_str()) {
-        Some("yaml" | "yml") => yaml::parse(&text, &file),
-        _ => Err(Error::UnknownFormat {
+        Some("yaml" | "yml") => Some(Format::Yaml),
+        Some("urdf") => Some(Format::Urdf),
+        _ if urdf::looks_like_urdf(text) => Some(Format::Urdf),
+        _ => None,
+    }
+}
+
+/// Reads and validates a robot description with the default [`LoadOptions`].
+pub fn load(path: &Path) -> Result<Robot, Error> {
+    load_with(path, &LoadOptions::default())
+}
+
+/// Reads and validates a robot description, choosing the format by [`format_of`].
+pub fn load_with(path: &Path, options: &LoadOptions) -> Result<Robot, Error> {
+    let text = read(path)?;
+    let file = path.display().to_string();
+    match format_of(path, &text) {
+        Some(Format::Yaml) => {
+            if *options != LoadOptions::default() {
+                return Err(Error::Invalid(Box::new(Diagnostic {
+                    file,
+                    line: 0,
+                    column: 0,
+                    message: "a tip and locked joints apply to URDF descriptions only; a YAML description is a chain already".into(),
+                    help: Some("remove --tip and --lock".into()),
+                })));
+            }
+            yaml::parse(&text, &file)
+        }
+        Some(Format::Urdf) => urdf::parse(&text, &file, options),
+        None => Err(Error::UnknownFormat {
             path: path.to_owned(),
         }),
     }
+}
+
+/// Reads a URDF file into its chain, with the record of the conversion.
+pub fn import_urdf(path: &Path, options: &LoadOptions) -> Result<urdf::Import, Error> {
+    let text = read(path)?;
+    urdf::import(&text, &path.display().to_string(), options)
+}
+
+fn read(path: &Path) -> Result<String, Error> {
+    std::fs::read_to_string(path).map_err(|source| Error::Io {
+        path: path.to_owned(),
+        source,
+    })
 }

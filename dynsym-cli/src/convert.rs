@@ -1,0 +1,134 @@
+//! `dynsym convert FILE -o robot.yaml`: a description (a URDF, typically) written as the
+//! equivalent YAML description, to read and edit.
+//!
+//! The output is written to a temporary file in the output's folder and renamed into place,
+//! so an error never leaves a partial file.
+
+use anyhow::Context as _;
+use dynsym_core::robot::yaml_write::{self, Comments};
+use dynsym_core::robot::{self, Format, LoadOptions};
+use std::io::Write as _;
+use std::path::{Path, PathBuf};
+
+/// Arguments of `dynsym convert`.
+#[derive(Debug, clap::Args)]
+pub(crate) struct Args {
+    /// The description to convert (.urdf, or .yaml).
+    file: PathBuf,
+    /// Where to write the YAML description.
+    #[arg(short, long, value_name = "FILE")]
+    output: PathBuf,
+    /// URDF: the last link of the serial chain (default: the file's <dynsym tip>, else the
+    /// tree's only chain of movable joints).
+    #[arg(long, value_name = "LINK")]
+    tip: Option<String>,
+    /// URDF: the value of a joint off the chain (rad or m); repeatable. Others are locked at 0.
+    #[arg(long, value_name = "JOINT=VALUE", value_parser = crate::parse_lock)]
+    lock: Vec<(String, f64)>,
+}
+
+pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
+    let options = LoadOptions {
+        tip: args.tip.clone(),
+        lock: args.lock.clone(),
+    };
+    let text = yaml_text(&args.file, &options)?;
+    write_atomically(&args.output, &text)
+}
+
+/// The YAML text of a description, with comments recording where it came from.
+fn yaml_text(file: &Path, options: &LoadOptions) -> anyhow::Result<String> {
+    let source = std::fs::read_to_string(file)
+        .with_context(|| format!("{}: cannot read the file", file.display()))?;
+    let shown = file.display().to_string();
+    if robot::format_of(file, &source) != Some(Format::Urdf) {
+        let robot = robot::load_with(file, options)?;
+        let comments = Comments {
+            header: vec![format!("Converted by `dynsym convert` from {shown}.")],
+            links: Vec::new(),
+        };
+        return Ok(yaml_write::to_yaml(&robot, &comments));
+    }
+    let import = robot::urdf::import(&source, &shown, options)?;
+    let name = file
+        .file_name()
+        .map_or(shown.clone(), |n| n.to_string_lossy().into_owned());
+    let mut header = vec![
+        format!(
+            "Converted by `dynsym convert` from the URDF {name} (robot `{}`); see that file for the source and license of the numbers.",
+            import.robot.name
+        ),
+        format!(
+            "Serial chain from the root link `{}` to the tip `{}`: joints {}.",
+            import.root,
+            import.tip,
+            import.joints.join(", ")
+        ),
+    ];
+    if import.base_links.len() > 1 {
+        header.push(format!(
+            "Immobile base (not part of the chain): {}.",
+            import.base_links.join(", ")
+        ));
+    }
+    if !import.locked.is_empty() {
+        let locked: Vec<String> = import
+            .locked
+            .iter()
+            .map(|(j, v)| format!("{j} = {}", yaml_write::number(*v)))
+            .collect();
+        header.push(format!(
+            "Locked joints (off the chain, their subtrees merged rigidly): {}.",
+            locked.join(", ")
+        ));
+    }
+    header.extend(import.notes.iter().cloned());
+    header.push(
+        "Each link: its joint's origin (xyz, rpy as R = Rz(yaw) Ry(pitch) Rx(roll)) and unit axis; mass, com and inertia (about the com, link axes) of everything rigidly attached to it. Gravity (0, 0, -9.81) in the root link's frame; units SI."
+            .into(),
+    );
+    let links = import
+        .joints
+        .iter()
+        .zip(&import.joint_types)
+        .zip(&import.merged)
+        .map(|((joint, kind), merged)| {
+            let mut lines = vec![format!("URDF joint `{joint}` ({kind})")];
+            if merged.len() > 1 {
+                lines.push(format!("merged rigidly: {}", merged.join(", ")));
+            }
+            lines
+        })
+        .collect();
+    Ok(yaml_write::to_yaml(
+        &import.robot,
+        &Comments { header, links },
+    ))
+}
+
+/// Writes `text` to `path` through a temporary file in the same folder, renamed into place.
+fn write_atomically(path: &Path, text: &str) -> anyhow::Result<()> {
+    let folder = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_owned(),
+        _ => PathBuf::from("."),
+    };
+    let name = path
+        .file_name()
+        .with_context(|| format!("{}: not a file name", path.display()))?;
+    let temporary = folder.join(format!(
+        ".{}.{}.tmp",
+        name.to_string_lossy(),
+        std::process::id()
+    ));
+    let result = (|| -> std::io::Result<()> {
+        let mut f = std::fs::File::create(&temporary)?;
+        f.write_all(text.as_bytes())?;
+        f.sync_all()?;
+        std::fs::rename(&temporary, path)
+    })();
+    if let Err(e) = result {
+        let _ = std::fs::remove_file(&temporary);
+        return Err(e).with_context(|| format!("{}: cannot write the file", path.display()));
+    }
+    Ok(())
+}

@@ -1,0 +1,71 @@
+# Converted by `dynsym convert` from the URDF iiwa14.urdf (robot `iiwa14`); see that file for the
+#   source and license of the numbers.
+# Serial chain from the root link `world` to the tip `iiwa_link_7`: joints iiwa_joint_1,
+#   iiwa_joint_2, iiwa_joint_3, iiwa_joint_4, iiwa_joint_5, iiwa_joint_6, iiwa_joint_7.
+# Immobile base (not part of the chain): world, iiwa_link_0.
+# link `world` has no <inertial>: it is massless
+# link `iiwa_link_ee` has no <inertial>: it is massless
+# link `iiwa_link_ee_kuka` has no <inertial>: it is massless
+# Each link: its joint's origin (xyz, rpy as R = Rz(yaw) Ry(pitch) Rx(roll)) and unit axis; mass,
+#   com and inertia (about the com, link axes) of everything rigidly attached to it. Gravity (0, 0,
+#   -9.81) in the root link's frame; units SI.
+name: iiwa14
+gravity: [0, 0, -9.81]
+links:
+  - name: iiwa_link_1
+    # URDF joint `iiwa_joint_1` (revolute)
+    joint: revolute
+    origin: { xyz: [0, 0, 0.1575], rpy: [0, 0, 0] }
+    axis: [0, 0, 1]
+    mass: 4
+    com: [0, -0.03, 0.12]
+    inertia: { ixx: 0.1, iyy: 0.09, izz: 0.02, ixy: 0, ixz: 0, iyz: 0 }
+  - name: iiwa_link_2
+    # URDF joint `iiwa_joint_2` (revolute)
+    joint: revolute
+    origin: { xyz: [0, 0, 0.2025], rpy: [1.57079632679, 0, 3.14159265359] }
+    axis: [0, 0, 1]
+    mass: 4
+    com: [0.0003, 0.059, 0.042]
+    inertia: { ixx: 0.05, iyy: 0.018, izz: 0.044, ixy: 0, ixz: 0, iyz: 0 }
+  - name: iiwa_link_3
+    # URDF joint `iiwa_joint_3` (revolute)
+    joint: revolute
+    origin: { xyz: [0, 0.2045, 0], rpy: [1.57079632679, 0, 3.14159265359] }
+    axis: [0, 0, 1]
+    mass: 3
+    com: [0, 0.03, 0.13]
+    inertia: { ixx: 0.08, iyy: 0.075, izz: 0.01, ixy: 0, ixz: 0, iyz: 0 }
+  - name: iiwa_link_4
+    # URDF joint `iiwa_joint_4` (revolute)
+    joint: revolute
+    origin: { xyz: [0, 0, 0.2155], rpy: [1.57079632679, 0, 0] }
+    axis: [0, 0, 1]
+    mass: 2.7
+    com: [0, 0.067, 0.034]
+    inertia: { ixx: 0.03, iyy: 0.01, izz: 0.029, ixy: 0, ixz: 0, iyz: 0 }
+  - name: iiwa_link_5
+    # URDF joint `iiwa_joint_5` (revolute)
+    joint: revolute
+    origin: { xyz: [0, 0.1845, 0], rpy: [-1.57079632679, 3.14159265359, 0] }
+    axis: [0, 0, 1]
+    mass: 1.7
+    com: [0.0001, 0.021, 0.076]
+    inertia: { ixx: 0.02, iyy: 0.018, izz: 0.005, ixy: 0, ixz: 0, iyz: 0 }
+  - name: iiwa_link_6
+    # URDF joint `iiwa_joint_6` (revolute)
+    joint: revolute
+    origin: { xyz: [0, 0, 0.2155], rpy: [1.57079632679, 0, 0] }
+    axis: [0, 0, 1]
+    mass: 1.8
+    com: [0, 0.0006, 0.0004]
+    inertia: { ixx: 0.005, iyy: 0.0036, izz: 0.0047, ixy: 0, ixz: 0, iyz: 0 }
+  - name: iiwa_link_7
+    # URDF joint `iiwa_joint_7` (revolute)
+    # merged rigidly: iiwa_link_7, iiwa_link_ee, iiwa_link_ee_kuka
+    joint: revolute
+    origin: { xyz: [0, 0.081, 0], rpy: [-1.57079632679, 3.14159265359, 0] }
+    axis: [0, 0, 1]
+    mass: 0.3
+    com: [0, 0, 0.02]
+    inertia: { ixx: 0.001, iyy: 0.001, izz: 0.001, ixy: 0, ixz: 0, iyz: 0 }
