@@ -136,6 +136,44 @@ impl Functions {
         };
         let potential_energy = lagrange::potential_energy(pool, Algebra::Compact, &low);
 
+        // The expanded closed forms are sometimes cheaper (the PUMA's gravity through its c23):
+        // each function takes whichever form costs fewer operations.
+        let closed = lagrange::derive(pool, robot, lagrange::Options { mode });
+        let pick = |pool: &Pool, a: Vec<ExprId>, b: Vec<ExprId>| {
+            if cost(pool, &b) < cost(pool, &a) {
+                b
+            } else {
+                a
+            }
+        };
+        let flat = |m: &[Vec<ExprId>]| m.iter().flatten().copied().collect::<Vec<_>>();
+        let d_roots = pick(pool, flat(&d), flat(&closed.mass_matrix));
+        let coriolis_matrix = pick(pool, flat(&coriolis_matrix), flat(&closed.coriolis));
+        let coriolis_torque = pick(pool, coriolis_torque, closed.coriolis_torque.clone());
+        let gravity = pick(pool, gravity, closed.gravity.clone());
+        let kinetic_energy = pick(pool, vec![kinetic_energy], vec![closed.kinetic_energy])[0];
+        let potential_energy = pick(pool, vec![potential_energy], vec![closed.potential_energy])[0];
+        let composed: Vec<ExprId> = (0..n)
+            .map(|k| {
+                let mut terms: Vec<ExprId> = (0..n)
+                    .map(|j| pool.mul(d_roots[k * n + j], qdd[j]))
+                    .collect();
+                terms.push(coriolis_torque[k]);
+                terms.push(gravity[k]);
+                pool.add_all(&terms)
+            })
+            .collect();
+        let inverse_dynamics = pick(pool, inverse_dynamics, composed);
+        let d_chosen: Vec<Vec<ExprId>> = d_roots.chunks(n).map(<[ExprId]>::to_vec).collect();
+        let alt_rhs: Vec<ExprId> = (0..n)
+            .map(|i| {
+                let b = pool.add(coriolis_torque[i], gravity[i]);
+                pool.sub(tau[i], b)
+            })
+            .collect();
+        let alt_forward = ldlt_solve(pool, &d_chosen, &alt_rhs);
+        let forward_dynamics = pick(pool, forward_dynamics, alt_forward);
+
         let params = match mode {
             Mode::Numeric => Vec::new(),
             Mode::Symbolic => robot
@@ -149,21 +187,20 @@ impl Functions {
                 .collect(),
         };
         use Arg::*;
-        let flat = |m: &[Vec<ExprId>]| m.iter().flatten().copied().collect::<Vec<_>>();
         let functions = vec![
             Function {
                 name: "mass_matrix",
                 doc: "The mass matrix `D(q)`, symmetric positive definite.",
                 args: vec![Q],
                 shape: Shape::Matrix,
-                roots: flat(&d),
+                roots: d_roots,
             },
             Function {
                 name: "coriolis_matrix",
                 doc: "The Coriolis/centrifugal matrix `C(q, qd)` of the Christoffel symbols: `C_kj = Σ_i c_ijk qd_i`.",
                 args: vec![Q, Qd],
                 shape: Shape::Matrix,
-                roots: flat(&coriolis_matrix),
+                roots: coriolis_matrix,
             },
             Function {
                 name: "coriolis_torque",
@@ -188,7 +225,7 @@ impl Functions {
             },
             Function {
                 name: "forward_dynamics",
-                doc: "Forward dynamics: `qdd = D(q)⁻¹ (tau − C(q, qd) qd − g(q))`, by an unrolled LDLᵀ solve.",
+                doc: "Forward dynamics: `qdd = D(q)⁻¹ (tau − C(q, qd) qd − g(q))`, by an unrolled `LDLᵀ` solve.",
                 args: vec![Q, Qd, Tau],
                 shape: Shape::Vector,
                 roots: forward_dynamics,
@@ -234,6 +271,46 @@ impl Functions {
             .map(|f| Program::new(pool, self, f))
             .collect()
     }
+}
+
+/// The weight of one trigonometric call against one arithmetic operation, when choosing forms.
+const TRIG_COST: usize = 8;
+
+/// The cost of computing `roots` as straight-line code: arithmetic operations plus
+/// [`TRIG_COST`] per angle (sine and cosine of one angle are one call).
+pub fn cost(pool: &Pool, roots: &[ExprId]) -> usize {
+    use crate::expr::Node;
+    let mut total = 0;
+    let mut angles = rustc_hash::FxHashSet::default();
+    for id in pool.reachable(roots) {
+        total += match pool.node(id) {
+            Node::Num(_) | Node::Sym(_) | Node::Pi => 0,
+            Node::Sin(x) | Node::Cos(x) => {
+                if angles.insert(*x) {
+                    TRIG_COST
+                } else {
+                    0
+                }
+            }
+            Node::Add(k, ts) => {
+                ts.len() - 1
+                    + usize::from(!k.is_zero())
+                    + ts.iter()
+                        .filter(|t| !t.1.is_one() && !(-t.1).is_one())
+                        .count()
+            }
+            Node::Mul(fs) => {
+                let num: usize = fs.iter().filter(|f| f.1 > 0).map(|f| f.1 as usize).sum();
+                let den: usize = fs
+                    .iter()
+                    .filter(|f| f.1 < 0)
+                    .map(|f| f.1.unsigned_abs() as usize)
+                    .sum();
+                num.saturating_sub(1) + den
+            }
+        };
+    }
+    total
 }
 
 /// `C_kj = ½ (Ḋ_kj + ∂p_k/∂q_j − ∂p_j/∂q_k)` with `p = D qd`, `Ḋ = Σ_i ∂D/∂q_i qd_i`: the

@@ -73,12 +73,14 @@ pub fn module_tokens(pool: &Pool, functions: &Functions) -> TokenStream {
         pub struct Params {
             #( #[doc = #field_docs] pub #names: f64, )*
         }
+        #[allow(clippy::derivable_impls)]
         impl Default for Params {
             fn default() -> Self {
                 Params { #( #names: #signs #defaults, )* }
             }
         }
         /// Sine and cosine of one angle: the only call into the platform.
+        #[allow(clippy::inline_always)]
         #[inline(always)]
         fn sin_cos(x: f64) -> (f64, f64) {
             x.sin_cos()
@@ -299,7 +301,15 @@ fn function_tokens(p: &Program) -> TokenStream {
     let args = arg_list(p);
     let ret = result_type(p);
     let allow = quote! {
-        #[allow(unused_variables, clippy::all, clippy::pedantic)]
+        #[allow(
+            unused_variables,
+            clippy::let_and_return,
+            clippy::similar_names,
+            clippy::unreadable_literal,
+            clippy::excessive_precision,
+            clippy::too_many_lines,
+            clippy::trivially_copy_pass_by_ref
+        )]
     };
     if p.stmts.len() <= MAX_STATEMENTS {
         let stmts = p.stmts.iter().map(|s| e.stmt(s));
