@@ -3,6 +3,9 @@
 mod convert;
 mod derive;
 mod eval;
+mod krate;
+mod output;
+mod rust;
 
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
@@ -24,6 +27,12 @@ enum Command {
     Eval(eval::Args),
     /// Write a description (a URDF) as the equivalent YAML description.
     Convert(convert::Args),
+    /// Print (or write) the robot's generated Rust module: flattened, branch-free functions.
+    Rust(rust::Args),
+    /// Print the generated functions as straight-line programs, with operation counts.
+    Program(rust::ProgramArgs),
+    /// Write a standalone crate of the generated functions, with its own tests.
+    Crate(krate::Args),
 }
 
 /// The description file and how to derive it, shared by the subcommands.
@@ -78,6 +87,9 @@ fn main() -> ExitCode {
         Command::Derive(args) => derive::run(&args),
         Command::Eval(args) => eval::run(&args),
         Command::Convert(args) => convert::run(&args),
+        Command::Rust(args) => rust::run(&args),
+        Command::Program(args) => rust::run_program(&args),
+        Command::Crate(args) => krate::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
