@@ -5,7 +5,6 @@ pub mod codegen;
 pub mod expr;
 pub mod kinematics;
 pub mod lagrange;
-pub mod latex;
 pub mod newton_euler;
 pub mod rnea;
 pub mod robot;
