@@ -405,9 +405,9 @@ pub fn rotation(pool: &mut Pool, alg: Algebra, axis: Axis, angle: ExprId) -> M3 
                     if i == j {
                         e = pool.add(e, c);
                     }
-                    let k = 3 - i - j;
                     if i != j {
-                        // [u]×[i][j] = −ε_ijk u_k
+                        // [u]×[i][j] = −ε_ijk u_k, with k the third index.
+                        let k = 3 - i - j;
                         let sign = if (i + 1) % 3 == j { -1 } else { 1 };
                         let su = alg.mul(pool, s, u[k]);
                         let su = pool.scale(su, Number::int(sign));

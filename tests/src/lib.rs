@@ -32,6 +32,14 @@ pub fn bundled() -> Vec<PathBuf> {
     files
 }
 
+/// Whether a YAML file is the output of `dynsym convert` from the URDF beside it.
+fn is_conversion(path: &std::path::Path) -> bool {
+    path.extension().is_some_and(|e| e == "yaml")
+        && path.with_extension("urdf").exists()
+        && std::fs::read_to_string(path)
+            .is_ok_and(|t| t.starts_with("# Converted by `dynsym convert`"))
+}
+
 /// Loads a bundled robot by file stem (`"puma560"`).
 pub fn load(name: &str) -> Robot {
     let path = robots_dir().join(format!("{name}.yaml"));

@@ -601,7 +601,6 @@ fn tree_conversion_matches_the_energies_of_the_whole_tree() {
 
 /// The same with a revolute chain joint about a general axis.
 #[test]
-#[ignore = "kinematics::rotation computes `3 - i - j` before testing i != j, which overflows for a general axis in builds with overflow checks; reported, not fixed here"]
 fn tree_conversion_with_a_general_revolute_axis() {
     tree_check(true);
 }
