@@ -16,12 +16,16 @@ use std::path::{Path, PathBuf};
 struct Attr {
     path: syn::LitStr,
     mode: Mode,
+    tip: Option<syn::LitStr>,
+    lock: Vec<(String, f64)>,
 }
 
 fn parse_attr(input: &syn::DeriveInput) -> syn::Result<Attr> {
     let mut errors: Option<syn::Error> = None;
     let mut path = None;
     let mut mode = Mode::Symbolic;
+    let mut tip = None;
+    let mut lock = Vec::new();
     let mut found = false;
     for attr in input.attrs.iter().filter(|a| a.path().is_ident("dynsym")) {
         found = true;
@@ -36,8 +40,28 @@ fn parse_attr(input: &syn::DeriveInput) -> syn::Result<Attr> {
             } else if meta.path.is_ident("numeric") {
                 mode = Mode::Numeric;
                 Ok(())
+            } else if meta.path.is_ident("tip") {
+                tip = Some(meta.value()?.parse::<syn::LitStr>()?);
+                Ok(())
+            } else if meta.path.is_ident("lock") {
+                // lock = "joint=value"
+                let lit: syn::LitStr = meta.value()?.parse()?;
+                let text = lit.value();
+                let parsed = text
+                    .split_once('=')
+                    .and_then(|(j, v)| Some((j.trim().to_owned(), v.trim().parse::<f64>().ok().filter(|v| v.is_finite())?)))
+                    .filter(|(j, _)| !j.is_empty());
+                match parsed {
+                    Some(l) => {
+                        lock.push(l);
+                        Ok(())
+                    }
+                    None => Err(syn::Error::new_spanned(&lit, "`lock` is written `lock = \"JOINT=VALUE\"`")),
+                }
             } else {
-                Err(meta.error("unknown option of `dynsym`; expected `path = \"…\"` or `numeric`"))
+                Err(meta.error(
+                    "unknown option of `dynsym`; expected `path = \"…\"`, `numeric`, `tip = \"LINK\"` or `lock = \"JOINT=VALUE\"`",
+                ))
             }
         });
         if let Err(e) = result {
@@ -57,7 +81,12 @@ fn parse_attr(input: &syn::DeriveInput) -> syn::Result<Attr> {
         ));
     }
     match path {
-        Some(path) => Ok(Attr { path, mode }),
+        Some(path) => Ok(Attr {
+            path,
+            mode,
+            tip,
+            lock,
+        }),
         None => Err(syn::Error::new(
             Span::call_site(),
             "`#[dynsym(...)]` needs `path = \"robot.yaml\"`",
@@ -84,15 +113,17 @@ fn try_expand(input: TokenStream, manifest_dir: &Path) -> syn::Result<TokenStrea
     let attr = parse_attr(&input)?;
     let relative = attr.path.value();
     let file: PathBuf = manifest_dir.join(&relative);
-    let robot = crate::robot::load(&file).map_err(|e| {
+    let options = crate::robot::LoadOptions {
+        tip: attr.tip.as_ref().map(syn::LitStr::value),
+        lock: attr.lock.clone(),
+    };
+    let robot = crate::robot::load_with(&file, &options).map_err(|e| {
         let message = match &e {
-            crate::robot::Error::Io { source, .. } => {
-                format!(
-                    "cannot read the robot description `{relative}` (looked for {}): {source}",
-                    file.display()
-                )
-            }
-            other => other.to_string(),
+            crate::robot::Error::Io { source, .. } => format!(
+                "cannot read the robot description `{relative}` (a path relative to the crate's Cargo.toml): {source}"
+            ),
+            // Name the file as the attribute does, not by its absolute path.
+            other => other.to_string().replace(&file.display().to_string(), &relative),
         };
         syn::Error::new_spanned(&attr.path, message)
     })?;

@@ -1,0 +1,5 @@
+#[derive(dynsym::Dynamics)]
+#[dynsym(path = "../../../../dynsym/tests/ui/negative_mass.yaml")]
+struct Arm<T>(T);
+
+fn main() {}

@@ -1,0 +1,4 @@
+#[derive(dynsym::Dynamics)]
+struct Arm;
+
+fn main() {}

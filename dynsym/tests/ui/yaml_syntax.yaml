@@ -1,0 +1,3 @@
+name: arm
+gravity: [0, 0, -9.81
+links: []
