@@ -148,3 +148,60 @@ fn params_change_the_dynamics_at_run_time() {
     let g2 = p.m2 * p.ac2 * p.g * (q[0] + q[1]).cos();
     assert!((g[1] - g2).abs() < 1e-12);
 }
+
+/// A simulator generic over any robot: RK4 on `qdd = forward_dynamics(q, qd, 0)`.
+fn simulate<R: Dynamics<N>, const N: usize>(
+    p: &R::Params,
+    q0: [f64; N],
+    steps: usize,
+    dt: f64,
+) -> ([f64; N], [f64; N]) {
+    let f = |q: &[f64; N], qd: &[f64; N]| R::forward_dynamics(q, qd, &[0.0; N], p);
+    let add = |a: &[f64; N], b: &[f64; N], h: f64| -> [f64; N] {
+        std::array::from_fn(|i| a[i] + h * b[i])
+    };
+    let (mut q, mut qd) = (q0, [0.0; N]);
+    for _ in 0..steps {
+        let k1 = (qd, f(&q, &qd));
+        let (q2, v2) = (add(&q, &k1.0, dt / 2.0), add(&qd, &k1.1, dt / 2.0));
+        let k2 = (v2, f(&q2, &v2));
+        let (q3, v3) = (add(&q, &k2.0, dt / 2.0), add(&qd, &k2.1, dt / 2.0));
+        let k3 = (v3, f(&q3, &v3));
+        let (q4, v4) = (add(&q, &k3.0, dt), add(&qd, &k3.1, dt));
+        let k4 = (v4, f(&q4, &v4));
+        q = std::array::from_fn(|i| {
+            q[i] + dt / 6.0 * (k1.0[i] + 2.0 * k2.0[i] + 2.0 * k3.0[i] + k4.0[i])
+        });
+        qd = std::array::from_fn(|i| {
+            qd[i] + dt / 6.0 * (k1.1[i] + 2.0 * k2.1[i] + 2.0 * k3.1[i] + k4.1[i])
+        });
+    }
+    (q, qd)
+}
+
+fn energy<R: Dynamics<N>, const N: usize>(p: &R::Params, q: &[f64; N], qd: &[f64; N]) -> f64 {
+    R::kinetic_energy(q, qd, p) + R::potential_energy(q, p)
+}
+
+#[test]
+fn a_generic_simulator_conserves_energy_on_any_robot() {
+    fn run<R: Dynamics<N>, const N: usize>(name: &str) {
+        let p = R::Params::default();
+        let q0: [f64; N] = std::array::from_fn(|i| 0.3 + 0.2 * i as f64);
+        let e0 = energy::<R, N>(&p, &q0, &[0.0; N]);
+        let (q, qd) = simulate::<R, N>(&p, q0, 1000, 1e-3);
+        let e1 = energy::<R, N>(&p, &q, &qd);
+        let scale = R::kinetic_energy(&q, &qd, &p).abs().max(1.0);
+        assert!(
+            (e1 - e0).abs() < 1e-6 * scale,
+            "{name}: energy drifted from {e0} to {e1}"
+        );
+        assert!(
+            qd.iter().any(|v| v.abs() > 1e-3),
+            "{name}: the robot did not move"
+        );
+    }
+    run::<DoublePendulum, 2>("double_pendulum");
+    run::<Puma560, 6>("puma560");
+    run::<Panda, 7>("panda");
+}
