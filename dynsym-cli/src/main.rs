@@ -4,8 +4,10 @@ mod convert;
 mod derive;
 mod eval;
 mod krate;
+mod latex;
 mod output;
 mod rust;
+mod text;
 
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
@@ -25,6 +27,11 @@ enum Command {
     Derive(derive::Args),
     /// Evaluate the derived expressions (or the numeric Newton–Euler) at one state, as JSON.
     Eval(eval::Args),
+    /// Print D(q), the Christoffel symbols, g(q) and the equations of motion as LaTeX, in the
+    /// lecture's notation (grouped terms, c_1/s_2/c_12 abbreviations).
+    Latex(latex::Args),
+    /// Print the same grouped equations as `latex` as plain text with ASCII names.
+    Text(text::Args),
     /// Write a description (a URDF) as the equivalent YAML description.
     Convert(convert::Args),
     /// Print (or write) the robot's generated Rust module: flattened, branch-free functions.
@@ -86,6 +93,8 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Derive(args) => derive::run(&args),
         Command::Eval(args) => eval::run(&args),
+        Command::Latex(args) => latex::run(&args),
+        Command::Text(args) => text::run(&args),
         Command::Convert(args) => convert::run(&args),
         Command::Rust(args) => rust::run(&args),
         Command::Program(args) => rust::run_program(&args),

@@ -5,6 +5,7 @@ pub mod codegen;
 pub mod expr;
 pub mod kinematics;
 pub mod lagrange;
+pub mod latex;
 pub mod newton_euler;
 pub mod rnea;
 pub mod robot;

@@ -1,0 +1,27 @@
+//! `dynsym text FILE [--digits N]`: the equations of motion as plain text, grouped as in
+//! `dynsym latex`, with ASCII names.
+
+use crate::Input;
+use dynsym_core::latex;
+use std::io::Write as _;
+
+/// Arguments of `dynsym text`.
+#[derive(Debug, clap::Args)]
+pub(crate) struct Args {
+    #[command(flatten)]
+    input: Input,
+    /// Significant digits of rounded coefficients.
+    #[arg(long, default_value_t = 4, value_parser = clap::value_parser!(u8).range(1..=17))]
+    digits: u8,
+}
+
+pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
+    let (pool, dy, name) = crate::latex::derive(&args.input)?;
+    let options = latex::Options {
+        digits: usize::from(args.digits),
+        standalone: false,
+    };
+    let out = latex::text(&pool, &dy, &name, &options);
+    std::io::stdout().lock().write_all(out.as_bytes())?;
+    Ok(())
+}
