@@ -67,14 +67,14 @@ pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
 pub(crate) fn run_program(args: &ProgramArgs) -> anyhow::Result<()> {
     let (pool, functions, _) = functions(&args.input)?;
     let programs = functions.programs(&pool);
-    if let Some(name) = &args.function {
-        if !programs.iter().any(|p| p.name == name) {
-            let names: Vec<&str> = programs.iter().map(|p| p.name).collect();
-            anyhow::bail!(
-                "no function `{name}`; the functions are {}",
-                names.join(", ")
-            );
-        }
+    if let Some(name) = &args.function
+        && !programs.iter().any(|p| p.name == name)
+    {
+        let names: Vec<&str> = programs.iter().map(|p| p.name).collect();
+        anyhow::bail!(
+            "no function `{name}`; the functions are {}",
+            names.join(", ")
+        );
     }
     let mut out = String::new();
     for p in programs

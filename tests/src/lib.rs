@@ -17,12 +17,15 @@ pub fn data_dir() -> PathBuf {
     PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/data"))
 }
 
-/// Every bundled robot description (`.yaml` and `.urdf`), sorted by file name.
+/// Every bundled robot description, sorted by file name: each YAML file and each URDF file,
+/// except a YAML file that `dynsym convert` wrote from a URDF beside it (`ur5.yaml` from
+/// `ur5.urdf`), which `tests/urdf.rs` checks to be identical to its URDF.
 pub fn bundled() -> Vec<PathBuf> {
     let mut files: Vec<PathBuf> = std::fs::read_dir(robots_dir())
         .expect("robots/ exists")
         .map(|e| e.expect("readable entry").path())
         .filter(|p| p.extension().is_some_and(|e| e == "yaml" || e == "urdf"))
+        .filter(|p| !is_conversion(p))
         .collect();
     files.sort();
     assert!(

@@ -133,8 +133,10 @@ fn panda() {
 fn params_change_the_dynamics_at_run_time() {
     // A heavier second link: the generated function follows the field, and matches the closed
     // forms of MATH.md evaluated with the new mass.
-    let mut p = PlanarRrParams::default();
-    p.m2 = 2.5;
+    let p = PlanarRrParams {
+        m2: 2.5,
+        ..PlanarRrParams::default()
+    };
     let q = [0.3, -0.7];
     let d = PlanarRr::mass_matrix(&q, &p);
     let c2 = q[1].cos();

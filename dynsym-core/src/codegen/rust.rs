@@ -392,12 +392,13 @@ fn split_function(
         }
     }
     for o in &p.outputs {
-        if let Operand::Temp(t) = o {
-            if defined_in[t] != last && !loads[last].contains(t) {
-                loads[last].push(*t);
-                if seen.insert(*t) {
-                    crossing.push(*t);
-                }
+        if let Operand::Temp(t) = o
+            && defined_in[t] != last
+            && !loads[last].contains(t)
+        {
+            loads[last].push(*t);
+            if seen.insert(*t) {
+                crossing.push(*t);
             }
         }
     }
