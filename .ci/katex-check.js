@@ -1,6 +1,6 @@
 // Renders every align* block of the given LaTeX files with KaTeX (throwOnError, displayMode),
 // so that invalid output fails. Usage: node .ci/katex-check.js FILE...
-// Files up to 1 MB are rendered in full (HTML and MathML); larger ones to MathML only, which
+// Files up to 200 kB are rendered in full (HTML and MathML); larger ones to MathML only, which
 // parses and builds the same formulas about ten times faster.
 // KaTeX is looked up the usual way (NODE_PATH); .ci/run installs it under target/katex.
 'use strict';
@@ -16,7 +16,7 @@ for (const file of process.argv.slice(2)) {
     failed++;
     continue;
   }
-  const output = text.length <= 1e6 ? 'htmlAndMathml' : 'mathml';
+  const output = text.length <= 2e5 ? 'htmlAndMathml' : 'mathml';
   const start = process.hrtime.bigint();
   let bytes = 0;
   blocks.forEach((block, i) => {

@@ -470,7 +470,7 @@ fn numeric_robots_round_and_break_lines() {
     }
     assert!(decimals > 100, "puma560 prints its coefficients");
     // Long entries continue on `&\quad` lines, none much wider than the budget.
-    assert!(tex.contains("\\\\\n  &\\quad + ") || tex.contains("\\\\\n  &\\quad - "));
+    assert!(tex.contains("\\\\\n  &\\quad {}+ ") || tex.contains("\\\\\n  &\\quad {}- "));
     let widest = tex
         .lines()
         .filter(|l| !l.starts_with('%'))

@@ -46,7 +46,7 @@ impl Default for Options {
 }
 
 /// Width of a printed line, in characters, before an entry breaks (TeX's estimated width).
-pub const TEX_LINE_WIDTH: usize = 72;
+pub const TEX_LINE_WIDTH: usize = 60;
 /// Width of a plain-text line before an entry breaks.
 pub const TEXT_LINE_WIDTH: usize = 100;
 
@@ -524,7 +524,7 @@ pub fn latex(pool: &Pool, dy: &Dynamics, robot: &str, options: &Options) -> Stri
                         rows.push(if i == 0 {
                             format!("{aligned}{eq}{l}")
                         } else {
-                            format!("  &\\quad {l}")
+                            format!("  &\\quad {{}}{l}")
                         });
                     }
                 }
