@@ -354,7 +354,9 @@ mod tests {
         assert_eq!(round(-0.000116928, 4, false), "-0.0001169");
         assert_eq!(round(184.8325436323, 4, false), "184.8");
         assert_eq!(round(9.99996, 4, false), "10");
-        assert_eq!(round(12345.0, 4, false), "12350");
+        assert_eq!(round(12346.0, 4, false), "12350");
+        // An exact tie rounds to even, as Rust's formatting does.
+        assert_eq!(round(12345.0, 4, false), "12340");
         assert_eq!(round(2.5e7, 3, true), r"2.5 \cdot 10^{7}");
         assert_eq!(round(0.35, 4, true), "0.35");
     }
