@@ -34,6 +34,26 @@ struct Panda;
 #[dynsym(path = "../robots/planar_rr.yaml", numeric)]
 struct PlanarRrNumeric;
 
+#[derive(Dynamics)]
+#[dynsym(path = "../robots/ur5.urdf")]
+struct Ur5;
+
+#[derive(Dynamics)]
+#[dynsym(path = "../robots/iiwa14.urdf")]
+struct Iiwa14;
+
+#[derive(Dynamics)]
+#[dynsym(path = "../robots/gen3.urdf")]
+struct Gen3;
+
+#[derive(Dynamics)]
+#[dynsym(
+    path = "../robots/panda.urdf",
+    tip = "panda_hand",
+    lock = "panda_finger_joint1=0.02"
+)]
+struct PandaHand;
+
 const TOLERANCE: f64 = 1e-9;
 const STATES: usize = 100;
 
@@ -43,7 +63,15 @@ fn mat<const N: usize>(m: [[f64; N]; N]) -> Vec<Vec<f64>> {
 
 /// Every generated function of `R` against the numeric RNEA and the derived closed forms.
 fn check<R: Dynamics<N>, const N: usize>(name: &str, p: &R::Params) {
-    let robot = load(name);
+    check_robot::<R, N>(load(name), name, p);
+}
+
+/// [`check`] on a robot loaded by the caller (URDF files, tips and locks).
+fn check_robot<R: Dynamics<N>, const N: usize>(
+    robot: dynsym_core::robot::Robot,
+    name: &str,
+    p: &R::Params,
+) {
     let rnea = Rnea::new(&robot, &robot.parameter_values());
     let closed = derive(&robot, dynsym_core::kinematics::Mode::Numeric);
     let mut rng = Rng::new(0xd1ce ^ N as u64);
@@ -127,6 +155,32 @@ fn scara() {
 #[test]
 fn panda() {
     check::<Panda, 7>("panda", &PandaParams::default());
+}
+
+fn urdf(file: &str, options: &dynsym_core::robot::LoadOptions) -> dynsym_core::robot::Robot {
+    let path = dynsym_tests::robots_dir().join(file);
+    dynsym_core::robot::load_with(&path, options).unwrap_or_else(|e| panic!("{e}"))
+}
+
+#[test]
+fn urdf_robots() {
+    let none = dynsym_core::robot::LoadOptions::default();
+    check_robot::<Ur5, 6>(urdf("ur5.urdf", &none), "ur5", &Ur5Params::default());
+    check_robot::<Iiwa14, 7>(
+        urdf("iiwa14.urdf", &none),
+        "iiwa14",
+        &Iiwa14Params::default(),
+    );
+    check_robot::<Gen3, 7>(urdf("gen3.urdf", &none), "gen3", &Gen3Params::default());
+    let hand = dynsym_core::robot::LoadOptions {
+        tip: Some("panda_hand".into()),
+        lock: vec![("panda_finger_joint1".into(), 0.02)],
+    };
+    check_robot::<PandaHand, 7>(
+        urdf("panda.urdf", &hand),
+        "panda (hand, fingers at 0.02)",
+        &PandaHandParams::default(),
+    );
 }
 
 #[test]
