@@ -7,6 +7,9 @@
 //! ID(q, qd, 0, 0)` and the gravity torque `g(q) = ID(q, 0, 0, gravity)`, so that
 //! `tau = D qdd + C qd + g`.
 //!
+//! [`Rnea::mass_matrix_crba`] computes the same `D(q)` by the composite-rigid-body algorithm, in
+//! one pass instead of `n`: the numeric baseline for a generated mass matrix.
+//!
 //! The kinematics are built here, from the model, and share no code with the rest of the crate:
 //!
 //! - standard DH: `A = Rz(θ) Tz(d) Tx(a) Rx(α)`, joint axis `z_{i−1}`;
@@ -146,6 +149,8 @@ struct JointData {
     mass: f64,
     com: Vector3<f64>,
     inertia: Matrix3<f64>,
+    /// The link's inertia about its frame's origin (for the composite-rigid-body algorithm).
+    body: BodyInertia,
 }
 
 impl JointData {
@@ -154,6 +159,73 @@ impl JointData {
         self.before
             .then(&self.motion.at(self.bias + q))
             .then(&self.after)
+    }
+}
+
+/// The inertia of a rigid body (one link, or a composite of links) about a frame's origin, in
+/// that frame's coordinates: what the spatial inertia holds, in 3D-vector form.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct BodyInertia {
+    mass: f64,
+    /// The first moment `m·c`, `c` the centre of mass.
+    moment: Vector3<f64>,
+    /// The rotational inertia about the origin, `Σ m (|r|² 1 − r rᵀ)`.
+    inertia: Matrix3<f64>,
+}
+
+impl BodyInertia {
+    /// A body of mass `mass` with its centre of mass at `com` and inertia `inertia_com` about
+    /// it (parallel-axis theorem).
+    fn new(mass: f64, com: Vector3<f64>, inertia_com: Matrix3<f64>) -> BodyInertia {
+        let shift = Matrix3::identity() * com.norm_squared() - com * com.transpose();
+        BodyInertia {
+            mass,
+            moment: com * mass,
+            inertia: inertia_com + shift * mass,
+        }
+    }
+
+    /// The same body about another frame's origin, in its coordinates, `t` mapping this frame
+    /// to that one: with `r' = R r + p` and `h = R·moment`,
+    /// `I' = R I Rᵀ + (m |p|² + 2 p·h) 1 − m p pᵀ − h pᵀ − p hᵀ`.
+    fn transformed(&self, t: &Rigid) -> BodyInertia {
+        let (m, p, rot) = (self.mass, t.pos, &t.rot);
+        let h = rot * self.moment;
+        let rot_i = rot * self.inertia;
+        let diagonal = m * p.norm_squared() + 2.0 * p.dot(&h);
+        // Symmetric: one triangle.
+        let mut inertia = Matrix3::zeros();
+        for a in 0..3 {
+            for b in a..3 {
+                let mut x =
+                    rot_i.row(a).dot(&rot.row(b)) - m * p[a] * p[b] - h[a] * p[b] - p[a] * h[b];
+                if a == b {
+                    x += diagonal;
+                }
+                inertia[(a, b)] = x;
+                inertia[(b, a)] = x;
+            }
+        }
+        BodyInertia {
+            mass: m,
+            moment: h + p * m,
+            inertia,
+        }
+    }
+
+    fn add(&mut self, other: &BodyInertia) {
+        self.mass += other.mass;
+        self.moment += other.moment;
+        self.inertia += other.inertia;
+    }
+
+    /// The momentum (linear, angular about the origin) of the body moving with angular velocity
+    /// `omega` and velocity `v` of the origin: `(m v + ω × h, I ω + h × v)`.
+    fn momentum(&self, omega: &Vector3<f64>, v: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
+        (
+            v * self.mass + omega.cross(&self.moment),
+            self.inertia * omega + self.moment.cross(v),
+        )
     }
 }
 
@@ -239,6 +311,8 @@ impl Rnea {
                 // The axis passes through the moved joint frame's origin with direction
                 // `motion.axis()` there; `after` maps that frame to the link frame.
                 let after_inv = after.rot.transpose();
+                let (mass, com) = (link.mass.eval(params), vector(&link.com, params));
+                let inertia = inertia_matrix(&link.inertia, params);
                 JointData {
                     kind,
                     before,
@@ -247,9 +321,10 @@ impl Rnea {
                     bias,
                     axis: after_inv * motion.axis(),
                     axis_point: -(after_inv * after.pos),
-                    mass: link.mass.eval(params),
-                    com: vector(&link.com, params),
-                    inertia: inertia_matrix(&link.inertia, params),
+                    mass,
+                    com,
+                    inertia,
+                    body: BodyInertia::new(mass, com, inertia),
                 }
             })
             .collect();
@@ -384,6 +459,54 @@ impl Rnea {
             let column = self.inverse_dynamics(q, &zero, &e, [0.0; 3]);
             for (row, value) in rows.iter_mut().zip(column) {
                 row[j] = value;
+            }
+        }
+        rows
+    }
+
+    /// D(q) by the composite-rigid-body algorithm (Featherstone's CRBA, in 3D-vector form, in
+    /// base coordinates like Pinocchio's); returned as rows, like [`Rnea::mass_matrix`], and
+    /// exactly symmetric.
+    ///
+    /// Each link's inertia about the base origin, summed from the tip into the composite inertia
+    /// `I_i` of links `i..n`; joint `j`'s unit motion `S_j` (angular velocity, velocity of the
+    /// base origin); then `D_ji = S_jᵀ I_i S_i` for `j ≤ i`, the power of the momentum `I_i S_i`
+    /// on `S_j`. No force is carried from frame to frame: `O(n)` matrix work and `O(n²)` dot
+    /// products.
+    ///
+    /// # Panics
+    ///
+    /// If `q` does not have [`Rnea::dof`] entries.
+    pub fn mass_matrix_crba(&self, q: &[f64]) -> Vec<Vec<f64>> {
+        let n = self.dof();
+        assert_eq!(q.len(), n, "q has {} entries, expected {n}", q.len());
+        let mut pose = Rigid::identity();
+        let mut composite = Vec::with_capacity(n);
+        let mut motions = Vec::with_capacity(n);
+        for (joint, &qi) in self.joints.iter().zip(q) {
+            pose = pose.then(&joint.transform(qi));
+            let axis = pose.rot * joint.axis;
+            motions.push(match joint.kind {
+                JointKind::Revolute => {
+                    let point = pose.rot * joint.axis_point + pose.pos;
+                    (axis, point.cross(&axis))
+                }
+                JointKind::Prismatic => (Vector3::zeros(), axis),
+            });
+            composite.push(joint.body.transformed(&pose));
+        }
+        for i in (1..n).rev() {
+            let outer = composite[i];
+            composite[i - 1].add(&outer);
+        }
+        let mut rows = vec![vec![0.0; n]; n];
+        for i in 0..n {
+            let (omega, v) = &motions[i];
+            let (f, m) = composite[i].momentum(omega, v);
+            for (j, (omega_j, v_j)) in motions[..=i].iter().enumerate() {
+                let d = omega_j.dot(&m) + v_j.dot(&f);
+                rows[i][j] = d;
+                rows[j][i] = d;
             }
         }
         rows
@@ -1086,5 +1209,96 @@ mod tests {
                 "tau = D qdd + C qd + g",
             );
         }
+    }
+
+    // ---------------------------------------------------------------- composite rigid body
+
+    /// `mass_matrix_crba` equals `mass_matrix` (columns of ID) to 1e-12 at random states, and
+    /// is exactly symmetric.
+    fn check_crba(rnea: &Rnea, seed: u64, what: &str) {
+        let mut rng = SplitMix64(seed);
+        let mut worst = 0.0f64;
+        for _ in 0..200 {
+            let q = rng.vector(rnea.dof(), -PI, PI);
+            let crba = rnea.mass_matrix_crba(&q);
+            let e = rel_err(&flat(&crba), &flat(&rnea.mass_matrix(&q)));
+            assert!(e <= 1e-12, "{what}: CRBA off by {e:e} at q={q:?}");
+            worst = worst.max(e);
+            for (r, row) in crba.iter().enumerate() {
+                for (c, x) in row.iter().enumerate() {
+                    assert_eq!(*x, crba[c][r], "{what}: CRBA asymmetric");
+                }
+            }
+        }
+        eprintln!("{what}: CRBA vs columns of ID, max relative error {worst:e}");
+    }
+
+    #[test]
+    fn ur5_crba_equals_columns_of_inverse_dynamics() {
+        check_crba(&Rnea::new(&ur5(), &[]), 11, "UR5");
+    }
+
+    #[test]
+    fn planar_rr_crba_equals_columns_of_inverse_dynamics() {
+        check_crba(&Rnea::new(&rr_dh(), &RR), 12, "RR standard DH");
+        check_crba(&Rnea::new(&rr_modified_dh(), &[]), 13, "RR modified DH");
+        check_crba(&Rnea::new(&rr_origin_rolled(), &[]), 14, "RR rolled origin");
+    }
+
+    /// Five joints, three of them prismatic, one of each frame kind, with offsets, full
+    /// inertias and off-axis centres of mass.
+    #[test]
+    fn prismatic_robot_crba_equals_columns_of_inverse_dynamics() {
+        let z = Quantity::zero;
+        let (beta, gamma): (f64, f64) = (0.7, 1.9);
+        let tilted = [
+            beta.sin() * gamma.cos(),
+            beta.sin() * gamma.sin(),
+            beta.cos(),
+        ];
+        let links = vec![
+            link(
+                JointKind::Prismatic,
+                JointFrame::Dh(dh(num(0.3), num(0.8), z(), num(0.6))),
+                0.25,
+                num(3.0),
+                nums([0.1, -0.2, 0.3]),
+                full_inertia(),
+            ),
+            link(
+                JointKind::Revolute,
+                JointFrame::Dh(dh(num(0.4), num(-1.2), num(0.15), num(0.2))),
+                0.1,
+                num(2.0),
+                nums([-0.2, 0.05, 0.1]),
+                full_inertia(),
+            ),
+            link(
+                JointKind::Prismatic,
+                JointFrame::ModifiedDh(dh(num(0.2), num(0.45), num(0.1), num(1.2))),
+                -0.3,
+                num(1.5),
+                nums([0.05, 0.1, -0.15]),
+                full_inertia(),
+            ),
+            link(
+                JointKind::Revolute,
+                origin([0.1, 0.2, -0.1], [0.3, -0.4, 0.9], [0.0, 1.0, 0.0]),
+                0.0,
+                num(1.2),
+                nums([0.2, 0.0, 0.05]),
+                full_inertia(),
+            ),
+            link(
+                JointKind::Prismatic,
+                origin([0.3, -0.2, 0.1], [0.4, -1.1, 0.9], tilted),
+                0.1,
+                num(0.8),
+                nums([-0.1, 0.15, 0.2]),
+                full_inertia(),
+            ),
+        ];
+        let r = robot(vec![], nums([0.0, 0.0, -9.81]), links);
+        check_crba(&Rnea::new(&r, &[]), 15, "RPRPR prismatic robot");
     }
 }
