@@ -307,6 +307,7 @@ fn function_tokens(p: &Program) -> TokenStream {
             clippy::similar_names,
             clippy::unreadable_literal,
             clippy::excessive_precision,
+            clippy::approx_constant,
             clippy::too_many_lines,
             clippy::trivially_copy_pass_by_ref
         )]
