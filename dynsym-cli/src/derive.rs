@@ -1,9 +1,6 @@
 //! `dynsym derive FILE`: the equations of motion as plain text, with node counts.
 
 use crate::Input;
-use dynsym_core::expr::Pool;
-use dynsym_core::kinematics::Mode;
-use dynsym_core::lagrange::{self, Options};
 use std::fmt::Write as _;
 use std::io::Write as _;
 
@@ -18,14 +15,7 @@ pub(crate) struct Args {
 }
 
 pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
-    let robot = args.input.load()?;
-    let mode = if args.input.numeric {
-        Mode::Numeric
-    } else {
-        Mode::Symbolic
-    };
-    let mut pool = Pool::new();
-    let dy = lagrange::derive(&mut pool, &robot, Options { mode });
+    let (robot, pool, dy) = args.input.derive()?;
     let n = dy.dof;
     let mut out = String::new();
     let params: Vec<&str> = dy.parameters.iter().map(|s| pool.symbol_name(*s)).collect();

@@ -5,9 +5,6 @@
 
 use crate::Input;
 use anyhow::{Context, bail};
-use dynsym_core::expr::Pool;
-use dynsym_core::kinematics::Mode;
-use dynsym_core::lagrange::{self, Options};
 use dynsym_core::rnea::Rnea;
 use serde::Serialize;
 
@@ -83,13 +80,7 @@ pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
             tau: rnea.torques(&q, &qd, &qdd),
         }
     } else {
-        let mode = if args.input.numeric {
-            Mode::Numeric
-        } else {
-            Mode::Symbolic
-        };
-        let mut pool = Pool::new();
-        let dy = lagrange::derive(&mut pool, &robot, Options { mode });
+        let (_, pool, dy) = args.input.derive()?;
         let e = dy.evaluator(&pool, &robot).eval(&q, &qd, &qdd);
         Output {
             dof: n,

@@ -3,8 +3,7 @@
 use crate::Input;
 use anyhow::Context as _;
 use dynsym_core::expr::Pool;
-use dynsym_core::kinematics::Mode;
-use dynsym_core::lagrange::{self, Options};
+use dynsym_core::lagrange;
 use dynsym_core::latex;
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
@@ -27,14 +26,7 @@ pub(crate) struct Args {
 
 /// Loads and derives a description as the shared input options say.
 pub(crate) fn derive(input: &Input) -> anyhow::Result<(Pool, lagrange::Dynamics, String)> {
-    let robot = input.load()?;
-    let mode = if input.numeric {
-        Mode::Numeric
-    } else {
-        Mode::Symbolic
-    };
-    let mut pool = Pool::new();
-    let dy = lagrange::derive(&mut pool, &robot, Options { mode });
+    let (robot, pool, dy) = input.derive()?;
     Ok((pool, dy, robot.name))
 }
 

@@ -60,6 +60,30 @@ struct Input {
 }
 
 impl Input {
+    /// The derivation mode the flags ask for.
+    fn mode(&self) -> dynsym_core::kinematics::Mode {
+        if self.numeric {
+            dynsym_core::kinematics::Mode::Numeric
+        } else {
+            dynsym_core::kinematics::Mode::Symbolic
+        }
+    }
+
+    /// Loads and derives the description.
+    fn derive(
+        &self,
+    ) -> anyhow::Result<(
+        dynsym_core::robot::Robot,
+        dynsym_core::expr::Pool,
+        dynsym_core::lagrange::Dynamics,
+    )> {
+        let robot = self.load()?;
+        let mut pool = dynsym_core::expr::Pool::new();
+        let options = dynsym_core::lagrange::Options { mode: self.mode() };
+        let dy = dynsym_core::lagrange::derive(&mut pool, &robot, options);
+        Ok((robot, pool, dy))
+    }
+
     /// Loads the description with the tip and locks given.
     fn load(&self) -> Result<dynsym_core::robot::Robot, dynsym_core::robot::Error> {
         let options = dynsym_core::robot::LoadOptions {

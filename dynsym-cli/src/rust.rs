@@ -4,7 +4,6 @@
 use crate::Input;
 use dynsym_core::codegen::{Functions, rust};
 use dynsym_core::expr::Pool;
-use dynsym_core::kinematics::Mode;
 use std::io::Write as _;
 use std::path::PathBuf;
 
@@ -35,11 +34,7 @@ pub(crate) struct ProgramArgs {
 /// The robot's generated functions, in the mode the flags ask for.
 pub(crate) fn functions(input: &Input) -> anyhow::Result<(Pool, Functions, String)> {
     let robot = input.load()?;
-    let mode = if input.numeric {
-        Mode::Numeric
-    } else {
-        Mode::Symbolic
-    };
+    let mode = input.mode();
     let mut pool = Pool::new();
     let functions = Functions::new(&mut pool, &robot, mode);
     let source = input.file.file_name().map_or_else(

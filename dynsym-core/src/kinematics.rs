@@ -277,6 +277,20 @@ impl Lowered {
     }
 }
 
+impl Lowered {
+    /// `X_j = (R, t)`: joint frame `j − 1` (the base for `j = 0`) to joint frame `j`, that is
+    /// `post_{j−1} · pre_j · motion_j`, with `x_{j−1} = R x_j + t`.
+    pub fn joint_transform(&self, pool: &mut Pool, alg: Algebra, j: usize) -> (M3, V3) {
+        let mut elems = Vec::new();
+        if j > 0 {
+            elems.extend(self.joints[j - 1].post.iter().copied());
+        }
+        elems.extend(self.joints[j].pre.iter().copied());
+        elems.push(self.joints[j].motion);
+        compose(pool, alg, &elems)
+    }
+}
+
 /// The coordinate axis a unit vector is, if it is one.
 fn axis_of(pool: &Pool, v: V3) -> Axis {
     let unit = |i: usize| {

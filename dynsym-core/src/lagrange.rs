@@ -212,13 +212,7 @@ pub(crate) fn mass_matrix(pool: &mut Pool, alg: Algebra, low: &Lowered) -> Vec<V
     // X_j: joint frame j−1 (the base for j = 0) to joint frame j.
     let mut xf: Vec<(M3, V3)> = Vec::with_capacity(n);
     for j in 0..n {
-        let mut elems = Vec::new();
-        if j > 0 {
-            elems.extend(low.joints[j - 1].post.iter().copied());
-        }
-        elems.extend(low.joints[j].pre.iter().copied());
-        elems.push(low.joints[j].motion);
-        let (r, t) = compose(pool, alg, &elems);
+        let (r, t) = low.joint_transform(pool, alg, j);
         xf.push((simplify33(pool, alg, r), simplify3(pool, alg, t)));
     }
     // Each link's own inertia in its joint frame.

@@ -50,13 +50,7 @@ impl Chain {
         let mut transforms = Vec::with_capacity(n);
         let (mut mass, mut moment, mut inertia) = (Vec::new(), Vec::new(), Vec::new());
         for j in 0..n {
-            let mut elems = Vec::new();
-            if j > 0 {
-                elems.extend(low.joints[j - 1].post.iter().copied());
-            }
-            elems.extend(low.joints[j].pre.iter().copied());
-            elems.push(low.joints[j].motion);
-            transforms.push(compose(pool, C, &elems));
+            transforms.push(low.joint_transform(pool, C, j));
             // The link's inertial data, moved from the link frame into the joint frame. These
             // are constants (or parameter expressions): expand them so they fold to numbers.
             let e = Algebra::Expanded;
