@@ -7,7 +7,6 @@
 use anyhow::Context as _;
 use dynsym_core::robot::yaml_write::{self, Comments};
 use dynsym_core::robot::{self, Format, LoadOptions};
-use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
 /// Arguments of `dynsym convert`.
@@ -33,7 +32,7 @@ pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
         lock: args.lock.clone(),
     };
     let text = yaml_text(&args.file, &options)?;
-    write_atomically(&args.output, &text)
+    crate::output::write_file(&args.output, text.as_bytes())
 }
 
 /// The YAML text of a description, with comments recording where it came from.
@@ -104,31 +103,4 @@ fn yaml_text(file: &Path, options: &LoadOptions) -> anyhow::Result<String> {
         &import.robot,
         &Comments { header, links },
     ))
-}
-
-/// Writes `text` to `path` through a temporary file in the same folder, renamed into place.
-fn write_atomically(path: &Path, text: &str) -> anyhow::Result<()> {
-    let folder = match path.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p.to_owned(),
-        _ => PathBuf::from("."),
-    };
-    let name = path
-        .file_name()
-        .with_context(|| format!("{}: not a file name", path.display()))?;
-    let temporary = folder.join(format!(
-        ".{}.{}.tmp",
-        name.to_string_lossy(),
-        std::process::id()
-    ));
-    let result = (|| -> std::io::Result<()> {
-        let mut f = std::fs::File::create(&temporary)?;
-        f.write_all(text.as_bytes())?;
-        f.sync_all()?;
-        std::fs::rename(&temporary, path)
-    })();
-    if let Err(e) = result {
-        let _ = std::fs::remove_file(&temporary);
-        return Err(e).with_context(|| format!("{}: cannot write the file", path.display()));
-    }
-    Ok(())
 }

@@ -1,12 +1,11 @@
 //! `dynsym latex FILE [--standalone] [-o OUT] [--digits N]`: the equations of motion as LaTeX.
 
 use crate::Input;
-use anyhow::Context as _;
 use dynsym_core::expr::Pool;
 use dynsym_core::lagrange;
 use dynsym_core::latex;
 use std::io::Write as _;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 /// Arguments of `dynsym latex`.
 #[derive(Debug, clap::Args)]
@@ -38,38 +37,7 @@ pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
     };
     let out = latex::latex(&pool, &dy, &name, &options);
     match &args.output {
-        Some(path) => write_atomically(path, out.as_bytes()),
+        Some(path) => crate::output::write_file(path, out.as_bytes()),
         None => Ok(std::io::stdout().lock().write_all(out.as_bytes())?),
     }
-}
-
-/// Writes a file through a temporary file in the same folder renamed into place, so a failure
-/// never leaves a partial file at `path`.
-pub(crate) fn write_atomically(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
-    let dir = match path.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    let file_name = path
-        .file_name()
-        .with_context(|| format!("{} is not a file name", path.display()))?;
-    let tmp = dir.join(format!(
-        ".{}.{}.tmp",
-        file_name.to_string_lossy(),
-        std::process::id()
-    ));
-    let result = (|| -> anyhow::Result<()> {
-        let mut f = std::fs::File::create(&tmp)
-            .with_context(|| format!("cannot create {}", tmp.display()))?;
-        f.write_all(bytes)
-            .with_context(|| format!("cannot write {}", tmp.display()))?;
-        f.sync_all()
-            .with_context(|| format!("cannot write {}", tmp.display()))?;
-        std::fs::rename(&tmp, path)
-            .with_context(|| format!("cannot move {} to {}", tmp.display(), path.display()))
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    result
 }
