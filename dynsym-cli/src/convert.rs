@@ -4,7 +4,6 @@
 //! The output is written to a temporary file in the output's folder and renamed into place,
 //! so an error never leaves a partial file.
 
-use anyhow::Context as _;
 use dynsym_core::robot::yaml_write::{self, Comments};
 use dynsym_core::robot::{self, Format, LoadOptions};
 use std::path::{Path, PathBuf};
@@ -37,8 +36,7 @@ pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
 
 /// The YAML text of a description, with comments recording where it came from.
 fn yaml_text(file: &Path, options: &LoadOptions) -> anyhow::Result<String> {
-    let source = std::fs::read_to_string(file)
-        .with_context(|| format!("{}: cannot read the file", file.display()))?;
+    let source = robot::read(file)?;
     let shown = file.display().to_string();
     if robot::format_of(file, &source) != Some(Format::Urdf) {
         let robot = robot::load_with(file, options)?;

@@ -1,8 +1,10 @@
 //! `dynsym derive FILE`: the equations of motion as plain text, with node counts.
 
 use crate::Input;
+use anyhow::bail;
+use dynsym_core::expr::{ExprId, Node, Pool};
+use dynsym_core::lagrange::Dynamics;
 use std::fmt::Write as _;
-use std::io::Write as _;
 
 /// Arguments of `dynsym derive`.
 #[derive(Debug, clap::Args)]
@@ -87,6 +89,82 @@ pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
         pool.count_nodes(&dy.roots()),
         pool.len()
     )?;
-    std::io::stdout().lock().write_all(out.as_bytes())?;
+    crate::output::print(out.as_bytes())
+}
+
+/// Every constant in the named expressions is finite, or an error naming the first expression
+/// with an overflowed coefficient: no command prints `inf` or `NaN`.
+pub(crate) fn check_finite(
+    pool: &Pool,
+    named: impl IntoIterator<Item = (String, ExprId)>,
+) -> anyhow::Result<()> {
+    let bad = |roots: &[ExprId]| {
+        pool.reachable(roots).into_iter().find_map(|id| {
+            let numbers: Vec<f64> = match pool.node(id) {
+                Node::Num(c) => vec![c.to_f64()],
+                Node::Add(c, terms) => std::iter::once(c.to_f64())
+                    .chain(terms.iter().map(|(_, k)| k.to_f64()))
+                    .collect(),
+                _ => Vec::new(),
+            };
+            numbers.into_iter().find(|x| !x.is_finite())
+        })
+    };
+    let named: Vec<(String, ExprId)> = named.into_iter().collect();
+    let roots: Vec<ExprId> = named.iter().map(|(_, r)| *r).collect();
+    // One pass over everything; the entry is looked for only when something overflowed.
+    if bad(&roots).is_none() {
+        return Ok(());
+    }
+    for (name, root) in named {
+        if let Some(x) = bad(&[root]) {
+            bail!(
+                "{name} has a coefficient that overflows f64 ({x}, beyond ±1.8e308): the description's numbers are too large when combined; rescale them (other units) or make them smaller"
+            );
+        }
+    }
     Ok(())
+}
+
+/// [`check_finite`] over D, the Christoffel symbols, C and g, named as `derive` prints them.
+pub(crate) fn check_dynamics(pool: &Pool, dy: &Dynamics) -> anyhow::Result<()> {
+    let n = dy.dof;
+    let mut named = Vec::new();
+    for i in 0..n {
+        for j in 0..n {
+            named.push((format!("d{}{}", i + 1, j + 1), dy.mass_matrix[i][j]));
+            named.push((format!("C{}{}", i + 1, j + 1), dy.coriolis[i][j]));
+            for k in 0..n {
+                named.push((
+                    format!("c{}{}{}", i + 1, j + 1, k + 1),
+                    dy.christoffel[i][j][k],
+                ));
+            }
+        }
+        named.push((format!("g{}", i + 1), dy.gravity[i]));
+    }
+    check_finite(pool, named)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use dynsym_core::expr::Number;
+
+    #[test]
+    fn an_overflowed_coefficient_is_an_error_naming_the_entry() {
+        let mut pool = Pool::new();
+        let x = pool.var("x");
+        let fine = pool.scale(x, Number::Float(2.5));
+        check_finite(&pool, [("d11".to_owned(), fine)]).unwrap();
+        // Built as the variant, as release builds would let an overflow through.
+        let inf = pool.num(Number::Float(f64::INFINITY));
+        let e =
+            check_finite(&pool, [("d11".to_owned(), fine), ("g2".to_owned(), inf)]).unwrap_err();
+        assert!(
+            e.to_string()
+                .starts_with("g2 has a coefficient that overflows f64 (inf"),
+            "{e}"
+        );
+    }
 }

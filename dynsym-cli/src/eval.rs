@@ -91,6 +91,80 @@ pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
             tau: e.tau,
         }
     };
-    println!("{}", serde_json::to_string(&output)?);
-    Ok(())
+    output.check_finite()?;
+    let mut text = serde_json::to_string(&output)?;
+    text.push('\n');
+    crate::output::print(text.as_bytes())
+}
+
+/// A non-finite result, for messages.
+fn overflow(x: f64) -> String {
+    if x.is_nan() {
+        "NaN (from terms beyond f64's ±1.8e308)".into()
+    } else {
+        format!("{x} (beyond f64's ±1.8e308)")
+    }
+}
+
+impl Output {
+    /// Every printed number is finite (JSON has no inf or NaN; serde_json would print `null`):
+    /// otherwise an error naming the first entry that overflowed and what to change.
+    fn check_finite(&self) -> anyhow::Result<()> {
+        let matrices = [
+            (
+                "D",
+                "the mass matrix",
+                Some(&self.d),
+                "the description's numbers (or a prismatic joint's --q) are too large",
+            ),
+            (
+                "C",
+                "the Coriolis matrix",
+                self.c.as_ref(),
+                "pass smaller --qd",
+            ),
+        ];
+        for (key, what, m, fix) in matrices {
+            for (i, row) in m.into_iter().flatten().enumerate() {
+                if let Some(j) = row.iter().position(|x| !x.is_finite()) {
+                    bail!(
+                        "{what} `{key}` overflows at this state: row {}, column {} is {}; {fix}",
+                        i + 1,
+                        j + 1,
+                        overflow(row[j])
+                    );
+                }
+            }
+        }
+        let vectors = [
+            (
+                "Cqd",
+                "the Coriolis torque",
+                &self.cqd,
+                "pass smaller --qd (it grows with qd squared)",
+            ),
+            (
+                "g",
+                "the gravity torque",
+                &self.g,
+                "the description's numbers (or a prismatic joint's --q) are too large",
+            ),
+            (
+                "tau",
+                "the joint torque",
+                &self.tau,
+                "pass smaller --qd (it grows with qd squared) or --qdd",
+            ),
+        ];
+        for (key, what, v, fix) in vectors {
+            if let Some(k) = v.iter().position(|x| !x.is_finite()) {
+                bail!(
+                    "{what} `{key}` overflows at this state: entry {} is {}; {fix}",
+                    k + 1,
+                    overflow(v[k])
+                );
+            }
+        }
+        Ok(())
+    }
 }

@@ -24,10 +24,10 @@ pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
     let (pool, functions, source) = crate::rust::functions(&args.input)?;
     let files = krate::files(&pool, &functions, &robot, &source);
     crate::output::write_dir(&args.output, &files, args.force)?;
-    eprintln!(
+    crate::output::note(&format!(
         "wrote crate `{}` to {}",
         krate::package_name(&functions.robot),
         args.output.display()
-    );
+    ));
     Ok(())
 }

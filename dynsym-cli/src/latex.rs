@@ -4,7 +4,6 @@ use crate::Input;
 use dynsym_core::expr::Pool;
 use dynsym_core::lagrange;
 use dynsym_core::latex;
-use std::io::Write as _;
 use std::path::PathBuf;
 
 /// Arguments of `dynsym latex`.
@@ -38,6 +37,6 @@ pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
     let out = latex::latex(&pool, &dy, &name, &options);
     match &args.output {
         Some(path) => crate::output::write_file(path, out.as_bytes()),
-        None => Ok(std::io::stdout().lock().write_all(out.as_bytes())?),
+        None => crate::output::print(out.as_bytes()),
     }
 }

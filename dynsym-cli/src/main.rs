@@ -81,6 +81,7 @@ impl Input {
         let mut pool = dynsym_core::expr::Pool::new();
         let options = dynsym_core::lagrange::Options { mode: self.mode() };
         let dy = dynsym_core::lagrange::derive(&mut pool, &robot, options);
+        derive::check_dynamics(&pool, &dy)?;
         Ok((robot, pool, dy))
     }
 
@@ -126,9 +127,26 @@ fn main() -> ExitCode {
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
+        Err(e) if e.chain().any(|c| c.is::<output::BrokenPipe>()) => {
+            ExitCode::from(output::BROKEN_PIPE_STATUS)
+        }
         Err(e) => {
-            eprintln!("error: {e:#}");
+            output::note(&format!("error: {}", error_text(&e)));
             ExitCode::FAILURE
         }
     }
+}
+
+/// An error and its causes, `: `-separated, leaving out a cause whose text the message already
+/// holds (an error that prints its source as well as returning it).
+fn error_text(e: &anyhow::Error) -> String {
+    let mut text = e.to_string();
+    for cause in e.chain().skip(1) {
+        let cause = cause.to_string();
+        if !text.contains(&cause) {
+            text.push_str(": ");
+            text.push_str(&cause);
+        }
+    }
+    text
 }

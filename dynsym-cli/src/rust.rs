@@ -4,7 +4,6 @@
 use crate::Input;
 use dynsym_core::codegen::{Functions, rust};
 use dynsym_core::expr::Pool;
-use std::io::Write as _;
 use std::path::PathBuf;
 
 /// Arguments of `dynsym rust`.
@@ -37,6 +36,14 @@ pub(crate) fn functions(input: &Input) -> anyhow::Result<(Pool, Functions, Strin
     let mode = input.mode();
     let mut pool = Pool::new();
     let functions = Functions::new(&mut pool, &robot, mode);
+    crate::derive::check_finite(
+        &pool,
+        functions.functions.iter().flat_map(|f| {
+            f.roots
+                .iter()
+                .map(move |&r| (format!("the generated `{}`", f.name), r))
+        }),
+    )?;
     let source = input.file.file_name().map_or_else(
         || input.file.display().to_string(),
         |n| format!("`{}`", n.to_string_lossy()),
@@ -55,7 +62,7 @@ pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
     );
     match &args.output {
         Some(path) => crate::output::write_file(path, text.as_bytes()),
-        None => Ok(std::io::stdout().lock().write_all(text.as_bytes())?),
+        None => crate::output::print(text.as_bytes()),
     }
 }
 
@@ -88,6 +95,5 @@ pub(crate) fn run_program(args: &ProgramArgs) -> anyhow::Result<()> {
             out.push('\n');
         }
     }
-    std::io::stdout().lock().write_all(out.as_bytes())?;
-    Ok(())
+    crate::output::print(out.as_bytes())
 }

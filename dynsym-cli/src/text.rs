@@ -3,7 +3,6 @@
 
 use crate::Input;
 use dynsym_core::latex;
-use std::io::Write as _;
 
 /// Arguments of `dynsym text`.
 #[derive(Debug, clap::Args)]
@@ -22,6 +21,5 @@ pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
         standalone: false,
     };
     let out = latex::text(&pool, &dy, &name, &options);
-    std::io::stdout().lock().write_all(out.as_bytes())?;
-    Ok(())
+    crate::output::print(out.as_bytes())
 }

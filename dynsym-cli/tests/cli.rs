@@ -11,6 +11,11 @@ fn dynsym() -> Command {
     Command::cargo_bin("dynsym").expect("the dynsym binary is built")
 }
 
+/// The binary as a plain `std::process::Command`, to give it any standard output.
+fn raw() -> std::process::Command {
+    std::process::Command::new(env!("CARGO_BIN_EXE_dynsym"))
+}
+
 fn json(args: &[&str]) -> Value {
     let out = dynsym().args(args).output().unwrap();
     assert!(
@@ -250,5 +255,401 @@ fn generated_crate_builds_and_passes_its_own_tests() {
         leftovers.is_empty(),
         "temporary folders left: {leftovers:?}"
     );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// A fresh scratch folder for one test.
+fn scratch(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("dynsym-cli-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// The names in a folder, sorted.
+fn entries(dir: &std::path::Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    v.sort();
+    v
+}
+
+/// One invocation of every subcommand that prints to standard output.
+fn printing_commands() -> Vec<Vec<String>> {
+    let puma = robot("puma560");
+    [
+        vec!["derive", &puma],
+        vec!["eval", &puma, "--q", "0,0,0,0,0,0"],
+        vec!["latex", &puma],
+        vec!["text", &puma],
+        vec!["rust", &puma],
+        vec!["program", &puma],
+    ]
+    .into_iter()
+    .map(|v| v.into_iter().map(String::from).collect())
+    .collect()
+}
+
+#[test]
+fn eval_refuses_a_state_whose_results_overflow() {
+    // Row 2 of issue 8: this printed `null` for Cqd and tau, with status 0.
+    let rr = robot("planar_rr");
+    let cases: [(&[&str], &str); 4] = [
+        (
+            &["--q", "0,0", "--qd", "1e200,1e200"],
+            "the Coriolis torque `Cqd` overflows at this state: entry 1 is NaN",
+        ),
+        (
+            &["--q", "0,0", "--qd", "1e200,1e200", "--rnea"],
+            "the Coriolis torque `Cqd` overflows at this state",
+        ),
+        (
+            &["--q", "0,0", "--qdd", "1e308,1e308"],
+            "the joint torque `tau` overflows at this state: entry 1 is inf",
+        ),
+        (
+            &["--q", "0,0", "--qdd", "1e308,1e308", "--rnea"],
+            "the joint torque `tau` overflows at this state",
+        ),
+    ];
+    for (state, want) in cases {
+        let out = dynsym().arg("eval").arg(&rr).args(state).output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{state:?}: {err}");
+        assert!(out.stdout.is_empty(), "{state:?}: nothing on stdout");
+        assert!(err.contains(want), "{state:?}: {err}");
+        assert!(err.contains("pass smaller --qd"), "{state:?}: {err}");
+    }
+    // Large but representable results still print, as numbers.
+    let el = json(&["eval", &rr, "--q", "0,0", "--qd", "1e100,1e100"]);
+    assert!(numbers(&el["tau"]).iter().all(|x| x.is_finite()));
+}
+
+#[test]
+fn every_printing_subcommand_reports_a_full_disk() {
+    // Row 5 of issue 8: `eval > /dev/full` panicked in println!.
+    for args in printing_commands() {
+        let full = std::fs::OpenOptions::new()
+            .write(true)
+            .open("/dev/full")
+            .unwrap();
+        let out = raw().args(&args).stdout(full).output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{args:?}: {err}");
+        assert_eq!(
+            err, "error: cannot write to standard output: No space left on device (os error 28)\n",
+            "{args:?}"
+        );
+    }
+    // And `-o /dev/full` (written directly: a device).
+    let puma = robot("puma560");
+    for args in [
+        vec!["rust", &puma, "-o", "/dev/full"],
+        vec!["latex", &puma, "-o", "/dev/full"],
+        vec!["convert", &puma, "-o", "/dev/full"],
+    ] {
+        let out = dynsym().args(&args).output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{args:?}: {err}");
+        assert_eq!(
+            err, "error: cannot write /dev/full: No space left on device (os error 28)\n",
+            "{args:?}"
+        );
+    }
+}
+
+#[test]
+fn a_closed_pipe_ends_the_command_quietly_with_status_141() {
+    // Row 13 of issue 8: `dynsym derive … | head` printed `error: Broken pipe`, status 1.
+    for args in printing_commands() {
+        // The reader is gone before the command writes: every write gets EPIPE.
+        let (reader, writer) = std::io::pipe().unwrap();
+        drop(reader);
+        let out = raw().args(&args).stdout(writer).output().unwrap();
+        assert_eq!(out.status.code(), Some(141), "{args:?}");
+        assert!(
+            out.stderr.is_empty(),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+    // As `| head -c 100` does it: read a little, then close. derive's output (110 kB) is larger
+    // than a pipe's buffer, so the command is still writing when the pipe closes.
+    let mut child = raw()
+        .args(["derive", &robot("puma560")])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut stdout = child.stdout.take().unwrap();
+    let mut head = [0u8; 100];
+    std::io::Read::read_exact(&mut stdout, &mut head).unwrap();
+    drop(stdout);
+    let out = child.wait_with_output().unwrap();
+    assert!(head.starts_with(b"robot puma560"));
+    assert_eq!(out.status.code(), Some(141));
+    assert!(
+        out.stderr.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+#[test]
+fn crate_force_replaces_only_a_generated_crate_and_leaves_no_strays() {
+    // Row 9 of issue 8: `crate -o EXISTING_FILE --force` replaced the file, exited 1 and left
+    // `.FILE.old-PID`.
+    let dir = scratch("force");
+    let rr = robot("planar_rr");
+    let krate = |out: &std::path::Path, force: bool| {
+        let mut cmd = dynsym();
+        cmd.args(["crate", &rr, "-o", out.to_str().unwrap()]);
+        if force {
+            cmd.arg("--force");
+        }
+        cmd.output().unwrap()
+    };
+    let file = dir.join("notes.txt");
+    std::fs::write(&file, "mine").unwrap();
+    let out = krate(&file, true);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("notes.txt exists and is a regular file, not a folder"),
+        "{err}"
+    );
+    assert_eq!(std::fs::read_to_string(&file).unwrap(), "mine");
+    // A folder dynsym did not write.
+    let mine = dir.join("mine");
+    std::fs::create_dir(&mine).unwrap();
+    std::fs::write(mine.join("keep.txt"), "keep").unwrap();
+    let out = krate(&mine, true);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("is a folder that `dynsym crate` did not write"),
+        "{err}"
+    );
+    assert_eq!(entries(&mine), ["keep.txt"]);
+    // A parent that is a file, and one that does not exist.
+    for (out, want) in [
+        (file.join("krate"), "Not a directory"),
+        (dir.join("no/such/krate"), "the folder"),
+    ] {
+        let run = krate(&out, true);
+        let err = String::from_utf8_lossy(&run.stderr);
+        assert_eq!(run.status.code(), Some(1), "{err}");
+        assert!(err.contains(want), "{err}");
+    }
+    // A read-only parent (where the permission holds: not as root).
+    let locked = dir.join("locked");
+    std::fs::create_dir(&locked).unwrap();
+    let mut perms = std::fs::metadata(&locked).unwrap().permissions();
+    std::os::unix::fs::PermissionsExt::set_mode(&mut perms, 0o555);
+    std::fs::set_permissions(&locked, perms.clone()).unwrap();
+    let enforced = std::fs::create_dir(locked.join("probe")).is_err();
+    if enforced {
+        let run = krate(&locked.join("krate"), false);
+        let err = String::from_utf8_lossy(&run.stderr);
+        assert_eq!(run.status.code(), Some(1), "{err}");
+        assert!(err.contains("Permission denied"), "{err}");
+        assert!(entries(&locked).is_empty());
+    } else {
+        std::fs::remove_dir(locked.join("probe")).unwrap();
+    }
+    std::os::unix::fs::PermissionsExt::set_mode(&mut perms, 0o755);
+    std::fs::set_permissions(&locked, perms).unwrap();
+    // A generated crate is replaced, in place.
+    let generated = dir.join("planar-rr");
+    assert!(krate(&generated, false).status.success());
+    std::fs::write(generated.join("Cargo.lock"), "# built once").unwrap();
+    let out = krate(&generated, true);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        !generated.join("Cargo.lock").exists(),
+        "replaced as a whole"
+    );
+    assert!(generated.join("src/lib.rs").is_file());
+    assert_eq!(
+        entries(&dir),
+        ["locked", "mine", "notes.txt", "planar-rr"],
+        "no strays"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn o_writes_through_symlinks_and_into_fifos_and_devices() {
+    // Row 10 of issue 8: `-o` onto a symlink, FIFO or device replaced it by a regular file.
+    use std::os::unix::fs::FileTypeExt as _;
+    let dir = scratch("o");
+    let rr = robot("planar_rr");
+    let module = dynsym().args(["rust", &rr]).output().unwrap().stdout;
+    let run = |args: &[&str]| {
+        let out = dynsym().args(args).output().unwrap();
+        assert!(
+            out.status.success(),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        out.stdout
+    };
+    let is_link = |p: &std::path::Path| {
+        std::fs::symlink_metadata(p)
+            .unwrap()
+            .file_type()
+            .is_symlink()
+    };
+    // A symlink to a file: the target is replaced, the link stays.
+    let target = dir.join("target.rs");
+    std::fs::write(&target, "old").unwrap();
+    let link = dir.join("link.rs");
+    std::os::unix::fs::symlink("target.rs", &link).unwrap();
+    run(&["rust", &rr, "-o", link.to_str().unwrap()]);
+    assert!(is_link(&link));
+    assert_eq!(std::fs::read(&target).unwrap(), module);
+    // A dangling symlink: its target is created.
+    let dangling = dir.join("dangling.yaml");
+    std::os::unix::fs::symlink("created.yaml", &dangling).unwrap();
+    run(&["convert", &rr, "-o", dangling.to_str().unwrap()]);
+    assert!(is_link(&dangling));
+    assert!(
+        std::fs::read_to_string(dir.join("created.yaml"))
+            .unwrap()
+            .contains("name: planar_rr")
+    );
+    // A FIFO: written directly, and still a FIFO.
+    let fifo = dir.join("fifo.tex");
+    assert!(
+        std::process::Command::new("mkfifo")
+            .arg(&fifo)
+            .status()
+            .unwrap()
+            .success()
+    );
+    let reader = {
+        let fifo = fifo.clone();
+        std::thread::spawn(move || std::fs::read(fifo).unwrap())
+    };
+    run(&["latex", &rr, "-o", fifo.to_str().unwrap()]);
+    let tex = reader.join().unwrap();
+    assert_eq!(tex, run(&["latex", &rr]));
+    assert!(
+        std::fs::symlink_metadata(&fifo)
+            .unwrap()
+            .file_type()
+            .is_fifo()
+    );
+    // Devices: /dev/null takes the output, /dev/stdout is standard output.
+    assert!(run(&["rust", &rr, "-o", "/dev/null"]).is_empty());
+    assert!(
+        std::fs::metadata("/dev/null")
+            .unwrap()
+            .file_type()
+            .is_char_device()
+    );
+    assert_eq!(run(&["rust", &rr, "-o", "/dev/stdout"]), module);
+    assert!(is_link(std::path::Path::new("/dev/stdout")));
+    // A symlink to a generated crate's folder: the folder is replaced, the link stays.
+    let real = dir.join("real-crate");
+    run(&["crate", &rr, "-o", real.to_str().unwrap()]);
+    let crate_link = dir.join("crate-link");
+    std::os::unix::fs::symlink("real-crate", &crate_link).unwrap();
+    std::fs::write(real.join("stale.txt"), "").unwrap();
+    run(&["crate", &rr, "-o", crate_link.to_str().unwrap(), "--force"]);
+    assert!(is_link(&crate_link));
+    assert!(real.join("Cargo.toml").is_file() && !real.join("stale.txt").exists());
+    // -o onto a folder is an error.
+    let out = dynsym()
+        .args(["rust", &rr, "-o", dir.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    assert!(
+        String::from_utf8_lossy(&out.stderr).contains("is a folder; -o names the file to write")
+    );
+    assert_eq!(
+        entries(&dir),
+        [
+            "crate-link",
+            "created.yaml",
+            "dangling.yaml",
+            "fifo.tex",
+            "link.rs",
+            "real-crate",
+            "target.rs"
+        ],
+        "no strays"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn read_errors_say_the_os_error_once_and_invalid_utf8_its_place() {
+    // Row 12 of issue 8: `No such file or directory (os error 2): No such file or directory
+    // (os error 2)`, and invalid UTF-8 without a place.
+    let dir = scratch("read");
+    let missing = dir.join("missing.yaml");
+    for sub in ["derive", "convert"] {
+        let mut cmd = dynsym();
+        cmd.args([sub, missing.to_str().unwrap()]);
+        if sub == "convert" {
+            cmd.args(["-o", dir.join("out.yaml").to_str().unwrap()]);
+        }
+        let out = cmd.output().unwrap();
+        assert_eq!(out.status.code(), Some(1));
+        assert_eq!(
+            String::from_utf8_lossy(&out.stderr),
+            format!(
+                "error: {}: cannot read the file: No such file or directory (os error 2)\n",
+                missing.display()
+            ),
+            "{sub}"
+        );
+    }
+    let out = dynsym()
+        .args(["derive", dir.to_str().unwrap()])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(err.matches("os error").count(), 1, "{err}");
+    // Invalid UTF-8: line 3, after `# é` (column 4 in characters; byte offset 27).
+    for (name, text) in [
+        (
+            "latin1.yaml",
+            &b"name: x\ngravity: [0, 0, 1]\n# \xc3\xa9\xff\n"[..],
+        ),
+        (
+            "latin1.urdf",
+            &b"<robot name=\"x\">\n<link name=\"a\"/>\n# \xc3\xa9\xff\n</robot>\n"[..],
+        ),
+    ] {
+        let file = dir.join(name);
+        std::fs::write(&file, text).unwrap();
+        let at = text.iter().position(|&b| b == 0xff).unwrap();
+        for sub in ["derive", "convert"] {
+            let mut cmd = dynsym();
+            cmd.args([sub, file.to_str().unwrap()]);
+            if sub == "convert" {
+                cmd.args(["-o", dir.join("out.yaml").to_str().unwrap()]);
+            }
+            let out = cmd.output().unwrap();
+            let err = String::from_utf8_lossy(&out.stderr);
+            assert_eq!(out.status.code(), Some(1), "{err}");
+            assert!(
+                err.contains(&format!(
+                    "{name}:3:4: invalid UTF-8 at byte offset {at} (byte 0xff)"
+                )),
+                "{sub} {name}: {err}"
+            );
+        }
+    }
+    assert!(!dir.join("out.yaml").exists());
     std::fs::remove_dir_all(&dir).unwrap();
 }

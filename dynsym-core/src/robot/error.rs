@@ -8,8 +8,9 @@ use std::path::PathBuf;
 #[non_exhaustive]
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
-    /// The file could not be read.
-    #[error("{}: cannot read the file: {source}", path.display())]
+    /// The file could not be read. The message names the file; what the system said is the
+    /// error's [`source`](std::error::Error::source) (`{:#}` in anyhow prints both, once each).
+    #[error("{}: cannot read the file", path.display())]
     Io {
         /// The file.
         path: PathBuf,

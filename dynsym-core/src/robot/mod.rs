@@ -79,9 +79,31 @@ pub fn import_urdf(path: &Path, options: &LoadOptions) -> Result<urdf::Import, E
     urdf::import(&text, &path.display().to_string(), options)
 }
 
-fn read(path: &Path) -> Result<String, Error> {
-    std::fs::read_to_string(path).map_err(|source| Error::Io {
+/// Reads a description's text: an [`Error::Io`] if the file cannot be read, an
+/// [`Error::Invalid`] at the line, column and byte offset of the first byte that is not UTF-8.
+pub fn read(path: &Path) -> Result<String, Error> {
+    let bytes = std::fs::read(path).map_err(|source| Error::Io {
         path: path.to_owned(),
         source,
+    })?;
+    String::from_utf8(bytes).map_err(|e| {
+        let bytes = e.as_bytes();
+        let at = e.utf8_error().valid_up_to();
+        let valid = std::str::from_utf8(&bytes[..at]).unwrap_or_default();
+        let line_start = valid.rfind('\n').map_or(0, |i| i + 1);
+        let line = valid.matches('\n').count() as u64 + 1;
+        let column = valid[line_start..].chars().count() as u64 + 1;
+        Error::Invalid(Box::new(Diagnostic {
+            file: path.display().to_string(),
+            line,
+            column,
+            message: format!(
+                "invalid UTF-8 at byte offset {at} (byte 0x{:02x}): a description is UTF-8 text",
+                bytes[at]
+            ),
+            help: Some(
+                "save the file as UTF-8 (from Latin-1: `iconv -f LATIN1 -t UTF-8 FILE`)".into(),
+            ),
+        }))
     })
 }
