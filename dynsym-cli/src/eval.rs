@@ -2,6 +2,11 @@
 //!
 //! The keys are `dof`, `D` (rows), `C` (rows; not with `--rnea`), `Cqd`, `g` and `tau`
 //! (`D qdd + C qd + g`), with the file's gravity. Scripts depend on this shape: keep it stable.
+//!
+//! Every number printed is finite: JSON has no inf or NaN (serde_json writes them as `null`). A
+//! state at which an entry overflows f64 (`--qd 1e200`: `Cqd` grows with qd squared) is an error
+//! naming the entry and the flag to change, with nothing on standard output. The state's values
+//! themselves need only be finite.
 
 use crate::Input;
 use anyhow::{Context, bail};

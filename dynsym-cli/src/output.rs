@@ -8,7 +8,8 @@
 //!   does not exist yet) is written into a temporary sibling, synced and renamed into place, so an
 //!   error never leaves a partial file; a symlink is followed and its target written that way (the
 //!   symlink stays a symlink); a FIFO, a device or another non-regular file is opened and written
-//!   directly (`-o /dev/null`); `/dev/stdout` is standard output.
+//!   directly (`-o /dev/null`); `/dev/stdout` and `/dev/stderr` are the process's own (so
+//!   `>> log` appends as the shell set it up).
 //! - [`write_dir`]: `crate -o DIR`, built in a temporary sibling folder and renamed into place;
 //!   `--force` replaces only a folder that `dynsym crate` wrote (or an empty one), never a file.
 //!
@@ -100,6 +101,8 @@ fn create_sibling(
 enum Target {
     /// Standard output (`/dev/stdout`).
     Stdout,
+    /// Standard error (`/dev/stderr`).
+    Stderr,
     /// A FIFO, device or other non-regular file: opened and written as it is.
     Direct(PathBuf),
     /// A regular file, existing or not: replaced atomically.
@@ -136,6 +139,12 @@ fn file_target(path: &Path) -> anyhow::Result<Target> {
     {
         return Ok(Target::Stdout);
     }
+    if ["/dev/stderr", "/dev/fd/2", "/proc/self/fd/2"]
+        .iter()
+        .any(|s| path == Path::new(s))
+    {
+        return Ok(Target::Stderr);
+    }
     match fs::metadata(path) {
         Ok(m) if m.is_dir() => bail!("{} is a folder; -o names the file to write", path.display()),
         Ok(m) if m.is_file() => {
@@ -171,6 +180,12 @@ pub(crate) fn write_file(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
     }
     match file_target(path)? {
         Target::Stdout => print(bytes),
+        Target::Stderr => {
+            let mut err = io::stderr().lock();
+            err.write_all(bytes)
+                .and_then(|()| err.flush())
+                .context("cannot write to standard error")
+        }
         Target::Direct(p) => {
             let mut f = fs::OpenOptions::new()
                 .write(true)
@@ -318,13 +333,11 @@ fn write_dir_with(
         }
         if let Err(e) = rename(&tmp, &target) {
             // Put the old crate back.
-            let restored = rename(&old, &target);
-            if restored.is_err() {
+            if let Err(again) = rename(&old, &target) {
                 bail!(
-                    "cannot move {} to {shown} ({e}), nor put the old crate back from {} ({}); move it back by hand",
+                    "cannot move {} to {shown} ({e}), nor put the old crate back from {} ({again}); move it back by hand",
                     tmp.display(),
                     old.display(),
-                    restored.unwrap_err()
                 );
             }
             return Err(
@@ -380,9 +393,17 @@ mod tests {
 
     /// A rename that fails on its `n`th call (1-based) and works otherwise.
     fn failing_on(n: usize, calls: &Cell<usize>) -> impl Fn(&Path, &Path) -> io::Result<()> + '_ {
+        failing_on_all(vec![n], calls)
+    }
+
+    /// A rename that fails on the calls listed (1-based) and works otherwise.
+    fn failing_on_all(
+        ns: Vec<usize>,
+        calls: &Cell<usize>,
+    ) -> impl Fn(&Path, &Path) -> io::Result<()> + '_ {
         move |from, to| {
             calls.set(calls.get() + 1);
-            if calls.get() == n {
+            if ns.contains(&calls.get()) {
                 Err(io::Error::other("injected rename failure"))
             } else {
                 fs::rename(from, to)
@@ -413,6 +434,28 @@ mod tests {
         let fresh = dir.join("fresh");
         write_dir_with(&fresh, &crate_files("new"), false, &failing_on(1, &calls)).unwrap_err();
         assert_eq!(names(&dir), ["krate"]);
+        // The new crate cannot be moved in, nor the old one back: the error says where it is.
+        let calls = Cell::new(0);
+        let e = write_dir_with(
+            &out,
+            &crate_files("new"),
+            true,
+            &failing_on_all(vec![2, 3], &calls),
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("nor put the old crate back from"), "{e}");
+        let old = names(&dir)
+            .into_iter()
+            .find(|n| n.starts_with(".krate.old-"))
+            .unwrap();
+        assert!(e.contains(&old), "{e}");
+        assert_eq!(
+            names(&dir).len(),
+            1,
+            "only the old crate, where the error says"
+        );
+        fs::rename(dir.join(&old), &out).unwrap();
         // And with no failure the crate is replaced.
         write_dir(&out, &crate_files("new"), true).unwrap();
         assert!(
@@ -447,6 +490,10 @@ mod tests {
         assert_eq!(
             file_target(Path::new("/dev/stdout")).unwrap(),
             Target::Stdout
+        );
+        assert_eq!(
+            file_target(Path::new("/dev/stderr")).unwrap(),
+            Target::Stderr
         );
         assert_eq!(
             file_target(Path::new("/dev/null")).unwrap(),

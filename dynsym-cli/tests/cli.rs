@@ -556,6 +556,12 @@ fn o_writes_through_symlinks_and_into_fifos_and_devices() {
     );
     assert_eq!(run(&["rust", &rr, "-o", "/dev/stdout"]), module);
     assert!(is_link(std::path::Path::new("/dev/stdout")));
+    let to_stderr = dynsym()
+        .args(["rust", &rr, "-o", "/dev/stderr"])
+        .output()
+        .unwrap();
+    assert!(to_stderr.status.success() && to_stderr.stdout.is_empty());
+    assert_eq!(to_stderr.stderr, module);
     // A symlink to a generated crate's folder: the folder is replaced, the link stays.
     let real = dir.join("real-crate");
     run(&["crate", &rr, "-o", real.to_str().unwrap()]);
