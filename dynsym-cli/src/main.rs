@@ -114,7 +114,25 @@ fn parse_lock(text: &str) -> Result<(String, f64), String> {
 }
 
 fn main() -> ExitCode {
-    let cli = Cli::parse();
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        // --help and --version go through the same writer as every result.
+        Err(e)
+            if matches!(
+                e.kind(),
+                clap::error::ErrorKind::DisplayHelp | clap::error::ErrorKind::DisplayVersion
+            ) =>
+        {
+            use std::io::IsTerminal as _;
+            let text = if std::io::stdout().is_terminal() {
+                e.render().ansi().to_string()
+            } else {
+                e.render().to_string()
+            };
+            return exit(output::print(text.as_bytes()));
+        }
+        Err(e) => e.exit(),
+    };
     let result = match cli.command {
         Command::Derive(args) => derive::run(&args),
         Command::Eval(args) => eval::run(&args),
@@ -125,6 +143,11 @@ fn main() -> ExitCode {
         Command::Program(args) => rust::run_program(&args),
         Command::Crate(args) => krate::run(&args),
     };
+    exit(result)
+}
+
+/// The exit status of a command's result, with its error reported on standard error.
+fn exit(result: anyhow::Result<()>) -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) if e.chain().any(|c| c.is::<output::BrokenPipe>()) => {

@@ -276,7 +276,7 @@ fn entries(dir: &std::path::Path) -> Vec<String> {
     v
 }
 
-/// One invocation of every subcommand that prints to standard output.
+/// One invocation of every subcommand that prints to standard output, and of help and version.
 fn printing_commands() -> Vec<Vec<String>> {
     let puma = robot("puma560");
     [
@@ -286,6 +286,9 @@ fn printing_commands() -> Vec<Vec<String>> {
         vec!["text", &puma],
         vec!["rust", &puma],
         vec!["program", &puma],
+        vec!["--help"],
+        vec!["eval", "--help"],
+        vec!["--version"],
     ]
     .into_iter()
     .map(|v| v.into_iter().map(String::from).collect())
