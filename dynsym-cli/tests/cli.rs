@@ -462,6 +462,21 @@ fn crate_force_replaces_only_a_generated_crate_and_leaves_no_strays() {
     } else {
         std::fs::remove_dir(locked.join("probe")).unwrap();
     }
+    // A parent not even root may write into (sysfs), for -o of a file and of a folder.
+    if std::path::Path::new("/sys/kernel").is_dir() {
+        for args in [
+            vec!["crate", rr.as_str(), "-o", "/sys/dynsym-krate"],
+            vec!["rust", rr.as_str(), "-o", "/sys/dynsym.rs"],
+        ] {
+            let run = dynsym().args(&args).output().unwrap();
+            let err = String::from_utf8_lossy(&run.stderr);
+            assert_eq!(run.status.code(), Some(1), "{err}");
+            assert!(
+                err.contains("cannot create the temporary /sys/.dynsym"),
+                "{err}"
+            );
+        }
+    }
     std::os::unix::fs::PermissionsExt::set_mode(&mut perms, 0o755);
     std::fs::set_permissions(&locked, perms).unwrap();
     // A generated crate is replaced, in place.
