@@ -162,7 +162,7 @@ fn file_target(path: &Path) -> anyhow::Result<Target> {
             let target = follow_links(path)?;
             match target.parent() {
                 Some(parent) if !parent.as_os_str().is_empty() && !parent.is_dir() => bail!(
-                    "cannot write {}: the folder {} does not exist",
+                    "cannot create {}: the folder {} does not exist",
                     path.display(),
                     parent.display()
                 ),
@@ -306,7 +306,7 @@ fn write_dir_with(
     };
     match target.parent() {
         Some(parent) if !parent.as_os_str().is_empty() && !parent.is_dir() => bail!(
-            "cannot write {shown}: the folder {} does not exist",
+            "cannot create {shown}: the folder {} does not exist",
             parent.display()
         ),
         _ => {}
