@@ -1,8 +1,8 @@
 //! `dynsym convert FILE -o robot.yaml`: a description (a URDF, typically) written as the
 //! equivalent YAML description, to read and edit.
 //!
-//! The output is written to a temporary file in the output's folder and renamed into place,
-//! so an error never leaves a partial file.
+//! The output is written as `crate::output::write_file` does: a regular file through a temporary
+//! sibling renamed into place, so an error never leaves a partial file.
 
 use dynsym_core::robot::yaml_write::{self, Comments};
 use dynsym_core::robot::{self, Format, LoadOptions};

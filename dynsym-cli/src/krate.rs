@@ -14,7 +14,8 @@ pub(crate) struct Args {
     /// The crate's folder.
     #[arg(short, long, value_name = "DIR")]
     output: PathBuf,
-    /// Replace the folder if it exists.
+    /// Replace the folder if it exists and `dynsym crate` wrote it (never a file or another
+    /// folder).
     #[arg(long)]
     force: bool,
 }

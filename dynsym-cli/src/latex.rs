@@ -14,7 +14,8 @@ pub(crate) struct Args {
     /// A compilable `article` document (amsmath) instead of a fragment of `align*` blocks.
     #[arg(long)]
     standalone: bool,
-    /// Write to this file (atomically: a temporary file beside it, renamed into place).
+    /// Write to this file (a regular file atomically: a temporary file beside it, renamed into
+    /// place; a symlink's target the same way; a FIFO or device directly).
     #[arg(short = 'o', long = "output", value_name = "OUT")]
     output: Option<PathBuf>,
     /// Significant digits of rounded coefficients.
