@@ -30,6 +30,7 @@ pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
     let options = LoadOptions {
         tip: args.tip.clone(),
         lock: args.lock.clone(),
+        ..LoadOptions::default()
     };
     let text = yaml_text(&args.file, &options)?;
     crate::output::write_file(&args.output, text.as_bytes())

@@ -57,6 +57,10 @@ struct Input {
     /// URDF: the value of a joint off the chain (rad or m); repeatable. Others are locked at 0.
     #[arg(long, value_name = "JOINT=VALUE", value_parser = parse_lock)]
     lock: Vec<(String, f64)>,
+    /// URDF: load moving bodies whose inertia is not physically consistent (a published file's
+    /// flaw), with a warning each, instead of refusing the file.
+    #[arg(long)]
+    lenient_inertia: bool,
 }
 
 impl Input {
@@ -89,8 +93,13 @@ impl Input {
         let options = dynsym_core::robot::LoadOptions {
             tip: self.tip.clone(),
             lock: self.lock.clone(),
+            lenient_inertia: self.lenient_inertia,
         };
-        dynsym_core::robot::load_with(&self.file, &options)
+        let (robot, warnings) = dynsym_core::robot::load_with_warnings(&self.file, &options)?;
+        for w in warnings {
+            eprintln!("warning: {w}");
+        }
+        Ok(robot)
     }
 }
 

@@ -18,6 +18,7 @@ struct Attr {
     mode: Mode,
     tip: Option<syn::LitStr>,
     lock: Vec<(String, f64)>,
+    lenient_inertia: bool,
 }
 
 fn parse_attr(input: &syn::DeriveInput) -> syn::Result<Attr> {
@@ -26,6 +27,7 @@ fn parse_attr(input: &syn::DeriveInput) -> syn::Result<Attr> {
     let mut mode = Mode::Symbolic;
     let mut tip = None;
     let mut lock = Vec::new();
+    let mut lenient_inertia = false;
     let mut found = false;
     for attr in input.attrs.iter().filter(|a| a.path().is_ident("dynsym")) {
         found = true;
@@ -39,6 +41,9 @@ fn parse_attr(input: &syn::DeriveInput) -> syn::Result<Attr> {
                 Ok(())
             } else if meta.path.is_ident("numeric") {
                 mode = Mode::Numeric;
+                Ok(())
+            } else if meta.path.is_ident("lenient_inertia") {
+                lenient_inertia = true;
                 Ok(())
             } else if meta.path.is_ident("tip") {
                 tip = Some(meta.value()?.parse::<syn::LitStr>()?);
@@ -60,7 +65,7 @@ fn parse_attr(input: &syn::DeriveInput) -> syn::Result<Attr> {
                 }
             } else {
                 Err(meta.error(
-                    "unknown option of `dynsym`; expected `path = \"…\"`, `numeric`, `tip = \"LINK\"` or `lock = \"JOINT=VALUE\"`",
+                    "unknown option of `dynsym`; expected `path = \"…\"`, `numeric`, `tip = \"LINK\"`, `lock = \"JOINT=VALUE\"` or `lenient_inertia`",
                 ))
             }
         });
@@ -86,6 +91,7 @@ fn parse_attr(input: &syn::DeriveInput) -> syn::Result<Attr> {
             mode,
             tip,
             lock,
+            lenient_inertia,
         }),
         None => Err(syn::Error::new(
             Span::call_site(),
@@ -116,6 +122,7 @@ fn try_expand(input: TokenStream, manifest_dir: &Path) -> syn::Result<TokenStrea
     let options = crate::robot::LoadOptions {
         tip: attr.tip.as_ref().map(syn::LitStr::value),
         lock: attr.lock.clone(),
+        lenient_inertia: attr.lenient_inertia,
     };
     let robot = crate::robot::load_with(&file, &options).map_err(|e| {
         let message = match &e {

@@ -22,6 +22,9 @@ pub struct LoadOptions {
     /// Values of joints off the chain (joint name, value in rad or m); unnamed ones are locked
     /// at 0 (or, for a mimic joint, as it mimics).
     pub lock: Vec<(String, f64)>,
+    /// Load a URDF whose moving bodies' inertia is not physically consistent (beyond
+    /// [`urdf::INERTIA_TOLERANCE`]), with a warning for each, instead of refusing it.
+    pub lenient_inertia: bool,
 }
 
 /// The formats dynsym reads.
@@ -49,13 +52,32 @@ pub fn load(path: &Path) -> Result<Robot, Error> {
     load_with(path, &LoadOptions::default())
 }
 
-/// Reads and validates a robot description, choosing the format by [`format_of`].
+/// Reads and validates a robot description, choosing the format by [`format_of`]. Warnings
+/// are dropped: [`load_with_warnings`] returns them.
 pub fn load_with(path: &Path, options: &LoadOptions) -> Result<Robot, Error> {
+    load_with_warnings(path, options).map(|(robot, _)| robot)
+}
+
+/// Reads and validates a robot description, with what was accepted although it is suspect
+/// (see [`urdf::Import::warnings`]), each located in the file.
+pub fn load_with_warnings(
+    path: &Path,
+    options: &LoadOptions,
+) -> Result<(Robot, Vec<Diagnostic>), Error> {
     let text = read(path)?;
     let file = path.display().to_string();
     match format_of(path, &text) {
         Some(Format::Yaml) => {
-            if *options != LoadOptions::default() {
+            if options.lenient_inertia {
+                return Err(Error::Invalid(Box::new(Diagnostic {
+                    file,
+                    line: 0,
+                    column: 0,
+                    message: "--lenient-inertia applies to URDF descriptions only".into(),
+                    help: Some("remove it; a YAML link whose published inertia breaks the triangle inequality takes `check_triangle_inequality: false`".into()),
+                })));
+            }
+            if options.tip.is_some() || !options.lock.is_empty() {
                 return Err(Error::Invalid(Box::new(Diagnostic {
                     file,
                     line: 0,
@@ -64,9 +86,9 @@ pub fn load_with(path: &Path, options: &LoadOptions) -> Result<Robot, Error> {
                     help: Some("remove --tip and --lock".into()),
                 })));
             }
-            yaml::parse(&text, &file)
+            yaml::parse(&text, &file).map(|robot| (robot, Vec::new()))
         }
-        Some(Format::Urdf) => urdf::parse(&text, &file, options),
+        Some(Format::Urdf) => urdf::import(&text, &file, options).map(|i| (i.robot, i.warnings)),
         None => Err(Error::UnknownFormat {
             path: path.to_owned(),
         }),

@@ -1,44 +1,75 @@
 //! The URDF loader: a URDF robot tree in, the serial chain dynsym derives out.
 //!
-//! The file is read twice. A pass over the XML with `roxmltree` checks the raw text of every
-//! attribute the dynamics depend on (joint origins and axes, inertial origins, masses,
-//! inertias, mimic factors) and records where each link and joint sits, so that errors name the
-//! line and column; `urdf-rs` then parses the robot, and its values are used. (urdf-rs alone
-//! would read `xyz="0 0 abc 1"` as `[0, 0, 1]`.)
+//! Three passes, none of them recursive, so no input can overflow the stack:
+//!
+//! 1. A byte scan checks the XML declaration's version (1.0 or 1.1) and that elements nest at
+//!    most [`MAX_DEPTH`] levels, before any XML parser sees the text.
+//! 2. `roxmltree` parses the document, and our pass over it reads what the dynamics depend on —
+//!    the robot's name; each link's `<inertial>` (origin, mass, inertia); each joint's type,
+//!    parent, child, origin, axis and mimic; `<dynsym>` — checking the text of every number
+//!    (finite, at most [`MAX_MAGNITUDE`](super::model::MAX_MAGNITUDE) in magnitude) and
+//!    recording where it sits, so that errors name the line and column. Everything else
+//!    (`<visual>`, `<collision>`, `<limit>`, `<dynamics>`, `<safety_controller>`,
+//!    `<calibration>`, meshes, materials, transmissions, `<gazebo>`, unknown elements) is not
+//!    read at all and can never make a load fail. (No third-party URDF parser is used: once
+//!    this pass has checked every value the dynamics read, it would add nothing but failures
+//!    over elements dynsym ignores.)
+//! 3. The tree becomes the chain.
 //!
 //! From the tree to the chain (see `robots/README.md`):
 //!
 //! - The *root* is the one link that is no joint's child. It, and everything rigidly attached
 //!   to it, is the immobile base and not part of the chain.
+//! - Every joint named in a lock ([`LoadOptions::lock`], or the file's
+//!   `<dynsym><lock joint="…" value="…"/></dynsym>`), and every mimic joint of one, is
+//!   *locked*: held at its value, it is rigid and never a coordinate.
 //! - The chain runs from the root to a *tip* link: [`LoadOptions::tip`], else the file's
-//!   `<dynsym tip="…"/>`, else found: from the root, branches that hold only fixed joints are
-//!   merged, and a tree whose movable joints form one path is taken whole; a tree whose movable
-//!   joints branch is an error listing its leaves.
-//! - Revolute, continuous and prismatic joints on the chain become the coordinates, in order.
-//!   Fixed joints on the chain are composed into the next joint's origin.
-//! - Every other movable joint is *locked*: at its [`LoadOptions::lock`] value, else the file's
-//!   `<dynsym><lock joint="…" value="…"/></dynsym>`, else (a mimic joint of a locked joint)
-//!   `multiplier · value + offset`, else 0. Its motion at that value is applied, and its subtree
-//!   is merged like a fixed one.
+//!   `<dynsym tip="…"/>`, else found: from the root, branches that hold no unlocked movable
+//!   joint are merged, and a tree whose unlocked movable joints form one path is taken whole;
+//!   a tree whose unlocked movable joints branch is an error listing its leaves.
+//! - Unlocked revolute, continuous and prismatic joints on the chain become the coordinates, in
+//!   order. Fixed and locked joints on the chain are composed into the next joint's origin.
+//! - Every other movable joint is locked too: at its lock value, else (a mimic joint of a locked
+//!   joint) `multiplier · value + offset`, else 0. Its motion at that value is applied, and its
+//!   subtree is merged like a fixed one.
 //! - Each coordinate's link holds the merged inertia of everything rigidly attached to it: total
 //!   mass, combined centre of mass, and the tensors rotated into the link frame (inertial rpy,
 //!   fixed and locked joints) and combined about the combined centre of mass by the
 //!   parallel-axis theorem.
+//! - Physical consistency (a positive semi-definite tensor obeying the triangle inequality, to
+//!   within [`INERTIA_TOLERANCE`] of the largest principal moment) is checked on these merged
+//!   bodies, the ones that move; the base's links play no part in the dynamics and are not
+//!   checked. A moving body that breaks it is an error, or with
+//!   [`LoadOptions::lenient_inertia`] a warning ([`Import::warnings`]).
 //!
 //! Defaults: a link without `<inertial>` is massless; a joint without `<axis>` turns about or
-//! slides along x (URDF's default); an axis that is not of unit length is normalised (length
-//! zero is an error); gravity is `(0, 0, −9.81)` in the root link's frame. Mimic joints on the
-//! chain are not supported yet (an error).
+//! slides along x (URDF's default); an axis that is not of unit length is normalised (scaled by
+//! its largest component first, so that `1e200 1e200 0` is the direction `1 1 0`; length zero
+//! is an error); gravity is `(0, 0, −9.81)` in the root link's frame; `quat_xyzw` is read
+//! where `<robot version>` is 1.1 or later, and ignored before (as urdfdom does). Mimic joints
+//! on the chain are not supported yet (an error).
 
 use super::LoadOptions;
 use super::error::{Diagnostic, Error};
-use super::model::{Inertia, Joint, JointFrame, JointKind, Link, Quantity, Robot};
-use super::yaml::INERTIA_TOLERANCE;
+use super::model::{Inertia, Joint, JointFrame, JointKind, Link, MAX_MAGNITUDE, Quantity, Robot};
 use nalgebra::{Matrix3, Vector3};
 use std::collections::HashMap;
 
 /// Standard gravity, along −z of the root link's frame.
 pub const GRAVITY: f64 = 9.81;
+
+/// How deep XML elements may nest in a URDF (a URDF needs 4 or 5 levels; `<gazebo>` plugin
+/// blocks a few more).
+pub const MAX_DEPTH: usize = 64;
+
+/// The largest magnitude of a locked joint's value (rad or m): beyond it an angle has lost all
+/// precision.
+pub const MAX_LOCK_VALUE: f64 = 1e6;
+
+/// How far a moving body's inertia may break physical consistency, relative to its largest
+/// principal moment: published URDFs round their values to a few digits, and a tensor that is
+/// consistent before rounding may miss by about this much after it.
+pub const INERTIA_TOLERANCE: f64 = 1e-6;
 
 /// A URDF turned into a [`Robot`], with what the conversion did.
 #[derive(Clone, Debug, PartialEq)]
@@ -61,6 +92,9 @@ pub struct Import {
     pub base_links: Vec<String>,
     /// Defaults applied and quirks noticed (massless links, default axes, normalised axes).
     pub notes: Vec<String>,
+    /// What was accepted although it is suspect (with [`LoadOptions::lenient_inertia`]: the
+    /// moving bodies whose inertia is not physically consistent), each located in the file.
+    pub warnings: Vec<Diagnostic>,
 }
 
 /// Whether `text` looks like a URDF document: its first element is `<robot`.
@@ -90,6 +124,7 @@ pub fn looks_like_urdf(text: &str) -> bool {
         .is_some_and(|r| r.starts_with(|c: char| c.is_whitespace() || c == '>' || c == '/'))
 }
 
+
 /// Parses a URDF into the serial chain that `options` select; `file` names it in errors.
 pub fn parse(text: &str, file: &str, options: &LoadOptions) -> Result<Robot, Error> {
     import(text, file, options).map(|i| i.robot)
@@ -97,34 +132,151 @@ pub fn parse(text: &str, file: &str, options: &LoadOptions) -> Result<Robot, Err
 
 /// Parses a URDF into the serial chain that `options` select, with a record of the conversion.
 pub fn import(text: &str, file: &str, options: &LoadOptions) -> Result<Import, Error> {
+    precheck(text, file)?;
     let scan = Scan::new(text, file)?;
-    let parsed = urdf_rs::read_from_string(text).map_err(|e| {
-        invalid(
-            file,
-            Pos::NONE,
-            format!("the URDF parser refused the file: {e}"),
-            Some("see http://wiki.ros.org/urdf/XML for the elements a URDF needs".into()),
-        )
-    })?;
     Builder {
         file,
         scan: &scan,
         options,
     }
-    .build(&parsed)
+    .build()
 }
 
 fn invalid(file: &str, pos: Pos, message: String, help: Option<String>) -> Error {
-    Error::Invalid(Box::new(Diagnostic {
+    Error::Invalid(Box::new(diagnostic(file, pos, message, help)))
+}
+
+fn diagnostic(file: &str, pos: Pos, message: String, help: Option<String>) -> Diagnostic {
+    Diagnostic {
         file: file.to_owned(),
         line: pos.line,
         column: pos.column,
         message,
         help,
-    }))
+    }
 }
 
-// ----- the raw pass: positions, presence, and the text of every number -----
+// ----- the byte scan: the XML declaration and the nesting depth -----
+
+/// The 1-based line and column (in characters) of byte `at`.
+fn text_pos(text: &str, at: usize) -> Pos {
+    let before = &text.as_bytes()[..at.min(text.len())];
+    let line_start = before.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
+    let line = before.iter().filter(|&&b| b == b'\n').count() as u64 + 1;
+    let column = String::from_utf8_lossy(&before[line_start..]).chars().count() as u64 + 1;
+    Pos { line, column }
+}
+
+/// Checks, without parsing, the XML declaration's version and that elements nest at most
+/// [`MAX_DEPTH`] levels. Malformed constructs are left to the parser, which locates them.
+fn precheck(text: &str, file: &str) -> Result<(), Error> {
+    let bytes = text.as_bytes();
+    let body = text.strip_prefix('\u{feff}').unwrap_or(text);
+    let offset = text.len() - body.len();
+    if let Some(decl) = body.strip_prefix("<?xml")
+        && decl.starts_with(|c: char| c.is_ascii_whitespace())
+        && let Some(end) = decl.find("?>")
+    {
+        let decl = &decl[..end];
+        if let Some(v) = decl.find("version") {
+            let rest = decl[v + "version".len()..].trim_start();
+            if let Some(rest) = rest.strip_prefix('=') {
+                let rest = rest.trim_start();
+                if let Some(quote) = rest.chars().next().filter(|c| *c == '"' || *c == '\'')
+                    && let Some(close) = rest[1..].find(quote)
+                {
+                    let value = &rest[1..1 + close];
+                    if value != "1.0" && value != "1.1" {
+                        let at = offset + "<?xml".len() + (decl.len() - rest.len()) + 1;
+                        return Err(invalid(
+                            file,
+                            text_pos(text, at),
+                            format!("the XML declaration's version is `{value}`; XML has versions 1.0 and 1.1"),
+                            Some("write <?xml version=\"1.0\"?> (or leave the declaration out)".into()),
+                        ));
+                    }
+                }
+            }
+        }
+    }
+    let find = |from: usize, pattern: &[u8]| -> Option<usize> {
+        bytes[from..]
+            .windows(pattern.len())
+            .position(|w| w == pattern)
+            .map(|i| from + i + pattern.len())
+    };
+    let mut depth = 0usize;
+    let mut i = 0;
+    while let Some(lt) = bytes[i..].iter().position(|&b| b == b'<').map(|p| i + p) {
+        let rest = &bytes[lt..];
+        let next = if rest.starts_with(b"<!--") {
+            find(lt + 4, b"-->")
+        } else if rest.starts_with(b"<![CDATA[") {
+            find(lt + 9, b"]]>")
+        } else if rest.starts_with(b"<?") {
+            find(lt + 2, b"?>")
+        } else if rest.starts_with(b"<!") {
+            // A DOCTYPE: up to its `>`, past an internal subset in brackets and quoted text.
+            let mut quote = None;
+            let mut brackets = 0usize;
+            let mut end = None;
+            for (k, &b) in bytes.iter().enumerate().skip(lt + 2) {
+                match (quote, b) {
+                    (Some(q), _) if b == q => quote = None,
+                    (Some(_), _) => {}
+                    (None, b'"' | b'\'') => quote = Some(b),
+                    (None, b'[') => brackets += 1,
+                    (None, b']') => brackets = brackets.saturating_sub(1),
+                    (None, b'>') if brackets == 0 => {
+                        end = Some(k + 1);
+                        break;
+                    }
+                    _ => {}
+                }
+            }
+            end
+        } else {
+            // A start or end tag: up to its `>`, past quoted attribute values.
+            let mut quote = None;
+            let mut end = None;
+            for (k, &b) in bytes.iter().enumerate().skip(lt + 1) {
+                match (quote, b) {
+                    (Some(q), _) if b == q => quote = None,
+                    (Some(_), _) => {}
+                    (None, b'"' | b'\'') => quote = Some(b),
+                    (None, b'>') => {
+                        end = Some(k + 1);
+                        break;
+                    }
+                    _ => {}
+                }
+            }
+            if let Some(e) = end {
+                if rest.starts_with(b"</") {
+                    depth = depth.saturating_sub(1);
+                } else if bytes[e - 2] != b'/' {
+                    depth += 1;
+                    if depth > MAX_DEPTH {
+                        return Err(invalid(
+                            file,
+                            text_pos(text, lt),
+                            format!("elements nest more than {MAX_DEPTH} levels deep"),
+                            Some("a URDF nests a few levels (<robot><link><inertial><mass/>); remove the extra nesting".into()),
+                        ));
+                    }
+                }
+            }
+            end
+        };
+        match next {
+            Some(n) => i = n,
+            None => break,
+        }
+    }
+    Ok(())
+}
+
+// ----- the XML pass: every value the dynamics read, checked, with its position -----
 
 /// A 1-based line and column; 0 when unknown.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -137,27 +289,59 @@ impl Pos {
     const NONE: Pos = Pos { line: 0, column: 0 };
 }
 
+/// An `<origin>`: translation and roll, pitch, yaw.
+#[derive(Clone, Copy, Debug, Default)]
+struct Origin {
+    xyz: [f64; 3],
+    rpy: [f64; 3],
+}
+
+#[derive(Clone, Debug)]
+struct ScanInertial {
+    origin: Origin,
+    mass: f64,
+    /// `ixx, ixy, ixz, iyy, iyz, izz`.
+    inertia: [f64; 6],
+    /// Where `<inertial>` is.
+    pos: Pos,
+    /// Where the mass's `value` is.
+    mass_pos: Pos,
+}
+
 #[derive(Debug)]
 struct ScanLink {
+    name: String,
     pos: Pos,
-    /// Where `<inertial>` is, if the link has one.
-    inertial: Option<Pos>,
-    /// Where the mass's `value` is.
-    mass: Pos,
+    inertial: Option<ScanInertial>,
+}
+
+#[derive(Debug)]
+struct Mimic {
+    joint: String,
+    multiplier: f64,
+    offset: f64,
 }
 
 #[derive(Debug)]
 struct ScanJoint {
+    name: String,
     pos: Pos,
-    /// Where `<axis>` is, if the joint has one.
-    axis: Option<Pos>,
+    kind: Kind,
+    parent: String,
+    child: String,
+    origin: Origin,
+    /// The axis as written, and where `<axis>` is; `None` without `<axis>`.
+    axis: Option<([f64; 3], Pos)>,
+    mimic: Option<Mimic>,
 }
 
-/// What the raw pass found: positions by name (looked up, never iterated into output).
+/// What the XML pass found, in file order.
 #[derive(Debug)]
 struct Scan {
-    links: HashMap<String, ScanLink>,
-    joints: HashMap<String, ScanJoint>,
+    /// `<robot name>`, if given.
+    name: Option<String>,
+    links: Vec<ScanLink>,
+    joints: Vec<ScanJoint>,
     /// The file's `<dynsym tip="…">`.
     tip: Option<(String, Pos)>,
     /// The file's `<dynsym><lock joint="…" value="…"/>` entries.
@@ -172,6 +356,8 @@ const INERTIA_KEYS: [&str; 6] = ["ixx", "ixy", "ixz", "iyy", "iyz", "izz"];
 struct Scanner<'a, 'input> {
     file: &'a str,
     doc: &'a roxmltree::Document<'input>,
+    /// Whether `quat_xyzw` is read (`<robot version>` 1.1 or later).
+    quaternions: bool,
 }
 
 impl<'a, 'input> Scanner<'a, 'input> {
@@ -229,29 +415,43 @@ impl<'a, 'input> Scanner<'a, 'input> {
         })
     }
 
-    /// Checks that an attribute, if present, is `n` finite numbers separated by spaces.
-    fn numbers(
+    /// An attribute, if present, as `N` finite numbers separated by spaces, each at most
+    /// `bound` in magnitude.
+    fn numbers<const N: usize>(
         &self,
         node: roxmltree::Node<'a, 'input>,
         attr: &str,
-        n: usize,
         owner: &str,
-    ) -> Result<Option<Vec<f64>>, Error> {
+        bound: f64,
+    ) -> Result<Option<[f64; N]>, Error> {
         let Some(a) = node.attribute_node(attr) else {
             return Ok(None);
         };
         let text = a.value();
         let pos = self.pos(a.range_value().start);
         let what = format!("{owner}: <{}> {attr}=\"{text}\"", node.tag_name().name());
-        let expected = if n == 1 {
+        let expected = if N == 1 {
             "one number".to_owned()
         } else {
-            format!("{n} numbers separated by spaces")
+            format!("{N} numbers separated by spaces")
         };
-        let mut values = Vec::with_capacity(n);
+        let mut values = [0.0; N];
+        let mut got = 0;
         for token in text.split_whitespace() {
             match token.parse::<f64>() {
-                Ok(v) if v.is_finite() => values.push(v),
+                Ok(v) if v.is_finite() && v.abs() <= bound => {
+                    if got < N {
+                        values[got] = v;
+                    }
+                    got += 1;
+                }
+                Ok(v) if v.is_finite() => {
+                    return Err(self.err(
+                        pos,
+                        format!("{what}: `{token}` exceeds {bound:e} in magnitude"),
+                        Some(format!("write a number between {:e} and {bound:e} (SI units)", -bound)),
+                    ));
+                }
                 Ok(_) => {
                     return Err(self.err(
                         pos,
@@ -268,12 +468,11 @@ impl<'a, 'input> Scanner<'a, 'input> {
                 }
             }
         }
-        if values.len() != n {
-            let got = values.len();
+        if got != N {
             return Err(self.err(
                 pos,
                 format!(
-                    "{what} has {got} number{}; it needs {n}",
+                    "{what} has {got} number{}; it needs {N}",
                     if got == 1 { "" } else { "s" }
                 ),
                 Some(format!("write {expected}")),
@@ -282,30 +481,51 @@ impl<'a, 'input> Scanner<'a, 'input> {
         Ok(Some(values))
     }
 
-    /// Checks an `<origin>`'s `xyz`, `rpy` (or URDF 1.1's `quat_xyzw`).
-    fn origin(&self, node: roxmltree::Node<'a, 'input>, owner: &str) -> Result<(), Error> {
+    /// An `<origin>`'s `xyz` and `rpy` (or URDF 1.1's `quat_xyzw`); identity without one.
+    fn origin(&self, node: roxmltree::Node<'a, 'input>, owner: &str) -> Result<Origin, Error> {
+        let mut out = Origin::default();
         if let Some(origin) = self.single(node, "origin", owner)? {
-            self.numbers(origin, "xyz", 3, owner)?;
-            self.numbers(origin, "rpy", 3, owner)?;
-            self.numbers(origin, "quat_xyzw", 4, owner)?;
+            if let Some(xyz) = self.numbers::<3>(origin, "xyz", owner, MAX_MAGNITUDE)? {
+                out.xyz = xyz;
+            }
+            if let Some(rpy) = self.numbers::<3>(origin, "rpy", owner, MAX_MAGNITUDE)? {
+                out.rpy = rpy;
+            }
+            if self.quaternions
+                && let Some(q) = self.numbers::<4>(origin, "quat_xyzw", owner, MAX_MAGNITUDE)?
+            {
+                let pos = self.node_pos(origin);
+                if origin.attribute("rpy").is_some() {
+                    return Err(self.err(
+                        pos,
+                        format!("{owner}: <origin> gives both rpy and quat_xyzw"),
+                        Some("keep one of them".into()),
+                    ));
+                }
+                out.rpy = quaternion_rpy(q).ok_or_else(|| {
+                    self.err(
+                        pos,
+                        format!("{owner}: <origin> quat_xyzw is zero (or too small to be a rotation)"),
+                        Some("write a unit quaternion x y z w, for example 0 0 0 1".into()),
+                    )
+                })?;
+            }
         }
-        Ok(())
+        Ok(out)
     }
 
-    fn link(&self, node: roxmltree::Node<'a, 'input>) -> Result<(String, ScanLink), Error> {
+    fn link(&self, node: roxmltree::Node<'a, 'input>) -> Result<ScanLink, Error> {
         let pos = self.node_pos(node);
         let name = self.required(node, "name", "a <link>")?.to_owned();
         let owner = format!("link `{name}`");
-        let mut out = ScanLink {
-            pos,
-            inertial: None,
-            mass: pos,
-        };
         let Some(inertial) = self.single(node, "inertial", &owner)? else {
-            return Ok((name, out));
+            return Ok(ScanLink {
+                name,
+                pos,
+                inertial: None,
+            });
         };
-        out.inertial = Some(self.node_pos(inertial));
-        self.origin(inertial, &owner)?;
+        let origin = self.origin(inertial, &owner)?;
         let Some(mass) = self.single(inertial, "mass", &owner)? else {
             return Err(self.err(
                 self.node_pos(inertial),
@@ -314,10 +534,12 @@ impl<'a, 'input> Scanner<'a, 'input> {
             ));
         };
         self.required(mass, "value", &owner)?;
-        self.numbers(mass, "value", 1, &owner)?;
-        if let Some(a) = mass.attribute_node("value") {
-            out.mass = self.pos(a.range_value().start);
-        }
+        let mass_pos = mass
+            .attribute_node("value")
+            .map_or(pos, |a| self.pos(a.range_value().start));
+        let [mass] = self
+            .numbers::<1>(mass, "value", &owner, MAX_MAGNITUDE)?
+            .unwrap_or_default();
         let Some(inertia) = self.single(inertial, "inertia", &owner)? else {
             return Err(self.err(
                 self.node_pos(inertial),
@@ -325,36 +547,52 @@ impl<'a, 'input> Scanner<'a, 'input> {
                 Some("add <inertia ixx=\"…\" ixy=\"…\" ixz=\"…\" iyy=\"…\" iyz=\"…\" izz=\"…\"/> (all six)".into()),
             ));
         };
-        for key in INERTIA_KEYS {
+        let mut entries = [0.0; 6];
+        for (key, entry) in INERTIA_KEYS.iter().zip(&mut entries) {
             self.required(inertia, key, &owner)?;
-            self.numbers(inertia, key, 1, &owner)?;
+            [*entry] = self
+                .numbers::<1>(inertia, key, &owner, MAX_MAGNITUDE)?
+                .unwrap_or_default();
         }
-        Ok((name, out))
+        Ok(ScanLink {
+            name,
+            pos,
+            inertial: Some(ScanInertial {
+                origin,
+                mass,
+                inertia: entries,
+                pos: self.node_pos(inertial),
+                mass_pos,
+            }),
+        })
     }
 
-    fn joint(&self, node: roxmltree::Node<'a, 'input>) -> Result<(String, ScanJoint), Error> {
+    fn joint(&self, node: roxmltree::Node<'a, 'input>) -> Result<ScanJoint, Error> {
         let pos = self.node_pos(node);
         let name = self.required(node, "name", "a <joint>")?.to_owned();
         let owner = format!("joint `{name}`");
-        let kind = self.required(node, "type", &owner)?;
-        match kind {
-            "revolute" | "continuous" | "prismatic" | "fixed" => {}
-            "floating" | "planar" | "spherical" => {
+        let kind = match self.required(node, "type", &owner)? {
+            "revolute" => Kind::Revolute,
+            "continuous" => Kind::Continuous,
+            "prismatic" => Kind::Prismatic,
+            "fixed" => Kind::Fixed,
+            kind @ ("floating" | "planar" | "spherical") => {
                 return Err(self.err(
                     pos,
                     format!("{owner}: joint type `{kind}` has more than one degree of freedom, which dynsym does not support"),
                     Some("dynsym derives chains of revolute, continuous and prismatic joints; model it as one-degree-of-freedom joints with massless links in between".into()),
                 ));
             }
-            _ => {
+            kind => {
                 return Err(self.err(
                     pos,
                     format!("{owner}: unknown joint type `{kind}`"),
                     Some("URDF joint types are revolute, continuous, prismatic, fixed, floating and planar".into()),
                 ));
             }
-        }
-        self.origin(node, &owner)?;
+        };
+        let origin = self.origin(node, &owner)?;
+        let mut ends = Vec::with_capacity(2);
         for end in ["parent", "child"] {
             let Some(e) = self.single(node, end, &owner)? else {
                 return Err(self.err(
@@ -363,23 +601,84 @@ impl<'a, 'input> Scanner<'a, 'input> {
                     Some(format!("add <{end} link=\"…\"/>")),
                 ));
             };
-            self.required(e, "link", &owner)?;
+            ends.push(self.required(e, "link", &owner)?.to_owned());
         }
+        let child = ends.pop().unwrap_or_default();
+        let parent = ends.pop().unwrap_or_default();
         let axis = match self.single(node, "axis", &owner)? {
             Some(axis) => {
                 self.required(axis, "xyz", &owner)?;
-                self.numbers(axis, "xyz", 3, &owner)?;
-                Some(self.node_pos(axis))
+                // Any finite direction: it is normalised.
+                let xyz = self
+                    .numbers::<3>(axis, "xyz", &owner, f64::MAX)?
+                    .unwrap_or_default();
+                let at = axis
+                    .attribute_node("xyz")
+                    .map_or(self.node_pos(axis), |a| self.pos(a.range_value().start));
+                Some((xyz, at))
             }
             None => None,
         };
-        if let Some(m) = self.single(node, "mimic", &owner)? {
-            self.required(m, "joint", &owner)?;
-            self.numbers(m, "multiplier", 1, &owner)?;
-            self.numbers(m, "offset", 1, &owner)?;
-        }
-        Ok((name, ScanJoint { pos, axis }))
+        let mimic = match self.single(node, "mimic", &owner)? {
+            Some(m) => Some(Mimic {
+                joint: self.required(m, "joint", &owner)?.to_owned(),
+                multiplier: self
+                    .numbers::<1>(m, "multiplier", &owner, MAX_MAGNITUDE)?
+                    .map_or(1.0, |[v]| v),
+                offset: self
+                    .numbers::<1>(m, "offset", &owner, MAX_MAGNITUDE)?
+                    .map_or(0.0, |[v]| v),
+            }),
+            None => None,
+        };
+        Ok(ScanJoint {
+            name,
+            pos,
+            kind,
+            parent,
+            child,
+            origin,
+            axis,
+            mimic,
+        })
     }
+}
+
+/// Roll, pitch, yaw of the quaternion `x y z w` (normalised), as urdfdom computes them;
+/// `None` for a quaternion of length zero.
+fn quaternion_rpy(q: [f64; 4]) -> Option<[f64; 3]> {
+    let scale = q.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    if scale < f64::MIN_POSITIVE {
+        return None;
+    }
+    let q = q.map(|v| v / scale);
+    let norm = q.iter().map(|v| v * v).sum::<f64>().sqrt();
+    let [x, y, z, w] = q.map(|v| v / norm);
+    let sin_pitch = -2.0 * (x * z - w * y);
+    Some(if sin_pitch <= -0.99999 {
+        [0.0, -std::f64::consts::FRAC_PI_2, 2.0 * x.atan2(-y)]
+    } else if sin_pitch >= 0.99999 {
+        [0.0, std::f64::consts::FRAC_PI_2, 2.0 * (-x).atan2(y)]
+    } else {
+        let (sqx, sqy, sqz, sqw) = (x * x, y * y, z * z, w * w);
+        [
+            (2.0 * (y * z + w * x)).atan2(sqw - sqx - sqy + sqz),
+            sin_pitch.asin(),
+            (2.0 * (x * y + w * z)).atan2(sqw + sqx - sqy - sqz),
+        ]
+    })
+}
+
+/// `<robot version="MAJOR.MINOR">`: whether it is 1.1 or later (a missing or malformed value
+/// is 1.0, as in urdfdom).
+fn reads_quaternions(robot: roxmltree::Node<'_, '_>) -> bool {
+    robot
+        .attribute("version")
+        .and_then(|v| {
+            let (major, minor) = v.trim().split_once('.')?;
+            Some((major.parse::<u32>().ok()?, minor.parse::<u32>().ok()?))
+        })
+        .is_some_and(|v| v >= (1, 1))
 }
 
 impl Scan {
@@ -401,8 +700,12 @@ impl Scan {
                 Some("a URDF is an XML document with one <robot> element".into()),
             )
         })?;
-        let s = Scanner { file, doc: &doc };
         let robot = doc.root_element();
+        let s = Scanner {
+            file,
+            doc: &doc,
+            quaternions: reads_quaternions(robot),
+        };
         if !robot.has_tag_name("robot") {
             return Err(s.err(
                 s.node_pos(robot),
@@ -414,50 +717,57 @@ impl Scan {
             ));
         }
         let mut scan = Scan {
-            links: HashMap::new(),
-            joints: HashMap::new(),
+            name: robot.attribute("name").map(str::to_owned),
+            links: Vec::new(),
+            joints: Vec::new(),
             tip: None,
             locks: Vec::new(),
             robot: s.node_pos(robot),
         };
+        let mut link_lines: HashMap<String, u64> = HashMap::new();
+        let mut joint_lines: HashMap<String, u64> = HashMap::new();
+        let mut dynsym_seen = false;
         for node in robot.children().filter(|n| n.is_element()) {
             match node.tag_name().name() {
                 "link" => {
-                    let (name, link) = s.link(node)?;
-                    if let Some(prev) = scan.links.get(&name) {
+                    let link = s.link(node)?;
+                    if let Some(prev) = link_lines.get(&link.name) {
                         return Err(s.err(
                             link.pos,
                             format!(
-                                "a second link named `{name}` (the first is at line {})",
-                                prev.pos.line
+                                "a second link named `{}` (the first is at line {prev})",
+                                link.name
                             ),
                             Some("give every link a unique name".into()),
                         ));
                     }
-                    scan.links.insert(name, link);
+                    link_lines.insert(link.name.clone(), link.pos.line);
+                    scan.links.push(link);
                 }
                 "joint" => {
-                    let (name, joint) = s.joint(node)?;
-                    if let Some(prev) = scan.joints.get(&name) {
+                    let joint = s.joint(node)?;
+                    if let Some(prev) = joint_lines.get(&joint.name) {
                         return Err(s.err(
                             joint.pos,
                             format!(
-                                "a second joint named `{name}` (the first is at line {})",
-                                prev.pos.line
+                                "a second joint named `{}` (the first is at line {prev})",
+                                joint.name
                             ),
                             Some("give every joint a unique name".into()),
                         ));
                     }
-                    scan.joints.insert(name, joint);
+                    joint_lines.insert(joint.name.clone(), joint.pos.line);
+                    scan.joints.push(joint);
                 }
                 "dynsym" => {
-                    if scan.tip.is_some() || !scan.locks.is_empty() {
+                    if dynsym_seen {
                         return Err(s.err(
                             s.node_pos(node),
                             "more than one <dynsym> element".into(),
                             Some("keep one <dynsym> element".into()),
                         ));
                     }
+                    dynsym_seen = true;
                     if let Some(a) = node.attribute_node("tip") {
                         scan.tip = Some((a.value().to_owned(), s.pos(a.range_value().start)));
                     }
@@ -474,10 +784,23 @@ impl Scan {
                         }
                         let joint = s.required(lock, "joint", "<dynsym>")?.to_owned();
                         s.required(lock, "value", "<dynsym>")?;
-                        let value = s
-                            .numbers(lock, "value", 1, &format!("<dynsym> lock of `{joint}`"))?
-                            .map_or(0.0, |v| v[0]);
-                        scan.locks.push((joint, value, s.node_pos(lock)));
+                        let [value] = s
+                            .numbers::<1>(
+                                lock,
+                                "value",
+                                &format!("<dynsym> lock of `{joint}`"),
+                                MAX_LOCK_VALUE,
+                            )?
+                            .unwrap_or_default();
+                        let pos = s.node_pos(lock);
+                        if let Some((_, _, first)) = scan.locks.iter().find(|l| l.0 == joint) {
+                            return Err(s.err(
+                                pos,
+                                format!("<dynsym> locks joint `{joint}` twice (the first at line {})", first.line),
+                                Some("keep one <lock> per joint".into()),
+                            ));
+                        }
+                        scan.locks.push((joint, value, pos));
                     }
                 }
                 _ => {}
@@ -554,11 +877,11 @@ impl Pose {
         }
     }
 
-    fn origin(o: &urdf_rs::Pose) -> Pose {
-        let rpy = [o.rpy[0], o.rpy[1], o.rpy[2]];
+    fn origin(o: &Origin) -> Pose {
+        let rpy = o.rpy;
         let no_rotation = rpy == [0.0; 3];
         Pose {
-            xyz: [o.xyz[0], o.xyz[1], o.xyz[2]],
+            xyz: o.xyz,
             rpy: Some(rpy),
             rot: if no_rotation {
                 Matrix3::identity()
@@ -624,6 +947,7 @@ impl Pose {
     }
 }
 
+
 // ----- building the chain -----
 
 /// One URDF link's inertial data, in the link frame.
@@ -641,6 +965,8 @@ struct Inertial {
 /// One body's share of a merged link: mass, com and tensor in the body frame.
 #[derive(Clone, Debug)]
 struct Part {
+    /// The URDF link it comes from.
+    link: usize,
     mass: f64,
     com: [f64; 3],
     tensor: Matrix3<f64>,
@@ -670,7 +996,7 @@ impl Kind {
 }
 
 struct JointData<'r> {
-    urdf: &'r urdf_rs::Joint,
+    urdf: &'r ScanJoint,
     kind: Kind,
     parent: usize,
     child: usize,
@@ -706,56 +1032,106 @@ fn list(names: &[&str]) -> String {
         .join(", ")
 }
 
+/// How a tensor breaks physical consistency beyond [`INERTIA_TOLERANCE`].
+struct Flaw {
+    /// What is wrong, for a message.
+    what: String,
+    /// By how much, relative to the largest principal moment.
+    excess: f64,
+}
+
+/// Whether a symmetric tensor is positive semi-definite and obeys the triangle inequality, to
+/// within [`INERTIA_TOLERANCE`] of its largest principal moment.
+fn flaw(tensor: &Matrix3<f64>) -> Option<Flaw> {
+    let eig = nalgebra::SymmetricEigen::new(*tensor).eigenvalues;
+    let mut p = [eig[0], eig[1], eig[2]];
+    p.sort_by(f64::total_cmp);
+    let scale = p[2].abs().max(f64::MIN_POSITIVE);
+    let moments = format!("{:.6e}, {:.6e}, {:.6e}", p[0], p[1], p[2]);
+    if p[0] < -INERTIA_TOLERANCE * scale {
+        return Some(Flaw {
+            what: format!(
+                "the inertia tensor is not positive semi-definite (principal moments {moments})"
+            ),
+            excess: -p[0] / scale,
+        });
+    }
+    let excess = (p[2] - (p[0] + p[1])) / scale;
+    (excess > INERTIA_TOLERANCE).then(|| Flaw {
+        what: format!(
+            "the principal moments {moments} break the triangle inequality (the largest exceeds the sum of the others by {:.1e} of itself), which no rigid body can",
+            excess
+        ),
+        excess,
+    })
+}
+
 impl Builder<'_> {
     fn err(&self, pos: Pos, message: String, help: Option<String>) -> Error {
         invalid(self.file, pos, message, help)
     }
 
-    fn joint_pos(&self, name: &str) -> Pos {
-        self.scan.joints.get(name).map_or(Pos::NONE, |j| j.pos)
-    }
-
-    fn link_pos(&self, name: &str) -> Pos {
-        self.scan.links.get(name).map_or(Pos::NONE, |l| l.pos)
-    }
-
-    fn build(&self, urdf: &urdf_rs::Robot) -> Result<Import, Error> {
+    fn build(&self) -> Result<Import, Error> {
+        let scan = self.scan;
         let mut notes = Vec::new();
-        let name = urdf.name.trim().to_owned();
+        let mut warnings = Vec::new();
+        let name = scan.name.as_deref().unwrap_or("").trim().to_owned();
+        if scan.links.is_empty() {
+            return Err(self.err(
+                scan.robot,
+                format!(
+                    "the <robot> element{} holds no links: the file describes no robot",
+                    if name.is_empty() { " has no name and" } else { "" }
+                ),
+                Some("a robot needs links connected by joints (a file generated by xacro may have lost them: run xacro again)".into()),
+            ));
+        }
         if name.is_empty() {
             return Err(self.err(
-                self.scan.robot,
+                scan.robot,
                 "the <robot> element has no name".into(),
                 Some("add name=\"…\" to <robot>".into()),
             ));
         }
-        if urdf.links.is_empty() {
-            return Err(self.err(
-                self.scan.robot,
-                "the URDF has no links".into(),
-                Some("a robot needs links connected by joints".into()),
-            ));
-        }
-        let link_index: HashMap<&str, usize> = urdf
+        let link_index: HashMap<&str, usize> = scan
             .links
             .iter()
             .enumerate()
             .map(|(i, l)| (l.name.as_str(), i))
             .collect();
-        let link_names: Vec<&str> = urdf.links.iter().map(|l| l.name.as_str()).collect();
+        let link_names: Vec<&str> = scan.links.iter().map(|l| l.name.as_str()).collect();
+        let link_pos = |l: usize| scan.links[l].pos;
 
-        // Inertial data, checked link by link.
-        let mut inertials: Vec<Option<Inertial>> = Vec::with_capacity(urdf.links.len());
-        for link in &urdf.links {
-            inertials.push(self.inertial(link, &mut notes)?);
+        // Inertial data (checked below, on the bodies that move).
+        let mut inertials: Vec<Option<Inertial>> = Vec::with_capacity(scan.links.len());
+        for link in &scan.links {
+            let Some(i) = &link.inertial else {
+                notes.push(format!(
+                    "link `{}` has no <inertial>: it is massless",
+                    link.name
+                ));
+                inertials.push(None);
+                continue;
+            };
+            let t = &i.inertia;
+            let origin = Pose::origin(&i.origin);
+            inertials.push(Some(Inertial {
+                mass: i.mass,
+                com: origin.xyz,
+                frame: Pose {
+                    xyz: [0.0; 3],
+                    ..origin
+                },
+                tensor: Matrix3::new(t[0], t[1], t[2], t[1], t[3], t[4], t[2], t[4], t[5]),
+            }));
         }
 
         // Joints.
-        let mut joints: Vec<JointData<'_>> = Vec::with_capacity(urdf.joints.len());
-        let mut parent_joint: Vec<Option<usize>> = vec![None; urdf.links.len()];
-        let mut children: Vec<Vec<usize>> = vec![Vec::new(); urdf.links.len()];
-        for (ji, j) in urdf.joints.iter().enumerate() {
-            let pos = self.joint_pos(&j.name);
+        let mut joints: Vec<JointData<'_>> = Vec::with_capacity(scan.joints.len());
+        let mut parent_joint: Vec<Option<usize>> = vec![None; scan.links.len()];
+        let mut children: Vec<Vec<usize>> = vec![Vec::new(); scan.links.len()];
+        for (ji, j) in scan.joints.iter().enumerate() {
+            let pos = j.pos;
             let end = |link: &str, role: &str| -> Result<usize, Error> {
                 link_index.get(link).copied().ok_or_else(|| {
                     self.err(
@@ -768,15 +1144,12 @@ impl Builder<'_> {
                     )
                 })
             };
-            let parent = end(&j.parent.link, "the parent")?;
-            let child = end(&j.child.link, "the child")?;
+            let parent = end(&j.parent, "the parent")?;
+            let child = end(&j.child, "the child")?;
             if parent == child {
                 return Err(self.err(
                     pos,
-                    format!(
-                        "joint `{}` connects link `{}` to itself",
-                        j.name, j.parent.link
-                    ),
+                    format!("joint `{}` connects link `{}` to itself", j.name, j.parent),
                     Some("a joint's parent and child are different links".into()),
                 ));
             }
@@ -785,52 +1158,51 @@ impl Builder<'_> {
                     pos,
                     format!(
                         "link `{}` is the child of two joints, `{}` and `{}`: the links form a loop",
-                        j.child.link, urdf.joints[other].name, j.name
+                        j.child, scan.joints[other].name, j.name
                     ),
                     Some("a URDF is a tree: every link but the root has exactly one parent joint; closed chains are not supported".into()),
                 ));
             }
             parent_joint[child] = Some(ji);
             children[parent].push(ji);
-            let kind = match j.joint_type {
-                urdf_rs::JointType::Revolute => Kind::Revolute,
-                urdf_rs::JointType::Continuous => Kind::Continuous,
-                urdf_rs::JointType::Prismatic => Kind::Prismatic,
-                urdf_rs::JointType::Fixed => Kind::Fixed,
-                _ => {
-                    return Err(self.err(
-                        pos,
-                        format!("joint `{}`: its type has more than one degree of freedom, which dynsym does not support", j.name),
-                        None,
-                    ));
-                }
-            };
-            let mut axis = [j.axis.xyz[0], j.axis.xyz[1], j.axis.xyz[2]];
+            let kind = j.kind;
+            let mut axis = j.axis.map_or([1.0, 0.0, 0.0], |(a, _)| a);
             if kind.movable() {
-                let scan = self.scan.joints.get(&j.name);
-                let axis_pos = scan.and_then(|s| s.axis).unwrap_or(pos);
-                if scan.is_some_and(|s| s.axis.is_none()) {
+                let axis_pos = j.axis.map_or(pos, |(_, p)| p);
+                if j.axis.is_none() {
                     notes.push(format!(
                         "joint `{}` has no <axis>: URDF's default, the x axis (1 0 0)",
                         j.name
                     ));
                 }
-                let len = axis.iter().map(|a| a * a).sum::<f64>().sqrt();
-                if len == 0.0 {
+                // Scaled by the largest component first: no square overflows or underflows.
+                let scale = axis.iter().fold(0.0f64, |m, a| m.max(a.abs()));
+                if scale < f64::MIN_POSITIVE {
                     return Err(self.err(
                         axis_pos,
-                        format!("joint `{}`: the axis has length zero", j.name),
+                        format!(
+                            "joint `{}`: the axis has length zero{}",
+                            j.name,
+                            if scale > 0.0 {
+                                " (its components are too small to give a direction)"
+                            } else {
+                                ""
+                            }
+                        ),
                         Some("give the joint's direction of motion, for example <axis xyz=\"0 0 1\"/>".into()),
                     ));
                 }
+                let scaled = axis.map(|a| a / scale);
+                let norm = scaled.iter().map(|a| a * a).sum::<f64>().sqrt();
+                let len = scale * norm;
                 if len != 1.0 {
-                    if (len - 1.0).abs() > super::yaml::AXIS_TOLERANCE {
+                    if !(len - 1.0).abs().le(&super::yaml::AXIS_TOLERANCE) {
                         notes.push(format!(
-                            "joint `{}`: the axis ({} {} {}) has length {len}; it is normalised to unit length",
+                            "joint `{}`: the axis ({} {} {}) has length {len:e}; it is normalised to unit length",
                             j.name, axis[0], axis[1], axis[2]
                         ));
                     }
-                    axis = axis.map(|a| a / len);
+                    axis = scaled.map(|a| a / norm);
                 }
             }
             joints.push(JointData {
@@ -844,12 +1216,12 @@ impl Builder<'_> {
         }
 
         // The root.
-        let roots: Vec<usize> = (0..urdf.links.len())
+        let roots: Vec<usize> = (0..scan.links.len())
             .filter(|&l| parent_joint[l].is_none())
             .collect();
         if roots.is_empty() {
             return Err(self.err(
-                self.scan.robot,
+                scan.robot,
                 format!(
                     "every link is some joint's child, so the links form a loop: {}",
                     list(&link_names)
@@ -860,7 +1232,7 @@ impl Builder<'_> {
         if roots.len() > 1 {
             let names: Vec<&str> = roots.iter().map(|&l| link_names[l]).collect();
             return Err(self.err(
-                self.link_pos(names[1]),
+                link_pos(roots[1]),
                 format!("the URDF has several root links (links that are no joint's child): {}", list(&names)),
                 Some("connect them into one tree with joints (a fixed joint attaches a link rigidly), or remove the extra ones".into()),
             ));
@@ -868,7 +1240,7 @@ impl Builder<'_> {
         let root = roots[0];
         // Reachability: a link that has a parent but is not reached from the root is on a loop.
         let mut depth_first = vec![root];
-        let mut reached = vec![false; urdf.links.len()];
+        let mut reached = vec![false; scan.links.len()];
         reached[root] = true;
         let mut order = Vec::new();
         while let Some(l) = depth_first.pop() {
@@ -879,24 +1251,104 @@ impl Builder<'_> {
                 depth_first.push(c);
             }
         }
-        if let Some(lost) = (0..urdf.links.len()).find(|&l| !reached[l]) {
-            let on_loop: Vec<&str> = (0..urdf.links.len())
+        if let Some(lost) = (0..scan.links.len()).find(|&l| !reached[l]) {
+            let on_loop: Vec<&str> = (0..scan.links.len())
                 .filter(|&l| !reached[l])
                 .map(|l| link_names[l])
                 .collect();
             return Err(self.err(
-                self.link_pos(link_names[lost]),
+                link_pos(lost),
                 format!("the joints form a loop through links {}, not connected to the root `{}`", list(&on_loop), link_names[root]),
                 Some("a URDF is a tree: follow the parent joints from any link and you reach the root; closed chains are not supported".into()),
             ));
         }
+        if !joints.iter().any(|j| j.kind.movable()) {
+            return Err(self.err(
+                scan.robot,
+                format!("`{name}` has no movable joint (its joints, if any, are all fixed): it is one rigid body"),
+                Some("dynsym derives fixed-base serial chains with at least one revolute, continuous or prismatic joint; a free-flying body (a drone's base) is not such a chain".into()),
+            ));
+        }
 
-        // Whether a link's subtree holds a movable joint.
-        let mut has_movable = vec![false; urdf.links.len()];
+        // Locks: the file's, then the command line's (which override them).
+        let joint_index: HashMap<&str, usize> = joints
+            .iter()
+            .enumerate()
+            .map(|(i, j)| (j.urdf.name.as_str(), i))
+            .collect();
+        let mut explicit: HashMap<usize, f64> = HashMap::new();
+        let mut cli_seen: HashMap<&str, f64> = HashMap::new();
+        for (joint, value) in &self.options.lock {
+            if let Some(first) = cli_seen.insert(joint.as_str(), *value) {
+                return Err(self.err(
+                    Pos::NONE,
+                    format!("--lock names joint `{joint}` twice (={first} and ={value})"),
+                    Some(format!("give --lock {joint}=VALUE once")),
+                ));
+            }
+        }
+        let file_locks = scan
+            .locks
+            .iter()
+            .map(|(n, v, p)| (n.as_str(), *v, *p, "<dynsym><lock>"));
+        let cli_locks = self
+            .options
+            .lock
+            .iter()
+            .map(|(n, v)| (n.as_str(), *v, Pos::NONE, "--lock"));
+        for (joint, value, pos, source) in file_locks.chain(cli_locks) {
+            let Some(&j) = joint_index.get(joint) else {
+                let movable: Vec<&str> = joints
+                    .iter()
+                    .filter(|j| j.kind.movable())
+                    .map(|j| j.urdf.name.as_str())
+                    .collect();
+                return Err(self.err(
+                    pos,
+                    format!("{source} names joint `{joint}`, which `{name}` does not have"),
+                    Some(format!("its movable joints are {}", list(&movable))),
+                ));
+            };
+            if !joints[j].kind.movable() {
+                return Err(self.err(
+                    pos,
+                    format!(
+                        "{source}: joint `{joint}` is fixed; only movable joints can be locked"
+                    ),
+                    Some("remove the lock".into()),
+                ));
+            }
+            if !value.is_finite() || value.abs() > MAX_LOCK_VALUE {
+                return Err(self.err(
+                    pos,
+                    format!("{source}: the value of joint `{joint}` is {value:e}, beyond ±{MAX_LOCK_VALUE:e} (rad or m)"),
+                    Some(format!("give a finite value between -{MAX_LOCK_VALUE:e} and {MAX_LOCK_VALUE:e}: an angle beyond that has lost all precision")),
+                ));
+            }
+            explicit.insert(j, value);
+        }
+        // A joint is free (a coordinate wherever it is on the chain) unless it is locked or the
+        // mimic of a locked joint.
+        let free: Vec<bool> = joints
+            .iter()
+            .enumerate()
+            .map(|(j, data)| {
+                data.kind.movable()
+                    && !explicit.contains_key(&j)
+                    && !data.urdf.mimic.as_ref().is_some_and(|m| {
+                        joint_index
+                            .get(m.joint.as_str())
+                            .is_some_and(|master| explicit.contains_key(master))
+                    })
+            })
+            .collect();
+
+        // Whether a link's subtree holds a free joint.
+        let mut has_free = vec![false; scan.links.len()];
         for &l in order.iter().rev() {
-            has_movable[l] = children[l]
+            has_free[l] = children[l]
                 .iter()
-                .any(|&j| joints[j].kind.movable() || has_movable[joints[j].child]);
+                .any(|&j| free[j] || has_free[joints[j].child]);
         }
 
         // The tip and the path to it.
@@ -906,8 +1358,7 @@ impl Builder<'_> {
             .as_ref()
             .map(|t| (t.clone(), Pos::NONE, "--tip"))
             .or_else(|| {
-                self.scan
-                    .tip
+                scan.tip
                     .as_ref()
                     .map(|(t, p)| (t.clone(), *p, "<dynsym tip>"))
             });
@@ -931,7 +1382,7 @@ impl Builder<'_> {
                     let next: Vec<usize> = children[l]
                         .iter()
                         .copied()
-                        .filter(|&j| joints[j].kind.movable() || has_movable[joints[j].child])
+                        .filter(|&j| free[j] || has_free[joints[j].child])
                         .collect();
                     match next.len() {
                         0 => break l,
@@ -939,7 +1390,7 @@ impl Builder<'_> {
                         _ => {
                             let leaves = leaves(l, &children, &joints, &link_names);
                             return Err(self.err(
-                                self.link_pos(link_names[l]),
+                                link_pos(l),
                                 format!(
                                     "the robot's tree branches at link `{}` into several chains of movable joints; its leaves are {}",
                                     link_names[l],
@@ -962,92 +1413,33 @@ impl Builder<'_> {
             l = joints[j].parent;
         }
         path.reverse();
-        let chain: Vec<usize> = path
-            .iter()
-            .copied()
-            .filter(|&j| joints[j].kind.movable())
-            .collect();
+        let chain: Vec<usize> = path.iter().copied().filter(|&j| free[j]).collect();
         if chain.is_empty() {
             return Err(self.err(
-                self.link_pos(link_names[tip]),
+                link_pos(tip),
                 format!(
-                    "no movable joint between the root `{}` and the tip `{}`: the chain has no coordinates",
+                    "no movable joint between the root `{}` and the tip `{}` (none that is not locked): the chain has no coordinates",
                     link_names[root], link_names[tip]
                 ),
-                Some("choose a tip further from the root, past at least one revolute, continuous or prismatic joint".into()),
+                Some("choose a tip further from the root, past at least one revolute, continuous or prismatic joint that is not locked".into()),
             ));
         }
-        let joint_index: HashMap<&str, usize> = joints
-            .iter()
-            .enumerate()
-            .map(|(i, j)| (j.urdf.name.as_str(), i))
-            .collect();
         let coordinate: HashMap<usize, usize> =
             chain.iter().enumerate().map(|(i, &j)| (j, i)).collect();
         for &j in &chain {
             if let Some(of) = &joints[j].urdf.mimic {
                 return Err(self.err(
-                    self.joint_pos(&joints[j].urdf.name),
+                    joints[j].urdf.pos,
                     format!(
                         "joint `{}` on the chain mimics joint `{}`: mimic joints are not supported yet",
                         joints[j].urdf.name, of.joint
                     ),
-                    Some("choose a tip before it with --tip (it is then locked), or make it an independent joint by removing <mimic>".into()),
+                    Some("choose a tip before it with --tip, lock it with --lock, or make it an independent joint by removing <mimic>".into()),
                 ));
             }
         }
 
         // Locked values.
-        let mut explicit: HashMap<usize, f64> = HashMap::new();
-        let file_locks = self
-            .scan
-            .locks
-            .iter()
-            .map(|(n, v, p)| (n.clone(), *v, *p, "<dynsym><lock>"));
-        let cli_locks = self
-            .options
-            .lock
-            .iter()
-            .map(|(n, v)| (n.clone(), *v, Pos::NONE, "--lock"));
-        for (joint, value, pos, source) in file_locks.chain(cli_locks) {
-            let Some(&j) = joint_index.get(joint.as_str()) else {
-                let movable: Vec<&str> = joints
-                    .iter()
-                    .filter(|j| j.kind.movable())
-                    .map(|j| j.urdf.name.as_str())
-                    .collect();
-                return Err(self.err(
-                    pos,
-                    format!("{source} names joint `{joint}`, which `{name}` does not have"),
-                    Some(format!("its movable joints are {}", list(&movable))),
-                ));
-            };
-            if !joints[j].kind.movable() {
-                return Err(self.err(
-                    pos,
-                    format!(
-                        "{source}: joint `{joint}` is fixed; only movable joints can be locked"
-                    ),
-                    Some("remove the lock".into()),
-                ));
-            }
-            if coordinate.contains_key(&j) {
-                return Err(self.err(
-                    pos,
-                    format!("{source}: joint `{joint}` is on the chain from `{}` to `{}`, so it is a coordinate and cannot be locked", link_names[root], link_names[tip]),
-                    Some("to lock it, choose a tip before it with --tip".into()),
-                ));
-            }
-            if !value.is_finite() {
-                return Err(self.err(
-                    pos,
-                    format!("{source}: the value of joint `{joint}` is {value}"),
-                    Some("give a finite number".into()),
-                ));
-            }
-            // A later lock (the command line) overrides an earlier one (the file).
-            explicit.insert(j, value);
-        }
         let mut locked_value: HashMap<usize, f64> = HashMap::new();
         let mut locked = Vec::new();
         for (j, data) in joints.iter().enumerate() {
@@ -1058,7 +1450,7 @@ impl Builder<'_> {
                 (Some(&v), _) => v,
                 (None, None) => 0.0,
                 (None, Some(m)) => {
-                    let pos = self.joint_pos(&data.urdf.name);
+                    let pos = data.urdf.pos;
                     let Some(&master) = joint_index.get(m.joint.as_str()) else {
                         return Err(self.err(
                             pos,
@@ -1073,7 +1465,7 @@ impl Builder<'_> {
                         return Err(self.err(
                             pos,
                             format!("joint `{}` mimics joint `{}` of the chain: mimic joints are not supported yet", data.urdf.name, m.joint),
-                            Some("choose a tip before the mimicked joint with --tip, or remove <mimic>".into()),
+                            Some(format!("choose a tip before the mimicked joint with --tip, lock it with --lock {}=VALUE, or remove <mimic>", m.joint)),
                         ));
                     }
                     if !joints[master].kind.movable() || joints[master].urdf.mimic.is_some() {
@@ -1084,7 +1476,7 @@ impl Builder<'_> {
                         ));
                     }
                     let master_value = explicit.get(&master).copied().unwrap_or(0.0);
-                    m.multiplier.unwrap_or(1.0) * master_value + m.offset.unwrap_or(0.0)
+                    m.multiplier * master_value + m.offset
                 }
             };
             locked_value.insert(j, value);
@@ -1100,7 +1492,7 @@ impl Builder<'_> {
         while let Some((l, body, pose)) = stack.pop() {
             merged[body].push(link_names[l].to_owned());
             if let Some(inertial) = &inertials[l] {
-                parts[body].push(part(&pose, inertial));
+                parts[body].push(part(l, &pose, inertial));
             }
             for &j in children[l].iter().rev() {
                 let data = &joints[j];
@@ -1121,12 +1513,58 @@ impl Builder<'_> {
             }
         }
 
-        // The links.
+        // The links, each checked: no negative mass, a physically consistent merged tensor.
         let mut links = Vec::with_capacity(n);
         let mut total = 0.0;
         for (i, &j) in chain.iter().enumerate() {
             let data = &joints[j];
-            let (mass, com, tensor) = combine(&parts[i + 1]);
+            let body = &parts[i + 1];
+            for p in body {
+                if p.mass < 0.0 {
+                    let at = scan.links[p.link].inertial.as_ref().map_or(link_pos(p.link), |x| x.mass_pos);
+                    return Err(self.err(
+                        at,
+                        format!("link `{}` has a negative mass ({})", link_names[p.link], p.mass),
+                        Some("a mass is zero or positive, in kilograms".into()),
+                    ));
+                }
+            }
+            let (mass, com, tensor) = combine(body);
+            if let Some(f) = flaw(&tensor) {
+                // Located at the merged link whose own tensor is worst, else the body's link.
+                let culprit = body
+                    .iter()
+                    .filter_map(|p| flaw(&p.tensor).map(|f| (p.link, f.excess)))
+                    .max_by(|a, b| a.1.total_cmp(&b.1))
+                    .map_or(data.child, |(l, _)| l);
+                let at = scan.links[culprit].inertial.as_ref().map_or(link_pos(culprit), |x| x.pos);
+                let names: Vec<&str> = body.iter().map(|p| link_names[p.link]).collect();
+                let message = if names.len() > 1 {
+                    format!(
+                        "the body moved by joint `{}` (links {} merged; `{}` first in doubt): {}",
+                        data.urdf.name,
+                        list(&names),
+                        link_names[culprit],
+                        f.what
+                    )
+                } else {
+                    format!("link `{}`: {}", link_names[culprit], f.what)
+                };
+                if self.options.lenient_inertia {
+                    warnings.push(diagnostic(
+                        self.file,
+                        at,
+                        message,
+                        Some("loaded anyway, as --lenient-inertia asks: no rigid body has this inertia, so the dynamics are not those of a real one".into()),
+                    ));
+                } else {
+                    return Err(self.err(
+                        at,
+                        message,
+                        Some("check the inertia values (kg m², about the centre of mass, ixy = −∫xy dm); to load a published file as it is, pass --lenient-inertia (the derive's `lenient_inertia`, LoadOptions::lenient_inertia), which makes this a warning".into()),
+                    ));
+                }
+            }
             total += mass;
             let kind = match data.kind {
                 Kind::Prismatic => JointKind::Prismatic,
@@ -1158,7 +1596,7 @@ impl Builder<'_> {
         }
         if total <= 0.0 {
             return Err(self.err(
-                self.scan.robot,
+                scan.robot,
                 format!(
                     "the chain from `{}` to `{}` has total mass {total}: it must be positive",
                     link_names[root], link_names[tip]
@@ -1185,75 +1623,11 @@ impl Builder<'_> {
             merged,
             base_links,
             notes,
+            warnings,
         })
-    }
-
-    /// A link's inertial data, checked: mass not negative, tensor physical.
-    fn inertial(
-        &self,
-        link: &urdf_rs::Link,
-        notes: &mut Vec<String>,
-    ) -> Result<Option<Inertial>, Error> {
-        let scan = self.scan.links.get(&link.name);
-        if scan.is_some_and(|s| s.inertial.is_none()) {
-            notes.push(format!(
-                "link `{}` has no <inertial>: it is massless",
-                link.name
-            ));
-            return Ok(None);
-        }
-        let pos = scan.and_then(|s| s.inertial).unwrap_or(Pos::NONE);
-        let i = &link.inertial;
-        let mass = i.mass.value;
-        if mass < 0.0 {
-            return Err(self.err(
-                scan.map_or(Pos::NONE, |s| s.mass),
-                format!("link `{}` has a negative mass ({mass})", link.name),
-                Some("a mass is zero or positive, in kilograms".into()),
-            ));
-        }
-        let t = &i.inertia;
-        let tensor = Matrix3::new(
-            t.ixx, t.ixy, t.ixz, t.ixy, t.iyy, t.iyz, t.ixz, t.iyz, t.izz,
-        );
-        let eig = nalgebra::SymmetricEigen::new(tensor).eigenvalues;
-        let mut p = [eig[0], eig[1], eig[2]];
-        p.sort_by(f64::total_cmp);
-        let scale = p[2].abs().max(f64::MIN_POSITIVE);
-        if p[0] < -INERTIA_TOLERANCE * scale {
-            return Err(self.err(
-                pos,
-                format!(
-                    "link `{}`: the inertia tensor is not positive semi-definite (principal moments {:.6e}, {:.6e}, {:.6e})",
-                    link.name, p[0], p[1], p[2]
-                ),
-                Some("check the signs: URDF's ixy, ixz, iyz are the tensor's off-diagonal entries (ixy = −∫xy dm), and ixx, iyy, izz are positive".into()),
-            ));
-        }
-        if p[2] > (p[0] + p[1]) * (1.0 + INERTIA_TOLERANCE) + INERTIA_TOLERANCE * scale {
-            return Err(self.err(
-                pos,
-                format!(
-                    "link `{}`: the principal moments {:.6e}, {:.6e}, {:.6e} break the triangle inequality (the largest exceeds the sum of the others), which no rigid body can",
-                    link.name, p[0], p[1], p[2]
-                ),
-                Some("check the inertia values (units kg m², about the centre of mass)".into()),
-            ));
-        }
-        let origin = Pose::origin(&i.origin);
-        Ok(Some(Inertial {
-            mass,
-            com: origin.xyz,
-            frame: Pose {
-                xyz: [0.0; 3],
-                ..origin
-            },
-            tensor,
-        }))
     }
 }
 
-/// The leaf links (no child joint) below `from`, in file order of the depth-first walk.
 fn leaves<'n>(
     from: usize,
     children: &[Vec<usize>],
@@ -1274,7 +1648,7 @@ fn leaves<'n>(
 }
 
 /// A link's inertial data placed in its body's frame by `pose`.
-fn part(pose: &Pose, inertial: &Inertial) -> Part {
+fn part(link: usize, pose: &Pose, inertial: &Inertial) -> Part {
     let com = pose.apply(inertial.com);
     let frame = pose.then(&inertial.frame);
     let tensor = if frame.no_rotation {
@@ -1283,6 +1657,7 @@ fn part(pose: &Pose, inertial: &Inertial) -> Part {
         frame.rot * inertial.tensor * frame.rot.transpose()
     };
     Part {
+        link,
         mass: inertial.mass,
         com,
         tensor,
