@@ -96,8 +96,12 @@ impl Input {
             lenient_inertia: self.lenient_inertia,
         };
         let (robot, warnings) = dynsym_core::robot::load_with_warnings(&self.file, &options)?;
-        for w in warnings {
-            eprintln!("warning: {w}");
+        // Once per run, although a subcommand may load the file twice.
+        static WARNED: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+        if !WARNED.swap(true, std::sync::atomic::Ordering::Relaxed) {
+            for w in warnings {
+                eprintln!("warning: {w}");
+            }
         }
         Ok(robot)
     }

@@ -175,6 +175,7 @@ fn urdf_robots() {
     let hand = dynsym_core::robot::LoadOptions {
         tip: Some("panda_hand".into()),
         lock: vec![("panda_finger_joint1".into(), 0.02)],
+        ..Default::default()
     };
     check_robot::<PandaHand, 7>(
         urdf("panda.urdf", &hand),

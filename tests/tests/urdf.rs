@@ -4,7 +4,7 @@
 
 use assert_cmd::Command;
 use dynsym_core::kinematics::Mode;
-use dynsym_core::robot::{self, LoadOptions, Robot, urdf, yaml, yaml_write};
+use dynsym_core::robot::{self, JointFrame, LoadOptions, Robot, urdf, yaml, yaml_write};
 use dynsym_tests::{Rng, derive, rel_err, rel_err_mat, robots_dir};
 use std::path::PathBuf;
 
@@ -12,6 +12,7 @@ fn options(tip: Option<&str>, lock: &[(&str, f64)]) -> LoadOptions {
     LoadOptions {
         tip: tip.map(str::to_owned),
         lock: lock.iter().map(|(j, v)| ((*j).to_owned(), *v)).collect(),
+        lenient_inertia: false,
     }
 }
 
@@ -954,7 +955,6 @@ fn structural_errors_name_the_joint_or_link() {
             "joint `j2` on the chain mimics joint `j1`: mimic joints are not supported yet",
         ),
         (arm(J2), options(None, &[("j9", 0.0)]), "--lock names joint `j9`, which `arm` does not have"),
-        (arm(J2), options(None, &[("j2", 0.1)]), "joint `j2` is on the chain from `base` to `b`"),
         (arm(J2), options(Some("nowhere"), &[]), "the tip `nowhere` (--tip) is not a link of `arm`"),
         (arm(J2), options(Some("base"), &[]), "no movable joint between the root `base` and the tip `base`"),
         (
@@ -1135,4 +1135,370 @@ fn cli_derive_and_eval_take_tip_and_locks() {
             .unwrap()
             .contains("is not JOINT=VALUE")
     );
+}
+
+// ----- issue 8: hardening and real-world URDFs -----
+
+/// The arm with the first `<axis>` (j1's, `0 0 1`) replaced.
+fn arm_with_axis1(axis: &str) -> String {
+    arm(J2).replace("<axis xyz=\"0 0 1\"/>", &format!("<axis xyz=\"{axis}\"/>"))
+}
+
+#[test]
+fn huge_and_tiny_axes_normalise_to_their_direction() {
+    // Row 3: 1e200 squared overflows; scaled by the largest component first it is `1 1 0`.
+    let reference = ok(&arm_with_axis1("1 1 0"), &none());
+    for axis in ["1e200 1e200 0", "1e-200 1e-200 0", "3e300 3e300 0", "-1e308 -1e308 0"] {
+        let robot = ok(&arm_with_axis1(axis), &none());
+        let sign = if axis.starts_with('-') { -1.0 } else { 1.0 };
+        let JointFrame::Origin { axis: got, .. } = &robot.links[0].joint.frame else {
+            panic!("an origin frame")
+        };
+        let expected = sign * (1.0 / 2.0f64.sqrt());
+        assert_eq!(got[0], robot::Quantity::Number(expected), "{axis}");
+        assert_eq!(got[1], robot::Quantity::Number(expected), "{axis}");
+        if sign > 0.0 {
+            assert_eq!(robot, reference, "{axis}");
+        }
+        let d = derive(&robot, Mode::Numeric).evaluator.eval(&[0.3, 0.4], &[0.0; 2], &[0.0; 2]);
+        assert!(d.mass_matrix[0][0] > 0.01, "{axis}: D = {:?}", d.mass_matrix);
+    }
+    // Zero, or so small that no direction is left (subnormal): a located error.
+    for axis in ["0 0 0", "4e-320 0 0", "0 -5e-324 0"] {
+        let text = arm_with_axis1(axis);
+        let e = err(&text, &none());
+        let line = text
+            .lines()
+            .position(|l| l.contains(&format!("xyz=\"{axis}\"")))
+            .unwrap()
+            + 1;
+        assert!(e.starts_with(&format!("test.urdf:{line}:")), "{e}");
+        assert!(e.contains("joint `j1`: the axis has length zero"), "{e}");
+    }
+}
+
+#[test]
+fn deep_nesting_is_refused_before_any_parser() {
+    // Row 4: 20,000 nested elements (urdf-rs overflowed its stack on them), inside <robot> in
+    // an element dynsym ignores, and around it; also 1,000,000.
+    for (levels, inside) in [(20_000, true), (20_000, false), (1_000_000, true)] {
+        let deep = format!("{}{}", "<gazebo>".repeat(levels), "</gazebo>".repeat(levels));
+        let text = if inside {
+            arm(J2).replace("</robot>", &format!("{deep}\n</robot>"))
+        } else {
+            format!("<a>{}</a>", deep)
+        };
+        let e = err(&text, &none());
+        assert!(e.contains("elements nest more than 64 levels deep"), "{e}");
+        let line = if inside { text.lines().count() - 1 } else { 1 };
+        assert!(e.starts_with(&format!("test.urdf:{line}:")), "{e}");
+    }
+    // 64 levels are fine (comments, CDATA, quoted `>` and self-closing tags do not count).
+    let nested = format!(
+        "{}<x a=\">\"/><!-- <y> --><![CDATA[<z>]]>{}",
+        "<gazebo>".repeat(62),
+        "</gazebo>".repeat(62)
+    );
+    ok(&arm(J2).replace("</robot>", &format!("{nested}</robot>")), &none());
+}
+
+#[test]
+fn elements_the_dynamics_do_not_read_never_fail_a_load() {
+    // Row 14: each would have failed urdf-rs (`custom: invalid float literal`, `missing field
+    // filename`); none of them is read.
+    let reference = ok(&arm(J2), &none());
+    let extras = [
+        "<limit effort=\"abc\" velocity=\"1\"/>",
+        "<limit lower=\"1\" upper=\"-1\" effort=\"-3\"/>",
+        "<dynamics damping=\"x\"/>",
+        "<safety_controller k_velocity=\"?\"/>",
+        "<calibration rising=\"nan\"/>",
+        "<visual><geometry><mesh/></geometry></visual>",
+        "<collision><geometry><box size=\"0.1 abc\"/></geometry></collision>",
+        "<unknown><deeper x=\"1e999\"/></unknown>",
+    ];
+    for extra in extras {
+        let in_joint = arm(J2).replace("<axis xyz=\"1 0 0\"/>", &format!("<axis xyz=\"1 0 0\"/>{extra}"));
+        assert_eq!(ok(&in_joint, &none()), reference, "in a joint: {extra}");
+        let in_link = arm(J2).replace("<link name=\"base\"/>", &format!("<link name=\"base\">{extra}</link>"));
+        assert_eq!(ok(&in_link, &none()), reference, "in a link: {extra}");
+    }
+    let top = arm(J2).replace(
+        "</robot>",
+        "<material name=\"m\"><color rgba=\"grey\"/></material><transmission name=\"t\"><joint name=\"none\"/></transmission><gazebo reference=\"a\"><plugin filename=\"\"/></gazebo></robot>",
+    );
+    assert_eq!(ok(&top, &none()), reference);
+    // What the dynamics do read is checked by our pass, with line, column and element.
+    let text = arm_with("<mass value=\"1\"/>", "<mass value=\"1 kg\"/>");
+    let e = err(&text, &none());
+    let line = text.lines().position(|l| l.contains("1 kg")).unwrap() + 1;
+    assert!(
+        e.starts_with(&format!("test.urdf:{line}:"))
+            && e.contains("link `b`: <mass> value=\"1 kg\"")
+            && e.contains("`kg` is not a number"),
+        "{e}"
+    );
+}
+
+#[test]
+fn locked_joints_are_not_movable_when_the_chain_is_found() {
+    // Row 15: the Panda without its <dynsym tip>, both fingers locked, no --tip.
+    let text = std::fs::read_to_string(bundled_urdf("panda")).unwrap();
+    let without = text.replace("<dynsym tip=\"panda_link8\"/>", "");
+    let fingers = [("panda_finger_joint1", 0.02), ("panda_finger_joint2", 0.02)];
+    let import = urdf::import(&without, "panda.urdf", &options(None, &fingers)).unwrap();
+    assert_eq!(import.robot.dof(), 7);
+    assert_eq!(import.joints.last().unwrap(), "panda_joint7");
+    let last = import.merged.last().unwrap();
+    for link in ["panda_hand", "panda_leftfinger", "panda_rightfinger", "panda_hand_tcp"] {
+        assert!(last.contains(&link.to_owned()), "{last:?}");
+    }
+    // The same dynamics as the chain to the hand, named explicitly.
+    let to_hand = ok(&without, &options(Some("panda_hand"), &fingers));
+    assert_same_dynamics(&import.robot, &to_hand, 1e-12, "panda, fingers locked");
+    // Locking the mimicked finger locks its mimic too.
+    let one = ok(&without, &options(None, &fingers[..1]));
+    assert_same_dynamics(&one, &to_hand, 1e-12, "panda, finger 1 locked");
+    // A locked joint on the path is rigid at its value, never a coordinate.
+    let locked_j2 = urdf::import(&arm(J2), "test.urdf", &options(None, &[("j2", 0.1)])).unwrap();
+    assert_eq!(locked_j2.joints, ["j1"]);
+    assert_eq!(locked_j2.locked, [("j2".to_owned(), 0.1)]);
+    let tip_b = ok(&arm(J2), &options(Some("b"), &[("j2", 0.1)]));
+    assert_eq!(tip_b, locked_j2.robot);
+}
+
+const BASE_FLAW: &str = r#"<link name="base">
+    <inertial>
+      <mass value="0.001"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="3e-6"/>
+    </inertial>
+  </link>"#;
+
+#[test]
+fn inertia_is_checked_on_moving_bodies_with_a_published_file_tolerance() {
+    // Row 16. The base's links play no part: a flawed base (principal moments 0, 0, 3e-6 and a
+    // tensor that is not positive semi-definite) loads.
+    let reference = ok(&arm(J2), &none());
+    let base = arm(J2).replace("<link name=\"base\"/>", BASE_FLAW);
+    assert_eq!(ok(&base, &none()), reference);
+    let not_psd = base.replace("ixx=\"0\" ixy=\"0\"", "ixx=\"1e-6\" ixy=\"5e-6\"");
+    assert_eq!(ok(&not_psd, &none()), reference);
+    // Rounding-level flaws of moving links pass: the triangle inequality broken by 1e-9
+    // relative, a principal moment of -2.2e-22.
+    let rounding = arm(J2)
+        .replace("ixx=\"0.01\" ixy=\"0\" ixz=\"0\" iyy=\"0.01\" iyz=\"0\" izz=\"0.005\"", "ixx=\"0.001\" ixy=\"0\" ixz=\"0\" iyy=\"0.001\" iyz=\"0\" izz=\"0.002000000002\"")
+        .replace("ixx=\"0.004\"", "ixx=\"-2.2e-22\"")
+        .replace("iyy=\"0.01\" iyz=\"0\" izz=\"0.008\"", "iyy=\"3e-6\" iyz=\"0\" izz=\"3e-6\"");
+    let (robot, warnings) = import_warnings(&rounding, &none()).unwrap();
+    assert!(warnings.is_empty(), "{warnings:?}");
+    assert_eq!(robot.dof(), 2);
+    // Beyond the tolerance on a moving link: refused at its <inertial>, the help naming the
+    // opt-out; with it, loaded with one warning at the same place.
+    let published = arm_with(
+        "ixx=\"0.004\" ixy=\"0\" ixz=\"0\" iyy=\"0.01\" iyz=\"0\" izz=\"0.008\"",
+        "ixx=\"6.617816e-4\" ixy=\"0\" ixz=\"0\" iyy=\"6.793633e-4\" iyz=\"0\" izz=\"6.565310e-3\"",
+    );
+    let line = published.lines().position(|l| l.contains("6.617816e-4")).unwrap(); // <inertial> is 3 lines up
+    let e = err(&published, &none());
+    assert!(e.starts_with(&format!("test.urdf:{}:", line - 2)), "{e}");
+    assert!(e.contains("link `b`: the principal moments") && e.contains("triangle inequality"), "{e}");
+    assert!(e.contains("--lenient-inertia") && e.contains("lenient_inertia"), "{e}");
+    let lenient = LoadOptions { lenient_inertia: true, ..none() };
+    let (robot, warnings) = import_warnings(&published, &lenient).unwrap();
+    assert_eq!(robot.dof(), 2);
+    assert_eq!(warnings.len(), 1, "{warnings:?}");
+    assert_eq!(warnings[0].line as usize, line - 2);
+    assert!(warnings[0].message.contains("link `b`"), "{}", warnings[0]);
+    // A flawed link merged into a consistent body is checked as the body.
+    let merged = published.replace("<mass value=\"1\"/>", "<mass value=\"0.1\"/>").replace(
+        "</robot>",
+        "<link name=\"cap\"><inertial><origin xyz=\"0.25 0.05 0\"/><mass value=\"1\"/><inertia ixx=\"0.01\" ixy=\"0\" ixz=\"0\" iyy=\"0.01\" iyz=\"0\" izz=\"0.01\"/></inertial></link><joint name=\"cap\" type=\"fixed\"><parent link=\"b\"/><child link=\"cap\"/></joint></robot>",
+    );
+    assert_eq!(ok(&merged, &none()).dof(), 2);
+    // ... and a merged body that breaks it names the body and its worst link.
+    let merged_bad = published.replace(
+        "</robot>",
+        "<link name=\"tag\"><inertial><mass value=\"0.001\"/><inertia ixx=\"1e-9\" ixy=\"0\" ixz=\"0\" iyy=\"1e-9\" iyz=\"0\" izz=\"1e-9\"/></inertial></link><joint name=\"tag\" type=\"fixed\"><parent link=\"b\"/><child link=\"tag\"/></joint></robot>",
+    );
+    let e = err(&merged_bad, &none());
+    assert!(e.contains("the body moved by joint `j2` (links `b`, `tag` merged; `b` first in doubt)"), "{e}");
+    // A negative mass is never waived.
+    let negative = arm_with("<mass value=\"1\"/>", "<mass value=\"-1\"/>");
+    assert!(import_warnings(&negative, &lenient).is_err());
+}
+
+fn import_warnings(
+    text: &str,
+    opts: &LoadOptions,
+) -> Result<(Robot, Vec<robot::Diagnostic>), robot::Error> {
+    urdf::import(text, "test.urdf", opts).map(|i| (i.robot, i.warnings))
+}
+
+#[test]
+fn locks_are_given_once_and_finite_and_the_xml_version_is_checked() {
+    // Row 17.
+    let e = err(&arm(J2), &options(Some("a"), &[("j2", 1.0), ("j2", 1.0)]));
+    assert!(e.contains("--lock names joint `j2` twice"), "{e}");
+    assert!(e.contains("help:"), "{e}");
+    for v in [1e308, -1e7, f64::INFINITY, f64::NAN] {
+        let e = err(&arm(J2), &options(Some("a"), &[("j2", v)]));
+        assert!(e.contains("the value of joint `j2`") && e.contains("1e6"), "{v}: {e}");
+    }
+    ok(&arm(J2), &options(Some("a"), &[("j2", 1e6)]));
+    let in_file = |locks: &str| {
+        arm(J2).replace("<robot name=\"arm\">", &format!("<robot name=\"arm\">\n<dynsym tip=\"a\">{locks}</dynsym>"))
+    };
+    let e = err(&in_file("<lock joint=\"j2\" value=\"1\"/><lock joint=\"j2\" value=\"2\"/>"), &none());
+    assert!(e.starts_with("test.urdf:3:") && e.contains("locks joint `j2` twice"), "{e}");
+    let e = err(&in_file("<lock joint=\"j2\" value=\"1e308\"/>"), &none());
+    assert!(e.starts_with("test.urdf:3:") && e.contains("exceeds 1e6 in magnitude"), "{e}");
+    // The command line overrides the file (no duplicate).
+    let both = in_file("<lock joint=\"j2\" value=\"1\"/>");
+    let import = urdf::import(&both, "test.urdf", &options(None, &[("j2", 0.5)])).unwrap();
+    assert_eq!(import.locked, [("j2".to_owned(), 0.5)]);
+    // XML 1.0 and 1.1 only, located at the version's value.
+    for version in ["1e308", "2.0", "1", ""] {
+        let text = arm(J2).replace("version=\"1.0\"", &format!("version=\"{version}\""));
+        let e = err(&text, &none());
+        assert!(
+            e.starts_with("test.urdf:1:16:") && e.contains(&format!("version is `{version}`")),
+            "{e}"
+        );
+    }
+    ok(&arm(J2).replace("version=\"1.0\"", "version='1.1'"), &none());
+    ok(&arm(J2).replace("<?xml version=\"1.0\"?>", ""), &none());
+}
+
+#[test]
+fn dynamics_numbers_beyond_max_magnitude_are_refused() {
+    assert_eq!(robot::MAX_MAGNITUDE, 1e12);
+    let cases = [
+        ("<origin xyz=\"0 0 0.3\" rpy=\"0 0 0\"/>", "<origin xyz=\"0 0 3e12\" rpy=\"0 0 0\"/>", "joint `j1`: <origin> xyz"),
+        ("<origin xyz=\"0 0 0.3\" rpy=\"0 0 0\"/>", "<origin xyz=\"0 0 0.3\" rpy=\"0 -1e13 0\"/>", "joint `j1`: <origin> rpy"),
+        ("<mass value=\"1\"/>", "<mass value=\"1e13\"/>", "link `b`: <mass> value"),
+        ("ixx=\"0.004\"", "ixx=\"2e12\"", "link `b`: <inertia> ixx"),
+        ("<origin xyz=\"0.2 0.05 0\" rpy=\"0 0 0\"/>", "<origin xyz=\"1e200 0.05 0\" rpy=\"0 0 0\"/>", "link `b`: <origin> xyz"),
+    ];
+    for (from, to, what) in cases {
+        let text = arm_with(from, to);
+        let e = err(&text, &none());
+        let line = text.lines().position(|l| l.contains(to)).unwrap() + 1;
+        assert!(e.starts_with(&format!("test.urdf:{line}:")), "{e}");
+        assert!(e.contains(what) && e.contains("exceeds 1e12 in magnitude"), "{what}: {e}");
+    }
+    ok(&arm_with("<mass value=\"1\"/>", "<mass value=\"1e12\"/>"), &none());
+}
+
+#[test]
+fn quaternion_origins_of_urdf_1_1() {
+    let (s, c) = 0.15f64.sin_cos();
+    let rpy = arm(J2).replace("<origin xyz=\"0 0 0.3\" rpy=\"0 0 0\"/>", "<origin xyz=\"0 0 0.3\" rpy=\"0 0 0.3\"/>");
+    let quat = arm(J2)
+        .replace("<robot name=\"arm\">", "<robot name=\"arm\" version=\"1.1\">")
+        .replace("<origin xyz=\"0 0 0.3\" rpy=\"0 0 0\"/>", &format!("<origin xyz=\"0 0 0.3\" quat_xyzw=\"0 0 {s} {c}\"/>"));
+    assert_same_dynamics(&ok(&quat, &none()), &ok(&rpy, &none()), 1e-14, "quat_xyzw");
+    // Before 1.1 it is ignored (as urdfdom does); both at once, or a zero quaternion, is an error.
+    let old = quat.replace(" version=\"1.1\"", "");
+    assert_eq!(ok(&old, &none()), ok(&arm(J2), &none()));
+    let e = err(&quat.replace("quat_xyzw=", "rpy=\"0 0 0\" quat_xyzw="), &none());
+    assert!(e.contains("both rpy and quat_xyzw"), "{e}");
+    let e = err(&quat.replace(&format!("0 0 {s} {c}"), "0 0 0 0"), &none());
+    assert!(e.contains("quat_xyzw is zero"), "{e}");
+}
+
+/// The quirk files: name, whether it loads (with `--lenient-inertia`, warnings expected), and
+/// a piece of the error or warning.
+const QUIRKS: [(&str, bool, bool, &str); 8] = [
+    ("non_dynamics_elements", true, false, ""),
+    ("base_inertia_flaw", true, false, ""),
+    ("rounding_level_flaw", true, false, ""),
+    ("merged_flaw", true, false, ""),
+    ("published_inertia_flaw", true, true, "--lenient-inertia"),
+    ("undefined_mimic", true, false, "mimics joint `finger_q1`, which is not defined"),
+    ("empty_robot", false, false, "holds no links: the file describes no robot"),
+    ("no_movable_joint", false, false, "fixed-base serial chains with at least one"),
+];
+
+#[test]
+fn real_world_quirks() {
+    let dir = dynsym_tests::data_dir().join("urdf-quirks");
+    for (name, loads, lenient, message) in QUIRKS {
+        let path = dir.join(format!("{name}.urdf"));
+        let strict = robot::load_with_warnings(&path, &none());
+        if !loads {
+            let e = strict.unwrap_err().to_string();
+            assert!(e.contains(message) && e.contains(&format!("{name}.urdf:")), "{name}: {e}");
+            continue;
+        }
+        let (robot, warnings) = if lenient {
+            let e = strict.unwrap_err().to_string();
+            assert!(e.contains(message), "{name}: {e}");
+            let opts = LoadOptions { lenient_inertia: true, ..none() };
+            robot::load_with_warnings(&path, &opts).unwrap_or_else(|e| panic!("{e}"))
+        } else {
+            strict.unwrap_or_else(|e| panic!("{name}: {e}"))
+        };
+        assert_eq!(warnings.is_empty(), message.is_empty() && !lenient, "{name}: {warnings:?}");
+        if !message.is_empty() && !lenient {
+            assert!(warnings[0].message.contains(message), "{name}: {}", warnings[0]);
+        }
+        // The closed form agrees with the Newton–Euler.
+        let d = derive(&robot, Mode::Numeric);
+        let rnea = dynsym_core::rnea::Rnea::new(&robot, &robot.parameter_values());
+        let mut rng = Rng::new(8);
+        for _ in 0..5 {
+            let (q, qd, qdd) = (rng.vector(2, 3.0), rng.vector(2, 2.0), rng.vector(2, 2.0));
+            let e = d.evaluator.eval(&q, &qd, &qdd);
+            assert!(rel_err_mat(&e.mass_matrix, &rnea.mass_matrix(&q)) < 1e-12, "{name}");
+            assert!(rel_err(&e.gravity, &rnea.gravity_torque(&q)) < 1e-12, "{name}");
+            assert!(rel_err(&e.coriolis_torque, &rnea.coriolis_torque(&q, &qd)) < 1e-12, "{name}");
+        }
+    }
+    // The non-dynamics elements change nothing.
+    let plain = robot::load(&dir.join("base_inertia_flaw.urdf")).unwrap();
+    let quirky = robot::load(&dir.join("non_dynamics_elements.urdf")).unwrap();
+    assert_same_dynamics(&plain, &quirky, 0.0, "non-dynamics elements");
+}
+
+#[test]
+fn cli_warns_on_stderr_and_takes_lenient_inertia_everywhere() {
+    let file = dynsym_tests::data_dir().join("urdf-quirks/published_inertia_flaw.urdf");
+    let refused = Command::cargo_bin("dynsym")
+        .unwrap()
+        .args(["eval", "--rnea", "--q", "0,0"])
+        .arg(&file)
+        .assert()
+        .failure()
+        .stdout("")
+        .get_output()
+        .stderr
+        .clone();
+    let refused = String::from_utf8(refused).unwrap();
+    assert!(refused.contains("published_inertia_flaw.urdf:12:5:") && refused.contains("--lenient-inertia"), "{refused}");
+    for args in [
+        &["eval", "--q", "0,0", "--lenient-inertia"][..],
+        &["derive", "--numeric", "--counts", "--lenient-inertia"],
+        &["latex", "--numeric", "--lenient-inertia"],
+        &["rust", "--numeric", "--lenient-inertia"],
+    ] {
+        let out = Command::cargo_bin("dynsym").unwrap().args(args).arg(&file).assert().success();
+        let stderr = String::from_utf8(out.get_output().stderr.clone()).unwrap();
+        assert!(
+            stderr.starts_with(&format!("warning: {}:12:5: link `b`: the principal moments", file.display())),
+            "{args:?}: {stderr}"
+        );
+        assert_eq!(stderr.matches("warning:").count(), 1, "{stderr}");
+    }
+    // A joint locked twice on the command line.
+    let out = Command::cargo_bin("dynsym")
+        .unwrap()
+        .args(["derive", "--counts", "--tip", "upper_arm_link"])
+        .arg(bundled_urdf("ur5"))
+        .args(["--lock", "elbow_joint=1", "--lock", "elbow_joint=1"])
+        .assert()
+        .failure()
+        .get_output()
+        .stderr
+        .clone();
+    assert!(String::from_utf8(out).unwrap().contains("--lock names joint `elbow_joint` twice"));
 }

@@ -1452,14 +1452,20 @@ impl Builder<'_> {
                 (None, Some(m)) => {
                     let pos = data.urdf.pos;
                     let Some(&master) = joint_index.get(m.joint.as_str()) else {
-                        return Err(self.err(
+                        // Off the chain, where it only places rigidly attached links: as
+                        // Pinocchio does by default, the mimic is ignored.
+                        warnings.push(diagnostic(
+                            self.file,
                             pos,
                             format!(
-                                "joint `{}` mimics joint `{}`, which is not defined",
+                                "joint `{}` mimics joint `{}`, which is not defined: the mimic is ignored, and the joint is locked at 0",
                                 data.urdf.name, m.joint
                             ),
-                            Some("correct the name in <mimic joint=\"…\"/>".into()),
+                            Some(format!("correct the name in <mimic joint=\"…\"/>, or give the joint's value with --lock {}=VALUE", data.urdf.name)),
                         ));
+                        locked_value.insert(j, 0.0);
+                        locked.push((data.urdf.name.clone(), 0.0));
+                        continue;
                     };
                     if coordinate.contains_key(&master) {
                         return Err(self.err(
