@@ -139,7 +139,8 @@ def survey_one(dynsym, path, rng):
             flags.append("--lenient-inertia")
             mark.append("lenient")
             continue
-        return False, "refused: " + err.strip().splitlines()[0].split(": ", 1)[-1][:160]
+        first = err.strip().splitlines()[0].removeprefix("error: ").replace(path, "", 1)
+        return False, "refused: " + first.lstrip(":")[:200]
     else:
         return False, "refused after " + " ".join(flags)
     w = 0.0

@@ -1148,7 +1148,12 @@ fn arm_with_axis1(axis: &str) -> String {
 fn huge_and_tiny_axes_normalise_to_their_direction() {
     // Row 3: 1e200 squared overflows; scaled by the largest component first it is `1 1 0`.
     let reference = ok(&arm_with_axis1("1 1 0"), &none());
-    for axis in ["1e200 1e200 0", "1e-200 1e-200 0", "3e300 3e300 0", "-1e308 -1e308 0"] {
+    for axis in [
+        "1e200 1e200 0",
+        "1e-200 1e-200 0",
+        "3e300 3e300 0",
+        "-1e308 -1e308 0",
+    ] {
         let robot = ok(&arm_with_axis1(axis), &none());
         let sign = if axis.starts_with('-') { -1.0 } else { 1.0 };
         let JointFrame::Origin { axis: got, .. } = &robot.links[0].joint.frame else {
@@ -1160,8 +1165,14 @@ fn huge_and_tiny_axes_normalise_to_their_direction() {
         if sign > 0.0 {
             assert_eq!(robot, reference, "{axis}");
         }
-        let d = derive(&robot, Mode::Numeric).evaluator.eval(&[0.3, 0.4], &[0.0; 2], &[0.0; 2]);
-        assert!(d.mass_matrix[0][0] > 0.01, "{axis}: D = {:?}", d.mass_matrix);
+        let d = derive(&robot, Mode::Numeric)
+            .evaluator
+            .eval(&[0.3, 0.4], &[0.0; 2], &[0.0; 2]);
+        assert!(
+            d.mass_matrix[0][0] > 0.01,
+            "{axis}: D = {:?}",
+            d.mass_matrix
+        );
     }
     // Zero, or so small that no direction is left (subnormal): a located error.
     for axis in ["0 0 0", "4e-320 0 0", "0 -5e-324 0"] {
@@ -1182,7 +1193,11 @@ fn deep_nesting_is_refused_before_any_parser() {
     // Row 4: 20,000 nested elements (urdf-rs overflowed its stack on them), inside <robot> in
     // an element dynsym ignores, and around it; also 1,000,000.
     for (levels, inside) in [(20_000, true), (20_000, false), (1_000_000, true)] {
-        let deep = format!("{}{}", "<gazebo>".repeat(levels), "</gazebo>".repeat(levels));
+        let deep = format!(
+            "{}{}",
+            "<gazebo>".repeat(levels),
+            "</gazebo>".repeat(levels)
+        );
         let text = if inside {
             arm(J2).replace("</robot>", &format!("{deep}\n</robot>"))
         } else {
@@ -1199,7 +1214,10 @@ fn deep_nesting_is_refused_before_any_parser() {
         "<gazebo>".repeat(62),
         "</gazebo>".repeat(62)
     );
-    ok(&arm(J2).replace("</robot>", &format!("{nested}</robot>")), &none());
+    ok(
+        &arm(J2).replace("</robot>", &format!("{nested}</robot>")),
+        &none(),
+    );
 }
 
 #[test]
@@ -1218,9 +1236,15 @@ fn elements_the_dynamics_do_not_read_never_fail_a_load() {
         "<unknown><deeper x=\"1e999\"/></unknown>",
     ];
     for extra in extras {
-        let in_joint = arm(J2).replace("<axis xyz=\"1 0 0\"/>", &format!("<axis xyz=\"1 0 0\"/>{extra}"));
+        let in_joint = arm(J2).replace(
+            "<axis xyz=\"1 0 0\"/>",
+            &format!("<axis xyz=\"1 0 0\"/>{extra}"),
+        );
         assert_eq!(ok(&in_joint, &none()), reference, "in a joint: {extra}");
-        let in_link = arm(J2).replace("<link name=\"base\"/>", &format!("<link name=\"base\">{extra}</link>"));
+        let in_link = arm(J2).replace(
+            "<link name=\"base\"/>",
+            &format!("<link name=\"base\">{extra}</link>"),
+        );
         assert_eq!(ok(&in_link, &none()), reference, "in a link: {extra}");
     }
     let top = arm(J2).replace(
@@ -1250,7 +1274,12 @@ fn locked_joints_are_not_movable_when_the_chain_is_found() {
     assert_eq!(import.robot.dof(), 7);
     assert_eq!(import.joints.last().unwrap(), "panda_joint7");
     let last = import.merged.last().unwrap();
-    for link in ["panda_hand", "panda_leftfinger", "panda_rightfinger", "panda_hand_tcp"] {
+    for link in [
+        "panda_hand",
+        "panda_leftfinger",
+        "panda_rightfinger",
+        "panda_hand_tcp",
+    ] {
         assert!(last.contains(&link.to_owned()), "{last:?}");
     }
     // The same dynamics as the chain to the hand, named explicitly.
@@ -1286,24 +1315,53 @@ fn inertia_is_checked_on_moving_bodies_with_a_published_file_tolerance() {
     // Rounding-level flaws of moving links pass: the triangle inequality broken by 1e-9
     // relative, a principal moment of -2.2e-22.
     let rounding = arm(J2)
-        .replace("ixx=\"0.01\" ixy=\"0\" ixz=\"0\" iyy=\"0.01\" iyz=\"0\" izz=\"0.005\"", "ixx=\"0.001\" ixy=\"0\" ixz=\"0\" iyy=\"0.001\" iyz=\"0\" izz=\"0.002000000002\"")
+        .replace(
+            "ixx=\"0.01\" ixy=\"0\" ixz=\"0\" iyy=\"0.01\" iyz=\"0\" izz=\"0.005\"",
+            "ixx=\"0.001\" ixy=\"0\" ixz=\"0\" iyy=\"0.001\" iyz=\"0\" izz=\"0.002000000002\"",
+        )
         .replace("ixx=\"0.004\"", "ixx=\"-2.2e-22\"")
-        .replace("iyy=\"0.01\" iyz=\"0\" izz=\"0.008\"", "iyy=\"3e-6\" iyz=\"0\" izz=\"3e-6\"");
+        .replace(
+            "iyy=\"0.01\" iyz=\"0\" izz=\"0.008\"",
+            "iyy=\"3e-6\" iyz=\"0\" izz=\"3e-6\"",
+        );
     let (robot, warnings) = import_warnings(&rounding, &none()).unwrap();
     assert!(warnings.is_empty(), "{warnings:?}");
     assert_eq!(robot.dof(), 2);
+    // A point mass whose tensor is rounding noise (principal moments -5.4e-20, -5.4e-20, 0).
+    let point = arm_with(
+        "ixx=\"0.004\" ixy=\"0\" ixz=\"0\" iyy=\"0.01\" iyz=\"0\" izz=\"0.008\"",
+        "ixx=\"-5.42101e-20\" ixy=\"0\" ixz=\"0\" iyy=\"-5.42101e-20\" iyz=\"0\" izz=\"0\"",
+    );
+    assert_eq!(ok(&point, &none()).dof(), 2);
+    // ... but not a real flaw of a light body.
+    let light = point
+        .replace("-5.42101e-20", "-1e-9")
+        .replace("<mass value=\"1\"/>", "<mass value=\"0.001\"/>");
+    assert!(err(&light, &none()).contains("not positive semi-definite"));
     // Beyond the tolerance on a moving link: refused at its <inertial>, the help naming the
     // opt-out; with it, loaded with one warning at the same place.
     let published = arm_with(
         "ixx=\"0.004\" ixy=\"0\" ixz=\"0\" iyy=\"0.01\" iyz=\"0\" izz=\"0.008\"",
         "ixx=\"6.617816e-4\" ixy=\"0\" ixz=\"0\" iyy=\"6.793633e-4\" iyz=\"0\" izz=\"6.565310e-3\"",
     );
-    let line = published.lines().position(|l| l.contains("6.617816e-4")).unwrap(); // <inertial> is 3 lines up
+    let line = published
+        .lines()
+        .position(|l| l.contains("6.617816e-4"))
+        .unwrap(); // <inertial> is 3 lines up
     let e = err(&published, &none());
     assert!(e.starts_with(&format!("test.urdf:{}:", line - 2)), "{e}");
-    assert!(e.contains("link `b`: the principal moments") && e.contains("triangle inequality"), "{e}");
-    assert!(e.contains("--lenient-inertia") && e.contains("lenient_inertia"), "{e}");
-    let lenient = LoadOptions { lenient_inertia: true, ..none() };
+    assert!(
+        e.contains("link `b`: the principal moments") && e.contains("triangle inequality"),
+        "{e}"
+    );
+    assert!(
+        e.contains("--lenient-inertia") && e.contains("lenient_inertia"),
+        "{e}"
+    );
+    let lenient = LoadOptions {
+        lenient_inertia: true,
+        ..none()
+    };
     let (robot, warnings) = import_warnings(&published, &lenient).unwrap();
     assert_eq!(robot.dof(), 2);
     assert_eq!(warnings.len(), 1, "{warnings:?}");
@@ -1321,7 +1379,10 @@ fn inertia_is_checked_on_moving_bodies_with_a_published_file_tolerance() {
         "<link name=\"tag\"><inertial><mass value=\"0.001\"/><inertia ixx=\"1e-9\" ixy=\"0\" ixz=\"0\" iyy=\"1e-9\" iyz=\"0\" izz=\"1e-9\"/></inertial></link><joint name=\"tag\" type=\"fixed\"><parent link=\"b\"/><child link=\"tag\"/></joint></robot>",
     );
     let e = err(&merged_bad, &none());
-    assert!(e.contains("the body moved by joint `j2` (links `b`, `tag` merged; `b` first in doubt)"), "{e}");
+    assert!(
+        e.contains("the body moved by joint `j2` (links `b`, `tag` merged; `b` first in doubt)"),
+        "{e}"
+    );
     // A negative mass is never waived.
     let negative = arm_with("<mass value=\"1\"/>", "<mass value=\"-1\"/>");
     assert!(import_warnings(&negative, &lenient).is_err());
@@ -1342,16 +1403,31 @@ fn locks_are_given_once_and_finite_and_the_xml_version_is_checked() {
     assert!(e.contains("help:"), "{e}");
     for v in [1e308, -1e7, f64::INFINITY, f64::NAN] {
         let e = err(&arm(J2), &options(Some("a"), &[("j2", v)]));
-        assert!(e.contains("the value of joint `j2`") && e.contains("1e6"), "{v}: {e}");
+        assert!(
+            e.contains("the value of joint `j2`") && e.contains("1e6"),
+            "{v}: {e}"
+        );
     }
     ok(&arm(J2), &options(Some("a"), &[("j2", 1e6)]));
     let in_file = |locks: &str| {
-        arm(J2).replace("<robot name=\"arm\">", &format!("<robot name=\"arm\">\n<dynsym tip=\"a\">{locks}</dynsym>"))
+        arm(J2).replace(
+            "<robot name=\"arm\">",
+            &format!("<robot name=\"arm\">\n<dynsym tip=\"a\">{locks}</dynsym>"),
+        )
     };
-    let e = err(&in_file("<lock joint=\"j2\" value=\"1\"/><lock joint=\"j2\" value=\"2\"/>"), &none());
-    assert!(e.starts_with("test.urdf:3:") && e.contains("locks joint `j2` twice"), "{e}");
+    let e = err(
+        &in_file("<lock joint=\"j2\" value=\"1\"/><lock joint=\"j2\" value=\"2\"/>"),
+        &none(),
+    );
+    assert!(
+        e.starts_with("test.urdf:3:") && e.contains("locks joint `j2` twice"),
+        "{e}"
+    );
     let e = err(&in_file("<lock joint=\"j2\" value=\"1e308\"/>"), &none());
-    assert!(e.starts_with("test.urdf:3:") && e.contains("exceeds 1e6 in magnitude"), "{e}");
+    assert!(
+        e.starts_with("test.urdf:3:") && e.contains("exceeds 1e6 in magnitude"),
+        "{e}"
+    );
     // The command line overrides the file (no duplicate).
     let both = in_file("<lock joint=\"j2\" value=\"1\"/>");
     let import = urdf::import(&both, "test.urdf", &options(None, &[("j2", 0.5)])).unwrap();
@@ -1365,7 +1441,10 @@ fn locks_are_given_once_and_finite_and_the_xml_version_is_checked() {
             "{e}"
         );
     }
-    ok(&arm(J2).replace("version=\"1.0\"", "version='1.1'"), &none());
+    ok(
+        &arm(J2).replace("version=\"1.0\"", "version='1.1'"),
+        &none(),
+    );
     ok(&arm(J2).replace("<?xml version=\"1.0\"?>", ""), &none());
 }
 
@@ -1373,34 +1452,68 @@ fn locks_are_given_once_and_finite_and_the_xml_version_is_checked() {
 fn dynamics_numbers_beyond_max_magnitude_are_refused() {
     assert_eq!(robot::MAX_MAGNITUDE, 1e12);
     let cases = [
-        ("<origin xyz=\"0 0 0.3\" rpy=\"0 0 0\"/>", "<origin xyz=\"0 0 3e12\" rpy=\"0 0 0\"/>", "joint `j1`: <origin> xyz"),
-        ("<origin xyz=\"0 0 0.3\" rpy=\"0 0 0\"/>", "<origin xyz=\"0 0 0.3\" rpy=\"0 -1e13 0\"/>", "joint `j1`: <origin> rpy"),
-        ("<mass value=\"1\"/>", "<mass value=\"1e13\"/>", "link `b`: <mass> value"),
+        (
+            "<origin xyz=\"0 0 0.3\" rpy=\"0 0 0\"/>",
+            "<origin xyz=\"0 0 3e12\" rpy=\"0 0 0\"/>",
+            "joint `j1`: <origin> xyz",
+        ),
+        (
+            "<origin xyz=\"0 0 0.3\" rpy=\"0 0 0\"/>",
+            "<origin xyz=\"0 0 0.3\" rpy=\"0 -1e13 0\"/>",
+            "joint `j1`: <origin> rpy",
+        ),
+        (
+            "<mass value=\"1\"/>",
+            "<mass value=\"1e13\"/>",
+            "link `b`: <mass> value",
+        ),
         ("ixx=\"0.004\"", "ixx=\"2e12\"", "link `b`: <inertia> ixx"),
-        ("<origin xyz=\"0.2 0.05 0\" rpy=\"0 0 0\"/>", "<origin xyz=\"1e200 0.05 0\" rpy=\"0 0 0\"/>", "link `b`: <origin> xyz"),
+        (
+            "<origin xyz=\"0.2 0.05 0\" rpy=\"0 0 0\"/>",
+            "<origin xyz=\"1e200 0.05 0\" rpy=\"0 0 0\"/>",
+            "link `b`: <origin> xyz",
+        ),
     ];
     for (from, to, what) in cases {
         let text = arm_with(from, to);
         let e = err(&text, &none());
         let line = text.lines().position(|l| l.contains(to)).unwrap() + 1;
         assert!(e.starts_with(&format!("test.urdf:{line}:")), "{e}");
-        assert!(e.contains(what) && e.contains("exceeds 1e12 in magnitude"), "{what}: {e}");
+        assert!(
+            e.contains(what) && e.contains("exceeds 1e12 in magnitude"),
+            "{what}: {e}"
+        );
     }
-    ok(&arm_with("<mass value=\"1\"/>", "<mass value=\"1e12\"/>"), &none());
+    ok(
+        &arm_with("<mass value=\"1\"/>", "<mass value=\"1e12\"/>"),
+        &none(),
+    );
 }
 
 #[test]
 fn quaternion_origins_of_urdf_1_1() {
     let (s, c) = 0.15f64.sin_cos();
-    let rpy = arm(J2).replace("<origin xyz=\"0 0 0.3\" rpy=\"0 0 0\"/>", "<origin xyz=\"0 0 0.3\" rpy=\"0 0 0.3\"/>");
+    let rpy = arm(J2).replace(
+        "<origin xyz=\"0 0 0.3\" rpy=\"0 0 0\"/>",
+        "<origin xyz=\"0 0 0.3\" rpy=\"0 0 0.3\"/>",
+    );
     let quat = arm(J2)
-        .replace("<robot name=\"arm\">", "<robot name=\"arm\" version=\"1.1\">")
-        .replace("<origin xyz=\"0 0 0.3\" rpy=\"0 0 0\"/>", &format!("<origin xyz=\"0 0 0.3\" quat_xyzw=\"0 0 {s} {c}\"/>"));
+        .replace(
+            "<robot name=\"arm\">",
+            "<robot name=\"arm\" version=\"1.1\">",
+        )
+        .replace(
+            "<origin xyz=\"0 0 0.3\" rpy=\"0 0 0\"/>",
+            &format!("<origin xyz=\"0 0 0.3\" quat_xyzw=\"0 0 {s} {c}\"/>"),
+        );
     assert_same_dynamics(&ok(&quat, &none()), &ok(&rpy, &none()), 1e-14, "quat_xyzw");
     // Before 1.1 it is ignored (as urdfdom does); both at once, or a zero quaternion, is an error.
     let old = quat.replace(" version=\"1.1\"", "");
     assert_eq!(ok(&old, &none()), ok(&arm(J2), &none()));
-    let e = err(&quat.replace("quat_xyzw=", "rpy=\"0 0 0\" quat_xyzw="), &none());
+    let e = err(
+        &quat.replace("quat_xyzw=", "rpy=\"0 0 0\" quat_xyzw="),
+        &none(),
+    );
     assert!(e.contains("both rpy and quat_xyzw"), "{e}");
     let e = err(&quat.replace(&format!("0 0 {s} {c}"), "0 0 0 0"), &none());
     assert!(e.contains("quat_xyzw is zero"), "{e}");
@@ -1414,9 +1527,24 @@ const QUIRKS: [(&str, bool, bool, &str); 8] = [
     ("rounding_level_flaw", true, false, ""),
     ("merged_flaw", true, false, ""),
     ("published_inertia_flaw", true, true, "--lenient-inertia"),
-    ("undefined_mimic", true, false, "mimics joint `finger_q1`, which is not defined"),
-    ("empty_robot", false, false, "holds no links: the file describes no robot"),
-    ("no_movable_joint", false, false, "fixed-base serial chains with at least one"),
+    (
+        "undefined_mimic",
+        true,
+        false,
+        "mimics joint `finger_q1`, which is not defined",
+    ),
+    (
+        "empty_robot",
+        false,
+        false,
+        "holds no links: the file describes no robot",
+    ),
+    (
+        "no_movable_joint",
+        false,
+        false,
+        "fixed-base serial chains with at least one",
+    ),
 ];
 
 #[test]
@@ -1427,20 +1555,34 @@ fn real_world_quirks() {
         let strict = robot::load_with_warnings(&path, &none());
         if !loads {
             let e = strict.unwrap_err().to_string();
-            assert!(e.contains(message) && e.contains(&format!("{name}.urdf:")), "{name}: {e}");
+            assert!(
+                e.contains(message) && e.contains(&format!("{name}.urdf:")),
+                "{name}: {e}"
+            );
             continue;
         }
         let (robot, warnings) = if lenient {
             let e = strict.unwrap_err().to_string();
             assert!(e.contains(message), "{name}: {e}");
-            let opts = LoadOptions { lenient_inertia: true, ..none() };
+            let opts = LoadOptions {
+                lenient_inertia: true,
+                ..none()
+            };
             robot::load_with_warnings(&path, &opts).unwrap_or_else(|e| panic!("{e}"))
         } else {
             strict.unwrap_or_else(|e| panic!("{name}: {e}"))
         };
-        assert_eq!(warnings.is_empty(), message.is_empty() && !lenient, "{name}: {warnings:?}");
+        assert_eq!(
+            warnings.is_empty(),
+            message.is_empty() && !lenient,
+            "{name}: {warnings:?}"
+        );
         if !message.is_empty() && !lenient {
-            assert!(warnings[0].message.contains(message), "{name}: {}", warnings[0]);
+            assert!(
+                warnings[0].message.contains(message),
+                "{name}: {}",
+                warnings[0]
+            );
         }
         // The closed form agrees with the Newton–Euler.
         let d = derive(&robot, Mode::Numeric);
@@ -1449,9 +1591,18 @@ fn real_world_quirks() {
         for _ in 0..5 {
             let (q, qd, qdd) = (rng.vector(2, 3.0), rng.vector(2, 2.0), rng.vector(2, 2.0));
             let e = d.evaluator.eval(&q, &qd, &qdd);
-            assert!(rel_err_mat(&e.mass_matrix, &rnea.mass_matrix(&q)) < 1e-12, "{name}");
-            assert!(rel_err(&e.gravity, &rnea.gravity_torque(&q)) < 1e-12, "{name}");
-            assert!(rel_err(&e.coriolis_torque, &rnea.coriolis_torque(&q, &qd)) < 1e-12, "{name}");
+            assert!(
+                rel_err_mat(&e.mass_matrix, &rnea.mass_matrix(&q)) < 1e-12,
+                "{name}"
+            );
+            assert!(
+                rel_err(&e.gravity, &rnea.gravity_torque(&q)) < 1e-12,
+                "{name}"
+            );
+            assert!(
+                rel_err(&e.coriolis_torque, &rnea.coriolis_torque(&q, &qd)) < 1e-12,
+                "{name}"
+            );
         }
     }
     // The non-dynamics elements change nothing.
@@ -1474,17 +1625,29 @@ fn cli_warns_on_stderr_and_takes_lenient_inertia_everywhere() {
         .stderr
         .clone();
     let refused = String::from_utf8(refused).unwrap();
-    assert!(refused.contains("published_inertia_flaw.urdf:12:5:") && refused.contains("--lenient-inertia"), "{refused}");
+    assert!(
+        refused.contains("published_inertia_flaw.urdf:12:5:")
+            && refused.contains("--lenient-inertia"),
+        "{refused}"
+    );
     for args in [
         &["eval", "--q", "0,0", "--lenient-inertia"][..],
         &["derive", "--numeric", "--counts", "--lenient-inertia"],
         &["latex", "--numeric", "--lenient-inertia"],
         &["rust", "--numeric", "--lenient-inertia"],
     ] {
-        let out = Command::cargo_bin("dynsym").unwrap().args(args).arg(&file).assert().success();
+        let out = Command::cargo_bin("dynsym")
+            .unwrap()
+            .args(args)
+            .arg(&file)
+            .assert()
+            .success();
         let stderr = String::from_utf8(out.get_output().stderr.clone()).unwrap();
         assert!(
-            stderr.starts_with(&format!("warning: {}:12:5: link `b`: the principal moments", file.display())),
+            stderr.starts_with(&format!(
+                "warning: {}:12:5: link `b`: the principal moments",
+                file.display()
+            )),
             "{args:?}: {stderr}"
         );
         assert_eq!(stderr.matches("warning:").count(), 1, "{stderr}");
@@ -1500,5 +1663,9 @@ fn cli_warns_on_stderr_and_takes_lenient_inertia_everywhere() {
         .get_output()
         .stderr
         .clone();
-    assert!(String::from_utf8(out).unwrap().contains("--lock names joint `elbow_joint` twice"));
+    assert!(
+        String::from_utf8(out)
+            .unwrap()
+            .contains("--lock names joint `elbow_joint` twice")
+    );
 }

@@ -37,7 +37,8 @@
 //!   fixed and locked joints) and combined about the combined centre of mass by the
 //!   parallel-axis theorem.
 //! - Physical consistency (a positive semi-definite tensor obeying the triangle inequality, to
-//!   within [`INERTIA_TOLERANCE`] of the largest principal moment) is checked on these merged
+//!   within [`INERTIA_TOLERANCE`] of the largest principal moment, or of `mass · (1 mm)²` for a
+//!   point mass whose tensor is rounding noise) is checked on these merged
 //!   bodies, the ones that move; the base's links play no part in the dynamics and are not
 //!   checked. A moving body that breaks it is an error, or with
 //!   [`LoadOptions::lenient_inertia`] a warning ([`Import::warnings`]).
@@ -124,7 +125,6 @@ pub fn looks_like_urdf(text: &str) -> bool {
         .is_some_and(|r| r.starts_with(|c: char| c.is_whitespace() || c == '>' || c == '/'))
 }
 
-
 /// Parses a URDF into the serial chain that `options` select; `file` names it in errors.
 pub fn parse(text: &str, file: &str, options: &LoadOptions) -> Result<Robot, Error> {
     import(text, file, options).map(|i| i.robot)
@@ -161,9 +161,15 @@ fn diagnostic(file: &str, pos: Pos, message: String, help: Option<String>) -> Di
 /// The 1-based line and column (in characters) of byte `at`.
 fn text_pos(text: &str, at: usize) -> Pos {
     let before = &text.as_bytes()[..at.min(text.len())];
-    let line_start = before.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
+    let line_start = before
+        .iter()
+        .rposition(|&b| b == b'\n')
+        .map_or(0, |i| i + 1);
     let line = before.iter().filter(|&&b| b == b'\n').count() as u64 + 1;
-    let column = String::from_utf8_lossy(&before[line_start..]).chars().count() as u64 + 1;
+    let column = String::from_utf8_lossy(&before[line_start..])
+        .chars()
+        .count() as u64
+        + 1;
     Pos { line, column }
 }
 
@@ -191,8 +197,13 @@ fn precheck(text: &str, file: &str) -> Result<(), Error> {
                         return Err(invalid(
                             file,
                             text_pos(text, at),
-                            format!("the XML declaration's version is `{value}`; XML has versions 1.0 and 1.1"),
-                            Some("write <?xml version=\"1.0\"?> (or leave the declaration out)".into()),
+                            format!(
+                                "the XML declaration's version is `{value}`; XML has versions 1.0 and 1.1"
+                            ),
+                            Some(
+                                "write <?xml version=\"1.0\"?> (or leave the declaration out)"
+                                    .into(),
+                            ),
                         ));
                     }
                 }
@@ -449,7 +460,10 @@ impl<'a, 'input> Scanner<'a, 'input> {
                     return Err(self.err(
                         pos,
                         format!("{what}: `{token}` exceeds {bound:e} in magnitude"),
-                        Some(format!("write a number between {:e} and {bound:e} (SI units)", -bound)),
+                        Some(format!(
+                            "write a number between {:e} and {bound:e} (SI units)",
+                            -bound
+                        )),
                     ));
                 }
                 Ok(_) => {
@@ -505,7 +519,9 @@ impl<'a, 'input> Scanner<'a, 'input> {
                 out.rpy = quaternion_rpy(q).ok_or_else(|| {
                     self.err(
                         pos,
-                        format!("{owner}: <origin> quat_xyzw is zero (or too small to be a rotation)"),
+                        format!(
+                            "{owner}: <origin> quat_xyzw is zero (or too small to be a rotation)"
+                        ),
                         Some("write a unit quaternion x y z w, for example 0 0 0 1".into()),
                     )
                 })?;
@@ -796,7 +812,10 @@ impl Scan {
                         if let Some((_, _, first)) = scan.locks.iter().find(|l| l.0 == joint) {
                             return Err(s.err(
                                 pos,
-                                format!("<dynsym> locks joint `{joint}` twice (the first at line {})", first.line),
+                                format!(
+                                    "<dynsym> locks joint `{joint}` twice (the first at line {})",
+                                    first.line
+                                ),
                                 Some("keep one <lock> per joint".into()),
                             ));
                         }
@@ -947,7 +966,6 @@ impl Pose {
     }
 }
 
-
 // ----- building the chain -----
 
 /// One URDF link's inertial data, in the link frame.
@@ -1040,13 +1058,14 @@ struct Flaw {
     excess: f64,
 }
 
-/// Whether a symmetric tensor is positive semi-definite and obeys the triangle inequality, to
-/// within [`INERTIA_TOLERANCE`] of its largest principal moment.
-fn flaw(tensor: &Matrix3<f64>) -> Option<Flaw> {
+/// Whether a symmetric tensor of a body of mass `mass` is positive semi-definite and obeys the
+/// triangle inequality, to within [`INERTIA_TOLERANCE`] of its largest principal moment, or of
+/// `mass · (1 mm)²` for a (nearly) point mass, whose tensor is rounding noise (`-5.4e-20`).
+fn flaw(tensor: &Matrix3<f64>, mass: f64) -> Option<Flaw> {
     let eig = nalgebra::SymmetricEigen::new(*tensor).eigenvalues;
     let mut p = [eig[0], eig[1], eig[2]];
     p.sort_by(f64::total_cmp);
-    let scale = p[2].abs().max(f64::MIN_POSITIVE);
+    let scale = p[2].abs().max(mass.abs() * 1e-6).max(f64::MIN_POSITIVE);
     let moments = format!("{:.6e}, {:.6e}, {:.6e}", p[0], p[1], p[2]);
     if p[0] < -INERTIA_TOLERANCE * scale {
         return Some(Flaw {
@@ -1527,23 +1546,32 @@ impl Builder<'_> {
             let body = &parts[i + 1];
             for p in body {
                 if p.mass < 0.0 {
-                    let at = scan.links[p.link].inertial.as_ref().map_or(link_pos(p.link), |x| x.mass_pos);
+                    let at = scan.links[p.link]
+                        .inertial
+                        .as_ref()
+                        .map_or(link_pos(p.link), |x| x.mass_pos);
                     return Err(self.err(
                         at,
-                        format!("link `{}` has a negative mass ({})", link_names[p.link], p.mass),
+                        format!(
+                            "link `{}` has a negative mass ({})",
+                            link_names[p.link], p.mass
+                        ),
                         Some("a mass is zero or positive, in kilograms".into()),
                     ));
                 }
             }
             let (mass, com, tensor) = combine(body);
-            if let Some(f) = flaw(&tensor) {
+            if let Some(f) = flaw(&tensor, mass) {
                 // Located at the merged link whose own tensor is worst, else the body's link.
                 let culprit = body
                     .iter()
-                    .filter_map(|p| flaw(&p.tensor).map(|f| (p.link, f.excess)))
+                    .filter_map(|p| flaw(&p.tensor, p.mass).map(|f| (p.link, f.excess)))
                     .max_by(|a, b| a.1.total_cmp(&b.1))
                     .map_or(data.child, |(l, _)| l);
-                let at = scan.links[culprit].inertial.as_ref().map_or(link_pos(culprit), |x| x.pos);
+                let at = scan.links[culprit]
+                    .inertial
+                    .as_ref()
+                    .map_or(link_pos(culprit), |x| x.pos);
                 let names: Vec<&str> = body.iter().map(|p| link_names[p.link]).collect();
                 let message = if names.len() > 1 {
                     format!(
