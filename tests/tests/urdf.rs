@@ -1669,3 +1669,29 @@ fn cli_warns_on_stderr_and_takes_lenient_inertia_everywhere() {
             .contains("--lock names joint `elbow_joint` twice")
     );
 }
+
+/// The derive's `lenient_inertia`: without it this would be a compile error naming the option.
+#[derive(dynsym::Dynamics)]
+#[dynsym(
+    path = "data/urdf-quirks/published_inertia_flaw.urdf",
+    numeric,
+    lenient_inertia
+)]
+struct PublishedFlaw;
+
+#[test]
+fn derive_takes_lenient_inertia() {
+    use dynsym::Dynamics;
+    let path = dynsym_tests::data_dir().join("urdf-quirks/published_inertia_flaw.urdf");
+    let lenient = LoadOptions {
+        lenient_inertia: true,
+        ..none()
+    };
+    let robot = robot::load_with(&path, &lenient).unwrap();
+    let rnea = dynsym_core::rnea::Rnea::new(&robot, &[]);
+    let q = [0.3, -0.7];
+    let p = PublishedFlawParams::default();
+    let d = PublishedFlaw::mass_matrix(&q, &p);
+    let d: Vec<Vec<f64>> = d.iter().map(|r| r.to_vec()).collect();
+    assert!(rel_err_mat(&d, &rnea.mass_matrix(&q)) < 1e-12);
+}
