@@ -1681,7 +1681,6 @@ struct PublishedFlaw;
 
 #[test]
 fn derive_takes_lenient_inertia() {
-    use dynsym::Dynamics;
     let path = dynsym_tests::data_dir().join("urdf-quirks/published_inertia_flaw.urdf");
     let lenient = LoadOptions {
         lenient_inertia: true,
