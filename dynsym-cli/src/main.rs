@@ -80,7 +80,8 @@ impl Input {
         let robot = self.load()?;
         let mut pool = dynsym_core::expr::Pool::new();
         let options = dynsym_core::lagrange::Options { mode: self.mode() };
-        let dy = dynsym_core::lagrange::derive(&mut pool, &robot, options);
+        let dy = dynsym_core::lagrange::derive(&mut pool, &robot, options)
+            .map_err(|e| anyhow::anyhow!("{}: {e}", self.file.display()))?;
         Ok((robot, pool, dy))
     }
 

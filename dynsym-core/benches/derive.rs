@@ -46,7 +46,7 @@ fn report(name: &str, robot: &Robot, mode: Mode) {
     let before = LIVE.load(Ordering::Relaxed);
     PEAK.store(before, Ordering::Relaxed);
     let mut pool = Pool::new();
-    let dy = lagrange::derive(&mut pool, robot, Options { mode });
+    let dy = lagrange::derive(&mut pool, robot, Options { mode }).expect("within the budget");
     let peak = PEAK.load(Ordering::Relaxed) - before;
     let count = |v: Vec<_>| pool.count_nodes(&v);
     let d = count(dy.mass_matrix.iter().flatten().copied().collect());

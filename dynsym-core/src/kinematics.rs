@@ -14,8 +14,8 @@
 //! consecutive rotations about the same axis become one rotation by the summed angle: the
 //! planar RR's second frame turns by `q1 + q2`, giving `cos(q1 + q2)`, the lecture's `c12`.
 
-use crate::expr::{ExprId, Number, Pool, Symbol};
-use crate::robot::{JointFrame, JointKind, Quantity, Robot};
+use crate::expr::{Budget, ExprId, Number, Pool, Symbol};
+use crate::robot::{JointFrame, JointKind, MAX_FIELD_TERMS, Quantity, Robot};
 
 /// A 3-vector of expressions.
 pub type V3 = [ExprId; 3];
@@ -94,12 +94,49 @@ pub struct Lowered {
     pub inertia: Vec<M3>,
     /// Gravity in the base frame.
     pub gravity: V3,
+    /// The first field (as ``link `l1` mass``) whose expansion passed [`FIELD_BUDGET`]: it is
+    /// lowered unexpanded, which the compact algebra takes as it is and the expanded
+    /// derivation refuses.
+    pub oversized: Option<String>,
 }
 
-/// Lowers a quantity: parameters become symbols (symbolic mode) or exact decimals (numeric).
-pub fn lower_quantity(pool: &mut Pool, robot: &Robot, mode: Mode, q: &Quantity) -> ExprId {
+/// The budget of one field's expansion: [`MAX_FIELD_TERMS`] terms (what the YAML loader allows
+/// a symbolic field, [`crate::robot::yaml::parse_symbolic`]), and work to match.
+pub const FIELD_BUDGET: Budget = Budget {
+    max_terms: MAX_FIELD_TERMS,
+    max_work: 64 * (MAX_FIELD_TERMS as u64) * (MAX_FIELD_TERMS as u64),
+};
+
+/// Lowers a field: parameters become symbols (symbolic mode) or exact decimals (numeric),
+/// expanded; `None` if the expansion passes [`FIELD_BUDGET`].
+pub fn lower_quantity(pool: &mut Pool, robot: &Robot, mode: Mode, q: &Quantity) -> Option<ExprId> {
     let e = lower_raw(pool, robot, mode, q);
-    pool.expand(e)
+    pool.expand_within(e, FIELD_BUDGET)
+}
+
+/// Lowers the fields of one robot, remembering the first that passed [`FIELD_BUDGET`].
+struct Fields<'a> {
+    robot: &'a Robot,
+    mode: Mode,
+    oversized: Option<String>,
+}
+
+impl Fields<'_> {
+    /// A field, expanded; one that passes [`FIELD_BUDGET`] stays unexpanded (the compact
+    /// algebra takes it as it is) and is recorded as `what`.
+    fn get(&mut self, pool: &mut Pool, q: &Quantity, what: impl FnOnce() -> String) -> ExprId {
+        let e = lower_raw(pool, self.robot, self.mode, q);
+        pool.expand_within(e, FIELD_BUDGET).unwrap_or_else(|| {
+            self.oversized.get_or_insert_with(what);
+            e
+        })
+    }
+
+    /// An angle field, snapped to a multiple of π/2 (see [`RIGHT_ANGLE_SNAP`]).
+    fn angle(&mut self, pool: &mut Pool, q: &Quantity, what: impl FnOnce() -> String) -> ExprId {
+        let x = self.get(pool, q, what);
+        snap_angle(pool, x)
+    }
 }
 
 fn lower_raw(pool: &mut Pool, robot: &Robot, mode: Mode, q: &Quantity) -> ExprId {
@@ -154,7 +191,9 @@ fn lower_raw(pool: &mut Pool, robot: &Robot, mode: Mode, q: &Quantity) -> ExprId
 
 /// A numeric angle near a multiple of π/2 becomes that exact multiple (see [`RIGHT_ANGLE_SNAP`]).
 fn snap_angle(pool: &mut Pool, x: ExprId) -> ExprId {
-    let x = pool.expand(x);
+    let Some(x) = pool.expand_within(x, FIELD_BUDGET) else {
+        return x;
+    };
     let Some(n) = pool.as_number(x) else { return x };
     let v = n.to_f64();
     let k = (v / std::f64::consts::FRAC_PI_2).round();
@@ -166,11 +205,6 @@ fn snap_angle(pool: &mut Pool, x: ExprId) -> ExprId {
     }
 }
 
-fn lower_angle(pool: &mut Pool, robot: &Robot, mode: Mode, q: &Quantity) -> ExprId {
-    let x = lower_quantity(pool, robot, mode, q);
-    snap_angle(pool, x)
-}
-
 impl Lowered {
     /// Lowers a robot in a mode.
     pub fn new(pool: &mut Pool, robot: &Robot, mode: Mode) -> Lowered {
@@ -179,23 +213,29 @@ impl Lowered {
         let q: Vec<Symbol> = (0..n).map(|i| sym(pool, "q", i)).collect();
         let qd: Vec<Symbol> = (0..n).map(|i| sym(pool, "qd", i)).collect();
         let qdd: Vec<Symbol> = (0..n).map(|i| sym(pool, "qdd", i)).collect();
-        let lq = |pool: &mut Pool, x: &Quantity| lower_quantity(pool, robot, mode, x);
+        let mut f = Fields {
+            robot,
+            mode,
+            oversized: None,
+        };
         let (zero, one) = (pool.zero(), pool.one());
         let z_axis = [zero, zero, one];
         let mut joints = Vec::with_capacity(n);
         let (mut mass, mut com, mut inertia) = (Vec::new(), Vec::new(), Vec::new());
         for (i, link) in robot.links.iter().enumerate() {
+            let name = &link.name;
+            let at = |what: &str| format!("link `{name}` {what}");
             let qi = pool.sym(q[i]);
-            let offset = lq(pool, &link.joint.offset);
+            let offset = f.get(pool, &link.joint.offset, || at("offset"));
             let variable = pool.add(qi, offset);
             let kind = link.joint.kind;
             let (mut pre, mut post) = (Vec::new(), Vec::new());
             let (motion, axis) = match &link.joint.frame {
                 JointFrame::Dh(dh) | JointFrame::ModifiedDh(dh) => {
-                    let a = lq(pool, &dh.a);
-                    let alpha = lower_angle(pool, robot, mode, &dh.alpha);
-                    let d = lq(pool, &dh.d);
-                    let theta = lower_angle(pool, robot, mode, &dh.theta);
+                    let a = f.get(pool, &dh.a, || at("a"));
+                    let alpha = f.angle(pool, &dh.alpha, || at("alpha"));
+                    let d = f.get(pool, &dh.d, || at("d"));
+                    let theta = f.angle(pool, &dh.theta, || at("theta"));
                     let twist = [Elem::Rot(Axis::X, alpha), Elem::Trans([a, zero, zero])];
                     let modified = matches!(link.joint.frame, JointFrame::ModifiedDh(_));
                     if modified {
@@ -219,17 +259,20 @@ impl Lowered {
                     (motion, z_axis)
                 }
                 JointFrame::Origin { xyz, rpy, axis } => {
-                    let xyz = [lq(pool, &xyz[0]), lq(pool, &xyz[1]), lq(pool, &xyz[2])];
-                    let roll = lower_angle(pool, robot, mode, &rpy[0]);
-                    let pitch = lower_angle(pool, robot, mode, &rpy[1]);
-                    let yaw = lower_angle(pool, robot, mode, &rpy[2]);
+                    let xyz: V3 =
+                        std::array::from_fn(|k| f.get(pool, &xyz[k], || at(&format!("xyz[{k}]"))));
+                    let roll = f.angle(pool, &rpy[0], || at("rpy[0]"));
+                    let pitch = f.angle(pool, &rpy[1], || at("rpy[1]"));
+                    let yaw = f.angle(pool, &rpy[2], || at("rpy[2]"));
                     pre.extend([
                         Elem::Trans(xyz),
                         Elem::Rot(Axis::Z, yaw),
                         Elem::Rot(Axis::Y, pitch),
                         Elem::Rot(Axis::X, roll),
                     ]);
-                    let axis = [lq(pool, &axis[0]), lq(pool, &axis[1]), lq(pool, &axis[2])];
+                    let axis: V3 = std::array::from_fn(|k| {
+                        f.get(pool, &axis[k], || at(&format!("axis[{k}]")))
+                    });
                     let motion = match kind {
                         JointKind::Revolute => Elem::Rot(axis_of(pool, axis), variable),
                         JointKind::Prismatic => {
@@ -247,22 +290,18 @@ impl Lowered {
                 axis,
                 post,
             });
-            mass.push(lq(pool, &link.mass));
-            com.push([
-                lq(pool, &link.com[0]),
-                lq(pool, &link.com[1]),
-                lq(pool, &link.com[2]),
-            ]);
+            mass.push(f.get(pool, &link.mass, || at("mass")));
+            com.push(std::array::from_fn(|k| {
+                f.get(pool, &link.com[k], || at(&format!("com[{k}]")))
+            }));
             let m = link.inertia.matrix();
             inertia.push(std::array::from_fn(|r| {
-                std::array::from_fn(|c| lq(pool, m[r][c]))
+                std::array::from_fn(|c| f.get(pool, m[r][c], || at("inertia")))
             }));
         }
-        let gravity = [
-            lq(pool, &robot.gravity[0]),
-            lq(pool, &robot.gravity[1]),
-            lq(pool, &robot.gravity[2]),
-        ];
+        let gravity = std::array::from_fn(|k| {
+            f.get(pool, &robot.gravity[k], || format!("gravity[{k}]"))
+        });
         Lowered {
             dof: n,
             q,
@@ -273,6 +312,7 @@ impl Lowered {
             com,
             inertia,
             gravity,
+            oversized: f.oversized,
         }
     }
 }

@@ -23,7 +23,7 @@
 //!
 //! Every entry is an expanded sum simplified by [`Pool::simplify_trig`].
 
-use crate::expr::{ExprId, Number, Pool, Symbol};
+use crate::expr::{Budget, Exceeded, ExprId, Number, Pool, Symbol};
 use crate::kinematics::{
     Algebra, Composer, Lowered, M3, Mode, V3, compose, cross, dot, mat_mul, mat_t_vec, mat_vec,
     transpose, vadd, vscale,
@@ -72,19 +72,140 @@ pub struct Options {
     pub mode: Mode,
 }
 
-/// Derives the equations of motion of a robot.
-pub fn derive(pool: &mut Pool, robot: &Robot, options: Options) -> Dynamics {
+/// The budget of one derivation's expansion ([`derive`]). A 10-link planar chain with symbolic
+/// parameters fits (about 1.4 s and 0.6 GB); a 12-link one, or a field such as
+/// `(a + b + c + d + e)^16` in a centre of mass, does not, and ends in [`Error`] within seconds.
+pub const DERIVE_BUDGET: Budget = Budget {
+    max_terms: 200_000,
+    max_work: 20_000_000,
+};
+
+/// Why a derivation stopped: the expanded closed forms would not fit the budget.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Error {
+    /// A field of the description expands to more terms than [`crate::robot::MAX_FIELD_TERMS`].
+    Field {
+        /// The field, as `link `link1` mass`.
+        field: String,
+        /// The mode of the derivation.
+        mode: Mode,
+    },
+    /// The expansion of an output passed the budget.
+    Output {
+        /// The output being derived, as `the mass matrix D`.
+        output: &'static str,
+        /// The limit it ran into.
+        exceeded: Exceeded,
+        /// The mode of the derivation.
+        mode: Mode,
+    },
+}
+
+impl Error {
+    /// What to do instead.
+    fn help(mode: Mode) -> &'static str {
+        match mode {
+            Mode::Symbolic => {
+                "derive with --numeric (the parameters' values are folded in first, which keeps \
+                 the expressions far smaller); `dynsym rust`, `dynsym crate` and `eval --rnea` \
+                 work in either mode"
+            }
+            Mode::Numeric => {
+                "the closed forms of this robot are too large to print; `dynsym rust`, \
+                 `dynsym crate` (compact forms) and `eval --rnea` still work"
+            }
+        }
+    }
+}
+
+impl std::fmt::Display for Error {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Error::Field { field, mode } => write!(
+                f,
+                "{field} expands to more than {} terms, too many for the symbolic closed forms; \
+                 {}",
+                crate::robot::MAX_FIELD_TERMS,
+                Error::help(*mode)
+            ),
+            Error::Output {
+                output,
+                exceeded,
+                mode,
+            } => write!(
+                f,
+                "the expanded closed form of {output} grows too large: {exceeded}; {}",
+                Error::help(*mode)
+            ),
+        }
+    }
+}
+
+impl std::error::Error for Error {}
+
+/// Derives the equations of motion of a robot within [`DERIVE_BUDGET`].
+pub fn derive(pool: &mut Pool, robot: &Robot, options: Options) -> Result<Dynamics, Error> {
+    derive_within(pool, robot, options, DERIVE_BUDGET)
+}
+
+/// Derives the equations of motion of a robot; an error, quickly, if the expansion would pass
+/// `budget` or a field passes [`crate::kinematics::FIELD_BUDGET`]. After an error the pool holds
+/// nodes no result refers to, and is otherwise as good as before.
+pub fn derive_within(
+    pool: &mut Pool,
+    robot: &Robot,
+    options: Options,
+    budget: Budget,
+) -> Result<Dynamics, Error> {
+    let mode = options.mode;
+    let (result, exceeded) = pool.with_budget(budget, |pool| derive_stages(pool, robot, options));
+    match (result, exceeded) {
+        (Ok(dynamics), None) => Ok(dynamics),
+        (Err(Stop::Field(field)), _) => Err(Error::Field { field, mode }),
+        (Err(Stop::Output(output, exceeded)), _) => Err(Error::Output {
+            output,
+            exceeded,
+            mode,
+        }),
+        (Ok(_), Some(exceeded)) => Err(Error::Output {
+            output: "the equations of motion",
+            exceeded,
+            mode,
+        }),
+    }
+}
+
+/// Where [`derive_stages`] stopped.
+enum Stop {
+    /// At an oversized field.
+    Field(String),
+    /// Over budget while deriving this output.
+    Output(&'static str, Exceeded),
+}
+
+fn derive_stages(pool: &mut Pool, robot: &Robot, options: Options) -> Result<Dynamics, Stop> {
     let low = Lowered::new(pool, robot, options.mode);
+    if let Some(field) = &low.oversized {
+        return Err(Stop::Field(field.clone()));
+    }
+    let check = |pool: &Pool, output: &'static str| match pool.budget_exceeded() {
+        Some(exceeded) => Err(Stop::Output(output, exceeded)),
+        None => Ok(()),
+    };
     let n = low.dof;
     let mass_matrix = mass_matrix(pool, Algebra::Expanded, &low);
+    check(pool, "the mass matrix D")?;
     let potential_energy = potential_energy(pool, Algebra::Expanded, &low);
+    check(pool, "the potential energy P")?;
     let gravity: Vec<ExprId> = (0..n)
         .map(|i| {
             let d = pool.diff(potential_energy, low.q[i]);
             pool.simplify(d)
         })
         .collect();
+    check(pool, "the gravity vector g")?;
     let christoffel = christoffel(pool, &low, &mass_matrix);
+    check(pool, "the Christoffel symbols c_ijk")?;
     let qd: Vec<ExprId> = low.qd.iter().map(|s| pool.sym(*s)).collect();
     let qdd: Vec<ExprId> = low.qdd.iter().map(|s| pool.sym(*s)).collect();
     // C, C·qd, K and tau are sums of products of the simplified entries with velocities and
@@ -130,7 +251,7 @@ pub fn derive(pool: &mut Pool, robot: &Robot, options: Options) -> Dynamics {
             .collect(),
         Mode::Numeric => Vec::new(),
     };
-    Dynamics {
+    Ok(Dynamics {
         mode: options.mode,
         dof: n,
         q: low.q.clone(),
@@ -145,7 +266,7 @@ pub fn derive(pool: &mut Pool, robot: &Robot, options: Options) -> Dynamics {
         kinetic_energy,
         potential_energy,
         tau,
-    }
+    })
 }
 
 /// The terms of `Σ_ij a_ij x_i x_j` for a symmetric `a`: `Σ_{i≤j} (2 − δ_ij) a_ij x_i x_j`.

@@ -62,7 +62,8 @@ pub struct Derived {
 /// Derives a robot in a mode.
 pub fn derive(robot: &Robot, mode: Mode) -> Derived {
     let mut pool = Pool::new();
-    let dynamics = lagrange::derive(&mut pool, robot, Options { mode });
+    let dynamics = lagrange::derive(&mut pool, robot, Options { mode })
+        .unwrap_or_else(|e| panic!("{}: {e}", robot.name));
     let evaluator = dynamics.evaluator(&pool, robot);
     Derived {
         pool,

@@ -137,22 +137,21 @@ impl Functions {
         let potential_energy = lagrange::potential_energy(pool, Algebra::Compact, &low);
 
         // The expanded closed forms are sometimes cheaper (the PUMA's gravity through its c23):
-        // each function takes whichever form costs fewer operations.
-        let closed = lagrange::derive(pool, robot, lagrange::Options { mode });
-        let pick = |pool: &Pool, a: Vec<ExprId>, b: Vec<ExprId>| {
-            if cost(pool, &b) < cost(pool, &a) {
-                b
-            } else {
-                a
-            }
+        // each function takes whichever form costs fewer operations. Where the expansion passes
+        // its budget (a long chain), the compact forms alone.
+        let closed = lagrange::derive(pool, robot, lagrange::Options { mode }).ok();
+        let closed = closed.as_ref();
+        let pick = |pool: &Pool, a: Vec<ExprId>, b: Option<Vec<ExprId>>| match b {
+            Some(b) if cost(pool, &b) < cost(pool, &a) => b,
+            _ => a,
         };
         let flat = |m: &[Vec<ExprId>]| m.iter().flatten().copied().collect::<Vec<_>>();
-        let d_roots = pick(pool, flat(&d), flat(&closed.mass_matrix));
-        let coriolis_matrix = pick(pool, flat(&coriolis_matrix), flat(&closed.coriolis));
-        let coriolis_torque = pick(pool, coriolis_torque, closed.coriolis_torque.clone());
-        let gravity = pick(pool, gravity, closed.gravity.clone());
-        let kinetic_energy = pick(pool, vec![kinetic_energy], vec![closed.kinetic_energy])[0];
-        let potential_energy = pick(pool, vec![potential_energy], vec![closed.potential_energy])[0];
+        let d_roots = pick(pool, flat(&d), closed.map(|c| flat(&c.mass_matrix)));
+        let coriolis_matrix = pick(pool, flat(&coriolis_matrix), closed.map(|c| flat(&c.coriolis)));
+        let coriolis_torque = pick(pool, coriolis_torque, closed.map(|c| c.coriolis_torque.clone()));
+        let gravity = pick(pool, gravity, closed.map(|c| c.gravity.clone()));
+        let kinetic_energy = pick(pool, vec![kinetic_energy], closed.map(|c| vec![c.kinetic_energy]))[0];
+        let potential_energy = pick(pool, vec![potential_energy], closed.map(|c| vec![c.potential_energy]))[0];
         let composed: Vec<ExprId> = (0..n)
             .map(|k| {
                 let mut terms: Vec<ExprId> = (0..n)
@@ -163,7 +162,7 @@ impl Functions {
                 pool.add_all(&terms)
             })
             .collect();
-        let inverse_dynamics = pick(pool, inverse_dynamics, composed);
+        let inverse_dynamics = pick(pool, inverse_dynamics, Some(composed));
         let d_chosen: Vec<Vec<ExprId>> = d_roots.chunks(n).map(<[ExprId]>::to_vec).collect();
         let alt_rhs: Vec<ExprId> = (0..n)
             .map(|i| {
@@ -172,7 +171,7 @@ impl Functions {
             })
             .collect();
         let alt_forward = ldlt_solve(pool, &d_chosen, &alt_rhs);
-        let forward_dynamics = pick(pool, forward_dynamics, alt_forward);
+        let forward_dynamics = pick(pool, forward_dynamics, Some(alt_forward));
 
         let params = match mode {
             Mode::Numeric => Vec::new(),

@@ -80,6 +80,59 @@ pub struct Stats {
     pub shared: usize,
 }
 
+/// Limits on expansion ([`Pool::expand`], [`Pool::mul_expanded`]) while a budget is in force
+/// ([`Pool::with_budget`]): the expanded algebra can grow combinatorially (`(a + b + c + d + e)^16`
+/// has 4845 terms, a 13-link chain's mass matrix hundreds of millions), and a budget turns that
+/// into an error instead of hours and gigabytes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Budget {
+    /// The most terms one expanded sum may have.
+    pub max_terms: usize,
+    /// The most work the derivation may do: term products formed, terms visited by the
+    /// trigonometric simplification, and nodes (with their operands) interned meanwhile. This
+    /// bounds both time and the memory the new nodes take.
+    pub max_work: u64,
+}
+
+/// Which limit of a [`Budget`] an expansion ran into.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Exceeded {
+    /// An expanded sum had `terms` terms, more than `limit`.
+    Terms {
+        /// The sum's terms.
+        terms: usize,
+        /// The budget's [`Budget::max_terms`].
+        limit: usize,
+    },
+    /// The expansions' work passed `limit` ([`Budget::max_work`]).
+    Work {
+        /// The budget's [`Budget::max_work`].
+        limit: u64,
+    },
+}
+
+impl fmt::Display for Exceeded {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Exceeded::Terms { terms, limit } => {
+                write!(f, "an expanded sum of {terms} terms (the limit is {limit})")
+            }
+            Exceeded::Work { limit } => write!(
+                f,
+                "more than {limit} units of work (term products, terms and nodes built)"
+            ),
+        }
+    }
+}
+
+/// A budget in force and what has been spent of it.
+#[derive(Clone, Copy, Debug)]
+struct Meter {
+    budget: Budget,
+    work: u64,
+    exceeded: Option<Exceeded>,
+}
+
 /// The arena of expressions.
 #[derive(Debug)]
 pub struct Pool {
@@ -91,6 +144,7 @@ pub struct Pool {
     monomial_memo: FxHashMap<(ExprId, ExprId), ExprId>,
     diff_memo: FxHashMap<(ExprId, Symbol), ExprId>,
     trig_memo: FxHashMap<ExprId, ExprId>,
+    meter: Option<Meter>,
     shared: usize,
     zero: ExprId,
     one: ExprId,
@@ -142,6 +196,7 @@ impl Pool {
             monomial_memo: FxHashMap::default(),
             diff_memo: FxHashMap::default(),
             trig_memo: FxHashMap::default(),
+            meter: None,
             shared: 0,
             zero: ExprId(0),
             one: ExprId(0),
@@ -158,6 +213,15 @@ impl Pool {
         }
         let id = ExprId(u32::try_from(self.nodes.len()).expect("expression pool overflow"));
         debug_assert!(self.children(&node).iter().all(|c| *c < id));
+        if self.meter.is_some() {
+            // What the pool holds grows with its nodes and their operands: count them as work.
+            let operands = match &node {
+                Node::Add(_, ts) => ts.len(),
+                Node::Mul(fs) => fs.len(),
+                _ => 1,
+            };
+            self.spend(1 + operands as u64);
+        }
         self.nodes.push(node.clone());
         self.memo.insert(node, id);
         id
@@ -546,6 +610,82 @@ impl Pool {
         self.intern(if cosine { Node::Cos(x) } else { Node::Sin(x) })
     }
 
+    // ----- the expansion budget -----
+
+    /// Runs `f` with `budget` in force over the expansions it does, and reports the first limit
+    /// they ran into. Once a limit is passed, [`Pool::expand`] returns its argument unexpanded
+    /// and [`Pool::mul_expanded`] the unexpanded product, so `f` finishes quickly with results
+    /// that are equal in value but not expanded (nor memoised as expanded); a caller that sees
+    /// `Some` discards them. Budgets nest: the inner one's work counts towards the outer one.
+    pub fn with_budget<T>(
+        &mut self,
+        budget: Budget,
+        f: impl FnOnce(&mut Pool) -> T,
+    ) -> (T, Option<Exceeded>) {
+        let outer = self.meter.replace(Meter {
+            budget,
+            work: 0,
+            exceeded: None,
+        });
+        let value = f(self);
+        let inner = std::mem::replace(&mut self.meter, outer).expect("the budget is in force");
+        if let Some(m) = &mut self.meter {
+            m.work = m.work.saturating_add(inner.work);
+        }
+        self.spend(0);
+        (value, inner.exceeded)
+    }
+
+    /// The first limit of the budget in force that an expansion ran into.
+    pub fn budget_exceeded(&self) -> Option<Exceeded> {
+        self.meter.and_then(|m| m.exceeded)
+    }
+
+    /// `expand(id)` within `budget`; `None` if the expansion would pass it.
+    pub fn expand_within(&mut self, id: ExprId, budget: Budget) -> Option<ExprId> {
+        match self.with_budget(budget, |pool| pool.expand(id)) {
+            (e, None) => Some(e),
+            (_, Some(_)) => None,
+        }
+    }
+
+    /// Whether a limit of the budget in force has been passed.
+    pub(crate) fn over_budget(&self) -> bool {
+        self.meter.is_some_and(|m| m.exceeded.is_some())
+    }
+
+    /// Counts `work` against the budget in force; `false` once it is passed.
+    pub(crate) fn spend(&mut self, work: u64) -> bool {
+        let Some(m) = &mut self.meter else {
+            return true;
+        };
+        m.work = m.work.saturating_add(work);
+        if m.exceeded.is_none() && m.work > m.budget.max_work {
+            m.exceeded = Some(Exceeded::Work {
+                limit: m.budget.max_work,
+            });
+        }
+        m.exceeded.is_none()
+    }
+
+    /// Counts an expanded sum against the budget in force; `false` once it is passed.
+    fn spend_sum(&mut self, id: ExprId) -> bool {
+        let terms = match self.node(id) {
+            Node::Add(_, ts) => ts.len(),
+            _ => 1,
+        };
+        if let Some(m) = &mut self.meter
+            && m.exceeded.is_none()
+            && terms > m.budget.max_terms
+        {
+            m.exceeded = Some(Exceeded::Terms {
+                terms,
+                limit: m.budget.max_terms,
+            });
+        }
+        !self.over_budget()
+    }
+
     // ----- expansion -----
 
     /// The terms `(monomial, coefficient)` of an expanded expression; the constant's monomial is
@@ -602,8 +742,14 @@ impl Pool {
         if let Some(c) = self.as_number(b) {
             return self.scale(a, c);
         }
+        if self.over_budget() {
+            return self.mul(a, b);
+        }
         let ta = self.terms(a);
         let tb = self.terms(b);
+        if !self.spend((ta.len() as u64).saturating_mul(tb.len() as u64)) {
+            return self.mul(a, b);
+        }
         let mut acc = LinComb::new();
         acc.terms.reserve(ta.len() * tb.len());
         for &(ma, ca) in &ta {
@@ -617,14 +763,20 @@ impl Pool {
                 }
             }
         }
-        self.finish(acc)
+        let product = self.finish(acc);
+        self.spend_sum(product);
+        product
     }
 
     /// The expanded form: a sum of coefficient·monomial terms, where a monomial is a product of
     /// symbols, π, sines and cosines (of expanded arguments) and negative powers. Memoised.
+    /// Under a [`Budget`] that has been passed, `id` itself (see [`Pool::with_budget`]).
     pub fn expand(&mut self, id: ExprId) -> ExprId {
         if let Some(&e) = self.expand_memo.get(&id) {
             return e;
+        }
+        if self.over_budget() {
+            return id;
         }
         let result = match self.node(id).clone() {
             Node::Num(_) | Node::Sym(_) | Node::Pi => id,
@@ -643,7 +795,9 @@ impl Pool {
                     let e = self.expand(*t);
                     self.accumulate(&mut acc, e, *c);
                 }
-                self.finish(acc)
+                let sum = self.finish(acc);
+                self.spend_sum(sum);
+                sum
             }
             Node::Mul(fs) => {
                 let mut result = self.one;
@@ -661,8 +815,13 @@ impl Pool {
                 result
             }
         };
-        self.expand_memo.insert(id, result);
-        self.expand_memo.insert(result, result);
+        // A result built after the budget was passed may be unexpanded: never memoise it.
+        // (The budget only ever goes from kept to passed, so anything memoised was built whole
+        // before.)
+        if !self.over_budget() {
+            self.expand_memo.insert(id, result);
+            self.expand_memo.insert(result, result);
+        }
         result
     }
 

@@ -27,6 +27,10 @@ impl Pool {
         let mut map: FxHashMap<ExprId, Number> = terms.iter().copied().collect();
         let mut changed_any = false;
         loop {
+            if !self.spend(map.len() as u64) {
+                // Over the budget (see `Pool::with_budget`): stop, leaving the sum as it is.
+                return id;
+            }
             let mut changed = false;
             let mut monos: Vec<ExprId> = map.keys().copied().collect();
             monos.sort_unstable();

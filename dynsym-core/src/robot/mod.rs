@@ -9,6 +9,7 @@ pub mod yaml_write;
 
 pub use error::{Diagnostic, Error};
 pub use model::*;
+pub use quantity::MAX_FIELD_TERMS;
 
 use std::path::Path;
 

@@ -22,6 +22,12 @@ pub(crate) const MAX_EXPONENT: u32 = 16;
 /// The deepest nesting, and the deepest expression tree, a numeric field may have.
 pub(crate) const MAX_DEPTH: usize = 200;
 
+/// The most terms a field's expanded form may have when parameters stay symbols: the symbolic
+/// derivation expands every field, and a field such as `(a + b + c + d + e)^16` (4845 terms)
+/// makes the closed forms explode. Numeric derivations fold fields into numbers and are not
+/// limited.
+pub const MAX_FIELD_TERMS: usize = 1000;
+
 /// How to write a numeric field.
 const SYNTAX_HELP: &str =
     "numeric fields allow + - * / ^, parentheses, numbers, parameter names, pi, sin() and cos()";
