@@ -77,7 +77,12 @@ impl Input {
         dynsym_core::expr::Pool,
         dynsym_core::lagrange::Dynamics,
     )> {
-        let robot = self.load()?;
+        // The symbolic closed forms expand every field: an oversized one is refused at its line.
+        let robot = if self.numeric {
+            self.load()?
+        } else {
+            dynsym_core::robot::load_symbolic(&self.file, &self.load_options())?
+        };
         let mut pool = dynsym_core::expr::Pool::new();
         let options = dynsym_core::lagrange::Options { mode: self.mode() };
         let dy = dynsym_core::lagrange::derive(&mut pool, &robot, options)
@@ -87,11 +92,15 @@ impl Input {
 
     /// Loads the description with the tip and locks given.
     fn load(&self) -> Result<dynsym_core::robot::Robot, dynsym_core::robot::Error> {
-        let options = dynsym_core::robot::LoadOptions {
+        dynsym_core::robot::load_with(&self.file, &self.load_options())
+    }
+
+    /// The tip and locks given.
+    fn load_options(&self) -> dynsym_core::robot::LoadOptions {
+        dynsym_core::robot::LoadOptions {
             tip: self.tip.clone(),
             lock: self.lock.clone(),
-        };
-        dynsym_core::robot::load_with(&self.file, &options)
+        }
     }
 }
 

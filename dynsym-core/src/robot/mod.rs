@@ -52,6 +52,17 @@ pub fn load(path: &Path) -> Result<Robot, Error> {
 
 /// Reads and validates a robot description, choosing the format by [`format_of`].
 pub fn load_with(path: &Path, options: &LoadOptions) -> Result<Robot, Error> {
+    load_as(path, options, false)
+}
+
+/// [`load_with`], for a derivation that keeps parameters symbolic and expands every field: a
+/// YAML field whose expanded form has more than [`MAX_FIELD_TERMS`] terms is an error at its
+/// line and column, suggesting `--numeric`.
+pub fn load_symbolic(path: &Path, options: &LoadOptions) -> Result<Robot, Error> {
+    load_as(path, options, true)
+}
+
+fn load_as(path: &Path, options: &LoadOptions, symbolic: bool) -> Result<Robot, Error> {
     let text = read(path)?;
     let file = path.display().to_string();
     match format_of(path, &text) {
@@ -65,7 +76,7 @@ pub fn load_with(path: &Path, options: &LoadOptions) -> Result<Robot, Error> {
                     help: Some("remove --tip and --lock".into()),
                 })));
             }
-            yaml::parse(&text, &file)
+            yaml::parse_with(&text, &file, symbolic)
         }
         Some(Format::Urdf) => urdf::parse(&text, &file, options),
         None => Err(Error::UnknownFormat {

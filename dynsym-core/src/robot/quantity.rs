@@ -12,7 +12,9 @@
 //!
 //! Nesting (parentheses, signs, function calls) and the depth of the resulting tree are both
 //! limited to [`MAX_DEPTH`], so that neither the parser nor the recursive consumers of a
-//! [`Quantity`] can overflow the stack on a pathological field.
+//! [`Quantity`] can overflow the stack on a pathological field. A flat chain of `+`/`-` (or
+//! `*`/`/`) is not nesting: one of more than [`CHAIN_AS_WRITTEN`] operands becomes a balanced
+//! tree, `⌈log₂ n⌉` deep, so a sum of any number of terms loads.
 
 use super::model::Quantity;
 
@@ -28,6 +30,17 @@ pub(crate) const MAX_DEPTH: usize = 200;
 /// limited.
 pub const MAX_FIELD_TERMS: usize = 1000;
 
+/// What to do about a field over [`MAX_FIELD_TERMS`].
+pub(crate) const EXPANSION_HELP: &str = "derive with --numeric (the parameters' values are \
+    folded in first, which keeps the expressions far smaller), or write the field in fewer \
+    terms; `dynsym rust`, `dynsym crate` and `eval --rnea` take it as it is";
+
+/// Chains of `+`/`-` (or `*`/`/`) of up to this many operands are built left to right as
+/// written (`a - b + c` is `(a - b) + c`, evaluated in that order); longer ones as a balanced tree
+/// of the same value (`a - b - c - d` as `(a - b) - (c - d)`), whose floating-point rounding may
+/// differ in the last bits.
+pub(crate) const CHAIN_AS_WRITTEN: usize = 8;
+
 /// How to write a numeric field.
 const SYNTAX_HELP: &str =
     "numeric fields allow + - * / ^, parentheses, numbers, parameter names, pi, sin() and cos()";
@@ -37,6 +50,9 @@ pub(crate) type Resolve<'a> = dyn Fn(&str) -> Result<usize, (String, Option<Stri
 
 /// A parsed subexpression and the depth of its tree.
 type Node = (Quantity, usize);
+
+/// A binary constructor of [`Quantity`].
+type BinOp = fn(Box<Quantity>, Box<Quantity>) -> Quantity;
 
 /// Why a field's text is not a quantity; `offset` is the byte offset in the text.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -114,7 +130,7 @@ impl Parser<'_> {
     /// `op(left, right)`, checking the depth of the result.
     fn binary(
         &self,
-        op: fn(Box<Quantity>, Box<Quantity>) -> Quantity,
+        op: BinOp,
         (left, dl): Node,
         (right, dr): Node,
     ) -> Result<Node, ParseError> {
@@ -159,33 +175,68 @@ impl Parser<'_> {
     }
 
     fn expr(&mut self) -> Result<Node, ParseError> {
-        let mut left = self.term()?;
+        let mut items = vec![(true, self.term()?)];
         loop {
             if self.eat('+') {
-                let right = self.term()?;
-                left = self.binary(Quantity::Add, left, right)?;
+                items.push((true, self.term()?));
             } else if self.eat('-') {
-                let right = self.term()?;
-                left = self.binary(Quantity::Sub, left, right)?;
+                items.push((false, self.term()?));
             } else {
-                return Ok(left);
+                return self.chain(items, Quantity::Add, Quantity::Sub);
             }
         }
     }
 
     fn term(&mut self) -> Result<Node, ParseError> {
-        let mut left = self.unary()?;
+        let mut items = vec![(true, self.unary()?)];
         loop {
             if self.eat('*') {
-                let right = self.unary()?;
-                left = self.binary(Quantity::Mul, left, right)?;
+                items.push((true, self.unary()?));
             } else if self.eat('/') {
-                let right = self.unary()?;
-                left = self.binary(Quantity::Div, left, right)?;
+                items.push((false, self.unary()?));
             } else {
-                return Ok(left);
+                return self.chain(items, Quantity::Mul, Quantity::Div);
             }
         }
+    }
+
+    /// The tree of a chain `x₀ ∘ x₁ ∘ … ` whose operators are `same` (for items marked `true`)
+    /// and `inverse` (for `false`; the first item is `true`): left to right up to
+    /// [`CHAIN_AS_WRITTEN`] operands, else balanced.
+    fn chain(&self, items: Vec<(bool, Node)>, same: BinOp, inverse: BinOp) -> Result<Node, ParseError> {
+        if items.len() <= CHAIN_AS_WRITTEN {
+            let mut items = items.into_iter();
+            let (_, mut left) = items.next().expect("a chain has an operand");
+            for (positive, right) in items {
+                left = self.binary(if positive { same } else { inverse }, left, right)?;
+            }
+            return Ok(left);
+        }
+        let (signs, mut nodes): (Vec<bool>, Vec<Option<Node>>) =
+            items.into_iter().map(|(s, n)| (s, Some(n))).unzip();
+        self.balanced(&signs, &mut nodes, 0, signs.len(), same, inverse)
+    }
+
+    /// The items `lo..hi` of a chain as a balanced tree, relative to item `lo`'s operator:
+    /// `x_lo ∘ … ∘ x_hi−1` with `∘` the operator item `lo` has, `same` where an item's matches it
+    /// and `inverse` where it does not. Recursion depth: `⌈log₂(hi − lo)⌉`.
+    fn balanced(
+        &self,
+        signs: &[bool],
+        nodes: &mut [Option<Node>],
+        lo: usize,
+        hi: usize,
+        same: BinOp,
+        inverse: BinOp,
+    ) -> Result<Node, ParseError> {
+        if hi - lo == 1 {
+            return Ok(nodes[lo].take().expect("each operand is used once"));
+        }
+        let mid = lo + (hi - lo) / 2;
+        let left = self.balanced(signs, nodes, lo, mid, same, inverse)?;
+        let right = self.balanced(signs, nodes, mid, hi, same, inverse)?;
+        let op = if signs[mid] == signs[lo] { same } else { inverse };
+        self.binary(op, left, right)
     }
 
     fn unary(&mut self) -> Result<Node, ParseError> {
@@ -333,6 +384,162 @@ impl Parser<'_> {
     }
 }
 
+/// Whether a field's expanded form has more than `limit` terms: the sum of monomials in the
+/// parameters that the symbolic derivation expands it into, with π, sines, cosines and negative
+/// powers of sums as opaque factors. Expands with early exit, holding at most `limit` terms of
+/// any one sum; more than `4 · limit² + 10⁶` term products and terms, or more than `limit` distinct opaque
+/// factors, also count as too large.
+pub(crate) fn expands_beyond(q: &Quantity, limit: usize) -> bool {
+    let mut counter = Counter {
+        limit,
+        work: 0,
+        max_work: 4 * (limit as u64) * (limit as u64) + 1_000_000,
+        opaque: Vec::new(),
+    };
+    counter.poly(q).is_err()
+}
+
+/// A monomial: atoms (parameters, π, opaque factors) with their powers, sorted by atom.
+type Mono = Vec<(u32, i32)>;
+/// A polynomial: its monomials with their coefficients.
+type Poly = rustc_hash::FxHashMap<Mono, f64>;
+
+/// The atom of π; opaque factors are numbered from [`OPAQUE`], parameters below it.
+const PI_ATOM: u32 = u32::MAX;
+const OPAQUE: u32 = 1 << 30;
+
+/// The expansion of [`expands_beyond`] passed its limits.
+struct TooLarge;
+
+struct Counter<'q> {
+    limit: usize,
+    work: u64,
+    max_work: u64,
+    opaque: Vec<&'q Quantity>,
+}
+
+impl<'q> Counter<'q> {
+    fn monomial(atom: u32, power: i32) -> Poly {
+        std::iter::once((vec![(atom, power)], 1.0)).collect()
+    }
+
+    fn opaque(&mut self, q: &'q Quantity, power: i32) -> Result<Poly, TooLarge> {
+        let k = match self.opaque.iter().position(|o| *o == q) {
+            Some(k) => k,
+            None if self.opaque.len() < self.limit => {
+                self.opaque.push(q);
+                self.opaque.len() - 1
+            }
+            None => return Err(TooLarge),
+        };
+        Ok(Self::monomial(OPAQUE + k as u32, power))
+    }
+
+    fn checked(&self, p: Poly) -> Result<Poly, TooLarge> {
+        if p.len() > self.limit || self.work > self.max_work {
+            Err(TooLarge)
+        } else {
+            Ok(p)
+        }
+    }
+
+    fn add(&mut self, mut a: Poly, b: Poly, sign: f64) -> Result<Poly, TooLarge> {
+        self.work += b.len() as u64;
+        for (m, c) in b {
+            let e = a.entry(m).or_insert(0.0);
+            *e += sign * c;
+        }
+        a.retain(|_, c| *c != 0.0);
+        self.checked(a)
+    }
+
+    fn mul(&mut self, a: &Poly, b: &Poly) -> Result<Poly, TooLarge> {
+        self.work += (a.len() as u64) * (b.len() as u64);
+        if self.work > self.max_work {
+            return Err(TooLarge);
+        }
+        let mut out = Poly::default();
+        for (ma, ca) in a {
+            for (mb, cb) in b {
+                let mut m: Mono = Vec::with_capacity(ma.len() + mb.len());
+                let (mut i, mut j) = (0, 0);
+                while i < ma.len() || j < mb.len() {
+                    if j == mb.len() || (i < ma.len() && ma[i].0 < mb[j].0) {
+                        m.push(ma[i]);
+                        i += 1;
+                    } else if i == ma.len() || mb[j].0 < ma[i].0 {
+                        m.push(mb[j]);
+                        j += 1;
+                    } else {
+                        let p = ma[i].1 + mb[j].1;
+                        if p != 0 {
+                            m.push((ma[i].0, p));
+                        }
+                        i += 1;
+                        j += 1;
+                    }
+                }
+                *out.entry(m).or_insert(0.0) += ca * cb;
+            }
+            if out.len() > self.limit {
+                return Err(TooLarge);
+            }
+        }
+        out.retain(|_, c| *c != 0.0);
+        self.checked(out)
+    }
+
+    /// `x^n` for `n < 0`: the inverse monomial if `x` is one, else an opaque factor.
+    fn inverse(&mut self, x: &'q Quantity, px: Poly, n: i32) -> Result<Poly, TooLarge> {
+        if px.len() != 1 {
+            return self.opaque(x, n);
+        }
+        let (m, c) = px.into_iter().next().expect("one term");
+        let m: Mono = m.into_iter().map(|(a, p)| (a, p * n)).collect();
+        Ok(std::iter::once((m, c.powi(n))).collect())
+    }
+
+    fn poly(&mut self, q: &'q Quantity) -> Result<Poly, TooLarge> {
+        match q {
+            Quantity::Number(x) => Ok(if *x == 0.0 {
+                Poly::default()
+            } else {
+                std::iter::once((Vec::new(), *x)).collect()
+            }),
+            Quantity::Param(i) => Ok(Self::monomial(*i as u32, 1)),
+            Quantity::Pi => Ok(Self::monomial(PI_ATOM, 1)),
+            Quantity::Neg(x) => Ok(self.poly(x)?.into_iter().map(|(m, c)| (m, -c)).collect()),
+            Quantity::Add(x, y) | Quantity::Sub(x, y) => {
+                let (a, b) = (self.poly(x)?, self.poly(y)?);
+                let sign = if matches!(q, Quantity::Add(..)) { 1.0 } else { -1.0 };
+                self.add(a, b, sign)
+            }
+            Quantity::Mul(x, y) => {
+                let (a, b) = (self.poly(x)?, self.poly(y)?);
+                self.mul(&a, &b)
+            }
+            Quantity::Div(x, y) => {
+                let a = self.poly(x)?;
+                let b = self.poly(y)?;
+                let b = self.inverse(y, b, -1)?;
+                self.mul(&a, &b)
+            }
+            Quantity::Pow(x, n) => {
+                let px = self.poly(x)?;
+                if *n < 0 {
+                    return self.inverse(x, px, *n);
+                }
+                let mut out: Poly = std::iter::once((Vec::new(), 1.0)).collect();
+                for _ in 0..*n {
+                    out = self.mul(&out, &px)?;
+                }
+                Ok(out)
+            }
+            Quantity::Sin(_) | Quantity::Cos(_) => self.opaque(q, 1),
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -400,8 +607,6 @@ mod tests {
             format!("{}1", "-".repeat(n)),
             format!("{}1", "+".repeat(n)),
             format!("{}1{}", "sin(".repeat(n), ")".repeat(n)),
-            format!("1{}", "+1".repeat(n)),
-            format!("1{}", "*2".repeat(n)),
         ] {
             let e = parse(&text, &resolve).unwrap_err();
             assert!(e.message.contains("levels deep"), "{}", e.message);
@@ -415,5 +620,77 @@ mod tests {
         assert_eq!(parse(&ok, &resolve).unwrap().eval(&[]), 1.0);
         let ok = format!("1{}", "+1".repeat(MAX_DEPTH - 1));
         assert_eq!(parse(&ok, &resolve).unwrap().eval(&[]), MAX_DEPTH as f64);
+    }
+
+    /// The depth of a quantity's tree.
+    fn depth(q: &Quantity) -> usize {
+        match q {
+            Quantity::Number(_) | Quantity::Param(_) | Quantity::Pi => 1,
+            Quantity::Neg(x) | Quantity::Pow(x, _) | Quantity::Sin(x) | Quantity::Cos(x) => {
+                1 + depth(x)
+            }
+            Quantity::Add(x, y)
+            | Quantity::Sub(x, y)
+            | Quantity::Mul(x, y)
+            | Quantity::Div(x, y) => 1 + depth(x).max(depth(y)),
+        }
+    }
+
+    #[test]
+    fn flat_chains_are_not_nesting() {
+        let resolve = |n: &str| Err((format!("unknown parameter `{n}`"), None));
+        // 201 and 100,000 terms: balanced trees, ⌈log₂ n⌉ + 1 deep, with the value as written.
+        for n in [201usize, 10_000, 100_000] {
+            let sum = parse(&format!("1{}", "+1".repeat(n - 1)), &resolve).unwrap();
+            assert_eq!(sum.eval(&[]), n as f64);
+            assert!(depth(&sum) <= 1 + n.ilog2() as usize + 1, "{}", depth(&sum));
+            let alternating = parse(&format!("1{}", "-2+3".repeat(n)), &resolve).unwrap();
+            assert_eq!(alternating.eval(&[]), 1.0 + n as f64);
+            let product = parse(&format!("1{}", "*2/2".repeat(n)), &resolve).unwrap();
+            assert_eq!(product.eval(&[]), 1.0);
+            assert!(depth(&product) <= 2 + (2 * n).ilog2() as usize + 1);
+        }
+        // `-` and `/` keep their meaning across the balanced split.
+        let text = format!("100{}", "-1".repeat(300));
+        assert_eq!(parse(&text, &resolve).unwrap().eval(&[]), -200.0);
+        let text = format!("1024{}", "/2".repeat(10));
+        assert_eq!(parse(&text, &resolve).unwrap().eval(&[]), 1.0);
+        let text = format!("3{}", "*2/4*2".repeat(20));
+        assert_eq!(parse(&text, &resolve).unwrap().eval(&[]), 3.0);
+        // Short chains are built as written: left to right.
+        let q = parse("1 - 2 + 3", &resolve).unwrap();
+        assert!(matches!(q, Quantity::Add(ref l, _) if matches!(**l, Quantity::Sub(..))));
+        // Nesting still counts: 201 levels of parentheses around a flat sum.
+        let deep = format!("{}1+1{}", "(".repeat(201), ")".repeat(201));
+        let e = parse(&deep, &resolve).unwrap_err();
+        assert!(e.message.contains("levels deep"), "{}", e.message);
+    }
+
+    #[test]
+    fn expansion_size_is_counted_with_early_exit() {
+        let names = ["a", "b", "c", "d", "e"];
+        let resolve = |n: &str| {
+            names
+                .iter()
+                .position(|k| *k == n)
+                .ok_or_else(|| (format!("unknown parameter `{n}`"), None))
+        };
+        let over = |text: &str, limit: usize| expands_beyond(&parse(text, &resolve).unwrap(), limit);
+        // (a + b + c + d + e)^16 has C(20, 4) = 4845 terms.
+        let big = "(a + b + c + d + e)^16";
+        assert!(over(big, MAX_FIELD_TERMS));
+        assert!(over(big, 4844));
+        assert!(!over(big, 4845));
+        // (a + b)^16 has 17; numbers, opaque factors and cancellations collect.
+        assert!(!over("(a + b)^16", 17) && over("(a + b)^16", 16));
+        assert!(!over(&format!("a{}", "+a".repeat(9_999)), 1));
+        assert!(!over("(a + b)^16 - (a + b)^16 + a", 17));
+        assert!(!over("(a + b)^2 - a^2 - 2*a*b", 3));
+        assert!(!over("(1 + 2 + 3)^16 * sin(a + b)^3 / (c + d)^2", 3));
+        assert!(!over("a / (a + b) + 2 / (b + a)", 2));
+        // Each step is bounded: a product of large sums stops at the limit.
+        let t = std::time::Instant::now();
+        assert!(over(&format!("({big}) * ({big}) * ({big})"), MAX_FIELD_TERMS));
+        assert!(t.elapsed().as_secs_f64() < 1.0);
     }
 }

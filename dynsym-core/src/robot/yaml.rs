@@ -20,6 +20,12 @@ pub const AXIS_TOLERANCE: f64 = 1e-9;
 
 /// Parses and validates a YAML description; `file` names it in errors.
 pub fn parse(text: &str, file: &str) -> Result<Robot, Error> {
+    parse_with(text, file, false)
+}
+
+/// [`parse`], for a derivation that keeps parameters symbolic (`symbolic`): then a field whose
+/// expanded form has more than [`super::MAX_FIELD_TERMS`] terms is an error at its place.
+pub fn parse_with(text: &str, file: &str, symbolic: bool) -> Result<Robot, Error> {
     // Non-finite numbers (`.nan`, `.inf`, `1e999`) reach the validator, which names the field.
     let options = serde_saphyr::options! {
         non_finite_float_policy: serde_saphyr::NonFiniteFloatPolicy::PassThrough,
@@ -50,7 +56,12 @@ pub fn parse(text: &str, file: &str) -> Result<Robot, Error> {
         };
         invalid(file, line, column, message, Some(help))
     })?;
-    Validator { file, text }.robot(raw)
+    Validator {
+        file,
+        text,
+        symbolic,
+    }
+    .robot(raw)
 }
 
 /// The innermost flow bracket (`[` or `{`, with its line and column) still open at `line`,
@@ -289,6 +300,8 @@ struct Validator<'a> {
     file: &'a str,
     /// The source, to locate a position inside a scalar.
     text: &'a str,
+    /// Whether fields must fit the symbolic derivation ([`parse_with`]).
+    symbolic: bool,
 }
 
 /// The parameters declared so far, for resolving names.
@@ -512,6 +525,16 @@ impl Validator<'_> {
                 loc,
                 format!("{what} is {v}: values must be finite numbers"),
                 Some("check for a division by zero or a .nan/.inf".into()),
+            ));
+        }
+        if self.symbolic && quantity::expands_beyond(&q, super::MAX_FIELD_TERMS) {
+            return Err(self.at(
+                loc,
+                format!(
+                    "{what} expands to more than {} terms, too many for the symbolic closed forms",
+                    super::MAX_FIELD_TERMS
+                ),
+                Some(quantity::EXPANSION_HELP.into()),
             ));
         }
         Ok(q)
