@@ -181,3 +181,37 @@ fn display_is_readable() {
         "{text}"
     );
 }
+
+#[test]
+fn a_budget_stops_expansion_and_memoises_nothing_past_it() {
+    let mut p = Pool::new();
+    let vars: Vec<ExprId> = ["a", "b", "c", "d", "e"].iter().map(|n| p.var(n)).collect();
+    let s = p.add_all(&vars);
+    let big = p.pow(s, 16);
+    let tight = Budget {
+        max_terms: 1000,
+        max_work: u64::MAX,
+    };
+    assert_eq!(p.expand_within(big, tight), None);
+    let (_, exceeded) = p.with_budget(tight, |p| p.expand(big));
+    assert!(matches!(exceeded, Some(Exceeded::Terms { limit: 1000, .. })));
+    // Outside the budget the expansion is whole: C(20, 4) = 4845 terms, none memoised short.
+    let e = p.expand(big);
+    assert_eq!(p.terms(e).len(), 4845);
+    let roomy = Budget {
+        max_terms: 5000,
+        max_work: u64::MAX,
+    };
+    assert_eq!(p.expand_within(big, roomy), Some(e));
+    // The work limit, and nesting: the inner budget's work counts towards the outer one.
+    let work = Budget {
+        max_terms: usize::MAX,
+        max_work: 100,
+    };
+    let s2 = p.add_all(&vars[..4]);
+    let big2 = p.pow(s2, 8);
+    let ((_, inner), outer) = p.with_budget(work, |p| p.with_budget(roomy, |p| p.expand(big2)));
+    assert_eq!(inner, None);
+    assert_eq!(outer, Some(Exceeded::Work { limit: 100 }));
+    assert_eq!(p.budget_exceeded(), None);
+}

@@ -1,0 +1,210 @@
+//! The expansion budget (issue 8, rows 11 and 17): a symbolic field or a derivation whose
+//! expanded closed forms explode ends in an error naming it and suggesting `--numeric`, within
+//! seconds; the code generator falls back to its compact forms; flat sums are not nesting.
+
+use dynsym_core::codegen::{Arg, Functions};
+use dynsym_core::expr::{Pool, Tape};
+use dynsym_core::kinematics::Mode;
+use dynsym_core::lagrange::{self, Error, Options};
+use dynsym_core::rnea::Rnea;
+use dynsym_core::robot::{Robot, yaml};
+use dynsym_tests::{Rng, derive, rel_err, rel_err_mat};
+use std::time::Instant;
+
+/// A two-link arm with `field` as link 1's `key` (`mass` or `com`, given whole).
+fn two_link(mass: &str, com: &str) -> String {
+    format!(
+        r#"name: budget
+parameters: {{ a: 1.0, b: 0.5, c: 0.25, d: 0.125, e: 0.0625, g: 9.81 }}
+gravity: [0, "-g", 0]
+links:
+  - name: link1
+    joint: revolute
+    dh: {{ a: 1, alpha: 0, d: 0 }}
+    mass: "{mass}"
+    com: {com}
+    inertia: {{ iyy: 0.1, izz: 0.1 }}
+  - name: link2
+    joint: revolute
+    dh: {{ a: 1, alpha: 0, d: 0 }}
+    mass: 1
+    com: [-0.5, 0, 0]
+    inertia: {{ iyy: 0.1, izz: 0.1 }}
+"#
+    )
+}
+
+const POWER: &str = "(a + b + c + d + e)^16";
+
+/// An `n`-link planar arm with symbolic masses, lengths, centres of mass and inertias.
+fn planar(n: usize) -> String {
+    let mut s = format!("name: planar{n}\nparameters:\n");
+    for i in 1..=n {
+        s += &format!("  m{i}: 1.0\n  a{i}: 1.0\n  ac{i}: 0.5\n  Izz{i}: 0.1\n");
+    }
+    s += "  g: 9.81\ngravity: [0, \"-g\", 0]\nlinks:\n";
+    for i in 1..=n {
+        s += &format!(
+            "  - name: link{i}\n    joint: revolute\n    dh: {{ a: a{i}, alpha: 0, d: 0 }}\n    \
+             mass: m{i}\n    com: [ac{i} - a{i}, 0, 0]\n    inertia: {{ iyy: Izz{i}, izz: Izz{i} }}\n"
+        );
+    }
+    s
+}
+
+fn parse(text: &str) -> Robot {
+    yaml::parse(text, "budget.yaml").unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// The generated functions' mass matrix, `C·qd` and gravity at one state, against Newton–Euler.
+fn check_functions(robot: &Robot, mode: Mode, seed: u64) {
+    let mut pool = Pool::new();
+    let f = Functions::new(&mut pool, robot, mode);
+    let n = robot.dof();
+    let mut rng = Rng::new(seed);
+    let (q, qd) = (rng.vector(n, 1.5), rng.vector(n, 1.0));
+    let mut values = vec![f64::NAN; pool.symbol_count()];
+    for p in &f.params {
+        values[p.symbol.index()] = p.value;
+    }
+    for (arg, symbols) in &f.symbols {
+        let v = match arg {
+            Arg::Q => &q,
+            Arg::Qd => &qd,
+            _ => continue,
+        };
+        for (s, x) in symbols.iter().zip(v) {
+            values[s.index()] = *x;
+        }
+    }
+    let get = |name: &str| {
+        let function = f.functions.iter().find(|g| g.name == name).unwrap();
+        Tape::new(&pool, &function.roots).eval(&values)
+    };
+    let rnea = Rnea::new(robot, &robot.parameter_values());
+    let d: Vec<Vec<f64>> = get("mass_matrix").chunks(n).map(<[f64]>::to_vec).collect();
+    assert!(rel_err_mat(&d, &rnea.mass_matrix(&q)) < 1e-9);
+    assert!(rel_err(&get("coriolis_torque"), &rnea.coriolis_torque(&q, &qd)) < 1e-9);
+    assert!(rel_err(&get("gravity"), &rnea.gravity_torque(&q)) < 1e-9);
+}
+
+#[test]
+fn an_oversized_symbolic_field_is_refused_at_its_line() {
+    for (text, place, field) in [
+        (two_link(POWER, "[-0.5, 0, 0]"), "budget.yaml:8:11", "link `link1` mass"),
+        (
+            two_link("a", &format!("[\"{POWER}\", 0, 0]")),
+            "budget.yaml:9:11",
+            "link `link1` com[0]",
+        ),
+    ] {
+        let start = Instant::now();
+        let e = yaml::parse_with(&text, "budget.yaml", true).unwrap_err();
+        let e = e.to_string();
+        assert!(start.elapsed().as_secs_f64() < 5.0);
+        for part in [place, field, "more than 1000 terms", "--numeric"] {
+            assert!(e.contains(part), "{part}: {e}");
+        }
+        // Not refused when the parameters are to be folded in.
+        let robot = parse(&text);
+        // The derivation refuses it as well, naming the field, before expanding anything large.
+        let start = Instant::now();
+        let mut pool = Pool::new();
+        let e = lagrange::derive(&mut pool, &robot, Options::default()).unwrap_err();
+        assert!(start.elapsed().as_secs_f64() < 5.0);
+        assert_eq!(
+            e,
+            Error::Field {
+                field: field.into(),
+                mode: Mode::Symbolic
+            }
+        );
+        assert!(e.to_string().contains("--numeric"), "{e}");
+        // Numeric mode is not limited: it derives, and agrees with Newton–Euler.
+        let derived = derive(&robot, Mode::Numeric);
+        let q = [0.3, -0.7];
+        let got = derived.evaluator.eval(&q, &[0.0; 2], &[0.0; 2]);
+        let rnea = Rnea::new(&robot, &robot.parameter_values());
+        assert!(rel_err_mat(&got.mass_matrix, &rnea.mass_matrix(&q)) < 1e-9);
+        assert!(rel_err(&got.gravity, &rnea.gravity_torque(&q)) < 1e-9);
+        // The code generator keeps the field unexpanded, in either mode.
+        check_functions(&robot, Mode::Symbolic, 1);
+        check_functions(&robot, Mode::Numeric, 2);
+    }
+}
+
+#[test]
+fn a_13_link_chain_ends_in_an_error_and_the_generator_falls_back() {
+    let robot = parse(&planar(13));
+    // Unbudgeted, the expanded derivation ran out of 10 GB; now it stops within the budget.
+    let start = Instant::now();
+    let mut pool = Pool::new();
+    let e = lagrange::derive(&mut pool, &robot, Options::default()).unwrap_err();
+    let seconds = start.elapsed().as_secs_f64();
+    assert!(seconds < 60.0, "{seconds} s");
+    assert!(
+        matches!(
+            e,
+            Error::Output {
+                output: "the mass matrix D",
+                mode: Mode::Symbolic,
+                ..
+            }
+        ),
+        "{e:?}"
+    );
+    let text = e.to_string();
+    assert!(text.contains("--numeric") && text.contains("grows too large"), "{text}");
+    // The generated code uses the compact forms alone, and is right.
+    check_functions(&robot, Mode::Symbolic, 3);
+}
+
+#[test]
+fn a_smaller_budget_stops_a_derivation_that_fits_the_default() {
+    let robot = dynsym_tests::load("puma560");
+    let mut pool = Pool::new();
+    let budget = dynsym_core::expr::Budget {
+        max_terms: 10,
+        max_work: u64::MAX,
+    };
+    let e = lagrange::derive_within(&mut pool, &robot, Options { mode: Mode::Numeric }, budget)
+        .unwrap_err();
+    let Error::Output { exceeded, mode, .. } = &e else {
+        panic!("{e:?}")
+    };
+    assert_eq!(*mode, Mode::Numeric);
+    assert!(matches!(
+        exceeded,
+        dynsym_core::expr::Exceeded::Terms { limit: 10, .. }
+    ));
+    // Already numeric: the advice is the compact code and Newton–Euler, not --numeric.
+    assert!(!e.to_string().contains("--numeric"), "{e}");
+    // The same pool derives it afterwards within the default budget, correctly: nothing built
+    // over the budget was memoised as expanded.
+    let dynamics = lagrange::derive(&mut pool, &robot, Options { mode: Mode::Numeric }).unwrap();
+    let evaluator = dynamics.evaluator(&pool, &robot);
+    let q = [0.1, 0.2, 0.3, 0.4, 0.5, 0.6];
+    let got = evaluator.eval(&q, &[0.0; 6], &[0.0; 6]);
+    let rnea = Rnea::new(&robot, &robot.parameter_values());
+    assert!(rel_err_mat(&got.mass_matrix, &rnea.mass_matrix(&q)) < 1e-9);
+}
+
+#[test]
+fn flat_sums_are_not_nesting() {
+    for n in [201usize, 10_000] {
+        let sum = vec!["a"; n].join(" + ");
+        let text = two_link(&sum, "[-0.5, 0, 0]");
+        // Loads either way (it expands to one term), with its value.
+        let robot = yaml::parse_with(&text, "flat.yaml", true).unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(robot.value(&robot.links[0].mass), n as f64);
+        let derived = derive(&robot, Mode::Symbolic);
+        let q = [0.3, -0.7];
+        let got = derived.evaluator.eval(&q, &[0.0; 2], &[0.0; 2]);
+        let rnea = Rnea::new(&robot, &robot.parameter_values());
+        assert!(rel_err_mat(&got.mass_matrix, &rnea.mass_matrix(&q)) < 1e-9);
+        // A flat product too (a^n would overflow the exponent limit; a/a does not).
+        let product = format!("a{}", " * b / b".repeat(n / 2));
+        let robot = parse(&two_link(&product, "[-0.5, 0, 0]"));
+        assert_eq!(robot.value(&robot.links[0].mass), 1.0);
+    }
+}
