@@ -73,11 +73,10 @@ fn bench(c: &mut Criterion) {
         group.bench_function(name, |b| {
             b.iter(|| {
                 let mut pool = Pool::new();
-                black_box(lagrange::derive(
-                    &mut pool,
-                    black_box(&robot),
-                    Options { mode },
-                ));
+                black_box(
+                    lagrange::derive(&mut pool, black_box(&robot), Options { mode })
+                        .expect("within the budget"),
+                );
             })
         });
     }

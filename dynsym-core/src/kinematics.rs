@@ -299,9 +299,8 @@ impl Lowered {
                 std::array::from_fn(|c| f.get(pool, m[r][c], || at("inertia")))
             }));
         }
-        let gravity = std::array::from_fn(|k| {
-            f.get(pool, &robot.gravity[k], || format!("gravity[{k}]"))
-        });
+        let gravity =
+            std::array::from_fn(|k| f.get(pool, &robot.gravity[k], || format!("gravity[{k}]")));
         Lowered {
             dof: n,
             q,

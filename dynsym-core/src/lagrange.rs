@@ -72,12 +72,13 @@ pub struct Options {
     pub mode: Mode,
 }
 
-/// The budget of one derivation's expansion ([`derive`]). A 10-link planar chain with symbolic
-/// parameters fits (about 1.4 s and 0.6 GB); a 12-link one, or a field such as
-/// `(a + b + c + d + e)^16` in a centre of mass, does not, and ends in [`Error`] within seconds.
+/// The budget of one derivation's expansion ([`derive`]), about 1.3 GB of pool at most. Every
+/// bundled robot fits (the Gen3 uses a third of it), as do a 10-link planar chain with symbolic
+/// parameters and an 11-link one in numeric mode; an 11-link symbolic or 12-link numeric chain,
+/// or a centre of mass such as `(a + b + c + d + e)^16`, ends in [`Error`] within seconds.
 pub const DERIVE_BUDGET: Budget = Budget {
     max_terms: 200_000,
-    max_work: 20_000_000,
+    max_work: 26_000_000,
 };
 
 /// Why a derivation stopped: the expanded closed forms would not fit the budget.

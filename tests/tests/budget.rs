@@ -91,7 +91,11 @@ fn check_functions(robot: &Robot, mode: Mode, seed: u64) {
 #[test]
 fn an_oversized_symbolic_field_is_refused_at_its_line() {
     for (text, place, field) in [
-        (two_link(POWER, "[-0.5, 0, 0]"), "budget.yaml:8:11", "link `link1` mass"),
+        (
+            two_link(POWER, "[-0.5, 0, 0]"),
+            "budget.yaml:8:11",
+            "link `link1` mass",
+        ),
         (
             two_link("a", &format!("[\"{POWER}\", 0, 0]")),
             "budget.yaml:9:11",
@@ -154,7 +158,10 @@ fn a_13_link_chain_ends_in_an_error_and_the_generator_falls_back() {
         "{e:?}"
     );
     let text = e.to_string();
-    assert!(text.contains("--numeric") && text.contains("grows too large"), "{text}");
+    assert!(
+        text.contains("--numeric") && text.contains("grows too large"),
+        "{text}"
+    );
     // The generated code uses the compact forms alone, and is right.
     check_functions(&robot, Mode::Symbolic, 3);
 }
@@ -167,8 +174,15 @@ fn a_smaller_budget_stops_a_derivation_that_fits_the_default() {
         max_terms: 10,
         max_work: u64::MAX,
     };
-    let e = lagrange::derive_within(&mut pool, &robot, Options { mode: Mode::Numeric }, budget)
-        .unwrap_err();
+    let e = lagrange::derive_within(
+        &mut pool,
+        &robot,
+        Options {
+            mode: Mode::Numeric,
+        },
+        budget,
+    )
+    .unwrap_err();
     let Error::Output { exceeded, mode, .. } = &e else {
         panic!("{e:?}")
     };
@@ -181,7 +195,14 @@ fn a_smaller_budget_stops_a_derivation_that_fits_the_default() {
     assert!(!e.to_string().contains("--numeric"), "{e}");
     // The same pool derives it afterwards within the default budget, correctly: nothing built
     // over the budget was memoised as expanded.
-    let dynamics = lagrange::derive(&mut pool, &robot, Options { mode: Mode::Numeric }).unwrap();
+    let dynamics = lagrange::derive(
+        &mut pool,
+        &robot,
+        Options {
+            mode: Mode::Numeric,
+        },
+    )
+    .unwrap();
     let evaluator = dynamics.evaluator(&pool, &robot);
     let q = [0.1, 0.2, 0.3, 0.4, 0.5, 0.6];
     let got = evaluator.eval(&q, &[0.0; 6], &[0.0; 6]);

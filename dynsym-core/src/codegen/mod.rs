@@ -147,11 +147,27 @@ impl Functions {
         };
         let flat = |m: &[Vec<ExprId>]| m.iter().flatten().copied().collect::<Vec<_>>();
         let d_roots = pick(pool, flat(&d), closed.map(|c| flat(&c.mass_matrix)));
-        let coriolis_matrix = pick(pool, flat(&coriolis_matrix), closed.map(|c| flat(&c.coriolis)));
-        let coriolis_torque = pick(pool, coriolis_torque, closed.map(|c| c.coriolis_torque.clone()));
+        let coriolis_matrix = pick(
+            pool,
+            flat(&coriolis_matrix),
+            closed.map(|c| flat(&c.coriolis)),
+        );
+        let coriolis_torque = pick(
+            pool,
+            coriolis_torque,
+            closed.map(|c| c.coriolis_torque.clone()),
+        );
         let gravity = pick(pool, gravity, closed.map(|c| c.gravity.clone()));
-        let kinetic_energy = pick(pool, vec![kinetic_energy], closed.map(|c| vec![c.kinetic_energy]))[0];
-        let potential_energy = pick(pool, vec![potential_energy], closed.map(|c| vec![c.potential_energy]))[0];
+        let kinetic_energy = pick(
+            pool,
+            vec![kinetic_energy],
+            closed.map(|c| vec![c.kinetic_energy]),
+        )[0];
+        let potential_energy = pick(
+            pool,
+            vec![potential_energy],
+            closed.map(|c| vec![c.potential_energy]),
+        )[0];
         let composed: Vec<ExprId> = (0..n)
             .map(|k| {
                 let mut terms: Vec<ExprId> = (0..n)

@@ -194,7 +194,10 @@ fn a_budget_stops_expansion_and_memoises_nothing_past_it() {
     };
     assert_eq!(p.expand_within(big, tight), None);
     let (_, exceeded) = p.with_budget(tight, |p| p.expand(big));
-    assert!(matches!(exceeded, Some(Exceeded::Terms { limit: 1000, .. })));
+    assert!(matches!(
+        exceeded,
+        Some(Exceeded::Terms { limit: 1000, .. })
+    ));
     // Outside the budget the expansion is whole: C(20, 4) = 4845 terms, none memoised short.
     let e = p.expand(big);
     assert_eq!(p.terms(e).len(), 4845);

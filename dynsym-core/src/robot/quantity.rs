@@ -128,12 +128,7 @@ impl Parser<'_> {
     }
 
     /// `op(left, right)`, checking the depth of the result.
-    fn binary(
-        &self,
-        op: BinOp,
-        (left, dl): Node,
-        (right, dr): Node,
-    ) -> Result<Node, ParseError> {
+    fn binary(&self, op: BinOp, (left, dl): Node, (right, dr): Node) -> Result<Node, ParseError> {
         let depth = dl.max(dr) + 1;
         if depth > MAX_DEPTH {
             return Err(self.too_deep());
@@ -203,7 +198,12 @@ impl Parser<'_> {
     /// The tree of a chain `x₀ ∘ x₁ ∘ … ` whose operators are `same` (for items marked `true`)
     /// and `inverse` (for `false`; the first item is `true`): left to right up to
     /// [`CHAIN_AS_WRITTEN`] operands, else balanced.
-    fn chain(&self, items: Vec<(bool, Node)>, same: BinOp, inverse: BinOp) -> Result<Node, ParseError> {
+    fn chain(
+        &self,
+        items: Vec<(bool, Node)>,
+        same: BinOp,
+        inverse: BinOp,
+    ) -> Result<Node, ParseError> {
         if items.len() <= CHAIN_AS_WRITTEN {
             let mut items = items.into_iter();
             let (_, mut left) = items.next().expect("a chain has an operand");
@@ -235,7 +235,11 @@ impl Parser<'_> {
         let mid = lo + (hi - lo) / 2;
         let left = self.balanced(signs, nodes, lo, mid, same, inverse)?;
         let right = self.balanced(signs, nodes, mid, hi, same, inverse)?;
-        let op = if signs[mid] == signs[lo] { same } else { inverse };
+        let op = if signs[mid] == signs[lo] {
+            same
+        } else {
+            inverse
+        };
         self.binary(op, left, right)
     }
 
@@ -511,7 +515,11 @@ impl<'q> Counter<'q> {
             Quantity::Neg(x) => Ok(self.poly(x)?.into_iter().map(|(m, c)| (m, -c)).collect()),
             Quantity::Add(x, y) | Quantity::Sub(x, y) => {
                 let (a, b) = (self.poly(x)?, self.poly(y)?);
-                let sign = if matches!(q, Quantity::Add(..)) { 1.0 } else { -1.0 };
+                let sign = if matches!(q, Quantity::Add(..)) {
+                    1.0
+                } else {
+                    -1.0
+                };
                 self.add(a, b, sign)
             }
             Quantity::Mul(x, y) => {
@@ -675,7 +683,8 @@ mod tests {
                 .position(|k| *k == n)
                 .ok_or_else(|| (format!("unknown parameter `{n}`"), None))
         };
-        let over = |text: &str, limit: usize| expands_beyond(&parse(text, &resolve).unwrap(), limit);
+        let over =
+            |text: &str, limit: usize| expands_beyond(&parse(text, &resolve).unwrap(), limit);
         // (a + b + c + d + e)^16 has C(20, 4) = 4845 terms.
         let big = "(a + b + c + d + e)^16";
         assert!(over(big, MAX_FIELD_TERMS));
@@ -690,7 +699,10 @@ mod tests {
         assert!(!over("a / (a + b) + 2 / (b + a)", 2));
         // Each step is bounded: a product of large sums stops at the limit.
         let t = std::time::Instant::now();
-        assert!(over(&format!("({big}) * ({big}) * ({big})"), MAX_FIELD_TERMS));
+        assert!(over(
+            &format!("({big}) * ({big}) * ({big})"),
+            MAX_FIELD_TERMS
+        ));
         assert!(t.elapsed().as_secs_f64() < 1.0);
     }
 }
