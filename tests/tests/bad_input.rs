@@ -398,10 +398,10 @@ fn expression_nested_too_deeply_is_an_error_not_a_stack_overflow() {
     // The 200th `(` opens at column 12 + 199; the 201st, where the limit is hit, is next.
     check(&d, (11, 212), &["levels deep"], Some(&["simpler"]));
     assert!(d.message.len() < 200, "the message echoes the whole text");
+    // A flat sum is not nesting (a balanced tree): it loads, with its value.
     let long = format!("mass: m1{}", " + m1".repeat(n));
-    let d = expect_error(&base_with("mass: m1", &long));
-    assert_eq!(d.line, 11, "{d}");
-    assert!(d.message.contains("levels deep"), "{d}");
+    let robot = robot::yaml::parse(&base_with("mass: m1", &long), "long.yaml").unwrap();
+    assert_eq!(robot.value(&robot.links[0].mass), (n + 1) as f64);
 }
 
 #[test]
