@@ -81,30 +81,50 @@ impl Input {
         dynsym_core::expr::Pool,
         dynsym_core::lagrange::Dynamics,
     )> {
-        let robot = self.load()?;
+        // The symbolic closed forms expand every field: an oversized one is refused at its line.
+        let robot = self.load_as(!self.numeric)?;
         let mut pool = dynsym_core::expr::Pool::new();
         let options = dynsym_core::lagrange::Options { mode: self.mode() };
-        let dy = dynsym_core::lagrange::derive(&mut pool, &robot, options);
+        let dy = dynsym_core::lagrange::derive(&mut pool, &robot, options)
+            .map_err(|e| anyhow::anyhow!("{}: {e}", self.file.display()))?;
         derive::check_dynamics(&pool, &dy)?;
         Ok((robot, pool, dy))
     }
 
     /// Loads the description with the tip and locks given.
     fn load(&self) -> Result<dynsym_core::robot::Robot, dynsym_core::robot::Error> {
-        let options = dynsym_core::robot::LoadOptions {
-            tip: self.tip.clone(),
-            lock: self.lock.clone(),
-            lenient_inertia: self.lenient_inertia,
+        self.load_as(false)
+    }
+
+    /// Loads the description, for a symbolic derivation (every field's expansion checked) or
+    /// not, and prints its warnings to standard error once per run (a subcommand may load the
+    /// file twice).
+    fn load_as(
+        &self,
+        symbolic: bool,
+    ) -> Result<dynsym_core::robot::Robot, dynsym_core::robot::Error> {
+        let options = self.load_options();
+        let (robot, warnings) = if symbolic {
+            dynsym_core::robot::load_symbolic(&self.file, &options)?
+        } else {
+            dynsym_core::robot::load_with_warnings(&self.file, &options)?
         };
-        let (robot, warnings) = dynsym_core::robot::load_with_warnings(&self.file, &options)?;
-        // Once per run, although a subcommand may load the file twice.
         static WARNED: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
         if !WARNED.swap(true, std::sync::atomic::Ordering::Relaxed) {
             for w in warnings {
-                eprintln!("warning: {w}");
+                output::note(&format!("warning: {w}"));
             }
         }
         Ok(robot)
+    }
+
+    /// The tip and locks given.
+    fn load_options(&self) -> dynsym_core::robot::LoadOptions {
+        dynsym_core::robot::LoadOptions {
+            tip: self.tip.clone(),
+            lock: self.lock.clone(),
+            lenient_inertia: self.lenient_inertia,
+        }
     }
 }
 

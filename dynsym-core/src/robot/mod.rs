@@ -9,6 +9,7 @@ pub mod yaml_write;
 
 pub use error::{Diagnostic, Error};
 pub use model::*;
+pub use quantity::MAX_FIELD_TERMS;
 
 use std::path::Path;
 
@@ -64,6 +65,21 @@ pub fn load_with_warnings(
     path: &Path,
     options: &LoadOptions,
 ) -> Result<(Robot, Vec<Diagnostic>), Error> {
+    load_as(path, options, false)
+}
+
+/// [`load_with_warnings`], for a derivation that keeps parameters symbolic and expands every
+/// field: a YAML field whose expanded form has more than [`MAX_FIELD_TERMS`] terms is an error
+/// at its line and column, suggesting `--numeric`.
+pub fn load_symbolic(path: &Path, options: &LoadOptions) -> Result<(Robot, Vec<Diagnostic>), Error> {
+    load_as(path, options, true)
+}
+
+fn load_as(
+    path: &Path,
+    options: &LoadOptions,
+    symbolic: bool,
+) -> Result<(Robot, Vec<Diagnostic>), Error> {
     let text = read(path)?;
     let file = path.display().to_string();
     match format_of(path, &text) {
@@ -86,7 +102,7 @@ pub fn load_with_warnings(
                     help: Some("remove --tip and --lock".into()),
                 })));
             }
-            yaml::parse(&text, &file).map(|robot| (robot, Vec::new()))
+            yaml::parse_with(&text, &file, symbolic).map(|robot| (robot, Vec::new()))
         }
         Some(Format::Urdf) => urdf::import(&text, &file, options).map(|i| (i.robot, i.warnings)),
         None => Err(Error::UnknownFormat {
