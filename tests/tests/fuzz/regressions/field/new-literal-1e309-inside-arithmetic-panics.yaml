@@ -1,0 +1,26 @@
+# Fuzz regression (tests/fuzz): the literal 1e309 (not a finite f64) inside a field's arithmetic is accepted because the field's value, 1/1e309 - m1, is finite; the derivation then panics in expr/number.rs (`non-finite constant inf`). As a plain number 1e309 is refused.
+name: planar_rr
+parameters:
+  m1: 1.0
+  m2: 1.0
+  a1: 1.0
+  a2: 1.0
+  ac1: 0.5
+  ac2: 0.5
+  Izz1: 0.1
+  Izz2: 0.1
+  g: 9.81
+gravity: [0, "-g", 0]
+links:
+  - name: link1
+    joint: revolute
+    dh: { a: a1, alpha: 0, d: 0 }
+    mass: m1
+    com: [ac1 - a1, 0, 0]
+    inertia: { iyy: Izz1, izz: Izz1 }
+  - name: link2
+    joint: revolute
+    dh: { a: a2, alpha: 0, d: 0 }
+    mass: m2
+    com: ["1/1e309 - m1", 0, 0]
+    inertia: { iyy: Izz2, izz: Izz2 }

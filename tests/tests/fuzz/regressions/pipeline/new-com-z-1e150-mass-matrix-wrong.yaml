@@ -1,0 +1,26 @@
+# Fuzz regression (tests/fuzz): a centre of mass 1e150 m off the plane of a planar arm: no overflow (1e300 is finite) but the numeric derivation's D is wrong by 1 kg m^2 (0.72 instead of 1.72): cancellation of m z^2 terms. Newton-Euler is right.
+name: planar_rr
+parameters:
+  m1: 1.0
+  m2: 1.0
+  a1: 1.0
+  a2: 1.0
+  ac1: 0.5
+  ac2: 0.5
+  Izz1: 0.1
+  Izz2: 0.1
+  g: 9.81
+gravity: [0, "-g", 0]
+links:
+  - name: link1
+    joint: revolute
+    dh: { a: a1, alpha: 0, d: 0 }
+    mass: m1
+    com: [ac1 - a1, 0, 0]
+    inertia: { iyy: Izz1, izz: Izz1 }
+  - name: link2
+    joint: revolute
+    dh: { a: a2, alpha: 0, d: 0 }
+    mass: m2
+    com: [ac2 - a2, 0, 1e150]
+    inertia: { iyy: Izz2, izz: Izz2 }

@@ -1,0 +1,19 @@
+<?xml version="1.0"?>
+<!-- Fuzz regression (tests/fuzz): a centre of mass at 1e200 m: loads, Newton-Euler torques are NaN (issue 8 row 1). -->
+<robot name="r">
+  <link name="base"/>
+  <link name="arm">
+    <inertial>
+      <origin xyz="1e200 0 0" rpy="0 0 0"/>
+      <mass value="1"/>
+      <inertia ixx="0.1" iyy="0.1" izz="0.1" ixy="0" ixz="0" iyz="0"/>
+    </inertial>
+  </link>
+  <joint name="j1" type="revolute">
+    <parent link="base"/>
+    <child link="arm"/>
+    <origin xyz="0 0 0.1" rpy="0 0 0"/>
+    <axis xyz="0 1 0"/>
+    <limit effort="1" lower="-1" upper="1" velocity="1"/>
+  </joint>
+</robot>
