@@ -29,11 +29,17 @@ pub(crate) enum Outcome {
 /// The file name every case is loaded under (errors must name it).
 pub(crate) const FILE: &str = "fuzz-input";
 
-/// The YAML loader: an error naming the file, or a robot that passes [`robot_invariants`].
+/// Loaded robots with at most this many joints are also derived numerically and compared with
+/// Newton–Euler (a 7-joint derivation costs what a thousand loads do; the pipeline target
+/// covers the derivation).
+pub(crate) const DERIVE_DOF: usize = 3;
+
+/// The YAML loader: an error naming the file, or a robot that passes [`robot_invariants`] (and,
+/// for some, agrees with Newton–Euler).
 pub(crate) fn yaml(text: &str) -> Result<Outcome, String> {
     match robot::yaml::parse(text, FILE) {
         Err(e) => error_is_located(&e, text).map(|()| Outcome::Refused),
-        Ok(r) => robot_invariants(&r, text).map(|()| Outcome::Loaded),
+        Ok(r) => loaded(&r, text),
     }
 }
 
@@ -41,8 +47,39 @@ pub(crate) fn yaml(text: &str) -> Result<Outcome, String> {
 pub(crate) fn urdf(text: &str) -> Result<Outcome, String> {
     match robot::urdf::parse(text, FILE, &LoadOptions::default()) {
         Err(e) => error_is_located(&e, text).map(|()| Outcome::Refused),
-        Ok(r) => robot_invariants(&r, text).map(|()| Outcome::Loaded),
+        Ok(r) => loaded(&r, text),
     }
+}
+
+fn loaded(robot: &Robot, text: &str) -> Result<Outcome, String> {
+    robot_invariants(robot, text)?;
+    let (q, qd, qdd, reference) = state(robot, text)?;
+    // The composite-rigid-body mass matrix equals the Newton–Euler one.
+    let rnea = Rnea::new(robot, &robot.parameter_values());
+    agree(
+        "composite-rigid-body D",
+        &flat(&rnea.mass_matrix_crba(&q)),
+        &flat(&reference.d),
+        reference.d_scale,
+        reference.rel,
+    )?;
+    if robot.dof() <= DERIVE_DOF {
+        lagrange_agrees(robot, Mode::Numeric, &reference, &q, &qd, &qdd, false)?;
+    }
+    Ok(Outcome::Loaded)
+}
+
+/// A random state of the robot (from the input's hash) and Newton–Euler there.
+fn state(robot: &Robot, text: &str) -> Result<(Vec<f64>, Vec<f64>, Vec<f64>, Reference), String> {
+    let mut rng = Rng::new(hash(text));
+    let n = robot.dof();
+    let q = rng.vector(n, std::f64::consts::PI);
+    let qd = rng.vector(n, 2.0);
+    let qdd = rng.vector(n, 3.0);
+    let rnea = Rnea::new(robot, &robot.parameter_values());
+    let mut reference = Reference::new(&rnea, &q, &qd, &qdd, &mut rng)?;
+    reference.rel = TOLERANCE.max(16.0 * f64::EPSILON * largest_angle(robot));
+    Ok((q, qd, qdd, reference))
 }
 
 /// The whole pipeline on a YAML description: load, then (if it loads) derive in both modes,
@@ -53,16 +90,9 @@ pub(crate) fn pipeline(text: &str) -> Result<Outcome, String> {
         Ok(r) => r,
     };
     robot_invariants(&robot, text)?;
-    let mut rng = Rng::new(hash(text));
-    let n = robot.dof();
-    let q = rng.vector(n, std::f64::consts::PI);
-    let qd = rng.vector(n, 2.0);
-    let qdd = rng.vector(n, 3.0);
-    let rnea = Rnea::new(&robot, &robot.parameter_values());
-    let mut reference = Reference::new(&rnea, &q, &qd, &qdd, &mut rng)?;
-    reference.rel = TOLERANCE.max(16.0 * f64::EPSILON * largest_angle(&robot));
+    let (q, qd, qdd, reference) = state(&robot, text)?;
     for mode in [Mode::Numeric, Mode::Symbolic] {
-        lagrange_agrees(&robot, mode, &reference, &q, &qd, &qdd)?;
+        lagrange_agrees(&robot, mode, &reference, &q, &qd, &qdd, true)?;
         generated_agrees(&robot, mode, &reference, &q, &qd, &qdd)?;
     }
     Ok(Outcome::Loaded)
@@ -284,8 +314,8 @@ fn flat(m: &[Vec<f64>]) -> Vec<f64> {
     m.iter().flatten().copied().collect()
 }
 
-/// `lagrange::derive` in `mode`: every value finite and equal to Newton–Euler's; the LaTeX and
-/// the plain text print without a non-finite number.
+/// `lagrange::derive` in `mode`: every value finite and equal to Newton–Euler's; with `print`,
+/// the LaTeX and the plain text print without a non-finite number.
 fn lagrange_agrees(
     robot: &Robot,
     mode: Mode,
@@ -293,6 +323,7 @@ fn lagrange_agrees(
     q: &[f64],
     qd: &[f64],
     qdd: &[f64],
+    print: bool,
 ) -> Result<(), String> {
     let mut pool = Pool::new();
     let dy = lagrange::derive(&mut pool, robot, Options { mode });
@@ -319,6 +350,9 @@ fn lagrange_agrees(
         &format!("{m} energies"),
         &[e.kinetic_energy, e.potential_energy],
     )?;
+    if !print {
+        return Ok(());
+    }
     let options = latex::Options::default();
     let tex = latex::latex(&pool, &dy, &robot.name, &options);
     printed_finite(&format!("{m} LaTeX"), &tex)?;

@@ -44,9 +44,14 @@ impl Failure {
             Failure::Property(m) => {
                 // Names (`link1`) and numbers vary between seeds; the values after `[` or `(`
                 // are data.
+                let head = [" by ", " (", " [", ": ["]
+                    .iter()
+                    .filter_map(|cut| m.find(cut))
+                    .min()
+                    .map_or(m.as_str(), |k| &m[..k]);
                 let mut key = String::new();
                 let mut quoted = false;
-                for c in m.chars() {
+                for c in head.chars() {
                     if c == '`' {
                         quoted = !quoted;
                         key.push(c);
@@ -388,7 +393,8 @@ where
             let dir = findings_dir(t.name);
             std::fs::create_dir_all(&dir).expect("create the findings folder");
             let entry = report.findings.entry(key.clone()).or_insert_with(|| {
-                let saved = dir.join(format!("{}.{}", slug(&key), t.ext));
+                let tag = super::check::hash(&key) % 0x10000;
+                let saved = dir.join(format!("{}-{tag:04x}.{}", slug(&key), t.ext));
                 std::fs::write(&saved, &input).expect("save the failing input");
                 Finding {
                     failure,

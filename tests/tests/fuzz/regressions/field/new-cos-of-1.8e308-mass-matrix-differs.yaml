@@ -1,0 +1,26 @@
+# Fuzz regression (tests/fuzz): cos(-1.7976931348623157e308) in a centre of mass: the derived D is about 1 while Newton-Euler gives 6.7e31; CAS and f64 disagree on trigonometric functions of huge constants.
+name: planar_rr
+parameters:
+  m1: 1.0
+  m2: 1.0
+  a1: 1.0
+  a2: 1.0
+  ac1: 0.5
+  ac2: 0.5
+  Izz1: 0.1
+  Izz2: 0.1
+  g: 9.81
+gravity: [0, "-g", 0]
+links:
+  - name: link1
+    joint: revolute
+    dh: { a: a1, alpha: 0, d: 0 }
+    mass: m1
+    com: [ac1 - a1, 0, 0]
+    inertia: { iyy: Izz1, izz: Izz1 }
+  - name: link2
+    joint: revolute
+    dh: { a: a2, alpha: 0, d: 0 }
+    mass: m2
+    com: ["cos(-(1.7976931348623157e308)) + cos((m1)*(m1))", 0, 0]
+    inertia: { iyy: Izz2, izz: Izz2 }
