@@ -7,7 +7,7 @@ use dynsym_core::kinematics::Mode;
 use dynsym_core::lagrange::{self, Options};
 use dynsym_core::latex;
 use dynsym_core::rnea::Rnea;
-use dynsym_core::robot::{self, Error, JointFrame, LoadOptions, Quantity, Robot};
+use dynsym_core::robot::{self, Error, JointFrame, JointKind, LoadOptions, Quantity, Robot};
 use dynsym_tests::Rng;
 
 /// Agreement of the derived expressions with the numeric Newton–Euler: relative to the size of
@@ -69,8 +69,11 @@ fn loaded(robot: &Robot, text: &str) -> Result<Outcome, String> {
     Ok(Outcome::Loaded)
 }
 
+/// `(q, qd, qdd)` and Newton–Euler there.
+type State = (Vec<f64>, Vec<f64>, Vec<f64>, Reference);
+
 /// A random state of the robot (from the input's hash) and Newton–Euler there.
-fn state(robot: &Robot, text: &str) -> Result<(Vec<f64>, Vec<f64>, Vec<f64>, Reference), String> {
+fn state(robot: &Robot, text: &str) -> Result<State, String> {
     let mut rng = Rng::new(hash(text));
     let n = robot.dof();
     let q = rng.vector(n, std::f64::consts::PI);
@@ -79,6 +82,9 @@ fn state(robot: &Robot, text: &str) -> Result<(Vec<f64>, Vec<f64>, Vec<f64>, Ref
     let rnea = Rnea::new(robot, &robot.parameter_values());
     let mut reference = Reference::new(&rnea, &q, &qd, &qdd, &mut rng)?;
     reference.rel = TOLERANCE.max(16.0 * f64::EPSILON * largest_angle(robot));
+    // Newton–Euler carries gravity as a base acceleration through the chain: its own rounding
+    // is relative to |gravity| · mass · reach, even where the torques are small.
+    reference.tau_scale = reference.tau_scale.max(gravity_moment(robot));
     Ok((q, qd, qdd, reference))
 }
 
@@ -174,7 +180,7 @@ fn robot_invariants(r: &Robot, text: &str) -> Result<(), String> {
                 }
                 let a = axis.each_ref().map(|x| x.eval(&params));
                 let len = a.iter().map(|x| x * x).sum::<f64>().sqrt();
-                if !((len - 1.0).abs() <= 1e-6) {
+                if (len - 1.0).abs() > 1e-6 || len.is_nan() {
                     return Err(format!(
                         "link `{name}`: joint axis {a:?} of length {len} loaded"
                     ));
@@ -269,6 +275,27 @@ fn all_finite(what: &str, v: &[f64]) -> Result<(), String> {
     } else {
         Err(format!("{what} is not finite: {v:?}"))
     }
+}
+
+/// `|gravity| · Σ m · reach`, reach the sum of every length of the chain and the farthest
+/// centre of mass.
+fn gravity_moment(r: &Robot) -> f64 {
+    let v = |q: &Quantity| r.value(q).abs();
+    let g = r.gravity.iter().map(|x| v(x).powi(2)).sum::<f64>().sqrt();
+    let mass: f64 = r.links.iter().map(|l| v(&l.mass)).sum();
+    let mut reach = 0.0f64;
+    let mut com = 0.0f64;
+    for l in &r.links {
+        match &l.joint.frame {
+            JointFrame::Dh(dh) | JointFrame::ModifiedDh(dh) => reach += v(&dh.a) + v(&dh.d),
+            JointFrame::Origin { xyz, .. } => reach += xyz.iter().map(v).sum::<f64>(),
+        }
+        if l.joint.kind == JointKind::Prismatic {
+            reach += 3.2;
+        }
+        com = com.max(l.com.iter().map(v).sum());
+    }
+    g * mass * (reach + com)
 }
 
 /// The largest constant angle of a robot (offsets, DH `theta` and `alpha`, `rpy`), in rad.
@@ -477,6 +504,7 @@ fn generated_agrees(
 
 /// The smallest and largest eigenvalue of a symmetric matrix (Jacobi), `None` unless it is
 /// positive definite.
+#[allow(clippy::needless_range_loop)] // rotations of rows and columns by index
 fn eigen_range(d: &[Vec<f64>]) -> Option<(f64, f64)> {
     let n = d.len();
     let mut a: Vec<Vec<f64>> = d.to_vec();

@@ -227,13 +227,13 @@ impl Cases {
     }
 }
 
-/// How long one case may take: `DYNSYM_FUZZ_TIMEOUT` seconds, default 20.
+/// How long one case may take: `DYNSYM_FUZZ_TIMEOUT` seconds, default 10.
 pub(crate) fn case_timeout() -> Duration {
     Duration::from_secs_f64(
         std::env::var("DYNSYM_FUZZ_TIMEOUT")
             .ok()
             .and_then(|s| s.parse().ok())
-            .unwrap_or(20.0),
+            .unwrap_or(10.0),
     )
 }
 

@@ -295,7 +295,7 @@ pub(crate) fn apply(seed: &[u8], mutations: &[Mutation]) -> Vec<u8> {
             Mutation::Nest(i, s, count) if NESTERS[s.index(NESTERS.len())].0.starts_with('<') => {
                 let count = (*count).min(MAX_NESTING - xml_levels);
                 xml_levels += count;
-                Mutation::Nest(i.clone(), s.clone(), count)
+                Mutation::Nest(*i, *s, count)
             }
             m => m.clone(),
         };
