@@ -22,7 +22,7 @@ pub(crate) struct Args {
 pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
     let robot = args.input.load()?;
     let (pool, functions, source) = crate::rust::functions(&args.input)?;
-    let files = krate::files(&pool, &functions, &robot, &source);
+    let files = krate::files(&pool, &functions, &robot, &source)?;
     crate::output::write_dir(&args.output, &files, args.force)?;
     eprintln!(
         "wrote crate `{}` to {}",

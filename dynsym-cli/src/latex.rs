@@ -35,7 +35,8 @@ pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
         digits: usize::from(args.digits),
         standalone: args.standalone,
     };
-    let out = latex::latex(&pool, &dy, &name, &options);
+    let out = latex::latex(&pool, &dy, &name, &options)
+        .map_err(|e| anyhow::anyhow!("{}: {e}", args.input.file.display()))?;
     match &args.output {
         Some(path) => crate::output::write_file(path, out.as_bytes()),
         None => Ok(std::io::stdout().lock().write_all(out.as_bytes())?),

@@ -36,10 +36,11 @@ pub(crate) fn functions(input: &Input) -> anyhow::Result<(Pool, Functions, Strin
     let robot = input.load()?;
     let mode = input.mode();
     let mut pool = Pool::new();
-    let functions = Functions::new(&mut pool, &robot, mode);
+    let functions = Functions::new(&mut pool, &robot, mode)
+        .map_err(|e| anyhow::anyhow!("{}: {e}", input.file.display()))?;
     let source = input.file.file_name().map_or_else(
-        || input.file.display().to_string(),
-        |n| format!("`{}`", n.to_string_lossy()),
+        || rust::md_code(&input.file.display().to_string()),
+        |n| rust::md_code(&n.to_string_lossy()),
     );
     Ok((pool, functions, source))
 }
@@ -52,7 +53,7 @@ pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
         &rust::Options {
             source: Some(source),
         },
-    );
+    )?;
     match &args.output {
         Some(path) => crate::output::write_file(path, text.as_bytes()),
         None => Ok(std::io::stdout().lock().write_all(text.as_bytes())?),

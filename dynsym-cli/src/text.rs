@@ -21,7 +21,8 @@ pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
         digits: usize::from(args.digits),
         standalone: false,
     };
-    let out = latex::text(&pool, &dy, &name, &options);
+    let out = latex::text(&pool, &dy, &name, &options)
+        .map_err(|e| anyhow::anyhow!("{}: {e}", args.input.file.display()))?;
     std::io::stdout().lock().write_all(out.as_bytes())?;
     Ok(())
 }

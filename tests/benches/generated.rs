@@ -92,7 +92,7 @@ fn bench_robot<R: Dynamics<N>, const N: usize>(c: &mut Criterion, name: &str, fi
     let rnea = Rnea::new(&robot, &robot.parameter_values());
 
     let mut pool = Pool::new();
-    let functions = Functions::new(&mut pool, &robot, Mode::Numeric);
+    let functions = Functions::new(&mut pool, &robot, Mode::Numeric).expect("generates");
     eprintln!("{name} ({file}, {N} DOF, numeric): operation counts");
     for program in functions.programs(&pool) {
         let counts = program.counts();

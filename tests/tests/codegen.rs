@@ -8,11 +8,11 @@ use dynsym_tests::{bundled, load};
 
 fn module(robot: &dynsym_core::robot::Robot, mode: Mode) -> String {
     let mut pool = Pool::new();
-    let f = Functions::new(&mut pool, robot, mode);
+    let f = Functions::new(&mut pool, robot, mode).expect("generates");
     let options = rust::Options {
         source: Some("`planar_rr.yaml`".into()),
     };
-    rust::module_source(&pool, &f, &options)
+    rust::module_source(&pool, &f, &options).expect("finite")
 }
 
 #[test]

@@ -50,7 +50,7 @@ fn shared_latex(options: &Options) -> Vec<(String, String)> {
     shared()
         .iter()
         .map(|(stem, name, d)| {
-            let tex = latex::latex(&d.pool, &d.dynamics, name, options);
+            let tex = latex::latex(&d.pool, &d.dynamics, name, options).expect("finite");
             (stem.clone(), tex)
         })
         .collect()
@@ -59,13 +59,13 @@ fn shared_latex(options: &Options) -> Vec<(String, String)> {
 fn latex_of(name: &str, options: &Options) -> String {
     let robot = load(name);
     let d = derive(&robot, Mode::Symbolic);
-    latex::latex(&d.pool, &d.dynamics, &robot.name, options)
+    latex::latex(&d.pool, &d.dynamics, &robot.name, options).expect("finite")
 }
 
 fn text_of(name: &str, options: &Options) -> String {
     let robot = load(name);
     let d = derive(&robot, Mode::Symbolic);
-    latex::text(&d.pool, &d.dynamics, &robot.name, options)
+    latex::text(&d.pool, &d.dynamics, &robot.name, options).expect("finite")
 }
 
 // ----- the lecture's forms -----
@@ -404,7 +404,7 @@ fn text_parses_back_to_the_canonical_expressions() {
             dynamics: dy,
             ..
         } = derive(&robot, Mode::Symbolic);
-        let text = latex::text(&pool, &dy, &robot.name, &Options::default());
+        let text = latex::text(&pool, &dy, &robot.name, &Options::default()).expect("finite");
         let pairs = parse_back(&mut pool, &dy, &text);
         assert_eq!(pairs.len(), 4 + 4 + 2 + 2, "{name}: every name read");
         for (what, derived, parsed) in pairs {
@@ -426,7 +426,7 @@ fn numeric_text_at_full_precision_parses_back() {
         ..Options::default()
     };
     for (name, robot_name, d) in shared() {
-        let text = latex::text(&d.pool, &d.dynamics, robot_name, &options);
+        let text = latex::text(&d.pool, &d.dynamics, robot_name, &options).expect("finite");
         if text.len() > 400_000 {
             // The test parser adds term by term (quadratic); the grouped trees of the big
             // robots are checked in `grouped_trees_evaluate_to_the_derived_expressions`.
@@ -517,14 +517,14 @@ fn same_robot_same_bytes() {
         let b = derive(&load_file(name), Mode::Symbolic);
         for o in &options {
             let (x, y) = (
-                latex::latex(&a.pool, &a.dynamics, robot_name, o),
-                latex::latex(&b.pool, &b.dynamics, robot_name, o),
+                latex::latex(&a.pool, &a.dynamics, robot_name, o).expect("finite"),
+                latex::latex(&b.pool, &b.dynamics, robot_name, o).expect("finite"),
             );
             assert!(x == y, "{name}: two derivations print different LaTeX");
         }
         let (x, y) = (
-            latex::text(&a.pool, &a.dynamics, robot_name, &options[0]),
-            latex::text(&b.pool, &b.dynamics, robot_name, &options[0]),
+            latex::text(&a.pool, &a.dynamics, robot_name, &options[0]).expect("finite"),
+            latex::text(&b.pool, &b.dynamics, robot_name, &options[0]).expect("finite"),
         );
         assert!(x == y, "{name}: two derivations print different text");
     }

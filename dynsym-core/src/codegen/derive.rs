@@ -128,8 +128,10 @@ fn try_expand(input: TokenStream, manifest_dir: &Path) -> syn::Result<TokenStrea
         syn::Error::new_spanned(&attr.path, message)
     })?;
     let mut pool = Pool::new();
-    let functions = Functions::new(&mut pool, &robot, attr.mode);
-    let items = module_tokens(&pool, &functions);
+    let generated = Functions::new(&mut pool, &robot, attr.mode)
+        .and_then(|functions| Ok((module_tokens(&pool, &functions)?, functions)));
+    let (items, functions) =
+        generated.map_err(|e| syn::Error::new_spanned(&attr.path, format!("{relative}: {e}")))?;
     let name = &input.ident;
     let vis = &input.vis;
     let module = format_ident!("__dynsym_{}", name);

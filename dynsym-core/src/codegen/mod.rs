@@ -28,6 +28,134 @@ use crate::lagrange;
 use crate::newton_euler::Chain;
 use crate::robot::Robot;
 
+/// Why code cannot be generated for a robot that loaded: the description is valid (`derive`,
+/// `eval` and `latex` work), but one of the generated functions would not be defined.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Error {
+    /// The mass matrix `D` is singular at the parameters' defaults (at configuration `q`), so
+    /// `forward_dynamics` is undefined: joint `joint` (0-based; it moves link `link`) moves no
+    /// mass or inertia that the joints before it do not.
+    SingularMassMatrix {
+        /// The joint's index, 0-based (coordinate `q{joint + 1}`).
+        joint: usize,
+        /// The link it moves.
+        link: String,
+        /// Where `D` was found singular.
+        q: Vec<f64>,
+    },
+    /// A parameter's name cannot be a field of `Params` (a keyword or not an identifier); the
+    /// loaders refuse such names at the description's line.
+    ParameterName {
+        /// The name.
+        name: String,
+    },
+    /// A constant of a generated function overflowed `f64` (the description's values are too
+    /// large; the loaders bound them by [`crate::robot::MAX_MAGNITUDE`]).
+    NonFinite {
+        /// The function.
+        function: String,
+    },
+}
+
+impl std::fmt::Display for Error {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Error::SingularMassMatrix { joint, link, q } => {
+                let q: Vec<String> = q.iter().map(|x| format!("{x:.3}")).collect();
+                write!(
+                    f,
+                    "the mass matrix D is singular (at q = [{}]): joint {} (q{}, moving link `{link}`) moves no mass or inertia that the joints before it do not, so `forward_dynamics` (D qdd = tau − C qd − g) is undefined
+  help: give link `{link}` (or a link after it) a mass and an inertia, or remove joint {} (in YAML, merge link `{link}` into the one before; from a URDF, `--lock` it or choose an earlier `--tip`); `dynsym derive`, `eval` and `latex` work as it is",
+                    q.join(", "),
+                    joint + 1,
+                    joint + 1,
+                    joint + 1
+                )
+            }
+            Error::ParameterName { name } => write!(
+                f,
+                "parameter `{name}` cannot name a field of the generated `Params` (a Rust keyword, or not an identifier)\n  help: rename the parameter"
+            ),
+            Error::NonFinite { function } => write!(
+                f,
+                "a constant of `{function}` overflows f64: the description's values are too large
+  help: keep every value within ±{:e} (SI units: m, kg, kg·m²)",
+                crate::robot::MAX_MAGNITUDE
+            ),
+        }
+    }
+}
+
+impl std::error::Error for Error {}
+
+/// Relative size under which a pivot of the `LDLᵀ` factorisation of `D` counts as zero (its
+/// joint's motion then adds no inertia): `e_j ≤ SINGULAR_TOLERANCE · D_jj`, with `D_jj` no
+/// smaller than `1e-14 · max D_kk`.
+pub const SINGULAR_TOLERANCE: f64 = 1e-9;
+
+/// The first joint where the numeric `D` (the composite-rigid-body algorithm of
+/// [`crate::rnea`], at the parameters' defaults) is not positive definite at one of the
+/// configurations `krate` records, or `Ok`.
+pub fn check_mass_matrix(robot: &Robot) -> Result<(), Error> {
+    let rnea = crate::rnea::Rnea::new(robot, &robot.parameter_values());
+    let n = robot.dof();
+    for state in krate::states(n) {
+        let d = rnea.mass_matrix_crba(&state.q);
+        if d.iter().flatten().any(|x| !x.is_finite()) {
+            return Err(Error::NonFinite {
+                function: "mass_matrix".into(),
+            });
+        }
+        if let Some(j) = singular_pivot(&d) {
+            return Err(Error::SingularMassMatrix {
+                joint: j,
+                link: robot.links[j].name.clone(),
+                q: state.q,
+            });
+        }
+    }
+    Ok(())
+}
+
+/// The first `j` whose `LDLᵀ` pivot of `d` is zero by [`SINGULAR_TOLERANCE`] (or not a number).
+fn singular_pivot(d: &[Vec<f64>]) -> Option<usize> {
+    let n = d.len();
+    let max_diag = (0..n).map(|k| d[k][k].abs()).fold(0.0, f64::max);
+    let mut l = vec![vec![0.0; n]; n];
+    let mut e = vec![0.0; n];
+    for j in 0..n {
+        e[j] = d[j][j] - (0..j).map(|k| l[j][k] * l[j][k] * e[k]).sum::<f64>();
+        let scale = d[j][j].max(1e-14 * max_diag);
+        if !(e[j] > SINGULAR_TOLERANCE * scale) {
+            return Some(j);
+        }
+        for i in j + 1..n {
+            l[i][j] = (d[i][j] - (0..j).map(|k| l[i][k] * l[j][k] * e[k]).sum::<f64>()) / e[j];
+        }
+    }
+    None
+}
+
+/// Every constant of the programs is finite, or the function where one is not.
+fn check_finite(pool: &Pool, roots: &[(&str, &[ExprId])]) -> Result<(), Error> {
+    use crate::expr::Node;
+    for (name, ids) in roots {
+        for id in pool.reachable(ids) {
+            let finite = match pool.node(id) {
+                Node::Num(k) => k.is_finite(),
+                Node::Add(k, ts) => k.is_finite() && ts.iter().all(|t| t.1.is_finite()),
+                _ => true,
+            };
+            if !finite {
+                return Err(Error::NonFinite {
+                    function: (*name).to_owned(),
+                });
+            }
+        }
+    }
+    Ok(())
+}
+
 /// What each argument of a generated function is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Arg {
@@ -96,7 +224,21 @@ pub struct Functions {
 impl Functions {
     /// Derives every generated function of a robot. In [`Mode::Symbolic`] the description's
     /// parameters stay symbols (fields of `Params`); in [`Mode::Numeric`] they are folded.
-    pub fn new(pool: &mut Pool, robot: &Robot, mode: Mode) -> Functions {
+    ///
+    /// Fails when `forward_dynamics` would be undefined ([`check_mass_matrix`]) or a constant
+    /// overflows `f64`.
+    pub fn new(pool: &mut Pool, robot: &Robot, mode: Mode) -> Result<Functions, Error> {
+        if mode == Mode::Symbolic
+            && let Some(p) = robot.parameters.iter().find(|p| {
+                crate::robot::yaml::is_rust_keyword(&p.name)
+                    || syn::parse_str::<syn::Ident>(&p.name).is_err()
+            })
+        {
+            return Err(Error::ParameterName {
+                name: p.name.clone(),
+            });
+        }
+        check_mass_matrix(robot)?;
         let low = Lowered::new(pool, robot, mode);
         let n = low.dof;
         let tau_syms: Vec<Symbol> = (0..n)
@@ -245,7 +387,12 @@ impl Functions {
                 roots: vec![potential_energy],
             },
         ];
-        Functions {
+        let roots: Vec<(&str, &[ExprId])> = functions
+            .iter()
+            .map(|f| (f.name, f.roots.as_slice()))
+            .collect();
+        check_finite(pool, &roots)?;
+        Ok(Functions {
             robot: robot.name.clone(),
             dof: n,
             params,
@@ -256,7 +403,7 @@ impl Functions {
                 (Tau, tau_syms),
             ],
             functions,
-        }
+        })
     }
 
     /// The function of this name.

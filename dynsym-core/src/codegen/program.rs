@@ -225,6 +225,20 @@ impl Program {
         c
     }
 
+    /// Whether every constant the program uses is finite (what the Rust emitter requires).
+    pub fn constants_finite(&self) -> bool {
+        let op = |o: &Operand| !matches!(o, Operand::Const(x) if !x.is_finite());
+        self.outputs.iter().all(op)
+            && self.stmts.iter().all(|s| match s {
+                Stmt::SinCos(_, _, x) => op(x),
+                Stmt::Let(_, Rhs::Sin(x) | Rhs::Cos(x)) => op(x),
+                Stmt::Let(_, Rhs::Product(fs)) => fs.iter().all(|f| op(&f.0)),
+                Stmt::Let(_, Rhs::Sum(k, ts)) => {
+                    k.is_finite() && ts.iter().all(|t| t.0.is_finite() && op(&t.1))
+                }
+            })
+    }
+
     /// The number of temporaries.
     pub fn temps(&self) -> usize {
         self.stmts

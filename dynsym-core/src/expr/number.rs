@@ -9,12 +9,13 @@ use std::cmp::Ordering;
 use std::fmt;
 use std::hash::{Hash, Hasher};
 
-/// A constant: an exact rational `num/den` (`den > 0`, lowest terms) or a finite float.
+/// A constant: an exact rational `num/den` (`den > 0`, lowest terms) or a float (finite for
+/// every valid description; see [`Number::float`]).
 #[derive(Clone, Copy, Debug)]
 pub enum Number {
     /// `num / den`, `den > 0`, `gcd(num, den) = 1`.
     Rat(i128, i128),
-    /// A finite float (never NaN; `-0.0` is stored as `0.0`).
+    /// A float (`-0.0` is stored as `0.0`); non-finite only after an overflow.
     Float(f64),
 }
 
@@ -102,9 +103,9 @@ impl Number {
         Number::Rat(n as i128, 1)
     }
 
-    /// `num / den` in lowest terms; `den` must not be zero.
+    /// `num / den` in lowest terms. A zero `den` gives the non-finite float `num / 0` (see
+    /// [`Number::float`]).
     pub fn rational(num: i128, den: i128) -> Number {
-        debug_assert!(den != 0, "zero denominator");
         Self::make(num, den).unwrap_or(Number::Float(num as f64 / den as f64))
     }
 
@@ -125,9 +126,21 @@ impl Number {
     }
 
     /// A float, kept as a float (`-0.0` becomes `0.0`).
+    ///
+    /// Arithmetic that overflows `f64` (or divides by an exact zero) gives an infinite or NaN
+    /// float rather than panicking: the loaders bound every input field by
+    /// [`crate::robot::MAX_MAGNITUDE`] so that valid descriptions stay finite, and every
+    /// emitter (code generation, LaTeX) checks [`Number::is_finite`] and refuses to print one.
     pub fn float(x: f64) -> Number {
-        debug_assert!(x.is_finite(), "non-finite constant {x}");
         Number::Float(if x == 0.0 { 0.0 } else { x })
+    }
+
+    /// Whether this is finite (always, for a rational).
+    pub fn is_finite(self) -> bool {
+        match self {
+            Number::Rat(..) => true,
+            Number::Float(x) => x.is_finite(),
+        }
     }
 
     /// The exact rational of the shortest decimal that reads back as `x` (`0.1` is `1/10`), or

@@ -96,6 +96,72 @@ pub struct Equations {
     pub coriolis_written_in: bool,
 }
 
+/// A coefficient of the equations is not a finite number (the description's values are so large
+/// that their products overflow `f64`; the loaders bound them by
+/// [`crate::robot::MAX_MAGNITUDE`], so valid descriptions never give this).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct NonFinite {
+    /// The entry, in plain text (`d11`, `c112`, `g2`, `tau1`).
+    pub entry: String,
+}
+
+impl std::fmt::Display for NonFinite {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "a coefficient of {} overflows f64: the description's values are too large\n  help: keep every value within ±{:e} (SI units: m, kg, kg·m²)",
+            self.entry,
+            crate::robot::MAX_MAGNITUDE
+        )
+    }
+}
+
+impl std::error::Error for NonFinite {}
+
+/// Whether every number of a printed sum (and of the pool expressions it names) is finite.
+fn sum_is_finite(pool: &Pool, s: &Sum) -> bool {
+    s.terms.iter().all(|t| {
+        t.coef.is_finite()
+            && t.items.iter().all(|item| match item {
+                Item::Power(Factor::Expr(id), _) => {
+                    pool.reachable(&[*id])
+                        .into_iter()
+                        .all(|n| match pool.node(n) {
+                            crate::expr::Node::Num(k) => k.is_finite(),
+                            crate::expr::Node::Add(k, ts) => {
+                                k.is_finite() && ts.iter().all(|t| t.1.is_finite())
+                            }
+                            _ => true,
+                        })
+                }
+                Item::Power(..) => true,
+                Item::Group(g) => sum_is_finite(pool, g),
+            })
+    })
+}
+
+/// The first entry of `eq` with a non-finite number, if any.
+fn check_finite(pool: &Pool, eq: &Equations) -> Result<(), NonFinite> {
+    let fail = |entry: String| Err(NonFinite { entry });
+    for e in &eq.mass_matrix {
+        if !sum_is_finite(pool, &e.value) {
+            return fail(format!("d{}{}", e.i, e.j));
+        }
+    }
+    for c in &eq.christoffel {
+        if !sum_is_finite(pool, &c.value) {
+            let (i, j, k, _) = c.members[0];
+            return fail(format!("c{i}{j}{k}"));
+        }
+    }
+    for (name, sums) in [("g", &eq.gravity), ("tau", &eq.tau)] {
+        if let Some(i) = sums.iter().position(|s| !sum_is_finite(pool, s)) {
+            return fail(format!("{name}{}", i + 1));
+        }
+    }
+    Ok(())
+}
+
 /// The grouped printed trees of a derivation.
 pub fn equations(pool: &Pool, dy: &Dynamics) -> Equations {
     let ctx = Context::new(pool, dy);
@@ -482,14 +548,23 @@ fn describe_tex(pool: &Pool, dy: &Dynamics, options: &Options) -> String {
 }
 
 /// The LaTeX of a derivation: a fragment of `align*` environments, or with
-/// [`Options::standalone`] a compilable `article` (amsmath).
-pub fn latex(pool: &Pool, dy: &Dynamics, robot: &str, options: &Options) -> String {
+/// [`Options::standalone`] a compilable `article` (amsmath). The robot's name is written on one
+/// line in the comment of a fragment and escaped (`\textbackslash{}`, `\{`, …) in a document's
+/// heading. Fails, printing nothing, if a coefficient is not finite.
+pub fn latex(
+    pool: &Pool,
+    dy: &Dynamics,
+    robot: &str,
+    options: &Options,
+) -> Result<String, NonFinite> {
     let ctx = Context::new(pool, dy);
     let eq = equations_in(&ctx, dy);
+    check_finite(pool, &eq)?;
     let mut w = writer(&ctx, dy, options, true);
     let mut out = String::new();
     let heading = format!(
-        "{robot}: {} joints, {}",
+        "{}: {} joints, {}",
+        crate::codegen::rust::one_line(robot),
         dy.dof,
         describe(pool, dy, options)
     );
@@ -563,13 +638,20 @@ pub fn latex(pool: &Pool, dy: &Dynamics, robot: &str, options: &Options) -> Stri
     if options.standalone {
         out.push_str("\\end{document}\n");
     }
-    out
+    Ok(out)
 }
 
-/// The plain-text form with the same grouping, ASCII names (`ac2`, `Izz2`, `qd1`) and `*`.
-pub fn text(pool: &Pool, dy: &Dynamics, robot: &str, options: &Options) -> String {
+/// The plain-text form with the same grouping, ASCII names (`ac2`, `Izz2`, `qd1`) and `*`; the
+/// robot's name on one line. Fails, printing nothing, if a coefficient is not finite.
+pub fn text(
+    pool: &Pool,
+    dy: &Dynamics,
+    robot: &str,
+    options: &Options,
+) -> Result<String, NonFinite> {
     let ctx = Context::new(pool, dy);
     let eq = equations_in(&ctx, dy);
+    check_finite(pool, &eq)?;
     let mut w = writer(&ctx, dy, options, false);
     let mut body = String::new();
     for block in blocks(&eq, false) {
@@ -592,7 +674,8 @@ pub fn text(pool: &Pool, dy: &Dynamics, robot: &str, options: &Options) -> Strin
         }
     }
     let mut out = format!(
-        "robot {robot}: {} joints, {}\n",
+        "robot {}: {} joints, {}\n",
+        crate::codegen::rust::one_line(robot),
         dy.dof,
         describe(pool, dy, options)
     );
@@ -601,7 +684,7 @@ pub fn text(pool: &Pool, dy: &Dynamics, robot: &str, options: &Options) -> Strin
         out.push_str(&format!("abbreviations: {}\n", key.join(", ")));
     }
     out.push_str(&body);
-    out
+    Ok(out)
 }
 
 /// Writes rows as `align*` environments of at most [`ALIGN_ROWS`] rows each.
@@ -613,11 +696,22 @@ fn push_aligns(out: &mut String, rows: &[String]) {
     }
 }
 
+/// Text for TeX's text mode: the ten special characters escaped, and every control character
+/// (newlines included, which would end a paragraph or a comment) a space.
 fn tex_escape(s: &str) -> String {
-    s.replace('\\', r"\textbackslash{}")
-        .replace('_', r"\_")
-        .replace('&', r"\&")
-        .replace('%', r"\%")
-        .replace('#', r"\#")
-        .replace('$', r"\$")
+    let mut out = String::new();
+    for c in s.chars() {
+        match c {
+            '\\' => out.push_str(r"\textbackslash{}"),
+            '~' => out.push_str(r"\textasciitilde{}"),
+            '^' => out.push_str(r"\textasciicircum{}"),
+            '_' | '&' | '%' | '#' | '$' | '{' | '}' => {
+                out.push('\\');
+                out.push(c);
+            }
+            c if c.is_control() || matches!(c, '\u{2028}' | '\u{2029}') => out.push(' '),
+            c => out.push(c),
+        }
+    }
+    out
 }

@@ -259,9 +259,18 @@ pub(crate) fn round(x: f64, digits: usize, tex: bool) -> String {
     if x == 0.0 {
         return "0".to_owned();
     }
+    if !x.is_finite() {
+        // `latex` and `text` refuse non-finite coefficients before printing; a tool that
+        // prints one sum (`sum_to_string`) sees Rust's form.
+        return format!("{x}");
+    }
     let sci = format!("{:.*e}", digits - 1, x.abs());
-    let (mantissa, exp) = sci.split_once('e').expect("exponent form");
-    let exp: i32 = exp.parse().expect("integer exponent");
+    let Some((mantissa, exp)) = sci.split_once('e') else {
+        return format!("{x}");
+    };
+    let Ok(exp) = exp.parse::<i32>() else {
+        return format!("{x}");
+    };
     let mut ds: String = mantissa.chars().filter(|c| c.is_ascii_digit()).collect();
     while ds.len() > 1 && ds.ends_with('0') {
         ds.pop();

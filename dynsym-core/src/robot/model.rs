@@ -10,6 +10,9 @@
 //! by the joint's motion about or along `axis`. Revolute: `θ = q + offset`; prismatic:
 //! `d = q + offset` (along `axis` for a general origin).
 
+/// The largest magnitude any numeric field of a description may have (SI units): beyond it, derived quantities such as m·r² could overflow f64.
+pub const MAX_MAGNITUDE: f64 = 1e12;
+
 /// A serial manipulator: links in chain order from the base, each carried by its joint.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Robot {

@@ -5,7 +5,8 @@
 
 use super::error::{Diagnostic, Error};
 use super::model::{
-    DhParams, Inertia, Joint, JointFrame, JointKind, Link, Parameter, Quantity, Robot,
+    DhParams, Inertia, Joint, JointFrame, JointKind, Link, MAX_MAGNITUDE, Parameter, Quantity,
+    Robot,
 };
 use super::quantity;
 use serde::Deserialize;
@@ -121,6 +122,13 @@ fn abbreviate(text: &str) -> String {
         let head: String = text.chars().take(MAX - 1).collect();
         format!("{head}…")
     }
+}
+
+/// The help of a value beyond [`MAX_MAGNITUDE`].
+fn too_large_help() -> String {
+    format!(
+        "values are in SI units (m, kg, kg·m², rad) and at most {MAX_MAGNITUDE:e} in magnitude, so that derived quantities such as m·r² stay finite: check the units or a misplaced exponent"
+    )
 }
 
 fn invalid(file: &str, line: u64, column: u64, message: String, help: Option<String>) -> Error {
@@ -258,6 +266,22 @@ fn reserved(name: &str) -> bool {
             .is_some_and(|rest| !rest.is_empty() && rest.chars().all(|c| c.is_ascii_digit()))
     });
     coordinate || matches!(name, "pi" | "q" | "sin" | "cos")
+}
+
+/// Whether `name` is a Rust keyword in any edition (2015 to 2024): strict (`fn`, `self`, `Self`),
+/// reserved (`abstract`, `yield`), 2018's `async`, `await`, `dyn`, `try`, 2024's `gen`, or `_`.
+/// Weak keywords (`union`, `raw`, `safe`, `macro_rules`) are ordinary identifiers where a field
+/// name stands, so they are allowed. Parameter names become the fields of the generated
+/// `Params` unchanged, so no two can collide.
+pub fn is_rust_keyword(name: &str) -> bool {
+    const KEYWORDS: [&str; 53] = [
+        "_", "abstract", "as", "async", "await", "become", "box", "break", "const", "continue",
+        "crate", "do", "dyn", "else", "enum", "extern", "false", "final", "fn", "for", "gen", "if",
+        "impl", "in", "let", "loop", "macro", "match", "mod", "move", "mut", "override", "priv",
+        "pub", "ref", "return", "self", "Self", "static", "struct", "super", "trait", "true",
+        "try", "type", "typeof", "unsafe", "unsized", "use", "virtual", "where", "while", "yield",
+    ];
+    KEYWORDS.contains(&name)
 }
 
 fn is_identifier(name: &str) -> bool {
@@ -427,6 +451,13 @@ impl Validator<'_> {
                     ),
                 ));
             }
+            if is_rust_keyword(name) {
+                return Err(self.at(
+                    &key.referenced,
+                    format!("parameter `{name}` is a Rust keyword (in some edition), so it cannot name a field of the generated `Params`"),
+                    Some(format!("rename it, for example to `{name}_value` or `{name}1`, here and where the fields use it")),
+                ));
+            }
             if scope.names.iter().any(|n| n == name) {
                 return Err(self.at(
                     &key.referenced,
@@ -449,6 +480,13 @@ impl Validator<'_> {
                     &value.referenced,
                     format!("parameter `{name}` is {v}: values must be finite numbers"),
                     Some("give the parameter a finite number".into()),
+                ));
+            }
+            if v.abs() > MAX_MAGNITUDE {
+                return Err(self.at(
+                    &value.referenced,
+                    format!("parameter `{name}` is {v:e}, beyond ±{MAX_MAGNITUDE:e}"),
+                    Some(too_large_help()),
                 ));
             }
             scope.names.push(name.to_owned());
@@ -512,6 +550,13 @@ impl Validator<'_> {
                 loc,
                 format!("{what} is {v}: values must be finite numbers"),
                 Some("check for a division by zero or a .nan/.inf".into()),
+            ));
+        }
+        if v.abs() > MAX_MAGNITUDE {
+            return Err(self.at(
+                loc,
+                format!("{what} is {v:e}, beyond ±{MAX_MAGNITUDE:e}"),
+                Some(too_large_help()),
             ));
         }
         Ok(q)

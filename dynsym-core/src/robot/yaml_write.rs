@@ -119,6 +119,17 @@ fn breaks_triangle_inequality(inertia: &Inertia, params: &[f64]) -> bool {
 fn comment(out: &mut String, indent: &str, text: &str) {
     const WIDTH: usize = 100;
     let mut line = String::new();
+    // YAML allows no control characters in a comment: they are shown as `�`.
+    let text: String = text
+        .chars()
+        .map(|c| {
+            if c.is_control() && !c.is_whitespace() || c == '\u{feff}' {
+                '\u{fffd}'
+            } else {
+                c
+            }
+        })
+        .collect();
     for word in text.split_whitespace() {
         if !line.is_empty() && indent.len() + 2 + line.len() + 1 + word.len() > WIDTH {
             let _ = writeln!(out, "{indent}# {line}");
@@ -239,7 +250,7 @@ fn string(s: &str) -> String {
             '\\' => out.push_str("\\\\"),
             '\n' => out.push_str("\\n"),
             '\t' => out.push_str("\\t"),
-            c if c.is_control() => {
+            c if c.is_control() || matches!(c, '\u{2028}' | '\u{2029}' | '\u{feff}') => {
                 let _ = write!(out, "\\u{:04x}", c as u32);
             }
             c => out.push(c),
