@@ -590,6 +590,98 @@ fn division_by_zero() {
     );
 }
 
+// ----- values too large (issue 8, row 1) -----
+
+#[test]
+fn a_field_beyond_max_magnitude() {
+    // Finite, but m·r² would overflow: refused at the field, naming it.
+    let d = expect_error(&base_with("com: [0, 0, 0]", "com: [1e200, 0, 0]"));
+    check(
+        &d,
+        (12, 11),
+        &["link `link1` com[0] is 1e200", "beyond ±1e12"],
+        Some(&["SI units", "at most 1e12"]),
+    );
+    // Just beyond the bound, negative, in an expression over parameters (at their defaults).
+    let d = expect_error(&base_with("mass: m1", "mass: \"m1 * 2e12\""));
+    check(
+        &d,
+        (11, 11),
+        &["link `link1` mass is 2e12", "beyond ±1e12"],
+        Some(&["at most 1e12"]),
+    );
+    let d = expect_error(&base_with("com: [0, 0, 0]", "com: [0, -1.5e12, 0]"));
+    check(
+        &d,
+        (12, 14),
+        &["com[1] is -1.5e12"],
+        Some(&["at most 1e12"]),
+    );
+    // The bound itself is allowed.
+    robot::yaml::parse(&base_with("com: [0, 0, 0]", "com: [0, 0, 1e12]"), "ok.yaml")
+        .expect("1e12 is within the bound");
+}
+
+#[test]
+fn a_parameter_beyond_max_magnitude() {
+    let d = expect_error(&base_with("a1: 0.5", "a1: -3e15"));
+    check(
+        &d,
+        (4, 7),
+        &["parameter `a1` is -3e15", "beyond ±1e12"],
+        Some(&["at most 1e12"]),
+    );
+    // The gravity vector is a field like any other.
+    let d = expect_error(&base_with(
+        "gravity: [0, 0, -g]",
+        "gravity: [0, 0, \"-g*1e12\"]",
+    ));
+    check(
+        &d,
+        (6, 17),
+        &["gravity[2] is -9.81e12"],
+        Some(&["at most 1e12"]),
+    );
+}
+
+// ----- parameter names as Rust fields (issue 8, row 8) -----
+
+#[test]
+fn parameter_names_that_are_rust_keywords() {
+    // Strict (2015), `self`/`Self`, 2018's `async`/`dyn`/`try`, 2024's `gen`, reserved `yield`
+    // and `_`: each is refused at its key, with a rename suggested.
+    for name in [
+        "self", "Self", "fn", "type", "async", "dyn", "try", "gen", "yield", "abstract", "_",
+    ] {
+        let d = expect_error(&base_with("a1: 0.5", &format!("{name}: 0.5")));
+        check(
+            &d,
+            (4, 3),
+            &[&format!("parameter `{name}` is a Rust keyword"), "`Params`"],
+            Some(&["rename it", &format!("`{name}_value`")]),
+        );
+    }
+    // `self` and `self_` once shared one field; now `self_` is an ordinary name, and so are the
+    // weak keywords, which are identifiers where a field stands.
+    for name in ["self_", "union", "raw", "safe", "macro_rules", "r#x"] {
+        let text = base_with("  g: 9.81\n", &format!("  g: 9.81\n  {name}: 0.5\n"));
+        match robot::yaml::parse(&text, "ok.yaml") {
+            Ok(r) => assert!(r.parameters.iter().any(|p| p.name == name), "{name}"),
+            // `r#x` is not an identifier at all.
+            Err(Error::Invalid(d)) => {
+                assert_eq!(name, "r#x", "{d}");
+                check(
+                    &d,
+                    (6, 3),
+                    &["not a valid parameter name"],
+                    Some(&["letters"]),
+                );
+            }
+            Err(e) => panic!("{name}: {e}"),
+        }
+    }
+}
+
 // ----- inertia -----
 
 #[test]

@@ -129,3 +129,237 @@ fn large_bodies_are_split_into_chained_functions() {
         rust::MAX_STATEMENTS
     );
 }
+
+// ----- issue 8: no panic, no partial output, escaped text -----
+
+/// A two-link arm whose last link has no mass and no inertia (allowed, like a URDF link
+/// without `<inertial>`): its `D` is singular.
+const MASSLESS_TIP: &str = "\
+name: massless_tip
+gravity: [0, -9.81, 0]
+links:
+  - name: arm
+    joint: revolute
+    dh: { a: 1 }
+    mass: 1
+    com: [-0.5, 0, 0]
+    inertia: { iyy: 0.1, izz: 0.1 }
+  - name: tool
+    joint: revolute
+    dh: { a: 0.2 }
+    mass: 0
+    com: [0, 0, 0]
+";
+
+#[test]
+fn a_singular_mass_matrix_refuses_forward_dynamics() {
+    let robot = dynsym_core::robot::yaml::parse(MASSLESS_TIP, "tip.yaml").unwrap();
+    for mode in [Mode::Symbolic, Mode::Numeric] {
+        let mut pool = Pool::new();
+        let err = Functions::new(&mut pool, &robot, mode).expect_err("D is singular");
+        match &err {
+            dynsym_core::codegen::Error::SingularMassMatrix { joint, link, .. } => {
+                assert_eq!((*joint, link.as_str()), (1, "tool"), "{mode:?}");
+            }
+            other => panic!("{mode:?}: {other}"),
+        }
+        let text = err.to_string();
+        for part in [
+            "mass matrix D is singular",
+            "joint 2 (q2, moving link `tool`)",
+            "`forward_dynamics`",
+            "give link `tool` (or a link after it) a mass and an inertia",
+            "`--lock`",
+            "`--tip`",
+        ] {
+            assert!(text.contains(part), "`{part}` missing: {text}");
+        }
+        // D, C and g are defined: the derivation and the LaTeX still work.
+        let d = dynsym_tests::derive(&robot, mode);
+        let tex = dynsym_core::latex::latex(&d.pool, &d.dynamics, &robot.name, &Default::default());
+        assert!(tex.expect("finite").contains("d_{22}"));
+    }
+    // Giving the tool an inertia makes D positive definite again.
+    let fixed = MASSLESS_TIP.replace(
+        "    mass: 0\n    com: [0, 0, 0]\n",
+        "    mass: 0\n    com: [0, 0, 0]\n    inertia: { iyy: 1e-4, izz: 1e-4 }\n",
+    );
+    let robot = dynsym_core::robot::yaml::parse(&fixed, "tip.yaml").unwrap();
+    Functions::new(&mut Pool::new(), &robot, Mode::Numeric).expect("D is positive definite");
+    // A massless link in the middle moves the links after it: not singular.
+    let middle = MASSLESS_TIP.replace("mass: 1\n", "mass: 0\n").replace(
+        "    mass: 0\n    com: [0, 0, 0]\n",
+        "    mass: 1\n    com: [0, 0, 0]\n",
+    );
+    let robot = dynsym_core::robot::yaml::parse(&middle, "mid.yaml").unwrap();
+    Functions::new(&mut Pool::new(), &robot, Mode::Numeric).expect("a massless middle link");
+}
+
+#[test]
+fn overflowing_constants_are_errors_not_panics() {
+    // The loaders refuse a centre of mass at 1e200 m; a `Robot` built in code can still have
+    // one. Every stage returns an error instead of panicking or printing `inf`.
+    let mut robot = load("planar_rr");
+    robot.links[1].com[0] = dynsym_core::robot::Quantity::Number(1e200);
+    for mode in [Mode::Symbolic, Mode::Numeric] {
+        let mut pool = Pool::new();
+        let err = Functions::new(&mut pool, &robot, mode).expect_err("overflows");
+        assert!(
+            matches!(err, dynsym_core::codegen::Error::NonFinite { .. }),
+            "{mode:?}: {err}"
+        );
+        assert!(err.to_string().contains("overflows f64"), "{err}");
+        let d = dynsym_tests::derive(&robot, mode);
+        let options = dynsym_core::latex::Options::default();
+        let tex = dynsym_core::latex::latex(&d.pool, &d.dynamics, &robot.name, &options);
+        let text = dynsym_core::latex::text(&d.pool, &d.dynamics, &robot.name, &options);
+        if mode == Mode::Numeric {
+            // Folded, the coefficients overflow (symbolically they stay `ac2 − a2` etc.).
+            let e = tex.expect_err("a non-finite coefficient");
+            assert!(e.to_string().contains("overflows f64"), "{e}");
+            assert!(e.entry.starts_with('d') || e.entry.starts_with('g'), "{e}");
+            text.expect_err("a non-finite coefficient");
+        }
+    }
+    // The emitter itself refuses a non-finite constant, whatever produced it.
+    let good = load("planar_rr");
+    let mut pool = Pool::new();
+    let mut functions = Functions::new(&mut pool, &good, Mode::Numeric).unwrap();
+    let inf = pool.num(dynsym_core::expr::Number::float(f64::INFINITY));
+    let q1 = pool.sym(functions.symbols[0].1[0]);
+    let bad = pool.mul(inf, q1);
+    functions.functions[3].roots[0] = bad;
+    let err = rust::module_tokens(&pool, &functions).expect_err("inf constant");
+    assert_eq!(
+        err.to_string().split(':').next(),
+        Some("a constant of `gravity` overflows f64")
+    );
+    let err = rust::module_source(&pool, &functions, &rust::Options::default()).unwrap_err();
+    assert!(err.to_string().contains("`gravity`"), "{err}");
+}
+
+/// A robot name with every character that means something in one of the output formats.
+const HOSTILE: &str =
+    "evil \"quote\" back\\slash `tick` {brace} ~^ %\n\\end{document} $x$ [link]\u{1}";
+
+fn hostile_robot() -> dynsym_core::robot::Robot {
+    let mut robot = load("planar_rr");
+    robot.name = HOSTILE.to_owned();
+    robot
+}
+
+#[test]
+fn a_hostile_robot_name_is_escaped_in_every_generated_file() {
+    use dynsym_core::codegen::krate;
+    let robot = hostile_robot();
+    let mut pool = Pool::new();
+    let functions = Functions::new(&mut pool, &robot, Mode::Symbolic).unwrap();
+    let files = krate::files(&pool, &functions, &robot, "`hostile.yaml`").unwrap();
+    let file = |name: &str| {
+        files
+            .iter()
+            .find(|(p, _)| p.to_str() == Some(name))
+            .map(|(_, t)| t.as_str())
+            .unwrap()
+    };
+    // Cargo.toml: a valid package name, and the description one TOML basic string.
+    let cargo = file("Cargo.toml");
+    let package = krate::package_name(HOSTILE);
+    assert_eq!(
+        package,
+        "evil-quote-back-slash-tick-brace-end-document-x-link-dynamics"
+    );
+    assert!(
+        cargo.contains(&format!("name = \"{package}\"\n")),
+        "{cargo}"
+    );
+    assert!(
+        cargo.contains(
+            "\ndescription = \"Equations of motion of evil \\\"quote\\\" back\\\\slash `tick` {brace} ~^ %\\u000A\\\\end{document} $x$ [link]\\u0001, generated by dynsym\"\npublish = false\n"
+        ),
+        "{cargo}"
+    );
+    assert_eq!(
+        cargo.lines().count(),
+        14,
+        "no line of its own for the name: {cargo}"
+    );
+    // README and the crate's documentation: one Markdown code span on one line.
+    let span = "``evil \"quote\" back\\slash `tick` {brace} ~^ % \\end{document} $x$ [link] ``";
+    let readme = file("README.md");
+    assert!(
+        readme.contains(&format!(" of {span} (2 joints)")),
+        "{readme}"
+    );
+    let lib = file("src/lib.rs");
+    let first = lib.lines().next().unwrap();
+    assert_eq!(
+        first,
+        format!(
+            "//! Equations of motion of {span}, generated by dynsym from `hostile.yaml`. Do not edit."
+        )
+    );
+    assert!(lib.contains("//! # Where the results are finite"), "{lib}");
+    assert!(
+        readme.contains("## Where the results are finite"),
+        "{readme}"
+    );
+    // The package names the rule gives are always valid: letters, digits, single dashes.
+    for name in ["", "---", "7dof", "UR5e", "ü", &"x".repeat(200), "a__b"] {
+        let p = krate::package_name(name);
+        assert!(p.len() <= krate::MAX_PACKAGE_NAME, "{p}");
+        assert!(p.starts_with(|c: char| c.is_ascii_lowercase()), "{p}");
+        assert!(!p.contains("--") && p.ends_with("-dynamics"), "{p}");
+        assert!(
+            p.chars()
+                .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '-'),
+            "{p}"
+        );
+    }
+}
+
+#[test]
+fn a_hostile_robot_name_is_escaped_in_latex_text_and_yaml() {
+    let robot = hostile_robot();
+    let d = dynsym_tests::derive(&robot, Mode::Symbolic);
+    let mut options = dynsym_core::latex::Options::default();
+    // The fragment's comment stays one line: the name's newline cannot start live TeX.
+    let tex = dynsym_core::latex::latex(&d.pool, &d.dynamics, &robot.name, &options).unwrap();
+    let mut lines = tex.lines();
+    let first = lines.next().unwrap();
+    assert!(
+        first.starts_with("% dynsym latex: evil \"quote\""),
+        "{first}"
+    );
+    assert!(
+        first.contains("% \\end{document} $x$ [link] : 2 joints"),
+        "{first}"
+    );
+    assert!(lines.next().unwrap().starts_with("% "), "{tex}");
+    assert!(!tex.contains('\u{1}'));
+    // The document's heading escapes every special character.
+    options.standalone = true;
+    let doc = dynsym_core::latex::latex(&d.pool, &d.dynamics, &robot.name, &options).unwrap();
+    assert!(
+        doc.contains(
+            r#"\section*{Equations of motion of \texttt{evil "quote" back\textbackslash{}slash `tick` \{brace\} \textasciitilde{}\textasciicircum{} \% \textbackslash{}end\{document\} \$x\$ [link] }}"#
+        ),
+        "{doc}"
+    );
+    assert_eq!(doc.matches(r"\end{document}").count(), 1);
+    // Plain text: one line.
+    let text = dynsym_core::latex::text(&d.pool, &d.dynamics, &robot.name, &Default::default());
+    let text = text.unwrap();
+    assert!(
+        text.lines()
+            .next()
+            .unwrap()
+            .ends_with("[link] : 2 joints, parameters m1, m2, a1, a2, ac1, ac2, Izz1, Izz2, g"),
+        "{text}"
+    );
+    // `dynsym convert`'s YAML reads back as the same name.
+    let yaml = dynsym_core::robot::yaml_write::to_yaml(&robot, &Default::default());
+    let back = dynsym_core::robot::yaml::parse(&yaml, "back.yaml").unwrap();
+    assert_eq!(back.name, HOSTILE.trim());
+    assert_eq!(back, robot);
+}

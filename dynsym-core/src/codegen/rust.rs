@@ -80,7 +80,8 @@ pub fn finiteness_doc(functions: &Functions) -> Vec<String> {
     let params = if functions.params.is_empty() {
         String::new()
     } else {
-        " and every field of `Params`".to_owned()
+        " and every field of `Params` (one that a description's field divides by, also away from 0)"
+            .to_owned()
     };
     vec![
         String::new(),
