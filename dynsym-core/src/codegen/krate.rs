@@ -150,7 +150,7 @@ pub fn files(
         readme,
         "\n`cargo test` compares every function with values recorded at generation time from dynsym's numeric recursive Newton–Euler ({RECORDED_STATES} states, relative error ≤ 1e-9 of the state's largest torque; `forward_dynamics` within a bound that grows with `D`'s condition number).\n\nGenerated code: do not edit; regenerate with `dynsym crate`."
     );
-    let tests = reference_tests(functions, robot, &lib_name);
+    let tests = reference_tests(functions, robot, &lib_name)?;
     Ok(vec![
         (PathBuf::from("Cargo.toml"), cargo),
         (PathBuf::from("README.md"), readme),
@@ -207,7 +207,13 @@ fn forward_tolerance(d: &[Vec<f64>], tau: &[f64], bias: &[f64], qdd: &[f64]) -> 
     (FUNCTION_ACCURACY * cond * amplification).max(1e-9)
 }
 
-fn reference_tests(functions: &Functions, robot: &Robot, lib: &str) -> String {
+/// `tests/reference.rs`; fails rather than write a non-finite recorded value (which would not
+/// compile).
+fn reference_tests(
+    functions: &Functions,
+    robot: &Robot,
+    lib: &str,
+) -> Result<String, super::Error> {
     let n = functions.dof;
     let rnea = Rnea::new(robot, &robot.parameter_values());
     let mut cases = String::new();
@@ -229,6 +235,21 @@ fn reference_tests(functions: &Functions, robot: &Robot, lib: &str) -> String {
         ]
         .into_iter()
         .fold(0.0, f64::max);
+        let forward = forward_tolerance(&d, &tau, &bias, &qdd);
+        let recorded = d
+            .iter()
+            .flatten()
+            .chain(&coriolis)
+            .chain(&gravity)
+            .chain(&tau);
+        if !recorded
+            .chain([&torque_scale, &forward])
+            .all(|x| x.is_finite())
+        {
+            return Err(super::Error::NonFinite {
+                function: "tests/reference.rs".into(),
+            });
+        }
         let _ = writeln!(
             cases,
             "    Case {{\n        q: {},\n        qd: {},\n        qdd: {},\n        mass_matrix: [{}],\n        coriolis_torque: {},\n        gravity: {},\n        tau: {},\n        torque_scale: {:?},\n        forward_tolerance: {:?},\n    }},",
@@ -240,10 +261,10 @@ fn reference_tests(functions: &Functions, robot: &Robot, lib: &str) -> String {
             array(&gravity),
             array(&tau),
             torque_scale,
-            forward_tolerance(&d, &tau, &bias, &qdd),
+            forward,
         );
     }
-    format!(
+    Ok(format!(
         r#"//! The generated functions against values recorded at generation time from dynsym's numeric
 //! recursive Newton–Euler.
 
@@ -304,5 +325,5 @@ fn matches_the_recorded_newton_euler_values() {{
     }}
 }}
 "#
-    )
+    ))
 }

@@ -126,7 +126,7 @@ fn singular_pivot(d: &[Vec<f64>]) -> Option<usize> {
     for j in 0..n {
         e[j] = d[j][j] - (0..j).map(|k| l[j][k] * l[j][k] * e[k]).sum::<f64>();
         let scale = d[j][j].max(1e-14 * max_diag);
-        if !(e[j] > SINGULAR_TOLERANCE * scale) {
+        if e[j].is_nan() || e[j] <= SINGULAR_TOLERANCE * scale {
             return Some(j);
         }
         for i in j + 1..n {

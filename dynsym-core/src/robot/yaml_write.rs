@@ -279,5 +279,15 @@ mod tests {
         assert_eq!(string("panda_link1"), "panda_link1");
         assert_eq!(string("a: b"), "\"a: b\"");
         assert_eq!(string("yes"), "\"yes\"");
+        assert_eq!(string("a\u{2028}b\u{1}"), "\"a\\u2028b\\u0001\"");
+    }
+
+    #[test]
+    fn comments_stay_comments() {
+        // A newline in a comment's text (a URDF joint name, a file name) cannot start a live
+        // line, and control characters, which YAML forbids even in comments, are replaced.
+        let mut out = String::new();
+        comment(&mut out, "  ", "from a\nname: injected\u{1}\u{2028}x");
+        assert_eq!(out, "  # from a name: injected\u{fffd} x\n");
     }
 }
