@@ -64,8 +64,7 @@ impl std::fmt::Display for Error {
                 let q: Vec<String> = q.iter().map(|x| format!("{x:.3}")).collect();
                 write!(
                     f,
-                    "the mass matrix D is singular (at q = [{}]): joint {} (q{}, moving link `{link}`) moves no mass or inertia that the joints before it do not, so `forward_dynamics` (D qdd = tau − C qd − g) is undefined
-  help: give link `{link}` (or a link after it) a mass and an inertia, or remove joint {} (in YAML, merge link `{link}` into the one before; from a URDF, `--lock` it or choose an earlier `--tip`); `dynsym derive`, `eval` and `latex` work as it is",
+                    "the mass matrix D is singular (at q = [{}]): joint {} (q{}, moving link `{link}`) moves no mass or inertia that the joints before it do not, so `forward_dynamics` (D qdd = tau − C qd − g) is undefined\n  help: give link `{link}` (or a link after it) a mass and an inertia, or remove joint {} (in YAML, merge link `{link}` into the one before; from a URDF, `--lock` it or choose an earlier `--tip`); `dynsym derive`, `eval` and `latex` work as it is",
                     q.join(", "),
                     joint + 1,
                     joint + 1,
@@ -78,8 +77,7 @@ impl std::fmt::Display for Error {
             ),
             Error::NonFinite { function } => write!(
                 f,
-                "a constant of `{function}` overflows f64: the description's values are too large
-  help: keep every value within ±{:e} (SI units: m, kg, kg·m²)",
+                "a constant of `{function}` overflows f64: the description's values are too large\n  help: keep every value within ±{:e} (SI units: m, kg, kg·m²)",
                 crate::robot::MAX_MAGNITUDE
             ),
         }
