@@ -363,3 +363,62 @@ fn a_hostile_robot_name_is_escaped_in_latex_text_and_yaml() {
     assert_eq!(back.name, HOSTILE.trim());
     assert_eq!(back, robot);
 }
+
+/// The recorded `forward_tolerance`s of a crate's `tests/reference.rs`.
+fn forward_tolerances(robot: &dynsym_core::robot::Robot, mode: Mode) -> Vec<f64> {
+    let mut pool = Pool::new();
+    let functions = Functions::new(&mut pool, robot, mode).unwrap();
+    let files = dynsym_core::codegen::krate::files(&pool, &functions, robot, "`x.yaml`").unwrap();
+    let tests = &files
+        .iter()
+        .find(|(p, _)| p.ends_with("reference.rs"))
+        .unwrap()
+        .1;
+    tests
+        .lines()
+        .filter_map(|l| l.trim().strip_prefix("forward_tolerance: "))
+        .filter_map(|v| v.trim_end_matches(',').parse().ok())
+        .collect()
+}
+
+#[test]
+fn an_ill_conditioned_robot_gets_a_forward_tolerance_its_code_meets() {
+    use dynsym_core::codegen::{Arg, krate};
+    // Valid, but a wrist of 1e-9 kg·m² makes D's condition number about 1e9: the crate's own
+    // `cargo test` once failed on `forward_dynamics` for such robots.
+    let yaml = MASSLESS_TIP.replace(
+        "    mass: 0\n    com: [0, 0, 0]\n",
+        "    mass: 0\n    com: [0, 0, 0]\n    inertia: { ixx: 1e-9, iyy: 1e-9, izz: 1e-9 }\n",
+    );
+    let robot = dynsym_core::robot::yaml::parse(&yaml, "wrist.yaml").unwrap();
+    let tolerances = forward_tolerances(&robot, Mode::Numeric);
+    assert_eq!(tolerances.len(), krate::RECORDED_STATES);
+    assert!(tolerances.iter().all(|t| *t > 1e-6), "{tolerances:?}");
+    // The generated expressions, evaluated, meet the recorded tolerances.
+    let mut pool = Pool::new();
+    let functions = Functions::new(&mut pool, &robot, Mode::Numeric).unwrap();
+    let tape =
+        dynsym_core::expr::Tape::new(&pool, &functions.get("forward_dynamics").unwrap().roots);
+    let rnea = dynsym_core::rnea::Rnea::new(&robot, &robot.parameter_values());
+    for (state, tolerance) in krate::states(2).into_iter().zip(&tolerances) {
+        let tau = rnea.torques(&state.q, &state.qd, &state.qdd);
+        let mut values = vec![0.0; pool.symbol_count()];
+        for (arg, symbols) in &functions.symbols {
+            let v = match arg {
+                Arg::Q => &state.q,
+                Arg::Qd => &state.qd,
+                Arg::Qdd => &state.qdd,
+                Arg::Tau => &tau,
+            };
+            for (s, x) in symbols.iter().zip(v) {
+                values[s.index()] = *x;
+            }
+        }
+        let qdd = tape.eval(&values);
+        let err = dynsym_tests::rel_err(&qdd, &state.qdd);
+        assert!(err <= *tolerance, "{err:e} > {tolerance:e}");
+    }
+    // A well-conditioned robot keeps the strict 1e-9.
+    let tolerances = forward_tolerances(&load("planar_rr"), Mode::Symbolic);
+    assert!(tolerances.iter().all(|t| *t == 1e-9), "{tolerances:?}");
+}
