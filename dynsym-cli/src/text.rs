@@ -20,6 +20,7 @@ pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
         digits: usize::from(args.digits),
         standalone: false,
     };
-    let out = latex::text(&pool, &dy, &name, &options);
+    let out = latex::text(&pool, &dy, &name, &options)
+        .map_err(|e| anyhow::anyhow!("{}: {e}", args.input.file.display()))?;
     crate::output::print(out.as_bytes())
 }

@@ -119,6 +119,17 @@ fn breaks_triangle_inequality(inertia: &Inertia, params: &[f64]) -> bool {
 fn comment(out: &mut String, indent: &str, text: &str) {
     const WIDTH: usize = 100;
     let mut line = String::new();
+    // YAML allows no control characters in a comment: they are shown as `�`.
+    let text: String = text
+        .chars()
+        .map(|c| {
+            if c.is_control() && !c.is_whitespace() || c == '\u{feff}' {
+                '\u{fffd}'
+            } else {
+                c
+            }
+        })
+        .collect();
     for word in text.split_whitespace() {
         if !line.is_empty() && indent.len() + 2 + line.len() + 1 + word.len() > WIDTH {
             let _ = writeln!(out, "{indent}# {line}");
@@ -239,7 +250,7 @@ fn string(s: &str) -> String {
             '\\' => out.push_str("\\\\"),
             '\n' => out.push_str("\\n"),
             '\t' => out.push_str("\\t"),
-            c if c.is_control() => {
+            c if c.is_control() || matches!(c, '\u{2028}' | '\u{2029}' | '\u{feff}') => {
                 let _ = write!(out, "\\u{:04x}", c as u32);
             }
             c => out.push(c),
@@ -268,5 +279,15 @@ mod tests {
         assert_eq!(string("panda_link1"), "panda_link1");
         assert_eq!(string("a: b"), "\"a: b\"");
         assert_eq!(string("yes"), "\"yes\"");
+        assert_eq!(string("a\u{2028}b\u{1}"), "\"a\\u2028b\\u0001\"");
+    }
+
+    #[test]
+    fn comments_stay_comments() {
+        // A newline in a comment's text (a URDF joint name, a file name) cannot start a live
+        // line, and control characters, which YAML forbids even in comments, are replaced.
+        let mut out = String::new();
+        comment(&mut out, "  ", "from a\nname: injected\u{1}\u{2028}x");
+        assert_eq!(out, "  # from a name: injected\u{fffd} x\n");
     }
 }
