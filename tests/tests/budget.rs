@@ -59,7 +59,7 @@ fn parse(text: &str) -> Robot {
 /// The generated functions' mass matrix, `C·qd` and gravity at one state, against Newton–Euler.
 fn check_functions(robot: &Robot, mode: Mode, seed: u64) {
     let mut pool = Pool::new();
-    let f = Functions::new(&mut pool, robot, mode);
+    let f = Functions::new(&mut pool, robot, mode).unwrap_or_else(|e| panic!("{e}"));
     let n = robot.dof();
     let mut rng = Rng::new(seed);
     let (q, qd) = (rng.vector(n, 1.5), rng.vector(n, 1.0));

@@ -386,9 +386,12 @@ fn lagrange_agrees(
         return Ok(());
     }
     let options = latex::Options::default();
-    let tex = latex::latex(&pool, &dy, &robot.name, &options);
+    // The values are finite (checked above), so the printers must not refuse.
+    let tex = latex::latex(&pool, &dy, &robot.name, &options)
+        .map_err(|e| format!("{m} LaTeX refused finite dynamics: {e}"))?;
     printed_finite(&format!("{m} LaTeX"), &tex)?;
-    let text = latex::text(&pool, &dy, &robot.name, &options);
+    let text = latex::text(&pool, &dy, &robot.name, &options)
+        .map_err(|e| format!("{m} text refused finite dynamics: {e}"))?;
     printed_finite(&format!("{m} text"), &text)?;
     Ok(())
 }
@@ -423,8 +426,22 @@ fn generated_agrees(
     qdd: &[f64],
 ) -> Result<(), String> {
     let mut pool = Pool::new();
-    let functions = Functions::new(&mut pool, robot, mode);
-    let source = codegen::rust::module_source(&pool, &functions, &Default::default());
+    let functions = match Functions::new(&mut pool, robot, mode) {
+        Ok(f) => f,
+        // Refusing a singular D is right only where D is (nearly) singular.
+        Err(e @ codegen::Error::SingularMassMatrix { .. }) => {
+            return match eigen_range(&r.d) {
+                Some((min, max)) if max / min < 1e8 => Err(format!(
+                    "{mode:?} code generation refused a well-conditioned D (cond {:e}): {e}",
+                    max / min
+                )),
+                _ => Ok(()),
+            };
+        }
+        Err(e) => return Err(format!("{mode:?} code generation failed: {e}")),
+    };
+    let source = codegen::rust::module_source(&pool, &functions, &Default::default())
+        .map_err(|e| format!("{mode:?} emission failed: {e}"))?;
     if source.trim().is_empty() {
         return Err("empty generated module".into());
     }
