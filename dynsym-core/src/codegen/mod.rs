@@ -91,14 +91,16 @@ impl std::error::Error for Error {}
 /// smaller than `1e-14 · max D_kk`.
 pub const SINGULAR_TOLERANCE: f64 = 1e-9;
 
-/// The first joint where the numeric `D` (the composite-rigid-body algorithm of
-/// [`crate::rnea`], at the parameters' defaults) is not positive definite at one of the
+/// The first joint where the numeric `D` (columns of [`crate::rnea`]'s inverse dynamics, at the
+/// parameters' defaults) is not positive definite at one of the
 /// configurations `krate` records, or `Ok`.
 pub fn check_mass_matrix(robot: &Robot) -> Result<(), Error> {
     let rnea = crate::rnea::Rnea::new(robot, &robot.parameter_values());
     let n = robot.dof();
     for state in krate::states(n) {
-        let d = rnea.mass_matrix_crba(&state.q);
+        // Columns of the inverse dynamics, not the CRBA: the CRBA's inertias about the base
+        // origin lose digits to a body far from it (a DH offset of a kilometre).
+        let d = rnea.mass_matrix(&state.q);
         if d.iter().flatten().any(|x| !x.is_finite()) {
             return Err(Error::NonFinite {
                 function: "mass_matrix".into(),

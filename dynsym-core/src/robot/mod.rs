@@ -71,7 +71,10 @@ pub fn load_with_warnings(
 /// [`load_with_warnings`], for a derivation that keeps parameters symbolic and expands every
 /// field: a YAML field whose expanded form has more than [`MAX_FIELD_TERMS`] terms is an error
 /// at its line and column, suggesting `--numeric`.
-pub fn load_symbolic(path: &Path, options: &LoadOptions) -> Result<(Robot, Vec<Diagnostic>), Error> {
+pub fn load_symbolic(
+    path: &Path,
+    options: &LoadOptions,
+) -> Result<(Robot, Vec<Diagnostic>), Error> {
     load_as(path, options, true)
 }
 

@@ -13,6 +13,16 @@
 /// The largest magnitude any numeric field of a description may have (SI units): beyond it, derived quantities such as m·r² could overflow f64.
 pub const MAX_MAGNITUDE: f64 = 1e12;
 
+/// The largest length (m) a description may give (a DH `a` or `d`, an origin, a centre of mass):
+/// the equations combine lengths into products such as m·r² whose rounding grows with r², and
+/// at a kilometre a metre-sized arm's mass matrix still keeps ten digits.
+pub const MAX_LENGTH: f64 = 1e3;
+
+/// The largest angle (rad) a description may give (a DH twist or angle, roll, pitch, yaw, a
+/// revolute offset, the argument of `sin`/`cos`): beyond it the angle's rounding alone passes
+/// 1e-13 rad.
+pub const MAX_ANGLE: f64 = 1e3;
+
 /// A serial manipulator: links in chain order from the base, each carried by its joint.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Robot {

@@ -388,6 +388,145 @@ impl Parser<'_> {
     }
 }
 
+/// How many times more rounding error a field may gather when its parameters are kept as
+/// symbols and it is expanded into monomials, than when it is evaluated as written: beyond it
+/// (`(g - 9)^16` with `g = 9.81`: about 1e19) the symbolic closed forms would be wrong in most
+/// of their digits, so a symbolic derivation refuses the field.
+pub(crate) const MAX_EXPANSION_LOSS: f64 = 1e6;
+
+/// The first literal, intermediate result or `sin`/`cos` argument of `q` at the parameters'
+/// `values` that is not finite, exceeds `max` in magnitude, or (an argument) exceeds
+/// `max_angle`: its description, else `None`. The algebra folds every one of them, so each
+/// must stay finite for every stage after the loader to stay finite.
+pub(crate) fn out_of_range(
+    q: &Quantity,
+    values: &[f64],
+    max: f64,
+    max_angle: f64,
+) -> Option<String> {
+    fn walk(q: &Quantity, values: &[f64], max: f64, max_angle: f64) -> Result<f64, String> {
+        let arg = |x: &Quantity| -> Result<f64, String> {
+            let v = walk(x, values, max, max_angle)?;
+            if v.abs() > max_angle {
+                return Err(format!(
+                    "the argument {v:e} of sin/cos is beyond ±{max_angle:e} rad"
+                ));
+            }
+            Ok(v)
+        };
+        let v = match q {
+            Quantity::Number(x) => *x,
+            Quantity::Param(i) => values[*i],
+            Quantity::Pi => std::f64::consts::PI,
+            Quantity::Neg(x) => -walk(x, values, max, max_angle)?,
+            Quantity::Add(x, y) => {
+                walk(x, values, max, max_angle)? + walk(y, values, max, max_angle)?
+            }
+            Quantity::Sub(x, y) => {
+                walk(x, values, max, max_angle)? - walk(y, values, max, max_angle)?
+            }
+            Quantity::Mul(x, y) => {
+                walk(x, values, max, max_angle)? * walk(y, values, max, max_angle)?
+            }
+            Quantity::Div(x, y) => {
+                walk(x, values, max, max_angle)? / walk(y, values, max, max_angle)?
+            }
+            Quantity::Pow(x, n) => walk(x, values, max, max_angle)?.powi(*n),
+            Quantity::Sin(x) => arg(x)?.sin(),
+            Quantity::Cos(x) => arg(x)?.cos(),
+        };
+        if !v.is_finite() {
+            return Err(format!("an intermediate result is {v}"));
+        }
+        if v.abs() > max {
+            return Err(format!("an intermediate result ({v:e}) is beyond ±{max:e}"));
+        }
+        Ok(v)
+    }
+    walk(q, values, max, max_angle).err()
+}
+
+/// How many times more rounding error `q` gathers expanded into monomials of its parameters
+/// (the sum of the monomials' magnitudes) than evaluated as written (a first-order bound), at
+/// the parameters' `values`; 1 where both are exact.
+pub(crate) fn expansion_loss(q: &Quantity, values: &[f64]) -> f64 {
+    /// (value, expanded magnitude, as-written error bound), the last two in units of the
+    /// rounding unit.
+    fn walk(q: &Quantity, values: &[f64]) -> (f64, f64, f64) {
+        match q {
+            Quantity::Number(x) => (*x, x.abs(), x.abs()),
+            Quantity::Param(i) => (values[*i], values[*i].abs(), values[*i].abs()),
+            Quantity::Pi => (
+                std::f64::consts::PI,
+                std::f64::consts::PI,
+                std::f64::consts::PI,
+            ),
+            Quantity::Neg(x) => {
+                let (v, a, e) = walk(x, values);
+                (-v, a, e)
+            }
+            Quantity::Add(x, y) | Quantity::Sub(x, y) => {
+                let (vx, ax, ex) = walk(x, values);
+                let (vy, ay, ey) = walk(y, values);
+                let v = if matches!(q, Quantity::Add(..)) {
+                    vx + vy
+                } else {
+                    vx - vy
+                };
+                (v, ax + ay, ex + ey + v.abs())
+            }
+            Quantity::Mul(x, y) => {
+                let (vx, ax, ex) = walk(x, values);
+                let (vy, ay, ey) = walk(y, values);
+                let v = vx * vy;
+                (v, ax * ay, vy.abs() * ex + vx.abs() * ey + v.abs())
+            }
+            Quantity::Div(x, y) => {
+                // The denominator stays a factor: its own error is relative.
+                let (vx, ax, ex) = walk(x, values);
+                let (vy, ay, ey) = walk(y, values);
+                let v = vx / vy;
+                let d = vy.abs();
+                (
+                    v,
+                    ax / d + vx.abs() * ay / (d * d),
+                    ex / d + vx.abs() * ey / (d * d) + v.abs(),
+                )
+            }
+            Quantity::Pow(_, 0) => (1.0, 1.0, 1.0),
+            Quantity::Pow(x, n) => {
+                let (vx, ax, ex) = walk(x, values);
+                let v = vx.powi(*n);
+                let k = f64::from(n.unsigned_abs());
+                let written = k * vx.abs().powi(*n - 1) * ex + v.abs();
+                if *n >= 0 {
+                    (v, ax.powi(*n), written)
+                } else {
+                    (v, k * vx.abs().powi(*n - 1) * ax + v.abs(), written)
+                }
+            }
+            Quantity::Sin(x) | Quantity::Cos(x) => {
+                let (vx, ax, ex) = walk(x, values);
+                let v = if matches!(q, Quantity::Sin(..)) {
+                    vx.sin()
+                } else {
+                    vx.cos()
+                };
+                (v, ax + v.abs(), ex + v.abs())
+            }
+        }
+    }
+    let (_, expanded, written) = walk(q, values);
+    // NaN (from an intermediate the loader refuses anyway) counts as no loss.
+    if !(expanded > written) {
+        1.0
+    } else if written > 0.0 {
+        expanded / written
+    } else {
+        f64::INFINITY
+    }
+}
+
 /// Whether a field's expanded form has more than `limit` terms: the sum of monomials in the
 /// parameters that the symbolic derivation expands it into, with π, sines, cosines and negative
 /// powers of sums as opaque factors. Expands with early exit, holding at most `limit` terms of

@@ -52,7 +52,10 @@
 
 use super::LoadOptions;
 use super::error::{Diagnostic, Error};
-use super::model::{Inertia, Joint, JointFrame, JointKind, Link, MAX_MAGNITUDE, Quantity, Robot};
+use super::model::{
+    Inertia, Joint, JointFrame, JointKind, Link, MAX_ANGLE, MAX_LENGTH, MAX_MAGNITUDE, Quantity,
+    Robot,
+};
 use nalgebra::{Matrix3, Vector3};
 use std::collections::HashMap;
 
@@ -499,10 +502,10 @@ impl<'a, 'input> Scanner<'a, 'input> {
     fn origin(&self, node: roxmltree::Node<'a, 'input>, owner: &str) -> Result<Origin, Error> {
         let mut out = Origin::default();
         if let Some(origin) = self.single(node, "origin", owner)? {
-            if let Some(xyz) = self.numbers::<3>(origin, "xyz", owner, MAX_MAGNITUDE)? {
+            if let Some(xyz) = self.numbers::<3>(origin, "xyz", owner, MAX_LENGTH)? {
                 out.xyz = xyz;
             }
-            if let Some(rpy) = self.numbers::<3>(origin, "rpy", owner, MAX_MAGNITUDE)? {
+            if let Some(rpy) = self.numbers::<3>(origin, "rpy", owner, MAX_ANGLE)? {
                 out.rpy = rpy;
             }
             if self.quaternions

@@ -5,8 +5,8 @@
 
 use super::error::{Diagnostic, Error};
 use super::model::{
-    DhParams, Inertia, Joint, JointFrame, JointKind, Link, MAX_MAGNITUDE, Parameter, Quantity,
-    Robot,
+    DhParams, Inertia, Joint, JointFrame, JointKind, Link, MAX_ANGLE, MAX_LENGTH, MAX_MAGNITUDE,
+    Parameter, Quantity, Robot,
 };
 use super::quantity;
 use serde::Deserialize;
@@ -14,8 +14,9 @@ use serde::de::{self, Deserializer, MapAccess, Visitor};
 use serde_saphyr::{Location, MessageFormatter, Spanned, UserMessageFormatter};
 use std::fmt;
 
-/// Relative tolerance of the inertia checks (positive semi-definite, triangle inequality).
-pub const INERTIA_TOLERANCE: f64 = 1e-9;
+/// Relative tolerance of the inertia checks (positive semi-definite, triangle inequality): the
+/// URDF loader's, so that what `dynsym convert` writes from a published file reads back.
+pub const INERTIA_TOLERANCE: f64 = 1e-6;
 /// Tolerance on the length of a joint axis: `| |axis| − 1 | ≤` this.
 pub const AXIS_TOLERANCE: f64 = 1e-9;
 
@@ -138,7 +139,7 @@ fn abbreviate(text: &str) -> String {
 /// The help of a value beyond [`MAX_MAGNITUDE`].
 fn too_large_help() -> String {
     format!(
-        "values are in SI units (m, kg, kg·m², rad) and at most {MAX_MAGNITUDE:e} in magnitude, so that derived quantities such as m·r² stay finite: check the units or a misplaced exponent"
+        "values are in SI units (m, kg, kg·m², rad): lengths and angles at most {MAX_LENGTH:e} m and {MAX_ANGLE:e} rad, every other value and every intermediate result at most {MAX_MAGNITUDE:e} in magnitude, so that derived quantities such as m·r² stay finite and accurate: check the units or a misplaced exponent"
     )
 }
 
@@ -396,7 +397,7 @@ impl Validator<'_> {
             ));
         }
         let scope = self.parameters(raw.parameters)?;
-        let gravity = self.vector3(&raw.gravity, None, "gravity", &scope)?;
+        let gravity = self.vector3(&raw.gravity, None, "gravity", &scope, MAX_MAGNITUDE)?;
         if raw.links.value.is_empty() {
             return Err(self.at(
                 &raw.links.referenced,
@@ -509,7 +510,13 @@ impl Validator<'_> {
     }
 
     /// A numeric field: parsed, resolved against the parameters, and finite at their values.
-    fn quantity(&self, raw: &Scalar, what: &str, scope: &Scope) -> Result<Quantity, Error> {
+    fn quantity(
+        &self,
+        raw: &Scalar,
+        what: &str,
+        scope: &Scope,
+        max: f64,
+    ) -> Result<Quantity, Error> {
         let loc = &raw.referenced;
         let q = match &raw.value {
             RawScalar::Number(v) => Quantity::Number(*v),
@@ -565,11 +572,24 @@ impl Validator<'_> {
                 Some("check for a division by zero or a .nan/.inf".into()),
             ));
         }
-        if v.abs() > MAX_MAGNITUDE {
+        if v.abs() > max {
             return Err(self.at(
                 loc,
-                format!("{what} is {v:e}, beyond ±{MAX_MAGNITUDE:e}"),
+                format!("{what} is {v:e}, beyond ±{max:e}"),
                 Some(too_large_help()),
+            ));
+        }
+        if let Some(why) = quantity::out_of_range(&q, &scope.values, MAX_MAGNITUDE, MAX_ANGLE) {
+            return Err(self.at(loc, format!("{what}: {why}"), Some(too_large_help())));
+        }
+        let loss = quantity::expansion_loss(&q, &scope.values);
+        if loss > quantity::MAX_EXPANSION_LOSS {
+            return Err(self.at(
+                loc,
+                format!(
+                    "{what} cancels when expanded: with its parameters kept as symbols its monomials are {loss:.1e} times larger than its rounding as written, so the closed forms would lose most of their digits"
+                ),
+                Some("rewrite the field without the cancellation, for example by making the difference that is raised to a power a parameter of its own".into()),
             ));
         }
         if self.symbolic && quantity::expands_beyond(&q, super::MAX_FIELD_TERMS) {
@@ -585,9 +605,15 @@ impl Validator<'_> {
         Ok(q)
     }
 
-    fn optional(&self, raw: &Option<Scalar>, what: &str, scope: &Scope) -> Result<Quantity, Error> {
+    fn optional(
+        &self,
+        raw: &Option<Scalar>,
+        what: &str,
+        scope: &Scope,
+        max: f64,
+    ) -> Result<Quantity, Error> {
         match raw {
-            Some(r) => self.quantity(r, what, scope),
+            Some(r) => self.quantity(r, what, scope, max),
             None => Ok(Quantity::zero()),
         }
     }
@@ -599,6 +625,7 @@ impl Validator<'_> {
         link: Option<&str>,
         field: &str,
         scope: &Scope,
+        max: f64,
     ) -> Result<[Quantity; 3], Error> {
         let what = match link {
             Some(link) => format!("link `{link}` {field}"),
@@ -620,7 +647,7 @@ impl Validator<'_> {
         }
         let mut out = [Quantity::zero(), Quantity::zero(), Quantity::zero()];
         for (i, r) in raw.value.iter().enumerate() {
-            out[i] = self.quantity(r, &format!("{what}[{i}]"), scope)?;
+            out[i] = self.quantity(r, &format!("{what}[{i}]"), scope, max)?;
         }
         Ok(out)
     }
@@ -665,9 +692,23 @@ impl Validator<'_> {
                 Some(format!("leave `{var_name}` out or write `{var_name}: q`; put a constant part in `offset`")),
             ));
         }
-        let a = self.optional(&r.a, &format!("link `{link}` dh.a"), scope)?;
-        let alpha = self.optional(&r.alpha, &format!("link `{link}` dh.alpha"), scope)?;
-        let constant = self.optional(constant, &format!("link `{link}` dh.{const_name}"), scope)?;
+        let a = self.optional(&r.a, &format!("link `{link}` dh.a"), scope, MAX_LENGTH)?;
+        let alpha = self.optional(
+            &r.alpha,
+            &format!("link `{link}` dh.alpha"),
+            scope,
+            MAX_ANGLE,
+        )?;
+        let max = match kind {
+            JointKind::Revolute => MAX_LENGTH,
+            JointKind::Prismatic => MAX_ANGLE,
+        };
+        let constant = self.optional(
+            constant,
+            &format!("link `{link}` dh.{const_name}"),
+            scope,
+            max,
+        )?;
         let (d, theta) = match kind {
             JointKind::Revolute => (constant, Quantity::zero()),
             JointKind::Prismatic => (Quantity::zero(), constant),
@@ -744,11 +785,11 @@ impl Validator<'_> {
             let origin = raw.origin.as_ref().expect("one placement is present");
             let zero3 = || [Quantity::zero(), Quantity::zero(), Quantity::zero()];
             let xyz = match &origin.value.xyz {
-                Some(v) => self.vector3(v, Some(&name), "origin.xyz", scope)?,
+                Some(v) => self.vector3(v, Some(&name), "origin.xyz", scope, MAX_LENGTH)?,
                 None => zero3(),
             };
             let rpy = match &origin.value.rpy {
-                Some(v) => self.vector3(v, Some(&name), "origin.rpy", scope)?,
+                Some(v) => self.vector3(v, Some(&name), "origin.rpy", scope, MAX_ANGLE)?,
                 None => zero3(),
             };
             let Some(raw_axis) = &raw.axis else {
@@ -761,7 +802,7 @@ impl Validator<'_> {
                     ),
                 ));
             };
-            let axis = self.vector3(raw_axis, Some(&name), "axis", scope)?;
+            let axis = self.vector3(raw_axis, Some(&name), "axis", scope, MAX_MAGNITUDE)?;
             let len = axis
                 .iter()
                 .map(|a| a.eval(&scope.values).powi(2))
@@ -778,8 +819,22 @@ impl Validator<'_> {
             }
             JointFrame::Origin { xyz, rpy, axis }
         };
-        let offset = self.optional(&raw.offset, &format!("link `{name}` offset"), scope)?;
-        let mass = self.quantity(&raw.mass, &format!("link `{name}` mass"), scope)?;
+        let offset_max = match kind {
+            JointKind::Revolute => MAX_ANGLE,
+            JointKind::Prismatic => MAX_LENGTH,
+        };
+        let offset = self.optional(
+            &raw.offset,
+            &format!("link `{name}` offset"),
+            scope,
+            offset_max,
+        )?;
+        let mass = self.quantity(
+            &raw.mass,
+            &format!("link `{name}` mass"),
+            scope,
+            MAX_MAGNITUDE,
+        )?;
         let m = mass.eval(&scope.values);
         if m < 0.0 {
             return Err(self.at(
@@ -788,19 +843,19 @@ impl Validator<'_> {
                 Some("a mass is zero or positive, in kilograms".into()),
             ));
         }
-        let com = self.vector3(&raw.com, Some(&name), "com", scope)?;
+        let com = self.vector3(&raw.com, Some(&name), "com", scope, MAX_LENGTH)?;
         let inertia = match &raw.inertia {
             None => Inertia::zero(),
             Some(i) => {
                 let r = &i.value;
                 let w = |field: &str| format!("link `{name}` inertia.{field}");
                 let inertia = Inertia {
-                    ixx: self.optional(&r.ixx, &w("ixx"), scope)?,
-                    iyy: self.optional(&r.iyy, &w("iyy"), scope)?,
-                    izz: self.optional(&r.izz, &w("izz"), scope)?,
-                    ixy: self.optional(&r.ixy, &w("ixy"), scope)?,
-                    ixz: self.optional(&r.ixz, &w("ixz"), scope)?,
-                    iyz: self.optional(&r.iyz, &w("iyz"), scope)?,
+                    ixx: self.optional(&r.ixx, &w("ixx"), scope, MAX_MAGNITUDE)?,
+                    iyy: self.optional(&r.iyy, &w("iyy"), scope, MAX_MAGNITUDE)?,
+                    izz: self.optional(&r.izz, &w("izz"), scope, MAX_MAGNITUDE)?,
+                    ixy: self.optional(&r.ixy, &w("ixy"), scope, MAX_MAGNITUDE)?,
+                    ixz: self.optional(&r.ixz, &w("ixz"), scope, MAX_MAGNITUDE)?,
+                    iyz: self.optional(&r.iyz, &w("iyz"), scope, MAX_MAGNITUDE)?,
                 };
                 self.check_inertia(
                     &inertia,

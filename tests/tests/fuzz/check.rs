@@ -357,7 +357,11 @@ fn lagrange_agrees(
     let dy = match lagrange::derive(&mut pool, robot, Options { mode }) {
         Ok(dy) => dy,
         Err(e) if !e.to_string().is_empty() => return Ok(()),
-        Err(e) => return Err(format!("{mode:?} derivation failed without a message: {e:?}")),
+        Err(e) => {
+            return Err(format!(
+                "{mode:?} derivation failed without a message: {e:?}"
+            ));
+        }
     };
     let e = dy.evaluator(&pool, robot).eval(q, qd, qdd);
     let m = format!("{mode:?}");
