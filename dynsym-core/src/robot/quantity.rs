@@ -518,7 +518,7 @@ pub(crate) fn expansion_loss(q: &Quantity, values: &[f64]) -> f64 {
     }
     let (_, expanded, written) = walk(q, values);
     // NaN (from an intermediate the loader refuses anyway) counts as no loss.
-    if !(expanded > written) {
+    if expanded.is_nan() || written.is_nan() || expanded <= written {
         1.0
     } else if written > 0.0 {
         expanded / written
