@@ -594,15 +594,16 @@ fn division_by_zero() {
 
 #[test]
 fn a_field_beyond_max_magnitude() {
-    // Finite, but m·r² would overflow: refused at the field, naming it.
+    // Finite, but m·r² would overflow: refused at the field, naming it. A centre of mass is a
+    // length, bounded by MAX_LENGTH.
     let d = expect_error(&base_with("com: [0, 0, 0]", "com: [1e200, 0, 0]"));
     check(
         &d,
         (12, 11),
-        &["link `link1` com[0] is 1e200", "beyond ±1e12"],
-        Some(&["SI units", "at most 1e12"]),
+        &["link `link1` com[0] is 1e200", "beyond ±1e3"],
+        Some(&["SI units", "at most 1e3 m", "at most 1e12"]),
     );
-    // Just beyond the bound, negative, in an expression over parameters (at their defaults).
+    // Just beyond the bound, in an expression over parameters (at their defaults).
     let d = expect_error(&base_with("mass: m1", "mass: \"m1 * 2e12\""));
     check(
         &d,
@@ -610,16 +611,89 @@ fn a_field_beyond_max_magnitude() {
         &["link `link1` mass is 2e12", "beyond ±1e12"],
         Some(&["at most 1e12"]),
     );
-    let d = expect_error(&base_with("com: [0, 0, 0]", "com: [0, -1.5e12, 0]"));
+    let d = expect_error(&base_with("com: [0, 0, 0]", "com: [0, -1.5e3, 0]"));
     check(
         &d,
         (12, 14),
-        &["com[1] is -1.5e12"],
-        Some(&["at most 1e12"]),
+        &["com[1] is -1.5e3"],
+        Some(&["at most 1e3 m"]),
     );
-    // The bound itself is allowed.
-    robot::yaml::parse(&base_with("com: [0, 0, 0]", "com: [0, 0, 1e12]"), "ok.yaml")
-        .expect("1e12 is within the bound");
+    // The bounds themselves are allowed.
+    robot::yaml::parse(&base_with("com: [0, 0, 0]", "com: [0, 0, 1e3]"), "ok.yaml")
+        .expect("1e3 m is within the bound");
+    robot::yaml::parse(&base_with("mass: m1", "mass: 1e12"), "ok.yaml")
+        .expect("1e12 kg is within the bound");
+}
+
+#[test]
+fn lengths_and_angles_beyond_their_bounds() {
+    // A kilometre-long DH offset would cost the mass matrix its digits (m·d² cancels).
+    let d = expect_error(&base_with("d: 0 }", "d: 4294967296 }"));
+    check(
+        &d,
+        (10, 31),
+        &["link `link1` dh.d is 4.294967296e9", "beyond ±1e3"],
+        Some(&["at most 1e3 m"]),
+    );
+    let d = expect_error(&base_with("alpha: 0", "alpha: 1e5"));
+    check(
+        &d,
+        (10, 25),
+        &["link `link1` dh.alpha is 1e5", "beyond ±1e3"],
+        Some(&["1e3 rad"]),
+    );
+}
+
+#[test]
+fn intermediate_results_and_trigonometric_arguments_are_bounded() {
+    // The value is finite, but the algebra folds every intermediate: each must be too.
+    let d = expect_error(&base_with("mass: m1", "mass: \"1/1e309 + m1\""));
+    check(
+        &d,
+        (11, 11),
+        &["link `link1` mass", "an intermediate result is inf"],
+        Some(&["every intermediate result"]),
+    );
+    let d = expect_error(&base_with("mass: m1", "mass: \"(m1 + 1e300*1e300)^-1\""));
+    check(&d, (11, 11), &["intermediate result"], Some(&["SI units"]));
+    let d = expect_error(&base_with("mass: m1", "mass: \"m1 + 1e20 - 1e20\""));
+    check(
+        &d,
+        (11, 11),
+        &["(1e20) is beyond ±1e12"],
+        Some(&["SI units"]),
+    );
+    // sin of a huge angle has no reliable value.
+    let d = expect_error(&base_with("mass: m1", "mass: \"m1 + sin(1e200)^2\""));
+    check(
+        &d,
+        (11, 11),
+        &["the argument 1e200 of sin/cos is beyond ±1e3 rad"],
+        Some(&["SI units"]),
+    );
+    robot::yaml::parse(
+        &base_with("mass: m1", "mass: \"m1 + sin(1e3)^2\""),
+        "ok.yaml",
+    )
+    .expect("sin(1e3) is within the bound");
+}
+
+#[test]
+fn a_field_that_cancels_when_expanded_is_refused() {
+    // (g - 9)^16 at g = 9.81 is 0.034; expanded in g its monomials reach 1e20.
+    let d = expect_error(&base_with("mass: m1", "mass: \"(g - 9)^16\""));
+    check(
+        &d,
+        (11, 11),
+        &["link `link1` mass cancels when expanded", "times larger"],
+        Some(&["without the cancellation"]),
+    );
+    // A difference at the default values that is exactly zero, or mildly cancelling, is fine.
+    robot::yaml::parse(
+        &base_with("com: [0, 0, 0]", "com: [a1 - a1, 0, (a1 - 0.4)^2]"),
+        "ok.yaml",
+    )
+    .expect("no real cancellation");
 }
 
 #[test]
