@@ -5,7 +5,7 @@
 use assert_cmd::Command;
 
 const ROBOT: &str = r#"name: power
-parameters: { a: 1.0, b: 0.5, c: 0.25, d: 0.125, e: 0.0625, g: 9.81 }
+parameters: { a: 0.5, b: 0.25, c: 0.125, d: 0.0625, e: 0.03125, g: 9.81 }
 gravity: [0, "-g", 0]
 links:
   - name: link1

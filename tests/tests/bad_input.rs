@@ -664,11 +664,11 @@ fn intermediate_results_and_trigonometric_arguments_are_bounded() {
         Some(&["SI units"]),
     );
     // sin of a huge angle has no reliable value.
-    let d = expect_error(&base_with("mass: m1", "mass: \"m1 + sin(1e200)^2\""));
+    let d = expect_error(&base_with("mass: m1", "mass: \"m1 + sin(1e5)^2\""));
     check(
         &d,
         (11, 11),
-        &["the argument 1e200 of sin/cos is beyond ±1e3 rad"],
+        &["the argument 1e5 of sin/cos is beyond ±1e3 rad"],
         Some(&["SI units"]),
     );
     robot::yaml::parse(

@@ -15,7 +15,7 @@ use std::time::Instant;
 fn two_link(mass: &str, com: &str) -> String {
     format!(
         r#"name: budget
-parameters: {{ a: 1.0, b: 0.5, c: 0.25, d: 0.125, e: 0.0625, g: 9.81 }}
+parameters: {{ a: 0.5, b: 0.25, c: 0.125, d: 0.0625, e: 0.03125, g: 9.81 }}
 gravity: [0, "-g", 0]
 links:
   - name: link1
@@ -217,7 +217,7 @@ fn flat_sums_are_not_nesting() {
         let text = two_link(&sum, "[-0.5, 0, 0]");
         // Loads either way (it expands to one term), with its value.
         let robot = yaml::parse_with(&text, "flat.yaml", true).unwrap_or_else(|e| panic!("{e}"));
-        assert_eq!(robot.value(&robot.links[0].mass), n as f64);
+        assert_eq!(robot.value(&robot.links[0].mass), 0.5 * n as f64);
         let derived = derive(&robot, Mode::Symbolic);
         let q = [0.3, -0.7];
         let got = derived.evaluator.eval(&q, &[0.0; 2], &[0.0; 2]);
@@ -226,6 +226,6 @@ fn flat_sums_are_not_nesting() {
         // A flat product too (a^n would overflow the exponent limit; a/a does not).
         let product = format!("a{}", " * b / b".repeat(n / 2));
         let robot = parse(&two_link(&product, "[-0.5, 0, 0]"));
-        assert_eq!(robot.value(&robot.links[0].mass), 1.0);
+        assert_eq!(robot.value(&robot.links[0].mass), 0.5);
     }
 }

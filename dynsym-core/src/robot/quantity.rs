@@ -447,76 +447,116 @@ pub(crate) fn out_of_range(
 }
 
 /// How many times more rounding error `q` gathers expanded into monomials of its parameters
-/// (the sum of the monomials' magnitudes) than evaluated as written (a first-order bound), at
-/// the parameters' `values`; 1 where both are exact.
+/// than evaluated as written, at the parameters' `values` (first-order bounds, in units of the
+/// rounding unit); 1 where the expanded form is no worse.
+///
+/// Expanded, a sum of monomials errs by about the sum of their magnitudes `M`; a factor the
+/// expansion keeps whole (the reciprocal of a sum, a sine) multiplies that by `1 + R`, its
+/// relative error. As written, each operation adds one rounding of its result to the
+/// propagated errors of its operands.
 pub(crate) fn expansion_loss(q: &Quantity, values: &[f64]) -> f64 {
-    /// (value, expanded magnitude, as-written error bound), the last two in units of the
-    /// rounding unit.
-    fn walk(q: &Quantity, values: &[f64]) -> (f64, f64, f64) {
+    /// Value, expanded magnitude `M`, expanded relative error `R` of the kept factors, and the
+    /// as-written error bound `W`.
+    struct Est {
+        v: f64,
+        m: f64,
+        r: f64,
+        w: f64,
+    }
+    fn leaf(x: f64) -> Est {
+        Est {
+            v: x,
+            m: x.abs(),
+            r: 0.0,
+            w: x.abs(),
+        }
+    }
+    fn walk(q: &Quantity, values: &[f64]) -> Est {
         match q {
-            Quantity::Number(x) => (*x, x.abs(), x.abs()),
-            Quantity::Param(i) => (values[*i], values[*i].abs(), values[*i].abs()),
-            Quantity::Pi => (
-                std::f64::consts::PI,
-                std::f64::consts::PI,
-                std::f64::consts::PI,
-            ),
+            Quantity::Number(x) => leaf(*x),
+            Quantity::Param(i) => leaf(values[*i]),
+            Quantity::Pi => leaf(std::f64::consts::PI),
             Quantity::Neg(x) => {
-                let (v, a, e) = walk(x, values);
-                (-v, a, e)
+                let e = walk(x, values);
+                Est { v: -e.v, ..e }
             }
             Quantity::Add(x, y) | Quantity::Sub(x, y) => {
-                let (vx, ax, ex) = walk(x, values);
-                let (vy, ay, ey) = walk(y, values);
+                let (x, y) = (walk(x, values), walk(y, values));
                 let v = if matches!(q, Quantity::Add(..)) {
-                    vx + vy
+                    x.v + y.v
                 } else {
-                    vx - vy
+                    x.v - y.v
                 };
-                (v, ax + ay, ex + ey + v.abs())
+                Est {
+                    v,
+                    m: x.m + y.m,
+                    r: x.r.max(y.r),
+                    w: x.w + y.w + v.abs(),
+                }
             }
             Quantity::Mul(x, y) => {
-                let (vx, ax, ex) = walk(x, values);
-                let (vy, ay, ey) = walk(y, values);
-                let v = vx * vy;
-                (v, ax * ay, vy.abs() * ex + vx.abs() * ey + v.abs())
+                let (x, y) = (walk(x, values), walk(y, values));
+                let v = x.v * y.v;
+                Est {
+                    v,
+                    m: x.m * y.m,
+                    r: x.r + y.r,
+                    w: y.v.abs() * x.w + x.v.abs() * y.w + v.abs(),
+                }
             }
             Quantity::Div(x, y) => {
-                // The denominator stays a factor: its own error is relative.
-                let (vx, ax, ex) = walk(x, values);
-                let (vy, ay, ey) = walk(y, values);
-                let v = vx / vy;
-                let d = vy.abs();
-                (
+                // The divisor stays a factor: its own expansion error becomes relative.
+                let (x, y) = (walk(x, values), walk(y, values));
+                let v = x.v / y.v;
+                let d = y.v.abs();
+                Est {
                     v,
-                    ax / d + vx.abs() * ay / (d * d),
-                    ex / d + vx.abs() * ey / (d * d) + v.abs(),
-                )
+                    m: x.m / d,
+                    r: x.r + y.m / d * (1.0 + y.r),
+                    w: x.w / d + x.v.abs() * y.w / (d * d) + v.abs(),
+                }
             }
-            Quantity::Pow(_, 0) => (1.0, 1.0, 1.0),
+            Quantity::Pow(_, 0) => leaf(1.0),
             Quantity::Pow(x, n) => {
-                let (vx, ax, ex) = walk(x, values);
-                let v = vx.powi(*n);
+                let x = walk(x, values);
+                let v = x.v.powi(*n);
                 let k = f64::from(n.unsigned_abs());
-                let written = k * vx.abs().powi(*n - 1) * ex + v.abs();
-                if *n >= 0 {
-                    (v, ax.powi(*n), written)
+                let w = k * x.v.abs().powi(*n - 1) * x.w + v.abs();
+                if *n > 0 {
+                    Est {
+                        v,
+                        m: x.m.powi(*n),
+                        r: k * x.r,
+                        w,
+                    }
                 } else {
-                    (v, k * vx.abs().powi(*n - 1) * ax + v.abs(), written)
+                    Est {
+                        v,
+                        m: v.abs(),
+                        r: k * x.m / x.v.abs() * (1.0 + x.r),
+                        w,
+                    }
                 }
             }
             Quantity::Sin(x) | Quantity::Cos(x) => {
-                let (vx, ax, ex) = walk(x, values);
+                let x = walk(x, values);
                 let v = if matches!(q, Quantity::Sin(..)) {
-                    vx.sin()
+                    x.v.sin()
                 } else {
-                    vx.cos()
+                    x.v.cos()
                 };
-                (v, ax + v.abs(), ex + v.abs())
+                Est {
+                    v,
+                    m: v.abs() + x.m * (1.0 + x.r),
+                    r: 0.0,
+                    w: x.w + v.abs(),
+                }
             }
         }
     }
-    let (_, expanded, written) = walk(q, values);
+    let e = walk(q, values);
+    let expanded = e.m * (1.0 + e.r);
+    let written = e.w;
     // NaN (from an intermediate the loader refuses anyway) counts as no loss.
     if expanded.is_nan() || written.is_nan() || expanded <= written {
         1.0
