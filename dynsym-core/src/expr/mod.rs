@@ -898,6 +898,21 @@ impl Pool {
             .collect()
     }
 
+    /// For every node, indexed by id, whether it or a node below it holds a number that is not
+    /// finite: one pass in id order (children come first).
+    pub fn non_finite(&self) -> Vec<bool> {
+        let mut bad = vec![false; self.nodes.len()];
+        for i in 0..self.nodes.len() {
+            let node = &self.nodes[i];
+            bad[i] = match node {
+                Node::Num(k) => !k.is_finite(),
+                Node::Add(k, ts) => !k.is_finite() || ts.iter().any(|t| !t.1.is_finite()),
+                _ => false,
+            } || self.children(node).iter().any(|c| bad[c.index()]);
+        }
+        bad
+    }
+
     /// The number of distinct nodes reachable from the roots.
     pub fn count_nodes(&self, roots: &[ExprId]) -> usize {
         self.reachable(roots).len()

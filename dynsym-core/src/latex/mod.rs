@@ -118,44 +118,36 @@ impl std::fmt::Display for NonFinite {
 
 impl std::error::Error for NonFinite {}
 
-/// Whether every number of a printed sum (and of the pool expressions it names) is finite.
-fn sum_is_finite(pool: &Pool, s: &Sum) -> bool {
+/// Whether every number of a printed sum (and of the pool expressions it names) is finite;
+/// `bad` is [`Pool::non_finite`].
+fn sum_is_finite(bad: &[bool], s: &Sum) -> bool {
     s.terms.iter().all(|t| {
         t.coef.is_finite()
             && t.items.iter().all(|item| match item {
-                Item::Power(Factor::Expr(id), _) => {
-                    pool.reachable(&[*id])
-                        .into_iter()
-                        .all(|n| match pool.node(n) {
-                            crate::expr::Node::Num(k) => k.is_finite(),
-                            crate::expr::Node::Add(k, ts) => {
-                                k.is_finite() && ts.iter().all(|t| t.1.is_finite())
-                            }
-                            _ => true,
-                        })
-                }
+                Item::Power(Factor::Expr(id), _) => !bad[id.index()],
                 Item::Power(..) => true,
-                Item::Group(g) => sum_is_finite(pool, g),
+                Item::Group(g) => sum_is_finite(bad, g),
             })
     })
 }
 
 /// The first entry of `eq` with a non-finite number, if any.
 fn check_finite(pool: &Pool, eq: &Equations) -> Result<(), NonFinite> {
+    let bad = pool.non_finite();
     let fail = |entry: String| Err(NonFinite { entry });
     for e in &eq.mass_matrix {
-        if !sum_is_finite(pool, &e.value) {
+        if !sum_is_finite(&bad, &e.value) {
             return fail(format!("d{}{}", e.i, e.j));
         }
     }
     for c in &eq.christoffel {
-        if !sum_is_finite(pool, &c.value) {
+        if !sum_is_finite(&bad, &c.value) {
             let (i, j, k, _) = c.members[0];
             return fail(format!("c{i}{j}{k}"));
         }
     }
     for (name, sums) in [("g", &eq.gravity), ("tau", &eq.tau)] {
-        if let Some(i) = sums.iter().position(|s| !sum_is_finite(pool, s)) {
+        if let Some(i) = sums.iter().position(|s| !sum_is_finite(&bad, s)) {
             return fail(format!("{name}{}", i + 1));
         }
     }
