@@ -1451,41 +1451,59 @@ fn locks_are_given_once_and_finite_and_the_xml_version_is_checked() {
 #[test]
 fn dynamics_numbers_beyond_max_magnitude_are_refused() {
     assert_eq!(robot::MAX_MAGNITUDE, 1e12);
+    // Lengths and angles have the tighter bounds MAX_LENGTH and MAX_ANGLE.
+    assert_eq!((robot::MAX_LENGTH, robot::MAX_ANGLE), (1e3, 1e3));
     let cases = [
         (
             "<origin xyz=\"0 0 0.3\" rpy=\"0 0 0\"/>",
-            "<origin xyz=\"0 0 3e12\" rpy=\"0 0 0\"/>",
+            "<origin xyz=\"0 0 3e3\" rpy=\"0 0 0\"/>",
             "joint `j1`: <origin> xyz",
+            "1e3",
         ),
         (
             "<origin xyz=\"0 0 0.3\" rpy=\"0 0 0\"/>",
             "<origin xyz=\"0 0 0.3\" rpy=\"0 -1e13 0\"/>",
             "joint `j1`: <origin> rpy",
+            "1e3",
         ),
         (
             "<mass value=\"1\"/>",
             "<mass value=\"1e13\"/>",
             "link `b`: <mass> value",
+            "1e12",
         ),
-        ("ixx=\"0.004\"", "ixx=\"2e12\"", "link `b`: <inertia> ixx"),
+        (
+            "ixx=\"0.004\"",
+            "ixx=\"2e12\"",
+            "link `b`: <inertia> ixx",
+            "1e12",
+        ),
         (
             "<origin xyz=\"0.2 0.05 0\" rpy=\"0 0 0\"/>",
             "<origin xyz=\"1e200 0.05 0\" rpy=\"0 0 0\"/>",
             "link `b`: <origin> xyz",
+            "1e3",
         ),
     ];
-    for (from, to, what) in cases {
+    for (from, to, what, bound) in cases {
         let text = arm_with(from, to);
         let e = err(&text, &none());
         let line = text.lines().position(|l| l.contains(to)).unwrap() + 1;
         assert!(e.starts_with(&format!("test.urdf:{line}:")), "{e}");
         assert!(
-            e.contains(what) && e.contains("exceeds 1e12 in magnitude"),
+            e.contains(what) && e.contains(&format!("exceeds {bound} in magnitude")),
             "{what}: {e}"
         );
     }
     ok(
         &arm_with("<mass value=\"1\"/>", "<mass value=\"1e12\"/>"),
+        &none(),
+    );
+    ok(
+        &arm_with(
+            "<origin xyz=\"0 0 0.3\" rpy=\"0 0 0\"/>",
+            "<origin xyz=\"0 0 1e3\" rpy=\"0 0 0\"/>",
+        ),
         &none(),
     );
 }
