@@ -663,6 +663,24 @@ fn intermediate_results_and_trigonometric_arguments_are_bounded() {
         &["(1e20) is beyond ±1e12"],
         Some(&["SI units"]),
     );
+    // A subnormal number's reciprocal overflows: refused, as is any non-zero value below 1e-100.
+    let d = expect_error(&base_with("mass: m1", "mass: \"1e-320\""));
+    check(
+        &d,
+        (11, 11),
+        &["(1e-320) is below 1e-100"],
+        Some(&["SI units"]),
+    );
+    let d = expect_error(&base_with(
+        "gravity: [0, 0, -g]",
+        "gravity: [0, 0, \"-g*4.9e-324\"]",
+    ));
+    check(
+        &d,
+        (6, 17),
+        &["gravity[2]", "below 1e-100"],
+        Some(&["SI units"]),
+    );
     // sin of a huge angle has no reliable value.
     let d = expect_error(&base_with("mass: m1", "mass: \"m1 + sin(1e5)^2\""));
     check(

@@ -23,6 +23,11 @@ pub const MAX_LENGTH: f64 = 1e3;
 /// 1e-13 rad.
 pub const MAX_ANGLE: f64 = 1e3;
 
+/// The smallest magnitude a non-zero number of a description, or an intermediate result of a
+/// field, may have: the algebra divides by coefficients (reciprocal pivots, common factors), and
+/// the reciprocal of a subnormal number such as `1e-320` overflows f64.
+pub const MIN_MAGNITUDE: f64 = 1e-100;
+
 /// A serial manipulator: links in chain order from the base, each carried by its joint.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Robot {

@@ -389,13 +389,15 @@ impl Parser<'_> {
 }
 
 /// How many times more rounding error a field may gather when its parameters are kept as
-/// symbols and it is expanded into monomials, than when it is evaluated as written: beyond it
-/// (`(g - 9)^16` with `g = 9.81`: about 1e19) the symbolic closed forms would be wrong in most
-/// of their digits, so a symbolic derivation refuses the field.
-pub(crate) const MAX_EXPANSION_LOSS: f64 = 1e6;
+/// symbols and it is expanded into monomials, than when it is evaluated as written. The mass
+/// matrix multiplies two such fields (m·c·c), squaring the loss: at 1e3 it keeps about ten
+/// digits. Beyond it (`(g - 9)^16` with `g = 9.81`: about 1e19; `((m1 - cos(Izz1))·384)^2`:
+/// 1e5, which cost D seven digits) the closed forms would be wrong, so the field is refused.
+pub(crate) const MAX_EXPANSION_LOSS: f64 = 1e3;
 
 /// The first literal, intermediate result or `sin`/`cos` argument of `q` at the parameters'
-/// `values` that is not finite, exceeds `max` in magnitude, or (an argument) exceeds
+/// `values` that is not finite, exceeds `max` in magnitude, is non-zero below
+/// [`MIN_MAGNITUDE`](super::model::MIN_MAGNITUDE), or (an argument) exceeds
 /// `max_angle`: its description, else `None`. The algebra folds every one of them, so each
 /// must stay finite for every stage after the loader to stay finite.
 pub(crate) fn out_of_range(
@@ -440,6 +442,12 @@ pub(crate) fn out_of_range(
         }
         if v.abs() > max {
             return Err(format!("an intermediate result ({v:e}) is beyond ±{max:e}"));
+        }
+        if v != 0.0 && v.abs() < super::model::MIN_MAGNITUDE {
+            return Err(format!(
+                "an intermediate result ({v:e}) is below {:e} in magnitude; write 0 for a quantity that is not there",
+                super::model::MIN_MAGNITUDE
+            ));
         }
         Ok(v)
     }

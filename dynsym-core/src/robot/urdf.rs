@@ -53,8 +53,8 @@
 use super::LoadOptions;
 use super::error::{Diagnostic, Error};
 use super::model::{
-    Inertia, Joint, JointFrame, JointKind, Link, MAX_ANGLE, MAX_LENGTH, MAX_MAGNITUDE, Quantity,
-    Robot,
+    Inertia, Joint, JointFrame, JointKind, Link, MAX_ANGLE, MAX_LENGTH, MAX_MAGNITUDE,
+    MIN_MAGNITUDE, Quantity, Robot,
 };
 use nalgebra::{Matrix3, Vector3};
 use std::collections::HashMap;
@@ -453,6 +453,13 @@ impl<'a, 'input> Scanner<'a, 'input> {
         let mut got = 0;
         for token in text.split_whitespace() {
             match token.parse::<f64>() {
+                Ok(v) if v != 0.0 && v.abs() < MIN_MAGNITUDE => {
+                    return Err(self.err(
+                        pos,
+                        format!("{what}: `{token}` is below {MIN_MAGNITUDE:e} in magnitude"),
+                        Some("write 0 for a quantity that is not there".into()),
+                    ));
+                }
                 Ok(v) if v.is_finite() && v.abs() <= bound => {
                     if got < N {
                         values[got] = v;

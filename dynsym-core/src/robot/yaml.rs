@@ -6,7 +6,7 @@
 use super::error::{Diagnostic, Error};
 use super::model::{
     DhParams, Inertia, Joint, JointFrame, JointKind, Link, MAX_ANGLE, MAX_LENGTH, MAX_MAGNITUDE,
-    Parameter, Quantity, Robot,
+    MIN_MAGNITUDE, Parameter, Quantity, Robot,
 };
 use super::quantity;
 use serde::Deserialize;
@@ -139,7 +139,7 @@ fn abbreviate(text: &str) -> String {
 /// The help of a value beyond [`MAX_MAGNITUDE`].
 fn too_large_help() -> String {
     format!(
-        "values are in SI units (m, kg, kg·m², rad): lengths and angles at most {MAX_LENGTH:e} m and {MAX_ANGLE:e} rad, every other value and every intermediate result at most {MAX_MAGNITUDE:e} in magnitude, so that derived quantities such as m·r² stay finite and accurate: check the units or a misplaced exponent"
+        "values are in SI units (m, kg, kg·m², rad): lengths and angles at most {MAX_LENGTH:e} m and {MAX_ANGLE:e} rad, every other value and every intermediate result at most {MAX_MAGNITUDE:e} in magnitude and, unless zero, at least {MIN_MAGNITUDE:e}, so that derived quantities such as m·r² stay finite and accurate: check the units or a misplaced exponent"
     )
 }
 

@@ -543,7 +543,8 @@ fn eigen_range(d: &[Vec<f64>]) -> Option<(f64, f64)> {
                 }
             }
         }
-        if off < 1e-30 * (1.0 + norm(&flat(&a)).powi(2)) {
+        // Relative to the matrix itself: a tiny but singular D (masses of 1e-100) is still singular.
+        if off <= 1e-30 * norm(&flat(&a)).powi(2) {
             break;
         }
         for p in 0..n {
