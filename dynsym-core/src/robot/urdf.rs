@@ -453,7 +453,8 @@ impl<'a, 'input> Scanner<'a, 'input> {
         let mut got = 0;
         for token in text.split_whitespace() {
             match token.parse::<f64>() {
-                Ok(v) if v != 0.0 && v.abs() < MIN_MAGNITUDE => {
+                // A direction (unbounded: it is scaled before use) may have tiny entries.
+                Ok(v) if bound < f64::MAX && v != 0.0 && v.abs() < MIN_MAGNITUDE => {
                     return Err(self.err(
                         pos,
                         format!("{what}: `{token}` is below {MIN_MAGNITUDE:e} in magnitude"),

@@ -56,11 +56,12 @@ fn loaded(robot: &Robot, text: &str) -> Result<Outcome, String> {
     let (q, qd, qdd, reference) = state(robot, text)?;
     // The composite-rigid-body mass matrix equals the Newton–Euler one.
     let rnea = Rnea::new(robot, &robot.parameter_values());
+    // The CRBA sums inertias about the base origin: its rounding scales with Σ m · reach².
     agree(
         "composite-rigid-body D",
         &flat(&rnea.mass_matrix_crba(&q)),
         &flat(&reference.d),
-        reference.d_scale,
+        reference.d_scale.max(mass_reach(robot, 2)),
         reference.rel,
     )?;
     if robot.dof() <= DERIVE_DOF {
@@ -282,6 +283,13 @@ fn all_finite(what: &str, v: &[f64]) -> Result<(), String> {
 fn gravity_moment(r: &Robot) -> f64 {
     let v = |q: &Quantity| r.value(q).abs();
     let g = r.gravity.iter().map(|x| v(x).powi(2)).sum::<f64>().sqrt();
+    g * mass_reach(r, 1)
+}
+
+/// `Σ m · reach^k` (see [`gravity_moment`]): with `k = 2`, the size of the inertias about the
+/// base origin that the composite-rigid-body algorithm sums, and whose rounding it keeps.
+fn mass_reach(r: &Robot, k: i32) -> f64 {
+    let v = |q: &Quantity| r.value(q).abs();
     let mass: f64 = r.links.iter().map(|l| v(&l.mass)).sum();
     let mut reach = 0.0f64;
     let mut com = 0.0f64;
@@ -295,7 +303,7 @@ fn gravity_moment(r: &Robot) -> f64 {
         }
         com = com.max(l.com.iter().map(v).sum());
     }
-    g * mass * (reach + com)
+    mass * (reach + com).powi(k)
 }
 
 /// The largest constant angle of a robot (offsets, DH `theta` and `alpha`, `rpy`), in rad.
