@@ -98,32 +98,28 @@ pub(crate) fn check_finite(
     pool: &Pool,
     named: impl IntoIterator<Item = (String, ExprId)>,
 ) -> anyhow::Result<()> {
-    let bad = |roots: &[ExprId]| {
-        pool.reachable(roots).into_iter().find_map(|id| {
-            let numbers: Vec<f64> = match pool.node(id) {
-                Node::Num(c) => vec![c.to_f64()],
+    // One pass over the pool; the offending number is looked for only on the error path.
+    let bad = pool.non_finite();
+    let Some((name, root)) = named.into_iter().find(|(_, r)| bad[r.index()]) else {
+        return Ok(());
+    };
+    let x = pool
+        .reachable(&[root])
+        .into_iter()
+        .find_map(|id| {
+            match pool.node(id) {
+                Node::Num(c) => Some(c.to_f64()),
                 Node::Add(c, terms) => std::iter::once(c.to_f64())
                     .chain(terms.iter().map(|(_, k)| k.to_f64()))
-                    .collect(),
-                _ => Vec::new(),
-            };
-            numbers.into_iter().find(|x| !x.is_finite())
+                    .find(|x| !x.is_finite()),
+                _ => None,
+            }
+            .filter(|x| !x.is_finite())
         })
-    };
-    let named: Vec<(String, ExprId)> = named.into_iter().collect();
-    let roots: Vec<ExprId> = named.iter().map(|(_, r)| *r).collect();
-    // One pass over everything; the entry is looked for only when something overflowed.
-    if bad(&roots).is_none() {
-        return Ok(());
-    }
-    for (name, root) in named {
-        if let Some(x) = bad(&[root]) {
-            bail!(
-                "{name} has a coefficient that overflows f64 ({x}, beyond ±1.8e308): the description's numbers are too large when combined; rescale them (other units) or make them smaller"
-            );
-        }
-    }
-    Ok(())
+        .unwrap_or(f64::NAN);
+    bail!(
+        "{name} has a coefficient that overflows f64 ({x}, beyond ±1.8e308): the description's numbers are too large when combined; rescale them (other units) or make them smaller"
+    )
 }
 
 /// [`check_finite`] over D, the Christoffel symbols, C and g, named as `derive` prints them.

@@ -37,14 +37,7 @@ pub(crate) fn functions(input: &Input) -> anyhow::Result<(Pool, Functions, Strin
     let mut pool = Pool::new();
     let functions = Functions::new(&mut pool, &robot, mode)
         .map_err(|e| anyhow::anyhow!("{}: {e}", input.file.display()))?;
-    crate::derive::check_finite(
-        &pool,
-        functions.functions.iter().flat_map(|f| {
-            f.roots
-                .iter()
-                .map(move |&r| (format!("the generated `{}`", f.name), r))
-        }),
-    )?;
+    // `Functions::new` has already refused a non-finite constant (`codegen::Error::NonFinite`).
     let source = input.file.file_name().map_or_else(
         || rust::md_code(&input.file.display().to_string()),
         |n| rust::md_code(&n.to_string_lossy()),

@@ -138,22 +138,16 @@ fn singular_pivot(d: &[Vec<f64>]) -> Option<usize> {
 
 /// Every constant of the programs is finite, or the function where one is not.
 fn check_finite(pool: &Pool, roots: &[(&str, &[ExprId])]) -> Result<(), Error> {
-    use crate::expr::Node;
-    for (name, ids) in roots {
-        for id in pool.reachable(ids) {
-            let finite = match pool.node(id) {
-                Node::Num(k) => k.is_finite(),
-                Node::Add(k, ts) => k.is_finite() && ts.iter().all(|t| t.1.is_finite()),
-                _ => true,
-            };
-            if !finite {
-                return Err(Error::NonFinite {
-                    function: (*name).to_owned(),
-                });
-            }
-        }
+    let bad = pool.non_finite();
+    match roots
+        .iter()
+        .find(|(_, ids)| ids.iter().any(|id| bad[id.index()]))
+    {
+        Some((name, _)) => Err(Error::NonFinite {
+            function: (*name).to_owned(),
+        }),
+        None => Ok(()),
     }
-    Ok(())
 }
 
 /// What each argument of a generated function is.
