@@ -15,17 +15,19 @@
 //! once, sines and cosines of one angle together, in id order) and counts its operations;
 //! [`rust`] emits it as Rust.
 
+pub mod catalogue;
 pub mod derive;
 pub mod krate;
 mod program;
 pub mod rust;
 
+pub use catalogue::{CATALOGUE, ClosedForms, Selection, Spec, UnknownFunction, select};
 pub use program::{OpCounts, Operand, Program, Rhs, Stmt, Var};
 
-use crate::expr::{ExprId, Number, Pool, Symbol};
-use crate::kinematics::{Algebra, Lowered, Mode};
-use crate::lagrange;
-use crate::newton_euler::Chain;
+use catalogue::Builder;
+
+use crate::expr::{ExprId, Pool, Symbol};
+use crate::kinematics::Mode;
 use crate::robot::Robot;
 
 /// Why code cannot be generated for a robot that loaded: the description is valid (`derive`,
@@ -185,6 +187,8 @@ pub struct Function {
     pub args: Vec<Arg>,
     /// The result shape.
     pub shape: Shape,
+    /// The form its expressions were built in ([`catalogue::Form::name`]).
+    pub form: &'static str,
     /// The results, row-major for a matrix.
     pub roots: Vec<ExprId>,
 }
@@ -215,6 +219,28 @@ pub struct Functions {
     pub functions: Vec<Function>,
 }
 
+/// What [`Functions::with`] generates.
+#[derive(Clone, Debug)]
+pub struct Options {
+    /// Fold the parameters in ([`Mode::Numeric`]) or keep them as fields of `Params`.
+    pub mode: Mode,
+    /// Which functions.
+    pub selection: Selection,
+    /// Whether the expanded closed forms may be tried.
+    pub closed_forms: ClosedForms,
+}
+
+impl Options {
+    /// Every function, in this mode.
+    pub fn new(mode: Mode) -> Options {
+        Options {
+            mode,
+            selection: Selection::all(),
+            closed_forms: ClosedForms::WithinBudget,
+        }
+    }
+}
+
 impl Functions {
     /// Derives every generated function of a robot. In [`Mode::Symbolic`] the description's
     /// parameters stay symbols (fields of `Params`); in [`Mode::Numeric`] they are folded.
@@ -222,6 +248,16 @@ impl Functions {
     /// Fails when `forward_dynamics` would be undefined ([`check_mass_matrix`]) or a constant
     /// overflows `f64`.
     pub fn new(pool: &mut Pool, robot: &Robot, mode: Mode) -> Result<Functions, Error> {
+        Functions::with(pool, robot, &Options::new(mode))
+    }
+
+    /// Derives the functions of [`CATALOGUE`] that `options` selects, each in the cheapest of
+    /// its affordable forms.
+    ///
+    /// Fails when a selected function divides by a singular `D` ([`check_mass_matrix`]) or a
+    /// constant overflows `f64`.
+    pub fn with(pool: &mut Pool, robot: &Robot, options: &Options) -> Result<Functions, Error> {
+        let mode = options.mode;
         if mode == Mode::Symbolic
             && let Some(p) = robot.parameters.iter().find(|p| {
                 crate::robot::yaml::is_rust_keyword(&p.name)
@@ -232,99 +268,32 @@ impl Functions {
                 name: p.name.clone(),
             });
         }
-        check_mass_matrix(robot)?;
-        let low = Lowered::new(pool, robot, mode);
-        let n = low.dof;
-        let tau_syms: Vec<Symbol> = (0..n)
-            .map(|i| pool.symbol(&format!("tau{}", i + 1)))
+        if options
+            .selection
+            .specs()
+            .any(|s| s.needs_regular_mass_matrix)
+        {
+            check_mass_matrix(robot)?;
+        }
+        let mut b = Builder::new(pool, robot, mode, options.closed_forms);
+        let mut functions = Vec::new();
+        for spec in options.selection.specs() {
+            let (roots, form) = b.build(spec);
+            functions.push(Function {
+                name: spec.name,
+                doc: spec.doc,
+                args: spec.args.to_vec(),
+                shape: spec.shape,
+                form,
+                roots,
+            });
+        }
+        let symbols = [Arg::Q, Arg::Qd, Arg::Qdd, Arg::Tau]
+            .into_iter()
+            .map(|a| (a, b.symbols(a).to_vec()))
             .collect();
-        let vars = |pool: &mut Pool, s: &[Symbol]| -> Vec<ExprId> {
-            s.iter().map(|x| pool.sym(*x)).collect()
-        };
-        let qd = vars(pool, &low.qd);
-        let qdd = vars(pool, &low.qdd);
-        let tau = vars(pool, &tau_syms);
-        let zeros = vec![pool.zero(); n];
-        let z = pool.zero();
-
-        let d = lagrange::mass_matrix(pool, Algebra::Compact, &low);
-        let chain = Chain::new(pool, &low);
-        let gravity = chain.inverse_dynamics(pool, &zeros, &zeros, &low.gravity);
-        let coriolis_torque = chain.inverse_dynamics(pool, &qd, &zeros, &[z, z, z]);
-        let inverse_dynamics = chain.inverse_dynamics(pool, &qd, &qdd, &low.gravity);
-        let bias = chain.inverse_dynamics(pool, &qd, &zeros, &low.gravity);
-        let rhs: Vec<ExprId> = (0..n).map(|i| pool.sub(tau[i], bias[i])).collect();
-        let forward_dynamics = ldlt_solve(pool, &d, &rhs);
-        let coriolis_matrix = christoffel_matrix(pool, &d, &low.q, &qd);
-        let kinetic_energy = {
-            let mut terms = Vec::new();
-            for i in 0..n {
-                for j in i..n {
-                    let t = pool.mul_all(&[d[i][j], qd[i], qd[j]]);
-                    terms.push(if i == j {
-                        pool.scale(t, Number::rational(1, 2))
-                    } else {
-                        t
-                    });
-                }
-            }
-            pool.add_all(&terms)
-        };
-        let potential_energy = lagrange::potential_energy(pool, Algebra::Compact, &low);
-
-        // The expanded closed forms are sometimes cheaper (the PUMA's gravity through its c23):
-        // each function takes whichever form costs fewer operations. Where the expansion passes
-        // its budget (a long chain), the compact forms alone.
-        let closed = lagrange::derive(pool, robot, lagrange::Options { mode }).ok();
-        let closed = closed.as_ref();
-        let pick = |pool: &Pool, a: Vec<ExprId>, b: Option<Vec<ExprId>>| match b {
-            Some(b) if cost(pool, &b) < cost(pool, &a) => b,
-            _ => a,
-        };
-        let flat = |m: &[Vec<ExprId>]| m.iter().flatten().copied().collect::<Vec<_>>();
-        let d_roots = pick(pool, flat(&d), closed.map(|c| flat(&c.mass_matrix)));
-        let coriolis_matrix = pick(
-            pool,
-            flat(&coriolis_matrix),
-            closed.map(|c| flat(&c.coriolis)),
-        );
-        let coriolis_torque = pick(
-            pool,
-            coriolis_torque,
-            closed.map(|c| c.coriolis_torque.clone()),
-        );
-        let gravity = pick(pool, gravity, closed.map(|c| c.gravity.clone()));
-        let kinetic_energy = pick(
-            pool,
-            vec![kinetic_energy],
-            closed.map(|c| vec![c.kinetic_energy]),
-        )[0];
-        let potential_energy = pick(
-            pool,
-            vec![potential_energy],
-            closed.map(|c| vec![c.potential_energy]),
-        )[0];
-        let composed: Vec<ExprId> = (0..n)
-            .map(|k| {
-                let mut terms: Vec<ExprId> = (0..n)
-                    .map(|j| pool.mul(d_roots[k * n + j], qdd[j]))
-                    .collect();
-                terms.push(coriolis_torque[k]);
-                terms.push(gravity[k]);
-                pool.add_all(&terms)
-            })
-            .collect();
-        let inverse_dynamics = pick(pool, inverse_dynamics, Some(composed));
-        let d_chosen: Vec<Vec<ExprId>> = d_roots.chunks(n).map(<[ExprId]>::to_vec).collect();
-        let alt_rhs: Vec<ExprId> = (0..n)
-            .map(|i| {
-                let b = pool.add(coriolis_torque[i], gravity[i]);
-                pool.sub(tau[i], b)
-            })
-            .collect();
-        let alt_forward = ldlt_solve(pool, &d_chosen, &alt_rhs);
-        let forward_dynamics = pick(pool, forward_dynamics, Some(alt_forward));
-
+        let n = b.n;
+        drop(b);
         let params = match mode {
             Mode::Numeric => Vec::new(),
             Mode::Symbolic => robot
@@ -337,65 +306,6 @@ impl Functions {
                 })
                 .collect(),
         };
-        use Arg::*;
-        let functions = vec![
-            Function {
-                name: "mass_matrix",
-                doc: "The mass matrix `D(q)`, symmetric positive definite.",
-                args: vec![Q],
-                shape: Shape::Matrix,
-                roots: d_roots,
-            },
-            Function {
-                name: "coriolis_matrix",
-                doc: "The Coriolis/centrifugal matrix `C(q, qd)` of the Christoffel symbols: `C_kj = Σ_i c_ijk qd_i`.",
-                args: vec![Q, Qd],
-                shape: Shape::Matrix,
-                roots: coriolis_matrix,
-            },
-            Function {
-                name: "coriolis_torque",
-                doc: "The Coriolis and centrifugal torques `C(q, qd) qd`.",
-                args: vec![Q, Qd],
-                shape: Shape::Vector,
-                roots: coriolis_torque,
-            },
-            Function {
-                name: "gravity",
-                doc: "The gravity torques `g(q)`.",
-                args: vec![Q],
-                shape: Shape::Vector,
-                roots: gravity,
-            },
-            Function {
-                name: "inverse_dynamics",
-                doc: "Inverse dynamics: `tau = D(q) qdd + C(q, qd) qd + g(q)`.",
-                args: vec![Q, Qd, Qdd],
-                shape: Shape::Vector,
-                roots: inverse_dynamics,
-            },
-            Function {
-                name: "forward_dynamics",
-                doc: "Forward dynamics: `qdd = D(q)⁻¹ (tau − C(q, qd) qd − g(q))`, by an unrolled `LDLᵀ` solve.",
-                args: vec![Q, Qd, Tau],
-                shape: Shape::Vector,
-                roots: forward_dynamics,
-            },
-            Function {
-                name: "kinetic_energy",
-                doc: "The kinetic energy `½ qdᵀ D(q) qd`.",
-                args: vec![Q, Qd],
-                shape: Shape::Scalar,
-                roots: vec![kinetic_energy],
-            },
-            Function {
-                name: "potential_energy",
-                doc: "The potential energy `−Σ m_i g⃗ · r_c,i` (zero with every centre of mass at the base origin).",
-                args: vec![Q],
-                shape: Shape::Scalar,
-                roots: vec![potential_energy],
-            },
-        ];
         let roots: Vec<(&str, &[ExprId])> = functions
             .iter()
             .map(|f| (f.name, f.roots.as_slice()))
@@ -405,12 +315,7 @@ impl Functions {
             robot: robot.name.clone(),
             dof: n,
             params,
-            symbols: vec![
-                (Q, low.q.clone()),
-                (Qd, low.qd.clone()),
-                (Qdd, low.qdd.clone()),
-                (Tau, tau_syms),
-            ],
+            symbols,
             functions,
         })
     }
@@ -467,88 +372,4 @@ pub fn cost(pool: &Pool, roots: &[ExprId]) -> usize {
         };
     }
     total
-}
-
-/// `C_kj = ½ (Ḋ_kj + ∂p_k/∂q_j − ∂p_j/∂q_k)` with `p = D qd`, `Ḋ = Σ_i ∂D/∂q_i qd_i`: the
-/// Christoffel matrix `Σ_i c_ijk qd_i` (expand `c_ijk` and the sums regroup term by term).
-fn christoffel_matrix(
-    pool: &mut Pool,
-    d: &[Vec<ExprId>],
-    q: &[Symbol],
-    qd: &[ExprId],
-) -> Vec<Vec<ExprId>> {
-    let n = d.len();
-    let p: Vec<ExprId> = (0..n)
-        .map(|k| {
-            let terms: Vec<ExprId> = (0..n).map(|i| pool.mul(d[k][i], qd[i])).collect();
-            pool.add_all(&terms)
-        })
-        .collect();
-    let dp: Vec<Vec<ExprId>> = (0..n)
-        .map(|k| (0..n).map(|j| pool.diff(p[k], q[j])).collect())
-        .collect();
-    let half = Number::rational(1, 2);
-    let mut c = vec![vec![pool.zero(); n]; n];
-    for k in 0..n {
-        for j in 0..n {
-            let terms: Vec<ExprId> = (0..n)
-                .map(|i| {
-                    let dd = pool.diff(d[k][j], q[i]);
-                    pool.mul(dd, qd[i])
-                })
-                .collect();
-            let d_dot = pool.add_all(&terms);
-            let s = pool.add(d_dot, dp[k][j]);
-            let s = pool.sub(s, dp[j][k]);
-            c[k][j] = pool.scale(s, half);
-        }
-    }
-    c
-}
-
-/// Solves `D x = b` for symmetric positive definite `D` by `D = L diag(e) Lᵀ`, unrolled.
-fn ldlt_solve(pool: &mut Pool, d: &[Vec<ExprId>], b: &[ExprId]) -> Vec<ExprId> {
-    let n = d.len();
-    let z = pool.zero();
-    let mut l = vec![vec![z; n]; n];
-    let mut e = vec![z; n];
-    let mut inv_e = vec![z; n];
-    for j in 0..n {
-        let mut terms = vec![d[j][j]];
-        for k in 0..j {
-            let t = pool.mul_all(&[l[j][k], l[j][k], e[k]]);
-            terms.push(pool.neg(t));
-        }
-        e[j] = pool.add_all(&terms);
-        inv_e[j] = pool.pow(e[j], -1);
-        for i in j + 1..n {
-            let mut terms = vec![d[i][j]];
-            for k in 0..j {
-                let t = pool.mul_all(&[l[i][k], l[j][k], e[k]]);
-                terms.push(pool.neg(t));
-            }
-            let s = pool.add_all(&terms);
-            l[i][j] = pool.mul(s, inv_e[j]);
-        }
-    }
-    // L y = b, then diag(e) Lᵀ x = y.
-    let mut y = vec![z; n];
-    for i in 0..n {
-        let mut terms = vec![b[i]];
-        for k in 0..i {
-            let t = pool.mul(l[i][k], y[k]);
-            terms.push(pool.neg(t));
-        }
-        y[i] = pool.add_all(&terms);
-    }
-    let mut x = vec![z; n];
-    for i in (0..n).rev() {
-        let mut terms = vec![pool.mul(y[i], inv_e[i])];
-        for k in i + 1..n {
-            let t = pool.mul(l[k][i], x[k]);
-            terms.push(pool.neg(t));
-        }
-        x[i] = pool.add_all(&terms);
-    }
-    x
 }

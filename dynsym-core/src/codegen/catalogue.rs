@@ -1,0 +1,639 @@
+//! The catalogue of generated functions: one entry per function, in emission order. The module
+//! emitter, `dynsym program`, `dynsym crate`, the derive and `dynsym eval` all iterate
+//! [`CATALOGUE`]; a user may ask for a subset ([`select`]).
+//!
+//! Each entry lists the forms its expressions may take, cheapest first tried last: the first form
+//! is always built; every further one is built where it is affordable (the expanded closed forms
+//! of [`crate::lagrange`] only within [`CLOSED_FORM_BUDGET`]) and kept if its [`super::cost`] is
+//! lower. A form may use the chosen expressions of an earlier entry ([`Builder::function`]), even
+//! when that entry was not asked for.
+
+use super::{Arg, Shape, cost};
+use crate::expr::{ExprId, Number, Pool, Symbol};
+use crate::kinematics::{Algebra, Lowered, Mode};
+use crate::lagrange::{self, Dynamics};
+use crate::newton_euler::Chain;
+use crate::robot::Robot;
+use rustc_hash::FxHashMap;
+
+/// One way of building a function's expressions.
+pub struct Form {
+    /// How it is built, for `dynsym program` and the docs.
+    pub name: &'static str,
+    /// The expressions, or `None` where this form is not affordable for the robot.
+    build: fn(&mut Builder<'_>) -> Option<Vec<ExprId>>,
+}
+
+/// One generated function.
+pub struct Spec {
+    /// The Rust name.
+    pub name: &'static str,
+    /// One line of documentation.
+    pub doc: &'static str,
+    /// The array arguments (all `&[f64; N]`), before `p: &Params`.
+    pub args: &'static [Arg],
+    /// The result shape.
+    pub shape: Shape,
+    /// The forms it may take; the first is always available.
+    pub forms: &'static [Form],
+    /// Whether it divides by `D`'s pivots, so that `D` must be regular
+    /// ([`super::check_mass_matrix`]).
+    pub needs_regular_mass_matrix: bool,
+}
+
+use Arg::{Q, Qd, Qdd, Tau};
+
+/// Every function dynsym generates, in emission order.
+pub const CATALOGUE: &[Spec] = &[
+    Spec {
+        name: "mass_matrix",
+        doc: "The mass matrix `D(q)`, symmetric positive definite.",
+        args: &[Q],
+        shape: Shape::Matrix,
+        forms: &[
+            Form {
+                name: "composite inertia",
+                build: |b| Some(flat(&b.compact_mass_matrix())),
+            },
+            Form {
+                name: "closed form",
+                build: |b| b.closed().map(|c| flat(&c.mass_matrix)),
+            },
+        ],
+        needs_regular_mass_matrix: false,
+    },
+    Spec {
+        name: "coriolis_matrix",
+        doc: "The Coriolis/centrifugal matrix `C(q, qd)` of the Christoffel symbols: `C_kj = Σ_i c_ijk qd_i`.",
+        args: &[Q, Qd],
+        shape: Shape::Matrix,
+        forms: &[
+            Form {
+                name: "½ (Ḋ + ∂(D qd)/∂q − (∂(D qd)/∂q)ᵀ)",
+                build: |b| Some(b.christoffel_matrix()),
+            },
+            Form {
+                name: "closed form",
+                build: |b| b.closed().map(|c| flat(&c.coriolis)),
+            },
+        ],
+        needs_regular_mass_matrix: false,
+    },
+    Spec {
+        name: "coriolis_torque",
+        doc: "The Coriolis and centrifugal torques `C(q, qd) qd`.",
+        args: &[Q, Qd],
+        shape: Shape::Vector,
+        forms: &[
+            Form {
+                name: "Newton–Euler",
+                build: |b| Some(b.newton_euler(true, false, false)),
+            },
+            Form {
+                name: "closed form",
+                build: |b| b.closed().map(|c| c.coriolis_torque.clone()),
+            },
+        ],
+        needs_regular_mass_matrix: false,
+    },
+    Spec {
+        name: "gravity",
+        doc: "The gravity torques `g(q)`.",
+        args: &[Q],
+        shape: Shape::Vector,
+        forms: &[
+            Form {
+                name: "Newton–Euler",
+                build: |b| Some(b.newton_euler(false, false, true)),
+            },
+            Form {
+                name: "closed form",
+                build: |b| b.closed().map(|c| c.gravity.clone()),
+            },
+        ],
+        needs_regular_mass_matrix: false,
+    },
+    Spec {
+        name: "nonlinear_effects",
+        doc: "The bias torques `C(q, qd) qd + g(q)` in one call (the nonlinear effects).",
+        args: &[Q, Qd],
+        shape: Shape::Vector,
+        forms: &[
+            Form {
+                name: "Newton–Euler",
+                build: |b| Some(b.newton_euler(true, false, true)),
+            },
+            Form {
+                name: "coriolis_torque + gravity",
+                build: |b| Some(b.separate_bias()),
+            },
+        ],
+        needs_regular_mass_matrix: false,
+    },
+    Spec {
+        name: "inverse_dynamics",
+        doc: "Inverse dynamics: `tau = D(q) qdd + C(q, qd) qd + g(q)`.",
+        args: &[Q, Qd, Qdd],
+        shape: Shape::Vector,
+        forms: &[
+            Form {
+                name: "Newton–Euler",
+                build: |b| Some(b.newton_euler(true, true, true)),
+            },
+            Form {
+                name: "mass_matrix · qdd + nonlinear_effects",
+                build: |b| {
+                    let h = b.function("nonlinear_effects");
+                    Some(b.inertial_plus(&h))
+                },
+            },
+            Form {
+                name: "mass_matrix · qdd + coriolis_torque + gravity",
+                build: |b| {
+                    let h = b.separate_bias();
+                    Some(b.inertial_plus(&h))
+                },
+            },
+        ],
+        needs_regular_mass_matrix: false,
+    },
+    Spec {
+        name: "forward_dynamics",
+        doc: "Forward dynamics: `qdd = D(q)⁻¹ (tau − C(q, qd) qd − g(q))`, by an unrolled `LDLᵀ` solve.",
+        args: &[Q, Qd, Tau],
+        shape: Shape::Vector,
+        forms: &[
+            Form {
+                name: "LDLᵀ of the composite-inertia D, Newton–Euler bias",
+                build: |b| {
+                    let d = b.compact_mass_matrix();
+                    let h = b.newton_euler(true, false, true);
+                    Some(b.solve(&d, &h))
+                },
+            },
+            Form {
+                name: "LDLᵀ of mass_matrix, nonlinear_effects",
+                build: |b| {
+                    let d = b.function("mass_matrix");
+                    let d: Vec<Vec<ExprId>> = d.chunks(b.n).map(<[ExprId]>::to_vec).collect();
+                    let h = b.function("nonlinear_effects");
+                    Some(b.solve(&d, &h))
+                },
+            },
+            Form {
+                name: "LDLᵀ of mass_matrix, coriolis_torque + gravity",
+                build: |b| {
+                    let d = b.function("mass_matrix");
+                    let d: Vec<Vec<ExprId>> = d.chunks(b.n).map(<[ExprId]>::to_vec).collect();
+                    let h = b.separate_bias();
+                    Some(b.solve(&d, &h))
+                },
+            },
+        ],
+        needs_regular_mass_matrix: true,
+    },
+    Spec {
+        name: "kinetic_energy",
+        doc: "The kinetic energy `½ qdᵀ D(q) qd`.",
+        args: &[Q, Qd],
+        shape: Shape::Scalar,
+        forms: &[
+            Form {
+                name: "½ qdᵀ D qd, composite-inertia D",
+                build: |b| {
+                    let d = b.compact_mass_matrix();
+                    Some(vec![b.quadratic_form(&d)])
+                },
+            },
+            Form {
+                name: "closed form",
+                build: |b| b.closed().map(|c| vec![c.kinetic_energy]),
+            },
+        ],
+        needs_regular_mass_matrix: false,
+    },
+    Spec {
+        name: "potential_energy",
+        doc: "The potential energy `−Σ m_i g⃗ · r_c,i` (zero with every centre of mass at the base origin).",
+        args: &[Q],
+        shape: Shape::Scalar,
+        forms: &[
+            Form {
+                name: "−Σ m g⃗ · r_c, compact",
+                build: |b| {
+                    Some(vec![lagrange::potential_energy(
+                        b.pool,
+                        Algebra::Compact,
+                        &b.low,
+                    )])
+                },
+            },
+            Form {
+                name: "closed form",
+                build: |b| b.closed().map(|c| vec![c.potential_energy]),
+            },
+        ],
+        needs_regular_mass_matrix: false,
+    },
+];
+
+/// The names of every function, in emission order.
+pub fn names() -> Vec<&'static str> {
+    CATALOGUE.iter().map(|s| s.name).collect()
+}
+
+/// The entry of this name.
+pub fn spec(name: &str) -> Option<&'static Spec> {
+    CATALOGUE.iter().find(|s| s.name == name)
+}
+
+/// A name in a list of functions that the catalogue does not have.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct UnknownFunction {
+    /// The name as written.
+    pub name: String,
+}
+
+impl std::fmt::Display for UnknownFunction {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        if self.name.is_empty() {
+            write!(f, "an empty function name in the list")?;
+        } else {
+            write!(f, "no generated function `{}`", self.name)?;
+        }
+        write!(
+            f,
+            "; the functions are {} (comma-separated, or `all`)",
+            names().join(", ")
+        )
+    }
+}
+
+impl std::error::Error for UnknownFunction {}
+
+/// The functions a comma-separated list names (`all`: every one), in catalogue order, each
+/// once.
+pub fn select(list: &str) -> Result<Selection, UnknownFunction> {
+    let mut chosen = vec![false; CATALOGUE.len()];
+    for name in list.split(',').map(str::trim) {
+        if name == "all" {
+            chosen.iter_mut().for_each(|c| *c = true);
+            continue;
+        }
+        match CATALOGUE.iter().position(|s| s.name == name) {
+            Some(i) => chosen[i] = true,
+            None => {
+                return Err(UnknownFunction {
+                    name: name.to_owned(),
+                });
+            }
+        }
+    }
+    Ok(Selection(chosen))
+}
+
+/// A subset of [`CATALOGUE`].
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Selection(Vec<bool>);
+
+impl Selection {
+    /// Every function.
+    pub fn all() -> Selection {
+        Selection(vec![true; CATALOGUE.len()])
+    }
+
+    /// Whether every function is in it.
+    pub fn is_all(&self) -> bool {
+        self.0.iter().all(|c| *c)
+    }
+
+    /// Whether the function of this name is in it.
+    pub fn contains(&self, name: &str) -> bool {
+        CATALOGUE
+            .iter()
+            .position(|s| s.name == name)
+            .is_some_and(|i| self.0[i])
+    }
+
+    /// Its entries, in catalogue order.
+    pub fn specs(&self) -> impl Iterator<Item = &'static Spec> + '_ {
+        CATALOGUE
+            .iter()
+            .zip(&self.0)
+            .filter(|(_, c)| **c)
+            .map(|(s, _)| s)
+    }
+}
+
+impl Default for Selection {
+    fn default() -> Selection {
+        Selection::all()
+    }
+}
+
+/// Whether the expanded closed forms are worth trying, and within what.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ClosedForms {
+    /// Only where [`closed_forms_affordable`] says so, within [`CLOSED_FORM_BUDGET`].
+    WithinBudget,
+    /// Never (the compact forms alone).
+    Never,
+}
+
+/// The budget of the expanded closed forms during code generation, about 30 ms of expansion
+/// (release build). The bundled robots whose closed forms win a function fit with room to spare
+/// (the PUMA 560 needs 15 k units of work, the UR5 26 k, the Stanford arm 7 k); the 7-joint
+/// arms do not (the Panda needs 0.4 M, the Gen3 8.3 M: seconds), and their compact forms are the
+/// cheaper for every function anyway.
+pub const CLOSED_FORM_BUDGET: crate::expr::Budget = crate::expr::Budget {
+    max_terms: 20_000,
+    max_work: 100_000,
+};
+
+/// The most joints whose closed forms code generation tries to expand. The expanded algebra
+/// grows exponentially with the joints (a planar chain of 10 needs 6.7 M units of work), so
+/// beyond this the attempt would only spend [`CLOSED_FORM_BUDGET`] to fail.
+pub const CLOSED_FORM_MAX_DOF: usize = 8;
+
+/// Whether the closed forms are worth expanding for this robot, estimated before anything is
+/// built: at most [`CLOSED_FORM_MAX_DOF`] joints. The budget then bounds the attempt.
+pub fn closed_forms_affordable(robot: &Robot) -> bool {
+    robot.dof() <= CLOSED_FORM_MAX_DOF
+}
+
+/// The shared pieces the forms are built from, each built once on first use.
+pub struct Builder<'a> {
+    /// The pool every expression lives in.
+    pub pool: &'a mut Pool,
+    robot: &'a Robot,
+    mode: Mode,
+    closed_forms: ClosedForms,
+    /// The lowered robot.
+    pub low: Lowered,
+    /// Degrees of freedom.
+    pub n: usize,
+    tau: Vec<Symbol>,
+    mass_matrix: Option<Vec<Vec<ExprId>>>,
+    chain: Option<Chain>,
+    newton_euler: FxHashMap<(bool, bool, bool), Vec<ExprId>>,
+    closed: Option<Option<Dynamics>>,
+    chosen: FxHashMap<&'static str, (Vec<ExprId>, &'static str)>,
+}
+
+impl<'a> Builder<'a> {
+    /// A builder over a robot's lowered form.
+    pub fn new(
+        pool: &'a mut Pool,
+        robot: &'a Robot,
+        mode: Mode,
+        closed_forms: ClosedForms,
+    ) -> Builder<'a> {
+        let low = Lowered::new(pool, robot, mode);
+        let n = low.dof;
+        let tau = (0..n)
+            .map(|i| pool.symbol(&format!("tau{}", i + 1)))
+            .collect();
+        Builder {
+            pool,
+            robot,
+            mode,
+            closed_forms,
+            low,
+            n,
+            tau,
+            mass_matrix: None,
+            chain: None,
+            newton_euler: FxHashMap::default(),
+            closed: None,
+            chosen: FxHashMap::default(),
+        }
+    }
+
+    /// The symbols of an argument array.
+    pub fn symbols(&self, arg: Arg) -> &[Symbol] {
+        match arg {
+            Q => &self.low.q,
+            Qd => &self.low.qd,
+            Qdd => &self.low.qdd,
+            Tau => &self.tau,
+        }
+    }
+
+    /// The variables of an argument array, as expressions.
+    pub fn vars(&mut self, arg: Arg) -> Vec<ExprId> {
+        let symbols = self.symbols(arg).to_vec();
+        symbols.iter().map(|s| self.pool.sym(*s)).collect()
+    }
+
+    /// The chosen expressions of a catalogue entry, built (and memoised) on first use, with the
+    /// name of the form chosen.
+    pub fn build(&mut self, spec: &'static Spec) -> (Vec<ExprId>, &'static str) {
+        if let Some(done) = self.chosen.get(spec.name) {
+            return done.clone();
+        }
+        let mut best: Option<(Vec<ExprId>, &'static str, usize)> = None;
+        for form in spec.forms {
+            let Some(roots) = (form.build)(self) else {
+                continue;
+            };
+            let c = cost(self.pool, &roots);
+            if best.as_ref().is_none_or(|b| c < b.2) {
+                best = Some((roots, form.name, c));
+            }
+        }
+        let (roots, form, _) = best.expect("the first form is always available");
+        self.chosen.insert(spec.name, (roots.clone(), form));
+        (roots, form)
+    }
+
+    /// The chosen expressions of the catalogue entry of this name.
+    pub fn function(&mut self, name: &str) -> Vec<ExprId> {
+        let spec = spec(name).expect("a catalogue entry");
+        self.build(spec).0
+    }
+
+    /// `D` by the composite-inertia recursion, compact.
+    pub fn compact_mass_matrix(&mut self) -> Vec<Vec<ExprId>> {
+        if self.mass_matrix.is_none() {
+            self.mass_matrix = Some(lagrange::mass_matrix(self.pool, Algebra::Compact, &self.low));
+        }
+        self.mass_matrix.clone().expect("just built")
+    }
+
+    /// The symbolic Newton–Euler with the velocity, acceleration and gravity terms asked for
+    /// (zeros otherwise, so their terms fold away).
+    pub fn newton_euler(&mut self, velocity: bool, acceleration: bool, gravity: bool) -> Vec<ExprId> {
+        let key = (velocity, acceleration, gravity);
+        if let Some(done) = self.newton_euler.get(&key) {
+            return done.clone();
+        }
+        if self.chain.is_none() {
+            self.chain = Some(Chain::new(self.pool, &self.low));
+        }
+        let zeros = vec![self.pool.zero(); self.n];
+        let qd = if velocity { self.vars(Qd) } else { zeros.clone() };
+        let qdd = if acceleration { self.vars(Qdd) } else { zeros };
+        let z = self.pool.zero();
+        let g = if gravity { self.low.gravity } else { [z, z, z] };
+        let chain = self.chain.as_ref().expect("just built");
+        let tau = chain.inverse_dynamics(self.pool, &qd, &qdd, &g);
+        self.newton_euler.insert(key, tau.clone());
+        tau
+    }
+
+    /// The expanded closed forms of [`crate::lagrange`], if affordable: `None` where
+    /// [`closed_forms_affordable`] says no or the expansion passes [`CLOSED_FORM_BUDGET`].
+    pub fn closed(&mut self) -> Option<&Dynamics> {
+        if self.closed.is_none() {
+            let affordable = self.closed_forms == ClosedForms::WithinBudget
+                && closed_forms_affordable(self.robot);
+            self.closed = Some(if affordable {
+                lagrange::derive_within(
+                    self.pool,
+                    self.robot,
+                    lagrange::Options { mode: self.mode },
+                    CLOSED_FORM_BUDGET,
+                )
+                .ok()
+            } else {
+                None
+            });
+        }
+        self.closed.as_ref().and_then(Option::as_ref)
+    }
+
+    /// `C_kj = ½ (Ḋ_kj + ∂p_k/∂q_j − ∂p_j/∂q_k)` with `p = D qd`, `Ḋ = Σ_i ∂D/∂q_i qd_i`, over
+    /// the composite-inertia `D`: the Christoffel matrix `Σ_i c_ijk qd_i`, row-major.
+    pub fn christoffel_matrix(&mut self) -> Vec<ExprId> {
+        let d = self.compact_mass_matrix();
+        let qd = self.vars(Qd);
+        let q = self.low.q.clone();
+        let pool = &mut *self.pool;
+        let n = d.len();
+        let p: Vec<ExprId> = (0..n)
+            .map(|k| {
+                let terms: Vec<ExprId> = (0..n).map(|i| pool.mul(d[k][i], qd[i])).collect();
+                pool.add_all(&terms)
+            })
+            .collect();
+        let dp: Vec<Vec<ExprId>> = (0..n)
+            .map(|k| (0..n).map(|j| pool.diff(p[k], q[j])).collect())
+            .collect();
+        let half = Number::rational(1, 2);
+        let mut c = Vec::with_capacity(n * n);
+        for k in 0..n {
+            for j in 0..n {
+                let terms: Vec<ExprId> = (0..n)
+                    .map(|i| {
+                        let dd = pool.diff(d[k][j], q[i]);
+                        pool.mul(dd, qd[i])
+                    })
+                    .collect();
+                let d_dot = pool.add_all(&terms);
+                let s = pool.add(d_dot, dp[k][j]);
+                let s = pool.sub(s, dp[j][k]);
+                c.push(pool.scale(s, half));
+            }
+        }
+        c
+    }
+
+    /// `½ qdᵀ D qd` over the upper triangle of `d`.
+    pub fn quadratic_form(&mut self, d: &[Vec<ExprId>]) -> ExprId {
+        let qd = self.vars(Qd);
+        let n = self.n;
+        let mut terms = Vec::new();
+        for i in 0..n {
+            for j in i..n {
+                let t = self.pool.mul_all(&[d[i][j], qd[i], qd[j]]);
+                terms.push(if i == j {
+                    self.pool.scale(t, Number::rational(1, 2))
+                } else {
+                    t
+                });
+            }
+        }
+        self.pool.add_all(&terms)
+    }
+
+    /// The chosen `coriolis_torque` plus the chosen `gravity`.
+    pub fn separate_bias(&mut self) -> Vec<ExprId> {
+        let c = self.function("coriolis_torque");
+        let g = self.function("gravity");
+        (0..self.n).map(|k| self.pool.add(c[k], g[k])).collect()
+    }
+
+    /// The chosen `mass_matrix` times `qdd`, plus `h`.
+    pub fn inertial_plus(&mut self, h: &[ExprId]) -> Vec<ExprId> {
+        let d = self.function("mass_matrix");
+        let qdd = self.vars(Qdd);
+        let n = self.n;
+        (0..n)
+            .map(|k| {
+                let mut terms: Vec<ExprId> =
+                    (0..n).map(|j| self.pool.mul(d[k * n + j], qdd[j])).collect();
+                terms.push(h[k]);
+                self.pool.add_all(&terms)
+            })
+            .collect()
+    }
+
+    /// `D x = tau − h`, by [`ldlt_solve`].
+    pub fn solve(&mut self, d: &[Vec<ExprId>], h: &[ExprId]) -> Vec<ExprId> {
+        let tau = self.vars(Tau);
+        let rhs: Vec<ExprId> = (0..self.n).map(|i| self.pool.sub(tau[i], h[i])).collect();
+        ldlt_solve(self.pool, d, &rhs)
+    }
+}
+
+/// `m`'s entries, row-major.
+fn flat(m: &[Vec<ExprId>]) -> Vec<ExprId> {
+    m.iter().flatten().copied().collect()
+}
+
+/// Solves `D x = b` for symmetric positive definite `D` by `D = L diag(e) Lᵀ`, unrolled.
+fn ldlt_solve(pool: &mut Pool, d: &[Vec<ExprId>], b: &[ExprId]) -> Vec<ExprId> {
+    let n = d.len();
+    let z = pool.zero();
+    let mut l = vec![vec![z; n]; n];
+    let mut e = vec![z; n];
+    let mut inv_e = vec![z; n];
+    for j in 0..n {
+        let mut terms = vec![d[j][j]];
+        for k in 0..j {
+            let t = pool.mul_all(&[l[j][k], l[j][k], e[k]]);
+            terms.push(pool.neg(t));
+        }
+        e[j] = pool.add_all(&terms);
+        inv_e[j] = pool.pow(e[j], -1);
+        for i in j + 1..n {
+            let mut terms = vec![d[i][j]];
+            for k in 0..j {
+                let t = pool.mul_all(&[l[i][k], l[j][k], e[k]]);
+                terms.push(pool.neg(t));
+            }
+            let s = pool.add_all(&terms);
+            l[i][j] = pool.mul(s, inv_e[j]);
+        }
+    }
+    // L y = b, then diag(e) Lᵀ x = y.
+    let mut y = vec![z; n];
+    for i in 0..n {
+        let mut terms = vec![b[i]];
+        for k in 0..i {
+            let t = pool.mul(l[i][k], y[k]);
+            terms.push(pool.neg(t));
+        }
+        y[i] = pool.add_all(&terms);
+    }
+    let mut x = vec![z; n];
+    for i in (0..n).rev() {
+        let mut terms = vec![pool.mul(y[i], inv_e[i])];
+        for k in i + 1..n {
+            let t = pool.mul(l[k][i], x[k]);
+            terms.push(pool.neg(t));
+        }
+        x[i] = pool.add_all(&terms);
+    }
+    x
+}
