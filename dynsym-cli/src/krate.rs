@@ -18,11 +18,14 @@ pub(crate) struct Args {
     /// folder).
     #[arg(long)]
     force: bool,
+    #[command(flatten)]
+    functions: crate::rust::FunctionsArg,
 }
 
 pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
     let robot = args.input.load()?;
-    let (pool, functions, source) = crate::rust::functions(&args.input)?;
+    let (pool, functions, source) =
+        crate::rust::functions(&args.input, args.functions.selection())?;
     let files = krate::files(&pool, &functions, &robot, &source)?;
     crate::output::write_dir(&args.output, &files, args.force)?;
     crate::output::note(&format!(

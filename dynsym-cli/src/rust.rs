@@ -2,7 +2,7 @@
 //! straight-line programs as text, with operation counts.
 
 use crate::Input;
-use dynsym_core::codegen::{Functions, rust};
+use dynsym_core::codegen::{Functions, Selection, rust};
 use dynsym_core::expr::Pool;
 use std::path::PathBuf;
 
@@ -14,6 +14,30 @@ pub(crate) struct Args {
     /// Write the module here instead of standard output.
     #[arg(short, long, value_name = "OUT")]
     output: Option<PathBuf>,
+    #[command(flatten)]
+    functions: FunctionsArg,
+}
+
+/// `--functions`, shared by `rust`, `program` and `crate`.
+#[derive(Debug, clap::Args)]
+pub(crate) struct FunctionsArg {
+    /// Generate only these functions, comma-separated (default: all): mass_matrix,
+    /// coriolis_matrix, coriolis_torque, gravity, nonlinear_effects, inverse_dynamics,
+    /// forward_dynamics, kinetic_energy, potential_energy.
+    #[arg(long, value_name = "NAMES", alias = "function", value_parser = parse_selection)]
+    functions: Option<Selection>,
+}
+
+impl FunctionsArg {
+    /// The functions asked for.
+    pub(crate) fn selection(&self) -> Selection {
+        self.functions.clone().unwrap_or_default()
+    }
+}
+
+/// A `--functions` list; an unknown name is an error listing the valid ones.
+pub(crate) fn parse_selection(text: &str) -> Result<Selection, String> {
+    dynsym_core::codegen::select(text).map_err(|e| e.to_string())
 }
 
 /// Arguments of `dynsym program`.
@@ -21,21 +45,25 @@ pub(crate) struct Args {
 pub(crate) struct ProgramArgs {
     #[command(flatten)]
     input: Input,
-    /// Only this function (mass_matrix, coriolis_matrix, coriolis_torque, gravity,
-    /// inverse_dynamics, forward_dynamics, kinetic_energy, potential_energy).
-    #[arg(long, value_name = "NAME")]
-    function: Option<String>,
+    #[command(flatten)]
+    functions: FunctionsArg,
     /// Print only the operation counts.
     #[arg(long)]
     counts: bool,
 }
 
 /// The robot's generated functions, in the mode the flags ask for.
-pub(crate) fn functions(input: &Input) -> anyhow::Result<(Pool, Functions, String)> {
+pub(crate) fn functions(
+    input: &Input,
+    selection: Selection,
+) -> anyhow::Result<(Pool, Functions, String)> {
     let robot = input.load()?;
-    let mode = input.mode();
+    let options = dynsym_core::codegen::Options {
+        selection,
+        ..dynsym_core::codegen::Options::new(input.mode())
+    };
     let mut pool = Pool::new();
-    let functions = Functions::new(&mut pool, &robot, mode)
+    let functions = Functions::with(&mut pool, &robot, &options)
         .map_err(|e| anyhow::anyhow!("{}: {e}", input.file.display()))?;
     // `Functions::new` has already refused a non-finite constant (`codegen::Error::NonFinite`).
     let source = input.file.file_name().map_or_else(
@@ -46,7 +74,7 @@ pub(crate) fn functions(input: &Input) -> anyhow::Result<(Pool, Functions, Strin
 }
 
 pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
-    let (pool, functions, source) = functions(&args.input)?;
+    let (pool, functions, source) = functions(&args.input, args.functions.selection())?;
     let text = rust::module_source(
         &pool,
         &functions,
@@ -61,22 +89,9 @@ pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
 }
 
 pub(crate) fn run_program(args: &ProgramArgs) -> anyhow::Result<()> {
-    let (pool, functions, _) = functions(&args.input)?;
-    let programs = functions.programs(&pool);
-    if let Some(name) = &args.function
-        && !programs.iter().any(|p| p.name == name)
-    {
-        let names: Vec<&str> = programs.iter().map(|p| p.name).collect();
-        anyhow::bail!(
-            "no function `{name}`; the functions are {}",
-            names.join(", ")
-        );
-    }
+    let (pool, functions, _) = functions(&args.input, args.functions.selection())?;
     let mut out = String::new();
-    for p in programs
-        .iter()
-        .filter(|p| args.function.as_deref().is_none_or(|n| n == p.name))
-    {
+    for p in functions.programs(&pool) {
         if args.counts {
             out.push_str(&format!(
                 "{:18} {:6} statements  {}\n",

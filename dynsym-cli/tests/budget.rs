@@ -1,6 +1,7 @@
-//! A symbolic field too large to expand (issue 8, row 11), as a user meets it: `derive`, `eval`,
-//! `latex` and `text` stop at once with the field's line and column and `--numeric`; the
-//! numeric derivation, `eval --rnea` and the code generator work.
+//! A symbolic field too large to expand (issue 8, row 11), as a user meets it: `derive`, `latex`
+//! and `text` (the closed forms) stop at once with the field's line and column and `--numeric`;
+//! the numeric derivation, `eval` (compact forms, issue 9), `eval --rnea` and the code generator
+//! work.
 
 use assert_cmd::Command;
 
@@ -33,7 +34,6 @@ fn an_oversized_symbolic_field_is_located_and_numeric_mode_works() {
     let path = file.to_str().unwrap();
     for args in [
         vec!["derive", path],
-        vec!["eval", path, "--q", "0.1,0.2"],
         vec!["latex", path],
         vec!["text", path],
     ] {
@@ -54,6 +54,7 @@ fn an_oversized_symbolic_field_is_located_and_numeric_mode_works() {
     }
     for args in [
         vec!["derive", path, "--numeric", "--counts"],
+        vec!["eval", path, "--q", "0.1,0.2"],
         vec!["eval", path, "--q", "0.1,0.2", "--numeric"],
         vec!["eval", path, "--q", "0.1,0.2", "--rnea"],
         vec!["rust", path],

@@ -171,7 +171,7 @@ fn rust_prints_the_module_and_program_the_straight_line_form() {
         assert!(text.contains(item), "missing `{item}`");
     }
     let out = dynsym()
-        .args(["program", &robot("planar_rr"), "--function", "mass_matrix"])
+        .args(["program", &robot("planar_rr"), "--functions", "mass_matrix"])
         .output()
         .unwrap();
     let text = String::from_utf8(out.stdout).unwrap();
@@ -184,7 +184,7 @@ fn rust_prints_the_module_and_program_the_straight_line_form() {
     assert!(!out.status.success());
     assert!(
         String::from_utf8_lossy(&out.stderr)
-            .contains("no function `nope`; the functions are mass_matrix")
+            .contains("no generated function `nope`; the functions are mass_matrix")
     );
 }
 

@@ -16,35 +16,108 @@
 //!
 //! The path is resolved against the crate's `CARGO_MANIFEST_DIR` and the file is included, so
 //! Cargo rebuilds when it changes. Options of the attribute: `path = "…"` (required),
-//! `numeric` (fold the description's parameters into the code; `Params` is then empty).
+//! `numeric` (fold the description's parameters into the code; `Params` is then empty),
+//! `functions = "gravity, mass_matrix"` (generate only these; default all), and for a URDF
+//! `tip = "LINK"`, `lock = "JOINT=VALUE"` (repeatable) and `lenient_inertia`.
+//!
 //! The derive generates `Name::DOF`, a `NameParams` struct (`Default` = the description's
-//! values), the functions of [`Dynamics`] as inherent associated functions, and an impl of
-//! [`Dynamics`] for writing code generic over robots. This crate has no dependencies at run time.
+//! values), each generated function as an inherent associated function, and impls of [`Model`]
+//! and of each function's trait ([`MassMatrix`], [`Gravity`], …) for writing code generic over
+//! robots. A robot with every function implements [`Dynamics`], the union of them all. This
+//! crate has no dependencies at run time.
 #![no_std]
 
 pub use dynsym_macro::Dynamics;
 
-/// A robot's equations of motion, `tau = D(q) qdd + C(q, qd) qd + g(q)`, with `N` degrees of
-/// freedom. Implemented by `#[derive(Dynamics)]`.
-pub trait Dynamics<const N: usize> {
+/// A robot with `N` degrees of freedom and its parameters. Implemented by
+/// `#[derive(Dynamics)]`; each generated function has a trait of its own, so that code generic
+/// over robots asks for just what it calls (`R: Gravity<N>` for gravity compensation).
+pub trait Model<const N: usize> {
     /// The robot's parameters (empty for a numeric description).
     type Params: Default + Copy;
     /// Degrees of freedom.
     const DOF: usize = N;
+}
+
+/// The mass matrix.
+pub trait MassMatrix<const N: usize>: Model<N> {
     /// The mass matrix `D(q)`, symmetric positive definite.
     fn mass_matrix(q: &[f64; N], p: &Self::Params) -> [[f64; N]; N];
+}
+
+/// The Coriolis/centrifugal matrix.
+pub trait CoriolisMatrix<const N: usize>: Model<N> {
     /// The Christoffel Coriolis/centrifugal matrix `C(q, qd)`.
     fn coriolis_matrix(q: &[f64; N], qd: &[f64; N], p: &Self::Params) -> [[f64; N]; N];
+}
+
+/// The Coriolis and centrifugal torques.
+pub trait CoriolisTorque<const N: usize>: Model<N> {
     /// `C(q, qd) qd`, computed directly.
     fn coriolis_torque(q: &[f64; N], qd: &[f64; N], p: &Self::Params) -> [f64; N];
+}
+
+/// The gravity torques.
+pub trait Gravity<const N: usize>: Model<N> {
     /// The gravity torques `g(q)`.
     fn gravity(q: &[f64; N], p: &Self::Params) -> [f64; N];
+}
+
+/// The bias torques of a computed-torque loop.
+pub trait NonlinearEffects<const N: usize>: Model<N> {
+    /// `C(q, qd) qd + g(q)` in one call.
+    fn nonlinear_effects(q: &[f64; N], qd: &[f64; N], p: &Self::Params) -> [f64; N];
+}
+
+/// Inverse dynamics.
+pub trait InverseDynamics<const N: usize>: Model<N> {
     /// `tau = D qdd + C qd + g`.
     fn inverse_dynamics(q: &[f64; N], qd: &[f64; N], qdd: &[f64; N], p: &Self::Params) -> [f64; N];
+}
+
+/// Forward dynamics.
+pub trait ForwardDynamics<const N: usize>: Model<N> {
     /// `qdd = D⁻¹ (tau − C qd − g)`.
     fn forward_dynamics(q: &[f64; N], qd: &[f64; N], tau: &[f64; N], p: &Self::Params) -> [f64; N];
+}
+
+/// The kinetic energy.
+pub trait KineticEnergy<const N: usize>: Model<N> {
     /// `½ qdᵀ D qd`.
     fn kinetic_energy(q: &[f64; N], qd: &[f64; N], p: &Self::Params) -> f64;
+}
+
+/// The potential energy.
+pub trait PotentialEnergy<const N: usize>: Model<N> {
     /// `−Σ m g⃗ · r_c`.
     fn potential_energy(q: &[f64; N], p: &Self::Params) -> f64;
+}
+
+/// A robot's equations of motion, `tau = D(q) qdd + C(q, qd) qd + g(q)`: every generated
+/// function. Implemented for every type that implements all of their traits (a derive without
+/// `functions = "…"`).
+pub trait Dynamics<const N: usize>:
+    MassMatrix<N>
+    + CoriolisMatrix<N>
+    + CoriolisTorque<N>
+    + Gravity<N>
+    + NonlinearEffects<N>
+    + InverseDynamics<N>
+    + ForwardDynamics<N>
+    + KineticEnergy<N>
+    + PotentialEnergy<N>
+{
+}
+
+impl<T, const N: usize> Dynamics<N> for T where
+    T: MassMatrix<N>
+        + CoriolisMatrix<N>
+        + CoriolisTorque<N>
+        + Gravity<N>
+        + NonlinearEffects<N>
+        + InverseDynamics<N>
+        + ForwardDynamics<N>
+        + KineticEnergy<N>
+        + PotentialEnergy<N>
+{
 }

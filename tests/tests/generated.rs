@@ -54,6 +54,19 @@ struct Gen3;
 )]
 struct PandaHand;
 
+/// Gravity compensation alone: one function, one trait.
+#[derive(Dynamics)]
+#[dynsym(path = "../robots/panda.yaml", functions = "gravity")]
+struct PandaGravity;
+
+/// Two functions, listed out of catalogue order and with spaces.
+#[derive(Dynamics)]
+#[dynsym(
+    path = "../robots/ur5.urdf",
+    functions = " nonlinear_effects ,mass_matrix"
+)]
+struct Ur5Control;
+
 const TOLERANCE: f64 = 1e-9;
 const STATES: usize = 100;
 
@@ -75,7 +88,7 @@ fn check_robot<R: Dynamics<N>, const N: usize>(
     let rnea = Rnea::new(&robot, &robot.parameter_values());
     let closed = derive(&robot, dynsym_core::kinematics::Mode::Numeric);
     let mut rng = Rng::new(0xd1ce ^ N as u64);
-    let mut worst = [0.0f64; 8];
+    let mut worst = [0.0f64; 9];
     for _ in 0..STATES {
         let q: [f64; N] = rng.vector(N, std::f64::consts::PI).try_into().unwrap();
         let qd: [f64; N] = rng.vector(N, 2.0).try_into().unwrap();
@@ -94,6 +107,10 @@ fn check_robot<R: Dynamics<N>, const N: usize>(
             rel_err(&R::forward_dynamics(&q, &qd, &tau, p), &qdd),
             rel_err(&[R::kinetic_energy(&q, &qd, p)], &[e.kinetic_energy]),
             rel_err(&[R::potential_energy(&q, p)], &[e.potential_energy]),
+            rel_err(
+                &R::nonlinear_effects(&q, &qd, p),
+                &rnea.torques(&q, &qd, &[0.0; N]),
+            ),
         ];
         // C(q, qd) qd from the generated matrix, against the RNEA.
         let c = R::coriolis_matrix(&q, &qd, p);
@@ -116,6 +133,7 @@ fn check_robot<R: Dynamics<N>, const N: usize>(
         "forward_dynamics(inverse_dynamics)",
         "kinetic_energy",
         "potential_energy",
+        "nonlinear_effects",
     ];
     for (w, f) in worst.iter().zip(what) {
         assert!(
@@ -124,6 +142,40 @@ fn check_robot<R: Dynamics<N>, const N: usize>(
         );
     }
     assert_eq!(R::DOF, robot.dof());
+}
+
+#[test]
+fn a_derive_of_some_functions_implements_their_traits() {
+    fn compensate<R: dynsym::Gravity<N>, const N: usize>(q: &[f64; N]) -> [f64; N] {
+        R::gravity(q, &R::Params::default())
+    }
+    fn computed_torque<R: dynsym::MassMatrix<N> + dynsym::NonlinearEffects<N>, const N: usize>(
+        q: &[f64; N],
+        qd: &[f64; N],
+        qdd: &[f64; N],
+    ) -> Vec<f64> {
+        let p = R::Params::default();
+        let d = R::mass_matrix(q, &p);
+        let h = R::nonlinear_effects(q, qd, &p);
+        (0..N)
+            .map(|k| h[k] + (0..N).map(|j| d[k][j] * qdd[j]).sum::<f64>())
+            .collect()
+    }
+    let mut rng = Rng::new(9);
+    let panda = load("panda");
+    let rnea = Rnea::new(&panda, &panda.parameter_values());
+    let q: [f64; 7] = rng.vector(7, 2.0).try_into().unwrap();
+    assert!(rel_err(&compensate::<PandaGravity, 7>(&q), &rnea.gravity_torque(&q)) <= TOLERANCE);
+    assert_eq!(PandaGravity::DOF, 7);
+    let ur5 = dynsym_core::robot::load(&dynsym_tests::robots_dir().join("ur5.urdf")).unwrap();
+    let rnea = Rnea::new(&ur5, &ur5.parameter_values());
+    let (q, qd, qdd): ([f64; 6], [f64; 6], [f64; 6]) = (
+        rng.vector(6, 2.0).try_into().unwrap(),
+        rng.vector(6, 2.0).try_into().unwrap(),
+        rng.vector(6, 2.0).try_into().unwrap(),
+    );
+    let tau = computed_torque::<Ur5Control, 6>(&q, &qd, &qdd);
+    assert!(rel_err(&tau, &rnea.torques(&q, &qd, &qdd)) <= TOLERANCE);
 }
 
 #[test]

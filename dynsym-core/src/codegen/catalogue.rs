@@ -28,6 +28,8 @@ pub struct Form {
 pub struct Spec {
     /// The Rust name.
     pub name: &'static str,
+    /// Its trait in the `dynsym` crate, which the derive implements.
+    pub trait_name: &'static str,
     /// One line of documentation.
     pub doc: &'static str,
     /// The array arguments (all `&[f64; N]`), before `p: &Params`.
@@ -47,6 +49,7 @@ use Arg::{Q, Qd, Qdd, Tau};
 pub const CATALOGUE: &[Spec] = &[
     Spec {
         name: "mass_matrix",
+        trait_name: "MassMatrix",
         doc: "The mass matrix `D(q)`, symmetric positive definite.",
         args: &[Q],
         shape: Shape::Matrix,
@@ -64,6 +67,7 @@ pub const CATALOGUE: &[Spec] = &[
     },
     Spec {
         name: "coriolis_matrix",
+        trait_name: "CoriolisMatrix",
         doc: "The Coriolis/centrifugal matrix `C(q, qd)` of the Christoffel symbols: `C_kj = Σ_i c_ijk qd_i`.",
         args: &[Q, Qd],
         shape: Shape::Matrix,
@@ -81,6 +85,7 @@ pub const CATALOGUE: &[Spec] = &[
     },
     Spec {
         name: "coriolis_torque",
+        trait_name: "CoriolisTorque",
         doc: "The Coriolis and centrifugal torques `C(q, qd) qd`.",
         args: &[Q, Qd],
         shape: Shape::Vector,
@@ -98,6 +103,7 @@ pub const CATALOGUE: &[Spec] = &[
     },
     Spec {
         name: "gravity",
+        trait_name: "Gravity",
         doc: "The gravity torques `g(q)`.",
         args: &[Q],
         shape: Shape::Vector,
@@ -115,6 +121,7 @@ pub const CATALOGUE: &[Spec] = &[
     },
     Spec {
         name: "nonlinear_effects",
+        trait_name: "NonlinearEffects",
         doc: "The bias torques `C(q, qd) qd + g(q)` in one call (the nonlinear effects).",
         args: &[Q, Qd],
         shape: Shape::Vector,
@@ -132,6 +139,7 @@ pub const CATALOGUE: &[Spec] = &[
     },
     Spec {
         name: "inverse_dynamics",
+        trait_name: "InverseDynamics",
         doc: "Inverse dynamics: `tau = D(q) qdd + C(q, qd) qd + g(q)`.",
         args: &[Q, Qd, Qdd],
         shape: Shape::Vector,
@@ -159,6 +167,7 @@ pub const CATALOGUE: &[Spec] = &[
     },
     Spec {
         name: "forward_dynamics",
+        trait_name: "ForwardDynamics",
         doc: "Forward dynamics: `qdd = D(q)⁻¹ (tau − C(q, qd) qd − g(q))`, by an unrolled `LDLᵀ` solve.",
         args: &[Q, Qd, Tau],
         shape: Shape::Vector,
@@ -194,6 +203,7 @@ pub const CATALOGUE: &[Spec] = &[
     },
     Spec {
         name: "kinetic_energy",
+        trait_name: "KineticEnergy",
         doc: "The kinetic energy `½ qdᵀ D(q) qd`.",
         args: &[Q, Qd],
         shape: Shape::Scalar,
@@ -214,6 +224,7 @@ pub const CATALOGUE: &[Spec] = &[
     },
     Spec {
         name: "potential_energy",
+        trait_name: "PotentialEnergy",
         doc: "The potential energy `−Σ m_i g⃗ · r_c,i` (zero with every centre of mass at the base origin).",
         args: &[Q],
         shape: Shape::Scalar,
@@ -455,14 +466,23 @@ impl<'a> Builder<'a> {
     /// `D` by the composite-inertia recursion, compact.
     pub fn compact_mass_matrix(&mut self) -> Vec<Vec<ExprId>> {
         if self.mass_matrix.is_none() {
-            self.mass_matrix = Some(lagrange::mass_matrix(self.pool, Algebra::Compact, &self.low));
+            self.mass_matrix = Some(lagrange::mass_matrix(
+                self.pool,
+                Algebra::Compact,
+                &self.low,
+            ));
         }
         self.mass_matrix.clone().expect("just built")
     }
 
     /// The symbolic Newton–Euler with the velocity, acceleration and gravity terms asked for
     /// (zeros otherwise, so their terms fold away).
-    pub fn newton_euler(&mut self, velocity: bool, acceleration: bool, gravity: bool) -> Vec<ExprId> {
+    pub fn newton_euler(
+        &mut self,
+        velocity: bool,
+        acceleration: bool,
+        gravity: bool,
+    ) -> Vec<ExprId> {
         let key = (velocity, acceleration, gravity);
         if let Some(done) = self.newton_euler.get(&key) {
             return done.clone();
@@ -471,7 +491,11 @@ impl<'a> Builder<'a> {
             self.chain = Some(Chain::new(self.pool, &self.low));
         }
         let zeros = vec![self.pool.zero(); self.n];
-        let qd = if velocity { self.vars(Qd) } else { zeros.clone() };
+        let qd = if velocity {
+            self.vars(Qd)
+        } else {
+            zeros.clone()
+        };
         let qdd = if acceleration { self.vars(Qdd) } else { zeros };
         let z = self.pool.zero();
         let g = if gravity { self.low.gravity } else { [z, z, z] };
@@ -570,8 +594,9 @@ impl<'a> Builder<'a> {
         let n = self.n;
         (0..n)
             .map(|k| {
-                let mut terms: Vec<ExprId> =
-                    (0..n).map(|j| self.pool.mul(d[k * n + j], qdd[j])).collect();
+                let mut terms: Vec<ExprId> = (0..n)
+                    .map(|j| self.pool.mul(d[k * n + j], qdd[j]))
+                    .collect();
                 terms.push(h[k]);
                 self.pool.add_all(&terms)
             })

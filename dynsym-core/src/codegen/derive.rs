@@ -19,6 +19,7 @@ struct Attr {
     tip: Option<syn::LitStr>,
     lock: Vec<(String, f64)>,
     lenient_inertia: bool,
+    selection: super::Selection,
 }
 
 fn parse_attr(input: &syn::DeriveInput) -> syn::Result<Attr> {
@@ -28,6 +29,7 @@ fn parse_attr(input: &syn::DeriveInput) -> syn::Result<Attr> {
     let mut tip = None;
     let mut lock = Vec::new();
     let mut lenient_inertia = false;
+    let mut selection = super::Selection::all();
     let mut found = false;
     for attr in input.attrs.iter().filter(|a| a.path().is_ident("dynsym")) {
         found = true;
@@ -44,6 +46,12 @@ fn parse_attr(input: &syn::DeriveInput) -> syn::Result<Attr> {
                 Ok(())
             } else if meta.path.is_ident("lenient_inertia") {
                 lenient_inertia = true;
+                Ok(())
+            } else if meta.path.is_ident("functions") {
+                // functions = "gravity, mass_matrix"
+                let lit: syn::LitStr = meta.value()?.parse()?;
+                selection = super::select(&lit.value())
+                    .map_err(|e| syn::Error::new_spanned(&lit, e.to_string()))?;
                 Ok(())
             } else if meta.path.is_ident("tip") {
                 tip = Some(meta.value()?.parse::<syn::LitStr>()?);
@@ -65,7 +73,7 @@ fn parse_attr(input: &syn::DeriveInput) -> syn::Result<Attr> {
                 }
             } else {
                 Err(meta.error(
-                    "unknown option of `dynsym`; expected `path = \"…\"`, `numeric`, `tip = \"LINK\"`, `lock = \"JOINT=VALUE\"` or `lenient_inertia`",
+                    "unknown option of `dynsym`; expected `path = \"…\"`, `numeric`, `functions = \"NAME, …\"`, `tip = \"LINK\"`, `lock = \"JOINT=VALUE\"` or `lenient_inertia`",
                 ))
             }
         });
@@ -92,6 +100,7 @@ fn parse_attr(input: &syn::DeriveInput) -> syn::Result<Attr> {
             tip,
             lock,
             lenient_inertia,
+            selection,
         }),
         None => Err(syn::Error::new(
             Span::call_site(),
@@ -135,7 +144,11 @@ fn try_expand(input: TokenStream, manifest_dir: &Path) -> syn::Result<TokenStrea
         syn::Error::new_spanned(&attr.path, message)
     })?;
     let mut pool = Pool::new();
-    let generated = Functions::new(&mut pool, &robot, attr.mode)
+    let options = super::Options {
+        selection: attr.selection.clone(),
+        ..super::Options::new(attr.mode)
+    };
+    let generated = Functions::with(&mut pool, &robot, &options)
         .and_then(|functions| Ok((module_tokens(&pool, &functions)?, functions)));
     let (items, functions) =
         generated.map_err(|e| syn::Error::new_spanned(&attr.path, format!("{relative}: {e}")))?;
@@ -148,7 +161,7 @@ fn try_expand(input: TokenStream, manifest_dir: &Path) -> syn::Result<TokenStrea
     let params_doc =
         format!(" The parameters of [`{name}`]; `Default` gives the values of `{relative}`.");
     let mut inherent = Vec::new();
-    let mut trait_fns = Vec::new();
+    let mut trait_impls = Vec::new();
     for f in &functions.functions {
         let fname = format_ident!("{}", f.name);
         let doc = format!(" {}", f.doc);
@@ -170,9 +183,12 @@ fn try_expand(input: TokenStream, manifest_dir: &Path) -> syn::Result<TokenStrea
                 #module::#fname(#(#args,)* p)
             }
         });
-        trait_fns.push(quote! {
-            fn #fname(#(#args: &[f64; #n],)* p: &#params) -> #ret {
-                #module::#fname(#(#args,)* p)
+        let trait_name = format_ident!("{}", f.trait_name);
+        trait_impls.push(quote! {
+            impl ::dynsym::#trait_name<#n> for #name {
+                fn #fname(#(#args: &[f64; #n],)* p: &#params) -> #ret {
+                    #module::#fname(#(#args,)* p)
+                }
             }
         });
     }
@@ -191,9 +207,9 @@ fn try_expand(input: TokenStream, manifest_dir: &Path) -> syn::Result<TokenStrea
             pub const DOF: usize = #n;
             #(#inherent)*
         }
-        impl ::dynsym::Dynamics<#n> for #name {
+        impl ::dynsym::Model<#n> for #name {
             type Params = #params;
-            #(#trait_fns)*
         }
+        #(#trait_impls)*
     })
 }

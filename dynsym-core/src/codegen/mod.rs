@@ -187,6 +187,8 @@ pub struct Function {
     pub args: Vec<Arg>,
     /// The result shape.
     pub shape: Shape,
+    /// Its trait in the `dynsym` crate ([`Spec::trait_name`]).
+    pub trait_name: &'static str,
     /// The form its expressions were built in ([`catalogue::Form::name`]).
     pub form: &'static str,
     /// The results, row-major for a matrix.
@@ -281,6 +283,7 @@ impl Functions {
             let (roots, form) = b.build(spec);
             functions.push(Function {
                 name: spec.name,
+                trait_name: spec.trait_name,
                 doc: spec.doc,
                 args: spec.args.to_vec(),
                 shape: spec.shape,

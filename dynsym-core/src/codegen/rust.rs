@@ -83,16 +83,19 @@ pub fn finiteness_doc(functions: &Functions) -> Vec<String> {
         " and every field of `Params` (one that a description's field divides by, also away from 0)"
             .to_owned()
     };
-    vec![
+    let mut lines = vec![
         String::new(),
         " # Where the results are finite".to_owned(),
         String::new(),
         format!(
             " Every function returns finite numbers for finite `q` (a revolute joint's angle enters only through `sin` and `cos`) when a prismatic joint's `|q|`, `|qd|`, `|qdd|`, `|tau|`{params} are at most {max:e}: the description's values are at most {max:e} (SI units), so a coefficient such as `m·r²` stays below `4n²·1e36` and a torque below `4n⁴·1e60` for `n` joints, far from `f64::MAX ≈ 1.8e308`."
         ),
-        String::new(),
-        " `forward_dynamics` divides by the pivots of `D(q) = L diag(e) Lᵀ`, so it is finite where `D(q)` is positive definite. dynsym checked that at the defaults at 8 configurations (no joint moves no mass or inertia); where other parameters or configurations make `D` singular it returns infinities or NaN, and near there it loses accuracy as `D`'s condition number grows.".to_owned(),
-    ]
+    ];
+    if functions.get("forward_dynamics").is_some() {
+        lines.push(String::new());
+        lines.push(" `forward_dynamics` divides by the pivots of `D(q)` (in its factorisation), so it is finite where `D(q)` is positive definite. dynsym checked that at the defaults at 8 configurations (no joint moves no mass or inertia); where other parameters or configurations make `D` singular it returns infinities or NaN, and near there it loses accuracy as `D`'s condition number grows.".to_owned());
+    }
+    lines
 }
 
 /// The items of one robot's module, as tokens (no enclosing `mod`, no module documentation).
