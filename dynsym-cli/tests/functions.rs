@@ -1,0 +1,186 @@
+//! Generating some of the functions (issue 9): `--functions` on `rust`, `program`, `crate` and
+//! `eval`; an unknown name lists the valid ones; a singular `D` refuses only what divides by it.
+
+use assert_cmd::Command;
+use serde_json::Value;
+
+fn robot(name: &str) -> String {
+    format!("{}/../robots/{name}.yaml", env!("CARGO_MANIFEST_DIR"))
+}
+
+fn dynsym() -> Command {
+    Command::cargo_bin("dynsym").expect("the dynsym binary is built")
+}
+
+fn run(args: &[&str]) -> (bool, String, String) {
+    let out = dynsym().args(args).output().unwrap();
+    (
+        out.status.success(),
+        String::from_utf8(out.stdout).unwrap(),
+        String::from_utf8(out.stderr).unwrap(),
+    )
+}
+
+#[test]
+fn rust_and_program_emit_only_the_functions_asked_for() {
+    let (ok, text, err) = run(&["rust", &robot("puma560"), "--functions", "gravity"]);
+    assert!(ok, "{err}");
+    assert!(text.contains("pub fn gravity(q: &[f64; 6], p: &Params) -> [f64; 6]"));
+    for absent in [
+        "fn mass_matrix",
+        "fn forward_dynamics",
+        "fn coriolis_matrix",
+    ] {
+        assert!(!text.contains(absent), "{absent}");
+    }
+    // The forward-dynamics paragraph of the docs only where that function is emitted.
+    assert!(!text.contains("`forward_dynamics` divides"));
+    let (ok, text, err) = run(&[
+        "program",
+        &robot("puma560"),
+        "--functions",
+        "inverse_dynamics, nonlinear_effects",
+        "--counts",
+    ]);
+    assert!(ok, "{err}");
+    let names: Vec<&str> = text
+        .lines()
+        .filter_map(|l| l.split_whitespace().next())
+        .collect();
+    // Catalogue order, whatever the order asked.
+    assert_eq!(names, ["nonlinear_effects", "inverse_dynamics"]);
+    let (ok, text, _) = run(&[
+        "program",
+        &robot("puma560"),
+        "--functions",
+        "all",
+        "--counts",
+    ]);
+    assert!(ok);
+    assert_eq!(text.lines().count(), 9);
+}
+
+#[test]
+fn an_unknown_function_is_an_error_listing_the_valid_ones() {
+    for command in ["rust", "program", "crate", "eval"] {
+        let mut args = vec![command, "x.yaml", "--functions", "gravity,inertia"];
+        if command == "crate" {
+            args.extend(["-o", "never-written"]);
+        }
+        if command == "eval" {
+            args.extend(["--q", "0"]);
+        }
+        let (ok, text, err) = run(&args);
+        assert!(!ok && text.is_empty(), "{command}");
+        for part in [
+            "no generated function `inertia`",
+            "the functions are mass_matrix, coriolis_matrix, coriolis_torque, gravity, nonlinear_effects",
+        ] {
+            assert!(err.contains(part), "{command}: {part}: {err}");
+        }
+        assert!(!std::path::Path::new("never-written").exists());
+    }
+}
+
+#[test]
+fn eval_prints_named_functions_that_agree_with_the_default_keys() {
+    let state = [
+        "--q",
+        "0.1,-0.4,0.3,0.2,0.5,-0.6",
+        "--qd",
+        "0.3,0.2,-0.1,0.4,0.1,0.2",
+    ];
+    let (ok, text, err) = run(&[&["eval", &robot("puma560")][..], &state].concat());
+    assert!(ok, "{err}");
+    let all: Value = serde_json::from_str(&text).unwrap();
+    let (ok, text, err) = run(&[
+        &["eval", &robot("puma560")][..],
+        &state,
+        &[
+            "--functions",
+            "nonlinear_effects,coriolis_matrix,kinetic_energy,forward_dynamics",
+        ],
+        &["--tau", "1,2,3,0.1,0.2,0.3"],
+    ]
+    .concat());
+    assert!(ok, "{err}");
+    let some: Value = serde_json::from_str(&text).unwrap();
+    let keys: Vec<&String> = some.as_object().unwrap().keys().collect();
+    assert_eq!(keys.len(), 5, "{keys:?}");
+    assert_eq!(some["dof"], 6);
+    assert_eq!(some["coriolis_matrix"], all["C"]);
+    let v = |x: &Value| -> Vec<f64> {
+        x.as_array()
+            .unwrap()
+            .iter()
+            .map(|y| y.as_f64().unwrap())
+            .collect()
+    };
+    let h = v(&some["nonlinear_effects"]);
+    let cg: Vec<f64> = v(&all["Cqd"])
+        .iter()
+        .zip(v(&all["g"]))
+        .map(|(a, b)| a + b)
+        .collect();
+    for (a, b) in h.iter().zip(&cg) {
+        assert!((a - b).abs() <= 1e-12 * (1.0 + b.abs()), "{a} {b}");
+    }
+    // D qdd = tau − h at the forward-dynamics result.
+    let qdd = v(&some["forward_dynamics"]);
+    let d: Vec<Vec<f64>> = all["D"].as_array().unwrap().iter().map(v).collect();
+    let tau = [1.0, 2.0, 3.0, 0.1, 0.2, 0.3];
+    for k in 0..6 {
+        let lhs: f64 = (0..6).map(|j| d[k][j] * qdd[j]).sum();
+        assert!(
+            (lhs - (tau[k] - h[k])).abs() <= 1e-9 * (1.0 + tau[k].abs()),
+            "row {k}"
+        );
+    }
+    assert!(some["kinetic_energy"].as_f64().unwrap() > 0.0);
+    // --rnea computes the default keys only.
+    let (ok, _, err) = run(&[
+        "eval",
+        &robot("puma560"),
+        "--q",
+        "0,0,0,0,0,0",
+        "--rnea",
+        "--functions",
+        "gravity",
+    ]);
+    assert!(!ok && err.contains("--rnea"), "{err}");
+}
+
+#[test]
+fn a_singular_mass_matrix_refuses_only_forward_dynamics() {
+    let dir = std::env::temp_dir().join(format!("dynsym-functions-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("massless_tip.yaml");
+    std::fs::write(
+        &file,
+        "name: massless_tip\ngravity: [0, -9.81, 0]\nlinks:\n  - name: l1\n    joint: revolute\n    dh: { a: 1, alpha: 0, d: 0 }\n    mass: 1\n    com: [-0.5, 0, 0]\n    inertia: { iyy: 0.1, izz: 0.1 }\n  - name: l2\n    joint: revolute\n    dh: { a: 1, alpha: 0, d: 0 }\n    mass: 0\n    com: [0, 0, 0]\n",
+    )
+    .unwrap();
+    let path = file.to_str().unwrap();
+    let (ok, _, err) = run(&["rust", path]);
+    assert!(!ok && err.contains("singular"), "{err}");
+    let (ok, text, err) = run(&[
+        "rust",
+        path,
+        "--functions",
+        "gravity,mass_matrix,inverse_dynamics",
+    ]);
+    assert!(ok, "{err}");
+    assert!(text.contains("pub fn inverse_dynamics("));
+    let (ok, _, err) = run(&[
+        "eval",
+        path,
+        "--q",
+        "0.1,0.2",
+        "--functions",
+        "forward_dynamics",
+    ]);
+    assert!(!ok && err.contains("singular"), "{err}");
+    let (ok, _, err) = run(&["eval", path, "--q", "0.1,0.2"]);
+    assert!(ok, "{err}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
