@@ -224,3 +224,75 @@ fn atom(pool: &mut Pool, t: &[String], pos: &mut usize) -> dynsym_core::expr::Ex
     }
     pool.var(&tok)
 }
+
+/// An `n`-link planar arm (standard DH, revolute joints about parallel axes), numeric, link
+/// lengths and masses varying along the chain: the chain whose expanded closed forms grow
+/// fastest with `n`.
+pub fn planar_chain(n: usize) -> String {
+    let mut s = format!("name: planar{n}\ngravity: [0, -9.81, 0]\nlinks:\n");
+    for i in 1..=n {
+        let a = 0.3 + 0.01 * i as f64;
+        s += &format!(
+            "  - name: link{i}\n    joint: revolute\n    dh: {{ a: {a}, alpha: 0, d: 0 }}\n    mass: {}\n    com: [{}, 0, 0]\n    inertia: {{ iyy: {}, izz: {} }}\n",
+            1.0 + 0.1 * i as f64,
+            -a / 2.0,
+            0.01 * i as f64,
+            0.01 * i as f64
+        );
+    }
+    s
+}
+
+/// An `n`-joint spatial chain drawn from `seed`: general joint origins (`xyz`, `rpy`), general
+/// unit axes, revolute and prismatic joints mixed (joint 2 and about one in four others prismatic), and physical
+/// inertias (principal moments obeying the triangle inequality, rotated by a random `rpy`).
+pub fn random_chain(n: usize, seed: u64) -> String {
+    let mut rng = Rng::new(seed);
+    let mut s = format!("name: random{n}\ngravity: [0.3, -0.2, -9.81]\nlinks:\n");
+    for i in 1..=n {
+        let draw = rng.uniform(0.0, 1.0);
+        // Joint 1 revolute, joint 2 prismatic: every chain mixes both.
+        let kind = if i == 2 || (i > 2 && draw < 0.25) {
+            "prismatic"
+        } else {
+            "revolute"
+        };
+        let v = |rng: &mut Rng, a: f64| -> String {
+            let x = rng.vector(3, a);
+            format!("[{}, {}, {}]", x[0], x[1], x[2])
+        };
+        let xyz = v(&mut rng, 0.3);
+        let rpy = v(&mut rng, 3.0);
+        let axis = {
+            let a = rng.vector(3, 1.0);
+            let len = a.iter().map(|x| x * x).sum::<f64>().sqrt().max(1e-3);
+            format!("[{}, {}, {}]", a[0] / len, a[1] / len, a[2] / len)
+        };
+        let com = v(&mut rng, 0.1);
+        // Principal moments a ≤ b + c etc.: draw b, c and put a between |b − c| and b + c.
+        let (b, c) = (rng.uniform(0.01, 0.1), rng.uniform(0.01, 0.1));
+        let a = rng.uniform((b - c).abs(), b + c);
+        let r = rng.vector(3, 3.0);
+        let inertia = rotated_inertia([a, b, c], [r[0], r[1], r[2]]);
+        s += &format!(
+            "  - name: link{i}\n    joint: {kind}\n    origin: {{ xyz: {xyz}, rpy: {rpy} }}\n    axis: {axis}\n    mass: {}\n    com: {com}\n    inertia: {{ ixx: {}, iyy: {}, izz: {}, ixy: {}, ixz: {}, iyz: {} }}\n",
+            rng.uniform(0.5, 3.0),
+            inertia[0][0],
+            inertia[1][1],
+            inertia[2][2],
+            inertia[0][1],
+            inertia[0][2],
+            inertia[1][2]
+        );
+    }
+    s
+}
+
+/// `R diag(p) Rᵀ` with `R = Rz(yaw) Ry(pitch) Rx(roll)`.
+fn rotated_inertia(p: [f64; 3], rpy: [f64; 3]) -> [[f64; 3]; 3] {
+    let r = nalgebra::Rotation3::from_euler_angles(rpy[0], rpy[1], rpy[2]);
+    let m = r.matrix()
+        * nalgebra::Matrix3::from_diagonal(&nalgebra::Vector3::from(p))
+        * r.matrix().transpose();
+    std::array::from_fn(|i| std::array::from_fn(|j| m[(i, j)]))
+}
