@@ -6,7 +6,9 @@ mod eval;
 mod krate;
 mod latex;
 mod output;
+mod progress;
 mod rust;
+mod summary;
 mod text;
 
 use clap::{Parser, Subcommand};
@@ -86,7 +88,7 @@ impl Input {
         let mut pool = dynsym_core::expr::Pool::new();
         let options = dynsym_core::lagrange::Options { mode: self.mode() };
         let dy = dynsym_core::lagrange::derive(&mut pool, &robot, options)
-            .map_err(|e| anyhow::anyhow!("{}: {e}", self.file.display()))?;
+            .map_err(|e| derive::derive_error(&self.file, &robot, &e))?;
         derive::check_dynamics(&pool, &dy)?;
         Ok((robot, pool, dy))
     }

@@ -53,10 +53,13 @@ pub(crate) fn print(bytes: &[u8]) -> anyhow::Result<()> {
 }
 
 /// Writes a line to standard error. Errors are ignored: it is where errors would be reported.
+/// A spinner on screen is taken off meanwhile ([`crate::progress::suspend`]).
 pub(crate) fn note(text: &str) {
-    let mut err = io::stderr().lock();
-    let _ = writeln!(err, "{text}");
-    let _ = err.flush();
+    crate::progress::suspend(|| {
+        let mut err = io::stderr().lock();
+        let _ = writeln!(err, "{text}");
+        let _ = err.flush();
+    });
 }
 
 /// A temporary sibling of `path` (same folder, so the rename is atomic), created by `create`;

@@ -103,17 +103,21 @@ pub enum Error {
 }
 
 impl Error {
-    /// What to do instead.
+    /// What to do instead: `--numeric` if the parameters are symbolic, and in either mode the
+    /// compact forms, which are not built from the expansion.
     fn help(mode: Mode) -> &'static str {
         match mode {
             Mode::Symbolic => {
                 "derive with --numeric (the parameters' values are folded in first, which keeps \
-                 the expressions far smaller); `dynsym rust`, `dynsym crate` and `eval --rnea` \
-                 work in either mode"
+                 the expressions far smaller), or use the compact forms, which do not expand and \
+                 work on long chains: `dynsym program` or `dynsym rust` (straight-line code with \
+                 operation counts), `dynsym crate`, and `dynsym eval` for numbers at one state"
             }
             Mode::Numeric => {
-                "the closed forms of this robot are too large to print; `dynsym rust`, \
-                 `dynsym crate` (compact forms) and `eval --rnea` still work"
+                "the closed forms of this robot are too large to print; use the compact forms, \
+                 which do not expand and work on long chains: `dynsym program` or `dynsym rust` \
+                 (straight-line code with operation counts), `dynsym crate`, and `dynsym eval` \
+                 for numbers at one state"
             }
         }
     }
