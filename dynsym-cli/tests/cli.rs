@@ -677,3 +677,258 @@ fn read_errors_say_the_os_error_once_and_invalid_utf8_its_place() {
     assert!(!dir.join("out.yaml").exists());
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn o_writes_the_full_text_of_derive_text_and_latex() {
+    // Issue 9: `derive` and `text` gain `-o`; with it nothing is printed unless `--summary`.
+    let dir = scratch("o-text");
+    let puma = robot("puma560");
+    for (command, name) in [("derive", "d.txt"), ("text", "t.txt"), ("latex", "l.tex")] {
+        let printed = dynsym().args([command, &puma]).output().unwrap();
+        assert!(printed.status.success());
+        assert!(printed.stdout.len() > 10_000, "{command}");
+        let file = dir.join(name);
+        let out = dynsym()
+            .args([command, &puma, "-o", file.to_str().unwrap()])
+            .output()
+            .unwrap();
+        assert!(out.status.success(), "{command}");
+        assert!(out.stdout.is_empty(), "{command}");
+        assert_eq!(std::fs::read(&file).unwrap(), printed.stdout, "{command}");
+        // With --summary the file still gets everything, and the summary says where it is.
+        std::fs::remove_file(&file).unwrap();
+        let out = dynsym()
+            .args([command, &puma, "-o", file.to_str().unwrap(), "--summary"])
+            .output()
+            .unwrap();
+        assert!(out.status.success(), "{command}");
+        assert_eq!(std::fs::read(&file).unwrap(), printed.stdout, "{command}");
+        let summary = String::from_utf8(out.stdout).unwrap();
+        assert!(
+            summary.contains(&format!("the full text is in {}", file.display())),
+            "{command}: {summary}"
+        );
+    }
+    assert_eq!(entries(&dir), ["d.txt", "l.tex", "t.txt"], "no strays");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn the_summary_of_a_large_text_is_short_with_sizes_counts_and_hints() {
+    // Issue 9: the Panda's `derive` is 5.1 MB of text; on a terminal (here: --summary) it is a
+    // summary of a few lines instead.
+    let panda = robot("panda");
+    let out = dynsym()
+        .args(["derive", &panda, "--summary"])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(text.len() < 2000 && text.lines().count() < 20, "{text}");
+    for part in [
+        "robot panda: 7 joints\n",
+        "the full text is 5.1 MB in 265 lines, too long for a terminal",
+        "mass matrix D(q)",
+        "28 entries",
+        "Christoffel symbols c_ijk",
+        "Coriolis matrix C(q, qd)",
+        "49 entries",
+        "gravity g(q)",
+        "7 entries",
+        "MB of text",
+        "nodes: D ",
+        "the shortest non-zero entries:\n  d77 = ",
+        &format!("`dynsym derive {panda} -o panda.txt` writes it to a file"),
+        &format!("`dynsym derive {panda} --full | less` pages it"),
+        &format!("`dynsym program {panda}`"),
+        &format!("`dynsym rust {panda}`"),
+    ] {
+        assert!(text.contains(part), "missing `{part}` in:\n{text}");
+    }
+    // `text` and `latex`: the sections' sizes, the node counts, the hints with their flags.
+    for (args, file) in [
+        (vec!["text", &panda, "--digits", "3"], "panda.txt"),
+        (vec!["latex", &panda, "--standalone"], "panda.tex"),
+    ] {
+        let mut with = args.clone();
+        with.push("--summary");
+        let out = dynsym().args(&with).output().unwrap();
+        assert!(out.status.success(), "{args:?}");
+        let text = String::from_utf8(out.stdout).unwrap();
+        assert!(text.len() < 2000 && text.lines().count() < 20, "{text}");
+        let command = args.join(" ");
+        for part in [
+            "robot panda: 7 joints\n",
+            "too long for a terminal",
+            "lines, ",
+            "kB of text",
+            "nodes: D ",
+            &format!("`dynsym {command} -o {file}`"),
+            &format!("`dynsym {command} --full | less`"),
+            "`dynsym program ",
+        ] {
+            assert!(
+                text.contains(part),
+                "{args:?}: missing `{part}` in:\n{text}"
+            );
+        }
+        assert!(
+            text.to_lowercase().contains("mass matrix"),
+            "{args:?}: {text}"
+        );
+    }
+    // --full and --summary contradict each other: a usage error.
+    let out = dynsym()
+        .args(["derive", &panda, "--full", "--summary"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(out.stdout.is_empty());
+}
+
+/// A planar chain of `n` revolute links (as /work/brief/gen_chains.py writes one).
+fn planar_chain(n: usize) -> String {
+    let mut s = format!("name: planar{n}\ngravity: [0, -9.81, 0]\nlinks:\n");
+    for i in 1..=n {
+        let a = 0.3 + 0.01 * i as f64;
+        s.push_str(&format!(
+            "  - name: link{i}\n    joint: revolute\n    dh: {{ a: {a}, alpha: 0, d: 0 }}\n    mass: {}\n    com: [{}, 0, 0]\n    inertia: {{ iyy: {}, izz: {} }}\n",
+            1.0 + 0.1 * i as f64,
+            -a / 2.0,
+            0.01 * i as f64,
+            0.01 * i as f64
+        ));
+    }
+    s
+}
+
+#[test]
+fn a_long_chain_stops_at_the_budget_saying_how_large_and_what_to_use() {
+    // Issue 9: the closed forms of 16 planar links are far past the budget; the command stops
+    // within seconds, prints nothing, and says the size and the commands that work instead.
+    let dir = scratch("budget16");
+    let file = dir.join("p16.yaml");
+    std::fs::write(&file, planar_chain(16)).unwrap();
+    let path = file.to_str().unwrap();
+    for args in [
+        vec!["derive", path, "--numeric"],
+        vec!["latex", path, "--numeric"],
+        vec!["derive", path],
+    ] {
+        let start = std::time::Instant::now();
+        let out = dynsym().args(&args).output().unwrap();
+        let seconds = start.elapsed().as_secs_f64();
+        assert!(seconds < 30.0, "{args:?}: {seconds} s");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{args:?}: {err}");
+        assert!(out.stdout.is_empty(), "{args:?}");
+        for part in [
+            &format!("error: {path} (16 joints): the expanded closed form of "),
+            "grows too large: ",
+            "`dynsym program` or `dynsym rust`",
+            "`dynsym crate`",
+            "`dynsym eval` for numbers",
+        ] {
+            assert!(err.contains(part), "{args:?}: missing `{part}` in {err}");
+        }
+        assert!(
+            err.contains("units of work") || err.contains("terms (the limit is"),
+            "{args:?}: {err}"
+        );
+        // --numeric is suggested only where it is not given.
+        let numeric = args.contains(&"--numeric");
+        assert_eq!(err.contains("derive with --numeric"), !numeric, "{err}");
+        assert_eq!(err.lines().count(), 1, "{err}");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn standard_error_gets_no_progress_when_it_is_not_a_terminal() {
+    // Issue 9: the spinner is drawn only on a terminal; captured, standard error stays empty.
+    let puma = robot("puma560");
+    for command in ["derive", "text", "latex"] {
+        let out = dynsym().args([command, &puma]).output().unwrap();
+        assert!(out.status.success(), "{command}");
+        assert!(
+            out.stderr.is_empty(),
+            "{command}: {:?}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        assert!(!out.stdout.contains(&b'\r') && !out.stdout.contains(&0x1b));
+    }
+}
+
+/// Runs the binary with standard output and standard error on a new pseudo-terminal, as in a
+/// user's terminal; returns the status and everything the terminal received.
+fn on_a_terminal(args: &[&str]) -> (std::process::ExitStatus, String) {
+    use std::io::Read as _;
+    use std::os::fd::{FromRawFd as _, OwnedFd};
+    let (mut master, mut slave) = (0, 0);
+    // SAFETY: openpty writes two new descriptors into the integers given; the null pointers
+    // ask for no name and the default terminal settings and size.
+    let r = unsafe {
+        libc::openpty(
+            &mut master,
+            &mut slave,
+            std::ptr::null_mut(),
+            std::ptr::null(),
+            std::ptr::null(),
+        )
+    };
+    assert_eq!(r, 0, "openpty: {}", std::io::Error::last_os_error());
+    // SAFETY: both descriptors are new and owned here alone.
+    let (master, slave) = unsafe { (OwnedFd::from_raw_fd(master), OwnedFd::from_raw_fd(slave)) };
+    let mut child = raw()
+        .args(args)
+        .stdin(std::process::Stdio::null())
+        .stdout(slave.try_clone().unwrap())
+        .stderr(slave)
+        .env_remove("TERM")
+        .spawn()
+        .unwrap();
+    // The parent's copies of the terminal's other end are closed (moved into the Command,
+    // dropped with it): reading ends with EIO once the child has exited.
+    let reader = std::thread::spawn(move || {
+        let mut file = std::fs::File::from(master);
+        let mut all = Vec::new();
+        let mut buf = [0u8; 65536];
+        loop {
+            match file.read(&mut buf) {
+                Ok(0) | Err(_) => break,
+                Ok(n) => all.extend_from_slice(&buf[..n]),
+            }
+        }
+        all
+    });
+    let status = child.wait().unwrap();
+    let bytes = reader.join().unwrap();
+    (status, String::from_utf8_lossy(&bytes).into_owned())
+}
+
+#[test]
+fn on_a_terminal_a_large_text_is_summarised_and_the_spinner_cleared() {
+    // Issue 9: the Panda's 5.1 MB `derive` is a summary on a terminal; `--full` prints it all;
+    // the spinner, if it was drawn, is cleared before the output (a line erased: ESC [2K).
+    let panda = robot("panda");
+    let (status, shown) = on_a_terminal(&["derive", &panda]);
+    assert!(status.success(), "{shown}");
+    assert!(shown.len() < 4000, "{} bytes: {shown}", shown.len());
+    let text = shown.rsplit("\x1b[2K").next().unwrap();
+    assert!(text.starts_with("robot panda: 7 joints"), "{shown:?}");
+    assert!(text.contains("too long for a terminal"), "{text}");
+    assert!(text.contains("--full | less"), "{text}");
+    assert!(!text.contains('\x1b'), "{text:?}");
+    let (status, shown) = on_a_terminal(&["derive", &panda, "--full"]);
+    assert!(status.success());
+    assert!(shown.len() > 5_000_000, "{}", shown.len());
+    // A small text is printed in full.
+    let (status, shown) = on_a_terminal(&["derive", &robot("planar_rr")]);
+    assert!(status.success());
+    assert!(shown.contains("d22 = Izz2 + m2*ac2^2"), "{shown}");
+    // An error: the spinner gone, the message on a line of its own.
+    let (status, shown) = on_a_terminal(&["derive", "no/such.yaml"]);
+    assert_eq!(status.code(), Some(1));
+    let text = shown.rsplit("\x1b[2K").next().unwrap();
+    assert!(text.starts_with("error: "), "{shown:?}");
+}
