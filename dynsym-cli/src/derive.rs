@@ -23,8 +23,8 @@ pub(crate) struct Args {
 /// line is in the text, for the summary.
 struct Group {
     title: &'static str,
-    /// `(name, start, end)` of each entry's line in the text.
-    entries: Vec<(String, usize, usize)>,
+    /// `(start, end)` of each entry's line in the text.
+    entries: Vec<(usize, usize)>,
     /// Its bytes in the text, heading and remarks included.
     bytes: usize,
 }
@@ -67,7 +67,7 @@ pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
         let start = out.len();
         let _ = writeln!(out, "  {name} = {value}");
         if let Some(g) = groups.last_mut() {
-            g.entries.push((name, start, out.len()));
+            g.entries.push((start, out.len()));
         }
     }
     if !args.counts {
@@ -190,7 +190,7 @@ fn summary<'a>(
     let mut short: Vec<&str> = groups
         .iter()
         .flat_map(|g| &g.entries)
-        .map(|(_, start, end)| text[*start..*end].trim())
+        .map(|(start, end)| text[*start..*end].trim())
         .filter(|line| line.len() <= SHORTEST_WIDTH && !line.ends_with(" = 0"))
         .collect();
     // Shortest first; among equals, in the text's order (a stable sort).
