@@ -158,6 +158,11 @@ fn evaluate(
     state: &State<'_>,
 ) -> anyhow::Result<Vec<(&'static str, Vec<f64>, Shape)>> {
     let mut pool = Pool::new();
+    let _stage = crate::progress::stage(&format!(
+        "evaluating `{}` ({} joints)",
+        robot.name,
+        robot.dof()
+    ));
     let options = dynsym_core::codegen::Options {
         selection: selection.clone(),
         closed_forms: dynsym_core::codegen::ClosedForms::Never,

@@ -26,7 +26,9 @@ pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
     let robot = args.input.load()?;
     let (pool, functions, source) =
         crate::rust::functions(&args.input, args.functions.selection())?;
+    let stage = crate::progress::stage("writing the crate");
     let files = krate::files(&pool, &functions, &robot, &source)?;
+    drop(stage);
     crate::output::write_dir(&args.output, &files, args.force)?;
     crate::output::note(&format!(
         "wrote crate `{}` to {}",

@@ -63,6 +63,11 @@ pub(crate) fn functions(
         ..dynsym_core::codegen::Options::new(input.mode())
     };
     let mut pool = Pool::new();
+    let _stage = crate::progress::stage(&format!(
+        "generating the functions of `{}` ({} joints)",
+        robot.name,
+        robot.dof()
+    ));
     let functions = Functions::with(&mut pool, &robot, &options)
         .map_err(|e| anyhow::anyhow!("{}: {e}", input.file.display()))?;
     // `Functions::new` has already refused a non-finite constant (`codegen::Error::NonFinite`).
@@ -75,6 +80,7 @@ pub(crate) fn functions(
 
 pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
     let (pool, functions, source) = functions(&args.input, args.functions.selection())?;
+    let stage = crate::progress::stage("writing the Rust module");
     let text = rust::module_source(
         &pool,
         &functions,
@@ -82,6 +88,7 @@ pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
             source: Some(source),
         },
     )?;
+    drop(stage);
     match &args.output {
         Some(path) => crate::output::write_file(path, text.as_bytes()),
         None => crate::output::print(text.as_bytes()),
