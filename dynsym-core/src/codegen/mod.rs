@@ -1,15 +1,20 @@
 //! Code generation: the functions a controller calls, as straight-line programs.
 //!
-//! [`Functions`] derives, in the compact algebra (products of sums kept, every shared
-//! subexpression one node), the expressions of each generated function:
+//! [`CATALOGUE`] lists every generated function (name, documentation, arguments, result shape,
+//! the forms its expressions may take); [`Functions::with`] derives the ones a [`Selection`]
+//! names, each in the cheapest of its affordable forms, over compact expressions (products of
+//! sums kept, every shared subexpression one node), which grow polynomially with the joints:
 //!
-//! | function | how |
-//! | --- | --- |
-//! | `mass_matrix` | the composite-inertia recursion of [`crate::lagrange`], compact |
-//! | `coriolis_torque`, `gravity`, `inverse_dynamics` | symbolic Newton–Euler ([`crate::newton_euler`]) |
-//! | `coriolis_matrix` | `C = ½ (Ḋ + ∂p/∂q − (∂p/∂q)ᵀ)`, `p = D qd`: the Christoffel `C` of `MATH.md` |
-//! | `forward_dynamics` | `D qdd = tau − ID(q, qd, 0)`, by an unrolled `LDLᵀ` solve |
-//! | `kinetic_energy`, `potential_energy` | `½ qdᵀ D qd`, `−Σ m g⃗ · r_c` |
+//! | function | compact form | other forms |
+//! | --- | --- | --- |
+//! | `mass_matrix` | the composite-inertia recursion of [`crate::lagrange`] | closed form |
+//! | `coriolis_matrix` | `½ (Ḋ + ∂p/∂q − (∂p/∂q)ᵀ)`, `p = D qd` | closed form |
+//! | `coriolis_torque`, `gravity`, `nonlinear_effects`, `inverse_dynamics` | symbolic Newton–Euler ([`crate::newton_euler`]) | closed forms, sums of the others |
+//! | `forward_dynamics` | `D qdd = tau − C qd − g`, by an unrolled `LDLᵀ` solve | |
+//! | `kinetic_energy`, `potential_energy` | `½ qdᵀ D qd`, `−Σ m g⃗ · r_c` | closed form |
+//!
+//! The expanded closed forms are tried only for at most [`catalogue::CLOSED_FORM_MAX_DOF`]
+//! joints and within [`catalogue::CLOSED_FORM_BUDGET`] (tens of milliseconds).
 //!
 //! [`Program::new`] schedules the expressions of one function as straight-line code (every node
 //! once, sines and cosines of one angle together, in id order) and counts its operations;
