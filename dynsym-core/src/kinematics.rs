@@ -539,6 +539,12 @@ impl Composer {
         }
     }
 
+    /// Whether the rotation so far is one rotation about one axis (or none): every rotation
+    /// applied has merged into the pending one.
+    pub fn is_single_rotation(&self, pool: &Pool) -> bool {
+        self.settled == identity(pool)
+    }
+
     /// The rotation of the current frame in the starting frame.
     pub fn rotation(&self, pool: &mut Pool) -> M3 {
         let alg = self.alg;

@@ -78,7 +78,7 @@ pub struct Options {
 /// or a centre of mass such as `(a + b + c + d + e)^16`, ends in [`Error`] within seconds.
 pub const DERIVE_BUDGET: Budget = Budget {
     max_terms: 200_000,
-    max_work: 26_000_000,
+    max_work: 16_000_000,
 };
 
 /// Why a derivation stopped: the expanded closed forms would not fit the budget.
@@ -200,6 +200,9 @@ fn derive_stages(pool: &mut Pool, robot: &Robot, options: Options) -> Result<Dyn
     check(pool, "the potential energy P")?;
     let gravity: Vec<ExprId> = (0..n)
         .map(|i| {
+            if pool.over_budget() {
+                return pool.zero();
+            }
             let d = pool.diff(potential_energy, low.q[i]);
             pool.simplify(d)
         })
@@ -358,31 +361,10 @@ pub(crate) fn mass_matrix(pool: &mut Pool, alg: Algebra, low: &Lowered) -> Vec<V
             }
         })
         .collect();
-    // Composites of links j..n about joint frame j, from the tip back.
-    let mut composite: Vec<Composite> = Vec::with_capacity(n);
-    for j in (0..n).rev() {
-        let c = if j + 1 == n {
-            Composite {
-                mass: own[j].mass,
-                moment: own[j].moment,
-                inertia: own[j].inertia,
-            }
-        } else {
-            let outer = composite.last().expect("the tip's composite exists");
-            let (r, t) = &xf[j + 1];
-            let moved = transform_composite(pool, alg, outer, r, t);
-            let mass = pool.add(own[j].mass, moved.mass);
-            let moment = vadd(pool, &own[j].moment, &moved.moment);
-            let inertia = mat_add(pool, &own[j].inertia, &moved.inertia);
-            Composite {
-                mass,
-                moment: simplify3(pool, alg, moment),
-                inertia: simplify33(pool, alg, inertia),
-            }
-        };
-        composite.push(c);
-    }
-    composite.reverse();
+    let composite = match alg {
+        Algebra::Expanded => composites_expanded(pool, low, &own),
+        Algebra::Compact => composites_compact(pool, alg, &xf, own),
+    };
     // Joint motions (ω, v at the origin) carried into later joint frames.
     let own_motion = |j: usize| -> (V3, V3) {
         let a = low.joints[j].axis;
@@ -394,6 +376,10 @@ pub(crate) fn mass_matrix(pool: &mut Pool, alg: Algebra, low: &Lowered) -> Vec<V
     let mut d = vec![vec![zero; n]; n];
     let mut carried: Vec<(V3, V3)> = Vec::new();
     for j in 0..n {
+        if alg == Algebra::Expanded && pool.over_budget() {
+            // The caller discards the result: stop instead of multiplying out the rest.
+            break;
+        }
         let (r, t) = xf[j];
         for m in carried.iter_mut() {
             let (w, v) = *m;
@@ -425,6 +411,128 @@ pub(crate) fn mass_matrix(pool: &mut Pool, alg: Algebra, low: &Lowered) -> Vec<V
         }
     }
     d
+}
+
+/// The composites of links `j..n` about joint frame `j`, from the tip back: each the link's own
+/// plus the next composite moved by `X_{j+1}` (shared, linear in the links; for the compact
+/// algebra, where nothing is multiplied out).
+fn composites_compact(
+    pool: &mut Pool,
+    alg: Algebra,
+    xf: &[(M3, V3)],
+    own: Vec<Composite>,
+) -> Vec<Composite> {
+    let n = own.len();
+    let mut composite: Vec<Composite> = Vec::with_capacity(n);
+    for j in (0..n).rev() {
+        let c = if j + 1 == n {
+            Composite {
+                mass: own[j].mass,
+                moment: own[j].moment,
+                inertia: own[j].inertia,
+            }
+        } else {
+            let outer = composite.last().expect("the tip's composite exists");
+            let (r, t) = &xf[j + 1];
+            let moved = transform_composite(pool, alg, outer, r, t);
+            let mass = pool.add(own[j].mass, moved.mass);
+            let moment = vadd(pool, &own[j].moment, &moved.moment);
+            let inertia = mat_add(pool, &own[j].inertia, &moved.inertia);
+            Composite {
+                mass,
+                moment: simplify3(pool, alg, moment),
+                inertia: simplify33(pool, alg, inertia),
+            }
+        };
+        composite.push(c);
+    }
+    composite.reverse();
+    composite
+}
+
+/// The composites of links `j..n` about joint frame `j`, for the expanded algebra. Moving the
+/// next composite by `X_{j+1}` multiplies out `R K Rᵀ` of a sum over every later link by the
+/// sines and cosines of `q_{j+1}` alone, which the trigonometric rules cannot fold back into
+/// summed angles: a planar chain's composites then grow exponentially with the links. So the
+/// links are moved one by one, each by the transform composed from `J_j` to `J_k` with merged
+/// rotations (`Rz(q_{j+1} + … + q_k)` for a planar chain, whose composites stay polynomial,
+/// `O(n²)` terms each), as long as that transform is one rotation about one axis; the first
+/// joint frame past that takes the composite already built there (as in the recursion, which
+/// is smaller where consecutive axes are not parallel).
+fn composites_expanded(pool: &mut Pool, low: &Lowered, own: &[Composite]) -> Vec<Composite> {
+    let alg = Algebra::Expanded;
+    let n = own.len();
+    let zero = pool.zero();
+    let mut composite: Vec<Option<Composite>> = (0..n).map(|_| None).collect();
+    for j in (0..n).rev() {
+        if pool.over_budget() {
+            // The caller discards the result: stop instead of moving the rest.
+            return (0..n)
+                .map(|_| Composite {
+                    mass: zero,
+                    moment: [zero; 3],
+                    inertia: [[zero; 3]; 3],
+                })
+                .collect();
+        }
+        let mut frame = Composer::new(pool, alg);
+        let mut parts: Vec<Composite> = vec![Composite {
+            mass: own[j].mass,
+            moment: own[j].moment,
+            inertia: own[j].inertia,
+        }];
+        for k in j + 1..n {
+            let joint = &low.joints[k];
+            for e in low.joints[k - 1]
+                .post
+                .iter()
+                .chain(&joint.pre)
+                .chain(std::iter::once(&joint.motion))
+            {
+                frame.apply(pool, e);
+            }
+            let single = frame.is_single_rotation(pool);
+            let r = frame.rotation(pool);
+            let t = simplify3(pool, alg, frame.position);
+            let source = if single {
+                &own[k]
+            } else {
+                composite[k].as_ref().expect("built from the tip back")
+            };
+            let moved = transform_composite(pool, alg, source, &r, &t);
+            parts.push(Composite {
+                mass: moved.mass,
+                moment: simplify3(pool, alg, moved.moment),
+                inertia: simplify33(pool, alg, moved.inertia),
+            });
+            if !single {
+                break;
+            }
+        }
+        let masses: Vec<ExprId> = parts.iter().map(|p| p.mass).collect();
+        let mass = pool.add_all(&masses);
+        let moment = std::array::from_fn(|a| {
+            let xs: Vec<ExprId> = parts.iter().map(|p| p.moment[a]).collect();
+            let x = pool.add_all(&xs);
+            alg.tidy(pool, x)
+        });
+        let inertia = std::array::from_fn(|a| {
+            std::array::from_fn(|b| {
+                let xs: Vec<ExprId> = parts.iter().map(|p| p.inertia[a][b]).collect();
+                let x = pool.add_all(&xs);
+                alg.tidy(pool, x)
+            })
+        });
+        composite[j] = Some(Composite {
+            mass,
+            moment,
+            inertia,
+        });
+    }
+    composite
+        .into_iter()
+        .map(|c| c.expect("every composite is built"))
+        .collect()
 }
 
 /// A composite given in frame `b` expressed in frame `a`, where `x_a = R x_b + t`.
@@ -493,6 +601,10 @@ fn christoffel(pool: &mut Pool, low: &Lowered, d: &[Vec<ExprId>]) -> Vec<Vec<Vec
     for a in 0..n {
         for b in a..n {
             for (c, &qc) in low.q.iter().enumerate() {
+                if pool.over_budget() {
+                    // The caller discards the result: stop instead of differentiating the rest.
+                    return dd;
+                }
                 let x = pool.diff(d[a][b], qc);
                 let x = pool.expand(x);
                 dd[a][b][c] = x;
@@ -503,6 +615,9 @@ fn christoffel(pool: &mut Pool, low: &Lowered, d: &[Vec<ExprId>]) -> Vec<Vec<Vec
     let half = Number::rational(1, 2);
     let mut out = vec![vec![vec![pool.zero(); n]; n]; n];
     for i in 0..n {
+        if pool.over_budget() {
+            break;
+        }
         for j in i..n {
             for k in 0..n {
                 let s = pool.add(dd[k][j][i], dd[k][i][j]);

@@ -137,10 +137,72 @@ fn an_oversized_symbolic_field_is_refused_at_its_line() {
     }
 }
 
+/// `gen_chains.py planar n` (issue 9's benchmark): an `n`-link planar arm with numeric fields.
+fn numeric_planar(n: usize) -> String {
+    let mut s = format!("name: planar{n}\ngravity: [0, -9.81, 0]\nlinks:\n");
+    for i in 1..=n {
+        let a = 0.3 + 0.01 * i as f64;
+        s += &format!(
+            "  - name: link{i}\n    joint: revolute\n    dh: {{ a: {a}, alpha: 0, d: 0 }}\n    \
+             mass: {}\n    com: [{}, 0, 0]\n    inertia: {{ iyy: {}, izz: {} }}\n",
+            1.0 + 0.1 * i as f64,
+            -a / 2.0,
+            0.01 * i as f64,
+            0.01 * i as f64
+        );
+    }
+    s
+}
+
+/// Issue 9: a planar chain's closed forms grow polynomially, and so does the pool that builds
+/// them. Before the angle-sum rules and the composites moved link by link, planar 10 (numeric)
+/// took 433,524 pool nodes for a D of 1,086 nodes (doubling with every link) and planar 12
+/// 4.67 M; now 6,266 and 145 (planar 20: 38,668 and 590).
 #[test]
-fn a_13_link_chain_ends_in_an_error_and_the_generator_falls_back() {
-    let robot = parse(&planar(13));
-    // Unbudgeted, the expanded derivation ran out of 10 GB; now it stops within the budget.
+fn planar_closed_forms_and_their_pool_grow_polynomially() {
+    for (n, mode, max_d, max_pool) in [
+        (10, Mode::Numeric, 200, 15_000),
+        (20, Mode::Numeric, 800, 80_000),
+        (13, Mode::Symbolic, 1_000, 50_000),
+    ] {
+        let text = match mode {
+            Mode::Numeric => numeric_planar(n),
+            Mode::Symbolic => planar(n),
+        };
+        let robot = parse(&text);
+        let mut pool = Pool::new();
+        let dy =
+            lagrange::derive(&mut pool, &robot, Options { mode }).unwrap_or_else(|e| panic!("{e}"));
+        let d: Vec<_> = dy.mass_matrix.iter().flatten().copied().collect();
+        let d_nodes = pool.count_nodes(&d);
+        assert!(
+            d_nodes <= max_d,
+            "planar {n} {mode:?}: D has {d_nodes} nodes"
+        );
+        assert!(
+            pool.len() <= max_pool,
+            "planar {n} {mode:?}: pool of {} nodes",
+            pool.len()
+        );
+        // d_11 is a sum over the cosines of summed angles, not of their multiplied-out products.
+        let text = pool.display(dy.mass_matrix[0][0]).to_string();
+        assert!(!text.contains("sin"), "{text}");
+        // And right.
+        let mut rng = Rng::new(n as u64);
+        let (q, qd) = (rng.vector(n, 1.5), rng.vector(n, 1.0));
+        let got = dy.evaluator(&pool, &robot).eval(&q, &qd, &vec![0.0; n]);
+        let rnea = Rnea::new(&robot, &robot.parameter_values());
+        assert!(rel_err_mat(&got.mass_matrix, &rnea.mass_matrix(&q)) < 1e-9);
+        assert!(rel_err(&got.coriolis_torque, &rnea.coriolis_torque(&q, &qd)) < 1e-9);
+        assert!(rel_err(&got.gravity, &rnea.gravity_torque(&q)) < 1e-9);
+    }
+}
+
+#[test]
+fn a_40_link_chain_ends_in_an_error_and_the_generator_falls_back() {
+    let robot = parse(&planar(40));
+    // Unbudgeted, the expanded derivation of a 13-link chain ran out of 10 GB; a 40-link one
+    // now passes the budget (it would take seconds and gigabytes), and stops within it.
     let start = Instant::now();
     let mut pool = Pool::new();
     let e = lagrange::derive(&mut pool, &robot, Options::default()).unwrap_err();

@@ -4,11 +4,13 @@ use super::{ExprId, LinComb, Node, Number, Pool, Symbol};
 
 impl Pool {
     /// `∂x/∂s`. The result is canonical but not expanded; expanded input gives expanded output
-    /// whenever every trigonometric argument is linear in `s` (as joint angles are).
+    /// whenever every trigonometric argument is linear in `s` (as joint angles are). Under a
+    /// [`super::Budget`], each node visited counts as one unit of work (its memo entry).
     pub fn diff(&mut self, x: ExprId, s: Symbol) -> ExprId {
         if let Some(&d) = self.diff_memo.get(&(x, s)) {
             return d;
         }
+        self.spend(1);
         let d = match self.node(x).clone() {
             Node::Num(_) | Node::Pi => self.zero(),
             Node::Sym(t) => {

@@ -636,6 +636,11 @@ impl Pool {
         (value, inner.exceeded)
     }
 
+    /// The work counted so far against the budget in force (0 when none is).
+    pub fn work_spent(&self) -> u64 {
+        self.meter.map_or(0, |m| m.work)
+    }
+
     /// The first limit of the budget in force that an expansion ran into.
     pub fn budget_exceeded(&self) -> Option<Exceeded> {
         self.meter.and_then(|m| m.exceeded)
