@@ -82,7 +82,7 @@ pub struct Stats {
 
 /// Limits on expansion ([`Pool::expand`], [`Pool::mul_expanded`]) while a budget is in force
 /// ([`Pool::with_budget`]): the expanded algebra can grow combinatorially (`(a + b + c + d + e)^16`
-/// has 4845 terms, a 13-link chain's mass matrix hundreds of millions), and a budget turns that
+/// has 4845 terms, a long spatial chain's Christoffel symbols millions), and a budget turns that
 /// into an error instead of hours and gigabytes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Budget {

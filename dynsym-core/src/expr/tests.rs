@@ -218,3 +218,55 @@ fn a_budget_stops_expansion_and_memoises_nothing_past_it() {
     assert_eq!(outer, Some(Exceeded::Work { limit: 100 }));
     assert_eq!(p.budget_exceeded(), None);
 }
+
+#[test]
+fn angle_sums_fold_back() {
+    // cos a cos b − sin a sin b → cos(a + b); sin a cos b − cos a sin b → sin(a − b); and a
+    // three-angle product, multiplied out, folds back into one cosine.
+    let mut p = Pool::new();
+    let (a, b, c, m) = (
+        sym(&mut p, "a"),
+        sym(&mut p, "b"),
+        sym(&mut p, "c"),
+        sym(&mut p, "m"),
+    );
+    let (ca, sa, cb, sb) = (p.cos(a), p.sin(a), p.cos(b), p.sin(b));
+    let x = p.mul_all(&[m, ca, cb]);
+    let y = p.mul_all(&[m, sa, sb]);
+    let lhs = p.sub(x, y);
+    let ab = p.add(a, b);
+    let cab = p.cos(ab);
+    let rhs = p.mul(m, cab);
+    check_simplify(&mut p, lhs, rhs);
+    let x = p.mul(sa, cb);
+    let y = p.mul(ca, sb);
+    let lhs = p.sub(x, y);
+    let a_b = p.sub(a, b);
+    let rhs = p.sin(a_b);
+    check_simplify(&mut p, lhs, rhs);
+    // cos(a + b + c) from the rotation products' expansion.
+    let (cc, sc) = (p.cos(c), p.sin(c));
+    let cos_ab = {
+        let u = p.mul(ca, cb);
+        let v = p.mul(sa, sb);
+        p.sub(u, v)
+    };
+    let sin_ab = {
+        let u = p.mul(sa, cb);
+        let v = p.mul(ca, sb);
+        p.add(u, v)
+    };
+    let u = p.mul_expanded(cos_ab, cc);
+    let v = p.mul_expanded(sin_ab, sc);
+    let lhs = p.sub(u, v);
+    let abc = p.add(ab, c);
+    let rhs = p.cos(abc);
+    check_simplify(&mut p, lhs, rhs);
+    // Unequal coefficients do not fold.
+    let two = p.int(2);
+    let y2 = p.mul_all(&[two, sa, sb]);
+    let x = p.mul(ca, cb);
+    let e = p.sub(x, y2);
+    let s = p.simplify(e);
+    assert_eq!(p.terms(s).len(), 2);
+}
