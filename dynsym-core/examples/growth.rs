@@ -50,8 +50,22 @@ fn run(path: &str, mode: Mode, budget: Budget) {
             let chr = count(dy.christoffel.iter().flatten().flatten().copied().collect());
             let c = count(dy.coriolis.iter().flatten().copied().collect());
             let g = count(dy.gravity.clone());
+            // Terms of the entries of D (i ≤ j), c_ijk (i ≤ j) and g, as printed.
+            let n = dy.dof;
+            let terms = |id| pool.terms(id).len();
+            let mut td = 0;
+            let mut tc = 0;
+            for i in 0..n {
+                for j in i..n {
+                    td += terms(dy.mass_matrix[i][j]);
+                    tc += (0..n)
+                        .map(|k| terms(dy.christoffel[i][j][k]))
+                        .sum::<usize>();
+                }
+            }
+            let tg: usize = dy.gravity.iter().map(|&x| terms(x)).sum();
             println!(
-                "{name:>12} {mode:?}: D {d:>8} c_ijk {chr:>8} C {c:>8} g {g:>6} | pool {:>9} work {work:>11} | {seconds:.2} s",
+                "{name:>12} {mode:?}: D {d:>8} c_ijk {chr:>8} C {c:>8} g {g:>6} | terms D {td} c_ijk {tc} g {tg} | pool {:>9} work {work:>11} | {seconds:.2} s",
                 pool.len()
             );
         }
