@@ -342,8 +342,10 @@ impl Functions {
     }
 }
 
-/// The weight of one trigonometric call against one arithmetic operation, when choosing forms.
-const TRIG_COST: usize = 8;
+/// The weight of one trigonometric call against one arithmetic operation, when choosing forms:
+/// one `f64::sin_cos` takes about 11 ns here (six cost 63–69 ns), some 30 multiplications and
+/// additions of straight-line code.
+const TRIG_COST: usize = 30;
 
 /// The cost of computing `roots` as straight-line code: arithmetic operations plus
 /// [`TRIG_COST`] per angle (sine and cosine of one angle are one call).
