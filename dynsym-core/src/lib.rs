@@ -9,3 +9,4 @@ pub mod latex;
 pub mod newton_euler;
 pub mod rnea;
 pub mod robot;
+mod spatial;

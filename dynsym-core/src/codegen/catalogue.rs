@@ -455,14 +455,23 @@ impl<'a> Builder<'a> {
     /// `D` by the composite-inertia recursion, compact.
     pub fn compact_mass_matrix(&mut self) -> Vec<Vec<ExprId>> {
         if self.mass_matrix.is_none() {
-            self.mass_matrix = Some(lagrange::mass_matrix(self.pool, Algebra::Compact, &self.low));
+            self.mass_matrix = Some(lagrange::mass_matrix(
+                self.pool,
+                Algebra::Compact,
+                &self.low,
+            ));
         }
         self.mass_matrix.clone().expect("just built")
     }
 
     /// The symbolic Newton–Euler with the velocity, acceleration and gravity terms asked for
     /// (zeros otherwise, so their terms fold away).
-    pub fn newton_euler(&mut self, velocity: bool, acceleration: bool, gravity: bool) -> Vec<ExprId> {
+    pub fn newton_euler(
+        &mut self,
+        velocity: bool,
+        acceleration: bool,
+        gravity: bool,
+    ) -> Vec<ExprId> {
         let key = (velocity, acceleration, gravity);
         if let Some(done) = self.newton_euler.get(&key) {
             return done.clone();
@@ -471,7 +480,11 @@ impl<'a> Builder<'a> {
             self.chain = Some(Chain::new(self.pool, &self.low));
         }
         let zeros = vec![self.pool.zero(); self.n];
-        let qd = if velocity { self.vars(Qd) } else { zeros.clone() };
+        let qd = if velocity {
+            self.vars(Qd)
+        } else {
+            zeros.clone()
+        };
         let qdd = if acceleration { self.vars(Qdd) } else { zeros };
         let z = self.pool.zero();
         let g = if gravity { self.low.gravity } else { [z, z, z] };
@@ -570,8 +583,9 @@ impl<'a> Builder<'a> {
         let n = self.n;
         (0..n)
             .map(|k| {
-                let mut terms: Vec<ExprId> =
-                    (0..n).map(|j| self.pool.mul(d[k * n + j], qdd[j])).collect();
+                let mut terms: Vec<ExprId> = (0..n)
+                    .map(|j| self.pool.mul(d[k * n + j], qdd[j]))
+                    .collect();
                 terms.push(h[k]);
                 self.pool.add_all(&terms)
             })

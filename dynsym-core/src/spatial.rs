@@ -1,0 +1,554 @@
+//! Spatial-vector algorithms on compact expressions, as methods of [`Chain`]: the Coriolis
+//! matrix of the Christoffel symbols (`O(n²)` nodes), the articulated-body forward dynamics
+//! (`O(n)`, one division per joint) and the kinetic energy (`O(n)`).
+//!
+//! A spatial motion is `(ω, v)` (angular part, linear part at a reference point), a spatial
+//! force `(n, f)` (moment about the point, force), both as pairs of [`V3`]; the pairing of a
+//! motion and a force is the plain dot product of the six coordinates. With `Ω = [ω]×`,
+//!
+//! ```text
+//! (ω, v) × (ω', v')  = (ω × ω', ω × v' + v × ω')          (motion cross product)
+//! (ω, v) ×* (n, f)   = (ω × n + v × f, ω × f)              (force cross product)
+//! I (ω, v)           = (K ω + h × v, m v − h × ω)          (rigid inertia m, h = m c, K)
+//! ```
+//!
+//! **Coriolis matrix** (Echeandia & Wensing 2021, the form of Pinocchio's
+//! `computeCoriolisMatrix`). In the base frame at the base origin `C = Σ_b J_bᵀ (I_b J̇_b +
+//! B_b J_b)` with `B(I, v) = ½ (v ×* I − I v× + (I v) ×̄*)`, `(f ×̄*) s = s ×* f`, is the matrix of
+//! the Christoffel symbols of `D`. With joint `k`'s axis `s_k`, `ṡ_k = v_{k−1} × s_k`, and the
+//! suffix sums over the links `b ≥ k` of the inertias `I^C_k`, their time derivatives
+//! `İ^C_k = Σ (v_b ×* I_b − I_b v_b×)` (a rigid-inertia form with mass 0, first moment `ḣ` the
+//! linear momentum, inertia `K̇ = 2 (h·v) 1 − v hᵀ − h vᵀ + Ω K − K Ω`) and the momenta
+//! `μ_k = Σ I_b v_b`:
+//!
+//! ```text
+//! C_jk = s_j · F_k                  (j ≤ k),   F_k = I^C_k ṡ_k + ½ İ^C_k s_k + ½ s_k ×* μ_k
+//! C_jk = ṡ_k · (I^C_j s_j) + s_k · G_j   (j > k),   G_j = ½ İ^C_j s_j − ½ s_j ×* μ_j
+//! ```
+//!
+//! (`İ^C` is symmetric, and `s_j · (s_k ×* μ) = −s_k · (s_j ×* μ)`), so every entry is `O(1)`.
+//!
+//! **Forward dynamics**: Featherstone's articulated-body algorithm in the joint frames, gravity
+//! as the base acceleration `−g⃗`. **Kinetic energy**: `Σ_b ½ m v·v + v·(ω × h) + ½ ω·K ω` by the
+//! velocity recursion in the joint frames.
+
+use crate::expr::{ExprId, Number, Pool};
+use crate::kinematics::{Algebra, M3, V3, cross, dot, identity, mat_mul, mat_t_vec, mat_vec, vadd};
+use crate::newton_euler::Chain;
+use crate::robot::JointKind;
+
+const C: Algebra = Algebra::Compact;
+
+/// A spatial vector: angular part, linear part.
+type S6 = (V3, V3);
+
+fn zero3(pool: &Pool) -> V3 {
+    let z = pool.zero();
+    [z, z, z]
+}
+
+/// `fresh + old`, with a sum `old` kept as one term rather than flattened into the result: a
+/// recursion's running sums (velocities, suffix sums of inertias) then cost `O(1)` per step
+/// instead of growing by one term per joint.
+fn add_kept(pool: &mut Pool, fresh: ExprId, old: ExprId) -> ExprId {
+    let minus_one = pool.int(-1);
+    let negated = pool.mul(minus_one, old); // a sum of one term, `(old, −1)`
+    pool.sub(fresh, negated)
+}
+
+/// [`add_kept`] by entries.
+fn vadd_kept(pool: &mut Pool, fresh: &V3, old: &V3) -> V3 {
+    std::array::from_fn(|i| add_kept(pool, fresh[i], old[i]))
+}
+
+/// [`add_kept`] of spatial vectors.
+fn sadd_kept(pool: &mut Pool, fresh: &S6, old: &S6) -> S6 {
+    (
+        vadd_kept(pool, &fresh.0, &old.0),
+        vadd_kept(pool, &fresh.1, &old.1),
+    )
+}
+
+/// [`add_kept`] of matrices.
+fn madd_kept(pool: &mut Pool, fresh: &M3, old: &M3) -> M3 {
+    std::array::from_fn(|i| std::array::from_fn(|j| add_kept(pool, fresh[i][j], old[i][j])))
+}
+
+/// [`add_kept`] of symmetric matrices.
+fn symadd_kept(pool: &mut Pool, fresh: &M3, old: &M3) -> M3 {
+    symmetric(pool, |pool, i, j| add_kept(pool, fresh[i][j], old[i][j]))
+}
+
+fn vsub(pool: &mut Pool, a: &V3, b: &V3) -> V3 {
+    std::array::from_fn(|i| pool.sub(a[i], b[i]))
+}
+
+fn vneg(pool: &mut Pool, a: &V3) -> V3 {
+    a.map(|x| pool.neg(x))
+}
+
+fn vmul(pool: &mut Pool, s: ExprId, a: &V3) -> V3 {
+    a.map(|x| pool.mul(s, x))
+}
+
+fn vhalf(pool: &mut Pool, a: &V3) -> V3 {
+    a.map(|x| pool.scale(x, Number::rational(1, 2)))
+}
+
+fn sadd(pool: &mut Pool, a: &S6, b: &S6) -> S6 {
+    (vadd(pool, &a.0, &b.0), vadd(pool, &a.1, &b.1))
+}
+
+fn ssub(pool: &mut Pool, a: &S6, b: &S6) -> S6 {
+    (vsub(pool, &a.0, &b.0), vsub(pool, &a.1, &b.1))
+}
+
+fn shalf(pool: &mut Pool, a: &S6) -> S6 {
+    (vhalf(pool, &a.0), vhalf(pool, &a.1))
+}
+
+fn smul(pool: &mut Pool, s: ExprId, a: &S6) -> S6 {
+    (vmul(pool, s, &a.0), vmul(pool, s, &a.1))
+}
+
+/// The pairing `a · b` of six coordinates.
+fn sdot(pool: &mut Pool, a: &S6, b: &S6) -> ExprId {
+    let terms: Vec<ExprId> = (0..3)
+        .flat_map(|i| [(a.0[i], b.0[i]), (a.1[i], b.1[i])])
+        .map(|(x, y)| pool.mul(x, y))
+        .collect();
+    pool.add_all(&terms)
+}
+
+/// `v × m` of two motions.
+fn mcross(pool: &mut Pool, v: &S6, m: &S6) -> S6 {
+    let a = cross(pool, C, &v.0, &m.0);
+    let b = cross(pool, C, &v.0, &m.1);
+    let c = cross(pool, C, &v.1, &m.0);
+    (a, vadd(pool, &b, &c))
+}
+
+/// `v ×* f` of a motion and a force.
+fn fcross(pool: &mut Pool, v: &S6, f: &S6) -> S6 {
+    let a = cross(pool, C, &v.0, &f.0);
+    let b = cross(pool, C, &v.1, &f.1);
+    let c = cross(pool, C, &v.0, &f.1);
+    (vadd(pool, &a, &b), c)
+}
+
+/// A symmetric matrix from its entries `i ≤ j` (each built once, mirrored).
+fn symmetric(pool: &mut Pool, mut f: impl FnMut(&mut Pool, usize, usize) -> ExprId) -> M3 {
+    let z = pool.zero();
+    let mut m = [[z; 3]; 3];
+    for i in 0..3 {
+        for j in i..3 {
+            m[i][j] = f(pool, i, j);
+            m[j][i] = m[i][j];
+        }
+    }
+    m
+}
+
+/// `E S Eᵀ` for symmetric `S`.
+fn congruence(pool: &mut Pool, e: &M3, s: &M3) -> M3 {
+    let se: [V3; 3] = std::array::from_fn(|j| mat_vec(pool, C, s, &e[j])); // S (row j of E)
+    symmetric(pool, |pool, i, j| dot(pool, C, &e[i], &se[j]))
+}
+
+/// `M + Mᵀ`, symmetric.
+fn sym_part(pool: &mut Pool, m: &M3) -> M3 {
+    symmetric(pool, |pool, i, j| pool.add(m[i][j], m[j][i]))
+}
+
+fn madd(pool: &mut Pool, a: &M3, b: &M3) -> M3 {
+    std::array::from_fn(|i| std::array::from_fn(|j| pool.add(a[i][j], b[i][j])))
+}
+
+fn mtranspose(m: &M3) -> M3 {
+    std::array::from_fn(|i| std::array::from_fn(|j| m[j][i]))
+}
+
+/// `[t]× M`, column by column.
+fn skew_mul(pool: &mut Pool, t: &V3, m: &M3) -> M3 {
+    let cols: [V3; 3] = std::array::from_fn(|j| {
+        let col = [m[0][j], m[1][j], m[2][j]];
+        cross(pool, C, t, &col)
+    });
+    std::array::from_fn(|i| std::array::from_fn(|j| cols[j][i]))
+}
+
+/// A rigid-inertia form `(m, h, K)`: `(ω, v) ↦ (K ω + h × v, m v − h × ω)`.
+#[derive(Clone, Copy)]
+struct Rigid {
+    m: ExprId,
+    h: V3,
+    k: M3,
+}
+
+impl Rigid {
+    fn apply(&self, pool: &mut Pool, x: &S6) -> S6 {
+        let kw = mat_vec(pool, C, &self.k, &x.0);
+        let hv = cross(pool, C, &self.h, &x.1);
+        let mv = vmul(pool, self.m, &x.1);
+        let hw = cross(pool, C, &self.h, &x.0);
+        (vadd(pool, &kw, &hv), vsub(pool, &mv, &hw))
+    }
+
+    /// `fresh + self`, `self` a running sum ([`add_kept`]).
+    fn add_to(&self, pool: &mut Pool, fresh: &Rigid) -> Rigid {
+        Rigid {
+            m: pool.add(self.m, fresh.m),
+            h: vadd_kept(pool, &fresh.h, &self.h),
+            k: symadd_kept(pool, &fresh.k, &self.k),
+        }
+    }
+}
+
+/// A general symmetric spatial matrix `[[A, B], [Bᵀ, D]]` (an articulated inertia).
+#[derive(Clone, Copy)]
+struct Sym6 {
+    a: M3,
+    b: M3,
+    d: M3,
+}
+
+impl Sym6 {
+    fn of_rigid(pool: &mut Pool, r: &Rigid) -> Sym6 {
+        let z = pool.zero();
+        let [x, y, w] = r.h;
+        let (nx, ny, nw) = (pool.neg(x), pool.neg(y), pool.neg(w));
+        Sym6 {
+            a: r.k,
+            b: [[z, nw, y], [w, z, nx], [ny, x, z]],
+            d: [[r.m, z, z], [z, r.m, z], [z, z, r.m]],
+        }
+    }
+
+    fn apply(&self, pool: &mut Pool, x: &S6) -> S6 {
+        let ax = mat_vec(pool, C, &self.a, &x.0);
+        let bx = mat_vec(pool, C, &self.b, &x.1);
+        let btx = mat_t_vec(pool, C, &self.b, &x.0);
+        let dx = mat_vec(pool, C, &self.d, &x.1);
+        (vadd(pool, &ax, &bx), vadd(pool, &btx, &dx))
+    }
+
+    /// `self − u wᵀ` for `u wᵀ` symmetric (`w` a multiple of `u`).
+    fn minus_outer(&self, pool: &mut Pool, u: &S6, w: &S6) -> Sym6 {
+        let (u0, u1, w0, w1) = (u.0, u.1, w.0, w.1);
+        let a = symmetric(pool, |pool, i, j| {
+            let p = pool.mul(u0[i], w0[j]);
+            pool.sub(self.a[i][j], p)
+        });
+        let d = symmetric(pool, |pool, i, j| {
+            let p = pool.mul(u1[i], w1[j]);
+            pool.sub(self.d[i][j], p)
+        });
+        let b = std::array::from_fn(|i| {
+            std::array::from_fn(|j| {
+                let p = pool.mul(u0[i], w1[j]);
+                pool.sub(self.b[i][j], p)
+            })
+        });
+        Sym6 { a, b, d }
+    }
+
+    /// `self + kept`, `kept` a running sum ([`add_kept`]).
+    fn add_kept(&self, pool: &mut Pool, kept: &Sym6) -> Sym6 {
+        Sym6 {
+            a: symadd_kept(pool, &self.a, &kept.a),
+            b: madd_kept(pool, &self.b, &kept.b),
+            d: symadd_kept(pool, &self.d, &kept.d),
+        }
+    }
+
+    /// `Xᵀ S X` for the motion transform `X` of `(R, t)` (parent to child): the matrix in the
+    /// parent frame at the parent's origin.
+    fn to_parent(&self, pool: &mut Pool, r: &M3, t: &V3) -> Sym6 {
+        let a = congruence(pool, r, &self.a);
+        let d = congruence(pool, r, &self.d);
+        let rb = mat_mul(pool, C, r, &self.b);
+        let b = mat_mul(pool, C, &rb, &mtranspose(r));
+        // Shift from the child's origin by T = [t]×: A + T Bᵀ − B T − T D T, B + T D, D.
+        let w = skew_mul(pool, t, &mtranspose(&b)); // T Bᵀ
+        let q = skew_mul(pool, t, &d); // T D
+        // (T D T)_ij = −(t × (row j of Q))_i, symmetric.
+        let qt = skew_mul(pool, t, &mtranspose(&q)); // T Qᵀ = −(Q T)ᵀ
+        let wsym = sym_part(pool, &w);
+        let a = symmetric(pool, |pool, i, j| {
+            let s = pool.add(a[i][j], wsym[i][j]);
+            pool.add(s, qt[j][i])
+        });
+        let b = madd(pool, &b, &q);
+        Sym6 { a, b, d }
+    }
+}
+
+/// A motion of the parent frame in the child frame of `(R, t)`.
+fn motion_to_child(pool: &mut Pool, r: &M3, t: &V3, m: &S6) -> S6 {
+    let wt = cross(pool, C, &m.0, t);
+    let v = vadd(pool, &m.1, &wt);
+    (mat_t_vec(pool, C, r, &m.0), mat_t_vec(pool, C, r, &v))
+}
+
+/// A force of the child frame in the parent frame of `(R, t)`.
+fn force_to_parent(pool: &mut Pool, r: &M3, t: &V3, f: &S6) -> S6 {
+    let rn = mat_vec(pool, C, r, &f.0);
+    let rf = mat_vec(pool, C, r, &f.1);
+    let tf = cross(pool, C, t, &rf);
+    (vadd(pool, &rn, &tf), rf)
+}
+
+impl Chain {
+    /// Joint `j`'s unit motion in its own frame.
+    fn local_axis(&self, pool: &Pool, j: usize) -> S6 {
+        let z = zero3(pool);
+        match self.kinds[j] {
+            JointKind::Revolute => (self.axes[j], z),
+            JointKind::Prismatic => (z, self.axes[j]),
+        }
+    }
+
+    fn local_inertia(&self, j: usize) -> Rigid {
+        Rigid {
+            m: self.mass[j],
+            h: self.moment[j],
+            k: self.inertia[j],
+        }
+    }
+
+    /// The Coriolis matrix `C(q, qd)` of the Christoffel symbols of `D`
+    /// (`C_kj = Σ_i c_ijk qd_i`, `MATH.md`), row-major `n × n`, in `O(n²)` nodes (see the
+    /// module documentation). Pass [`Pool::zero`] for velocities that are zero.
+    pub fn coriolis_matrix(&self, pool: &mut Pool, qd: &[ExprId]) -> Vec<ExprId> {
+        let n = self.axes.len();
+        let z = pool.zero();
+        // World kinematics: joint axes, velocities, the links' inertias, their time
+        // derivatives and momenta, all in the base frame at the base origin.
+        let mut e = identity(pool);
+        let mut o = zero3(pool);
+        let mut vel: S6 = (zero3(pool), zero3(pool));
+        let mut axes = Vec::with_capacity(n);
+        let mut axis_rates = Vec::with_capacity(n);
+        let mut links: Vec<(Rigid, Rigid, S6)> = Vec::with_capacity(n);
+        for j in 0..n {
+            let (r, t) = &self.transforms[j];
+            let et = mat_vec(pool, C, &e, t);
+            o = vadd_kept(pool, &et, &o);
+            e = mat_mul(pool, C, &e, r);
+            let u = mat_vec(pool, C, &e, &self.axes[j]);
+            let s: S6 = match self.kinds[j] {
+                JointKind::Revolute => {
+                    let ou = cross(pool, C, &o, &u);
+                    (u, ou)
+                }
+                JointKind::Prismatic => (zero3(pool), u),
+            };
+            axis_rates.push(mcross(pool, &vel, &s));
+            let sq = smul(pool, qd[j], &s);
+            vel = sadd_kept(pool, &sq, &vel);
+            axes.push(s);
+            // The link's inertia about the base origin: h' = E h, K' = E K Eᵀ about o, then
+            // h_O = h' + m o, K_O = K' + (o·(h_O + h')) 1 − o h_Oᵀ − h' oᵀ.
+            let m = self.mass[j];
+            let hp = mat_vec(pool, C, &e, &self.moment[j]);
+            let kp = congruence(pool, &e, &self.inertia[j]);
+            let mo = vmul(pool, m, &o);
+            let h = vadd(pool, &hp, &mo);
+            let hh = vadd(pool, &h, &hp);
+            let ohh = dot(pool, C, &o, &hh);
+            let k = symmetric(pool, |pool, a, b| {
+                let x = pool.mul(o[a], h[b]);
+                let y = pool.mul(hp[a], o[b]);
+                let mut s = pool.sub(kp[a][b], x);
+                s = pool.sub(s, y);
+                if a == b {
+                    s = pool.add(s, ohh);
+                }
+                s
+            });
+            let inertia = Rigid { m, h, k };
+            // The momentum I v, and İ = v ×* I − I v×: mass 0, first moment the linear
+            // momentum, K̇ = 2 (h·v) 1 − v hᵀ − h vᵀ + Ω K + (Ω K)ᵀ.
+            let mu = inertia.apply(pool, &vel);
+            let (w, v) = vel;
+            let wk = skew_mul(pool, &w, &k);
+            let hv = dot(pool, C, &h, &v);
+            let hv2 = pool.scale(hv, Number::int(2));
+            let kd = symmetric(pool, |pool, a, b| {
+                let x = pool.mul(v[a], h[b]);
+                let y = pool.mul(h[a], v[b]);
+                let mut s = pool.add(wk[a][b], wk[b][a]);
+                s = pool.sub(s, x);
+                s = pool.sub(s, y);
+                if a == b {
+                    s = pool.add(s, hv2);
+                }
+                s
+            });
+            let rate = Rigid {
+                m: z,
+                h: mu.1,
+                k: kd,
+            };
+            links.push((inertia, rate, mu));
+        }
+        // Suffix sums, and per joint F_k, Y_k = I^C_k s_k, G_k.
+        let mut f = vec![(zero3(pool), zero3(pool)); n];
+        let mut y = f.clone();
+        let mut g = f.clone();
+        let mut acc: Option<(Rigid, Rigid, S6)> = None;
+        for k in (0..n).rev() {
+            let (i, r, mu) = &links[k];
+            let sum = match &acc {
+                None => (*i, *r, *mu),
+                Some((ai, ar, amu)) => (
+                    ai.add_to(pool, i),
+                    ar.add_to(pool, r),
+                    sadd_kept(pool, mu, amu),
+                ),
+            };
+            let (ic, rc, muc) = &sum;
+            let s = &axes[k];
+            let isd = ic.apply(pool, &axis_rates[k]);
+            let rs = rc.apply(pool, s);
+            let rs = shalf(pool, &rs);
+            let sm = fcross(pool, s, muc);
+            let sm = shalf(pool, &sm);
+            let fk = sadd(pool, &isd, &rs);
+            f[k] = sadd(pool, &fk, &sm);
+            y[k] = ic.apply(pool, s);
+            g[k] = ssub(pool, &rs, &sm);
+            acc = Some(sum);
+        }
+        let mut c = Vec::with_capacity(n * n);
+        for j in 0..n {
+            for k in 0..n {
+                c.push(if j <= k {
+                    sdot(pool, &axes[j], &f[k])
+                } else {
+                    let a = sdot(pool, &axis_rates[k], &y[j]);
+                    let b = sdot(pool, &axes[k], &g[j]);
+                    pool.add(a, b)
+                });
+            }
+        }
+        c
+    }
+
+    /// Forward dynamics `qdd = D⁻¹ (tau − C qd − g)` by the articulated-body algorithm, in
+    /// `O(n)` nodes with one division per joint. Pass [`Pool::zero`] for velocities, torques
+    /// or gravity that are zero.
+    pub fn forward_dynamics(
+        &self,
+        pool: &mut Pool,
+        qd: &[ExprId],
+        tau: &[ExprId],
+        gravity: &V3,
+    ) -> Vec<ExprId> {
+        let n = self.axes.len();
+        let zero: S6 = (zero3(pool), zero3(pool));
+        // Velocities, bias accelerations c = v × s qd, articulated inertias and bias forces.
+        let mut vel = zero;
+        let mut bias_acc = Vec::with_capacity(n);
+        let mut inertia = Vec::with_capacity(n);
+        let mut bias = Vec::with_capacity(n);
+        for j in 0..n {
+            let (r, t) = &self.transforms[j];
+            let v = motion_to_child(pool, r, t, &vel);
+            let s = self.local_axis(pool, j);
+            let sq = smul(pool, qd[j], &s);
+            bias_acc.push(mcross(pool, &v, &sq));
+            vel = sadd_kept(pool, &sq, &v);
+            let rigid = self.local_inertia(j);
+            let iv = rigid.apply(pool, &vel);
+            bias.push(fcross(pool, &vel, &iv));
+            inertia.push(Sym6::of_rigid(pool, &rigid));
+        }
+        let mut us = vec![zero; n];
+        let mut inv_d = vec![pool.zero(); n];
+        let mut u = vec![pool.zero(); n];
+        for j in (0..n).rev() {
+            let s = self.local_axis(pool, j);
+            let uj = inertia[j].apply(pool, &s);
+            let d = sdot(pool, &s, &uj);
+            let sp = sdot(pool, &s, &bias[j]);
+            u[j] = pool.sub(tau[j], sp);
+            inv_d[j] = pool.pow(d, -1);
+            us[j] = uj;
+            if j > 0 {
+                let w = smul(pool, inv_d[j], &uj);
+                let ia = inertia[j].minus_outer(pool, &uj, &w);
+                let ic = ia.apply(pool, &bias_acc[j]);
+                let uu = smul(pool, u[j], &w);
+                let pa = sadd(pool, &bias[j], &ic);
+                let pa = sadd(pool, &pa, &uu);
+                let (r, t) = &self.transforms[j];
+                let ip = ia.to_parent(pool, r, t);
+                inertia[j - 1] = inertia[j - 1].add_kept(pool, &ip);
+                let pp = force_to_parent(pool, r, t, &pa);
+                bias[j - 1] = sadd_kept(pool, &bias[j - 1], &pp);
+            }
+        }
+        let mut acc: S6 = (zero3(pool), vneg(pool, gravity));
+        let mut qdd = Vec::with_capacity(n);
+        for j in 0..n {
+            let (r, t) = &self.transforms[j];
+            let a = motion_to_child(pool, r, t, &acc);
+            let a = sadd_kept(pool, &bias_acc[j], &a);
+            let ua = sdot(pool, &us[j], &a);
+            let x = pool.sub(u[j], ua);
+            let x = pool.mul(x, inv_d[j]);
+            let s = self.local_axis(pool, j);
+            let sx = smul(pool, x, &s);
+            acc = sadd_kept(pool, &sx, &a);
+            qdd.push(x);
+        }
+        qdd
+    }
+
+    /// The kinetic energy `½ qdᵀ D qd = Σ_b ½ m v·v + v·(ω × h) + ½ ω·K ω`, by the velocity
+    /// recursion in the joint frames: `O(n)` nodes.
+    pub fn kinetic_energy(&self, pool: &mut Pool, qd: &[ExprId]) -> ExprId {
+        let n = self.axes.len();
+        let mut vel: S6 = (zero3(pool), zero3(pool));
+        let mut terms = Vec::with_capacity(3 * n);
+        for j in 0..n {
+            let (r, t) = &self.transforms[j];
+            let v = motion_to_child(pool, r, t, &vel);
+            let s = self.local_axis(pool, j);
+            let sq = smul(pool, qd[j], &s);
+            vel = sadd_kept(pool, &sq, &v);
+            let (w, v) = vel;
+            // ½ (m v·v + ω·K ω) + v·(ω × h)
+            let vv = dot(pool, C, &v, &v);
+            let mvv = pool.mul(self.mass[j], vv);
+            let kw = mat_vec(pool, C, &self.inertia[j], &w);
+            let wkw = dot(pool, C, &w, &kw);
+            let quad = pool.add(mvv, wkw);
+            terms.push(pool.scale(quad, Number::rational(1, 2)));
+            let wh = cross(pool, C, &w, &self.moment[j]);
+            terms.push(dot(pool, C, &v, &wh));
+        }
+        pool.add_all(&terms)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn skew_mul_is_the_cross_product_by_columns() {
+        let mut pool = Pool::new();
+        let t = [pool.int(1), pool.int(2), pool.int(3)];
+        let m: M3 = std::array::from_fn(|i| std::array::from_fn(|j| pool.int((3 * i + j) as i64)));
+        let got = skew_mul(&mut pool, &t, &m);
+        for j in 0..3 {
+            let col = [m[0][j], m[1][j], m[2][j]];
+            let want = cross(&mut pool, C, &t, &col);
+            for i in 0..3 {
+                assert_eq!(got[i][j], want[i]);
+            }
+        }
+    }
+}

@@ -1,0 +1,282 @@
+//! The spatial-vector algorithms of `newton_euler::Chain` (issue 9): the Coriolis matrix of the
+//! Christoffel symbols, the articulated-body forward dynamics and the kinetic energy, evaluated
+//! at random states and compared with the numeric Newton–Euler on every bundled robot and on
+//! random chains; their node counts grow as `n²`, `n` and `n`.
+
+use dynsym_core::codegen::cost;
+use dynsym_core::expr::{ExprId, Pool, Tape};
+use dynsym_core::kinematics::{Lowered, Mode};
+use dynsym_core::newton_euler::Chain;
+use dynsym_core::rnea::Rnea;
+use dynsym_core::robot::{self, Robot, yaml};
+use dynsym_tests::{Rng, bundled, rel_err};
+use nalgebra::{DMatrix, DVector};
+
+/// The three algorithms' expressions for one robot, with the symbols to bind.
+struct Built {
+    pool: Pool,
+    low: Lowered,
+    tau: Vec<dynsym_core::expr::Symbol>,
+    coriolis: Vec<ExprId>,
+    forward: Vec<ExprId>,
+    kinetic: ExprId,
+}
+
+fn build(robot: &Robot, mode: Mode) -> Built {
+    let mut pool = Pool::new();
+    let low = Lowered::new(&mut pool, robot, mode);
+    let chain = Chain::new(&mut pool, &low);
+    let n = low.dof;
+    let tau: Vec<_> = (0..n)
+        .map(|i| pool.symbol(&format!("tau{}", i + 1)))
+        .collect();
+    let qd: Vec<ExprId> = low.qd.iter().map(|s| pool.sym(*s)).collect();
+    let tv: Vec<ExprId> = tau.iter().map(|s| pool.sym(*s)).collect();
+    let coriolis = chain.coriolis_matrix(&mut pool, &qd);
+    let forward = chain.forward_dynamics(&mut pool, &qd, &tv, &low.gravity);
+    let kinetic = chain.kinetic_energy(&mut pool, &qd);
+    Built {
+        pool,
+        low,
+        tau,
+        coriolis,
+        forward,
+        kinetic,
+    }
+}
+
+impl Built {
+    /// Symbol values at a state (parameters bound to the description's values).
+    fn values(&self, robot: &Robot, q: &[f64], qd: &[f64], tau: &[f64]) -> Vec<f64> {
+        let mut v = vec![f64::NAN; self.pool.symbol_count()];
+        for p in &robot.parameters {
+            if let Some(s) = self.pool.find_symbol(&p.name) {
+                v[s.index()] = p.value;
+            }
+        }
+        for (syms, x) in [(&self.low.q, q), (&self.low.qd, qd), (&self.tau, tau)] {
+            for (s, x) in syms.iter().zip(x) {
+                v[s.index()] = *x;
+            }
+        }
+        v
+    }
+
+    fn eval(&self, roots: &[ExprId], values: &[f64]) -> Vec<f64> {
+        Tape::new(&self.pool, roots).eval(values)
+    }
+}
+
+fn mat_vec(m: &[f64], x: &[f64]) -> Vec<f64> {
+    let n = x.len();
+    (0..n)
+        .map(|k| (0..n).map(|j| m[k * n + j] * x[j]).sum())
+        .collect()
+}
+
+fn max_abs(x: &[f64]) -> f64 {
+    x.iter().fold(0.0f64, |m, v| m.max(v.abs()))
+}
+
+/// Every check at `states` random states.
+fn check(robot: &Robot, mode: Mode, seed: u64, states: usize) {
+    let b = build(robot, mode);
+    let n = robot.dof();
+    let rnea = Rnea::new(robot, &robot.parameter_values());
+    let mut rng = Rng::new(seed);
+    let name = &robot.name;
+    for _ in 0..states {
+        let (q, qd, tau) = (rng.vector(n, 1.5), rng.vector(n, 1.0), rng.vector(n, 2.0));
+        let values = b.values(robot, &q, &qd, &tau);
+        let d = rnea.mass_matrix(&q);
+        let dm = DMatrix::from_fn(n, n, |i, j| d[i][j]);
+        // Forward dynamics: D qdd = tau − h.
+        let h = rnea.torques(&q, &qd, &vec![0.0; n]);
+        let rhs = DVector::from_fn(n, |i, _| tau[i] - h[i]);
+        let want: Vec<f64> = dm
+            .clone()
+            .lu()
+            .solve(&rhs)
+            .expect("D regular")
+            .iter()
+            .copied()
+            .collect();
+        let got = b.eval(&b.forward, &values);
+        let e = rel_err(&got, &want);
+        assert!(
+            e < 1e-9,
+            "{name}: forward dynamics off by {e:e}: {got:?} vs {want:?}"
+        );
+        // C qd is the Coriolis torque.
+        let c = b.eval(&b.coriolis, &values);
+        let want = rnea.coriolis_torque(&q, &qd);
+        let e = rel_err(&mat_vec(&c, &qd), &want);
+        assert!(e < 1e-9, "{name}: C·qd off by {e:e}");
+        // Kinetic energy ½ qdᵀ D qd.
+        let dq: Vec<f64> = (0..n)
+            .map(|i| (0..n).map(|j| d[i][j] * qd[j]).sum())
+            .collect();
+        let want = 0.5 * dq.iter().zip(&qd).map(|(a, b)| a * b).sum::<f64>();
+        let got = b.eval(&[b.kinetic], &values)[0];
+        let e = rel_err(&[got], &[want]);
+        assert!(e < 1e-9, "{name}: kinetic energy {got} vs {want}");
+        // Christoffel symmetry: C(q, x) y = C(q, y) x.
+        let (x, y) = (rng.vector(n, 1.0), rng.vector(n, 1.0));
+        let cx = b.eval(&b.coriolis, &b.values(robot, &q, &x, &tau));
+        let cy = b.eval(&b.coriolis, &b.values(robot, &q, &y, &tau));
+        let e = rel_err(&mat_vec(&cx, &y), &mat_vec(&cy, &x));
+        assert!(e < 1e-9, "{name}: C(q, x) y ≠ C(q, y) x by {e:e}");
+        // Ḋ − 2C skew, Ḋ by central differences along qd.
+        let step = 1e-5;
+        let shifted = |s: f64| -> Vec<Vec<f64>> {
+            let qs: Vec<f64> = q.iter().zip(&qd).map(|(a, v)| a + s * v).collect();
+            rnea.mass_matrix(&qs)
+        };
+        let (dp, dn) = (shifted(step), shifted(-step));
+        let mut n_mat = vec![0.0; n * n];
+        for i in 0..n {
+            for j in 0..n {
+                n_mat[i * n + j] = (dp[i][j] - dn[i][j]) / (2.0 * step) - 2.0 * c[i * n + j];
+            }
+        }
+        let scale = max_abs(&c).max(1e-12);
+        for i in 0..n {
+            for j in 0..n {
+                let s = (n_mat[i * n + j] + n_mat[j * n + i]).abs() / scale;
+                assert!(s < 1e-6, "{name}: Ḋ − 2C not skew at ({i}, {j}): {s:e}");
+            }
+        }
+    }
+}
+
+#[test]
+fn every_bundled_robot_agrees_with_newton_euler() {
+    for path in bundled() {
+        let robot = robot::load(&path).unwrap_or_else(|e| panic!("{e}"));
+        check(&robot, Mode::Numeric, 7, 3);
+        if !robot.parameters.is_empty() {
+            check(&robot, Mode::Symbolic, 8, 2);
+        }
+    }
+}
+
+/// A random chain of `n` joints: general origins and axes, revolute and prismatic.
+fn random_chain(n: usize, rng: &mut Rng) -> String {
+    let mut s = format!("name: random{n}\ngravity: [0.5, -1.2, -9.81]\nlinks:\n");
+    for i in 0..n {
+        let kind = if rng.uniform(0.0, 1.0) < 0.3 {
+            "prismatic"
+        } else {
+            "revolute"
+        };
+        let a = rng.vector(3, 1.0);
+        let norm = a.iter().map(|x| x * x).sum::<f64>().sqrt().max(0.1);
+        let xyz = rng.vector(3, 0.4);
+        let rpy = rng.vector(3, 3.0);
+        let com = rng.vector(3, 0.2);
+        let (ix, iy, iz) = (
+            rng.uniform(0.05, 0.1),
+            rng.uniform(0.05, 0.1),
+            rng.uniform(0.05, 0.1),
+        );
+        let off = rng.vector(3, 0.01);
+        s += &format!(
+            "  - name: link{i}\n    joint: {kind}\n    origin: {{ xyz: [{}, {}, {}], rpy: [{}, {}, {}] }}\n    \
+             axis: [{}, {}, {}]\n    mass: {}\n    com: [{}, {}, {}]\n    \
+             inertia: {{ ixx: {ix}, iyy: {iy}, izz: {iz}, ixy: {}, ixz: {}, iyz: {} }}\n",
+            xyz[0],
+            xyz[1],
+            xyz[2],
+            rpy[0],
+            rpy[1],
+            rpy[2],
+            a[0] / norm,
+            a[1] / norm,
+            a[2] / norm,
+            rng.uniform(0.5, 2.0),
+            com[0],
+            com[1],
+            com[2],
+            off[0],
+            off[1],
+            off[2],
+        );
+    }
+    s
+}
+
+#[test]
+fn random_chains_of_2_to_20_joints_agree_with_newton_euler() {
+    let mut rng = Rng::new(2026);
+    for n in (2..=20).step_by(3).chain([20]) {
+        let text = random_chain(n, &mut rng);
+        let robot = yaml::parse(&text, "random.yaml").unwrap_or_else(|e| panic!("{e}\n{text}"));
+        check(&robot, Mode::Numeric, n as u64, 2);
+    }
+}
+
+/// `python3 /work/brief/gen_chains.py planar N`'s chain.
+fn planar(n: usize) -> Robot {
+    let mut s = format!("name: planar{n}\ngravity: [0, -9.81, 0]\nlinks:\n");
+    for i in 1..=n {
+        let a = 0.3 + 0.01 * i as f64;
+        s += &format!(
+            "  - name: link{i}\n    joint: revolute\n    dh: {{ a: {a}, alpha: 0, d: 0 }}\n    \
+             mass: {}\n    com: [{}, 0, 0]\n    inertia: {{ iyy: {}, izz: {} }}\n",
+            1.0 + 0.1 * i as f64,
+            -a / 2.0,
+            0.01 * i as f64,
+            0.01 * i as f64
+        );
+    }
+    yaml::parse(&s, "planar.yaml").unwrap_or_else(|e| panic!("{e}"))
+}
+
+#[test]
+fn node_counts_grow_as_n_squared_and_n() {
+    let counts: Vec<[usize; 3]> = [10, 20, 40]
+        .iter()
+        .map(|&n| {
+            let b = build(&planar(n), Mode::Numeric);
+            [
+                b.pool.count_nodes(&b.coriolis),
+                b.pool.count_nodes(&b.forward),
+                b.pool.count_nodes(&[b.kinetic]),
+            ]
+        })
+        .collect();
+    for w in counts.windows(2) {
+        // Doubling n: at most ×4.5 for O(n²) (×8 would be O(n³)), ×2.3 for O(n).
+        let r: Vec<f64> = (0..3).map(|i| w[1][i] as f64 / w[0][i] as f64).collect();
+        assert!(r[0] < 4.5, "coriolis_matrix nodes {counts:?}");
+        assert!(r[1] < 2.3, "forward_dynamics nodes {counts:?}");
+        assert!(r[2] < 2.3, "kinetic_energy nodes {counts:?}");
+    }
+    // And planar 40 stays small in absolute terms.
+    let b = build(&planar(40), Mode::Numeric);
+    assert!(cost(&b.pool, &b.coriolis) < 60_000);
+    assert!(cost(&b.pool, &b.forward) < 10_000);
+}
+
+/// Prints the node counts and costs (`cargo test … -- --nocapture measure`).
+#[test]
+fn measure() {
+    let mut robots: Vec<Robot> = [10, 20, 40, 100].iter().map(|&n| planar(n)).collect();
+    for name in ["panda", "ur5", "gen3", "puma560"] {
+        robots.push(dynsym_tests::load(name));
+    }
+    for robot in &robots {
+        let b = build(robot, Mode::Numeric);
+        let p = &b.pool;
+        println!(
+            "{:>10}: coriolis_matrix {} nodes / cost {}; forward_dynamics {} / {}; kinetic_energy {} / {}",
+            robot.name,
+            p.count_nodes(&b.coriolis),
+            cost(p, &b.coriolis),
+            p.count_nodes(&b.forward),
+            cost(p, &b.forward),
+            p.count_nodes(&[b.kinetic]),
+            cost(p, &[b.kinetic]),
+        );
+    }
+}
