@@ -138,15 +138,16 @@ fn fcross(pool: &mut Pool, v: &S6, f: &S6) -> S6 {
 
 /// A symmetric matrix from its entries `i ≤ j` (each built once, mirrored).
 fn symmetric(pool: &mut Pool, mut f: impl FnMut(&mut Pool, usize, usize) -> ExprId) -> M3 {
-    let z = pool.zero();
-    let mut m = [[z; 3]; 3];
-    for i in 0..3 {
-        for j in i..3 {
-            m[i][j] = f(pool, i, j);
-            m[j][i] = m[i][j];
-        }
-    }
-    m
+    const UPPER: [(usize, usize); 6] = [(0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2)];
+    let entries = UPPER.map(|(i, j)| f(pool, i, j));
+    let at = |i: usize, j: usize| {
+        let key = (i.min(j), i.max(j));
+        entries[UPPER
+            .iter()
+            .position(|u| *u == key)
+            .expect("an upper entry")]
+    };
+    std::array::from_fn(|i| std::array::from_fn(|j| at(i, j)))
 }
 
 /// `E S Eᵀ` for symmetric `S`.
@@ -263,7 +264,7 @@ impl Sym6 {
 
     /// `Xᵀ S X` for the motion transform `X` of `(R, t)` (parent to child): the matrix in the
     /// parent frame at the parent's origin.
-    fn to_parent(&self, pool: &mut Pool, r: &M3, t: &V3) -> Sym6 {
+    fn in_parent(&self, pool: &mut Pool, r: &M3, t: &V3) -> Sym6 {
         let a = congruence(pool, r, &self.a);
         let d = congruence(pool, r, &self.d);
         let rb = mat_mul(pool, C, r, &self.b);
@@ -319,8 +320,13 @@ impl Chain {
     /// The Coriolis matrix `C(q, qd)` of the Christoffel symbols of `D`
     /// (`C_kj = Σ_i c_ijk qd_i`, `MATH.md`), row-major `n × n`, in `O(n²)` nodes (see the
     /// module documentation). Pass [`Pool::zero`] for velocities that are zero.
+    ///
+    /// # Panics
+    ///
+    /// If `qd` does not have one entry per joint.
     pub fn coriolis_matrix(&self, pool: &mut Pool, qd: &[ExprId]) -> Vec<ExprId> {
         let n = self.axes.len();
+        assert_eq!(qd.len(), n, "one velocity per joint");
         let z = pool.zero();
         // World kinematics: joint axes, velocities, the links' inertias, their time
         // derivatives and momenta, all in the base frame at the base origin.
@@ -330,7 +336,7 @@ impl Chain {
         let mut axes = Vec::with_capacity(n);
         let mut axis_rates = Vec::with_capacity(n);
         let mut links: Vec<(Rigid, Rigid, S6)> = Vec::with_capacity(n);
-        for j in 0..n {
+        for (j, &rate) in qd.iter().enumerate() {
             let (r, t) = &self.transforms[j];
             let et = mat_vec(pool, C, &e, t);
             o = vadd_kept(pool, &et, &o);
@@ -344,7 +350,7 @@ impl Chain {
                 JointKind::Prismatic => (zero3(pool), u),
             };
             axis_rates.push(mcross(pool, &vel, &s));
-            let sq = smul(pool, qd[j], &s);
+            let sq = smul(pool, rate, &s);
             vel = sadd_kept(pool, &sq, &vel);
             axes.push(s);
             // The link's inertia about the base origin: h' = E h, K' = E K Eᵀ about o, then
@@ -438,6 +444,10 @@ impl Chain {
     /// Forward dynamics `qdd = D⁻¹ (tau − C qd − g)` by the articulated-body algorithm, in
     /// `O(n)` nodes with one division per joint. Pass [`Pool::zero`] for velocities, torques
     /// or gravity that are zero.
+    ///
+    /// # Panics
+    ///
+    /// If `qd` or `tau` does not have one entry per joint.
     pub fn forward_dynamics(
         &self,
         pool: &mut Pool,
@@ -446,17 +456,19 @@ impl Chain {
         gravity: &V3,
     ) -> Vec<ExprId> {
         let n = self.axes.len();
+        assert_eq!(qd.len(), n, "one velocity per joint");
+        assert_eq!(tau.len(), n, "one torque per joint");
         let zero: S6 = (zero3(pool), zero3(pool));
         // Velocities, bias accelerations c = v × s qd, articulated inertias and bias forces.
         let mut vel = zero;
         let mut bias_acc = Vec::with_capacity(n);
         let mut inertia = Vec::with_capacity(n);
         let mut bias = Vec::with_capacity(n);
-        for j in 0..n {
+        for (j, &rate) in qd.iter().enumerate() {
             let (r, t) = &self.transforms[j];
             let v = motion_to_child(pool, r, t, &vel);
             let s = self.local_axis(pool, j);
-            let sq = smul(pool, qd[j], &s);
+            let sq = smul(pool, rate, &s);
             bias_acc.push(mcross(pool, &v, &sq));
             vel = sadd_kept(pool, &sq, &v);
             let rigid = self.local_inertia(j);
@@ -483,7 +495,7 @@ impl Chain {
                 let pa = sadd(pool, &bias[j], &ic);
                 let pa = sadd(pool, &pa, &uu);
                 let (r, t) = &self.transforms[j];
-                let ip = ia.to_parent(pool, r, t);
+                let ip = ia.in_parent(pool, r, t);
                 inertia[j - 1] = inertia[j - 1].add_kept(pool, &ip);
                 let pp = force_to_parent(pool, r, t, &pa);
                 bias[j - 1] = sadd_kept(pool, &bias[j - 1], &pp);
@@ -508,15 +520,20 @@ impl Chain {
 
     /// The kinetic energy `½ qdᵀ D qd = Σ_b ½ m v·v + v·(ω × h) + ½ ω·K ω`, by the velocity
     /// recursion in the joint frames: `O(n)` nodes.
+    ///
+    /// # Panics
+    ///
+    /// If `qd` does not have one entry per joint.
     pub fn kinetic_energy(&self, pool: &mut Pool, qd: &[ExprId]) -> ExprId {
         let n = self.axes.len();
+        assert_eq!(qd.len(), n, "one velocity per joint");
         let mut vel: S6 = (zero3(pool), zero3(pool));
         let mut terms = Vec::with_capacity(3 * n);
-        for j in 0..n {
+        for (j, &rate) in qd.iter().enumerate() {
             let (r, t) = &self.transforms[j];
             let v = motion_to_child(pool, r, t, &vel);
             let s = self.local_axis(pool, j);
-            let sq = smul(pool, qd[j], &s);
+            let sq = smul(pool, rate, &s);
             vel = sadd_kept(pool, &sq, &v);
             let (w, v) = vel;
             // ½ (m v·v + ω·K ω) + v·(ω × h)
