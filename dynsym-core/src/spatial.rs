@@ -555,6 +555,30 @@ mod tests {
     use super::*;
 
     #[test]
+    fn add_kept_keeps_the_running_sum_as_one_term() {
+        use crate::expr::{Node, Tape};
+        let mut pool = Pool::new();
+        let xs: Vec<ExprId> = (0..5).map(|i| pool.var(&format!("x{i}"))).collect();
+        let old = pool.add_all(&xs);
+        let y = pool.var("y");
+        let two = pool.int(2);
+        let fresh = pool.mul(two, y);
+        let kept = add_kept(&mut pool, fresh, old);
+        match pool.node(kept) {
+            Node::Add(k, ts) => assert!(k.is_zero() && ts.len() == 2, "{ts:?}"),
+            other => panic!("{other:?}"),
+        }
+        let values: Vec<f64> = (0..pool.symbol_count()).map(|i| i as f64 + 1.0).collect();
+        let plain = pool.add(fresh, old);
+        let got = Tape::new(&pool, &[kept, plain]).eval(&values);
+        assert_eq!(got[0], got[1]);
+        // Nothing to keep: a plain sum.
+        let z = pool.zero();
+        assert_eq!(add_kept(&mut pool, fresh, z), fresh);
+        assert_eq!(add_kept(&mut pool, z, old), old);
+    }
+
+    #[test]
     fn skew_mul_is_the_cross_product_by_columns() {
         let mut pool = Pool::new();
         let t = [pool.int(1), pool.int(2), pool.int(3)];

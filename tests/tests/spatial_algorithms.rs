@@ -233,29 +233,34 @@ fn planar(n: usize) -> Robot {
 }
 
 #[test]
-fn node_counts_grow_as_n_squared_and_n() {
-    let counts: Vec<[usize; 3]> = [10, 20, 40]
+fn node_counts_and_costs_grow_as_n_squared_and_n() {
+    // Nodes and operations (`codegen::cost`: a flat sum of k terms is k − 1 additions, so a
+    // running sum flattened into the next would show here even with O(n) nodes).
+    let counts: Vec<[usize; 6]> = [10, 20, 40]
         .iter()
         .map(|&n| {
             let b = build(&planar(n), Mode::Numeric);
+            let p = &b.pool;
             [
-                b.pool.count_nodes(&b.coriolis),
-                b.pool.count_nodes(&b.forward),
-                b.pool.count_nodes(&[b.kinetic]),
+                p.count_nodes(&b.coriolis),
+                p.count_nodes(&b.forward),
+                p.count_nodes(&[b.kinetic]),
+                cost(p, &b.coriolis),
+                cost(p, &b.forward),
+                cost(p, &[b.kinetic]),
             ]
         })
         .collect();
     for w in counts.windows(2) {
-        // Doubling n: at most ×4.5 for O(n²) (×8 would be O(n³)), ×2.3 for O(n).
-        let r: Vec<f64> = (0..3).map(|i| w[1][i] as f64 / w[0][i] as f64).collect();
-        assert!(r[0] < 4.5, "coriolis_matrix nodes {counts:?}");
-        assert!(r[1] < 2.3, "forward_dynamics nodes {counts:?}");
-        assert!(r[2] < 2.3, "kinetic_energy nodes {counts:?}");
+        // Doubling n: at most ×4.5 for O(n²) (×8 would be O(n³)), ×2.3 for O(n) (×4: O(n²)).
+        let r: Vec<f64> = (0..6).map(|i| w[1][i] as f64 / w[0][i] as f64).collect();
+        for (i, limit) in [4.5, 2.3, 2.3, 4.5, 2.3, 2.3].into_iter().enumerate() {
+            assert!(r[i] < limit, "growth {i} ({r:?}) of {counts:?}");
+        }
     }
-    // And planar 40 stays small in absolute terms.
-    let b = build(&planar(40), Mode::Numeric);
-    assert!(cost(&b.pool, &b.coriolis) < 60_000);
-    assert!(cost(&b.pool, &b.forward) < 10_000);
+    // And planar 40 stays small in absolute terms (today's forms: 870 k and 73 k).
+    assert!(counts[2][3] < 30_000, "{counts:?}");
+    assert!(counts[2][4] < 8_000, "{counts:?}");
 }
 
 /// Prints the node counts and costs (`cargo test … -- --nocapture measure`).
