@@ -91,8 +91,15 @@ fn vmul(pool: &mut Pool, s: ExprId, a: &V3) -> V3 {
     a.map(|x| pool.mul(s, x))
 }
 
+/// `c x` as one multiplication: a sum `x` is kept as one term (`Pool::scale` would multiply
+/// each of its terms).
+fn times(pool: &mut Pool, c: Number, x: ExprId) -> ExprId {
+    let c = pool.num(c);
+    pool.mul(c, x)
+}
+
 fn vhalf(pool: &mut Pool, a: &V3) -> V3 {
-    a.map(|x| pool.scale(x, Number::rational(1, 2)))
+    a.map(|x| times(pool, Number::rational(1, 2), x))
 }
 
 fn sadd(pool: &mut Pool, a: &S6, b: &S6) -> S6 {
@@ -379,7 +386,7 @@ impl Chain {
             let (w, v) = vel;
             let wk = skew_mul(pool, &w, &k);
             let hv = dot(pool, C, &h, &v);
-            let hv2 = pool.scale(hv, Number::int(2));
+            let hv2 = times(pool, Number::int(2), hv);
             let kd = symmetric(pool, |pool, a, b| {
                 let x = pool.mul(v[a], h[b]);
                 let y = pool.mul(h[a], v[b]);
@@ -416,14 +423,15 @@ impl Chain {
             let (ic, rc, muc) = &sum;
             let s = &axes[k];
             let isd = ic.apply(pool, &axis_rates[k]);
+            // F_k = I^C ṡ + ½ (İ^C s + s ×* μ), G_k = ½ (İ^C s − s ×* μ).
             let rs = rc.apply(pool, s);
-            let rs = shalf(pool, &rs);
             let sm = fcross(pool, s, muc);
-            let sm = shalf(pool, &sm);
-            let fk = sadd(pool, &isd, &rs);
-            f[k] = sadd(pool, &fk, &sm);
+            let plus = sadd(pool, &rs, &sm);
+            let plus = shalf(pool, &plus);
+            f[k] = sadd(pool, &isd, &plus);
             y[k] = ic.apply(pool, s);
-            g[k] = ssub(pool, &rs, &sm);
+            let minus = ssub(pool, &rs, &sm);
+            g[k] = shalf(pool, &minus);
             acc = Some(sum);
         }
         let mut c = Vec::with_capacity(n * n);
