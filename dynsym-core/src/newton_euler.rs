@@ -21,6 +21,7 @@ use crate::kinematics::{
     vscale,
 };
 use crate::robot::JointKind;
+use crate::spatial::vadd_kept;
 
 const C: Algebra = Algebra::Compact;
 
@@ -97,6 +98,50 @@ impl Chain {
         qdd: &[ExprId],
         gravity: &V3,
     ) -> Vec<ExprId> {
+        self.recursion(pool, qd, qdd, gravity, false)
+    }
+
+    /// [`Chain::inverse_dynamics`] with the recursion's running sums (angular velocity,
+    /// accelerations, forces and moments) kept as one term of the next rather than flattened.
+    /// The pool flattens sums, so where a row of a joint rotation is a unit vector (every
+    /// planar chain) a running sum grows by a term per joint and the plain form costs `O(n²)`
+    /// operations; this one stays `O(n)` (planar 100: 43.5 k → 4.1 k). On short spatial chains
+    /// either may be the cheaper by a few percent: build both, keep the cheaper.
+    pub fn inverse_dynamics_kept_sums(
+        &self,
+        pool: &mut Pool,
+        qd: &[ExprId],
+        qdd: &[ExprId],
+        gravity: &V3,
+    ) -> Vec<ExprId> {
+        self.recursion(pool, qd, qdd, gravity, true)
+    }
+
+    fn recursion(
+        &self,
+        pool: &mut Pool,
+        qd: &[ExprId],
+        qdd: &[ExprId],
+        gravity: &V3,
+        keep: bool,
+    ) -> Vec<ExprId> {
+        // `old + a (+ b)`: with `keep`, `old` kept as one term; otherwise in the plain form's
+        // order of operations (its pool, and so its generated code, unchanged).
+        let join = |pool: &mut Pool, old: &V3, a: &V3, b: Option<&V3>| {
+            if keep {
+                let fresh = match b {
+                    Some(b) => vadd(pool, a, b),
+                    None => *a,
+                };
+                vadd_kept(pool, &fresh, old)
+            } else {
+                let x = vadd(pool, old, a);
+                match b {
+                    Some(b) => vadd(pool, &x, b),
+                    None => x,
+                }
+            }
+        };
         let n = self.axes.len();
         let z = pool.zero();
         let zero3 = [z, z, z];
@@ -112,8 +157,7 @@ impl Chain {
             let wt = cross(pool, C, &omega, t);
             let wwt = cross(pool, C, &omega, &wt);
             let at = cross(pool, C, &alpha, t);
-            let acc = vadd(pool, &accel, &at);
-            let acc = vadd(pool, &acc, &wwt);
+            let acc = join(pool, &accel, &at, Some(&wwt));
             accel = mat_t_vec(pool, C, r, &acc);
             let w = mat_t_vec(pool, C, r, &omega);
             let wd = mat_t_vec(pool, C, r, &alpha);
@@ -121,10 +165,9 @@ impl Chain {
                 JointKind::Revolute => {
                     let aqd = vscale(pool, C, qd[j], &a);
                     let aqdd = vscale(pool, C, qdd[j], &a);
-                    omega = vadd(pool, &w, &aqd);
+                    omega = join(pool, &w, &aqd, None);
                     let wa = cross(pool, C, &w, &aqd);
-                    let wd = vadd(pool, &wd, &aqdd);
-                    alpha = vadd(pool, &wd, &wa);
+                    alpha = join(pool, &wd, &aqdd, Some(&wa));
                 }
                 JointKind::Prismatic => {
                     omega = w;
@@ -133,8 +176,7 @@ impl Chain {
                     let aqdd = vscale(pool, C, qdd[j], &a);
                     let coriolis = cross(pool, C, &omega, &aqd);
                     let coriolis = vadd(pool, &coriolis, &coriolis);
-                    accel = vadd(pool, &accel, &coriolis);
-                    accel = vadd(pool, &accel, &aqdd);
+                    accel = join(pool, &accel, &coriolis, Some(&aqdd));
                 }
             }
             let h = &self.moment[j];
@@ -164,8 +206,8 @@ impl Chain {
                 let rf = mat_vec(pool, C, r, &f_next);
                 let rn = mat_vec(pool, C, r, &n_next);
                 let trf = cross(pool, C, t, &rf);
-                f = vadd(pool, &f, &rf);
-                m = vadd(pool, &m, &rn);
+                f = join(pool, &rf, &f, None);
+                m = join(pool, &rn, &m, None);
                 m = vadd(pool, &m, &trf);
             }
             tau[j] = match self.kinds[j] {

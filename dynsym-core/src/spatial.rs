@@ -49,15 +49,16 @@ fn zero3(pool: &Pool) -> V3 {
 
 /// `fresh + old`, with a sum `old` kept as one term rather than flattened into the result: a
 /// recursion's running sums (velocities, suffix sums of inertias) then cost `O(1)` per step
-/// instead of growing by one term per joint.
-fn add_kept(pool: &mut Pool, fresh: ExprId, old: ExprId) -> ExprId {
+/// instead of growing by one term per joint. (Flattening only short sums was measured too: it
+/// is cheaper on some robots and dearer on others, by a few percent.)
+pub(crate) fn add_kept(pool: &mut Pool, fresh: ExprId, old: ExprId) -> ExprId {
     let minus_one = pool.int(-1);
     let negated = pool.mul(minus_one, old); // a sum of one term, `(old, −1)`
     pool.sub(fresh, negated)
 }
 
 /// [`add_kept`] by entries.
-fn vadd_kept(pool: &mut Pool, fresh: &V3, old: &V3) -> V3 {
+pub(crate) fn vadd_kept(pool: &mut Pool, fresh: &V3, old: &V3) -> V3 {
     std::array::from_fn(|i| add_kept(pool, fresh[i], old[i]))
 }
 

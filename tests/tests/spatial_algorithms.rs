@@ -20,6 +20,8 @@ struct Built {
     coriolis: Vec<ExprId>,
     forward: Vec<ExprId>,
     kinetic: ExprId,
+    /// `Chain::inverse_dynamics` and `inverse_dynamics_kept_sums`.
+    inverse: [Vec<ExprId>; 2],
 }
 
 fn build(robot: &Robot, mode: Mode) -> Built {
@@ -35,6 +37,11 @@ fn build(robot: &Robot, mode: Mode) -> Built {
     let coriolis = chain.coriolis_matrix(&mut pool, &qd);
     let forward = chain.forward_dynamics(&mut pool, &qd, &tv, &low.gravity);
     let kinetic = chain.kinetic_energy(&mut pool, &qd);
+    let qdd: Vec<ExprId> = low.qdd.iter().map(|s| pool.sym(*s)).collect();
+    let inverse = [
+        chain.inverse_dynamics(&mut pool, &qd, &qdd, &low.gravity),
+        chain.inverse_dynamics_kept_sums(&mut pool, &qd, &qdd, &low.gravity),
+    ];
     Built {
         pool,
         low,
@@ -42,11 +49,12 @@ fn build(robot: &Robot, mode: Mode) -> Built {
         coriolis,
         forward,
         kinetic,
+        inverse,
     }
 }
 
 impl Built {
-    /// Symbol values at a state (parameters bound to the description's values).
+    /// Symbol values at a state (parameters bound to the description's values; `qdd = tau`).
     fn values(&self, robot: &Robot, q: &[f64], qd: &[f64], tau: &[f64]) -> Vec<f64> {
         let mut v = vec![f64::NAN; self.pool.symbol_count()];
         for p in &robot.parameters {
@@ -54,7 +62,13 @@ impl Built {
                 v[s.index()] = p.value;
             }
         }
-        for (syms, x) in [(&self.low.q, q), (&self.low.qd, qd), (&self.tau, tau)] {
+        let sets = [
+            (&self.low.q, q),
+            (&self.low.qd, qd),
+            (&self.tau, tau),
+            (&self.low.qdd, tau),
+        ];
+        for (syms, x) in sets {
             for (s, x) in syms.iter().zip(x) {
                 v[s.index()] = *x;
             }
@@ -107,6 +121,15 @@ fn check(robot: &Robot, mode: Mode, seed: u64, states: usize) {
             e < 1e-9,
             "{name}: forward dynamics off by {e:e}: {got:?} vs {want:?}"
         );
+        // Both forms of the symbolic Newton–Euler (qdd bound to the values of tau).
+        let want = rnea.torques(&q, &qd, &tau);
+        for (form, roots) in b.inverse.iter().enumerate() {
+            let e = rel_err(&b.eval(roots, &values), &want);
+            assert!(
+                e < 1e-9,
+                "{name}: inverse dynamics (form {form}) off by {e:e}"
+            );
+        }
         // C qd is the Coriolis torque.
         let c = b.eval(&b.coriolis, &values);
         let want = rnea.coriolis_torque(&q, &qd);
@@ -236,7 +259,7 @@ fn planar(n: usize) -> Robot {
 fn node_counts_and_costs_grow_as_n_squared_and_n() {
     // Nodes and operations (`codegen::cost`: a flat sum of k terms is k − 1 additions, so a
     // running sum flattened into the next would show here even with O(n) nodes).
-    let counts: Vec<[usize; 6]> = [10, 20, 40]
+    let counts: Vec<[usize; 7]> = [10, 20, 40]
         .iter()
         .map(|&n| {
             let b = build(&planar(n), Mode::Numeric);
@@ -248,13 +271,14 @@ fn node_counts_and_costs_grow_as_n_squared_and_n() {
                 cost(p, &b.coriolis),
                 cost(p, &b.forward),
                 cost(p, &[b.kinetic]),
+                cost(p, &b.inverse[1]),
             ]
         })
         .collect();
     for w in counts.windows(2) {
         // Doubling n: at most ×4.5 for O(n²) (×8 would be O(n³)), ×2.3 for O(n) (×4: O(n²)).
-        let r: Vec<f64> = (0..6).map(|i| w[1][i] as f64 / w[0][i] as f64).collect();
-        for (i, limit) in [4.5, 2.3, 2.3, 4.5, 2.3, 2.3].into_iter().enumerate() {
+        let r: Vec<f64> = (0..7).map(|i| w[1][i] as f64 / w[0][i] as f64).collect();
+        for (i, limit) in [4.5, 2.3, 2.3, 4.5, 2.3, 2.3, 2.3].into_iter().enumerate() {
             assert!(r[i] < limit, "growth {i} ({r:?}) of {counts:?}");
         }
     }
@@ -274,7 +298,8 @@ fn measure() {
         let b = build(robot, Mode::Numeric);
         let p = &b.pool;
         println!(
-            "{:>10}: coriolis_matrix {} nodes / cost {}; forward_dynamics {} / {}; kinetic_energy {} / {}",
+            "{:>10}: coriolis_matrix {} nodes / cost {}; forward_dynamics {} / {}; kinetic_energy {} / {}; \
+             inverse_dynamics cost {} (kept sums {})",
             robot.name,
             p.count_nodes(&b.coriolis),
             cost(p, &b.coriolis),
@@ -282,6 +307,8 @@ fn measure() {
             cost(p, &b.forward),
             p.count_nodes(&[b.kinetic]),
             cost(p, &[b.kinetic]),
+            cost(p, &b.inverse[0]),
+            cost(p, &b.inverse[1]),
         );
     }
 }
