@@ -325,6 +325,77 @@ impl Chain {
         }
     }
 
+    /// Joint `j`'s spatial axis and link `j`'s inertia in the base frame at the base origin,
+    /// advancing the rotation `e` and origin `o` of joint frame `j − 1` to those of frame `j`.
+    fn world_link(&self, pool: &mut Pool, j: usize, e: &mut M3, o: &mut V3) -> (S6, Rigid) {
+        let (r, t) = &self.transforms[j];
+        let et = mat_vec(pool, C, e, t);
+        *o = vadd_kept(pool, &et, o);
+        *e = mat_mul(pool, C, e, r);
+        let u = mat_vec(pool, C, e, &self.axes[j]);
+        let s: S6 = match self.kinds[j] {
+            JointKind::Revolute => {
+                let ou = cross(pool, C, o, &u);
+                (u, ou)
+            }
+            JointKind::Prismatic => (zero3(pool), u),
+        };
+        // The link's inertia about the base origin: h' = E h, K' = E K Eᵀ about o, then
+        // h_O = h' + m o, K_O = K' + (o·(h_O + h')) 1 − o h_Oᵀ − h' oᵀ.
+        let o = *o;
+        let m = self.mass[j];
+        let hp = mat_vec(pool, C, e, &self.moment[j]);
+        let kp = congruence(pool, e, &self.inertia[j]);
+        let mo = vmul(pool, m, &o);
+        let h = vadd(pool, &hp, &mo);
+        let hh = vadd(pool, &h, &hp);
+        let ohh = dot(pool, C, &o, &hh);
+        let k = symmetric(pool, |pool, a, b| {
+            let x = pool.mul(o[a], h[b]);
+            let y = pool.mul(hp[a], o[b]);
+            let mut s = pool.sub(kp[a][b], x);
+            s = pool.sub(s, y);
+            if a == b {
+                s = pool.add(s, ohh);
+            }
+            s
+        });
+        (s, Rigid { m, h, k })
+    }
+
+    /// The mass matrix by the composite-rigid-body algorithm in the base frame:
+    /// `D_jk = s_j · (I^C_k s_k)` for `j ≤ k`, with `I^C_k` the suffix sum of the links' inertias
+    /// about the base origin (plain sums there), row-major `n × n`, `O(n²)` nodes.
+    pub fn mass_matrix(&self, pool: &mut Pool) -> Vec<ExprId> {
+        let n = self.axes.len();
+        let mut e = identity(pool);
+        let mut o = zero3(pool);
+        let mut axes = Vec::with_capacity(n);
+        let mut links = Vec::with_capacity(n);
+        for j in 0..n {
+            let (s, inertia) = self.world_link(pool, j, &mut e, &mut o);
+            axes.push(s);
+            links.push(inertia);
+        }
+        let z = pool.zero();
+        let mut d = vec![z; n * n];
+        let mut acc: Option<Rigid> = None;
+        for k in (0..n).rev() {
+            let sum = match &acc {
+                None => links[k],
+                Some(a) => a.add_to(pool, &links[k]),
+            };
+            let y = sum.apply(pool, &axes[k]);
+            for j in 0..=k {
+                let x = sdot(pool, &axes[j], &y);
+                d[j * n + k] = x;
+                d[k * n + j] = x;
+            }
+            acc = Some(sum);
+        }
+        d
+    }
+
     /// The Coriolis matrix `C(q, qd)` of the Christoffel symbols of `D`
     /// (`C_kj = Σ_i c_ijk qd_i`, `MATH.md`), row-major `n × n`, in `O(n²)` nodes (see the
     /// module documentation). Pass [`Pool::zero`] for velocities that are zero.
@@ -345,42 +416,13 @@ impl Chain {
         let mut axis_rates = Vec::with_capacity(n);
         let mut links: Vec<(Rigid, Rigid, S6)> = Vec::with_capacity(n);
         for (j, &rate) in qd.iter().enumerate() {
-            let (r, t) = &self.transforms[j];
-            let et = mat_vec(pool, C, &e, t);
-            o = vadd_kept(pool, &et, &o);
-            e = mat_mul(pool, C, &e, r);
-            let u = mat_vec(pool, C, &e, &self.axes[j]);
-            let s: S6 = match self.kinds[j] {
-                JointKind::Revolute => {
-                    let ou = cross(pool, C, &o, &u);
-                    (u, ou)
-                }
-                JointKind::Prismatic => (zero3(pool), u),
-            };
+            let (s, inertia) = self.world_link(pool, j, &mut e, &mut o);
+            let k = inertia.k;
+            let h = inertia.h;
             axis_rates.push(mcross(pool, &vel, &s));
             let sq = smul(pool, rate, &s);
             vel = sadd_kept(pool, &sq, &vel);
             axes.push(s);
-            // The link's inertia about the base origin: h' = E h, K' = E K Eᵀ about o, then
-            // h_O = h' + m o, K_O = K' + (o·(h_O + h')) 1 − o h_Oᵀ − h' oᵀ.
-            let m = self.mass[j];
-            let hp = mat_vec(pool, C, &e, &self.moment[j]);
-            let kp = congruence(pool, &e, &self.inertia[j]);
-            let mo = vmul(pool, m, &o);
-            let h = vadd(pool, &hp, &mo);
-            let hh = vadd(pool, &h, &hp);
-            let ohh = dot(pool, C, &o, &hh);
-            let k = symmetric(pool, |pool, a, b| {
-                let x = pool.mul(o[a], h[b]);
-                let y = pool.mul(hp[a], o[b]);
-                let mut s = pool.sub(kp[a][b], x);
-                s = pool.sub(s, y);
-                if a == b {
-                    s = pool.add(s, ohh);
-                }
-                s
-            });
-            let inertia = Rigid { m, h, k };
             // The momentum I v, and İ = v ×* I − I v×: mass 0, first moment the linear
             // momentum, K̇ = 2 (h·v) 1 − v hᵀ − h vᵀ + Ω K + (Ω K)ᵀ.
             let mu = inertia.apply(pool, &vel);

@@ -116,8 +116,9 @@ fn long_planar_chains_agree_with_newton_euler() {
     }
 }
 
-/// The nodes of one function's expressions on an `n`-link planar chain.
-fn nodes(n: usize, name: &str) -> usize {
+/// The nodes of one function's expressions on an `n`-link planar chain, and their cost
+/// (operations of the generated code, which also counts a long sum's every term).
+fn nodes(n: usize, name: &str) -> (usize, usize) {
     let robot = parse(&planar_chain(n), "planar.yaml");
     let mut pool = Pool::new();
     let options = Options {
@@ -125,7 +126,11 @@ fn nodes(n: usize, name: &str) -> usize {
         ..Options::new(Mode::Numeric)
     };
     let f = Functions::with(&mut pool, &robot, &options).unwrap();
-    pool.count_nodes(&f.functions[0].roots)
+    let roots = &f.functions[0].roots;
+    (
+        pool.count_nodes(roots),
+        dynsym_core::codegen::cost(&pool, roots),
+    )
 }
 
 #[test]
@@ -142,10 +147,12 @@ fn node_counts_grow_polynomially_with_the_joints() {
         ("kinetic_energy", 4.6),
     ] {
         let (small, large) = (nodes(20, name), nodes(40, name));
-        let ratio = large as f64 / small as f64;
-        assert!(
-            ratio <= most,
-            "{name}: {small} nodes at 20 links, {large} at 40 (×{ratio:.2}, at most ×{most})"
-        );
+        for (what, a, b) in [("nodes", small.0, large.0), ("cost", small.1, large.1)] {
+            let ratio = b as f64 / a as f64;
+            assert!(
+                ratio <= most,
+                "{name}: {what} {a} at 20 links, {b} at 40 (×{ratio:.2}, at most ×{most})"
+            );
+        }
     }
 }

@@ -20,6 +20,8 @@ struct Built {
     coriolis: Vec<ExprId>,
     forward: Vec<ExprId>,
     kinetic: ExprId,
+    /// `Chain::mass_matrix`, row-major.
+    mass: Vec<ExprId>,
     /// `Chain::inverse_dynamics` and `inverse_dynamics_kept_sums`.
     inverse: [Vec<ExprId>; 2],
 }
@@ -37,6 +39,7 @@ fn build(robot: &Robot, mode: Mode) -> Built {
     let coriolis = chain.coriolis_matrix(&mut pool, &qd);
     let forward = chain.forward_dynamics(&mut pool, &qd, &tv, &low.gravity);
     let kinetic = chain.kinetic_energy(&mut pool, &qd);
+    let mass = chain.mass_matrix(&mut pool);
     let qdd: Vec<ExprId> = low.qdd.iter().map(|s| pool.sym(*s)).collect();
     let inverse = [
         chain.inverse_dynamics(&mut pool, &qd, &qdd, &low.gravity),
@@ -49,6 +52,7 @@ fn build(robot: &Robot, mode: Mode) -> Built {
         coriolis,
         forward,
         kinetic,
+        mass,
         inverse,
     }
 }
@@ -130,6 +134,9 @@ fn check(robot: &Robot, mode: Mode, seed: u64, states: usize) {
                 "{name}: inverse dynamics (form {form}) off by {e:e}"
             );
         }
+        // The base-frame composite-rigid-body D is the Newton–Euler's, column by column.
+        let e = rel_err(&b.eval(&b.mass, &values), &d.concat());
+        assert!(e < 1e-9, "{name}: mass matrix off by {e:e}");
         // C qd is the Coriolis torque.
         let c = b.eval(&b.coriolis, &values);
         let want = rnea.coriolis_torque(&q, &qd);

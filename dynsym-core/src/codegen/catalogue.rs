@@ -55,8 +55,12 @@ pub const CATALOGUE: &[Spec] = &[
         shape: Shape::Matrix,
         forms: &[
             Form {
-                name: "composite inertia",
+                name: "composite inertia, joint frames",
                 build: |b| Some(flat(&b.compact_mass_matrix())),
+            },
+            Form {
+                name: "composite rigid bodies, base frame",
+                build: |b| Some(b.with_chain(|chain, pool| chain.mass_matrix(pool))),
             },
             Form {
                 name: "closed form",
@@ -73,8 +77,15 @@ pub const CATALOGUE: &[Spec] = &[
         shape: Shape::Matrix,
         forms: &[
             Form {
+                name: "Σ Jᵀ (I J̇ + B(I, v) J), spatial composites",
+                build: |b| {
+                    let qd = b.vars(Qd);
+                    Some(b.with_chain(|chain, pool| chain.coriolis_matrix(pool, &qd)))
+                },
+            },
+            Form {
                 name: "½ (Ḋ + ∂(D qd)/∂q − (∂(D qd)/∂q)ᵀ)",
-                build: |b| Some(b.christoffel_matrix()),
+                build: |b| b.cubic_affordable().then(|| b.christoffel_matrix()),
             },
             Form {
                 name: "closed form",
@@ -92,7 +103,11 @@ pub const CATALOGUE: &[Spec] = &[
         forms: &[
             Form {
                 name: "Newton–Euler",
-                build: |b| Some(b.newton_euler(true, false, false)),
+                build: |b| Some(b.newton_euler(true, false, false, false)),
+            },
+            Form {
+                name: "Newton–Euler, running sums kept",
+                build: |b| Some(b.newton_euler(true, false, false, true)),
             },
             Form {
                 name: "closed form",
@@ -110,7 +125,11 @@ pub const CATALOGUE: &[Spec] = &[
         forms: &[
             Form {
                 name: "Newton–Euler",
-                build: |b| Some(b.newton_euler(false, false, true)),
+                build: |b| Some(b.newton_euler(false, false, true, false)),
+            },
+            Form {
+                name: "Newton–Euler, running sums kept",
+                build: |b| Some(b.newton_euler(false, false, true, true)),
             },
             Form {
                 name: "closed form",
@@ -128,7 +147,11 @@ pub const CATALOGUE: &[Spec] = &[
         forms: &[
             Form {
                 name: "Newton–Euler",
-                build: |b| Some(b.newton_euler(true, false, true)),
+                build: |b| Some(b.newton_euler(true, false, true, false)),
+            },
+            Form {
+                name: "Newton–Euler, running sums kept",
+                build: |b| Some(b.newton_euler(true, false, true, true)),
             },
             Form {
                 name: "coriolis_torque + gravity",
@@ -146,7 +169,11 @@ pub const CATALOGUE: &[Spec] = &[
         forms: &[
             Form {
                 name: "Newton–Euler",
-                build: |b| Some(b.newton_euler(true, true, true)),
+                build: |b| Some(b.newton_euler(true, true, true, false)),
+            },
+            Form {
+                name: "Newton–Euler, running sums kept",
+                build: |b| Some(b.newton_euler(true, true, true, true)),
             },
             Form {
                 name: "mass_matrix · qdd + nonlinear_effects",
@@ -173,16 +200,33 @@ pub const CATALOGUE: &[Spec] = &[
         shape: Shape::Vector,
         forms: &[
             Form {
+                name: "articulated-body algorithm",
+                build: |b| {
+                    let qd = b.vars(Qd);
+                    let tau = b.vars(Tau);
+                    let gravity = b.low.gravity;
+                    Some(b.with_chain(|chain, pool| {
+                        chain.forward_dynamics(pool, &qd, &tau, &gravity)
+                    }))
+                },
+            },
+            Form {
                 name: "LDLᵀ of the composite-inertia D, Newton–Euler bias",
                 build: |b| {
+                    if !b.cubic_affordable() {
+                        return None;
+                    }
                     let d = b.compact_mass_matrix();
-                    let h = b.newton_euler(true, false, true);
+                    let h = b.newton_euler(true, false, true, false);
                     Some(b.solve(&d, &h))
                 },
             },
             Form {
                 name: "LDLᵀ of mass_matrix, nonlinear_effects",
                 build: |b| {
+                    if !b.cubic_affordable() {
+                        return None;
+                    }
                     let d = b.function("mass_matrix");
                     let d: Vec<Vec<ExprId>> = d.chunks(b.n).map(<[ExprId]>::to_vec).collect();
                     let h = b.function("nonlinear_effects");
@@ -192,6 +236,9 @@ pub const CATALOGUE: &[Spec] = &[
             Form {
                 name: "LDLᵀ of mass_matrix, coriolis_torque + gravity",
                 build: |b| {
+                    if !b.cubic_affordable() {
+                        return None;
+                    }
                     let d = b.function("mass_matrix");
                     let d: Vec<Vec<ExprId>> = d.chunks(b.n).map(<[ExprId]>::to_vec).collect();
                     let h = b.separate_bias();
@@ -208,6 +255,15 @@ pub const CATALOGUE: &[Spec] = &[
         args: &[Q, Qd],
         shape: Shape::Scalar,
         forms: &[
+            Form {
+                name: "Σ ½ (m v·v + 2 v·(ω × h) + ω·K ω), velocity recursion",
+                build: |b| {
+                    let qd = b.vars(Qd);
+                    Some(vec![
+                        b.with_chain(|chain, pool| chain.kinetic_energy(pool, &qd)),
+                    ])
+                },
+            },
             Form {
                 name: "½ qdᵀ D qd, composite-inertia D",
                 build: |b| {
@@ -372,6 +428,12 @@ pub fn closed_forms_affordable(robot: &Robot) -> bool {
     robot.dof() <= CLOSED_FORM_MAX_DOF
 }
 
+/// The most joints for which forms with `O(n³)` nodes are built (the Coriolis matrix by
+/// differentiating `D`, forward dynamics by an unrolled `LDLᵀ`): on the 6–7-joint arms they are
+/// often the cheapest, on long chains the `O(n²)` and `O(n)` spatial algorithms always are
+/// (planar 40: Coriolis matrix cost 870 k against 13 k).
+pub const CUBIC_FORM_MAX_DOF: usize = 12;
+
 /// The shared pieces the forms are built from, each built once on first use.
 pub struct Builder<'a> {
     /// The pool every expression lives in.
@@ -386,7 +448,7 @@ pub struct Builder<'a> {
     tau: Vec<Symbol>,
     mass_matrix: Option<Vec<Vec<ExprId>>>,
     chain: Option<Chain>,
-    newton_euler: FxHashMap<(bool, bool, bool), Vec<ExprId>>,
+    newton_euler: FxHashMap<(bool, bool, bool, bool), Vec<ExprId>>,
     closed: Option<Option<Dynamics>>,
     chosen: FxHashMap<&'static str, (Vec<ExprId>, &'static str)>,
 }
@@ -475,15 +537,32 @@ impl<'a> Builder<'a> {
         self.mass_matrix.clone().expect("just built")
     }
 
+    /// `f` of the Newton–Euler chain (transforms and inertial data as compact expressions,
+    /// built once) and the pool.
+    pub fn with_chain<T>(&mut self, f: impl FnOnce(&Chain, &mut Pool) -> T) -> T {
+        if self.chain.is_none() {
+            self.chain = Some(Chain::new(self.pool, &self.low));
+        }
+        f(self.chain.as_ref().expect("just built"), self.pool)
+    }
+
+    /// Whether forms with `O(n³)` nodes (differentiating `D`, an unrolled `LDLᵀ`) are worth
+    /// building: at most [`CUBIC_FORM_MAX_DOF`] joints.
+    pub fn cubic_affordable(&self) -> bool {
+        self.n <= CUBIC_FORM_MAX_DOF
+    }
+
     /// The symbolic Newton–Euler with the velocity, acceleration and gravity terms asked for
-    /// (zeros otherwise, so their terms fold away).
+    /// (zeros otherwise, so their terms fold away); `kept`: with running sums kept as one term
+    /// ([`Chain::inverse_dynamics_kept_sums`]).
     pub fn newton_euler(
         &mut self,
         velocity: bool,
         acceleration: bool,
         gravity: bool,
+        kept: bool,
     ) -> Vec<ExprId> {
-        let key = (velocity, acceleration, gravity);
+        let key = (velocity, acceleration, gravity, kept);
         if let Some(done) = self.newton_euler.get(&key) {
             return done.clone();
         }
@@ -500,7 +579,11 @@ impl<'a> Builder<'a> {
         let z = self.pool.zero();
         let g = if gravity { self.low.gravity } else { [z, z, z] };
         let chain = self.chain.as_ref().expect("just built");
-        let tau = chain.inverse_dynamics(self.pool, &qd, &qdd, &g);
+        let tau = if kept {
+            chain.inverse_dynamics_kept_sums(self.pool, &qd, &qdd, &g)
+        } else {
+            chain.inverse_dynamics(self.pool, &qd, &qdd, &g)
+        };
         self.newton_euler.insert(key, tau.clone());
         tau
     }
