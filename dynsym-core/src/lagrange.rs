@@ -72,15 +72,16 @@ pub struct Options {
     pub mode: Mode,
 }
 
-/// The budget of one derivation's expansion, about 1.2 GB of pool at most (measured: a
-/// derivation stopped at it has used 0.95–1.17 GB and 5–10 s). Every bundled robot fits (the Gen3
-/// uses 60% of it), as do planar chains of 30 links with symbolic parameters and 40 in numeric
-/// mode (closed forms `O(n²)` nodes in `D`), and spatial chains of 12 joints (issue 9's, at
-/// 96%); a 40-link symbolic or 60-link numeric planar chain, a 16-joint spatial one, or a
-/// centre of mass such as `(a + b + c + d + e)^16`, ends in [`Error`] within seconds.
+/// The budget of one derivation's expansion, about 1 GB of pool at most (measured: a planar
+/// 60 stopped at it after 4.6 s and 0.96 GB). Every bundled robot fits (the Gen3 uses three
+/// quarters of it: 7 s, 0.62 GB), as do planar chains of 30 links with symbolic parameters and
+/// 40 in numeric mode (closed forms `O(n²)` nodes in `D`; 6.3 s); spatial chains grow
+/// exponentially and stop at about 12 joints; a 40-link symbolic or 60-link numeric planar
+/// chain, a 16-joint spatial one, or a centre of mass such as `(a + b + c + d + e)^16`, ends in
+/// [`Error`] within seconds.
 pub const DERIVE_BUDGET: Budget = Budget {
     max_terms: 200_000,
-    max_work: 16_000_000,
+    max_work: 13_000_000,
 };
 
 /// Why a derivation stopped: the expanded closed forms would not fit the budget.
