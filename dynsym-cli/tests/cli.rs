@@ -378,10 +378,10 @@ fn a_closed_pipe_ends_the_command_quietly_with_status_141() {
             String::from_utf8_lossy(&out.stderr)
         );
     }
-    // As `| head -c 100` does it: read a little, then close. derive's output (110 kB) is larger
-    // than a pipe's buffer, so the command is still writing when the pipe closes.
+    // As `| head -c 100` does it: read a little, then close. The Panda's derive output (5 MB)
+    // is larger than a pipe's buffer, so the command is still writing when the pipe closes.
     let mut child = raw()
-        .args(["derive", &robot("puma560")])
+        .args(["derive", &robot("panda")])
         .stdout(std::process::Stdio::piped())
         .stderr(std::process::Stdio::piped())
         .spawn()
@@ -391,7 +391,7 @@ fn a_closed_pipe_ends_the_command_quietly_with_status_141() {
     std::io::Read::read_exact(&mut stdout, &mut head).unwrap();
     drop(stdout);
     let out = child.wait_with_output().unwrap();
-    assert!(head.starts_with(b"robot puma560"));
+    assert!(head.starts_with(b"robot panda"));
     assert_eq!(out.status.code(), Some(141));
     assert!(
         out.stderr.is_empty(),
@@ -727,7 +727,7 @@ fn the_summary_of_a_large_text_is_short_with_sizes_counts_and_hints() {
     assert!(text.len() < 2000 && text.lines().count() < 20, "{text}");
     for part in [
         "robot panda: 7 joints\n",
-        "the full text is 5.1 MB in 265 lines, too long for a terminal",
+        "the full text is 5.0 MB in 265 lines, too long for a terminal",
         "mass matrix D(q)",
         "28 entries",
         "Christoffel symbols c_ijk",
@@ -786,17 +786,23 @@ fn the_summary_of_a_large_text_is_short_with_sizes_counts_and_hints() {
     assert!(out.stdout.is_empty());
 }
 
-/// A planar chain of `n` revolute links (as /work/brief/gen_chains.py writes one).
-fn planar_chain(n: usize) -> String {
-    let mut s = format!("name: planar{n}\ngravity: [0, -9.81, 0]\nlinks:\n");
+/// An `n`-joint spatial chain (standard DH, twists of ±90° and 0 in turn, one joint in five
+/// prismatic): its closed forms grow exponentially with `n`.
+fn spatial_chain(n: usize) -> String {
+    let mut s = format!("name: spatial{n}\ngravity: [0, 0, -9.81]\nlinks:\n");
     for i in 1..=n {
-        let a = 0.3 + 0.01 * i as f64;
+        let alpha = ["1.5707963267948966", "-1.5707963267948966", "0"][i % 3];
+        let prismatic = i % 5 == 3;
         s.push_str(&format!(
-            "  - name: link{i}\n    joint: revolute\n    dh: {{ a: {a}, alpha: 0, d: 0 }}\n    mass: {}\n    com: [{}, 0, 0]\n    inertia: {{ iyy: {}, izz: {} }}\n",
+            "  - name: link{i}\n    joint: {}\n    dh: {{ a: {}, alpha: {alpha}, {}: {} }}\n    mass: {}\n    com: [{}, {}, 0.03]\n    inertia: {{ ixx: {}, iyy: 0.025, izz: 0.03, ixy: 0.001, ixz: 0, iyz: 0.0005 }}\n",
+            if prismatic { "prismatic" } else { "revolute" },
+            0.1 * (i % 4) as f64,
+            if prismatic { "theta" } else { "d" },
+            0.05 * (i % 3) as f64,
             1.0 + 0.1 * i as f64,
-            -a / 2.0,
             0.01 * i as f64,
-            0.01 * i as f64
+            -0.02 * (i % 2) as f64,
+            0.02 + 0.001 * i as f64,
         ));
     }
     s
@@ -804,11 +810,12 @@ fn planar_chain(n: usize) -> String {
 
 #[test]
 fn a_long_chain_stops_at_the_budget_saying_how_large_and_what_to_use() {
-    // Issue 9: the closed forms of 16 planar links are far past the budget; the command stops
-    // within seconds, prints nothing, and says the size and the commands that work instead.
-    let dir = scratch("budget16");
-    let file = dir.join("p16.yaml");
-    std::fs::write(&file, planar_chain(16)).unwrap();
+    // Issue 9: the closed forms of a 14-joint spatial chain are past the budget (planar chains
+    // now fit to 40 links); the command stops within seconds, prints nothing, and says the size
+    // and the commands that work instead.
+    let dir = scratch("budget14");
+    let file = dir.join("s14.yaml");
+    std::fs::write(&file, spatial_chain(14)).unwrap();
     let path = file.to_str().unwrap();
     for args in [
         vec!["derive", path, "--numeric"],
@@ -823,7 +830,7 @@ fn a_long_chain_stops_at_the_budget_saying_how_large_and_what_to_use() {
         assert_eq!(out.status.code(), Some(1), "{args:?}: {err}");
         assert!(out.stdout.is_empty(), "{args:?}");
         for part in [
-            &format!("error: {path} (16 joints): the expanded closed form of "),
+            &format!("error: {path} (14 joints): the expanded closed form of "),
             "grows too large: ",
             "`dynsym program` or `dynsym rust`",
             "`dynsym crate`",

@@ -363,6 +363,21 @@ impl Chain {
         (s, Rigid { m, h, k })
     }
 
+    /// The potential energy `−g⃗ · Σ_b m_b c_b` (`c_b` the centre of mass in the base frame),
+    /// with the positions' running sums kept: `O(n)` nodes.
+    pub fn potential_energy(&self, pool: &mut Pool, gravity: &V3) -> ExprId {
+        let n = self.axes.len();
+        let mut e = identity(pool);
+        let mut o = zero3(pool);
+        let mut moment = zero3(pool);
+        for j in 0..n {
+            let (_, inertia) = self.world_link(pool, j, &mut e, &mut o);
+            moment = vadd_kept(pool, &inertia.h, &moment);
+        }
+        let gh = dot(pool, C, gravity, &moment);
+        pool.neg(gh)
+    }
+
     /// The mass matrix by the composite-rigid-body algorithm in the base frame:
     /// `D_jk = s_j · (I^C_k s_k)` for `j ≤ k`, with `I^C_k` the suffix sum of the links' inertias
     /// about the base origin (plain sums there), row-major `n × n`, `O(n²)` nodes.

@@ -82,6 +82,21 @@ fn check(robot: &Robot, seed: u64, states: usize) {
                 rel_err(&get("kinetic_energy"), &[kinetic]),
             ),
         ];
+        // g = ∂P/∂q, by central differences of the generated potential energy.
+        let potential = tapes.iter().find(|t| t.0 == "potential_energy").expect("P");
+        let q_symbols = &f.symbols.iter().find(|s| s.0 == Arg::Q).expect("q").1;
+        let step = 1e-6;
+        let dp: Vec<f64> = (0..n)
+            .map(|i| {
+                let mut v = values.clone();
+                v[q_symbols[i].index()] += step;
+                let up = potential.1.eval(&v)[0];
+                v[q_symbols[i].index()] -= 2.0 * step;
+                (up - potential.1.eval(&v)[0]) / (2.0 * step)
+            })
+            .collect();
+        let e = rel_err(&dp, &rnea.gravity_torque(&q));
+        assert!(e <= 1e-6, "{}: ∂P/∂q off g by {e:e}", robot.name);
         for (name, err) in checks {
             assert!(
                 err <= TOLERANCE,
@@ -145,6 +160,7 @@ fn node_counts_grow_polynomially_with_the_joints() {
         ("inverse_dynamics", 4.6),
         ("forward_dynamics", 4.6),
         ("kinetic_energy", 4.6),
+        ("potential_energy", 2.6),
     ] {
         let (small, large) = (nodes(20, name), nodes(40, name));
         for (what, a, b) in [("nodes", small.0, large.0), ("cost", small.1, large.1)] {

@@ -286,6 +286,15 @@ pub const CATALOGUE: &[Spec] = &[
         shape: Shape::Scalar,
         forms: &[
             Form {
+                name: "−g⃗ · Σ m c, base-frame running sums",
+                build: |b| {
+                    let gravity = b.low.gravity;
+                    Some(vec![b.with_chain(|chain, pool| {
+                        chain.potential_energy(pool, &gravity)
+                    })])
+                },
+            },
+            Form {
                 name: "−Σ m g⃗ · r_c, compact",
                 build: |b| {
                     Some(vec![lagrange::potential_energy(
