@@ -2,10 +2,10 @@
 //! emitter, `dynsym program`, `dynsym crate`, the derive and `dynsym eval` all iterate
 //! [`CATALOGUE`]; a user may ask for a subset ([`select`]).
 //!
-//! Each entry lists the forms its expressions may take, cheapest first tried last: the first form
-//! is always built; every further one is built where it is affordable (the expanded closed forms
-//! of [`crate::lagrange`] only within [`CLOSED_FORM_BUDGET`]) and kept if its [`super::cost`] is
-//! lower. A form may use the chosen expressions of an earlier entry ([`Builder::function`]), even
+//! Each entry lists the forms its expressions may take. The first, polynomial in the joints, is
+//! always built; every further one is built where it is affordable (`O(n³)` forms up to
+//! [`CUBIC_FORM_MAX_DOF`] joints, the expanded closed forms of [`crate::lagrange`] only within
+//! [`CLOSED_FORM_BUDGET`]); the one of lowest [`super::cost`] is kept. A form may use the chosen expressions of an earlier entry ([`Builder::function`]), even
 //! when that entry was not asked for.
 
 use super::{Arg, Shape, cost};
