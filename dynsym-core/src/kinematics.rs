@@ -274,7 +274,12 @@ impl Lowered {
                         f.get(pool, &axis[k], || at(&format!("axis[{k}]")))
                     });
                     let motion = match kind {
-                        JointKind::Revolute => Elem::Rot(axis_of(pool, axis), variable),
+                        // About −e_k by q is about e_k by −q: the exact path, and consecutive
+                        // rotations about one coordinate axis still merge.
+                        JointKind::Revolute => match negated_coordinate_axis(pool, axis) {
+                            Some(e) => Elem::Rot(e, pool.neg(variable)),
+                            None => Elem::Rot(axis_of(pool, axis), variable),
+                        },
                         JointKind::Prismatic => {
                             let t = axis.map(|a| pool.mul_expanded(a, variable));
                             Elem::Trans(t)
@@ -349,6 +354,17 @@ fn axis_of(pool: &Pool, v: V3) -> Axis {
         Axis::Z
     } else {
         Axis::General(v)
+    }
+}
+
+/// The coordinate axis `e_k` if `v` is `−e_k`.
+fn negated_coordinate_axis(pool: &Pool, v: V3) -> Option<Axis> {
+    let minus_one = Number::int(-1);
+    let k = (0..3).find(|&k| pool.as_number(v[k]) == Some(minus_one))?;
+    if (0..3).all(|i| i == k || pool.is_zero(v[i])) {
+        Some([Axis::X, Axis::Y, Axis::Z][k])
+    } else {
+        None
     }
 }
 

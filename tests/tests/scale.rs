@@ -172,3 +172,41 @@ fn node_counts_grow_polynomially_with_the_joints() {
         }
     }
 }
+
+/// The operations of one generated function of a robot (numeric).
+fn operations(robot: &Robot, name: &str) -> usize {
+    let mut pool = Pool::new();
+    let options = Options {
+        selection: dynsym_core::codegen::select(name).unwrap(),
+        ..Options::new(Mode::Numeric)
+    };
+    let f = Functions::with(&mut pool, robot, &options).unwrap();
+    f.programs(&pool)[0].counts().arithmetic()
+}
+
+#[test]
+fn negated_coordinate_axes_take_the_exact_path() {
+    // The UR5 with its y axes flipped: the same arm with those joint angles negated. About −e_k
+    // by q is about e_k by −q, so consecutive rotations still merge (the c23 of the elbow) and
+    // the code is as short as the original's.
+    let text = std::fs::read_to_string(dynsym_tests::robots_dir().join("ur5.yaml")).unwrap();
+    let flipped = text.replace("axis: [0, 1, 0]", "axis: [0, -1, 0]");
+    assert_ne!(flipped, text);
+    let (original, flipped) = (
+        parse(&text, "ur5.yaml"),
+        parse(&flipped, "ur5_flipped.yaml"),
+    );
+    check(&flipped, 5, 3);
+    for name in [
+        "gravity",
+        "mass_matrix",
+        "coriolis_matrix",
+        "inverse_dynamics",
+    ] {
+        let (a, b) = (operations(&original, name), operations(&flipped, name));
+        assert!(
+            b <= a,
+            "{name}: {b} operations with flipped axes, {a} without"
+        );
+    }
+}
