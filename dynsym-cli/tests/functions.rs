@@ -184,3 +184,46 @@ fn a_singular_mass_matrix_refuses_only_forward_dynamics() {
     assert!(ok, "{err}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn a_crate_of_some_functions_passes_its_recorded_checks() {
+    // The PUMA (a C that is not symmetric): the recorded C by the Christoffel definition over
+    // the Newton–Euler's D, P by forward kinematics.
+    let dir = std::env::temp_dir().join(format!("dynsym-functions-crate-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let krate = dir.join("puma");
+    let (ok, _, err) = run(&[
+        "crate",
+        &robot("puma560"),
+        "-o",
+        krate.to_str().unwrap(),
+        "--functions",
+        "coriolis_matrix,potential_energy,mass_matrix",
+    ]);
+    assert!(ok, "{err}");
+    let tests = std::fs::read_to_string(krate.join("tests/reference.rs")).unwrap();
+    for part in [
+        "coriolis_matrix (per entry)",
+        "potential_energy",
+        "mass_matrix (per entry)",
+    ] {
+        assert!(tests.contains(part), "{part}");
+    }
+    assert!(!tests.contains("check(i, \"gravity\""));
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+    let test = std::process::Command::new(cargo)
+        .args(["test", "--offline", "--quiet"])
+        .current_dir(&krate)
+        .env("CARGO_TARGET_DIR", dir.join("target"))
+        .output()
+        .unwrap();
+    let log = String::from_utf8_lossy(&test.stdout);
+    assert!(
+        test.status.success(),
+        "{log}\n{}",
+        String::from_utf8_lossy(&test.stderr)
+    );
+    assert!(log.contains("1 passed"), "{log}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -532,6 +532,83 @@ impl Rnea {
         let zero = vec![0.0; self.dof()];
         self.inverse_dynamics(q, &zero, &zero, self.gravity)
     }
+
+    /// Each link's potential energy `−m_i g⃗ · r_c,i`, by forward kinematics (the centre of mass
+    /// `r_c,i` in the base frame), so that a test can compare the sum with a scale of its own
+    /// (the sum of the terms' magnitudes).
+    ///
+    /// # Panics
+    ///
+    /// If `q` does not have [`Rnea::dof`] entries.
+    pub fn potential_energy_terms(&self, q: &[f64]) -> Vec<f64> {
+        assert_eq!(q.len(), self.dof(), "q has {} entries", q.len());
+        let g = Vector3::from(self.gravity);
+        let mut pose = Rigid::identity();
+        self.joints
+            .iter()
+            .zip(q)
+            .map(|(joint, &qi)| {
+                pose = pose.then(&joint.transform(qi));
+                let com = pose.rot * joint.com + pose.pos;
+                -joint.mass * g.dot(&com)
+            })
+            .collect()
+    }
+
+    /// The potential energy `P = −Σ m_i g⃗ · r_c,i`.
+    ///
+    /// # Panics
+    ///
+    /// As [`Rnea::potential_energy_terms`].
+    pub fn potential_energy(&self, q: &[f64]) -> f64 {
+        self.potential_energy_terms(q).iter().sum()
+    }
+
+    /// `∂D/∂q_k` at `q`, rows, by the fourth-order central difference of [`Rnea::mass_matrix`]
+    /// with step `h` (relative error about `1e-12` at `h = 1e-3`).
+    fn mass_matrix_derivative(&self, q: &[f64], k: usize, h: f64) -> Vec<Vec<f64>> {
+        let at = |s: f64| {
+            let mut x = q.to_vec();
+            x[k] += s * h;
+            self.mass_matrix(&x)
+        };
+        let (p1, m1, p2, m2) = (at(1.0), at(-1.0), at(2.0), at(-2.0));
+        let n = self.dof();
+        (0..n)
+            .map(|i| {
+                (0..n)
+                    .map(|j| (8.0 * (p1[i][j] - m1[i][j]) - (p2[i][j] - m2[i][j])) / (12.0 * h))
+                    .collect()
+            })
+            .collect()
+    }
+
+    /// The Christoffel Coriolis matrix by its definition (`MATH.md`): `C_kj = Σ_i c_ijk qd_i`,
+    /// `c_ijk = ½ (∂d_kj/∂q_i + ∂d_ki/∂q_j − ∂d_ij/∂q_k)`, the derivatives of [`Rnea::mass_matrix`]
+    /// by fourth-order central differences (step `1e-3`: relative error about `1e-11`). An oracle
+    /// for tests, independent of every symbolic algorithm; rows.
+    ///
+    /// # Panics
+    ///
+    /// If `q` or `qd` does not have [`Rnea::dof`] entries.
+    pub fn christoffel_matrix(&self, q: &[f64], qd: &[f64]) -> Vec<Vec<f64>> {
+        let n = self.dof();
+        assert_eq!(qd.len(), n, "qd has {} entries", qd.len());
+        let dd: Vec<Vec<Vec<f64>>> = (0..n)
+            .map(|k| self.mass_matrix_derivative(q, k, 1e-3))
+            .collect();
+        (0..n)
+            .map(|k| {
+                (0..n)
+                    .map(|j| {
+                        (0..n)
+                            .map(|i| 0.5 * (dd[i][k][j] + dd[j][k][i] - dd[k][i][j]) * qd[i])
+                            .sum()
+                    })
+                    .collect()
+            })
+            .collect()
+    }
 }
 
 #[cfg(test)]

@@ -296,3 +296,22 @@ fn rotated_inertia(p: [f64; 3], rpy: [f64; 3]) -> [[f64; 3]; 3] {
         * r.matrix().transpose();
     std::array::from_fn(|i| std::array::from_fn(|j| m[(i, j)]))
 }
+
+/// The floor of [`entry_err`], relative to the reference's largest entry.
+pub const ENTRY_FLOOR: f64 = 1e-3;
+
+/// The worst error of one entry: `max_i |a_i − b_i| / (|b_i| + ENTRY_FLOOR·‖b‖∞)`. Unlike
+/// [`rel_err`], a small entry (a wrist's) is held to its own size, down to the floor.
+pub fn entry_err(a: &[f64], b: &[f64]) -> f64 {
+    assert_eq!(a.len(), b.len());
+    let floor = ENTRY_FLOOR * b.iter().fold(1e-300f64, |m, x| m.max(x.abs()));
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs() / (y.abs() + floor))
+        .fold(0.0, f64::max)
+}
+
+/// [`entry_err`] of two matrices, flattened.
+pub fn entry_err_mat(a: &[Vec<f64>], b: &[Vec<f64>]) -> f64 {
+    entry_err(&a.concat(), &b.concat())
+}

@@ -1,10 +1,10 @@
 //! The derive on every bundled robot: each generated function against the numeric Newton–Euler
-//! at random states (relative error ≤ 1e-9), and `forward_dynamics(q, qd, inverse_dynamics(q,
-//! qd, qdd)) = qdd`.
+//! and oracles built on it alone (finite differences of its `D` for the Christoffel `C`, forward
+//! kinematics for `P`), never against the derivation's own expressions, at random states.
 
 use dynsym::Dynamics;
 use dynsym_core::rnea::Rnea;
-use dynsym_tests::{Rng, derive, load, rel_err, rel_err_mat};
+use dynsym_tests::{Rng, entry_err, entry_err_mat, load, rel_err};
 
 #[derive(Dynamics)]
 #[dynsym(path = "../robots/planar_rr.yaml")]
@@ -74,10 +74,18 @@ fn mat<const N: usize>(m: [[f64; N]; N]) -> Vec<Vec<f64>> {
     m.iter().map(|r| r.to_vec()).collect()
 }
 
-/// Every generated function of `R` against the numeric RNEA and the derived closed forms.
+/// Every generated function of `R` against the numeric Newton–Euler and oracles built on it
+/// alone (no expression of the derivation): `D` by columns of inverse dynamics, `C` by the
+/// Christoffel definition over finite differences of that `D`, `K = ½ qdᵀ D qd`, `P` by forward
+/// kinematics, and forward dynamics by solving with that `D`. Errors per entry, each relative to
+/// its own size with a floor of `ENTRY_FLOOR` of the largest ([`entry_err`]).
 fn check<R: Dynamics<N>, const N: usize>(name: &str, p: &R::Params) {
     check_robot::<R, N>(load(name), name, p);
 }
+
+/// The tolerance of `C` against the finite-difference Christoffel matrix (the differences are
+/// good to about 1e-11).
+const CORIOLIS_TOLERANCE: f64 = 1e-8;
 
 /// [`check`] on a robot loaded by the caller (URDF files, tips and locks).
 fn check_robot<R: Dynamics<N>, const N: usize>(
@@ -86,59 +94,86 @@ fn check_robot<R: Dynamics<N>, const N: usize>(
     p: &R::Params,
 ) {
     let rnea = Rnea::new(&robot, &robot.parameter_values());
-    let closed = derive(&robot, dynsym_core::kinematics::Mode::Numeric);
     let mut rng = Rng::new(0xd1ce ^ N as u64);
-    let mut worst = [0.0f64; 9];
-    for _ in 0..STATES {
-        let q: [f64; N] = rng.vector(N, std::f64::consts::PI).try_into().unwrap();
-        let qd: [f64; N] = rng.vector(N, 2.0).try_into().unwrap();
-        let qdd: [f64; N] = rng.vector(N, 3.0).try_into().unwrap();
-        let e = closed.evaluator.eval(&q, &qd, &qdd);
-        let tau = R::inverse_dynamics(&q, &qd, &qdd, p);
-        let errs = [
-            rel_err_mat(&mat(R::mass_matrix(&q, p)), &rnea.mass_matrix(&q)),
-            rel_err(
-                &R::coriolis_torque(&q, &qd, p),
-                &rnea.coriolis_torque(&q, &qd),
-            ),
-            rel_err(&R::gravity(&q, p), &rnea.gravity_torque(&q)),
-            rel_err(&tau, &rnea.torques(&q, &qd, &qdd)),
-            rel_err_mat(&mat(R::coriolis_matrix(&q, &qd, p)), &e.coriolis),
-            rel_err(&R::forward_dynamics(&q, &qd, &tau, p), &qdd),
-            rel_err(&[R::kinetic_energy(&q, &qd, p)], &[e.kinetic_energy]),
-            rel_err(&[R::potential_energy(&q, p)], &[e.potential_energy]),
-            rel_err(
-                &R::nonlinear_effects(&q, &qd, p),
-                &rnea.torques(&q, &qd, &[0.0; N]),
-            ),
-        ];
-        // C(q, qd) qd from the generated matrix, against the RNEA.
-        let c = R::coriolis_matrix(&q, &qd, p);
-        let cqd: Vec<f64> = c
-            .iter()
-            .map(|row| row.iter().zip(&qd).map(|(a, b)| a * b).sum())
-            .collect();
-        let e_cqd = rel_err(&cqd, &rnea.coriolis_torque(&q, &qd));
-        for (w, e) in worst.iter_mut().zip(errs) {
-            *w = w.max(e);
-        }
-        worst[4] = worst[4].max(e_cqd);
-    }
     let what = [
         "mass_matrix",
         "coriolis_torque",
         "gravity",
         "inverse_dynamics",
-        "coriolis_matrix",
-        "forward_dynamics(inverse_dynamics)",
+        "coriolis_matrix · qd",
+        "forward_dynamics",
         "kinetic_energy",
         "potential_energy",
         "nonlinear_effects",
+        "coriolis_matrix",
     ];
-    for (w, f) in worst.iter().zip(what) {
+    let mut worst = [0.0f64; 10];
+    for state in 0..STATES {
+        let q: [f64; N] = rng.vector(N, std::f64::consts::PI).try_into().unwrap();
+        let qd: [f64; N] = rng.vector(N, 2.0).try_into().unwrap();
+        let qdd: [f64; N] = rng.vector(N, 3.0).try_into().unwrap();
+        let d = rnea.mass_matrix(&q);
+        let tau_ref = rnea.torques(&q, &qd, &qdd);
+        // qdd from the numeric D: D qdd = tau − h, by nalgebra.
+        let tau = R::inverse_dynamics(&q, &qd, &qdd, p);
+        let h = rnea.torques(&q, &qd, &[0.0; N]);
+        let dm = nalgebra::DMatrix::from_fn(N, N, |i, j| d[i][j]);
+        let rhs = nalgebra::DVector::from_fn(N, |i, _| tau_ref[i] - h[i]);
+        let qdd_ref: Vec<f64> = dm
+            .lu()
+            .solve(&rhs)
+            .expect("D regular")
+            .iter()
+            .copied()
+            .collect();
+        let kinetic: f64 = (0..N)
+            .map(|i| (0..N).map(|j| qd[i] * d[i][j] * qd[j]).sum::<f64>())
+            .sum::<f64>()
+            / 2.0;
+        let terms = rnea.potential_energy_terms(&q);
+        let potential: f64 = terms.iter().sum();
+        let potential_scale: f64 = terms.iter().map(|t| t.abs()).sum();
+        let c = R::coriolis_matrix(&q, &qd, p);
+        let cqd: Vec<f64> = c
+            .iter()
+            .map(|row| row.iter().zip(&qd).map(|(a, b)| a * b).sum())
+            .collect();
+        let errs = [
+            entry_err_mat(&mat(R::mass_matrix(&q, p)), &d),
+            rel_err(
+                &R::coriolis_torque(&q, &qd, p),
+                &rnea.coriolis_torque(&q, &qd),
+            ),
+            rel_err(&R::gravity(&q, p), &rnea.gravity_torque(&q)),
+            rel_err(&tau, &tau_ref),
+            rel_err(&cqd, &rnea.coriolis_torque(&q, &qd)),
+            rel_err(
+                &R::forward_dynamics(&q, &qd, &tau_ref.clone().try_into().unwrap(), p),
+                &qdd_ref,
+            ),
+            rel_err(&[R::kinetic_energy(&q, &qd, p)], &[kinetic]),
+            (R::potential_energy(&q, p) - potential).abs() / potential_scale.max(1e-300),
+            rel_err(&R::nonlinear_effects(&q, &qd, p), &h),
+        ];
+        for (w, e) in worst.iter_mut().zip(errs) {
+            *w = w.max(e);
+        }
+        // The whole matrix C, not only C·qd (blind to any S with S·qd = 0), on a tenth of the
+        // states: the differences cost 4n inverse dynamics per column.
+        if state % 10 == 0 {
+            let c_ref = rnea.christoffel_matrix(&q, &qd);
+            worst[9] = worst[9].max(entry_err_mat(&mat(c), &c_ref));
+        }
+    }
+    for (i, (w, f)) in worst.iter().zip(what).enumerate() {
+        let tolerance = if i == 9 {
+            CORIOLIS_TOLERANCE
+        } else {
+            TOLERANCE
+        };
         assert!(
-            *w <= TOLERANCE,
-            "{name}: generated {f} off by {w:e} (relative)"
+            *w <= tolerance,
+            "{name}: generated {f} off by {w:e} (tolerance {tolerance:e})"
         );
     }
     assert_eq!(R::DOF, robot.dof());
@@ -313,4 +348,44 @@ fn a_generic_simulator_conserves_energy_on_any_robot() {
     run::<DoublePendulum, 2>("double_pendulum");
     run::<Puma560, 6>("puma560");
     run::<Panda, 7>("panda");
+}
+
+#[test]
+fn the_checks_catch_what_comparing_products_would_miss() {
+    // Broken deliberately, the way a subtle bug would be: C + S with S qd = 0 leaves C·qd as it
+    // was, and the Christoffel oracle still sees it; a wrist entry of D slightly off hides in a
+    // relative error over the whole matrix, not in the per-entry one.
+    let robot = load("panda");
+    let rnea = Rnea::new(&robot, &robot.parameter_values());
+    let mut rng = Rng::new(3);
+    let q: [f64; 7] = rng.vector(7, 2.0).try_into().unwrap();
+    let qd: [f64; 7] = rng.vector(7, 2.0).try_into().unwrap();
+    let p = PandaParams::default();
+    let c = mat(Panda::coriolis_matrix(&q, &qd, &p));
+    let c_ref = rnea.christoffel_matrix(&q, &qd);
+    assert!(entry_err_mat(&c, &c_ref) <= CORIOLIS_TOLERANCE);
+    // S = u vᵀ with v ⟂ qd.
+    let u = rng.vector(7, 1.0);
+    let r = rng.vector(7, 1.0);
+    let k =
+        r.iter().zip(&qd).map(|(a, b)| a * b).sum::<f64>() / qd.iter().map(|x| x * x).sum::<f64>();
+    let v: Vec<f64> = r.iter().zip(&qd).map(|(a, b)| a - k * b).collect();
+    let scale = c.iter().flatten().fold(0.0f64, |m, x| m.max(x.abs())) * 1e-3;
+    let broken: Vec<Vec<f64>> = (0..7)
+        .map(|i| (0..7).map(|j| c[i][j] + scale * u[i] * v[j]).collect())
+        .collect();
+    let cqd = |m: &[Vec<f64>]| -> Vec<f64> {
+        m.iter()
+            .map(|row| row.iter().zip(&qd).map(|(a, b)| a * b).sum())
+            .collect()
+    };
+    assert!(rel_err(&cqd(&broken), &cqd(&c)) < 1e-12, "S qd = 0");
+    assert!(entry_err_mat(&broken, &c_ref) > 1e3 * CORIOLIS_TOLERANCE);
+    // D with its (7, 7) entry off by 2e-8 of itself: within TOLERANCE of the largest entry, so
+    // a relative error over the matrix passes it; the per-entry error does not.
+    let d = rnea.mass_matrix(&q);
+    let mut wrong = d.clone();
+    wrong[6][6] *= 1.0 + 2e-8;
+    assert!(rel_err(&wrong.concat(), &d.concat()) <= TOLERANCE);
+    assert!(entry_err(&wrong.concat(), &d.concat()) > TOLERANCE);
 }

@@ -1,5 +1,5 @@
 //! Structural properties of the derived equations on every bundled robot, at 100 random states:
-//! D symmetric positive definite, Ḋ − 2C skew-symmetric, and the energy balance
+//! D symmetric (against the Newton–Euler's transposed columns) and positive definite, Ḋ − 2C skew-symmetric, and the energy balance
 //! d(K + P)/dt = qdᵀ tau.
 
 use dynsym_core::expr::{ExprId, Tape};
@@ -14,18 +14,20 @@ fn mass_matrix_is_symmetric_positive_definite() {
         let robot = dynsym_core::robot::load(&path).unwrap();
         let d = derive(&robot, Mode::Numeric);
         let n = robot.dof();
-        for i in 0..n {
-            for j in 0..n {
-                assert_eq!(
-                    d.dynamics.mass_matrix[i][j], d.dynamics.mass_matrix[j][i],
-                    "{path:?}: D not symmetric"
-                );
-            }
-        }
+        let rnea = dynsym_core::rnea::Rnea::new(&robot, &robot.parameter_values());
         let mut rng = Rng::new(7);
         for _ in 0..STATES {
             let q = rng.vector(n, std::f64::consts::PI);
             let e = d.evaluator.eval(&q, &vec![0.0; n], &vec![0.0; n]);
+            // Symmetric against an independent computation: d_ij of the derivation (which
+            // writes one expression into both triangles) is d_ji of the Newton–Euler, whose
+            // column j is the inverse dynamics of e_j: two different computations per pair.
+            let columns = rnea.mass_matrix(&q);
+            let transposed: Vec<Vec<f64>> = (0..n)
+                .map(|i| (0..n).map(|j| columns[j][i]).collect())
+                .collect();
+            let err = dynsym_tests::entry_err_mat(&e.mass_matrix, &transposed);
+            assert!(err <= 1e-9, "{path:?}: D not symmetric: {err:e}");
             // Cholesky: every pivot positive.
             let mut l = vec![vec![0.0; n]; n];
             for j in 0..n {

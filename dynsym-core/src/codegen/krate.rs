@@ -187,10 +187,10 @@ pub fn files(
 fn recorded_check(name: &str) -> Option<&'static str> {
     Some(match name {
         "mass_matrix" => {
-            r#"check(i, "mass_matrix", rel_err(&flat(&mass_matrix(&c.q, &p)), &flat(&c.mass_matrix), 0.0), 1e-9);"#
+            r#"check(i, "mass_matrix (per entry)", entry_err(&flat(&mass_matrix(&c.q, &p)), &flat(&c.mass_matrix)), 1e-9);"#
         }
         "coriolis_matrix" => {
-            r#"check(i, "coriolis_matrix · qd", rel_err(&mat_vec(&coriolis_matrix(&c.q, &c.qd, &p), &c.qd), &c.coriolis_torque, s), 1e-9);"#
+            r#"check(i, "coriolis_matrix (per entry)", entry_err(&flat(&coriolis_matrix(&c.q, &c.qd, &p)), &flat(&c.coriolis_matrix)), 1e-8); check(i, "coriolis_matrix · qd", rel_err(&mat_vec(&coriolis_matrix(&c.q, &c.qd, &p), &c.qd), &c.coriolis_torque, s), 1e-9);"#
         }
         "coriolis_torque" => {
             r#"check(i, "coriolis_torque", rel_err(&coriolis_torque(&c.q, &c.qd, &p), &c.coriolis_torque, s), 1e-9);"#
@@ -209,7 +209,7 @@ fn recorded_check(name: &str) -> Option<&'static str> {
             r#"check(i, "kinetic_energy", rel_err(&[kinetic_energy(&c.q, &c.qd, &p)], &[quadratic_form(&c.mass_matrix, &c.qd) / 2.0], 0.0), 1e-9);"#
         }
         "potential_energy" => {
-            r#"check(i, "potential_energy (finite)", if potential_energy(&c.q, &p).is_finite() { 0.0 } else { f64::INFINITY }, 0.0);"#
+            r#"check(i, "potential_energy", (potential_energy(&c.q, &p) - c.potential_energy).abs() / c.potential_scale.max(1e-300), 1e-9);"#
         }
         _ => return None,
     })
@@ -292,14 +292,26 @@ fn reference_tests(
         .into_iter()
         .fold(0.0, f64::max);
         let forward = forward_tolerance(&d, &tau, &bias, &qdd);
+        // The whole C by its definition over differences of the Newton–Euler's D (only when
+        // generated: 4n² inverse dynamics per state), and P by forward kinematics, with the
+        // sum of its terms' magnitudes as its scale.
+        let christoffel = if functions.get("coriolis_matrix").is_some() {
+            rnea.christoffel_matrix(&q, &qd)
+        } else {
+            vec![vec![0.0; n]; n]
+        };
+        let terms = rnea.potential_energy_terms(&q);
+        let potential: f64 = terms.iter().sum();
+        let potential_scale: f64 = terms.iter().map(|t| t.abs()).sum();
         let recorded = d
             .iter()
             .flatten()
+            .chain(christoffel.iter().flatten())
             .chain(&coriolis)
             .chain(&gravity)
             .chain(&tau);
         if !recorded
-            .chain([&torque_scale, &forward])
+            .chain([&torque_scale, &forward, &potential, &potential_scale])
             .all(|x| x.is_finite())
         {
             return Err(super::Error::NonFinite {
@@ -308,16 +320,23 @@ fn reference_tests(
         }
         let _ = writeln!(
             cases,
-            "    Case {{\n        q: {},\n        qd: {},\n        qdd: {},\n        mass_matrix: [{}],\n        coriolis_torque: {},\n        gravity: {},\n        tau: {},\n        torque_scale: {:?},\n        forward_tolerance: {:?},\n    }},",
+            "    Case {{\n        q: {},\n        qd: {},\n        qdd: {},\n        mass_matrix: [{}],\n        coriolis_matrix: [{}],\n        coriolis_torque: {},\n        gravity: {},\n        tau: {},\n        torque_scale: {:?},\n        forward_tolerance: {:?},\n        potential_energy: {:?},\n        potential_scale: {:?},\n    }},",
             array(&q),
             array(&qd),
             array(&qdd),
             rows.join(", "),
+            christoffel
+                .iter()
+                .map(|r| array(r))
+                .collect::<Vec<_>>()
+                .join(", "),
             array(&coriolis),
             array(&gravity),
             array(&tau),
             torque_scale,
             forward,
+            potential,
+            potential_scale,
         );
     }
     let checks: String = functions
@@ -345,6 +364,11 @@ struct Case {{
     tau: [f64; N],
     /// The largest torque at this state (of tau, C qd, g and D qdd).
     torque_scale: f64,
+    /// The Christoffel C by finite differences of the Newton–Euler's D (good to about 1e-11).
+    coriolis_matrix: [[f64; N]; N],
+    /// P by forward kinematics, and the sum of its terms' magnitudes.
+    potential_energy: f64,
+    potential_scale: f64,
     /// The error bound of forward dynamics at this state (it grows with D's condition number).
     forward_tolerance: f64,
 }}
@@ -354,9 +378,17 @@ const CASES: [Case; {RECORDED_STATES}] = [
 {cases}];
 
 /// `max |a − b| / max(max |b|, scale, 1e-300)`.
+#[allow(dead_code)]
 fn rel_err(a: &[f64], b: &[f64], scale: f64) -> f64 {{
     let scale = b.iter().fold(scale.max(1e-300), |m, x| m.max(x.abs()));
     a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max) / scale
+}}
+
+/// `max |a_i − b_i| / (|b_i| + 1e-3 max |b|)`: every entry against its own size, down to a floor.
+#[allow(dead_code)]
+fn entry_err(a: &[f64], b: &[f64]) -> f64 {{
+    let floor = 1e-3 * b.iter().fold(1e-300f64, |m, x| m.max(x.abs()));
+    a.iter().zip(b).map(|(x, y)| (x - y).abs() / (y.abs() + floor)).fold(0.0, f64::max)
 }}
 
 #[allow(dead_code)]
