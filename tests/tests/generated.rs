@@ -54,6 +54,15 @@ struct Gen3;
 )]
 struct PandaHand;
 
+/// Synthetic robots with what the bundled ones lack (`tests/data/synthetic`).
+#[derive(Dynamics)]
+#[dynsym(path = "data/synthetic/hard.yaml")]
+struct Hard;
+
+#[derive(Dynamics)]
+#[dynsym(path = "data/synthetic/hard.urdf", lock = "side_joint=0.7")]
+struct HardUrdf;
+
 /// Gravity compensation alone: one function, one trait.
 #[derive(Dynamics)]
 #[dynsym(path = "../robots/panda.yaml", functions = "gravity")]
@@ -269,6 +278,22 @@ fn urdf_robots() {
         "panda (hand, fingers at 0.02)",
         &PandaHandParams::default(),
     );
+}
+
+#[test]
+fn synthetic_robots() {
+    // Modified DH with a prismatic joint, offsets, oblique and negative axes, full products of
+    // inertia, gravity off z; a URDF with non-unit axes and a side joint locked at 0.7.
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("data/synthetic");
+    let none = dynsym_core::robot::LoadOptions::default();
+    let hard = dynsym_core::robot::load_with(&dir.join("hard.yaml"), &none).unwrap();
+    check_robot::<Hard, 6>(hard, "hard.yaml", &HardParams::default());
+    let locked = dynsym_core::robot::LoadOptions {
+        lock: vec![("side_joint".into(), 0.7)],
+        ..Default::default()
+    };
+    let urdf = dynsym_core::robot::load_with(&dir.join("hard.urdf"), &locked).unwrap();
+    check_robot::<HardUrdf, 4>(urdf, "hard.urdf", &HardUrdfParams::default());
 }
 
 #[test]

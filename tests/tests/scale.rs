@@ -125,6 +125,19 @@ fn random_chains_of_2_to_20_joints_agree_with_newton_euler() {
 }
 
 #[test]
+fn synthetic_robots_agree_with_newton_euler() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("data/synthetic");
+    let hard = dynsym_core::robot::load(&dir.join("hard.yaml")).unwrap();
+    check(&hard, 11, 5);
+    let locked = dynsym_core::robot::LoadOptions {
+        lock: vec![("side_joint".into(), 0.7)],
+        ..Default::default()
+    };
+    let urdf = dynsym_core::robot::load_with(&dir.join("hard.urdf"), &locked).unwrap();
+    check(&urdf, 12, 5);
+}
+
+#[test]
 fn long_planar_chains_agree_with_newton_euler() {
     for n in [13, 20, 40] {
         check(&parse(&planar_chain(n), "planar.yaml"), n as u64, 2);
