@@ -153,16 +153,16 @@ fn check_robot<R: Dynamics<N>, const N: usize>(
                 &R::coriolis_torque(&q, &qd, p),
                 &rnea.coriolis_torque(&q, &qd),
             ),
-            rel_err(&R::gravity(&q, p), &rnea.gravity_torque(&q)),
-            rel_err(&tau, &tau_ref),
-            rel_err(&cqd, &rnea.coriolis_torque(&q, &qd)),
+            entry_err(&R::gravity(&q, p), &rnea.gravity_torque(&q)),
+            entry_err(&tau, &tau_ref),
+            entry_err(&cqd, &rnea.coriolis_torque(&q, &qd)),
             rel_err(
                 &R::forward_dynamics(&q, &qd, &tau_ref.clone().try_into().unwrap(), p),
                 &qdd_ref,
             ),
             rel_err(&[R::kinetic_energy(&q, &qd, p)], &[kinetic]),
             (R::potential_energy(&q, p) - potential).abs() / potential_scale.max(1e-300),
-            rel_err(&R::nonlinear_effects(&q, &qd, p), &h),
+            entry_err(&R::nonlinear_effects(&q, &qd, p), &h),
         ];
         for (w, e) in worst.iter_mut().zip(errs) {
             *w = w.max(e);

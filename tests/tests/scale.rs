@@ -6,7 +6,7 @@ use dynsym_core::expr::{Pool, Tape};
 use dynsym_core::kinematics::Mode;
 use dynsym_core::rnea::Rnea;
 use dynsym_core::robot::{Robot, yaml};
-use dynsym_tests::{Rng, planar_chain, random_chain, rel_err};
+use dynsym_tests::{Rng, entry_err, planar_chain, random_chain};
 
 const TOLERANCE: f64 = 1e-9;
 
@@ -14,7 +14,8 @@ fn parse(text: &str, name: &str) -> Robot {
     yaml::parse(text, name).unwrap_or_else(|e| panic!("{e}"))
 }
 
-/// Every generated function at `states` random states against the Newton–Euler: `D` by
+/// Every generated function at `states` random states against the Newton–Euler, per entry
+/// ([`entry_err`]): `D` by
 /// columns, `C qd`, `g`, `C qd + g`, `tau`, `forward_dynamics` through `tau`, `C` through
 /// `C qd` and `½ qdᵀ D qd` for the kinetic energy.
 fn check(robot: &Robot, seed: u64, states: usize) {
@@ -64,22 +65,28 @@ fn check(robot: &Robot, seed: u64, states: usize) {
             .sum::<f64>()
             / 2.0;
         let checks = [
-            ("mass_matrix", rel_err(&get("mass_matrix"), &d)),
-            ("coriolis_torque", rel_err(&get("coriolis_torque"), &cqd)),
-            ("coriolis_matrix · qd", rel_err(&c_qd, &cqd)),
+            ("mass_matrix", entry_err(&get("mass_matrix"), &d)),
+            ("coriolis_torque", entry_err(&get("coriolis_torque"), &cqd)),
+            ("coriolis_matrix · qd", entry_err(&c_qd, &cqd)),
             (
                 "gravity",
-                rel_err(&get("gravity"), &rnea.gravity_torque(&q)),
+                entry_err(&get("gravity"), &rnea.gravity_torque(&q)),
             ),
             (
                 "nonlinear_effects",
-                rel_err(&get("nonlinear_effects"), &bias),
+                entry_err(&get("nonlinear_effects"), &bias),
             ),
-            ("inverse_dynamics", rel_err(&get("inverse_dynamics"), &tau)),
-            ("forward_dynamics", rel_err(&get("forward_dynamics"), &qdd)),
+            (
+                "inverse_dynamics",
+                entry_err(&get("inverse_dynamics"), &tau),
+            ),
+            (
+                "forward_dynamics",
+                entry_err(&get("forward_dynamics"), &qdd),
+            ),
             (
                 "kinetic_energy",
-                rel_err(&get("kinetic_energy"), &[kinetic]),
+                entry_err(&get("kinetic_energy"), &[kinetic]),
             ),
         ];
         // g = ∂P/∂q, by central differences of the generated potential energy.
@@ -95,7 +102,7 @@ fn check(robot: &Robot, seed: u64, states: usize) {
                 (up - potential.1.eval(&v)[0]) / (2.0 * step)
             })
             .collect();
-        let e = rel_err(&dp, &rnea.gravity_torque(&q));
+        let e = entry_err(&dp, &rnea.gravity_torque(&q));
         assert!(e <= 1e-6, "{}: ∂P/∂q off g by {e:e}", robot.name);
         for (name, err) in checks {
             assert!(
