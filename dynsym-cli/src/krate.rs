@@ -20,6 +20,8 @@ pub(crate) struct Args {
     force: bool,
     #[command(flatten)]
     functions: crate::rust::FunctionsArg,
+    #[command(flatten)]
+    libm: crate::rust::LibmArg,
 }
 
 pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
@@ -27,7 +29,7 @@ pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
     let (pool, functions, source) =
         crate::rust::functions(&args.input, args.functions.selection())?;
     let stage = crate::progress::stage("writing the crate");
-    let files = krate::files(&pool, &functions, &robot, &source)?;
+    let files = krate::files_with(&pool, &functions, &robot, &source, args.libm.math())?;
     drop(stage);
     crate::output::write_dir(&args.output, &files, args.force)?;
     crate::output::note(&format!(

@@ -16,6 +16,28 @@ pub(crate) struct Args {
     output: Option<PathBuf>,
     #[command(flatten)]
     functions: FunctionsArg,
+    #[command(flatten)]
+    libm: LibmArg,
+}
+
+/// `--libm`, shared by `rust` and `crate`.
+#[derive(Debug, clap::Args)]
+pub(crate) struct LibmArg {
+    /// Take `sin` and `cos` from the `libm` crate (`libm::sincos`) instead of std, for
+    /// `#![no_std]`; the code then needs a `libm` dependency (`dynsym crate` adds it).
+    #[arg(long)]
+    libm: bool,
+}
+
+impl LibmArg {
+    /// Where `sin` and `cos` come from.
+    pub(crate) fn math(&self) -> rust::Math {
+        if self.libm {
+            rust::Math::Libm
+        } else {
+            rust::Math::Std
+        }
+    }
 }
 
 /// `--functions`, shared by `rust`, `program` and `crate`.
@@ -81,12 +103,13 @@ pub(crate) fn functions(
 pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
     let (pool, functions, source) = functions(&args.input, args.functions.selection())?;
     let stage = crate::progress::stage("writing the Rust module");
-    let text = rust::module_source(
+    let text = rust::module_source_with(
         &pool,
         &functions,
         &rust::Options {
             source: Some(source),
         },
+        args.libm.math(),
     )?;
     drop(stage);
     match &args.output {

@@ -23,11 +23,87 @@
 //! The derive generates `Name::DOF`, a `NameParams` struct (`Default` = the description's
 //! values), each generated function as an inherent associated function, and impls of [`Model`]
 //! and of each function's trait ([`MassMatrix`], [`Gravity`], …) for writing code generic over
-//! robots. A robot with every function implements [`Dynamics`], the union of them all. This
-//! crate has no dependencies at run time.
+//! robots. A robot with every function implements [`Dynamics`], the union of them all.
+//!
+//! Matrices are returned row-major as `[[f64; N]; N]`: `m[i][j]` is row `i`, column `j`. (Beware
+//! `nalgebra::SMatrix::from(m)`, which reads the array column-major and so gives the transpose:
+//! use [`nalgebra::matrix`](crate::nalgebra) with the `nalgebra` feature.)
+//!
+//! # Features
+//!
+//! - `std` (default): the generated code's `sin` and `cos` are std's.
+//! - `libm`: they are the `libm` crate's, so the derive works in a `#![no_std]` crate
+//!   (`default-features = false, features = ["libm"]`). With both, `libm` is used.
+//! - `nalgebra`: the module `dynsym::nalgebra`, conversions of the results to `SVector` and
+//!   `SMatrix` and the extension trait `DynamicsNalgebra`.
+//!
+//! Without features the crate has no dependencies at run time.
 #![no_std]
 
+#[cfg(all(feature = "std", not(feature = "libm")))]
+extern crate std;
+
 pub use dynsym_macro::Dynamics;
+
+#[cfg(not(any(feature = "std", feature = "libm")))]
+compile_error!(
+    "dynsym needs the feature `std` (default) or `libm` for the sine and cosine of the generated code"
+);
+
+/// The sine and cosine that the derive's code calls: `libm`'s with the `libm` feature, else
+/// std's.
+pub mod math {
+    /// `(sin x, cos x)`.
+    #[cfg(feature = "libm")]
+    #[inline(always)]
+    #[must_use]
+    pub fn sin_cos(x: f64) -> (f64, f64) {
+        libm::sincos(x)
+    }
+
+    /// `(sin x, cos x)`.
+    #[cfg(all(feature = "std", not(feature = "libm")))]
+    #[inline(always)]
+    #[must_use]
+    pub fn sin_cos(x: f64) -> (f64, f64) {
+        x.sin_cos()
+    }
+
+    /// `sin x`.
+    #[cfg(feature = "libm")]
+    #[inline(always)]
+    #[must_use]
+    pub fn sin(x: f64) -> f64 {
+        libm::sin(x)
+    }
+
+    /// `sin x`.
+    #[cfg(all(feature = "std", not(feature = "libm")))]
+    #[inline(always)]
+    #[must_use]
+    pub fn sin(x: f64) -> f64 {
+        x.sin()
+    }
+
+    /// `cos x`.
+    #[cfg(feature = "libm")]
+    #[inline(always)]
+    #[must_use]
+    pub fn cos(x: f64) -> f64 {
+        libm::cos(x)
+    }
+
+    /// `cos x`.
+    #[cfg(all(feature = "std", not(feature = "libm")))]
+    #[inline(always)]
+    #[must_use]
+    pub fn cos(x: f64) -> f64 {
+        x.cos()
+    }
+}
+
+#[cfg(feature = "nalgebra")]
+pub mod nalgebra;
 
 /// A robot with `N` degrees of freedom and its parameters. Implemented by
 /// `#[derive(Dynamics)]`; each generated function has a trait of its own, so that code generic
@@ -41,13 +117,15 @@ pub trait Model<const N: usize> {
 
 /// The mass matrix.
 pub trait MassMatrix<const N: usize>: Model<N> {
-    /// The mass matrix `D(q)`, symmetric positive definite.
+    /// The mass matrix `D(q)`, symmetric positive definite; row-major: `m[i][j]` is row `i`,
+    /// column `j`.
     fn mass_matrix(q: &[f64; N], p: &Self::Params) -> [[f64; N]; N];
 }
 
 /// The Coriolis/centrifugal matrix.
 pub trait CoriolisMatrix<const N: usize>: Model<N> {
-    /// The Christoffel Coriolis/centrifugal matrix `C(q, qd)`.
+    /// The Christoffel Coriolis/centrifugal matrix `C(q, qd)`, not symmetric; row-major:
+    /// `m[i][j]` is row `i`, column `j`, so `(C qd)[i] = Σ_j m[i][j] qd[j]`.
     fn coriolis_matrix(q: &[f64; N], qd: &[f64; N], p: &Self::Params) -> [[f64; N]; N];
 }
 

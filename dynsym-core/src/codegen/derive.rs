@@ -4,7 +4,7 @@
 //! Errors become `compile_error!`s at the span of what caused them: the attribute, the path
 //! literal (for a missing file or an invalid description, with the file's line and column).
 
-use super::rust::module_tokens;
+use super::rust::{Math, module_tokens_with};
 use super::{Functions, Shape};
 use crate::expr::Pool;
 use crate::kinematics::Mode;
@@ -149,7 +149,7 @@ fn try_expand(input: TokenStream, manifest_dir: &Path) -> syn::Result<TokenStrea
         ..super::Options::new(attr.mode)
     };
     let generated = Functions::with(&mut pool, &robot, &options)
-        .and_then(|functions| Ok((module_tokens(&pool, &functions)?, functions)));
+        .and_then(|functions| Ok((module_tokens_with(&pool, &functions, Math::Dynsym)?, functions)));
     let (items, functions) =
         generated.map_err(|e| syn::Error::new_spanned(&attr.path, format!("{relative}: {e}")))?;
     let name = &input.ident;

@@ -16,6 +16,20 @@ use rustc_hash::{FxHashMap, FxHashSet};
 /// The most statements one emitted function body holds before it is split.
 pub const MAX_STATEMENTS: usize = 1500;
 
+/// Where the generated code's `sin` and `cos` come from: the only calls into the platform.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Math {
+    /// `f64::sin_cos`, `f64::sin`, `f64::cos` (std).
+    #[default]
+    Std,
+    /// `libm::sincos`, `libm::sin`, `libm::cos`: for `#![no_std]`, with a `libm` dependency
+    /// (`dynsym rust --libm`, `dynsym crate --libm`).
+    Libm,
+    /// `::dynsym::math::{sin_cos, sin, cos}`, which use std or libm as the `dynsym` crate's
+    /// features say (the derive).
+    Dynsym,
+}
+
 /// What to emit around the functions.
 #[derive(Clone, Debug, Default)]
 pub struct Options {
@@ -102,6 +116,15 @@ pub fn finiteness_doc(functions: &Functions) -> Vec<String> {
 ///
 /// Fails if a constant is not finite (never for [`Functions::new`]'s output, which checks).
 pub fn module_tokens(pool: &Pool, functions: &Functions) -> Result<TokenStream, super::Error> {
+    module_tokens_with(pool, functions, Math::Std)
+}
+
+/// [`module_tokens`], with `sin` and `cos` from `math`.
+pub fn module_tokens_with(
+    pool: &Pool,
+    functions: &Functions,
+    math: Math,
+) -> Result<TokenStream, super::Error> {
     let programs = functions.programs(pool);
     for p in &programs {
         if !p.constants_finite() {
@@ -141,7 +164,12 @@ pub fn module_tokens(pool: &Pool, functions: &Functions) -> Result<TokenStream, 
     } else {
         " Parameters, changeable at run time; `Default` gives the description's values.".to_owned()
     };
-    let fns = programs.iter().map(function_tokens);
+    let fns = programs.iter().map(|p| function_tokens(p, math));
+    let sin_cos_body = match math {
+        Math::Std => quote!(x.sin_cos()),
+        Math::Libm => quote!(::libm::sincos(x)),
+        Math::Dynsym => quote!(::dynsym::math::sin_cos(x)),
+    };
     Ok(quote! {
         /// Degrees of freedom.
         pub const DOF: usize = #n;
@@ -161,7 +189,7 @@ pub fn module_tokens(pool: &Pool, functions: &Functions) -> Result<TokenStream, 
         #[allow(clippy::inline_always)]
         #[inline(always)]
         fn sin_cos(x: f64) -> (f64, f64) {
-            x.sin_cos()
+            #sin_cos_body
         }
         #( #fns )*
     })
@@ -173,9 +201,19 @@ pub fn module_source(
     functions: &Functions,
     options: &Options,
 ) -> Result<String, super::Error> {
+    module_source_with(pool, functions, options, Math::Std)
+}
+
+/// [`module_source`], with `sin` and `cos` from `math`.
+pub fn module_source_with(
+    pool: &Pool,
+    functions: &Functions,
+    options: &Options,
+    math: Math,
+) -> Result<String, super::Error> {
     let doc = header(functions, options);
     let finite = finiteness_doc(functions);
-    let items = module_tokens(pool, functions)?;
+    let items = module_tokens_with(pool, functions, math)?;
     Ok(format_tokens(quote! {
         #![doc = #doc]
         #( #![doc = #finite] )*
@@ -227,6 +265,7 @@ fn arg_name(a: Arg) -> Ident {
 
 struct Emitter<'a> {
     program: &'a Program,
+    math: Math,
 }
 
 impl Emitter<'_> {
@@ -254,11 +293,19 @@ impl Emitter<'_> {
         match rhs {
             Rhs::Sin(x) => {
                 let x = self.operand(x);
-                quote!(#x.sin())
+                match self.math {
+                    Math::Std => quote!(#x.sin()),
+                    Math::Libm => quote!(::libm::sin(#x)),
+                    Math::Dynsym => quote!(::dynsym::math::sin(#x)),
+                }
             }
             Rhs::Cos(x) => {
                 let x = self.operand(x);
-                quote!(#x.cos())
+                match self.math {
+                    Math::Std => quote!(#x.cos()),
+                    Math::Libm => quote!(::libm::cos(#x)),
+                    Math::Dynsym => quote!(::dynsym::math::cos(#x)),
+                }
             }
             Rhs::Product(factors) => {
                 let mut num = Vec::new();
@@ -373,8 +420,8 @@ fn arg_list(p: &Program) -> Vec<TokenStream> {
     args
 }
 
-fn function_tokens(p: &Program) -> TokenStream {
-    let e = Emitter { program: p };
+fn function_tokens(p: &Program, math: Math) -> TokenStream {
+    let e = Emitter { program: p, math };
     let name = format_ident!("{}", p.name);
     let doc = format!(" {}", p.doc);
     let args = arg_list(p);

@@ -1,0 +1,121 @@
+//! The results as nalgebra types (feature `nalgebra`).
+//!
+//! The generated functions return matrices row-major, `m[i][j]` being row `i`, column `j`;
+//! nalgebra stores them column-major, and `SMatrix::from([[f64; N]; N])` reads the outer index as
+//! the column, so converting with it transposes (silently for the symmetric `D`, wrongly for
+//! `C`). [`matrix`] keeps rows as rows.
+//!
+//! ```ignore
+//! use dynsym::nalgebra::{matrix, vector, DynamicsNalgebra};
+//! let c = matrix(Puma::coriolis_matrix(&q, &qd, &p));   // c[(i, j)] == C[i][j]
+//! let tau = c * vector(qd);                              // == coriolis_torque
+//! let d = Puma::mass_matrix_na(&vector(q), &p);
+//! ```
+
+use crate::{Dynamics, Model};
+pub use ::nalgebra::{SMatrix, SVector};
+
+/// A row-major `[[f64; N]; N]` (as the generated functions return) as an `SMatrix`:
+/// `matrix(m)[(i, j)] == m[i][j]`.
+#[must_use]
+pub fn matrix<const N: usize>(m: [[f64; N]; N]) -> SMatrix<f64, N, N> {
+    SMatrix::from_fn(|i, j| m[i][j])
+}
+
+/// An array as a column vector.
+#[must_use]
+pub fn vector<const N: usize>(v: [f64; N]) -> SVector<f64, N> {
+    SVector::from(v)
+}
+
+/// A column vector as an array (the generated functions' arguments).
+#[must_use]
+pub fn array<const N: usize>(v: &SVector<f64, N>) -> [f64; N] {
+    core::array::from_fn(|i| v[i])
+}
+
+/// Every generated function with nalgebra arguments and results, for every robot that
+/// implements [`Dynamics`] (a derive of every function): `R::mass_matrix_na(&q, &p)`.
+pub trait DynamicsNalgebra<const N: usize>: Dynamics<N> {
+    /// [`crate::MassMatrix::mass_matrix`].
+    #[must_use]
+    fn mass_matrix_na(q: &SVector<f64, N>, p: &<Self as Model<N>>::Params) -> SMatrix<f64, N, N> {
+        matrix(Self::mass_matrix(&array(q), p))
+    }
+
+    /// [`crate::CoriolisMatrix::coriolis_matrix`].
+    #[must_use]
+    fn coriolis_matrix_na(
+        q: &SVector<f64, N>,
+        qd: &SVector<f64, N>,
+        p: &<Self as Model<N>>::Params,
+    ) -> SMatrix<f64, N, N> {
+        matrix(Self::coriolis_matrix(&array(q), &array(qd), p))
+    }
+
+    /// [`crate::CoriolisTorque::coriolis_torque`].
+    #[must_use]
+    fn coriolis_torque_na(
+        q: &SVector<f64, N>,
+        qd: &SVector<f64, N>,
+        p: &<Self as Model<N>>::Params,
+    ) -> SVector<f64, N> {
+        vector(Self::coriolis_torque(&array(q), &array(qd), p))
+    }
+
+    /// [`crate::Gravity::gravity`].
+    #[must_use]
+    fn gravity_na(q: &SVector<f64, N>, p: &<Self as Model<N>>::Params) -> SVector<f64, N> {
+        vector(Self::gravity(&array(q), p))
+    }
+
+    /// [`crate::NonlinearEffects::nonlinear_effects`].
+    #[must_use]
+    fn nonlinear_effects_na(
+        q: &SVector<f64, N>,
+        qd: &SVector<f64, N>,
+        p: &<Self as Model<N>>::Params,
+    ) -> SVector<f64, N> {
+        vector(Self::nonlinear_effects(&array(q), &array(qd), p))
+    }
+
+    /// [`crate::InverseDynamics::inverse_dynamics`].
+    #[must_use]
+    fn inverse_dynamics_na(
+        q: &SVector<f64, N>,
+        qd: &SVector<f64, N>,
+        qdd: &SVector<f64, N>,
+        p: &<Self as Model<N>>::Params,
+    ) -> SVector<f64, N> {
+        vector(Self::inverse_dynamics(&array(q), &array(qd), &array(qdd), p))
+    }
+
+    /// [`crate::ForwardDynamics::forward_dynamics`].
+    #[must_use]
+    fn forward_dynamics_na(
+        q: &SVector<f64, N>,
+        qd: &SVector<f64, N>,
+        tau: &SVector<f64, N>,
+        p: &<Self as Model<N>>::Params,
+    ) -> SVector<f64, N> {
+        vector(Self::forward_dynamics(&array(q), &array(qd), &array(tau), p))
+    }
+
+    /// [`crate::KineticEnergy::kinetic_energy`].
+    #[must_use]
+    fn kinetic_energy_na(
+        q: &SVector<f64, N>,
+        qd: &SVector<f64, N>,
+        p: &<Self as Model<N>>::Params,
+    ) -> f64 {
+        Self::kinetic_energy(&array(q), &array(qd), p)
+    }
+
+    /// [`crate::PotentialEnergy::potential_energy`].
+    #[must_use]
+    fn potential_energy_na(q: &SVector<f64, N>, p: &<Self as Model<N>>::Params) -> f64 {
+        Self::potential_energy(&array(q), p)
+    }
+}
+
+impl<T: Dynamics<N>, const N: usize> DynamicsNalgebra<N> for T {}

@@ -1,0 +1,94 @@
+//! `dynsym::nalgebra`: row-major arrays become matrices with rows kept as rows (not the
+//! transpose that `SMatrix::from` gives), on the PUMA 560, whose `C` is not symmetric.
+
+use dynsym::nalgebra::{DynamicsNalgebra, SMatrix, array, matrix, vector};
+use dynsym::{CoriolisMatrix, CoriolisTorque, Dynamics};
+
+#[derive(dynsym::Dynamics)]
+#[dynsym(path = "../robots/puma560.yaml")]
+struct Puma;
+
+const Q: [f64; 6] = [0.3, -0.7, 1.1, 0.4, -0.9, 0.25];
+const QD: [f64; 6] = [0.8, -1.3, 0.6, 1.7, -0.4, 1.1];
+
+fn assert_close(a: f64, b: f64, what: &str) {
+    assert!((a - b).abs() <= 1e-12 * (1.0 + b.abs()), "{what}: {a} != {b}");
+}
+
+#[test]
+fn matrix_keeps_rows_as_rows() {
+    let p = PumaParams::default();
+    let c = Puma::coriolis_matrix(&Q, &QD, &p);
+    let m = matrix(c);
+    for i in 0..6 {
+        for j in 0..6 {
+            assert_eq!(m[(i, j)], c[i][j], "entry ({i}, {j})");
+        }
+    }
+    // C is not symmetric here, so the column-major reading is really different: the helper
+    // matters.
+    let transposed = SMatrix::<f64, 6, 6>::from(c);
+    let asymmetry = (m - m.transpose()).abs().max();
+    assert!(asymmetry > 1e-3, "C is symmetric at this state ({asymmetry})");
+    assert_eq!(transposed, m.transpose());
+}
+
+#[test]
+fn coriolis_matrix_times_qd_is_coriolis_torque() {
+    let p = PumaParams::default();
+    let tau = matrix(Puma::coriolis_matrix(&Q, &QD, &p)) * vector(QD);
+    let expected = Puma::coriolis_torque(&Q, &QD, &p);
+    for i in 0..6 {
+        assert_close(tau[i], expected[i], &format!("(C qd)[{i}]"));
+    }
+    // Through the generic traits as well.
+    fn generic<R: CoriolisMatrix<6> + CoriolisTorque<6>>(p: &R::Params) -> [f64; 6] {
+        array(&(matrix(R::coriolis_matrix(&Q, &QD, p)) * vector(QD)))
+    }
+    let g = generic::<Puma>(&p);
+    for i in 0..6 {
+        assert_close(g[i], expected[i], &format!("generic (C qd)[{i}]"));
+    }
+}
+
+#[test]
+fn extension_trait_matches_the_arrays() {
+    fn check<R: Dynamics<6>>(p: &R::Params) {
+        let (q, qd, qdd) = (vector(Q), vector(QD), vector([0.5, -0.2, 0.9, -1.4, 0.3, 0.7]));
+        assert_eq!(R::mass_matrix_na(&q, p), matrix(R::mass_matrix(&Q, p)));
+        assert_eq!(
+            R::coriolis_matrix_na(&q, &qd, p),
+            matrix(R::coriolis_matrix(&Q, &QD, p))
+        );
+        assert_eq!(
+            R::coriolis_torque_na(&q, &qd, p),
+            vector(R::coriolis_torque(&Q, &QD, p))
+        );
+        assert_eq!(R::gravity_na(&q, p), vector(R::gravity(&Q, p)));
+        assert_eq!(
+            R::nonlinear_effects_na(&q, &qd, p),
+            vector(R::nonlinear_effects(&Q, &QD, p))
+        );
+        let tau = R::inverse_dynamics_na(&q, &qd, &qdd, p);
+        assert_eq!(tau, vector(R::inverse_dynamics(&Q, &QD, &array(&qdd), p)));
+        // tau = D qdd + C qd + g with nalgebra's products.
+        let rebuilt = R::mass_matrix_na(&q, p) * qdd
+            + R::coriolis_matrix_na(&q, &qd, p) * qd
+            + R::gravity_na(&q, p);
+        for i in 0..6 {
+            assert_close(rebuilt[i], tau[i], &format!("D qdd + C qd + g [{i}]"));
+        }
+        let back = R::forward_dynamics_na(&q, &qd, &tau, p);
+        for i in 0..6 {
+            assert!((back[i] - qdd[i]).abs() < 1e-9, "forward_dynamics [{i}]");
+        }
+        assert_eq!(R::kinetic_energy_na(&q, &qd, p), R::kinetic_energy(&Q, &QD, p));
+        assert_close(
+            R::kinetic_energy_na(&q, &qd, p),
+            0.5 * qd.dot(&(R::mass_matrix_na(&q, p) * qd)),
+            "kinetic energy",
+        );
+        assert_eq!(R::potential_energy_na(&q, p), R::potential_energy(&Q, p));
+    }
+    check::<Puma>(&PumaParams::default());
+}
