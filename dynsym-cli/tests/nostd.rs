@@ -1,0 +1,110 @@
+//! `--libm`: `dynsym rust` and `dynsym crate` emit code whose only calls into the platform are
+//! the `libm` crate's, and the crate is `#![no_std]`, depends on `libm` and passes its tests.
+
+use std::process::Command;
+
+fn robot(name: &str) -> String {
+    format!("{}/../robots/{name}.yaml", env!("CARGO_MANIFEST_DIR"))
+}
+
+fn dynsym(args: &[&str]) -> std::process::Output {
+    let out = Command::new(env!("CARGO_BIN_EXE_dynsym"))
+        .args(args)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "dynsym {args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    out
+}
+
+#[test]
+fn rust_libm_calls_only_libm() {
+    // planar_rr's closed forms have lone `sin`s and `cos`s as well as `sin_cos`.
+    let std_text = String::from_utf8(dynsym(&["rust", &robot("planar_rr")]).stdout).unwrap();
+    let libm_text =
+        String::from_utf8(dynsym(&["rust", &robot("planar_rr"), "--libm"]).stdout).unwrap();
+    assert!(std_text.contains("x.sin_cos()"), "{std_text}");
+    assert!(std_text.contains(".sin()") && std_text.contains(".cos()"));
+    assert!(libm_text.contains("::libm::sincos(x)"), "{libm_text}");
+    assert!(libm_text.contains("::libm::sin(") && libm_text.contains("::libm::cos("));
+    for std_call in [".sin_cos()", ".sin()", ".cos()"] {
+        assert!(!libm_text.contains(std_call), "{std_call} in\n{libm_text}");
+    }
+    // Otherwise the same code.
+    let normalise = |t: &str| {
+        t.replace("::libm::sincos(x)", "x.sin_cos()")
+            .replace("::libm::sin(", "SIN(")
+            .replace("::libm::cos(", "COS(")
+    };
+    assert_eq!(normalise(&libm_text), regex_free_calls(&std_text));
+}
+
+/// `x.sin()` as `SIN(x)`, for comparing with the libm form (operands here are single tokens:
+/// a temporary, `q[i]` or a constant).
+fn regex_free_calls(text: &str) -> String {
+    let mut out = String::new();
+    for line in text.lines() {
+        let mut line = line.to_owned();
+        for (method, func) in [(".sin()", "SIN("), (".cos()", "COS(")] {
+            while let Some(end) = line.find(method) {
+                let start = line[..end]
+                    .rfind(|c: char| c == ' ' || c == '(')
+                    .map_or(0, |i| i + 1);
+                let operand = line[start..end].to_owned();
+                line.replace_range(start..end + method.len(), &format!("{func}{operand})"));
+            }
+        }
+        out.push_str(&line);
+        out.push('\n');
+    }
+    out
+}
+
+#[test]
+fn crate_libm_is_no_std_and_passes_its_tests() {
+    let dir = std::env::temp_dir().join(format!("dynsym-crate-libm-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let krate = dir.join("planar-rr");
+    dynsym(&[
+        "crate",
+        &robot("planar_rr"),
+        "--libm",
+        "-o",
+        krate.to_str().unwrap(),
+    ]);
+    let cargo_toml = std::fs::read_to_string(krate.join("Cargo.toml")).unwrap();
+    assert!(
+        cargo_toml.contains("[dependencies]\nlibm = \"0.2\"\n"),
+        "{cargo_toml}"
+    );
+    let lib = std::fs::read_to_string(krate.join("src/lib.rs")).unwrap();
+    assert!(lib.contains("#![no_std]"), "{lib}");
+    assert!(lib.contains("::libm::sincos(x)"));
+    let readme = std::fs::read_to_string(krate.join("README.md")).unwrap();
+    assert!(readme.contains("`#![no_std]`, depending only on `libm`"), "{readme}");
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+    let test = Command::new(cargo)
+        .args(["test", "--offline", "--quiet"])
+        .current_dir(&krate)
+        .env("CARGO_TARGET_DIR", dir.join("target"))
+        .output()
+        .unwrap();
+    let log = String::from_utf8_lossy(&test.stdout);
+    assert!(
+        test.status.success(),
+        "the generated crate's tests failed:\n{log}\n{}",
+        String::from_utf8_lossy(&test.stderr)
+    );
+    assert!(log.contains("1 passed"), "{log}");
+    // Without --libm the crate still depends on nothing.
+    let plain = dir.join("plain");
+    dynsym(&["crate", &robot("planar_rr"), "-o", plain.to_str().unwrap()]);
+    let cargo_toml = std::fs::read_to_string(plain.join("Cargo.toml")).unwrap();
+    assert!(cargo_toml.contains("[dependencies]\n\n"), "{cargo_toml}");
+    assert!(!std::fs::read_to_string(plain.join("src/lib.rs")).unwrap().contains("no_std"));
+    let _ = std::fs::remove_dir_all(&dir);
+}
