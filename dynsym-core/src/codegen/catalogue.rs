@@ -50,7 +50,7 @@ pub const CATALOGUE: &[Spec] = &[
     Spec {
         name: "mass_matrix",
         trait_name: "MassMatrix",
-        doc: "The mass matrix `D(q)`, symmetric positive definite.",
+        doc: "The mass matrix `D(q)`, symmetric positive definite. Row-major: `m[i][j]` is `D_ij` (row `i`, column `j`).",
         args: &[Q],
         shape: Shape::Matrix,
         forms: &[
@@ -72,7 +72,7 @@ pub const CATALOGUE: &[Spec] = &[
     Spec {
         name: "coriolis_matrix",
         trait_name: "CoriolisMatrix",
-        doc: "The Coriolis/centrifugal matrix `C(q, qd)` of the Christoffel symbols: `C_kj = Σ_i c_ijk qd_i`.",
+        doc: "The Coriolis/centrifugal matrix `C(q, qd)` of the Christoffel symbols: `C_kj = Σ_i c_ijk qd_i`. Row-major: `m[k][j]` is `C_kj` (row `k`, column `j`; `C` is not symmetric).",
         args: &[Q, Qd],
         shape: Shape::Matrix,
         forms: &[
