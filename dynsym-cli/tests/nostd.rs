@@ -50,9 +50,7 @@ fn regex_free_calls(text: &str) -> String {
         let mut line = line.to_owned();
         for (method, func) in [(".sin()", "SIN("), (".cos()", "COS(")] {
             while let Some(end) = line.find(method) {
-                let start = line[..end]
-                    .rfind(|c: char| c == ' ' || c == '(')
-                    .map_or(0, |i| i + 1);
+                let start = line[..end].rfind([' ', '(']).map_or(0, |i| i + 1);
                 let operand = line[start..end].to_owned();
                 line.replace_range(start..end + method.len(), &format!("{func}{operand})"));
             }
@@ -85,7 +83,10 @@ fn crate_libm_is_no_std_and_passes_its_tests() {
     assert!(lib.contains("#![no_std]"), "{lib}");
     assert!(lib.contains("::libm::sincos(x)"));
     let readme = std::fs::read_to_string(krate.join("README.md")).unwrap();
-    assert!(readme.contains("`#![no_std]`, depending only on `libm`"), "{readme}");
+    assert!(
+        readme.contains("`#![no_std]`, depending only on `libm`"),
+        "{readme}"
+    );
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
     let test = Command::new(cargo)
         .args(["test", "--offline", "--quiet"])
@@ -105,6 +106,10 @@ fn crate_libm_is_no_std_and_passes_its_tests() {
     dynsym(&["crate", &robot("planar_rr"), "-o", plain.to_str().unwrap()]);
     let cargo_toml = std::fs::read_to_string(plain.join("Cargo.toml")).unwrap();
     assert!(cargo_toml.contains("[dependencies]\n\n"), "{cargo_toml}");
-    assert!(!std::fs::read_to_string(plain.join("src/lib.rs")).unwrap().contains("no_std"));
+    assert!(
+        !std::fs::read_to_string(plain.join("src/lib.rs"))
+            .unwrap()
+            .contains("no_std")
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -27,7 +27,7 @@
 //!
 //! Matrices are returned row-major as `[[f64; N]; N]`: `m[i][j]` is row `i`, column `j`. (Beware
 //! `nalgebra::SMatrix::from(m)`, which reads the array column-major and so gives the transpose:
-//! use [`nalgebra::matrix`](crate::nalgebra) with the `nalgebra` feature.)
+//! use `dynsym::nalgebra::matrix`, with the `nalgebra` feature.)
 //!
 //! # Features
 //!

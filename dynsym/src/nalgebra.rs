@@ -87,7 +87,12 @@ pub trait DynamicsNalgebra<const N: usize>: Dynamics<N> {
         qdd: &SVector<f64, N>,
         p: &<Self as Model<N>>::Params,
     ) -> SVector<f64, N> {
-        vector(Self::inverse_dynamics(&array(q), &array(qd), &array(qdd), p))
+        vector(Self::inverse_dynamics(
+            &array(q),
+            &array(qd),
+            &array(qdd),
+            p,
+        ))
     }
 
     /// [`crate::ForwardDynamics::forward_dynamics`].
@@ -98,7 +103,12 @@ pub trait DynamicsNalgebra<const N: usize>: Dynamics<N> {
         tau: &SVector<f64, N>,
         p: &<Self as Model<N>>::Params,
     ) -> SVector<f64, N> {
-        vector(Self::forward_dynamics(&array(q), &array(qd), &array(tau), p))
+        vector(Self::forward_dynamics(
+            &array(q),
+            &array(qd),
+            &array(tau),
+            p,
+        ))
     }
 
     /// [`crate::KineticEnergy::kinetic_energy`].

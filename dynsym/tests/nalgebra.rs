@@ -12,7 +12,10 @@ const Q: [f64; 6] = [0.3, -0.7, 1.1, 0.4, -0.9, 0.25];
 const QD: [f64; 6] = [0.8, -1.3, 0.6, 1.7, -0.4, 1.1];
 
 fn assert_close(a: f64, b: f64, what: &str) {
-    assert!((a - b).abs() <= 1e-12 * (1.0 + b.abs()), "{what}: {a} != {b}");
+    assert!(
+        (a - b).abs() <= 1e-12 * (1.0 + b.abs()),
+        "{what}: {a} != {b}"
+    );
 }
 
 #[test]
@@ -29,7 +32,10 @@ fn matrix_keeps_rows_as_rows() {
     // matters.
     let transposed = SMatrix::<f64, 6, 6>::from(c);
     let asymmetry = (m - m.transpose()).abs().max();
-    assert!(asymmetry > 1e-3, "C is symmetric at this state ({asymmetry})");
+    assert!(
+        asymmetry > 1e-3,
+        "C is symmetric at this state ({asymmetry})"
+    );
     assert_eq!(transposed, m.transpose());
 }
 
@@ -54,7 +60,11 @@ fn coriolis_matrix_times_qd_is_coriolis_torque() {
 #[test]
 fn extension_trait_matches_the_arrays() {
     fn check<R: Dynamics<6>>(p: &R::Params) {
-        let (q, qd, qdd) = (vector(Q), vector(QD), vector([0.5, -0.2, 0.9, -1.4, 0.3, 0.7]));
+        let (q, qd, qdd) = (
+            vector(Q),
+            vector(QD),
+            vector([0.5, -0.2, 0.9, -1.4, 0.3, 0.7]),
+        );
         assert_eq!(R::mass_matrix_na(&q, p), matrix(R::mass_matrix(&Q, p)));
         assert_eq!(
             R::coriolis_matrix_na(&q, &qd, p),
@@ -82,7 +92,10 @@ fn extension_trait_matches_the_arrays() {
         for i in 0..6 {
             assert!((back[i] - qdd[i]).abs() < 1e-9, "forward_dynamics [{i}]");
         }
-        assert_eq!(R::kinetic_energy_na(&q, &qd, p), R::kinetic_energy(&Q, &QD, p));
+        assert_eq!(
+            R::kinetic_energy_na(&q, &qd, p),
+            R::kinetic_energy(&Q, &QD, p)
+        );
         assert_close(
             R::kinetic_energy_na(&q, &qd, p),
             0.5 * qd.dot(&(R::mass_matrix_na(&q, p) * qd)),

@@ -88,8 +88,16 @@ fn derive_builds_in_a_no_std_crate_with_libm() {
     // Symbolic and numeric, each with every function.
     let (ok, log) = build(&root.join("symbolic"), "planar_rr.yaml", "", &["libm"]);
     assert!(ok, "the no_std crate did not build:\n{log}");
-    let (ok, log) = build(&root.join("numeric"), "puma560.yaml", ", numeric", &["libm"]);
-    assert!(ok, "the no_std crate (numeric PUMA 560) did not build:\n{log}");
+    let (ok, log) = build(
+        &root.join("numeric"),
+        "puma560.yaml",
+        ", numeric",
+        &["libm"],
+    );
+    assert!(
+        ok,
+        "the no_std crate (numeric PUMA 560) did not build:\n{log}"
+    );
     // Without `libm` or `std`, dynsym itself says what is missing.
     let (ok, log) = build(&root.join("none"), "planar_rr.yaml", "", &[]);
     assert!(!ok, "built without a source of sin and cos");

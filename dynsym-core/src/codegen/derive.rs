@@ -148,8 +148,12 @@ fn try_expand(input: TokenStream, manifest_dir: &Path) -> syn::Result<TokenStrea
         selection: attr.selection.clone(),
         ..super::Options::new(attr.mode)
     };
-    let generated = Functions::with(&mut pool, &robot, &options)
-        .and_then(|functions| Ok((module_tokens_with(&pool, &functions, Math::Dynsym)?, functions)));
+    let generated = Functions::with(&mut pool, &robot, &options).and_then(|functions| {
+        Ok((
+            module_tokens_with(&pool, &functions, Math::Dynsym)?,
+            functions,
+        ))
+    });
     let (items, functions) =
         generated.map_err(|e| syn::Error::new_spanned(&attr.path, format!("{relative}: {e}")))?;
     let name = &input.ident;
