@@ -5,11 +5,21 @@
 //! the column, so converting with it transposes (silently for the symmetric `D`, wrongly for
 //! `C`). [`matrix`] keeps rows as rows.
 //!
-//! ```ignore
-//! use dynsym::nalgebra::{matrix, vector, DynamicsNalgebra};
-//! let c = matrix(Puma::coriolis_matrix(&q, &qd, &p));   // c[(i, j)] == C[i][j]
-//! let tau = c * vector(qd);                              // == coriolis_torque
+//! ```
+//! use dynsym::nalgebra::{DynamicsNalgebra, matrix, vector};
+//!
+//! #[derive(dynsym::Dynamics)]
+//! #[dynsym(path = "../robots/puma560.yaml", numeric)]
+//! struct Puma;
+//!
+//! let (q, qd, p) = ([0.1, -0.4, 0.7, 0.2, -0.3, 0.5], [0.9, 0.1, -0.6, 0.4, 0.3, -0.2], PumaParams::default());
+//! let c = Puma::coriolis_matrix(&q, &qd, &p);
+//! assert_eq!(matrix(c)[(1, 0)], c[1][0]); // row 1, column 0
+//! let tau = matrix(c) * vector(qd); // C qd
+//! let direct = Puma::coriolis_torque(&q, &qd, &p);
+//! assert!((0..6).all(|i| (tau[i] - direct[i]).abs() < 1e-12));
 //! let d = Puma::mass_matrix_na(&vector(q), &p);
+//! assert_eq!(d, matrix(Puma::mass_matrix(&q, &p)));
 //! ```
 
 use crate::{Dynamics, Model};
