@@ -199,3 +199,132 @@ impl<T, const N: usize> Dynamics<N> for T where
         + PotentialEnergy<N>
 {
 }
+
+/// A robot value that owns its parameters, for code that keeps them with the robot (a payload
+/// changed at run time lives in [`Robot::params`]): each generated function `R::f(…, &p)` is the
+/// method `robot.f(…)`, available where `R` implements the function's trait.
+///
+/// ```
+/// #[derive(dynsym::Dynamics)]
+/// #[dynsym(path = "../robots/planar_rr.yaml")]
+/// struct PlanarRr;
+///
+/// let mut arm = dynsym::Robot::<PlanarRr, 2>::default(); // the description's parameters
+/// arm.params.m2 = 2.5;                                   // a heavier payload
+/// let g = arm.gravity(&[0.1, 0.2]);
+/// assert_eq!(g, PlanarRr::gravity(&[0.1, 0.2], &arm.params));
+/// ```
+pub struct Robot<R: Model<N>, const N: usize> {
+    /// The parameters every method passes to `R`'s functions.
+    pub params: R::Params,
+    robot: core::marker::PhantomData<fn() -> R>,
+}
+
+impl<R: Model<N>, const N: usize> Robot<R, N> {
+    /// A robot with these parameters.
+    #[must_use]
+    pub fn new(params: R::Params) -> Self {
+        Robot {
+            params,
+            robot: core::marker::PhantomData,
+        }
+    }
+}
+
+impl<R: Model<N>, const N: usize> Default for Robot<R, N> {
+    /// The description's parameters.
+    fn default() -> Self {
+        Self::new(R::Params::default())
+    }
+}
+
+impl<R: Model<N>, const N: usize> Clone for Robot<R, N> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+
+impl<R: Model<N>, const N: usize> Copy for Robot<R, N> {}
+
+impl<R: Model<N>, const N: usize> core::fmt::Debug for Robot<R, N>
+where
+    R::Params: core::fmt::Debug,
+{
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.debug_struct("Robot")
+            .field("params", &self.params)
+            .finish()
+    }
+}
+
+impl<R: MassMatrix<N>, const N: usize> Robot<R, N> {
+    /// [`MassMatrix::mass_matrix`] with [`Robot::params`].
+    #[must_use]
+    pub fn mass_matrix(&self, q: &[f64; N]) -> [[f64; N]; N] {
+        R::mass_matrix(q, &self.params)
+    }
+}
+
+impl<R: CoriolisMatrix<N>, const N: usize> Robot<R, N> {
+    /// [`CoriolisMatrix::coriolis_matrix`] with [`Robot::params`].
+    #[must_use]
+    pub fn coriolis_matrix(&self, q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; N] {
+        R::coriolis_matrix(q, qd, &self.params)
+    }
+}
+
+impl<R: CoriolisTorque<N>, const N: usize> Robot<R, N> {
+    /// [`CoriolisTorque::coriolis_torque`] with [`Robot::params`].
+    #[must_use]
+    pub fn coriolis_torque(&self, q: &[f64; N], qd: &[f64; N]) -> [f64; N] {
+        R::coriolis_torque(q, qd, &self.params)
+    }
+}
+
+impl<R: Gravity<N>, const N: usize> Robot<R, N> {
+    /// [`Gravity::gravity`] with [`Robot::params`].
+    #[must_use]
+    pub fn gravity(&self, q: &[f64; N]) -> [f64; N] {
+        R::gravity(q, &self.params)
+    }
+}
+
+impl<R: NonlinearEffects<N>, const N: usize> Robot<R, N> {
+    /// [`NonlinearEffects::nonlinear_effects`] with [`Robot::params`].
+    #[must_use]
+    pub fn nonlinear_effects(&self, q: &[f64; N], qd: &[f64; N]) -> [f64; N] {
+        R::nonlinear_effects(q, qd, &self.params)
+    }
+}
+
+impl<R: InverseDynamics<N>, const N: usize> Robot<R, N> {
+    /// [`InverseDynamics::inverse_dynamics`] with [`Robot::params`].
+    #[must_use]
+    pub fn inverse_dynamics(&self, q: &[f64; N], qd: &[f64; N], qdd: &[f64; N]) -> [f64; N] {
+        R::inverse_dynamics(q, qd, qdd, &self.params)
+    }
+}
+
+impl<R: ForwardDynamics<N>, const N: usize> Robot<R, N> {
+    /// [`ForwardDynamics::forward_dynamics`] with [`Robot::params`].
+    #[must_use]
+    pub fn forward_dynamics(&self, q: &[f64; N], qd: &[f64; N], tau: &[f64; N]) -> [f64; N] {
+        R::forward_dynamics(q, qd, tau, &self.params)
+    }
+}
+
+impl<R: KineticEnergy<N>, const N: usize> Robot<R, N> {
+    /// [`KineticEnergy::kinetic_energy`] with [`Robot::params`].
+    #[must_use]
+    pub fn kinetic_energy(&self, q: &[f64; N], qd: &[f64; N]) -> f64 {
+        R::kinetic_energy(q, qd, &self.params)
+    }
+}
+
+impl<R: PotentialEnergy<N>, const N: usize> Robot<R, N> {
+    /// [`PotentialEnergy::potential_energy`] with [`Robot::params`].
+    #[must_use]
+    pub fn potential_energy(&self, q: &[f64; N]) -> f64 {
+        R::potential_energy(q, &self.params)
+    }
+}
