@@ -23,12 +23,17 @@ pub(crate) struct Args {
     /// URDF: the value of a joint off the chain (rad or m); repeatable. Others are locked at 0.
     #[arg(long, value_name = "JOINT=VALUE", value_parser = crate::parse_lock)]
     lock: Vec<(String, f64)>,
+    /// Keep every angle as written: without it, an angle within 1e-5 rad of a multiple of π/2
+    /// is written as that multiple, with a comment each.
+    #[arg(long)]
+    exact_angles: bool,
 }
 
 pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
     let options = LoadOptions {
         tip: args.tip.clone(),
         lock: args.lock.clone(),
+        exact_angles: args.exact_angles,
         ..LoadOptions::default()
     };
     let text = yaml_text(&args.file, &options)?;
@@ -40,12 +45,14 @@ fn yaml_text(file: &Path, options: &LoadOptions) -> anyhow::Result<String> {
     let source = robot::read(file)?;
     let shown = file.display().to_string();
     if robot::format_of(file, &source) != Some(Format::Urdf) {
-        let robot = robot::load_with(file, options)?;
+        let loaded = robot::load_reporting(file, options, false)?;
+        let mut header = vec![format!("Converted by `dynsym convert` from {shown}.")];
+        header.extend(snap_comments(&loaded.snaps));
         let comments = Comments {
-            header: vec![format!("Converted by `dynsym convert` from {shown}.")],
+            header,
             links: Vec::new(),
         };
-        return Ok(yaml_write::to_yaml(&robot, &comments));
+        return Ok(yaml_write::to_yaml(&loaded.robot, &comments));
     }
     let import = robot::urdf::import(&source, &shown, options)?;
     let name = file
@@ -81,6 +88,7 @@ fn yaml_text(file: &Path, options: &LoadOptions) -> anyhow::Result<String> {
         ));
     }
     header.extend(import.notes.iter().cloned());
+    header.extend(snap_comments(&import.snaps));
     header.push(
         "Each link: its joint's origin (xyz, rpy as R = Rz(yaw) Ry(pitch) Rx(roll)) and unit axis; mass, com and inertia (about the com, link axes) of everything rigidly attached to it. Gravity (0, 0, -9.81) in the root link's frame; units SI."
             .into(),
@@ -102,4 +110,12 @@ fn yaml_text(file: &Path, options: &LoadOptions) -> anyhow::Result<String> {
         &import.robot,
         &Comments { header, links },
     ))
+}
+
+/// One comment line per angle taken as a multiple of π/2.
+fn snap_comments(snaps: &[robot::Snap]) -> Vec<String> {
+    snaps
+        .iter()
+        .map(|s| format!("Snapped: {s}; `dynsym convert --exact-angles` keeps the file's values."))
+        .collect()
 }

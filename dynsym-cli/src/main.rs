@@ -63,6 +63,10 @@ struct Input {
     /// flaw), with a warning each, instead of refusing the file.
     #[arg(long)]
     lenient_inertia: bool,
+    /// Keep every angle as written: without it, an angle within 1e-5 rad of a multiple of π/2
+    /// (`1.5708`, `3.1416`, `1.57079632679`) is taken as that multiple, with a note each.
+    #[arg(long)]
+    exact_angles: bool,
 }
 
 impl Input {
@@ -106,18 +110,19 @@ impl Input {
         symbolic: bool,
     ) -> Result<dynsym_core::robot::Robot, dynsym_core::robot::Error> {
         let options = self.load_options();
-        let (robot, warnings) = if symbolic {
-            dynsym_core::robot::load_symbolic(&self.file, &options)?
-        } else {
-            dynsym_core::robot::load_with_warnings(&self.file, &options)?
-        };
+        let loaded = dynsym_core::robot::load_reporting(&self.file, &options, symbolic)?;
         static WARNED: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
         if !WARNED.swap(true, std::sync::atomic::Ordering::Relaxed) {
-            for w in warnings {
+            for w in loaded.warnings {
                 output::note(&format!("warning: {w}"));
             }
+            for s in &loaded.snaps {
+                output::note(&format!(
+                    "note: {s}; --exact-angles keeps the file's values"
+                ));
+            }
         }
-        Ok(robot)
+        Ok(loaded.robot)
     }
 
     /// The tip and locks given.
@@ -126,6 +131,7 @@ impl Input {
             tip: self.tip.clone(),
             lock: self.lock.clone(),
             lenient_inertia: self.lenient_inertia,
+            exact_angles: self.exact_angles,
         }
     }
 }

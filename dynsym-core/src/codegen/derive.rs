@@ -19,6 +19,8 @@ struct Attr {
     tip: Option<syn::LitStr>,
     lock: Vec<(String, f64)>,
     lenient_inertia: bool,
+    /// Keep the file's angles (no snapping to multiples of π/2).
+    exact_angles: bool,
     selection: super::Selection,
 }
 
@@ -29,6 +31,7 @@ fn parse_attr(input: &syn::DeriveInput) -> syn::Result<Attr> {
     let mut tip = None;
     let mut lock = Vec::new();
     let mut lenient_inertia = false;
+    let mut exact_angles = false;
     let mut selection = super::Selection::all();
     let mut found = false;
     for attr in input.attrs.iter().filter(|a| a.path().is_ident("dynsym")) {
@@ -46,6 +49,9 @@ fn parse_attr(input: &syn::DeriveInput) -> syn::Result<Attr> {
                 Ok(())
             } else if meta.path.is_ident("lenient_inertia") {
                 lenient_inertia = true;
+                Ok(())
+            } else if meta.path.is_ident("exact_angles") {
+                exact_angles = true;
                 Ok(())
             } else if meta.path.is_ident("functions") {
                 // functions = "gravity, mass_matrix"
@@ -73,7 +79,7 @@ fn parse_attr(input: &syn::DeriveInput) -> syn::Result<Attr> {
                 }
             } else {
                 Err(meta.error(
-                    "unknown option of `dynsym`; expected `path = \"…\"`, `numeric`, `functions = \"NAME, …\"`, `tip = \"LINK\"`, `lock = \"JOINT=VALUE\"` or `lenient_inertia`",
+                    "unknown option of `dynsym`; expected `path = \"…\"`, `numeric`, `functions = \"NAME, …\"`, `tip = \"LINK\"`, `lock = \"JOINT=VALUE\"`, `lenient_inertia` or `exact_angles`",
                 ))
             }
         });
@@ -100,6 +106,7 @@ fn parse_attr(input: &syn::DeriveInput) -> syn::Result<Attr> {
             tip,
             lock,
             lenient_inertia,
+            exact_angles,
             selection,
         }),
         None => Err(syn::Error::new(
@@ -132,6 +139,7 @@ fn try_expand(input: TokenStream, manifest_dir: &Path) -> syn::Result<TokenStrea
         tip: attr.tip.as_ref().map(syn::LitStr::value),
         lock: attr.lock.clone(),
         lenient_inertia: attr.lenient_inertia,
+        exact_angles: attr.exact_angles,
     };
     let robot = crate::robot::load_with(&file, &options).map_err(|e| {
         let message = match &e {

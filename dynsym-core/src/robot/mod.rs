@@ -3,6 +3,7 @@
 mod error;
 pub mod model;
 mod quantity;
+pub mod snap;
 pub mod urdf;
 pub mod yaml;
 pub mod yaml_write;
@@ -10,6 +11,7 @@ pub mod yaml_write;
 pub use error::{Diagnostic, Error};
 pub use model::*;
 pub use quantity::MAX_FIELD_TERMS;
+pub use snap::{SNAP_TOLERANCE, Snap};
 
 use std::path::Path;
 
@@ -26,6 +28,20 @@ pub struct LoadOptions {
     /// Load a URDF whose moving bodies' inertia is not physically consistent (beyond
     /// [`urdf::INERTIA_TOLERANCE`]), with a warning for each, instead of refusing it.
     pub lenient_inertia: bool,
+    /// Keep every angle as written: without it, constant angle fields within
+    /// [`SNAP_TOLERANCE`] of a multiple of π/2 are taken as that multiple ([`snap::snap_angles`]).
+    pub exact_angles: bool,
+}
+
+/// A loaded description with what loading noticed.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Loaded {
+    /// The robot, its angles snapped unless [`LoadOptions::exact_angles`].
+    pub robot: Robot,
+    /// What was accepted although it is suspect, each located in the file.
+    pub warnings: Vec<Diagnostic>,
+    /// Every angle taken as an exact multiple of π/2.
+    pub snaps: Vec<Snap>,
 }
 
 /// The formats dynsym reads.
@@ -65,7 +81,7 @@ pub fn load_with_warnings(
     path: &Path,
     options: &LoadOptions,
 ) -> Result<(Robot, Vec<Diagnostic>), Error> {
-    load_as(path, options, false)
+    load_reporting(path, options, false).map(|l| (l.robot, l.warnings))
 }
 
 /// [`load_with_warnings`], for a derivation that keeps parameters symbolic and expands every
@@ -75,14 +91,12 @@ pub fn load_symbolic(
     path: &Path,
     options: &LoadOptions,
 ) -> Result<(Robot, Vec<Diagnostic>), Error> {
-    load_as(path, options, true)
+    load_reporting(path, options, true).map(|l| (l.robot, l.warnings))
 }
 
-fn load_as(
-    path: &Path,
-    options: &LoadOptions,
-    symbolic: bool,
-) -> Result<(Robot, Vec<Diagnostic>), Error> {
+/// Reads and validates a robot description (for a symbolic derivation: as [`load_symbolic`]),
+/// with its warnings and the angles snapped.
+pub fn load_reporting(path: &Path, options: &LoadOptions, symbolic: bool) -> Result<Loaded, Error> {
     let text = read(path)?;
     let file = path.display().to_string();
     match format_of(path, &text) {
@@ -105,9 +119,23 @@ fn load_as(
                     help: Some("remove --tip and --lock".into()),
                 })));
             }
-            yaml::parse_with(&text, &file, symbolic).map(|robot| (robot, Vec::new()))
+            let mut robot = yaml::parse_with(&text, &file, symbolic)?;
+            let snaps = if options.exact_angles {
+                Vec::new()
+            } else {
+                snap::snap_angles(&mut robot)
+            };
+            Ok(Loaded {
+                robot,
+                warnings: Vec::new(),
+                snaps,
+            })
         }
-        Some(Format::Urdf) => urdf::import(&text, &file, options).map(|i| (i.robot, i.warnings)),
+        Some(Format::Urdf) => urdf::import(&text, &file, options).map(|i| Loaded {
+            robot: i.robot,
+            warnings: i.warnings,
+            snaps: i.snaps,
+        }),
         None => Err(Error::UnknownFormat {
             path: path.to_owned(),
         }),

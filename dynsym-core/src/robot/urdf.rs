@@ -99,6 +99,9 @@ pub struct Import {
     /// What was accepted although it is suspect (with [`LoadOptions::lenient_inertia`]: the
     /// moving bodies whose inertia is not physically consistent), each located in the file.
     pub warnings: Vec<Diagnostic>,
+    /// The angles of the chain taken as exact multiples of π/2 (none with
+    /// [`LoadOptions::exact_angles`]); see [`super::snap::snap_angles`].
+    pub snaps: Vec<super::Snap>,
 }
 
 /// Whether `text` looks like a URDF document: its first element is `<robot`.
@@ -137,12 +140,16 @@ pub fn parse(text: &str, file: &str, options: &LoadOptions) -> Result<Robot, Err
 pub fn import(text: &str, file: &str, options: &LoadOptions) -> Result<Import, Error> {
     precheck(text, file)?;
     let scan = Scan::new(text, file)?;
-    Builder {
+    let mut import = Builder {
         file,
         scan: &scan,
         options,
     }
-    .build()
+    .build()?;
+    if !options.exact_angles {
+        import.snaps = super::snap::snap_angles(&mut import.robot);
+    }
+    Ok(import)
 }
 
 fn invalid(file: &str, pos: Pos, message: String, help: Option<String>) -> Error {
@@ -1669,6 +1676,7 @@ impl Builder<'_> {
             base_links,
             notes,
             warnings,
+            snaps: Vec::new(),
         })
     }
 }
