@@ -133,6 +133,12 @@ pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
     let counts = node_counts(&pool, &dy);
     writeln!(out, "{counts}")?;
     drop(stage);
+    let fallbacks = pool.rational_fallbacks();
+    if fallbacks > 0 {
+        crate::output::note(&format!(
+            "note: {fallbacks} operations on exact rationals overflowed i128 and fell back to f64 (their results lose exact cancellation only)"
+        ));
+    }
     args.printed.emit(&out, |written| {
         summary(
             args,

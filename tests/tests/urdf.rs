@@ -13,6 +13,7 @@ fn options(tip: Option<&str>, lock: &[(&str, f64)]) -> LoadOptions {
         tip: tip.map(str::to_owned),
         lock: lock.iter().map(|(j, v)| ((*j).to_owned(), *v)).collect(),
         lenient_inertia: false,
+        exact_angles: false,
     }
 }
 

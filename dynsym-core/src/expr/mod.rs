@@ -148,6 +148,8 @@ pub struct Pool {
     shared: usize,
     zero: ExprId,
     one: ExprId,
+    /// [`number::fallbacks`] when the pool was made.
+    fallbacks_at: u64,
 }
 
 impl Default for Pool {
@@ -200,10 +202,17 @@ impl Pool {
             shared: 0,
             zero: ExprId(0),
             one: ExprId(0),
+            fallbacks_at: number::fallbacks(),
         };
         pool.zero = pool.intern(Node::Num(Number::ZERO));
         pool.one = pool.intern(Node::Num(Number::ONE));
         pool
+    }
+
+    /// How many operations on exact rationals overflowed `i128` and fell back to `f64` on this
+    /// thread since the pool was made (the derivation's, when one pool is used at a time).
+    pub fn rational_fallbacks(&self) -> u64 {
+        number::fallbacks() - self.fallbacks_at
     }
 
     fn intern(&mut self, node: Node) -> ExprId {

@@ -5,9 +5,25 @@
 //! `i128`; an operation that would overflow them gives a [`Number::Float`] instead, which is
 //! still exact to double precision and only loses the guarantee of exact cancellation.
 
+use std::cell::Cell;
 use std::cmp::Ordering;
 use std::fmt;
 use std::hash::{Hash, Hasher};
+
+thread_local! {
+    static FALLBACKS: Cell<u64> = const { Cell::new(0) };
+}
+
+/// How many operations on exact rationals have overflowed `i128` on this thread and given a
+/// [`Number::Float`] instead (see [`crate::expr::Pool::rational_fallbacks`]).
+pub(crate) fn fallbacks() -> u64 {
+    FALLBACKS.with(Cell::get)
+}
+
+/// Records one fallback from exact rationals to `f64`.
+fn fell_back() {
+    FALLBACKS.with(|c| c.set(c.get() + 1));
+}
 
 /// A constant: an exact rational `num/den` (`den > 0`, lowest terms) or a float (finite for
 /// every valid description; see [`Number::float`]).
@@ -106,7 +122,12 @@ impl Number {
     /// `num / den` in lowest terms. A zero `den` gives the non-finite float `num / 0` (see
     /// [`Number::float`]).
     pub fn rational(num: i128, den: i128) -> Number {
-        Self::make(num, den).unwrap_or(Number::Float(num as f64 / den as f64))
+        Self::make(num, den).unwrap_or_else(|| {
+            if den != 0 {
+                fell_back();
+            }
+            Number::Float(num as f64 / den as f64)
+        })
     }
 
     fn make(num: i128, den: i128) -> Option<Number> {
@@ -217,7 +238,12 @@ impl Number {
     /// `1 / self`; `self` must not be zero.
     pub fn recip(self) -> Number {
         match self {
-            Number::Rat(n, d) => Self::make(d, n).unwrap_or(Number::float(d as f64 / n as f64)),
+            Number::Rat(n, d) => Self::make(d, n).unwrap_or_else(|| {
+                if n != 0 {
+                    fell_back();
+                }
+                Number::float(d as f64 / n as f64)
+            }),
             Number::Float(x) => Number::float(1.0 / x),
         }
     }
@@ -256,7 +282,10 @@ impl std::ops::Neg for Number {
         match self {
             Number::Rat(n, d) => match n.checked_neg() {
                 Some(m) => Number::Rat(m, d),
-                None => Number::float(-(n as f64) / d as f64),
+                None => {
+                    fell_back();
+                    Number::float(-(n as f64) / d as f64)
+                }
             },
             Number::Float(x) => Number::float(-x),
         }
@@ -284,6 +313,7 @@ impl std::ops::Add for Number {
                     return if r.is_zero() { Number::ZERO } else { r };
                 }
             }
+            fell_back();
         }
         Number::float(self.to_f64() + other.to_f64())
     }
@@ -321,6 +351,7 @@ impl std::ops::Mul for Number {
                     return r;
                 }
             }
+            fell_back();
         }
         Number::float(self.to_f64() * other.to_f64())
     }
@@ -378,7 +409,9 @@ mod tests {
         assert_eq!(half * Number::int(4), Number::int(2));
         assert_eq!(Number::rational(2, -4), Number::Rat(-1, 2));
         let big = Number::Rat(i128::MAX / 3, 1);
+        let before = fallbacks();
         assert!(matches!(big * big, Number::Float(_)));
+        assert_eq!(fallbacks(), before + 1);
         assert_eq!(Number::rational(3, 7).powi(-2), Number::Rat(49, 9));
     }
 }

@@ -63,9 +63,10 @@ impl std::fmt::Display for Snap {
 }
 
 /// Replaces every constant angle field of `robot` (origin rpy, DH twist and angle, a revolute
-/// joint's offset) that lies within [`SNAP_TOLERANCE`] of a multiple of π/2, but further than
-/// [`crate::kinematics::RIGHT_ANGLE_SNAP`] (rounding, which the derivation snaps silently), by
-/// that multiple, and lists the replacements. Fields over parameters are left alone.
+/// joint's offset) that lies within [`SNAP_TOLERANCE`] of a multiple of π/2 by that multiple,
+/// and lists the replacements, except those within [`crate::kinematics::RIGHT_ANGLE_SNAP`]
+/// (rounding, which the derivation has always snapped silently). Fields over parameters are
+/// left alone.
 pub fn snap_angles(robot: &mut Robot) -> Vec<Snap> {
     let mut snaps = Vec::new();
     for link in &mut robot.links {
@@ -103,7 +104,7 @@ fn snap_field(q: &mut Quantity, link: &str, field: &str) -> Option<Snap> {
     }
     let k = (v / (PI / 2.0)).round();
     let off = (v - k * (PI / 2.0)).abs();
-    if off > SNAP_TOLERANCE || off <= crate::kinematics::RIGHT_ANGLE_SNAP * v.abs().max(1.0) {
+    if off > SNAP_TOLERANCE {
         return None;
     }
     let snap = Snap {
@@ -112,8 +113,13 @@ fn snap_field(q: &mut Quantity, link: &str, field: &str) -> Option<Snap> {
         written: v,
         quarter_turns: k as i64,
     };
+    if v.to_bits() == snap.used().to_bits() {
+        return None;
+    }
     *q = Quantity::Number(snap.used());
-    Some(snap)
+    // Rounding of the exact value (`3.14159265359`) is snapped silently, as the derivation
+    // always has; the numeric Newton–Euler now reads the same value.
+    (off > crate::kinematics::RIGHT_ANGLE_SNAP * v.abs().max(1.0)).then_some(snap)
 }
 
 fn is_constant(q: &Quantity) -> bool {
