@@ -1,5 +1,6 @@
 //! Angles snapped to multiples of π/2 are reported: `derive` lists them as notes on standard
 //! error, `convert` as comments in the YAML it writes; `--exact-angles` keeps the file's values.
+#![allow(clippy::approx_constant)] // published approximations of π/2 and π are the point
 
 use assert_cmd::Command;
 

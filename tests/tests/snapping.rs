@@ -1,6 +1,7 @@
 //! Angles written to a few digits (`1.5708`, `3.1416`, `1.57079632679`) are taken as the exact
 //! multiple of π/2 by the loaders (`robot::snap`), listed, and kept as written with
 //! `exact_angles`; the numeric Newton–Euler reads the same snapped robot.
+#![allow(clippy::approx_constant)] // published approximations of π/2 and π are the point
 
 use dynsym_core::expr::{Node, Number, Pool};
 use dynsym_core::kinematics::Mode;
@@ -239,7 +240,7 @@ fn snapped_gen3_and_iiwa_agree_with_newton_euler() {
         let mut worst = 0.0f64;
         for _ in 0..20 {
             let q = rng.vector(robot.dof(), 3.0);
-            let e = derived.evaluator.eval(&q, &vec![0.0; 7], &vec![0.0; 7]);
+            let e = derived.evaluator.eval(&q, &[0.0; 7], &[0.0; 7]);
             for (a, b) in e.gravity.iter().zip(rnea.gravity_torque(&q)) {
                 worst = worst.max((a - b).abs() / b.abs().max(1.0));
             }
@@ -280,7 +281,6 @@ struct Gen3Exact;
 /// (by the numeric Newton–Euler), 1e-6-level away from the snapped one.
 #[test]
 fn derive_exact_angles_keeps_the_file_values() {
-    use dynsym::Dynamics as _;
     let path = robots_dir().join("gen3.urdf");
     let exact = LoadOptions {
         exact_angles: true,

@@ -136,6 +136,8 @@ fn is_constant(q: &Quantity) -> bool {
 }
 
 #[cfg(test)]
+// The published approximations of π/2 and π are the point of these tests.
+#[allow(clippy::approx_constant)]
 mod tests {
     use super::*;
 
