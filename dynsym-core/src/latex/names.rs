@@ -113,6 +113,22 @@ pub fn indexed(base: &str, ix: &[usize], tex: bool) -> String {
     }
 }
 
+/// The abbreviation of the sine or cosine of a sum of joint angles: `c_{12}`, `s_2` in TeX,
+/// `c12`, `s2` in text; a sum of exactly three angles is written with separators (`c_{2,3,4}`,
+/// `c2_3_4`), so that it cannot be read as the Christoffel symbol `c_{234}` (`c234`).
+pub fn trig(sine: bool, ix: &[usize], tex: bool) -> String {
+    let base = if sine { "s" } else { "c" };
+    if ix.len() != 3 {
+        return indexed(base, ix, tex);
+    }
+    let parts: Vec<String> = ix.iter().map(|i| i.to_string()).collect();
+    if tex {
+        subscript(base, &parts.join(","))
+    } else {
+        format!("{base}{}", parts.join("_"))
+    }
+}
+
 /// A joint variable: `q_1`, `\dot q_1`, `\ddot q_1` (order 0, 1, 2) in TeX; `q1`, `qd1`,
 /// `qdd1` in text.
 pub fn joint(order: usize, index: usize, tex: bool) -> String {
@@ -170,6 +186,13 @@ mod tests {
         assert_eq!(indexed(r"\tau", &[3], false), "tau3");
         assert_eq!(indexed("c", &[1, 10, 2], true), "c_{1,10,2}");
         assert_eq!(indexed("c", &[1, 10, 2], false), "c1_10_2");
+        assert_eq!(trig(false, &[2, 3], false), "c23");
+        assert_eq!(trig(true, &[2, 3, 4], false), "s2_3_4");
+        assert_eq!(trig(false, &[2, 3, 4], true), "c_{2,3,4}");
+        assert_ne!(
+            trig(false, &[2, 3, 4], false),
+            indexed("c", &[2, 3, 4], false)
+        );
         assert_eq!(joint(2, 3, true), r"\ddot q_3");
         assert_eq!(joint(1, 3, false), "qd3");
     }

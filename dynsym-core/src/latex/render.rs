@@ -143,7 +143,7 @@ impl Writer<'_> {
         {
             let sine = matches!(self.ctx.pool.node(*id), Node::Sin(_));
             if let Some(ix) = self.ctx.angle_indices(*x).filter(|_| self.abbreviate) {
-                let name = names::indexed(if sine { "s" } else { "c" }, &ix, self.tex);
+                let name = names::trig(sine, &ix, self.tex);
                 self.used.insert((ix.len(), (ix, u8::from(sine))));
                 return format!("{name}{}", self.exponent(e));
             }
@@ -239,7 +239,7 @@ impl Writer<'_> {
         self.used
             .iter()
             .map(|(_, (ix, sine))| {
-                let name = names::indexed(if *sine == 1 { "s" } else { "c" }, ix, self.tex);
+                let name = names::trig(*sine == 1, ix, self.tex);
                 let qs: Vec<String> = ix.iter().map(|&i| names::joint(0, i, self.tex)).collect();
                 let func = if *sine == 1 { "sin" } else { "cos" };
                 match (self.tex, qs.len()) {
