@@ -6,6 +6,18 @@
 # link `world` has no <inertial>: it is massless
 # link `iiwa_link_ee` has no <inertial>: it is massless
 # link `iiwa_link_ee_kuka` has no <inertial>: it is massless
+# Snapped: link `iiwa_link_2` rpy[0] = 1.57079632679 taken as π/2 (4.9e-12 rad off); `dynsym
+#   convert --exact-angles` keeps the file's values.
+# Snapped: link `iiwa_link_3` rpy[0] = 1.57079632679 taken as π/2 (4.9e-12 rad off); `dynsym
+#   convert --exact-angles` keeps the file's values.
+# Snapped: link `iiwa_link_4` rpy[0] = 1.57079632679 taken as π/2 (4.9e-12 rad off); `dynsym
+#   convert --exact-angles` keeps the file's values.
+# Snapped: link `iiwa_link_5` rpy[0] = -1.57079632679 taken as -π/2 (4.9e-12 rad off); `dynsym
+#   convert --exact-angles` keeps the file's values.
+# Snapped: link `iiwa_link_6` rpy[0] = 1.57079632679 taken as π/2 (4.9e-12 rad off); `dynsym
+#   convert --exact-angles` keeps the file's values.
+# Snapped: link `iiwa_link_7` rpy[0] = -1.57079632679 taken as -π/2 (4.9e-12 rad off); `dynsym
+#   convert --exact-angles` keeps the file's values.
 # Each link: its joint's origin (xyz, rpy as R = Rz(yaw) Ry(pitch) Rx(roll)) and unit axis; mass,
 #   com and inertia (about the com, link axes) of everything rigidly attached to it. Gravity (0, 0,
 #   -9.81) in the root link's frame; units SI.
@@ -23,7 +35,7 @@ links:
   - name: iiwa_link_2
     # URDF joint `iiwa_joint_2` (revolute)
     joint: revolute
-    origin: { xyz: [0, 0, 0.2025], rpy: [1.57079632679, 0, 3.14159265359] }
+    origin: { xyz: [0, 0, 0.2025], rpy: ["pi/2", 0, "pi"] }
     axis: [0, 0, 1]
     mass: 4
     com: [0.0003, 0.059, 0.042]
@@ -31,7 +43,7 @@ links:
   - name: iiwa_link_3
     # URDF joint `iiwa_joint_3` (revolute)
     joint: revolute
-    origin: { xyz: [0, 0.2045, 0], rpy: [1.57079632679, 0, 3.14159265359] }
+    origin: { xyz: [0, 0.2045, 0], rpy: ["pi/2", 0, "pi"] }
     axis: [0, 0, 1]
     mass: 3
     com: [0, 0.03, 0.13]
@@ -39,7 +51,7 @@ links:
   - name: iiwa_link_4
     # URDF joint `iiwa_joint_4` (revolute)
     joint: revolute
-    origin: { xyz: [0, 0, 0.2155], rpy: [1.57079632679, 0, 0] }
+    origin: { xyz: [0, 0, 0.2155], rpy: ["pi/2", 0, 0] }
     axis: [0, 0, 1]
     mass: 2.7
     com: [0, 0.067, 0.034]
@@ -47,7 +59,7 @@ links:
   - name: iiwa_link_5
     # URDF joint `iiwa_joint_5` (revolute)
     joint: revolute
-    origin: { xyz: [0, 0.1845, 0], rpy: [-1.57079632679, 3.14159265359, 0] }
+    origin: { xyz: [0, 0.1845, 0], rpy: ["-pi/2", "pi", 0] }
     axis: [0, 0, 1]
     mass: 1.7
     com: [0.0001, 0.021, 0.076]
@@ -55,7 +67,7 @@ links:
   - name: iiwa_link_6
     # URDF joint `iiwa_joint_6` (revolute)
     joint: revolute
-    origin: { xyz: [0, 0, 0.2155], rpy: [1.57079632679, 0, 0] }
+    origin: { xyz: [0, 0, 0.2155], rpy: ["pi/2", 0, 0] }
     axis: [0, 0, 1]
     mass: 1.8
     com: [0, 0.0006, 0.0004]
@@ -64,7 +76,7 @@ links:
     # URDF joint `iiwa_joint_7` (revolute)
     # merged rigidly: iiwa_link_7, iiwa_link_ee, iiwa_link_ee_kuka
     joint: revolute
-    origin: { xyz: [0, 0.081, 0], rpy: [-1.57079632679, 3.14159265359, 0] }
+    origin: { xyz: [0, 0.081, 0], rpy: ["-pi/2", "pi", 0] }
     axis: [0, 0, 1]
     mass: 0.3
     com: [0, 0, 0.02]

@@ -4,6 +4,10 @@
 #   shoulder_lift_joint, elbow_joint, wrist_1_joint, wrist_2_joint, wrist_3_joint.
 # Immobile base (not part of the chain): world, base_link, base.
 # link `world` has no <inertial>: it is massless
+# Snapped: link `upper_arm_link` rpy[1] = 1.57079632679 taken as π/2 (4.9e-12 rad off); `dynsym
+#   convert --exact-angles` keeps the file's values.
+# Snapped: link `wrist_1_link` rpy[1] = 1.57079632679 taken as π/2 (4.9e-12 rad off); `dynsym
+#   convert --exact-angles` keeps the file's values.
 # Each link: its joint's origin (xyz, rpy as R = Rz(yaw) Ry(pitch) Rx(roll)) and unit axis; mass,
 #   com and inertia (about the com, link axes) of everything rigidly attached to it. Gravity (0, 0,
 #   -9.81) in the root link's frame; units SI.
@@ -21,7 +25,7 @@ links:
   - name: upper_arm_link
     # URDF joint `shoulder_lift_joint` (revolute)
     joint: revolute
-    origin: { xyz: [0, 0.13585, 0], rpy: [0, 1.57079632679, 0] }
+    origin: { xyz: [0, 0.13585, 0], rpy: [0, "pi/2", 0] }
     axis: [0, 1, 0]
     mass: 8.393
     com: [0, 0, 0.28]
@@ -37,7 +41,7 @@ links:
   - name: wrist_1_link
     # URDF joint `wrist_1_joint` (revolute)
     joint: revolute
-    origin: { xyz: [0, 0, 0.39225], rpy: [0, 1.57079632679, 0] }
+    origin: { xyz: [0, 0, 0.39225], rpy: [0, "pi/2", 0] }
     axis: [0, 1, 0]
     mass: 1.219
     com: [0, 0, 0]

@@ -158,8 +158,19 @@ fn ur5_is_one_chain_with_its_fixed_frames_merged() {
     );
     assert_eq!(import.base_links, ["world", "base_link", "base"]);
     assert_eq!(import.merged[5], ["wrist_3_link", "ee_link", "tool0"]);
-    // The URDF's rounded right angles stay as written (no snapping beyond 1e-12).
+    // The URDF's rounded right angle `1.57079632679` is snapped to π/2 (4.9e-12 rad off),
+    // and kept as written with `exact_angles`.
     let robot::JointFrame::Origin { rpy, .. } = &import.robot.links[1].joint.frame else {
+        panic!("an origin");
+    };
+    assert_eq!(rpy[1], robot::Quantity::Number(std::f64::consts::FRAC_PI_2));
+    assert_eq!(import.snaps.len(), 2, "{:?}", import.snaps);
+    let exact = LoadOptions {
+        exact_angles: true,
+        ..LoadOptions::default()
+    };
+    let kept = robot::import_urdf(&bundled_urdf("ur5"), &exact).unwrap();
+    let robot::JointFrame::Origin { rpy, .. } = &kept.robot.links[1].joint.frame else {
         panic!("an origin");
     };
     assert_eq!(rpy[1], robot::Quantity::Number(1.57079632679));
