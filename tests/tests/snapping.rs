@@ -228,8 +228,18 @@ fn snapped_gen3_and_iiwa_agree_with_newton_euler() {
         let loaded =
             robot::load_reporting(&robots_dir().join(name), &LoadOptions::default(), false)
                 .unwrap_or_else(|e| panic!("{e}"));
-        let expected = if name.starts_with("gen3") { 7 } else { 6 };
+        // The URDFs snap on load; the bundled YAML was converted from the URDF, so its angles
+        // are written `pi/2` already and its comments record the conversion's snaps.
+        let expected = match name {
+            "gen3.urdf" => 7,
+            "iiwa14.urdf" => 6,
+            _ => 0,
+        };
         assert_eq!(loaded.snaps.len(), expected, "{name}: {:?}", loaded.snaps);
+        if name == "gen3.yaml" {
+            let text = std::fs::read_to_string(robots_dir().join(name)).unwrap();
+            assert_eq!(text.matches("# Snapped: ").count(), 7, "{name}");
+        }
         let robot = &loaded.robot;
         let derived = derive(robot, Mode::Numeric);
         let floats = floats(&derived.pool, &derived.dynamics);
