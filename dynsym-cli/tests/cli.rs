@@ -1,5 +1,7 @@
 //! The `dynsym` command as a user runs it.
 
+mod common;
+
 use assert_cmd::Command;
 use serde_json::Value;
 
@@ -218,20 +220,7 @@ fn generated_crate_builds_and_passes_its_own_tests() {
         .unwrap();
     assert!(!again.status.success());
     assert!(String::from_utf8_lossy(&again.stderr).contains("already exists"));
-    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-    let test = std::process::Command::new(cargo)
-        .args(["test", "--offline", "--quiet"])
-        .current_dir(&krate)
-        .env("CARGO_TARGET_DIR", dir.join("target"))
-        .output()
-        .unwrap();
-    let log = String::from_utf8_lossy(&test.stdout);
-    assert!(
-        test.status.success(),
-        "the generated crate's tests failed:\n{log}\n{}",
-        String::from_utf8_lossy(&test.stderr)
-    );
-    assert!(log.contains("1 passed"), "{log}");
+    common::assert_crate_tests_pass(&krate, &dir.join("target"));
     // An invalid description writes nothing.
     let bad = dir.join("bad.yaml");
     std::fs::write(&bad, "name: x\ngravity: [0, 0]\nlinks: []\n").unwrap();

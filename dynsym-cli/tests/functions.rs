@@ -1,6 +1,8 @@
 //! Generating some of the functions (issue 9): `--functions` on `rust`, `program`, `crate` and
 //! `eval`; an unknown name lists the valid ones; a singular `D` refuses only what divides by it.
 
+mod common;
+
 use assert_cmd::Command;
 use serde_json::Value;
 
@@ -211,19 +213,6 @@ fn a_crate_of_some_functions_passes_its_recorded_checks() {
         assert!(tests.contains(part), "{part}");
     }
     assert!(!tests.contains("check(i, \"gravity\""));
-    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-    let test = std::process::Command::new(cargo)
-        .args(["test", "--offline", "--quiet"])
-        .current_dir(&krate)
-        .env("CARGO_TARGET_DIR", dir.join("target"))
-        .output()
-        .unwrap();
-    let log = String::from_utf8_lossy(&test.stdout);
-    assert!(
-        test.status.success(),
-        "{log}\n{}",
-        String::from_utf8_lossy(&test.stderr)
-    );
-    assert!(log.contains("1 passed"), "{log}");
+    common::assert_crate_tests_pass(&krate, &dir.join("target"));
     std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -1,6 +1,8 @@
 //! `--libm`: `dynsym rust` and `dynsym crate` emit code whose only calls into the platform are
 //! the `libm` crate's, and the crate is `#![no_std]`, depends on `libm` and passes its tests.
 
+mod common;
+
 use std::process::Command;
 
 fn robot(name: &str) -> String {
@@ -87,20 +89,7 @@ fn crate_libm_is_no_std_and_passes_its_tests() {
         readme.contains("`#![no_std]`, depending only on `libm`"),
         "{readme}"
     );
-    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-    let test = Command::new(cargo)
-        .args(["test", "--offline", "--quiet"])
-        .current_dir(&krate)
-        .env("CARGO_TARGET_DIR", dir.join("target"))
-        .output()
-        .unwrap();
-    let log = String::from_utf8_lossy(&test.stdout);
-    assert!(
-        test.status.success(),
-        "the generated crate's tests failed:\n{log}\n{}",
-        String::from_utf8_lossy(&test.stderr)
-    );
-    assert!(log.contains("1 passed"), "{log}");
+    common::assert_crate_tests_pass(&krate, &dir.join("target"));
     // Without --libm the crate still depends on nothing.
     let plain = dir.join("plain");
     dynsym(&["crate", &robot("planar_rr"), "-o", plain.to_str().unwrap()]);

@@ -72,6 +72,15 @@ fn module(robot: &Robot) -> String {
     rust::module_source(&pool, &f, &rust::Options::default()).expect("emits")
 }
 
+/// The expanded closed forms (`dynsym derive`), or `false` where they pass the budget.
+fn closed_forms(robot: &Robot) -> bool {
+    let mut pool = Pool::new();
+    let options = lagrange::Options {
+        mode: Mode::Numeric,
+    };
+    lagrange::derive(&mut pool, robot, options).is_ok()
+}
+
 /// The derive's expansion on a description written to `dir`.
 fn expand(dir: &Path, file: &str) -> proc_macro2::TokenStream {
     let input: proc_macro2::TokenStream =
@@ -101,17 +110,7 @@ fn bench(c: &mut Criterion) {
         let (t_f, m_f) = measure(|| functions(&robot));
         let (t_r, m_r) = measure(|| module(&robot));
         let (t_d, m_d) = measure(|| expand(&dir, &file));
-        let closed = measure(|| {
-            let mut pool = Pool::new();
-            lagrange::derive(
-                &mut pool,
-                &robot,
-                lagrange::Options {
-                    mode: Mode::Numeric,
-                },
-            )
-            .is_ok()
-        });
+        let closed = measure(|| closed_forms(&robot));
         eprintln!(
             "{name}: functions {t_f:.3} s {m_f:.0} MB; rust {t_r:.3} s {m_r:.0} MB; derive {t_d:.3} s {m_d:.0} MB; closed forms (baseline) {:.3} s {:.0} MB",
             closed.0, closed.1
@@ -131,17 +130,7 @@ fn bench(c: &mut Criterion) {
         group.bench_function(format!("{name}/derive"), |b| b.iter(|| expand(&dir, &file)));
         if name == "planar10" || name == "random12" {
             group.bench_function(format!("{name}/closed_forms_baseline"), |b| {
-                b.iter(|| {
-                    let mut pool = Pool::new();
-                    lagrange::derive(
-                        &mut pool,
-                        &robot,
-                        lagrange::Options {
-                            mode: Mode::Numeric,
-                        },
-                    )
-                    .is_ok()
-                })
+                b.iter(|| closed_forms(black_box(&robot)))
             });
         }
     }

@@ -4,6 +4,7 @@
 use dynsym_core::expr::Pool;
 use dynsym_core::kinematics::Mode;
 use dynsym_core::lagrange::{self, Dynamics, Evaluator, Options};
+use dynsym_core::rnea::Rnea;
 use dynsym_core::robot::{self, Robot};
 use std::path::PathBuf;
 
@@ -314,4 +315,29 @@ pub fn entry_err(a: &[f64], b: &[f64]) -> f64 {
 /// [`entry_err`] of two matrices, flattened.
 pub fn entry_err_mat(a: &[Vec<f64>], b: &[Vec<f64>]) -> f64 {
     entry_err(&a.concat(), &b.concat())
+}
+
+/// `qdd` with `D qdd = tau − ID(q, qd, 0)`, from the Newton–Euler alone (an LU solve of its `D`):
+/// the oracle of forward dynamics.
+pub fn forward_dynamics(rnea: &Rnea, q: &[f64], qd: &[f64], tau: &[f64]) -> Vec<f64> {
+    let n = q.len();
+    let d = rnea.mass_matrix(q);
+    let h = rnea.torques(q, qd, &vec![0.0; n]);
+    let dm = nalgebra::DMatrix::from_fn(n, n, |i, j| d[i][j]);
+    let rhs = nalgebra::DVector::from_fn(n, |i, _| tau[i] - h[i]);
+    dm.lu()
+        .solve(&rhs)
+        .expect("D regular")
+        .iter()
+        .copied()
+        .collect()
+}
+
+/// `½ qdᵀ D qd`: the oracle of the kinetic energy, over the Newton–Euler's `D` (rows).
+pub fn kinetic_energy(d: &[Vec<f64>], qd: &[f64]) -> f64 {
+    let n = qd.len();
+    (0..n)
+        .map(|i| (0..n).map(|j| qd[i] * d[i][j] * qd[j]).sum::<f64>())
+        .sum::<f64>()
+        / 2.0
 }

@@ -137,23 +137,6 @@ fn an_oversized_symbolic_field_is_refused_at_its_line() {
     }
 }
 
-/// `gen_chains.py planar n` (issue 9's benchmark): an `n`-link planar arm with numeric fields.
-fn numeric_planar(n: usize) -> String {
-    let mut s = format!("name: planar{n}\ngravity: [0, -9.81, 0]\nlinks:\n");
-    for i in 1..=n {
-        let a = 0.3 + 0.01 * i as f64;
-        s += &format!(
-            "  - name: link{i}\n    joint: revolute\n    dh: {{ a: {a}, alpha: 0, d: 0 }}\n    \
-             mass: {}\n    com: [{}, 0, 0]\n    inertia: {{ iyy: {}, izz: {} }}\n",
-            1.0 + 0.1 * i as f64,
-            -a / 2.0,
-            0.01 * i as f64,
-            0.01 * i as f64
-        );
-    }
-    s
-}
-
 /// Issue 9: a planar chain's closed forms grow polynomially, and so does the pool that builds
 /// them. Before the angle-sum rules and the composites moved link by link, planar 10 (numeric)
 /// took 433,524 pool nodes for a D of 1,086 nodes (doubling with every link) and planar 12
@@ -166,7 +149,7 @@ fn planar_closed_forms_and_their_pool_grow_polynomially() {
         (13, Mode::Symbolic, 1_000, 50_000),
     ] {
         let text = match mode {
-            Mode::Numeric => numeric_planar(n),
+            Mode::Numeric => dynsym_tests::planar_chain(n),
             Mode::Symbolic => planar(n),
         };
         let robot = parse(&text);

@@ -123,22 +123,11 @@ fn check_robot<R: Dynamics<N>, const N: usize>(
         let qdd: [f64; N] = rng.vector(N, 3.0).try_into().unwrap();
         let d = rnea.mass_matrix(&q);
         let tau_ref = rnea.torques(&q, &qd, &qdd);
-        // qdd from the numeric D: D qdd = tau − h, by nalgebra.
         let tau = R::inverse_dynamics(&q, &qd, &qdd, p);
         let h = rnea.torques(&q, &qd, &[0.0; N]);
-        let dm = nalgebra::DMatrix::from_fn(N, N, |i, j| d[i][j]);
-        let rhs = nalgebra::DVector::from_fn(N, |i, _| tau_ref[i] - h[i]);
-        let qdd_ref: Vec<f64> = dm
-            .lu()
-            .solve(&rhs)
-            .expect("D regular")
-            .iter()
-            .copied()
-            .collect();
-        let kinetic: f64 = (0..N)
-            .map(|i| (0..N).map(|j| qd[i] * d[i][j] * qd[j]).sum::<f64>())
-            .sum::<f64>()
-            / 2.0;
+        // qdd from the numeric D: D qdd = tau − h.
+        let qdd_ref = dynsym_tests::forward_dynamics(&rnea, &q, &qd, &tau_ref);
+        let kinetic = dynsym_tests::kinetic_energy(&d, &qd);
         let terms = rnea.potential_energy_terms(&q);
         let potential: f64 = terms.iter().sum();
         let potential_scale: f64 = terms.iter().map(|t| t.abs()).sum();

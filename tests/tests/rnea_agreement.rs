@@ -34,10 +34,7 @@ fn check(mode: Mode) {
             let qdd = rng.vector(n, 3.0);
             let e = derived.evaluator.eval(&q, &qd, &qdd);
             let d = rnea.mass_matrix(&q);
-            let kinetic: f64 = (0..n)
-                .map(|i| (0..n).map(|j| qd[i] * d[i][j] * qd[j]).sum::<f64>())
-                .sum::<f64>()
-                / 2.0;
+            let kinetic = dynsym_tests::kinetic_energy(&d, &qd);
             let terms = rnea.potential_energy_terms(&q);
             let scale: f64 = terms.iter().map(|t| t.abs()).sum();
             let potential: f64 = terms.iter().sum();

@@ -53,17 +53,15 @@ fn check(robot: &Robot, seed: u64, states: usize) {
                 .1
                 .eval(&values)
         };
-        let d: Vec<f64> = rnea.mass_matrix(&q).concat();
+        let rows = rnea.mass_matrix(&q);
+        let d: Vec<f64> = rows.concat();
         let cqd = rnea.coriolis_torque(&q, &qd);
         let bias = rnea.torques(&q, &qd, &vec![0.0; n]);
         let c = get("coriolis_matrix");
         let c_qd: Vec<f64> = (0..n)
             .map(|k| (0..n).map(|j| c[k * n + j] * qd[j]).sum())
             .collect();
-        let kinetic: f64 = (0..n)
-            .map(|i| (0..n).map(|j| qd[i] * d[i * n + j] * qd[j]).sum::<f64>())
-            .sum::<f64>()
-            / 2.0;
+        let kinetic = dynsym_tests::kinetic_energy(&rows, &qd);
         let checks = [
             ("mass_matrix", entry_err(&get("mass_matrix"), &d)),
             ("coriolis_torque", entry_err(&get("coriolis_torque"), &cqd)),

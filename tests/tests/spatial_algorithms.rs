@@ -9,8 +9,7 @@ use dynsym_core::kinematics::{Lowered, Mode};
 use dynsym_core::newton_euler::Chain;
 use dynsym_core::rnea::Rnea;
 use dynsym_core::robot::{self, Robot, yaml};
-use dynsym_tests::{Rng, bundled, rel_err};
-use nalgebra::{DMatrix, DVector};
+use dynsym_tests::{Rng, bundled, planar_chain, random_chain, rel_err};
 
 /// The three algorithms' expressions for one robot, with the symbols to bind.
 struct Built {
@@ -107,18 +106,8 @@ fn check(robot: &Robot, mode: Mode, seed: u64, states: usize) {
         let (q, qd, tau) = (rng.vector(n, 1.5), rng.vector(n, 1.0), rng.vector(n, 2.0));
         let values = b.values(robot, &q, &qd, &tau);
         let d = rnea.mass_matrix(&q);
-        let dm = DMatrix::from_fn(n, n, |i, j| d[i][j]);
         // Forward dynamics: D qdd = tau − h.
-        let h = rnea.torques(&q, &qd, &vec![0.0; n]);
-        let rhs = DVector::from_fn(n, |i, _| tau[i] - h[i]);
-        let want: Vec<f64> = dm
-            .clone()
-            .lu()
-            .solve(&rhs)
-            .expect("D regular")
-            .iter()
-            .copied()
-            .collect();
+        let want = dynsym_tests::forward_dynamics(&rnea, &q, &qd, &tau);
         let got = b.eval(&b.forward, &values);
         let e = rel_err(&got, &want);
         assert!(
@@ -143,10 +132,7 @@ fn check(robot: &Robot, mode: Mode, seed: u64, states: usize) {
         let e = rel_err(&mat_vec(&c, &qd), &want);
         assert!(e < 1e-9, "{name}: C·qd off by {e:e}");
         // Kinetic energy ½ qdᵀ D qd.
-        let dq: Vec<f64> = (0..n)
-            .map(|i| (0..n).map(|j| d[i][j] * qd[j]).sum())
-            .collect();
-        let want = 0.5 * dq.iter().zip(&qd).map(|(a, b)| a * b).sum::<f64>();
+        let want = dynsym_tests::kinetic_energy(&d, &qd);
         let got = b.eval(&[b.kinetic], &values)[0];
         let e = rel_err(&[got], &[want]);
         assert!(e < 1e-9, "{name}: kinetic energy {got} vs {want}");
@@ -190,76 +176,18 @@ fn every_bundled_robot_agrees_with_newton_euler() {
     }
 }
 
-/// A random chain of `n` joints: general origins and axes, revolute and prismatic.
-fn random_chain(n: usize, rng: &mut Rng) -> String {
-    let mut s = format!("name: random{n}\ngravity: [0.5, -1.2, -9.81]\nlinks:\n");
-    for i in 0..n {
-        let kind = if rng.uniform(0.0, 1.0) < 0.3 {
-            "prismatic"
-        } else {
-            "revolute"
-        };
-        let a = rng.vector(3, 1.0);
-        let norm = a.iter().map(|x| x * x).sum::<f64>().sqrt().max(0.1);
-        let xyz = rng.vector(3, 0.4);
-        let rpy = rng.vector(3, 3.0);
-        let com = rng.vector(3, 0.2);
-        let (ix, iy, iz) = (
-            rng.uniform(0.05, 0.1),
-            rng.uniform(0.05, 0.1),
-            rng.uniform(0.05, 0.1),
-        );
-        let off = rng.vector(3, 0.01);
-        s += &format!(
-            "  - name: link{i}\n    joint: {kind}\n    origin: {{ xyz: [{}, {}, {}], rpy: [{}, {}, {}] }}\n    \
-             axis: [{}, {}, {}]\n    mass: {}\n    com: [{}, {}, {}]\n    \
-             inertia: {{ ixx: {ix}, iyy: {iy}, izz: {iz}, ixy: {}, ixz: {}, iyz: {} }}\n",
-            xyz[0],
-            xyz[1],
-            xyz[2],
-            rpy[0],
-            rpy[1],
-            rpy[2],
-            a[0] / norm,
-            a[1] / norm,
-            a[2] / norm,
-            rng.uniform(0.5, 2.0),
-            com[0],
-            com[1],
-            com[2],
-            off[0],
-            off[1],
-            off[2],
-        );
-    }
-    s
-}
-
 #[test]
 fn random_chains_of_2_to_20_joints_agree_with_newton_euler() {
-    let mut rng = Rng::new(2026);
     for n in (2..=20).step_by(3).chain([20]) {
-        let text = random_chain(n, &mut rng);
+        let text = random_chain(n, 2026 + n as u64);
         let robot = yaml::parse(&text, "random.yaml").unwrap_or_else(|e| panic!("{e}\n{text}"));
         check(&robot, Mode::Numeric, n as u64, 2);
     }
 }
 
-/// `python3 /work/brief/gen_chains.py planar N`'s chain.
+/// [`dynsym_tests::planar_chain`], parsed.
 fn planar(n: usize) -> Robot {
-    let mut s = format!("name: planar{n}\ngravity: [0, -9.81, 0]\nlinks:\n");
-    for i in 1..=n {
-        let a = 0.3 + 0.01 * i as f64;
-        s += &format!(
-            "  - name: link{i}\n    joint: revolute\n    dh: {{ a: {a}, alpha: 0, d: 0 }}\n    \
-             mass: {}\n    com: [{}, 0, 0]\n    inertia: {{ iyy: {}, izz: {} }}\n",
-            1.0 + 0.1 * i as f64,
-            -a / 2.0,
-            0.01 * i as f64,
-            0.01 * i as f64
-        );
-    }
-    yaml::parse(&s, "planar.yaml").unwrap_or_else(|e| panic!("{e}"))
+    yaml::parse(&planar_chain(n), "planar.yaml").unwrap_or_else(|e| panic!("{e}"))
 }
 
 #[test]
