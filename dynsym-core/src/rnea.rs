@@ -229,6 +229,19 @@ impl BodyInertia {
     }
 }
 
+/// One link's motion from the forward recursion, in its own frame `i`.
+#[derive(Clone, Copy, Debug)]
+struct LinkMotion {
+    /// `A_i(q_i)`: frame `i` in frame `i − 1`.
+    transform: Rigid,
+    /// Angular velocity of link `i`.
+    omega: Vector3<f64>,
+    /// Angular acceleration of link `i`.
+    omega_dot: Vector3<f64>,
+    /// Linear acceleration of frame `i`'s origin.
+    accel: Vector3<f64>,
+}
+
 fn vector(v: &[Quantity; 3], params: &[f64]) -> Vector3<f64> {
     Vector3::new(v[0].eval(params), v[1].eval(params), v[2].eval(params))
 }
@@ -365,14 +378,57 @@ impl Rnea {
         assert_eq!(qd.len(), n, "qd has {} entries, expected {n}", qd.len());
         assert_eq!(qdd.len(), n, "qdd has {} entries, expected {n}", qdd.len());
 
-        // Forward: angular velocity and acceleration of link i and linear acceleration of the
-        // origin of frame i, in frame i; the base accelerates at −g so that gravity is included.
-        let mut omega = Vector3::zeros();
-        let mut omega_dot = Vector3::zeros();
-        let mut accel = -Vector3::from(gravity);
-        let mut transforms = Vec::with_capacity(n);
+        // Forward: the base accelerates at −g so that gravity is included.
+        let motions = self.forward(q, qd, qdd, -Vector3::from(gravity));
         let mut forces = Vec::with_capacity(n);
         let mut moments = Vec::with_capacity(n);
+        for (joint, m) in self.joints.iter().zip(&motions) {
+            let (omega, omega_dot) = (m.omega, m.omega_dot);
+            let com = joint.com;
+            let a_com = m.accel + omega_dot.cross(&com) + omega.cross(&omega.cross(&com));
+            forces.push(a_com * joint.mass);
+            moments.push(joint.inertia * omega_dot + omega.cross(&(joint.inertia * omega)));
+        }
+
+        // Backward: f, n = force and moment (about o_i) that link i − 1 exerts on link i, in
+        // frame i; nothing acts on the tip.
+        let mut tau = vec![0.0; n];
+        let mut f = Vector3::zeros();
+        let mut m = Vector3::zeros();
+        for i in (0..n).rev() {
+            let joint = &self.joints[i];
+            let (f_child, m_child) = match motions.get(i + 1) {
+                Some(LinkMotion { transform: t, .. }) => {
+                    let fc = t.rot * f;
+                    (fc, t.rot * m + t.pos.cross(&fc))
+                }
+                None => (Vector3::zeros(), Vector3::zeros()),
+            };
+            f = forces[i] + f_child;
+            m = moments[i] + joint.com.cross(&forces[i]) + m_child;
+            tau[i] = match joint.kind {
+                JointKind::Revolute => (m - joint.axis_point.cross(&f)).dot(&joint.axis),
+                JointKind::Prismatic => f.dot(&joint.axis),
+            };
+        }
+        tau
+    }
+
+    /// The forward recursion of [`Rnea::inverse_dynamics`]: per link `i`, `A_i(q_i)` and the
+    /// angular velocity, angular acceleration and linear acceleration of frame `i`'s origin, in
+    /// frame `i`, the base origin accelerating at `base_accel` (base frame) and at rest.
+    /// Lengths are the caller's to check.
+    fn forward(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+        base_accel: Vector3<f64>,
+    ) -> Vec<LinkMotion> {
+        let mut omega = Vector3::zeros();
+        let mut omega_dot = Vector3::zeros();
+        let mut accel = base_accel;
+        let mut motions = Vec::with_capacity(self.dof());
         for (i, joint) in self.joints.iter().enumerate() {
             let t = joint.transform(q[i]);
             let rt = t.rot.transpose();
@@ -404,35 +460,14 @@ impl Rnea {
                         + w.cross(&(u * qd[i])) * 2.0;
                 }
             }
-            let com = joint.com;
-            let a_com = accel + omega_dot.cross(&com) + omega.cross(&omega.cross(&com));
-            forces.push(a_com * joint.mass);
-            moments.push(joint.inertia * omega_dot + omega.cross(&(joint.inertia * omega)));
-            transforms.push(t);
+            motions.push(LinkMotion {
+                transform: t,
+                omega,
+                omega_dot,
+                accel,
+            });
         }
-
-        // Backward: f, n = force and moment (about o_i) that link i − 1 exerts on link i, in
-        // frame i; nothing acts on the tip.
-        let mut tau = vec![0.0; n];
-        let mut f = Vector3::zeros();
-        let mut m = Vector3::zeros();
-        for i in (0..n).rev() {
-            let joint = &self.joints[i];
-            let (f_child, m_child) = match transforms.get(i + 1) {
-                Some(t) => {
-                    let fc = t.rot * f;
-                    (fc, t.rot * m + t.pos.cross(&fc))
-                }
-                None => (Vector3::zeros(), Vector3::zeros()),
-            };
-            f = forces[i] + f_child;
-            m = moments[i] + joint.com.cross(&forces[i]) + m_child;
-            tau[i] = match joint.kind {
-                JointKind::Revolute => (m - joint.axis_point.cross(&f)).dot(&joint.axis),
-                JointKind::Prismatic => f.dot(&joint.axis),
-            };
-        }
-        tau
+        motions
     }
 
     /// tau with the robot's own gravity.
@@ -606,6 +641,167 @@ impl Rnea {
                             .sum()
                     })
                     .collect()
+            })
+            .collect()
+    }
+
+    // ------------------------------------------------------------------------ kinematics
+    //
+    // Built from the joint transforms above (`A_i = B_i M_i(q_i) F_i`, the constant axis `u_i`
+    // and axis point `c_i` in frame `i`), nothing else: an oracle for generated kinematics.
+
+    /// Per link `i`: the pose of frame `i` in the base frame, and its joint's unit axis `u_i` and
+    /// axis point `c_i` in base coordinates. Lengths are the caller's to check.
+    fn frames(&self, q: &[f64]) -> Vec<(Rigid, Vector3<f64>, Vector3<f64>)> {
+        let mut pose = Rigid::identity();
+        self.joints
+            .iter()
+            .zip(q)
+            .map(|(joint, &qi)| {
+                pose = pose.then(&joint.transform(qi));
+                let axis = pose.rot * joint.axis;
+                let point = pose.rot * joint.axis_point + pose.pos;
+                (pose, axis, point)
+            })
+            .collect()
+    }
+
+    /// Joint `j`'s column of a point's geometric Jacobian, the point at `p` (base coordinates)
+    /// moving with a link at or after `j`: `(u × (p − c), u)` for a revolute joint, `(u, 0)` for
+    /// a prismatic one (linear, angular).
+    fn column(
+        &self,
+        j: usize,
+        frame: &(Rigid, Vector3<f64>, Vector3<f64>),
+        p: &Vector3<f64>,
+    ) -> (Vector3<f64>, Vector3<f64>) {
+        let (_, u, c) = frame;
+        match self.joints[j].kind {
+            JointKind::Revolute => (u.cross(&(p - c)), *u),
+            JointKind::Prismatic => (*u, Vector3::zeros()),
+        }
+    }
+
+    /// The pose of every link frame `i` in the base frame, `T_i = A_1(q_1) ⋯ A_i(q_i)`, as 4×4
+    /// homogeneous matrices, row-major (`T[r][c]`; rows 0–2 `[R | p]`, row 3 `[0 0 0 1]`).
+    ///
+    /// Frame `i` is the one link `i`'s inertia is given in: the distal frame `i` for standard DH,
+    /// frame `i` at joint `i` for modified DH, and for a general origin (a URDF joint) the
+    /// joint's child link frame after the joint's motion.
+    ///
+    /// # Panics
+    ///
+    /// If `q` does not have [`Rnea::dof`] entries.
+    pub fn link_poses(&self, q: &[f64]) -> Vec<[[f64; 4]; 4]> {
+        let n = self.dof();
+        assert_eq!(q.len(), n, "q has {} entries, expected {n}", q.len());
+        self.frames(q)
+            .iter()
+            .map(|(pose, _, _)| {
+                let (r, p) = (&pose.rot, &pose.pos);
+                [
+                    [r[(0, 0)], r[(0, 1)], r[(0, 2)], p.x],
+                    [r[(1, 0)], r[(1, 1)], r[(1, 2)], p.y],
+                    [r[(2, 0)], r[(2, 1)], r[(2, 2)], p.z],
+                    [0.0, 0.0, 0.0, 1.0],
+                ]
+            })
+            .collect()
+    }
+
+    /// The geometric Jacobian of the point `point` (coordinates in frame `link`, see
+    /// [`Rnea::link_poses`]) moving with link `link` (0-based): 6 rows × [`Rnea::dof`] columns,
+    /// `[v; ω] = J q̇`, rows 0–2 the linear velocity of the point and rows 3–5 the angular
+    /// velocity of the link, both in base-frame axes (Pinocchio's `LOCAL_WORLD_ALIGNED`).
+    ///
+    /// Column `j ≤ link` is `[u_j × (p − c_j); u_j]` for a revolute joint and `[u_j; 0]` for a
+    /// prismatic one, with `u_j` the joint's unit axis, `c_j` a point of it and `p` the point,
+    /// all in base coordinates; the columns of joints after `link` are zero.
+    ///
+    /// # Panics
+    ///
+    /// If `q` does not have [`Rnea::dof`] entries or `link` is not below it.
+    pub fn jacobian(&self, q: &[f64], link: usize, point: &[f64; 3]) -> Vec<Vec<f64>> {
+        let n = self.dof();
+        assert_eq!(q.len(), n, "q has {} entries, expected {n}", q.len());
+        assert!(
+            link < n,
+            "link {link} out of range: the robot has {n} links"
+        );
+        let frames = self.frames(&q[..=link]);
+        let pose = &frames[link].0;
+        let p = pose.rot * Vector3::from(*point) + pose.pos;
+        let mut rows = vec![vec![0.0; n]; 6];
+        for (j, frame) in frames.iter().enumerate() {
+            let (linear, angular) = self.column(j, frame, &p);
+            for r in 0..3 {
+                rows[r][j] = linear[r];
+                rows[r + 3][j] = angular[r];
+            }
+        }
+        rows
+    }
+
+    /// `J̇(q, q̇) q̇` of [`Rnea::jacobian`]`(q, link, point)`: `[p̈; ω̇]` at `q̈ = 0`, the classical
+    /// acceleration of the point (the second time derivative of its base coordinates) and the
+    /// angular acceleration of the link, in base-frame axes — the acceleration bias that
+    /// operational-space control subtracts (`[p̈; ω̇] = J q̈ + J̇ q̇`).
+    ///
+    /// By the forward recursion of [`Rnea::inverse_dynamics`] at `q̈ = 0` with no gravity, the
+    /// point's acceleration `a_o + ω̇ × r + ω × (ω × r)` from that of the frame origin.
+    ///
+    /// # Panics
+    ///
+    /// If `q` or `qd` does not have [`Rnea::dof`] entries or `link` is not below it.
+    pub fn jacobian_dot_qd(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        link: usize,
+        point: &[f64; 3],
+    ) -> [f64; 6] {
+        let n = self.dof();
+        assert_eq!(q.len(), n, "q has {} entries, expected {n}", q.len());
+        assert_eq!(qd.len(), n, "qd has {} entries, expected {n}", qd.len());
+        assert!(
+            link < n,
+            "link {link} out of range: the robot has {n} links"
+        );
+        let zero = vec![0.0; n];
+        let motions = self.forward(q, qd, &zero, Vector3::zeros());
+        let rot = motions[..=link]
+            .iter()
+            .fold(Matrix3::identity(), |rot, m| rot * m.transform.rot);
+        let m = &motions[link];
+        let r = Vector3::from(*point);
+        let a = rot * (m.accel + m.omega_dot.cross(&r) + m.omega.cross(&m.omega.cross(&r)));
+        let wd = rot * m.omega_dot;
+        [a.x, a.y, a.z, wd.x, wd.y, wd.z]
+    }
+
+    /// The position Jacobian of every link frame's origin: entry `i` is 3 rows × [`Rnea::dof`]
+    /// columns, rows 0–2 of [`Rnea::jacobian`]`(q, i, &[0.0; 3])` (base-frame axes), computed in
+    /// one pass — what maps a Cartesian force `F_i` on origin `i` to joint space, `τ = J_iᵀ F_i`.
+    ///
+    /// # Panics
+    ///
+    /// If `q` does not have [`Rnea::dof`] entries.
+    pub fn link_origin_jacobians(&self, q: &[f64]) -> Vec<Vec<Vec<f64>>> {
+        let n = self.dof();
+        assert_eq!(q.len(), n, "q has {} entries, expected {n}", q.len());
+        let frames = self.frames(q);
+        frames
+            .iter()
+            .enumerate()
+            .map(|(i, (pose, _, _))| {
+                let mut rows = vec![vec![0.0; n]; 3];
+                for (j, frame) in frames[..=i].iter().enumerate() {
+                    let (linear, _) = self.column(j, frame, &pose.pos);
+                    for (r, row) in rows.iter_mut().enumerate() {
+                        row[j] = linear[r];
+                    }
+                }
+                rows
             })
             .collect()
     }
@@ -1377,5 +1573,238 @@ mod tests {
         ];
         let r = robot(vec![], nums([0.0, 0.0, -9.81]), links);
         check_crba(&Rnea::new(&r, &[]), 15, "RPRPR prismatic robot");
+    }
+
+    // ---------------------------------------------------------------- kinematics
+
+    /// A chain with every frame kind, revolute and prismatic joints, offsets, tilted axes and
+    /// rolled frames: `R(DH) P(DH) R(mDH) P(mDH) R(origin) P(origin) R(origin)`.
+    fn mixed_chain() -> Robot {
+        let (beta, gamma): (f64, f64) = (0.7, 1.9);
+        let tilted = [
+            beta.sin() * gamma.cos(),
+            beta.sin() * gamma.sin(),
+            beta.cos(),
+        ];
+        let frames = [
+            (
+                JointKind::Revolute,
+                JointFrame::Dh(dh(num(0.4), num(-1.2), num(0.15), num(0.2))),
+                0.1,
+            ),
+            (
+                JointKind::Prismatic,
+                JointFrame::Dh(dh(num(0.3), num(0.8), num(0.1), num(0.6))),
+                0.25,
+            ),
+            (
+                JointKind::Revolute,
+                JointFrame::ModifiedDh(dh(num(0.2), num(0.9), num(0.1), num(0.3))),
+                -0.2,
+            ),
+            (
+                JointKind::Prismatic,
+                JointFrame::ModifiedDh(dh(num(0.2), num(0.45), num(0.1), num(1.2))),
+                -0.3,
+            ),
+            (
+                JointKind::Revolute,
+                origin([0.1, 0.2, -0.1], [0.3, -0.4, 0.9], [0.0, 1.0, 0.0]),
+                0.0,
+            ),
+            (
+                JointKind::Prismatic,
+                origin([0.3, -0.2, 0.1], [0.4, -1.1, 0.9], tilted),
+                0.1,
+            ),
+            (
+                JointKind::Revolute,
+                origin([-0.1, 0.05, 0.2], [-0.7, 0.2, 1.4], [0.6, 0.0, -0.8]),
+                0.3,
+            ),
+        ];
+        let links = frames
+            .into_iter()
+            .enumerate()
+            .map(|(i, (kind, frame, offset))| {
+                let x = 0.05 * (i as f64 + 1.0);
+                link(
+                    kind,
+                    frame,
+                    offset,
+                    num(1.0 + x),
+                    nums([x, -0.1, 0.2 - x]),
+                    full_inertia(),
+                )
+            })
+            .collect();
+        robot(vec![], nums([0.0, 0.0, -9.81]), links)
+    }
+
+    /// The planar RR's tip (distance `a2 = 1.1 a1` from joint 2) in closed form: position,
+    /// Jacobian (rows) and `J̇ q̇`.
+    fn rr_tip_closed_form(q: &[f64], qd: &[f64]) -> ([f64; 3], Vec<Vec<f64>>, [f64; 6]) {
+        let (a1, a2) = (RR[2], 1.1 * RR[2]);
+        let (s1, c1) = q[0].sin_cos();
+        let (s12, c12) = (q[0] + q[1]).sin_cos();
+        let w = qd[0] + qd[1];
+        let position = [a1 * c1 + a2 * c12, a1 * s1 + a2 * s12, 0.0];
+        let jacobian = vec![
+            vec![-a1 * s1 - a2 * s12, -a2 * s12],
+            vec![a1 * c1 + a2 * c12, a2 * c12],
+            vec![0.0, 0.0],
+            vec![0.0, 0.0],
+            vec![0.0, 0.0],
+            vec![1.0, 1.0],
+        ];
+        let bias = [
+            -a1 * c1 * qd[0] * qd[0] - a2 * c12 * w * w,
+            -a1 * s1 * qd[0] * qd[0] - a2 * s12 * w * w,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+        ];
+        (position, jacobian, bias)
+    }
+
+    /// The RR's tip pose, Jacobian and `J̇ q̇` in all four frame conventions against the closed
+    /// form: the distal frame 2 for standard DH, the point `(a2, 0, 0)` of frame 2 (at joint 2)
+    /// for the others; and link 1's Jacobian has a zero second column.
+    #[test]
+    fn rr_kinematics_match_closed_form() {
+        let a2 = 1.1 * RR[2];
+        let cases: [(Robot, &[f64], [f64; 3], &str); 4] = [
+            (rr_dh(), &RR, [0.0; 3], "standard DH"),
+            (rr_modified_dh(), &[], [a2, 0.0, 0.0], "modified DH"),
+            (rr_origin(), &[], [a2, 0.0, 0.0], "origin"),
+            (rr_origin_rolled(), &[], [a2, 0.0, 0.0], "rolled origin"),
+        ];
+        let mut rng = SplitMix64(41);
+        for (robot, params, point, what) in cases {
+            let rnea = Rnea::new(&robot, params);
+            for _ in 0..50 {
+                let q = rng.vector(2, -PI, PI);
+                let qd = rng.vector(2, -2.0, 2.0);
+                let (position, jacobian, bias) = rr_tip_closed_form(&q, &qd);
+                let pose = rnea.link_poses(&q)[1];
+                let tip: Vec<f64> = (0..3)
+                    .map(|r| (0..3).map(|c| pose[r][c] * point[c]).sum::<f64>() + pose[r][3])
+                    .collect();
+                assert_close(&tip, &position, 1e-14, what);
+                assert_eq!(pose[3], [0.0, 0.0, 0.0, 1.0], "{what}");
+                if point == [0.0; 3] {
+                    // Standard DH: frame 2 is the tip frame, rotated by q1 + q2 about z.
+                    let (s, c) = (q[0] + q[1]).sin_cos();
+                    let rot = [pose[0][0], pose[0][1], pose[1][0], pose[1][1], pose[2][2]];
+                    assert_close(&rot, &[c, -s, s, c, 1.0], 1e-14, what);
+                }
+                let j = rnea.jacobian(&q, 1, &point);
+                assert_close(&flat(&j), &flat(&jacobian), 1e-14, what);
+                let jd = rnea.jacobian_dot_qd(&q, &qd, 1, &point);
+                assert_close(&jd, &bias, 1e-13, what);
+                let j1 = rnea.jacobian(&q, 0, &[0.0; 3]);
+                assert!(j1.iter().all(|row| row[1] == 0.0), "{what}: {j1:?}");
+            }
+        }
+    }
+
+    /// Rows 3–5 of `J q̇` are the angular velocity of the forward recursion of
+    /// `inverse_dynamics` (frame `i`'s `ω`, rotated to the base by the poses), for every link
+    /// and an offset point, on the UR5 and the mixed chain.
+    #[test]
+    fn jacobian_angular_rows_are_the_recursions_angular_velocity() {
+        for (robot, seed) in [(ur5(), 51), (mixed_chain(), 52)] {
+            let rnea = Rnea::new(&robot, &[]);
+            let n = rnea.dof();
+            let mut rng = SplitMix64(seed);
+            let mut worst = 0.0f64;
+            for _ in 0..50 {
+                let q = rng.vector(n, -PI, PI);
+                let qd = rng.vector(n, -2.0, 2.0);
+                let motions = rnea.forward(&q, &qd, &vec![0.0; n], Vector3::zeros());
+                let poses = rnea.link_poses(&q);
+                for (i, m) in motions.iter().enumerate() {
+                    let rot = Matrix3::from_fn(|r, c| poses[i][r][c]);
+                    let omega = rot * m.omega;
+                    let j = rnea.jacobian(&q, i, &[0.3, -0.2, 0.1]);
+                    let jqd: Vec<f64> = (3..6)
+                        .map(|r| (0..n).map(|c| j[r][c] * qd[c]).sum())
+                        .collect();
+                    let e = rel_err(&jqd, omega.as_slice());
+                    assert!(e <= 1e-14, "link {i}: J qd {jqd:?}, recursion {omega}");
+                    worst = worst.max(e);
+                }
+            }
+            eprintln!("angular J qd vs recursion: {worst:e}");
+        }
+    }
+
+    /// `link_origin_jacobians()[i]` is exactly rows 0–2 of `jacobian(q, i, 0)`; columns after
+    /// link `i` are zero, a prismatic column's angular part is zero and its linear part a unit
+    /// vector, a revolute column's angular part a unit vector.
+    #[test]
+    fn origin_jacobians_are_the_jacobians_rows_and_columns_have_their_shape() {
+        let robot = mixed_chain();
+        let kinds: Vec<JointKind> = robot.links.iter().map(|l| l.joint.kind).collect();
+        let rnea = Rnea::new(&robot, &[]);
+        let n = rnea.dof();
+        let mut rng = SplitMix64(53);
+        for _ in 0..50 {
+            let q = rng.vector(n, -PI, PI);
+            let origins = rnea.link_origin_jacobians(&q);
+            assert_eq!(origins.len(), n);
+            for (i, origin) in origins.iter().enumerate() {
+                let j = rnea.jacobian(&q, i, &[0.0; 3]);
+                assert_eq!(j.len(), 6);
+                assert_eq!(origin[..], j[..3], "link {i}");
+                for (c, kind) in kinds.iter().enumerate() {
+                    let linear = Vector3::from_fn(|r, _| j[r][c]);
+                    let angular = Vector3::from_fn(|r, _| j[r + 3][c]);
+                    if c > i {
+                        assert_eq!((linear.norm(), angular.norm()), (0.0, 0.0), "{i} {c}");
+                    } else if *kind == JointKind::Prismatic {
+                        assert_eq!(angular.norm(), 0.0, "{i} {c}");
+                        assert!((linear.norm() - 1.0).abs() < 1e-15, "{i} {c}");
+                    } else {
+                        assert!((angular.norm() - 1.0).abs() < 1e-15, "{i} {c}");
+                    }
+                }
+            }
+        }
+    }
+
+    /// `J̇ q̇` is the derivative of `J(q + t q̇) q̇` at `t = 0` (fourth-order central
+    /// differences, step 1e-3), for every link of the mixed chain and an offset point.
+    #[test]
+    fn jacobian_dot_qd_is_the_derivative_of_j_qd() {
+        let rnea = Rnea::new(&mixed_chain(), &[]);
+        let n = rnea.dof();
+        let mut rng = SplitMix64(54);
+        let h = 1e-3;
+        let mut worst = 0.0f64;
+        for _ in 0..20 {
+            let q = rng.vector(n, -PI, PI);
+            let qd = rng.vector(n, -2.0, 2.0);
+            let point = [0.2, 0.1, -0.3];
+            for link in 0..n {
+                let jqd = |t: f64| -> Vec<f64> {
+                    let x: Vec<f64> = q.iter().zip(&qd).map(|(q, v)| q + t * h * v).collect();
+                    let j = rnea.jacobian(&x, link, &point);
+                    j.iter()
+                        .map(|row| row.iter().zip(&qd).map(|(a, b)| a * b).sum())
+                        .collect()
+                };
+                let (p1, m1, p2, m2) = (jqd(1.0), jqd(-1.0), jqd(2.0), jqd(-2.0));
+                let fd: Vec<f64> = (0..6)
+                    .map(|r| (8.0 * (p1[r] - m1[r]) - (p2[r] - m2[r])) / (12.0 * h))
+                    .collect();
+                let got = rnea.jacobian_dot_qd(&q, &qd, link, &point);
+                let e = rel_err(&got, &fd);
+                assert!(e <= 1e-9, "link {link}: {got:?} vs {fd:?}: {e:e}");
+                worst = worst.max(e);
+            }
+        }
+        eprintln!("J̇ q̇ vs differences of J q̇: {worst:e}");
     }
 }
