@@ -2,8 +2,11 @@
 //!
 //! The keys are `dof`, `D` (rows), `C` (rows; not with `--rnea`), `Cqd`, `g` and `tau`
 //! (`D qdd + C qd + g`), with the file's gravity. Scripts depend on this shape: keep it stable.
+//! With `--with kinematics`, `T_tip` (the pose of `--frame`, default the chain's last link, 4×4
+//! rows), `J_tip` (its geometric Jacobian, 6 × N rows, base axes) and `Jdot_qd` (J̇ q̇) follow.
 //! With `--functions NAMES` the keys are instead `dof` and the named generated functions (rows
-//! for a matrix), computed by the same expressions as `dynsym rust` emits.
+//! for a matrix, nested arrays for the poses), computed by the same expressions as `dynsym rust`
+//! emits.
 //!
 //! The values come from the generated functions' compact expressions (polynomial in the joint
 //! count), evaluated on a tape: a 100-link chain takes seconds, never the closed forms' memory.
@@ -15,7 +18,7 @@
 
 use crate::Input;
 use anyhow::{Context, bail};
-use dynsym_core::codegen::{Arg, Functions, Selection, Shape};
+use dynsym_core::codegen::{Arg, Frame, Functions, Selection, Shape};
 use dynsym_core::expr::{Pool, Tape};
 use dynsym_core::kinematics::Mode;
 use dynsym_core::rnea::Rnea;
@@ -46,6 +49,39 @@ pub(crate) struct Args {
     /// forward_dynamics, kinetic_energy, potential_energy; `all`).
     #[arg(long, value_name = "NAMES", value_parser = crate::rust::parse_selection)]
     functions: Option<Selection>,
+    /// Add groups of keys, comma-separated: `kinematics` adds `T_tip` (the frame's pose, 4×4
+    /// rows), `J_tip` (its geometric Jacobian, 6 × N rows: linear then angular velocity, base
+    /// axes) and `Jdot_qd` (J̇ q̇, 6), of `--frame` (default the chain's last link).
+    #[arg(long, value_name = "GROUPS", value_parser = parse_groups, conflicts_with = "functions")]
+    with: Option<Groups>,
+    #[command(flatten)]
+    frame: crate::rust::FrameArg,
+}
+
+/// The groups of keys `--with` adds.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub(crate) struct Groups {
+    kinematics: bool,
+}
+
+/// The groups `--with` knows.
+const GROUPS: &[&str] = &["kinematics"];
+
+/// A `--with` list; an unknown name is an error listing the groups.
+fn parse_groups(text: &str) -> Result<Groups, String> {
+    let mut groups = Groups::default();
+    for name in text.split(',').map(str::trim) {
+        match name {
+            "kinematics" => groups.kinematics = true,
+            _ => {
+                return Err(format!(
+                    "no group `{name}`; the groups are {} (comma-separated)",
+                    GROUPS.join(", ")
+                ));
+            }
+        }
+    }
+    Ok(groups)
 }
 
 #[derive(Debug, Serialize)]
@@ -59,6 +95,12 @@ struct Output {
     cqd: Vec<f64>,
     g: Vec<f64>,
     tau: Vec<f64>,
+    #[serde(rename = "T_tip", skip_serializing_if = "Option::is_none")]
+    t_tip: Option<Vec<Vec<f64>>>,
+    #[serde(rename = "J_tip", skip_serializing_if = "Option::is_none")]
+    j_tip: Option<Vec<Vec<f64>>>,
+    #[serde(rename = "Jdot_qd", skip_serializing_if = "Option::is_none")]
+    jdot_qd: Option<Vec<f64>>,
 }
 
 fn vector(text: Option<&str>, n: usize, flag: &str) -> anyhow::Result<Vec<f64>> {
@@ -90,8 +132,25 @@ pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
     let q = vector(Some(&args.q), n, "q")?;
     let qd = vector(args.qd.as_deref(), n, "qd")?;
     let qdd = vector(args.qdd.as_deref(), n, "qdd")?;
+    let kinematics = args.with.as_ref().is_some_and(|g| g.kinematics);
+    let frame = args
+        .frame
+        .resolve(&args.input.file, &robot)?
+        .unwrap_or_else(|| Frame::tip(&robot));
     let output = if args.rnea {
         let rnea = Rnea::new(&robot, &robot.parameter_values());
+        let (t_tip, j_tip, jdot_qd) = if kinematics {
+            let pose = rnea.link_poses(&q)[frame.link];
+            let mut t = pose.map(|r| r.to_vec()).to_vec();
+            for r in 0..3 {
+                t[r][3] += (0..3).map(|c| pose[r][c] * frame.point[c]).sum::<f64>();
+            }
+            let j = rnea.jacobian(&q, frame.link, &frame.point);
+            let jd = rnea.jacobian_dot_qd(&q, &qd, frame.link, &frame.point);
+            (Some(t), Some(j), Some(jd.to_vec()))
+        } else {
+            (None, None, None)
+        };
         Output {
             dof: n,
             d: rnea.mass_matrix(&q),
@@ -99,6 +158,9 @@ pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
             cqd: rnea.coriolis_torque(&q, &qd),
             g: rnea.gravity_torque(&q),
             tau: rnea.torques(&q, &qd, &qdd),
+            t_tip,
+            j_tip,
+            jdot_qd,
         }
     } else {
         let state = State {
@@ -108,13 +170,15 @@ pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
             tau: &vector(args.tau.as_deref(), n, "tau")?,
         };
         if let Some(selection) = &args.functions {
-            return print_functions(args, &robot, selection, &state);
+            return print_functions(args, &robot, selection, &state, &frame);
         }
-        let selection = dynsym_core::codegen::select(
-            "mass_matrix, coriolis_matrix, coriolis_torque, gravity, inverse_dynamics",
-        )
-        .expect("catalogue names");
-        let values = evaluate(args, &robot, &selection, &state)?;
+        let mut names =
+            "mass_matrix, coriolis_matrix, coriolis_torque, gravity, inverse_dynamics".to_owned();
+        if kinematics {
+            names.push_str(", frame_pose, jacobian, jacobian_dot_qd");
+        }
+        let selection = dynsym_core::codegen::select(&names).expect("catalogue names");
+        let values = evaluate(args, &robot, &selection, &state, &frame)?;
         let get = |name: &str| values.iter().find(|v| v.0 == name).map(|v| v.1.clone());
         let rows = |x: Vec<f64>| x.chunks(n).map(<[f64]>::to_vec).collect::<Vec<_>>();
         let (Some(d), Some(c), Some(cqd), Some(g), Some(tau)) = (
@@ -133,6 +197,9 @@ pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
             cqd,
             g,
             tau,
+            t_tip: get("frame_pose").map(|t| t.chunks(4).map(<[f64]>::to_vec).collect()),
+            j_tip: get("jacobian").map(rows),
+            jdot_qd: get("jacobian_dot_qd"),
         }
     };
     output.check_finite()?;
@@ -156,6 +223,7 @@ fn evaluate(
     robot: &dynsym_core::robot::Robot,
     selection: &Selection,
     state: &State<'_>,
+    frame: &Frame,
 ) -> anyhow::Result<Vec<(&'static str, Vec<f64>, Shape)>> {
     let mut pool = Pool::new();
     let _stage = crate::progress::stage(&format!(
@@ -166,6 +234,7 @@ fn evaluate(
     let options = dynsym_core::codegen::Options {
         selection: selection.clone(),
         closed_forms: dynsym_core::codegen::ClosedForms::Never,
+        frame: Some(frame.clone()),
         ..dynsym_core::codegen::Options::new(Mode::Numeric)
     };
     let functions = Functions::with(&mut pool, robot, &options)
@@ -195,11 +264,12 @@ fn print_functions(
     robot: &dynsym_core::robot::Robot,
     selection: &Selection,
     state: &State<'_>,
+    frame: &Frame,
 ) -> anyhow::Result<()> {
     let n = robot.dof();
     let mut map = serde_json::Map::new();
     map.insert("dof".into(), n.into());
-    for (name, value, shape) in evaluate(args, robot, selection, state)? {
+    for (name, value, shape) in evaluate(args, robot, selection, state, frame)? {
         if let Some(k) = value.iter().position(|x| !x.is_finite()) {
             bail!(
                 "`{name}` overflows at this state: entry {} is {}; pass a smaller state (--q of a prismatic joint, --qd, --qdd, --tau), or a state where D is not singular",
@@ -207,16 +277,18 @@ fn print_functions(
                 overflow(value[k])
             );
         }
-        let json = match shape {
-            Shape::Scalar => serde_json::json!(value[0]),
-            Shape::Vector => serde_json::json!(value),
-            Shape::Matrix => serde_json::json!(value.chunks(n).collect::<Vec<_>>()),
-        };
+        let json = nested_json(shape, n, &value);
         map.insert(name.into(), json);
     }
     let mut text = serde_json::to_string(&map)?;
     text.push('\n');
     crate::output::print(text.as_bytes())
+}
+
+/// `values` as `shape`'s nested JSON arrays.
+fn nested_json(shape: Shape, n: usize, values: &[f64]) -> serde_json::Value {
+    let leaves: Vec<serde_json::Value> = values.iter().map(|x| serde_json::json!(x)).collect();
+    shape.nest(n, &leaves, &mut serde_json::Value::Array)
 }
 
 /// A non-finite result, for messages.
@@ -278,6 +350,20 @@ impl Output {
                 "pass smaller --qd (it grows with qd squared) or --qdd",
             ),
         ];
+        let tip: Vec<f64> = [&self.t_tip, &self.j_tip]
+            .into_iter()
+            .flatten()
+            .flatten()
+            .flatten()
+            .copied()
+            .chain(self.jdot_qd.iter().flatten().copied())
+            .collect();
+        let vectors = vectors.into_iter().chain([(
+            "T_tip, J_tip, Jdot_qd",
+            "the frame's kinematics",
+            &tip,
+            "pass a smaller --q of a prismatic joint or --qd",
+        )]);
         for (key, what, v, fix) in vectors {
             if let Some(k) = v.iter().position(|x| !x.is_finite()) {
                 bail!(

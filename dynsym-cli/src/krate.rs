@@ -26,8 +26,7 @@ pub(crate) struct Args {
 
 pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
     let robot = args.input.load()?;
-    let (pool, functions, source) =
-        crate::rust::functions(&args.input, args.functions.selection())?;
+    let (pool, functions, source) = crate::rust::functions(&args.input, &args.functions)?;
     let stage = crate::progress::stage("writing the crate");
     let files = krate::files_with(&pool, &functions, &robot, &source, args.libm.math())?;
     drop(stage);

@@ -2,7 +2,7 @@
 //! straight-line programs as text, with operation counts.
 
 use crate::Input;
-use dynsym_core::codegen::{Functions, Selection, rust};
+use dynsym_core::codegen::{Frame, Functions, Selection, rust};
 use dynsym_core::expr::Pool;
 use std::path::PathBuf;
 
@@ -45,9 +45,12 @@ impl LibmArg {
 pub(crate) struct FunctionsArg {
     /// Generate only these functions, comma-separated (default: all): mass_matrix,
     /// coriolis_matrix, coriolis_torque, gravity, nonlinear_effects, inverse_dynamics,
-    /// forward_dynamics, kinetic_energy, potential_energy.
+    /// forward_dynamics, kinetic_energy, potential_energy, link_poses, link_origin_jacobians,
+    /// frame_pose, jacobian, jacobian_dot_qd.
     #[arg(long, value_name = "NAMES", alias = "function", value_parser = parse_selection)]
     functions: Option<Selection>,
+    #[command(flatten)]
+    pub(crate) frame: FrameArg,
 }
 
 impl FunctionsArg {
@@ -55,6 +58,44 @@ impl FunctionsArg {
     pub(crate) fn selection(&self) -> Selection {
         self.functions.clone().unwrap_or_default()
     }
+}
+
+/// `--frame` and `--frame-point`: the frame of `frame_pose`, `jacobian` and `jacobian_dot_qd`.
+#[derive(Debug, clap::Args)]
+pub(crate) struct FrameArg {
+    /// The link whose frame `frame_pose`, `jacobian` and `jacobian_dot_qd` are of (default: the
+    /// chain's last link; for a URDF, the child link of the last moving joint).
+    #[arg(long, value_name = "LINK")]
+    frame: Option<String>,
+    /// A point of that frame instead of its origin, in its coordinates (metres).
+    #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true, value_parser = parse_point)]
+    frame_point: Option<[f64; 3]>,
+}
+
+impl FrameArg {
+    /// The frame asked for (`None`: the default), or an error naming the file and the links.
+    pub(crate) fn resolve(
+        &self,
+        file: &std::path::Path,
+        robot: &dynsym_core::robot::Robot,
+    ) -> anyhow::Result<Option<Frame>> {
+        let point = self.frame_point.unwrap_or([0.0; 3]);
+        Ok(match &self.frame {
+            Some(name) => Some(
+                Frame::named(robot, name, point)
+                    .map_err(|e| anyhow::anyhow!("{}: --frame {name}: {e}", file.display()))?,
+            ),
+            None => self.frame_point.map(|_| Frame {
+                point,
+                ..Frame::tip(robot)
+            }),
+        })
+    }
+}
+
+/// `X,Y,Z` of `--frame-point`.
+fn parse_point(text: &str) -> Result<[f64; 3], String> {
+    dynsym_core::codegen::parse_point(text)
 }
 
 /// A `--functions` list; an unknown name is an error listing the valid ones.
@@ -77,11 +118,12 @@ pub(crate) struct ProgramArgs {
 /// The robot's generated functions, in the mode the flags ask for.
 pub(crate) fn functions(
     input: &Input,
-    selection: Selection,
+    wanted: &FunctionsArg,
 ) -> anyhow::Result<(Pool, Functions, String)> {
     let robot = input.load()?;
     let options = dynsym_core::codegen::Options {
-        selection,
+        selection: wanted.selection(),
+        frame: wanted.frame.resolve(&input.file, &robot)?,
         ..dynsym_core::codegen::Options::new(input.mode())
     };
     let mut pool = Pool::new();
@@ -101,7 +143,7 @@ pub(crate) fn functions(
 }
 
 pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
-    let (pool, functions, source) = functions(&args.input, args.functions.selection())?;
+    let (pool, functions, source) = functions(&args.input, &args.functions)?;
     let stage = crate::progress::stage("writing the Rust module");
     let text = rust::module_source_with(
         &pool,
@@ -119,7 +161,7 @@ pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
 }
 
 pub(crate) fn run_program(args: &ProgramArgs) -> anyhow::Result<()> {
-    let (pool, functions, _) = functions(&args.input, args.functions.selection())?;
+    let (pool, functions, _) = functions(&args.input, &args.functions)?;
     let mut out = String::new();
     for p in functions.programs(&pool) {
         if args.counts {

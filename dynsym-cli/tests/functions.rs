@@ -59,7 +59,7 @@ fn rust_and_program_emit_only_the_functions_asked_for() {
         "--counts",
     ]);
     assert!(ok);
-    assert_eq!(text.lines().count(), 9);
+    assert_eq!(text.lines().count(), dynsym_core::codegen::CATALOGUE.len());
 }
 
 #[test]

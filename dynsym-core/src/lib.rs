@@ -3,6 +3,7 @@
 
 pub mod codegen;
 pub mod expr;
+pub mod forward_kinematics;
 pub mod kinematics;
 pub mod lagrange;
 pub mod latex;

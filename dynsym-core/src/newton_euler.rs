@@ -32,6 +32,8 @@ pub struct Chain {
     pub transforms: Vec<(M3, V3)>,
     /// The joint axes in their joint frames.
     pub axes: Vec<V3>,
+    /// `(R, t)` from joint frame `j` to link frame `j` (constant: the lowered joint's `post`).
+    pub links: Vec<(M3, V3)>,
     /// Revolute or prismatic.
     pub kinds: Vec<JointKind>,
     /// Link masses.
@@ -50,6 +52,7 @@ impl Chain {
         let n = low.dof;
         let mut transforms = Vec::with_capacity(n);
         let (mut mass, mut moment, mut inertia) = (Vec::new(), Vec::new(), Vec::new());
+        let mut links = Vec::with_capacity(n);
         for j in 0..n {
             transforms.push(low.joint_transform(pool, C, j));
             // The link's inertial data, moved from the link frame into the joint frame. These
@@ -74,6 +77,7 @@ impl Chain {
                     pool.simplify_trig(x)
                 })
             });
+            links.push((rp, tp));
             mass.push(m);
             moment.push(vscale(pool, e, m, &c).map(|x| pool.simplify_trig(x)));
             inertia.push(k);
@@ -81,6 +85,7 @@ impl Chain {
         Chain {
             transforms,
             axes: low.joints.iter().map(|j| j.axis).collect(),
+            links,
             kinds: low.joints.iter().map(|j| j.kind).collect(),
             mass,
             moment,

@@ -200,6 +200,52 @@ impl<T, const N: usize> Dynamics<N> for T where
 {
 }
 
+/// The poses of the link frames.
+pub trait LinkPoses<const N: usize>: Model<N> {
+    /// The pose of every link frame in the base frame, homogeneous and row-major: `t[i]` is
+    /// link `i`'s `[[R, p], [0, 1]]`, `t[i][r][3]` the origin's coordinate `r`.
+    fn link_poses(q: &[f64; N], p: &Self::Params) -> [[[f64; 4]; 4]; N];
+}
+
+/// The position Jacobians of the link frames' origins.
+pub trait LinkOriginJacobians<const N: usize>: Model<N> {
+    /// `j[i]`, `3 × N` row-major, maps `qd` to the velocity of link `i`'s origin in base axes
+    /// (and a force `f` on that origin to the joint torques `j[i]ᵀ f`).
+    fn link_origin_jacobians(q: &[f64; N], p: &Self::Params) -> [[[f64; N]; 3]; N];
+}
+
+/// The pose of the derive's frame (`frame = "LINK"`, `frame_point`; default the last link).
+pub trait FramePose<const N: usize>: Model<N> {
+    /// The frame's pose in the base frame, homogeneous and row-major.
+    fn frame_pose(q: &[f64; N], p: &Self::Params) -> [[f64; 4]; 4];
+}
+
+/// The geometric Jacobian of the derive's frame.
+pub trait Jacobian<const N: usize>: Model<N> {
+    /// `6 × N` row-major: rows 0–2 the linear velocity of the frame's point, rows 3–5 the
+    /// angular velocity, both in base axes (Pinocchio's `LOCAL_WORLD_ALIGNED`).
+    fn jacobian(q: &[f64; N], p: &Self::Params) -> [[f64; N]; 6];
+}
+
+/// The acceleration bias of the derive's frame.
+pub trait JacobianDotQd<const N: usize>: Model<N> {
+    /// `J̇(q, qd) qd`: the frame point's acceleration (0–2) and the angular acceleration (3–5)
+    /// at `qdd = 0`, base axes.
+    fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N], p: &Self::Params) -> [f64; 6];
+}
+
+/// A robot's kinematics: every generated kinematics function. Implemented for every type that
+/// implements all of their traits (a derive without `functions = "…"`).
+pub trait Kinematics<const N: usize>:
+    LinkPoses<N> + LinkOriginJacobians<N> + FramePose<N> + Jacobian<N> + JacobianDotQd<N>
+{
+}
+
+impl<T, const N: usize> Kinematics<N> for T where
+    T: LinkPoses<N> + LinkOriginJacobians<N> + FramePose<N> + Jacobian<N> + JacobianDotQd<N>
+{
+}
+
 /// A robot value that owns its parameters, for code that keeps them with the robot (a payload
 /// changed at run time lives in [`Robot::params`]): each generated function `R::f(…, &p)` is the
 /// method `robot.f(…)`, available where `R` implements the function's trait.
@@ -326,5 +372,45 @@ impl<R: PotentialEnergy<N>, const N: usize> Robot<R, N> {
     #[must_use]
     pub fn potential_energy(&self, q: &[f64; N]) -> f64 {
         R::potential_energy(q, &self.params)
+    }
+}
+
+impl<R: LinkPoses<N>, const N: usize> Robot<R, N> {
+    /// [`LinkPoses::link_poses`] with [`Robot::params`].
+    #[must_use]
+    pub fn link_poses(&self, q: &[f64; N]) -> [[[f64; 4]; 4]; N] {
+        R::link_poses(q, &self.params)
+    }
+}
+
+impl<R: LinkOriginJacobians<N>, const N: usize> Robot<R, N> {
+    /// [`LinkOriginJacobians::link_origin_jacobians`] with [`Robot::params`].
+    #[must_use]
+    pub fn link_origin_jacobians(&self, q: &[f64; N]) -> [[[f64; N]; 3]; N] {
+        R::link_origin_jacobians(q, &self.params)
+    }
+}
+
+impl<R: FramePose<N>, const N: usize> Robot<R, N> {
+    /// [`FramePose::frame_pose`] with [`Robot::params`].
+    #[must_use]
+    pub fn frame_pose(&self, q: &[f64; N]) -> [[f64; 4]; 4] {
+        R::frame_pose(q, &self.params)
+    }
+}
+
+impl<R: Jacobian<N>, const N: usize> Robot<R, N> {
+    /// [`Jacobian::jacobian`] with [`Robot::params`].
+    #[must_use]
+    pub fn jacobian(&self, q: &[f64; N]) -> [[f64; N]; 6] {
+        R::jacobian(q, &self.params)
+    }
+}
+
+impl<R: JacobianDotQd<N>, const N: usize> Robot<R, N> {
+    /// [`JacobianDotQd::jacobian_dot_qd`] with [`Robot::params`].
+    #[must_use]
+    pub fn jacobian_dot_qd(&self, q: &[f64; N], qd: &[f64; N]) -> [f64; 6] {
+        R::jacobian_dot_qd(q, qd, &self.params)
     }
 }

@@ -41,6 +41,8 @@ pub struct Spec {
     /// Whether it divides by `D`'s pivots, so that `D` must be regular
     /// ([`super::check_mass_matrix`]).
     pub needs_regular_mass_matrix: bool,
+    /// Whether it is of the one chosen frame ([`super::Frame`]).
+    pub of_frame: bool,
 }
 
 use Arg::{Q, Qd, Qdd, Tau};
@@ -52,7 +54,7 @@ pub const CATALOGUE: &[Spec] = &[
         trait_name: "MassMatrix",
         doc: "The mass matrix `D(q)`, symmetric positive definite. Row-major: `m[i][j]` is `D_ij` (row `i`, column `j`).",
         args: &[Q],
-        shape: Shape::Matrix,
+        shape: Shape::MATRIX,
         forms: &[
             Form {
                 name: "composite inertia, joint frames",
@@ -68,13 +70,14 @@ pub const CATALOGUE: &[Spec] = &[
             },
         ],
         needs_regular_mass_matrix: false,
+        of_frame: false,
     },
     Spec {
         name: "coriolis_matrix",
         trait_name: "CoriolisMatrix",
         doc: "The Coriolis/centrifugal matrix `C(q, qd)` of the Christoffel symbols: `C_kj = Σ_i c_ijk qd_i`. Row-major: `m[k][j]` is `C_kj` (row `k`, column `j`; `C` is not symmetric).",
         args: &[Q, Qd],
-        shape: Shape::Matrix,
+        shape: Shape::MATRIX,
         forms: &[
             Form {
                 name: "Σ Jᵀ (I J̇ + B(I, v) J), spatial composites",
@@ -93,13 +96,14 @@ pub const CATALOGUE: &[Spec] = &[
             },
         ],
         needs_regular_mass_matrix: false,
+        of_frame: false,
     },
     Spec {
         name: "coriolis_torque",
         trait_name: "CoriolisTorque",
         doc: "The Coriolis and centrifugal torques `C(q, qd) qd`.",
         args: &[Q, Qd],
-        shape: Shape::Vector,
+        shape: Shape::VECTOR,
         forms: &[
             Form {
                 name: "Newton–Euler",
@@ -115,13 +119,14 @@ pub const CATALOGUE: &[Spec] = &[
             },
         ],
         needs_regular_mass_matrix: false,
+        of_frame: false,
     },
     Spec {
         name: "gravity",
         trait_name: "Gravity",
         doc: "The gravity torques `g(q)`.",
         args: &[Q],
-        shape: Shape::Vector,
+        shape: Shape::VECTOR,
         forms: &[
             Form {
                 name: "Newton–Euler",
@@ -137,13 +142,14 @@ pub const CATALOGUE: &[Spec] = &[
             },
         ],
         needs_regular_mass_matrix: false,
+        of_frame: false,
     },
     Spec {
         name: "nonlinear_effects",
         trait_name: "NonlinearEffects",
         doc: "The bias torques `C(q, qd) qd + g(q)` in one call (the nonlinear effects).",
         args: &[Q, Qd],
-        shape: Shape::Vector,
+        shape: Shape::VECTOR,
         forms: &[
             Form {
                 name: "Newton–Euler",
@@ -159,13 +165,14 @@ pub const CATALOGUE: &[Spec] = &[
             },
         ],
         needs_regular_mass_matrix: false,
+        of_frame: false,
     },
     Spec {
         name: "inverse_dynamics",
         trait_name: "InverseDynamics",
         doc: "Inverse dynamics: `tau = D(q) qdd + C(q, qd) qd + g(q)`.",
         args: &[Q, Qd, Qdd],
-        shape: Shape::Vector,
+        shape: Shape::VECTOR,
         forms: &[
             Form {
                 name: "Newton–Euler",
@@ -191,13 +198,14 @@ pub const CATALOGUE: &[Spec] = &[
             },
         ],
         needs_regular_mass_matrix: false,
+        of_frame: false,
     },
     Spec {
         name: "forward_dynamics",
         trait_name: "ForwardDynamics",
         doc: "Forward dynamics: `qdd = D(q)⁻¹ (tau − C(q, qd) qd − g(q))`, by an unrolled `LDLᵀ` solve.",
         args: &[Q, Qd, Tau],
-        shape: Shape::Vector,
+        shape: Shape::VECTOR,
         forms: &[
             Form {
                 name: "articulated-body algorithm",
@@ -247,13 +255,14 @@ pub const CATALOGUE: &[Spec] = &[
             },
         ],
         needs_regular_mass_matrix: true,
+        of_frame: false,
     },
     Spec {
         name: "kinetic_energy",
         trait_name: "KineticEnergy",
         doc: "The kinetic energy `½ qdᵀ D(q) qd`.",
         args: &[Q, Qd],
-        shape: Shape::Scalar,
+        shape: Shape::SCALAR,
         forms: &[
             Form {
                 name: "Σ ½ (m v·v + 2 v·(ω × h) + ω·K ω), velocity recursion",
@@ -277,13 +286,14 @@ pub const CATALOGUE: &[Spec] = &[
             },
         ],
         needs_regular_mass_matrix: false,
+        of_frame: false,
     },
     Spec {
         name: "potential_energy",
         trait_name: "PotentialEnergy",
         doc: "The potential energy `−Σ m_i g⃗ · r_c,i` (zero with every centre of mass at the base origin).",
         args: &[Q],
-        shape: Shape::Scalar,
+        shape: Shape::SCALAR,
         forms: &[
             Form {
                 name: "−g⃗ · Σ m c, base-frame running sums",
@@ -310,6 +320,94 @@ pub const CATALOGUE: &[Spec] = &[
             },
         ],
         needs_regular_mass_matrix: false,
+        of_frame: false,
+    },
+    Spec {
+        name: "link_poses",
+        trait_name: "LinkPoses",
+        doc: "The pose of every link frame in the base frame, homogeneous: `t[i]` is link `i`'s `[[R, p], [0, 1]]`, row-major (`t[i][r][3]` the origin's coordinate `r`).",
+        args: &[Q],
+        shape: Shape::POSES,
+        forms: &[Form {
+            name: "composed joint transforms",
+            build: |b| Some(b.with_chain(|chain, pool| chain.link_poses(pool))),
+        }],
+        needs_regular_mass_matrix: false,
+        of_frame: false,
+    },
+    Spec {
+        name: "link_origin_jacobians",
+        trait_name: "LinkOriginJacobians",
+        doc: "The position Jacobian of every link frame's origin, base axes: `j[i]` is link `i`'s `3 × N` matrix (`ṗ_i = j[i] qd`; columns of the joints after link `i` are zero), what maps a force on the origin to joint torques (`tau = j[i]ᵀ f`).",
+        args: &[Q],
+        shape: Shape::POSITION_JACOBIANS,
+        forms: &[Form {
+            name: "u × (p − o) per joint",
+            build: |b| Some(b.with_chain(|chain, pool| chain.link_origin_jacobians(pool))),
+        }],
+        needs_regular_mass_matrix: false,
+        of_frame: false,
+    },
+    Spec {
+        name: "frame_pose",
+        trait_name: "FramePose",
+        doc: "The pose of the frame in the base frame, homogeneous, row-major: `[[R, p], [0, 1]]`.",
+        args: &[Q],
+        shape: Shape::POSE,
+        forms: &[Form {
+            name: "composed joint transforms",
+            build: |b| {
+                let (k, point) = b.frame_point();
+                Some(b.with_chain(|chain, pool| chain.frame_pose(pool, k, &point)))
+            },
+        }],
+        needs_regular_mass_matrix: false,
+        of_frame: true,
+    },
+    Spec {
+        name: "jacobian",
+        trait_name: "Jacobian",
+        doc: "The geometric Jacobian of the frame, `6 × N` row-major: rows 0–2 the linear velocity of its point, rows 3–5 the angular velocity, both in base axes (`LOCAL_WORLD_ALIGNED`).",
+        args: &[Q],
+        shape: Shape::JACOBIAN,
+        forms: &[Form {
+            name: "u × (p − o) per joint",
+            build: |b| {
+                let (k, point) = b.frame_point();
+                Some(b.with_chain(|chain, pool| chain.jacobian(pool, k, &point)))
+            },
+        }],
+        needs_regular_mass_matrix: false,
+        of_frame: true,
+    },
+    Spec {
+        name: "jacobian_dot_qd",
+        trait_name: "JacobianDotQd",
+        doc: "`J̇(q, qd) qd` of the frame: the acceleration of its point (entries 0–2) and the angular acceleration (3–5) at `qdd = 0`, base axes, what operational-space control subtracts (`ẍ = J qdd + J̇ qd`).",
+        args: &[Q, Qd],
+        shape: Shape::SIX,
+        forms: &[
+            Form {
+                name: "velocity recursion, base axes",
+                build: |b| {
+                    let (k, point) = b.frame_point();
+                    let qd = b.vars(Qd);
+                    Some(b.with_chain(|chain, pool| chain.jacobian_dot_qd(pool, &qd, k, &point)))
+                },
+            },
+            Form {
+                name: "velocity recursion, joint frames",
+                build: |b| {
+                    let (k, point) = b.frame_point();
+                    let qd = b.vars(Qd);
+                    Some(b.with_chain(|chain, pool| {
+                        chain.jacobian_dot_qd_local(pool, &qd, k, &point)
+                    }))
+                },
+            },
+        ],
+        needs_regular_mass_matrix: false,
+        of_frame: true,
     },
 ];
 
@@ -450,6 +548,7 @@ pub struct Builder<'a> {
     robot: &'a Robot,
     mode: Mode,
     closed_forms: ClosedForms,
+    frame: super::Frame,
     /// The lowered robot.
     pub low: Lowered,
     /// Degrees of freedom.
@@ -469,6 +568,7 @@ impl<'a> Builder<'a> {
         robot: &'a Robot,
         mode: Mode,
         closed_forms: ClosedForms,
+        frame: super::Frame,
     ) -> Builder<'a> {
         let low = Lowered::new(pool, robot, mode);
         let n = low.dof;
@@ -480,6 +580,7 @@ impl<'a> Builder<'a> {
             robot,
             mode,
             closed_forms,
+            frame,
             low,
             n,
             tau,
@@ -505,6 +606,12 @@ impl<'a> Builder<'a> {
     pub fn vars(&mut self, arg: Arg) -> Vec<ExprId> {
         let symbols = self.symbols(arg).to_vec();
         symbols.iter().map(|s| self.pool.sym(*s)).collect()
+    }
+
+    /// The link of the functions of one frame and its point, as expressions.
+    pub fn frame_point(&mut self) -> (usize, crate::kinematics::V3) {
+        let point = crate::forward_kinematics::point_expr(self.pool, &self.frame.point);
+        (self.frame.link, point)
     }
 
     /// The chosen expressions of a catalogue entry, built (and memoised) on first use, with the

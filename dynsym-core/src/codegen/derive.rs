@@ -4,8 +4,8 @@
 //! Errors become `compile_error!`s at the span of what caused them: the attribute, the path
 //! literal (for a missing file or an invalid description, with the file's line and column).
 
+use super::Functions;
 use super::rust::{Math, module_tokens_with};
-use super::{Functions, Shape};
 use crate::expr::Pool;
 use crate::kinematics::Mode;
 use proc_macro2::{Span, TokenStream};
@@ -22,6 +22,9 @@ struct Attr {
     /// Keep the file's angles (no snapping to multiples of π/2).
     exact_angles: bool,
     selection: super::Selection,
+    /// `frame = "LINK"` and `frame_point = "X, Y, Z"`.
+    frame: Option<syn::LitStr>,
+    frame_point: Option<(syn::LitStr, [f64; 3])>,
 }
 
 fn parse_attr(input: &syn::DeriveInput) -> syn::Result<Attr> {
@@ -33,6 +36,8 @@ fn parse_attr(input: &syn::DeriveInput) -> syn::Result<Attr> {
     let mut lenient_inertia = false;
     let mut exact_angles = false;
     let mut selection = super::Selection::all();
+    let mut frame = None;
+    let mut frame_point = None;
     let mut found = false;
     for attr in input.attrs.iter().filter(|a| a.path().is_ident("dynsym")) {
         found = true;
@@ -59,6 +64,16 @@ fn parse_attr(input: &syn::DeriveInput) -> syn::Result<Attr> {
                 selection = super::select(&lit.value())
                     .map_err(|e| syn::Error::new_spanned(&lit, e.to_string()))?;
                 Ok(())
+            } else if meta.path.is_ident("frame") {
+                frame = Some(meta.value()?.parse::<syn::LitStr>()?);
+                Ok(())
+            } else if meta.path.is_ident("frame_point") {
+                // frame_point = "0, 0, 0.107"
+                let lit: syn::LitStr = meta.value()?.parse()?;
+                let point = super::parse_point(&lit.value())
+                    .map_err(|e| syn::Error::new_spanned(&lit, format!("`frame_point`: {e}")))?;
+                frame_point = Some((lit, point));
+                Ok(())
             } else if meta.path.is_ident("tip") {
                 tip = Some(meta.value()?.parse::<syn::LitStr>()?);
                 Ok(())
@@ -79,7 +94,7 @@ fn parse_attr(input: &syn::DeriveInput) -> syn::Result<Attr> {
                 }
             } else {
                 Err(meta.error(
-                    "unknown option of `dynsym`; expected `path = \"…\"`, `numeric`, `functions = \"NAME, …\"`, `tip = \"LINK\"`, `lock = \"JOINT=VALUE\"`, `lenient_inertia` or `exact_angles`",
+                    "unknown option of `dynsym`; expected `path = \"…\"`, `numeric`, `functions = \"NAME, …\"`, `tip = \"LINK\"`, `lock = \"JOINT=VALUE\"`, `frame = \"LINK\"`, `frame_point = \"X, Y, Z\"`, `lenient_inertia` or `exact_angles`",
                 ))
             }
         });
@@ -108,6 +123,8 @@ fn parse_attr(input: &syn::DeriveInput) -> syn::Result<Attr> {
             lenient_inertia,
             exact_angles,
             selection,
+            frame,
+            frame_point,
         }),
         None => Err(syn::Error::new(
             Span::call_site(),
@@ -151,9 +168,21 @@ fn try_expand(input: TokenStream, manifest_dir: &Path) -> syn::Result<TokenStrea
         };
         syn::Error::new_spanned(&attr.path, message)
     })?;
+    let point = attr.frame_point.as_ref().map_or([0.0; 3], |(_, p)| *p);
+    let frame = match &attr.frame {
+        Some(lit) => Some(
+            super::Frame::named(&robot, &lit.value(), point)
+                .map_err(|e| syn::Error::new_spanned(lit, format!("`frame`: {e}")))?,
+        ),
+        None => attr.frame_point.as_ref().map(|_| super::Frame {
+            point,
+            ..super::Frame::tip(&robot)
+        }),
+    };
     let mut pool = Pool::new();
     let options = super::Options {
         selection: attr.selection.clone(),
+        frame,
         ..super::Options::new(attr.mode)
     };
     let generated = Functions::with(&mut pool, &robot, &options).and_then(|functions| {
@@ -182,11 +211,7 @@ fn try_expand(input: TokenStream, manifest_dir: &Path) -> syn::Result<TokenStrea
             .iter()
             .map(|a| format_ident!("{}", format!("{a:?}").to_lowercase()))
             .collect();
-        let ret = match f.shape {
-            Shape::Scalar => quote!(f64),
-            Shape::Vector => quote!([f64; #n]),
-            Shape::Matrix => quote!([[f64; #n]; #n]),
-        };
+        let ret = f.shape.rust_type(functions.dof);
         inherent.push(quote! {
             #[doc = #doc]
             #[must_use]

@@ -235,6 +235,21 @@ fn recorded_check(name: &str) -> Option<&'static str> {
         "potential_energy" => {
             r#"check(i, "potential_energy", (potential_energy(&c.q, &p) - c.potential_energy).abs() / c.potential_scale.max(1e-300), 1e-9);"#
         }
+        "link_poses" => {
+            r#"check(i, "link_poses", rel_err(&link_poses(&c.q, &p).iter().flatten().flatten().copied().collect::<Vec<_>>(), &c.link_poses, 0.0), 1e-9);"#
+        }
+        "link_origin_jacobians" => {
+            r#"check(i, "link_origin_jacobians", rel_err(&link_origin_jacobians(&c.q, &p).iter().flatten().flatten().copied().collect::<Vec<_>>(), &c.link_origin_jacobians, 0.0), 1e-9);"#
+        }
+        "frame_pose" => {
+            r#"check(i, "frame_pose", rel_err(&frame_pose(&c.q, &p).iter().flatten().copied().collect::<Vec<_>>(), &c.frame_pose, 0.0), 1e-9);"#
+        }
+        "jacobian" => {
+            r#"check(i, "jacobian", rel_err(&jacobian(&c.q, &p).iter().flatten().copied().collect::<Vec<_>>(), &c.jacobian, 0.0), 1e-9);"#
+        }
+        "jacobian_dot_qd" => {
+            r#"check(i, "jacobian_dot_qd", rel_err(&jacobian_dot_qd(&c.q, &c.qd, &p), &c.jacobian_dot_qd, 0.0), 1e-9);"#
+        }
         _ => return None,
     })
 }
@@ -324,6 +339,29 @@ fn reference_tests(
         } else {
             vec![vec![0.0; n]; n]
         };
+        let poses = rnea.link_poses(&q);
+        let link_poses: Vec<f64> = poses.iter().flatten().flatten().copied().collect();
+        let origin_jacobians: Vec<f64> = rnea
+            .link_origin_jacobians(&q)
+            .iter()
+            .flatten()
+            .flatten()
+            .copied()
+            .collect();
+        let frame = &functions.frame;
+        let mut frame_pose = poses[frame.link];
+        for r in 0..3 {
+            frame_pose[r][3] += (0..3)
+                .map(|c| poses[frame.link][r][c] * frame.point[c])
+                .sum::<f64>();
+        }
+        let frame_pose: Vec<f64> = frame_pose.iter().flatten().copied().collect();
+        let jacobian: Vec<f64> = rnea
+            .jacobian(&q, frame.link, &frame.point)
+            .into_iter()
+            .flatten()
+            .collect();
+        let jacobian_dot_qd = rnea.jacobian_dot_qd(&q, &qd, frame.link, &frame.point);
         let terms = rnea.potential_energy_terms(&q);
         let potential: f64 = terms.iter().sum();
         let potential_scale: f64 = terms.iter().map(|t| t.abs()).sum();
@@ -333,7 +371,12 @@ fn reference_tests(
             .chain(christoffel.iter().flatten())
             .chain(&coriolis)
             .chain(&gravity)
-            .chain(&tau);
+            .chain(&tau)
+            .chain(&link_poses)
+            .chain(&origin_jacobians)
+            .chain(&frame_pose)
+            .chain(&jacobian)
+            .chain(&jacobian_dot_qd);
         if !recorded
             .chain([&torque_scale, &forward, &potential, &potential_scale])
             .all(|x| x.is_finite())
@@ -344,7 +387,7 @@ fn reference_tests(
         }
         let _ = writeln!(
             cases,
-            "    Case {{\n        q: {},\n        qd: {},\n        qdd: {},\n        mass_matrix: [{}],\n        coriolis_matrix: [{}],\n        coriolis_torque: {},\n        gravity: {},\n        tau: {},\n        torque_scale: {:?},\n        forward_tolerance: {:?},\n        potential_energy: {:?},\n        potential_scale: {:?},\n    }},",
+            "    Case {{\n        q: {},\n        qd: {},\n        qdd: {},\n        mass_matrix: [{}],\n        coriolis_matrix: [{}],\n        coriolis_torque: {},\n        gravity: {},\n        tau: {},\n        torque_scale: {:?},\n        forward_tolerance: {:?},\n        potential_energy: {:?},\n        potential_scale: {:?},\n        link_poses: {},\n        link_origin_jacobians: {},\n        frame_pose: {},\n        jacobian: {},\n        jacobian_dot_qd: {},\n    }},",
             array(&q),
             array(&qd),
             array(&qdd),
@@ -361,6 +404,11 @@ fn reference_tests(
             forward,
             potential,
             potential_scale,
+            array(&link_poses),
+            array(&origin_jacobians),
+            array(&frame_pose),
+            array(&jacobian),
+            array(&jacobian_dot_qd),
         );
     }
     let checks: String = functions
@@ -395,6 +443,13 @@ struct Case {{
     potential_scale: f64,
     /// The error bound of forward dynamics at this state (it grows with D's condition number).
     forward_tolerance: f64,
+    /// The kinematics by the Newton–Euler's own transforms, row-major: every link's pose, every
+    /// link origin's position Jacobian, and the pose, Jacobian and J̇ qd of the crate's frame.
+    link_poses: [f64; 16 * N],
+    link_origin_jacobians: [f64; 3 * N * N],
+    frame_pose: [f64; 16],
+    jacobian: [f64; 6 * N],
+    jacobian_dot_qd: [f64; 6],
 }}
 
 #[rustfmt::skip]

@@ -170,15 +170,82 @@ pub enum Arg {
     Tau,
 }
 
-/// The shape of a function's result.
+/// One dimension of a result array.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Shape {
+pub enum Dim {
+    /// The degrees of freedom `N`.
+    Dof,
+    /// A fixed length (4 for a homogeneous transform, 6 for a twist, 3 for a point).
+    Fixed(usize),
+}
+
+/// The shape of a function's result: nested arrays of `f64`, outermost dimension first, filled
+/// row-major from the function's roots.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Shape(pub &'static [Dim]);
+
+impl Shape {
     /// One number.
-    Scalar,
+    pub const SCALAR: Shape = Shape(&[]);
     /// `[f64; N]`.
-    Vector,
+    pub const VECTOR: Shape = Shape(&[Dim::Dof]);
     /// `[[f64; N]; N]`, row-major.
-    Matrix,
+    pub const MATRIX: Shape = Shape(&[Dim::Dof, Dim::Dof]);
+    /// `[[f64; 4]; 4]`: a homogeneous transform, row-major.
+    pub const POSE: Shape = Shape(&[Dim::Fixed(4), Dim::Fixed(4)]);
+    /// `[[[f64; 4]; 4]; N]`: one homogeneous transform per link.
+    pub const POSES: Shape = Shape(&[Dim::Dof, Dim::Fixed(4), Dim::Fixed(4)]);
+    /// `[[f64; N]; 6]`: a geometric Jacobian, rows linear then angular.
+    pub const JACOBIAN: Shape = Shape(&[Dim::Fixed(6), Dim::Dof]);
+    /// `[f64; 6]`: linear then angular.
+    pub const SIX: Shape = Shape(&[Dim::Fixed(6)]);
+    /// `[[[f64; N]; 3]; N]`: one `3 × N` position Jacobian per link.
+    pub const POSITION_JACOBIANS: Shape = Shape(&[Dim::Dof, Dim::Fixed(3), Dim::Dof]);
+
+    /// The lengths of its dimensions for `n` degrees of freedom, outermost first.
+    pub fn dims(self, n: usize) -> Vec<usize> {
+        self.0
+            .iter()
+            .map(|d| match d {
+                Dim::Dof => n,
+                Dim::Fixed(k) => *k,
+            })
+            .collect()
+    }
+
+    /// How many numbers it holds for `n` degrees of freedom.
+    pub fn len(self, n: usize) -> usize {
+        self.dims(n).iter().product()
+    }
+
+    /// The Rust type, `f64` or nested arrays, for `n` degrees of freedom.
+    pub fn rust_type(self, n: usize) -> proc_macro2::TokenStream {
+        let mut t = quote::quote!(f64);
+        for d in self.dims(n).iter().rev() {
+            let d = proc_macro2::Literal::usize_unsuffixed(*d);
+            t = quote::quote!([#t; #d]);
+        }
+        t
+    }
+
+    /// `values` (row-major, [`Shape::len`] of them) nested as this shape's arrays, `group`
+    /// making one array of its nested parts (a scalar is `values[0]`).
+    pub fn nest<T: Clone>(self, n: usize, values: &[T], group: &mut impl FnMut(Vec<T>) -> T) -> T {
+        fn go<T: Clone>(dims: &[usize], values: &[T], group: &mut impl FnMut(Vec<T>) -> T) -> T {
+            match dims.split_first() {
+                None => values[0].clone(),
+                Some((_, rest)) => {
+                    let size: usize = rest.iter().product();
+                    let parts = values
+                        .chunks(size.max(1))
+                        .map(|c| go(rest, c, group))
+                        .collect();
+                    group(parts)
+                }
+            }
+        }
+        go(&self.dims(n), values, group)
+    }
 }
 
 /// One function to generate: its name, arguments, result shape and root expressions.
@@ -186,8 +253,8 @@ pub enum Shape {
 pub struct Function {
     /// The Rust name.
     pub name: &'static str,
-    /// One line of documentation.
-    pub doc: &'static str,
+    /// Its documentation (the catalogue's line, and the frame for a function of one frame).
+    pub doc: String,
     /// The array arguments, in order (all `&[f64; N]`), before `p: &Params`.
     pub args: Vec<Arg>,
     /// The result shape.
@@ -224,6 +291,117 @@ pub struct Functions {
     pub symbols: Vec<(Arg, Vec<Symbol>)>,
     /// The functions, in emission order.
     pub functions: Vec<Function>,
+    /// The frame of the functions of one frame.
+    pub frame: Frame,
+}
+
+/// The frame of the functions of one frame (`frame_pose`, `jacobian`, `jacobian_dot_qd`): a
+/// point fixed in one link's frame, with that frame's axes.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Frame {
+    /// The link (0-based: link `i` is moved by joint `i`).
+    pub link: usize,
+    /// The link's name.
+    pub name: String,
+    /// The point's coordinates in the link's frame (zeros: its origin).
+    pub point: [f64; 3],
+}
+
+impl Frame {
+    /// The frame of the chain's last link, at its origin: the default.
+    pub fn tip(robot: &Robot) -> Frame {
+        let link = robot.dof().saturating_sub(1);
+        Frame {
+            link,
+            name: robot
+                .links
+                .get(link)
+                .map_or_else(String::new, |l| l.name.clone()),
+            point: [0.0; 3],
+        }
+    }
+
+    /// The frame of the link of this name, at `point` in its frame.
+    pub fn named(robot: &Robot, name: &str, point: [f64; 3]) -> Result<Frame, UnknownFrame> {
+        match robot.links.iter().position(|l| l.name == name) {
+            Some(link) => Ok(Frame {
+                link,
+                name: name.to_owned(),
+                point,
+            }),
+            None => Err(UnknownFrame {
+                name: name.to_owned(),
+                links: robot.links.iter().map(|l| l.name.clone()).collect(),
+            }),
+        }
+    }
+
+    /// Its description for the generated documentation.
+    pub fn describe(&self) -> String {
+        if self.point == [0.0; 3] {
+            format!("the origin of link `{}`'s frame", self.name)
+        } else {
+            let [x, y, z] = self.point;
+            format!(
+                "the point ({x:?}, {y:?}, {z:?}) of link `{}`'s frame",
+                self.name
+            )
+        }
+    }
+}
+
+/// A frame name that is not one of the chain's links.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct UnknownFrame {
+    /// The name asked for.
+    pub name: String,
+    /// The chain's links, base to tip.
+    pub links: Vec<String>,
+}
+
+impl std::fmt::Display for UnknownFrame {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "no link `{}` in the chain; its links are {}\n  help: name one of them; for a link that a fixed joint attaches (a hand, a tool flange), name the chain link it is fixed to and give the offset as the frame's point (`--frame-point X,Y,Z`, or `frame_point = \"X, Y, Z\"` in the derive)",
+            self.name,
+            self.links
+                .iter()
+                .map(|l| format!("`{l}`"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        )
+    }
+}
+
+impl std::error::Error for UnknownFrame {}
+
+/// A frame's point from text `X, Y, Z` (metres, in the link's frame): three finite numbers
+/// within [`crate::robot::MAX_LENGTH`], separated by commas or spaces.
+pub fn parse_point(text: &str) -> Result<[f64; 3], String> {
+    let parts: Vec<&str> = text
+        .split(|c: char| c == ',' || c.is_whitespace())
+        .filter(|p| !p.is_empty())
+        .collect();
+    let bad = || {
+        format!(
+            "`{text}` is not a point: give three numbers X, Y, Z (metres, in the link's frame), for example `0, 0, 0.107`"
+        )
+    };
+    if parts.len() != 3 {
+        return Err(bad());
+    }
+    let mut point = [0.0; 3];
+    for (x, p) in point.iter_mut().zip(&parts) {
+        *x = p.parse::<f64>().map_err(|_| bad())?;
+        if !x.is_finite() || x.abs() > crate::robot::MAX_LENGTH {
+            return Err(format!(
+                "`{p}` in the point `{text}` is not a length dynsym accepts: keep each coordinate finite and within ±{} m",
+                crate::robot::MAX_LENGTH
+            ));
+        }
+    }
+    Ok(point)
 }
 
 /// What [`Functions::with`] generates.
@@ -235,6 +413,8 @@ pub struct Options {
     pub selection: Selection,
     /// Whether the expanded closed forms may be tried.
     pub closed_forms: ClosedForms,
+    /// The frame of `frame_pose`, `jacobian` and `jacobian_dot_qd`; `None`: [`Frame::tip`].
+    pub frame: Option<Frame>,
 }
 
 impl Options {
@@ -244,6 +424,7 @@ impl Options {
             mode,
             selection: Selection::all(),
             closed_forms: ClosedForms::WithinBudget,
+            frame: None,
         }
     }
 }
@@ -282,14 +463,20 @@ impl Functions {
         {
             check_mass_matrix(robot)?;
         }
-        let mut b = Builder::new(pool, robot, mode, options.closed_forms);
+        let frame = options.frame.clone().unwrap_or_else(|| Frame::tip(robot));
+        let mut b = Builder::new(pool, robot, mode, options.closed_forms, frame.clone());
         let mut functions = Vec::new();
         for spec in options.selection.specs() {
             let (roots, form) = b.build(spec);
+            let doc = if spec.of_frame {
+                format!("{} The frame: {}.", spec.doc, frame.describe())
+            } else {
+                spec.doc.to_owned()
+            };
             functions.push(Function {
                 name: spec.name,
                 trait_name: spec.trait_name,
-                doc: spec.doc,
+                doc,
                 args: spec.args.to_vec(),
                 shape: spec.shape,
                 form,
@@ -325,6 +512,7 @@ impl Functions {
             params,
             symbols,
             functions,
+            frame,
         })
     }
 

@@ -95,7 +95,7 @@ pub struct Program {
     /// The function's name.
     pub name: &'static str,
     /// Its documentation line.
-    pub doc: &'static str,
+    pub doc: String,
     /// Its array arguments.
     pub args: Vec<Arg>,
     /// Its result shape.
@@ -206,7 +206,7 @@ impl Program {
         }
         Program {
             name: f.name,
-            doc: f.doc,
+            doc: f.doc.clone(),
             args: f.args.clone(),
             shape: f.shape,
             dof: functions.dof,

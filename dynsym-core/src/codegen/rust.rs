@@ -7,7 +7,7 @@
 //! [`MAX_STATEMENTS`] statements are split into chained helper functions that pass the values
 //! they share through one array, so that rustc's stack stays within bounds in debug builds.
 
-use super::{Arg, Functions, Operand, Program, Rhs, Shape, Stmt, Var};
+use super::{Arg, Functions, Operand, Program, Rhs, Stmt, Var};
 use crate::expr::Pool;
 use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::{format_ident, quote};
@@ -386,24 +386,16 @@ fn product(factors: &[TokenStream]) -> TokenStream {
 }
 
 fn result_type(p: &Program) -> TokenStream {
-    let n = index(p.dof);
-    match p.shape {
-        Shape::Scalar => quote!(f64),
-        Shape::Vector => quote!([f64; #n]),
-        Shape::Matrix => quote!([[f64; #n]; #n]),
-    }
+    p.shape.rust_type(p.dof)
 }
 
 fn result_value(e: &Emitter<'_>, p: &Program) -> TokenStream {
     let outs: Vec<TokenStream> = p.outputs.iter().map(|o| e.operand(o)).collect();
-    match p.shape {
-        Shape::Scalar => outs[0].clone(),
-        Shape::Vector => quote!([#(#outs),*]),
-        Shape::Matrix => {
-            let rows = outs.chunks(p.dof).map(|r| quote!([#(#r),*]));
-            quote!([#(#rows),*])
-        }
-    }
+    p.shape.nest(
+        p.dof,
+        &outs,
+        &mut |parts: Vec<TokenStream>| quote!([#(#parts),*]),
+    )
 }
 
 fn arg_list(p: &Program) -> Vec<TokenStream> {
