@@ -10,6 +10,12 @@
 //! [`Rnea::mass_matrix_crba`] computes the same `D(q)` by the composite-rigid-body algorithm, in
 //! one pass instead of `n`: the numeric baseline for a generated mass matrix.
 //!
+//! From the same transforms, the kinematics oracle for generated kinematics: the link poses
+//! ([`Rnea::link_poses`]), the geometric Jacobian of a point on a link in base-frame axes
+//! ([`Rnea::jacobian`], Pinocchio's `LOCAL_WORLD_ALIGNED`), its bias `J̇ q̇`
+//! ([`Rnea::jacobian_dot_qd`]) and the position Jacobians of the link origins
+//! ([`Rnea::link_origin_jacobians`]).
+//!
 //! The kinematics are built here, from the model, and share no code with the rest of the crate:
 //!
 //! - standard DH: `A = Rz(θ) Tz(d) Tx(a) Rx(α)`, joint axis `z_{i−1}`;
