@@ -17,13 +17,16 @@
 //! The path is resolved against the crate's `CARGO_MANIFEST_DIR` and the file is included, so
 //! Cargo rebuilds when it changes. Options of the attribute: `path = "…"` (required),
 //! `numeric` (fold the description's parameters into the code; `Params` is then empty),
-//! `functions = "gravity, mass_matrix"` (generate only these; default all), and for a URDF
-//! `tip = "LINK"`, `lock = "JOINT=VALUE"` (repeatable) and `lenient_inertia`.
+//! `functions = "gravity, mass_matrix"` (generate only these; default all), `frame = "LINK"` and
+//! `frame_point = "X, Y, Z"` (the frame of [`FramePose`], [`Jacobian`] and [`JacobianDotQd`]:
+//! default the last link's origin), `exact_angles`, and for a URDF `tip = "LINK"`,
+//! `lock = "JOINT=VALUE"` (repeatable) and `lenient_inertia`.
 //!
 //! The derive generates `Name::DOF`, a `NameParams` struct (`Default` = the description's
 //! values), each generated function as an inherent associated function, and impls of [`Model`]
-//! and of each function's trait ([`MassMatrix`], [`Gravity`], …) for writing code generic over
-//! robots. A robot with every function implements [`Dynamics`], the union of them all.
+//! and of each function's trait ([`MassMatrix`], [`Gravity`], [`Jacobian`], …) for writing code
+//! generic over robots. A robot with every function implements [`Dynamics`], the union of the
+//! dynamics functions, and [`Kinematics`], that of the kinematics ones.
 //!
 //! Matrices are returned row-major as `[[f64; N]; N]`: `m[i][j]` is row `i`, column `j`. (Beware
 //! `nalgebra::SMatrix::from(m)`, which reads the array column-major and so gives the transpose:
