@@ -1,0 +1,262 @@
+//! Potential-field planning (the course's Lab 5) on the bundled Panda, through the kinematics
+//! that `#[derive(dynsym::Dynamics)]` generates (`link_poses`, `link_origin_jacobians`).
+//!
+//! ```text
+//! cargo run --release -p dynsym --example potential_field -- --out DIR [--seed N]
+//! ```
+//!
+//! Runs a few scenes (free space; an obstacle on the straight path, a sphere and a box; a goal
+//! inside an obstacle), prints per run the steps, the final distance to the goal (joint space
+//! and task space), the smallest clearance and the time, and writes `DIR/potential_field.svg`.
+//! The planner is in `planner.rs`, the Panda adapter in `panda.rs`, the picture in `plot.rs`.
+
+mod panda;
+mod planner;
+mod plot;
+mod urdf_fk;
+
+use panda::PandaArm;
+use planner::{Arm, Obstacle, Outcome, Params, Run, plan};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::time::Instant;
+
+const USAGE: &str = "usage: potential_field --out DIR [--seed N]
+  --out DIR   write DIR/potential_field.svg (DIR is created)
+  --seed N    seed of the random walks (an unsigned integer; default 1)";
+
+/// What the command line asks for.
+#[derive(Debug, PartialEq)]
+enum Command {
+    Help,
+    Run { out: PathBuf, seed: u64 },
+}
+
+fn parse_args(args: impl IntoIterator<Item = String>) -> Result<Command, String> {
+    let mut out = None;
+    let mut seed = 1;
+    let mut args = args.into_iter();
+    while let Some(arg) = args.next() {
+        match arg.as_str() {
+            "-h" | "--help" => return Ok(Command::Help),
+            "--out" => match args.next() {
+                Some(dir) if !dir.is_empty() => out = Some(PathBuf::from(dir)),
+                _ => return Err("--out needs a directory".into()),
+            },
+            "--seed" => {
+                let v = args.next().ok_or("--seed needs a value")?;
+                seed = v.parse().map_err(|_| {
+                    format!("--seed {v:?}: not an unsigned integer (0 to 18446744073709551615)")
+                })?;
+            }
+            other => return Err(format!("unknown argument {other:?}")),
+        }
+    }
+    let out = out.ok_or("--out DIR is required")?;
+    Ok(Command::Run { out, seed })
+}
+
+/// One scene.
+struct Scenario {
+    name: &'static str,
+    start: [f64; 7],
+    goal: [f64; 7],
+    obstacles: Vec<Obstacle>,
+}
+
+/// Start and goal of every scene: the arm swings its hand across the front.
+const START: [f64; 7] = [-0.9, -0.3, 0.0, -2.2, 0.0, 2.0, 0.8];
+const GOAL: [f64; 7] = [0.9, 0.3, 0.0, -1.6, 0.0, 1.9, 0.8];
+
+/// A ball in front of the arm, across both the TCP's path along the straight joint-space line
+/// and its path in free space (the tests check both).
+const SPHERE: Obstacle = Obstacle::Sphere {
+    centre: [0.5, 0.0, 0.4],
+    radius: 0.08,
+};
+
+/// A post standing in the hand's way (the tests check that it blocks the straight line).
+const POST: Obstacle = Obstacle::Box {
+    min: [0.38, -0.05, 0.0],
+    max: [0.5, 0.05, 0.45],
+};
+
+fn scenarios() -> Vec<Scenario> {
+    let tcp_goal = PandaArm.points(&GOAL).pos[7];
+    vec![
+        Scenario {
+            name: "free space",
+            start: START,
+            goal: GOAL,
+            obstacles: vec![],
+        },
+        Scenario {
+            name: "sphere on the straight path",
+            start: START,
+            goal: GOAL,
+            obstacles: vec![SPHERE],
+        },
+        Scenario {
+            name: "box on the straight path",
+            start: START,
+            goal: GOAL,
+            obstacles: vec![POST],
+        },
+        Scenario {
+            name: "goal inside an obstacle",
+            start: START,
+            goal: GOAL,
+            // A 10 cm cube around the TCP's goal position.
+            obstacles: vec![Obstacle::Box {
+                min: tcp_goal.map(|x| x - 0.05),
+                max: tcp_goal.map(|x| x + 0.05),
+            }],
+        },
+    ]
+}
+
+/// The planner's settings for the Panda.
+fn params(seed: u64) -> Params {
+    Params {
+        seed,
+        ..Params::default()
+    }
+}
+
+fn main() -> ExitCode {
+    let (out, seed) = match parse_args(std::env::args().skip(1)) {
+        Ok(Command::Help) => {
+            println!("{USAGE}");
+            return ExitCode::SUCCESS;
+        }
+        Ok(Command::Run { out, seed }) => (out, seed),
+        Err(msg) => {
+            eprintln!("potential_field: {msg}\n{USAGE}");
+            return ExitCode::from(2);
+        }
+    };
+    match run(&out, seed) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(msg) => {
+            eprintln!("potential_field: {msg}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn run(out: &Path, seed: u64) -> Result<(), String> {
+    std::fs::create_dir_all(out)
+        .map_err(|e| format!("cannot create the output directory {}: {e}", out.display()))?;
+    let params = params(seed);
+    let mut runs: Vec<(&'static str, Run<7>)> = Vec::new();
+    for s in scenarios() {
+        let t0 = Instant::now();
+        let r = plan(&PandaArm, &s.start, &s.goal, &s.obstacles, &params)
+            .map_err(|e| format!("scene {:?}: {e}", s.name))?;
+        let ms = t0.elapsed().as_secs_f64() * 1e3;
+        let last = r.last();
+        let clearance = r.min_clearance();
+        println!(
+            "{:<28} {}; {} steps, {} random walks, |q - q_goal| = {:.4} rad, task distance {:.4} m, min clearance {}, {:.1} ms",
+            s.name,
+            r.outcome_message(),
+            r.steps(),
+            r.walks,
+            last.joint_distance,
+            last.task_distance,
+            if clearance.is_finite() {
+                format!("{clearance:.4} m")
+            } else {
+                "none (no obstacle)".into()
+            },
+            ms
+        );
+        runs.push((s.name, r));
+    }
+    let (free, sphere) = (&runs[0], &runs[1]);
+    if sphere.1.outcome != Outcome::Reached {
+        return Err(format!("scene {:?} did not reach its goal", sphere.0));
+    }
+    let svg = plot::svg(
+        "Panda, sphere on the straight path",
+        &sphere.1,
+        Some((free.0, &free.1)),
+    )?;
+    let path = out.join("potential_field.svg");
+    write_atomically(&path, svg.as_bytes())?;
+    println!("wrote {}", path.display());
+    Ok(())
+}
+
+/// Writes `bytes` to a temporary file beside `path` and renames it over `path`: readers see the
+/// old file or the whole new one, never a part.
+fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), String> {
+    let name = path
+        .file_name()
+        .map_or_else(|| "out".into(), |n| n.to_string_lossy().into_owned());
+    let tmp = path.with_file_name(format!(".{name}.{}.tmp", std::process::id()));
+    std::fs::write(&tmp, bytes)
+        .and_then(|()| std::fs::rename(&tmp, path))
+        .map_err(|e| {
+            let _ = std::fs::remove_file(&tmp);
+            format!("cannot write {}: {e}", path.display())
+        })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn args(list: &[&str]) -> Result<Command, String> {
+        parse_args(list.iter().map(|s| s.to_string()))
+    }
+
+    #[test]
+    fn arguments() {
+        assert_eq!(
+            args(&["--out", "x"]),
+            Ok(Command::Run {
+                out: "x".into(),
+                seed: 1
+            })
+        );
+        assert_eq!(
+            args(&["--seed", "9", "--out", "x"]),
+            Ok(Command::Run {
+                out: "x".into(),
+                seed: 9
+            })
+        );
+        assert_eq!(args(&["--help"]), Ok(Command::Help));
+        assert_eq!(args(&[]), Err("--out DIR is required".into()));
+        assert_eq!(args(&["--out"]), Err("--out needs a directory".into()));
+        assert!(
+            args(&["--out", "x", "--seed", "-3"])
+                .unwrap_err()
+                .contains("--seed \"-3\"")
+        );
+        assert!(
+            args(&["--out", "x", "--fast"])
+                .unwrap_err()
+                .contains("unknown argument \"--fast\"")
+        );
+    }
+
+    #[test]
+    fn writes_atomically_and_reports_the_path() {
+        let dir = std::env::temp_dir().join(format!("potential_field_{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("a.svg");
+        write_atomically(&path, b"<svg/>").unwrap();
+        assert_eq!(std::fs::read(&path).unwrap(), b"<svg/>");
+        // Only the file: no temporary left behind.
+        assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 1);
+        // A directory in the way: an error naming the path, nothing left behind.
+        let blocked = dir.join("sub");
+        std::fs::create_dir_all(blocked.join("x")).unwrap();
+        let e = write_atomically(&blocked, b"<svg/>").unwrap_err();
+        assert!(e.contains("cannot write") && e.contains("sub"), "{e}");
+        assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 2);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}
