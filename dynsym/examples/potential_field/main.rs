@@ -77,8 +77,8 @@ const SPHERE: Obstacle = Obstacle::Sphere {
 
 /// A post standing in the hand's way (the tests check that it blocks the straight line).
 const POST: Obstacle = Obstacle::Box {
-    min: [0.38, -0.05, 0.0],
-    max: [0.5, 0.05, 0.45],
+    min: [0.42, -0.04, 0.0],
+    max: [0.62, 0.04, 0.45],
 };
 
 fn scenarios() -> Vec<Scenario> {
@@ -258,5 +258,145 @@ mod tests {
         assert!(e.contains("cannot write") && e.contains("sub"), "{e}");
         assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 2);
         std::fs::remove_dir_all(&dir).unwrap();
+    }
+}
+
+#[cfg(test)]
+mod panda_tests {
+    //! The planner on the Panda: the example's own scenes.
+    use super::*;
+    use planner::{Field, StuckReason};
+
+    fn scene(name: &str) -> Scenario {
+        scenarios().into_iter().find(|s| s.name == name).unwrap()
+    }
+
+    fn run(s: &Scenario) -> Run<7> {
+        plan(&PandaArm, &s.start, &s.goal, &s.obstacles, &params(1)).unwrap()
+    }
+
+    /// Smallest clearance along the straight joint-space line from START to GOAL.
+    fn straight_line_clearance(obstacles: &[Obstacle]) -> f64 {
+        let field = Field::new(&PandaArm, &GOAL, obstacles, params(1));
+        (0..=200)
+            .map(|k| {
+                let s = k as f64 / 200.0;
+                field
+                    .eval(&std::array::from_fn(|j| (1.0 - s) * START[j] + s * GOAL[j]))
+                    .clearance
+            })
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    fn assert_reached(r: &Run<7>) {
+        let p = params(1);
+        assert_eq!(r.outcome, Outcome::Reached, "{:?}", r.last());
+        assert!(r.steps() <= p.max_steps);
+        assert!(r.last().task_distance < p.epsilon || r.last().joint_distance < p.tolerance);
+        for (k, s) in r.trace.iter().enumerate() {
+            assert!(s.clearance > 0.0, "step {k}: clearance {}", s.clearance);
+            for (j, (&x, &(lo, hi))) in s.q.iter().zip(&panda::LIMITS).enumerate() {
+                assert!(lo <= x && x <= hi, "step {k}: joint {} = {x}", j + 1);
+            }
+        }
+    }
+
+    #[test]
+    fn free_space_reaches_the_goal() {
+        let r = run(&scene("free space"));
+        assert_reached(&r);
+        assert!(r.last().joint_distance < 0.1, "{}", r.last().joint_distance);
+    }
+
+    #[test]
+    fn obstacles_on_the_straight_path_are_avoided() {
+        let free = run(&scene("free space"));
+        for name in ["sphere on the straight path", "box on the straight path"] {
+            let s = scene(name);
+            // The obstacle blocks the straight joint-space line…
+            assert!(straight_line_clearance(&s.obstacles) < 0.0, "{name}");
+            // …the run goes round it, never touching it.
+            let r = run(&s);
+            assert_reached(&r);
+            assert!(
+                r.min_clearance() < 0.1,
+                "{name}: the obstacle never came near"
+            );
+        }
+        // The sphere also blocks the path the arm takes in free space.
+        let field = Field::new(&PandaArm, &GOAL, &[SPHERE], params(1));
+        assert!(free.trace.iter().any(|s| field.eval(&s.q).clearance < 0.0));
+    }
+
+    #[test]
+    fn goal_inside_an_obstacle_is_stuck() {
+        let r = run(&scene("goal inside an obstacle"));
+        match &r.outcome {
+            Outcome::Stuck {
+                reason:
+                    StuckReason::GoalInObstacle {
+                        probe, obstacle: 0, ..
+                    },
+                steps: 0,
+                walks: 0,
+            } => assert_eq!(probe, "control point 7"),
+            other => panic!("{other:?}"),
+        }
+    }
+
+    #[test]
+    fn tau_is_minus_the_gradient_of_the_potential() {
+        // Configurations of the sphere scene's run with both obstacles within ρ₀ of a probe
+        // (and, for the attraction, control points both within and beyond d of their goals).
+        let p = Params {
+            rho0: 0.3,
+            ..params(1)
+        };
+        let obstacles = [SPHERE, POST];
+        let field = Field::new(&PandaArm, &GOAL, &obstacles, p);
+        let near = |q: &[f64; 7]| {
+            obstacles.iter().all(|o| {
+                let c = Field::new(&PandaArm, &GOAL, std::slice::from_ref(o), p)
+                    .eval(q)
+                    .clearance;
+                c > 0.0 && c < p.rho0
+            })
+        };
+        let trace = run(&scene("sphere on the straight path")).trace;
+        let chosen: Vec<_> = trace.iter().filter(|s| near(&s.q)).step_by(40).collect();
+        assert!(chosen.iter().any(|s| s.task_distance > p.d));
+        assert!(chosen.iter().any(|s| s.task_distance < p.d));
+        for s in chosen {
+            check_gradient(&field, &s.q);
+        }
+    }
+
+    fn check_gradient(field: &Field<'_, PandaArm, 7, 9>, q: &[f64; 7]) {
+        let q = *q;
+        let e = field.eval(&q);
+        let h = 1e-6;
+        let scale = e.tau.iter().map(|t| t.abs()).fold(1e-3, f64::max);
+        for j in 0..7 {
+            let (mut qp, mut qm) = (q, q);
+            qp[j] += h;
+            qm[j] -= h;
+            let fd = (field.eval(&qp).potential - field.eval(&qm).potential) / (2.0 * h);
+            assert!(
+                (e.tau[j] + fd).abs() < 1e-6 * scale,
+                "joint {}: tau {} vs -dU/dq {}",
+                j + 1,
+                e.tau[j],
+                -fd
+            );
+        }
+    }
+
+    #[test]
+    fn deterministic_for_a_fixed_seed() {
+        let s = scene("sphere on the straight path");
+        let bits = |r: &Run<7>| -> Vec<u64> {
+            r.trace.iter().flat_map(|t| t.q.map(f64::to_bits)).collect()
+        };
+        assert_eq!(bits(&run(&s)), bits(&run(&s)));
     }
 }

@@ -6,7 +6,7 @@ use crate::planner::{Arm, Points};
 // TEMPORARY shim until the derive's kinematics land on main: the URDF written out by hand.
 struct Panda;
 #[derive(Default)]
-struct PandaParams;
+struct PandaParams {}
 impl Panda {
     fn link_poses(q: &[f64; 7], _: &PandaParams) -> [[[f64; 4]; 4]; 7] {
         crate::urdf_fk::link_poses(q)
@@ -96,5 +96,75 @@ impl Arm<7, 9> for PandaArm {
     /// The arm's skeleton between distinct points (links 1–2 and 5–6 share their origins).
     fn segments(&self) -> &[(usize, usize)] {
         &[(1, 2), (2, 3), (3, 4), (5, 6), (6, 7), (6, 8)]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Configurations inside the limits, away from the Panda's singularities.
+    const QS: [[f64; 7]; 3] = [
+        [0.1, -0.4, 0.3, -2.0, 0.2, 1.8, 0.6],
+        [-1.2, 0.7, -0.9, -1.1, 1.4, 0.5, -2.0],
+        [2.0, 1.2, 1.5, -2.8, -2.1, 3.1, 2.5],
+    ];
+
+    #[test]
+    fn limits_are_the_urdfs() {
+        let urdf =
+            std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../robots/panda.urdf"))
+                .unwrap();
+        let attr = |tag: &str, name: &str| -> f64 {
+            let at = tag.find(&format!(" {name}=\"")).unwrap() + name.len() + 3;
+            tag[at..tag[at..].find('"').unwrap() + at].parse().unwrap()
+        };
+        for (j, &(lo, hi)) in LIMITS.iter().enumerate() {
+            let joint = format!("<joint name=\"panda_joint{}\" type=\"revolute\">", j + 1);
+            let from = urdf.find(&joint).unwrap();
+            let limit = &urdf[from + urdf[from..].find("<limit ").unwrap()..];
+            let limit = &limit[..limit.find("/>").unwrap()];
+            assert_eq!(
+                (attr(limit, "lower"), attr(limit, "upper")),
+                (lo, hi),
+                "joint {}",
+                j + 1
+            );
+        }
+    }
+
+    #[test]
+    fn control_point_jacobians_are_the_derivatives_of_the_points() {
+        // Central differences of the positions (the derived poses and the hand offsets) against
+        // the derived origin Jacobians and the hand points' z_j × lever columns.
+        let h = 1e-6;
+        for q in &QS {
+            let pts = PandaArm.points(q);
+            for j in 0..7 {
+                let (mut qp, mut qm) = (*q, *q);
+                qp[j] += h;
+                qm[j] -= h;
+                let (a, b) = (PandaArm.points(&qp).pos, PandaArm.points(&qm).pos);
+                for i in 0..9 {
+                    for r in 0..3 {
+                        let fd = (a[i][r] - b[i][r]) / (2.0 * h);
+                        assert!(
+                            (fd - pts.jac[i][r][j]).abs() < 1e-8,
+                            "q {q:?} point {i} row {r} joint {j}: {} vs {fd}",
+                            pts.jac[i][r][j]
+                        );
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn q7_moves_only_the_hand_side() {
+        let pts = PandaArm.points(&QS[0]);
+        for i in 0..8 {
+            assert!((0..3).all(|r| pts.jac[i][r][6].abs() < 1e-15), "point {i}");
+        }
+        assert!((0..3).map(|r| pts.jac[8][r][6].abs()).sum::<f64>() > 0.05);
     }
 }

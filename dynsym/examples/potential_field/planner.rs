@@ -1,6 +1,7 @@
 //! The potential-field planner of Spong, Hutchinson and Vidyasagar, *Robot Modeling and
-//! Control*, ch. 5 ("Path and trajectory planning", artificial potential fields in the
-//! configuration space through the workspace forces on the arm's control points).
+//! Control* ("Path and trajectory planning": ch. 5 of the first edition, ch. 7 of the second),
+//! artificial potential fields in the workspace acting on control points of the arm, mapped to
+//! the configuration space through their Jacobians.
 //!
 //! Generic over the arm ([`Arm`]): it needs only the positions of some control points on the arm
 //! (the link origins, as in the book) and their 3 × N position Jacobians.
@@ -17,15 +18,19 @@
 //!   with `ρ` the distance from the probe to the obstacle's surface and `∇ρ` its unit gradient
 //!   (potential `½ η (1/ρ − 1/ρ₀)²`).
 //! - Joint space: `τ = Σ Jᵢᵀ Fᵢ` (`= −∇_q U`), step `q ← q + α τ/|τ|`, clamped to the joint
-//!   limits; a step that would put a probe inside an obstacle is halved (up to
-//!   [`Params::max_halvings`] times) and otherwise counts as a local minimum.
-//! - Local minimum (the book's test): the configuration moved less than `stall_distance` over
-//!   the last `window` steps. Then a random walk of `walk_steps` steps, each joint moved by a
-//!   uniform random amount in `±walk_amplitude` (clamped to the limits, collision-free), and
-//!   descent goes on. After `max_walks` walks without reaching the goal the run ends
-//!   [`Outcome::Stuck`].
-//! - Stop: `|q − q_goal| < tolerance` (joint space, radians). A goal configuration that puts a
-//!   probe inside an obstacle is unreachable: detected before the first step.
+//!   limits. The step length backtracks: halved (up to [`Params::max_halvings`] times) while
+//!   the step would not lower the potential, doubled back toward `α` after each success. The
+//!   potential is +∞ with a probe inside an obstacle, so no step enters one; near the goal the
+//!   shorter steps end the zig-zag a fixed-length normalised step falls into.
+//! - Local minimum: the potential fell by less than `stall_fraction` over the last `window`
+//!   steps (the book tests the configuration's progress instead; with shrinking steps near the
+//!   goal that would fire too early), or no step lowers it. Then a random walk of `walk_steps`
+//!   steps, each joint moved by a uniform random amount in `±walk_amplitude` (clamped to the
+//!   limits, collision-free), and descent goes on. After `max_walks` walks the run ends
+//!   [`Outcome::Stuck`]; so does a run that uses up `max_steps`.
+//! - Stop: `|q − q_goal| < tolerance` (joint space, radians) or every control point within
+//!   `epsilon` (m) of its goal position. A goal configuration that puts a probe inside an
+//!   obstacle is unreachable: detected before the first step.
 //!
 //! Clearance: the smallest signed distance from any probe (control points and the samples along
 //! the segments) to any obstacle surface; negative inside an obstacle.
@@ -117,7 +122,7 @@ impl Obstacle {
     fn invalid(&self) -> Option<String> {
         match *self {
             Obstacle::Sphere { centre, radius } => {
-                if !centre.iter().all(|c| c.is_finite()) || !(radius.is_finite() && radius > 0.0) {
+                if !(centre.iter().all(|c| c.is_finite()) && radius.is_finite() && radius > 0.0) {
                     return Some(format!(
                         "sphere centre {centre:?} radius {radius}: needs a finite centre and a radius > 0"
                     ));
@@ -159,7 +164,8 @@ pub(crate) struct Params {
     pub(crate) window: usize,
     /// A local minimum: the potential fell by less than this fraction over `window` steps.
     pub(crate) stall_fraction: f64,
-    /// Halvings of a step that would enter an obstacle before it counts as a local minimum.
+    /// Halvings of a step that does not lower the potential before it counts as a local
+    /// minimum.
     pub(crate) max_halvings: usize,
     /// Steps of one random walk.
     pub(crate) walk_steps: usize,
@@ -657,6 +663,12 @@ fn check_params(p: &Params) -> Result<(), PlanError> {
             )));
         }
     }
+    if p.stall_fraction >= 1.0 {
+        return Err(PlanError(format!(
+            "parameter stall_fraction = {}: needs a value < 1",
+            p.stall_fraction
+        )));
+    }
     if p.window == 0 || p.walk_steps == 0 || p.max_steps == 0 {
         return Err(PlanError(
             "parameters window, walk_steps and max_steps need to be ≥ 1".into(),
@@ -743,12 +755,12 @@ pub(crate) mod tests {
                     0.0,
                 ];
             }
-            for i in 1..4 {
-                for j in 0..i {
-                    // Joint j turns links j..i−1.
-                    for (k, dir) in dirs.iter().enumerate().take(i).skip(j) {
-                        jac[i][0][j] -= L[k] * dir[1];
-                        jac[i][1][j] += L[k] * dir[0];
+            // Link k (turned by joints 0..=k) carries the points k+1 and beyond.
+            for (k, dir) in dirs.iter().enumerate() {
+                for [x, y, _] in jac.iter_mut().skip(k + 1) {
+                    for (xj, yj) in x.iter_mut().zip(y.iter_mut()).take(k + 1) {
+                        *xj -= L[k] * dir[1];
+                        *yj += L[k] * dir[0];
                     }
                 }
             }
@@ -866,8 +878,8 @@ pub(crate) mod tests {
         let e = field.eval(&q);
         assert!(e.clearance > 0.0 && e.clearance < 0.1, "{}", e.clearance);
         // Both obstacles act: drop each and τ changes.
-        for k in 0..2 {
-            let one = [obstacles[k]];
+        for (k, o) in obstacles.iter().enumerate() {
+            let one = [*o];
             let f1 = Field::new(&Planar3, &goal, &one, params).eval(&q);
             assert!(f1.clearance < params.rho0, "obstacle {k} out of range");
         }

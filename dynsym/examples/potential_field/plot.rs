@@ -52,6 +52,7 @@ fn draw<const N: usize>(
     chart
         .configure_mesh()
         .x_desc("step")
+        .x_label_formatter(&|x| format!("{x:.0}"))
         .y_desc("q (rad)")
         .light_line_style(WHITE.mix(0.0))
         .draw()?;
@@ -96,6 +97,7 @@ fn draw<const N: usize>(
     chart
         .configure_mesh()
         .x_desc("step")
+        .x_label_formatter(&|x| format!("{x:.0}"))
         .y_desc("m")
         .light_line_style(WHITE.mix(0.0))
         .draw()?;
