@@ -5,8 +5,8 @@
 //! cargo run --release -p dynsym --example potential_field -- --out DIR [--seed N]
 //! ```
 //!
-//! Runs a few scenes (free space; an obstacle on the straight path, a sphere and a box; a goal
-//! inside an obstacle), prints per run the steps, the final distance to the goal (joint space
+//! Runs a few scenes (free space; an obstacle on the straight path, a sphere and a box; a wall
+//! whose local minima need random walks; a goal inside an obstacle), prints per run the steps, the final distance to the goal (joint space
 //! and task space), the smallest clearance and the time, and writes `DIR/potential_field.svg`.
 //! The planner is in `planner.rs`, the Panda adapter in `panda.rs`, the picture in `plot.rs`.
 
@@ -16,7 +16,7 @@ mod plot;
 mod urdf_fk;
 
 use panda::PandaArm;
-use planner::{Arm, Obstacle, Outcome, Params, Run, plan};
+use planner::{Arm, Obstacle, Params, Run, plan};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
@@ -81,6 +81,13 @@ const POST: Obstacle = Obstacle::Box {
     max: [0.62, 0.04, 0.45],
 };
 
+/// A wall across the hand's way, open above 0.6 m and toward the base: the descent meets local
+/// minima against it and leaves them by random walks.
+const WALL: Obstacle = Obstacle::Box {
+    min: [0.35, -0.02, 0.0],
+    max: [0.9, 0.02, 0.6],
+};
+
 fn scenarios() -> Vec<Scenario> {
     let tcp_goal = PandaArm.points(&GOAL).pos[7];
     vec![
@@ -101,6 +108,12 @@ fn scenarios() -> Vec<Scenario> {
             start: START,
             goal: GOAL,
             obstacles: vec![POST],
+        },
+        Scenario {
+            name: "wall (local minima)",
+            start: START,
+            goal: GOAL,
+            obstacles: vec![WALL],
         },
         Scenario {
             name: "goal inside an obstacle",
@@ -173,13 +186,17 @@ fn run(out: &Path, seed: u64) -> Result<(), String> {
         );
         runs.push((s.name, r));
     }
-    let (free, sphere) = (&runs[0], &runs[1]);
-    if sphere.1.outcome != Outcome::Reached {
-        return Err(format!("scene {:?} did not reach its goal", sphere.0));
-    }
+    // The picture: the wall scene (obstacle, local minima, random walks), free space for
+    // comparison.
+    let find = |name| {
+        runs.iter()
+            .find(|(n, _)| *n == name)
+            .expect("a scene of the list")
+    };
+    let (free, wall) = (find("free space"), find("wall (local minima)"));
     let svg = plot::svg(
-        "Panda, sphere on the straight path",
-        &sphere.1,
+        &format!("Panda, {}", wall.0),
+        &wall.1,
         Some((free.0, &free.1)),
     )?;
     let path = out.join("potential_field.svg");
@@ -265,7 +282,7 @@ mod tests {
 mod panda_tests {
     //! The planner on the Panda: the example's own scenes.
     use super::*;
-    use planner::{Field, StuckReason};
+    use planner::{Field, Outcome, StuckReason};
 
     fn scene(name: &str) -> Scenario {
         scenarios().into_iter().find(|s| s.name == name).unwrap()
@@ -311,7 +328,11 @@ mod panda_tests {
     #[test]
     fn obstacles_on_the_straight_path_are_avoided() {
         let free = run(&scene("free space"));
-        for name in ["sphere on the straight path", "box on the straight path"] {
+        for name in [
+            "sphere on the straight path",
+            "box on the straight path",
+            "wall (local minima)",
+        ] {
             let s = scene(name);
             // The obstacle blocks the straight joint-space line…
             assert!(straight_line_clearance(&s.obstacles) < 0.0, "{name}");
@@ -392,11 +413,19 @@ mod panda_tests {
     }
 
     #[test]
+    fn the_wall_takes_random_walks() {
+        let r = run(&scene("wall (local minima)"));
+        assert!(r.walks > 0 && r.trace.iter().any(|s| s.kind == planner::StepKind::Walk));
+    }
+
+    #[test]
     fn deterministic_for_a_fixed_seed() {
-        let s = scene("sphere on the straight path");
+        let s = scene("wall (local minima)");
         let bits = |r: &Run<7>| -> Vec<u64> {
             r.trace.iter().flat_map(|t| t.q.map(f64::to_bits)).collect()
         };
         assert_eq!(bits(&run(&s)), bits(&run(&s)));
+        let other = plan(&PandaArm, &s.start, &s.goal, &s.obstacles, &params(2)).unwrap();
+        assert_ne!(bits(&run(&s)), bits(&other));
     }
 }

@@ -2,14 +2,14 @@
 //! nearest obstacle (bottom), drawn with `plotters` into an SVG string (no system fonts: the SVG
 //! names a generic font family and the viewer draws the text).
 
-use crate::planner::Run;
+use crate::planner::{Run, StepKind};
 use plotters::prelude::*;
 
 /// Width and height (px).
 const SIZE: (u32, u32) = (960, 720);
 
-/// The SVG of `run` (the obstacle scene, `title` names it), with `reference` (the free-space
-/// run) drawn grey in the lower panel for comparison.
+/// The SVG of `run` (`title` names its scene), with `reference` (the free-space run) drawn grey
+/// in the lower panel for comparison; the random walks shaded.
 pub(crate) fn svg<const N: usize>(
     title: &str,
     run: &Run<N>,
@@ -18,6 +18,21 @@ pub(crate) fn svg<const N: usize>(
     let mut out = String::new();
     draw(&mut out, title, run, reference).map_err(|e| format!("drawing the plot: {e}"))?;
     Ok(out)
+}
+
+/// The step ranges `[a, b]` of the random walks (from the configuration a walk leaves to its
+/// last step).
+fn walks<const N: usize>(run: &Run<N>) -> Vec<(f64, f64)> {
+    let mut out: Vec<(f64, f64)> = Vec::new();
+    for (k, s) in run.trace.iter().enumerate() {
+        if s.kind == StepKind::Walk {
+            match out.last_mut() {
+                Some(last) if last.1 == (k - 1) as f64 => last.1 = k as f64,
+                _ => out.push(((k - 1) as f64, k as f64)),
+            }
+        }
+    }
+    out
 }
 
 fn draw<const N: usize>(
@@ -56,6 +71,13 @@ fn draw<const N: usize>(
         .y_desc("q (rad)")
         .light_line_style(WHITE.mix(0.0))
         .draw()?;
+    let shade = RGBColor(0, 0, 0).mix(0.08).filled();
+    let bands = walks(run);
+    chart.draw_series(
+        bands
+            .iter()
+            .map(|&(a, b)| Rectangle::new([(a, lo - pad), (b, hi + pad)], shade)),
+    )?;
     for j in 0..N {
         let colour = Palette99::pick(j).to_rgba();
         chart
@@ -101,6 +123,14 @@ fn draw<const N: usize>(
         .y_desc("m")
         .light_line_style(WHITE.mix(0.0))
         .draw()?;
+    chart
+        .draw_series(
+            bands
+                .iter()
+                .map(|&(a, b)| Rectangle::new([(a, 0.0), (b, (1.05 * top).max(0.01))], shade)),
+        )?
+        .label("random walk")
+        .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 16, y + 5)], shade));
     if let Some((name, r)) = reference {
         let grey = RGBColor(150, 150, 150);
         chart
