@@ -186,23 +186,27 @@ fn run(out: &Path, seed: u64) -> Result<(), String> {
         );
         runs.push((s.name, r));
     }
-    // The picture: the wall scene (obstacle, local minima, random walks), free space for
-    // comparison.
+    let svg = picture(&runs)?;
+    let path = out.join("potential_field.svg");
+    write_atomically(&path, svg.as_bytes())?;
+    println!("wrote {}", path.display());
+    Ok(())
+}
+
+/// The picture: the wall scene (obstacle, local minima, random walks), free space for
+/// comparison.
+fn picture(runs: &[(&'static str, Run<7>)]) -> Result<String, String> {
     let find = |name| {
         runs.iter()
             .find(|(n, _)| *n == name)
             .expect("a scene of the list")
     };
     let (free, wall) = (find("free space"), find("wall (local minima)"));
-    let svg = plot::svg(
+    plot::svg(
         &format!("Panda, {}", wall.0),
         &wall.1,
         Some((free.0, &free.1)),
-    )?;
-    let path = out.join("potential_field.svg");
-    write_atomically(&path, svg.as_bytes())?;
-    println!("wrote {}", path.display());
-    Ok(())
+    )
 }
 
 /// Writes `bytes` to a temporary file beside `path` and renames it over `path`: readers see the
@@ -410,6 +414,18 @@ mod panda_tests {
                 -fd
             );
         }
+    }
+
+    #[test]
+    fn the_readme_picture_is_current() {
+        let runs: Vec<_> = scenarios().iter().map(|s| (s.name, run(s))).collect();
+        let svg = picture(&runs).unwrap();
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../docs/potential_field.svg");
+        let committed = std::fs::read_to_string(path).unwrap();
+        assert!(
+            svg == committed,
+            "docs/potential_field.svg is stale: run `cargo run --release -p dynsym --example potential_field -- --out docs`"
+        );
     }
 
     #[test]
