@@ -364,7 +364,7 @@ mod panda_tests {
                     },
                 steps: 0,
                 walks: 0,
-            } => assert_eq!(probe, "control point 7"),
+            } => assert_eq!(probe, "the hand's TCP"),
             other => panic!("{other:?}"),
         }
     }

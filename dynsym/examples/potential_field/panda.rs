@@ -97,6 +97,20 @@ impl Arm<7, 9> for PandaArm {
     fn segments(&self) -> &[(usize, usize)] {
         &[(1, 2), (2, 3), (3, 4), (5, 6), (6, 7), (6, 8)]
     }
+
+    fn point_names(&self) -> [&'static str; 9] {
+        [
+            "the origin of panda_link1",
+            "the origin of panda_link2",
+            "the origin of panda_link3",
+            "the origin of panda_link4",
+            "the origin of panda_link5",
+            "the origin of panda_link6",
+            "the origin of panda_link7",
+            "the hand's TCP",
+            "the hand's side",
+        ]
+    }
 }
 
 #[cfg(test)]

@@ -47,6 +47,8 @@ pub(crate) trait Arm<const N: usize, const M: usize> {
     /// Pairs of control points joined by a rigid part of the arm, sampled for repulsion and
     /// clearance.
     fn segments(&self) -> &[(usize, usize)];
+    /// What each control point is, for messages.
+    fn point_names(&self) -> [&'static str; M];
 }
 
 /// Control-point positions and their Jacobians.
@@ -208,7 +210,7 @@ pub(crate) enum StuckReason {
     /// A probe of the goal configuration is inside (or on) an obstacle: found before the first
     /// step.
     GoalInObstacle {
-        /// The probe (`"control point 3"`, `"segment 2–3 sample 1/3"`).
+        /// The probe: a control point's name, or `"the point 1/4 of the way from A to B"`.
         probe: String,
         /// Index of the obstacle.
         obstacle: usize,
@@ -346,12 +348,17 @@ struct Probe {
 }
 
 impl Probe {
-    fn name(&self, samples: usize) -> String {
+    fn name<const M: usize>(&self, names: &[&str; M], samples: usize) -> String {
         if self.a == self.b {
-            format!("control point {}", self.a)
+            names[self.a].to_string()
         } else {
             let k = (self.s * (samples + 1) as f64).round() as usize;
-            format!("segment {}–{} sample {k}/{}", self.a, self.b, samples + 1)
+            format!(
+                "the point {k}/{} of the way from {} to {}",
+                samples + 1,
+                names[self.a],
+                names[self.b]
+            )
         }
     }
 }
@@ -539,7 +546,7 @@ pub(crate) fn plan<A: Arm<N, M>, const N: usize, const M: usize>(
         let (rho, k, o) = field.nearest(&arm.points(start));
         return Err(PlanError(format!(
             "the start configuration is in collision: {} is {:.4} m inside obstacle {o}",
-            field.probes[k].name(params.samples),
+            field.probes[k].name(&arm.point_names(), params.samples),
             -rho
         )));
     }
@@ -549,7 +556,7 @@ pub(crate) fn plan<A: Arm<N, M>, const N: usize, const M: usize>(
         return Ok(Run {
             outcome: Outcome::Stuck {
                 reason: StuckReason::GoalInObstacle {
-                    probe: field.probes[k].name(params.samples),
+                    probe: field.probes[k].name(&arm.point_names(), params.samples),
                     obstacle: o,
                     depth: -rho,
                 },
@@ -590,12 +597,21 @@ pub(crate) fn plan<A: Arm<N, M>, const N: usize, const M: usize>(
             return Ok(stuck(StuckReason::StepBudget, trace, walks));
         }
         // One normalised gradient step, halved while it would not lower the potential (which
-        // is +∞ inside an obstacle, so no step enters one).
-        let tn = norm(&current.tau);
+        // is +∞ inside an obstacle, so no step enters one). A joint at a limit with τ pushing
+        // it beyond stays there: that component of τ is dropped before normalising.
+        let tau: [f64; N] = std::array::from_fn(|j| {
+            let (t, (lo, hi)) = (current.tau[j], limits[j]);
+            if (q[j] <= lo && t < 0.0) || (q[j] >= hi && t > 0.0) {
+                0.0
+            } else {
+                t
+            }
+        });
+        let tn = norm(&tau);
         let mut next = None;
         if tn > 0.0 && tn.is_finite() {
             for _ in 0..=params.max_halvings {
-                let cand = clamp(&add(&q, &scale(&current.tau, alpha / tn)), &limits);
+                let cand = clamp(&add(&q, &scale(&tau, alpha / tn)), &limits);
                 let e = field.eval(&cand);
                 if e.potential < current.potential && e.clearance > 0.0 {
                     next = Some((cand, e));
@@ -774,6 +790,10 @@ pub(crate) mod tests {
         fn segments(&self) -> &[(usize, usize)] {
             &[(0, 1), (1, 2), (2, 3)]
         }
+
+        fn point_names(&self) -> [&'static str; 4] {
+            ["the base", "the elbow", "the wrist", "the tip"]
+        }
     }
 
     const START: [f64; 3] = [0.2, 0.3, -0.2];
@@ -949,7 +969,7 @@ pub(crate) mod tests {
                 steps: 0,
                 walks: 0,
             } => {
-                assert_eq!(probe, "control point 3");
+                assert_eq!(probe, "the tip");
                 assert!((depth - 0.05).abs() < 1e-12);
             }
             other => panic!("{other:?}"),
@@ -995,6 +1015,19 @@ pub(crate) mod tests {
         }
         assert!(run.min_clearance() > 0.0);
         assert!(run.trace.iter().any(|s| s.kind == StepKind::Walk));
+    }
+
+    #[test]
+    fn joint_limits_hold_at_every_step() {
+        // The goal on joint 1's upper limit, joint 3 starting on its lower one: the descent
+        // presses on both and never passes them.
+        let p = Params::default();
+        let pi = std::f64::consts::PI;
+        let run = plan(&Planar3, &[2.0, 0.5, -pi], &[pi, -0.3, -2.0], &[], &p).unwrap();
+        assert_reached(&run, &p);
+        for (k, s) in run.trace.iter().enumerate() {
+            assert!(s.q.iter().all(|x| x.abs() <= pi), "step {k}: {:?}", s.q);
+        }
     }
 
     #[test]
