@@ -13,6 +13,7 @@
 mod panda;
 mod planner;
 mod plot;
+#[cfg(test)]
 mod urdf_fk;
 
 use panda::PandaArm;

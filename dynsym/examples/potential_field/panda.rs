@@ -3,18 +3,16 @@
 
 use crate::planner::{Arm, Points};
 
-// TEMPORARY shim until the derive's kinematics land on main: the URDF written out by hand.
+/// The Panda's kinematics, generated at compile time from the bundled URDF (the path is
+/// relative to this crate's directory, `dynsym/`).
+#[derive(dynsym::Dynamics)]
+#[dynsym(
+    path = "../robots/panda.urdf",
+    tip = "panda_hand",
+    numeric,
+    functions = "link_poses, link_origin_jacobians"
+)]
 struct Panda;
-#[derive(Default)]
-struct PandaParams {}
-impl Panda {
-    fn link_poses(q: &[f64; 7], _: &PandaParams) -> [[[f64; 4]; 4]; 7] {
-        crate::urdf_fk::link_poses(q)
-    }
-    fn link_origin_jacobians(q: &[f64; 7], _: &PandaParams) -> [[[f64; 7]; 3]; 7] {
-        crate::urdf_fk::link_origin_jacobians(q)
-    }
-}
 
 /// Joint limits (rad), copied from the `<limit lower=… upper=…>` of `panda_joint1` …
 /// `panda_joint7` in `robots/panda.urdf` (the test `limits_are_the_urdfs` compares them).
@@ -144,6 +142,30 @@ mod tests {
                 "joint {}",
                 j + 1
             );
+        }
+    }
+
+    #[test]
+    fn derived_kinematics_are_the_urdfs_frames() {
+        // The adapter's reading of the derived functions (link i is panda_link{i+1}, joint axes
+        // along each link's z) against the URDF's chain written out by hand.
+        let p = PandaParams::default();
+        for q in &QS {
+            let (t, tf) = (Panda::link_poses(q, &p), crate::urdf_fk::link_poses(q));
+            let (j, jf) = (
+                Panda::link_origin_jacobians(q, &p),
+                crate::urdf_fk::link_origin_jacobians(q),
+            );
+            for i in 0..7 {
+                for r in 0..3 {
+                    for c in 0..4 {
+                        assert!((t[i][r][c] - tf[i][r][c]).abs() < 1e-12, "T{i}[{r}][{c}]");
+                    }
+                    for c in 0..7 {
+                        assert!((j[i][r][c] - jf[i][r][c]).abs() < 1e-12, "J{i}[{r}][{c}]");
+                    }
+                }
+            }
         }
     }
 
