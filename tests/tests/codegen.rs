@@ -15,9 +15,23 @@ fn module(robot: &dynsym_core::robot::Robot, mode: Mode) -> String {
     rust::module_source(&pool, &f, &options).expect("finite")
 }
 
+/// The module of the dynamics functions only (the kinematics have their own snapshot).
 #[test]
 fn planar_rr_module() {
-    insta::assert_snapshot!(module(&load("planar_rr"), Mode::Symbolic));
+    let robot = load("planar_rr");
+    let mut pool = Pool::new();
+    let options = dynsym_core::codegen::Options {
+        selection: dynsym_core::codegen::select(
+            "mass_matrix, coriolis_matrix, coriolis_torque, gravity, nonlinear_effects, inverse_dynamics, forward_dynamics, kinetic_energy, potential_energy",
+        )
+        .expect("catalogue names"),
+        ..dynsym_core::codegen::Options::new(Mode::Symbolic)
+    };
+    let f = Functions::with(&mut pool, &robot, &options).expect("generates");
+    let options = rust::Options {
+        source: Some("`planar_rr.yaml`".into()),
+    };
+    insta::assert_snapshot!(rust::module_source(&pool, &f, &options).expect("finite"));
 }
 
 #[test]
