@@ -48,6 +48,9 @@ pub enum Stmt {
     Let(u32, Rhs),
     /// `(t{sin}, t{cos}) = sin_cos(x)`.
     SinCos(u32, u32, Operand),
+    /// The sines and cosines of several angles by one vectorised call: per angle the
+    /// temporaries of its sine and cosine (where used) and the angle ([`Program::batch_trig`]).
+    SinCosAll(Vec<(Option<u32>, Option<u32>, Operand)>),
 }
 
 /// Operation counts of a program.
@@ -231,6 +234,7 @@ impl Program {
         self.outputs.iter().all(op)
             && self.stmts.iter().all(|s| match s {
                 Stmt::SinCos(_, _, x) => op(x),
+                Stmt::SinCosAll(angles) => angles.iter().all(|a| op(&a.2)),
                 Stmt::Let(_, Rhs::Sin(x) | Rhs::Cos(x)) => op(x),
                 Stmt::Let(_, Rhs::Product(fs)) => fs.iter().all(|f| op(&f.0)),
                 Stmt::Let(_, Rhs::Sum(k, ts)) => {
@@ -246,9 +250,115 @@ impl Program {
             .map(|s| match s {
                 Stmt::Let(..) => 1,
                 Stmt::SinCos(..) => 2,
+                Stmt::SinCosAll(angles) => angles
+                    .iter()
+                    .map(|a| usize::from(a.0.is_some()) + usize::from(a.1.is_some()))
+                    .sum(),
             })
             .sum()
     }
+
+    /// Puts the sines and cosines of every angle into one [`Stmt::SinCosAll`], after the
+    /// statements the angles need and before the rest (which keep their order). An angle that
+    /// depends on a sine or cosine itself keeps its own statement.
+    pub fn batch_trig(&mut self) {
+        let mut defined: FxHashMap<u32, usize> = FxHashMap::default();
+        for (i, s) in self.stmts.iter().enumerate() {
+            for d in stmt_defs(s) {
+                defined.insert(d, i);
+            }
+        }
+        let is_trig = |s: &Stmt| {
+            matches!(
+                s,
+                Stmt::SinCos(..) | Stmt::SinCosAll(..) | Stmt::Let(_, Rhs::Sin(_) | Rhs::Cos(_))
+            )
+        };
+        // Per statement: needed before the batch (an angle depends on it).
+        let mut needed = vec![false; self.stmts.len()];
+        let mut angles: Vec<(Option<u32>, Option<u32>, Operand)> = Vec::new();
+        let mut batched = vec![false; self.stmts.len()];
+        for (i, s) in self.stmts.iter().enumerate() {
+            let (sin, cos, x) = match s {
+                Stmt::SinCos(ts, tc, x) => (Some(*ts), Some(*tc), *x),
+                Stmt::Let(t, Rhs::Sin(x)) => (Some(*t), None, *x),
+                Stmt::Let(t, Rhs::Cos(x)) => (None, Some(*t), *x),
+                _ => continue,
+            };
+            // The statements x needs, transitively.
+            let mut deps = Vec::new();
+            let mut stack: Vec<u32> = match x {
+                Operand::Temp(t) => vec![t],
+                _ => Vec::new(),
+            };
+            let mut seen = rustc_hash::FxHashSet::default();
+            let mut clean = true;
+            while let Some(t) = stack.pop() {
+                let k = defined[&t];
+                if !seen.insert(k) {
+                    continue;
+                }
+                if is_trig(&self.stmts[k]) {
+                    clean = false;
+                    break;
+                }
+                deps.push(k);
+                stack.extend(stmt_uses(&self.stmts[k]));
+            }
+            if !clean {
+                continue;
+            }
+            for k in deps {
+                needed[k] = true;
+            }
+            batched[i] = true;
+            angles.push((sin, cos, x));
+        }
+        if angles.len() < 2 {
+            return;
+        }
+        let stmts = std::mem::take(&mut self.stmts);
+        let mut before = Vec::new();
+        let mut after = Vec::new();
+        for (i, s) in stmts.into_iter().enumerate() {
+            if batched[i] {
+                continue;
+            }
+            if needed[i] {
+                before.push(s);
+            } else {
+                after.push(s);
+            }
+        }
+        before.push(Stmt::SinCosAll(angles));
+        before.extend(after);
+        self.stmts = before;
+    }
+}
+
+/// The temporaries a statement defines.
+pub(crate) fn stmt_defs(s: &Stmt) -> Vec<u32> {
+    match s {
+        Stmt::Let(t, _) => vec![*t],
+        Stmt::SinCos(a, b, _) => vec![*a, *b],
+        Stmt::SinCosAll(angles) => angles.iter().flat_map(|a| [a.0, a.1]).flatten().collect(),
+    }
+}
+
+/// The temporaries a statement reads.
+pub(crate) fn stmt_uses(s: &Stmt) -> Vec<u32> {
+    let ops: Vec<&Operand> = match s {
+        Stmt::SinCos(_, _, x) | Stmt::Let(_, Rhs::Sin(x) | Rhs::Cos(x)) => vec![x],
+        Stmt::SinCosAll(angles) => angles.iter().map(|a| &a.2).collect(),
+        Stmt::Let(_, Rhs::Product(fs)) => fs.iter().map(|f| &f.0).collect(),
+        Stmt::Let(_, Rhs::Sum(_, ts)) => ts.iter().map(|t| &t.1).collect(),
+    };
+    ops.into_iter()
+        .filter_map(|o| match o {
+            Operand::Temp(t) => Some(*t),
+            _ => None,
+        })
+        .collect()
 }
 
 /// The operations of one statement.
@@ -256,6 +366,7 @@ pub(crate) fn stmt_counts(s: &Stmt) -> OpCounts {
     let mut c = OpCounts::default();
     match s {
         Stmt::SinCos(..) => c.trig = 1,
+        Stmt::SinCosAll(angles) => c.trig = angles.len(),
         Stmt::Let(_, Rhs::Sin(_) | Rhs::Cos(_)) => c.trig = 1,
         Stmt::Let(_, Rhs::Sum(k, terms)) => {
             c.add = terms.len() - 1 + usize::from(*k != 0.0);
@@ -314,6 +425,13 @@ impl fmt::Display for Program {
         for s in &self.stmts {
             match s {
                 Stmt::SinCos(ts, tc, x) => writeln!(f, "  (t{ts}, t{tc}) = sin_cos({})", param(x))?,
+                Stmt::SinCosAll(angles) => {
+                    let name = |t: &Option<u32>| t.map_or_else(|| "_".to_owned(), |t| format!("t{t}"));
+                    let outs: Vec<String> =
+                        angles.iter().map(|a| format!("({}, {})", name(&a.0), name(&a.1))).collect();
+                    let xs: Vec<String> = angles.iter().map(|a| param(&a.2)).collect();
+                    writeln!(f, "  [{}] = sin_cos_all([{}])", outs.join(", "), xs.join(", "))?;
+                }
                 Stmt::Let(t, rhs) => {
                     write!(f, "  t{t} = ")?;
                     match rhs {

@@ -367,6 +367,22 @@ impl Emitter<'_> {
                 let x = self.operand(x);
                 quote!(let (#ts, #tc) = sin_cos(#x);)
             }
+            Stmt::SinCosAll(angles) => {
+                let xs = angles.iter().map(|a| self.operand(&a.2));
+                let mut out = quote!(let (sines, cosines) = trig::sin_cos(&[#(#xs),*]););
+                for (i, (s, c, _)) in angles.iter().enumerate() {
+                    let i = index(i);
+                    if let Some(s) = s {
+                        let s = temp(*s);
+                        out.extend(quote!(let #s = sines[#i];));
+                    }
+                    if let Some(c) = c {
+                        let c = temp(*c);
+                        out.extend(quote!(let #c = cosines[#i];));
+                    }
+                }
+                out
+            }
             Stmt::Let(t, rhs) => {
                 let t = temp(*t);
                 let rhs = self.rhs(rhs);
@@ -448,27 +464,7 @@ fn function_tokens(p: &Program, math: Math) -> TokenStream {
 
 /// The temporaries a statement defines and reads.
 fn defs_uses(s: &Stmt) -> (Vec<u32>, Vec<u32>) {
-    let temps = |ops: &mut dyn Iterator<Item = &Operand>| -> Vec<u32> {
-        ops.filter_map(|o| {
-            if let Operand::Temp(t) = o {
-                Some(*t)
-            } else {
-                None
-            }
-        })
-        .collect()
-    };
-    match s {
-        Stmt::SinCos(a, b, x) => (vec![*a, *b], temps(&mut std::iter::once(x))),
-        Stmt::Let(t, rhs) => {
-            let uses = match rhs {
-                Rhs::Sin(x) | Rhs::Cos(x) => temps(&mut std::iter::once(x)),
-                Rhs::Product(fs) => temps(&mut fs.iter().map(|f| &f.0)),
-                Rhs::Sum(_, ts) => temps(&mut ts.iter().map(|t| &t.1)),
-            };
-            (vec![*t], uses)
-        }
-    }
+    (super::program::stmt_defs(s), super::program::stmt_uses(s))
 }
 
 #[allow(clippy::too_many_arguments)]
