@@ -24,6 +24,7 @@ pub mod catalogue;
 pub mod derive;
 pub mod krate;
 mod program;
+pub mod trig;
 pub mod rust;
 
 pub use catalogue::{CATALOGUE, ClosedForms, Selection, Spec, UnknownFunction, select};

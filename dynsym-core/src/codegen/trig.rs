@@ -1,0 +1,81 @@
+//! The vectorised trigonometry of the generated code: one branch-free, dependency-free
+//! `sin_cos` over the array of a function's angles, emitted verbatim into every generated
+//! module (its source is [`KERNEL`], the file `trig_kernel.rs`).
+//!
+//! `sin_cos<const K: usize>(x: &[f64; K]) -> ([f64; K], [f64; K])` reduces each angle by π/2
+//! (Cody–Waite, π/2 in three exact parts and a tail, error-free sums) and evaluates fdlibm's
+//! minimax polynomials, the quadrant chosen with bit masks: one loop over the lanes without a
+//! data-dependent branch, which LLVM vectorises (packed `mulpd`/`addpd`, or `vmulpd` with AVX).
+//!
+//! Accuracy, as tested against `f64::sin_cos` (`tests/tests/trig.rs` and the unit tests here):
+//! within 1 ulp and 1.2e-16 absolute for |x| ≤ 2²⁰ = 1 048 576 rad, the supported range;
+//! (±0, 1) for ±0, (x, 1) for tiny and subnormal x; NaN, ±∞ and every |x| > 2²⁰ give
+//! (NaN, NaN) in both results, never a finite value outside [−1, 1].
+
+/// The kernel's source: one `pub fn sin_cos<const K: usize>`, using nothing outside `core`.
+pub const KERNEL: &str = include_str!("trig_kernel.rs");
+
+/// The kernel as tokens for a generated module: every item of [`KERNEL`] made private (the
+/// module's own `sin_cos` over an array of angles).
+pub fn kernel_tokens() -> proc_macro2::TokenStream {
+    let mut file: syn::File = syn::parse_str(KERNEL).expect("the trigonometry kernel parses");
+    for item in &mut file.items {
+        if let syn::Item::Fn(f) = item {
+            f.vis = syn::Visibility::Inherited;
+        }
+    }
+    quote::quote!(#file)
+}
+
+/// The kernel compiled here, for tests, benchmarks and `dynsym eval`: the very source that
+/// [`kernel_tokens`] emits.
+pub mod compiled {
+    include!("trig_kernel.rs");
+}
+
+#[cfg(test)]
+mod tests {
+    use super::compiled::sin_cos;
+    use super::kernel_tokens;
+
+    /// The distance in ulps between two finite doubles of the same sign (or ±0).
+    fn ulps(a: f64, b: f64) -> u64 {
+        let key = |x: f64| {
+            let bits = x.to_bits() as i64;
+            if bits < 0 { i64::MIN - bits } else { bits }
+        };
+        key(a).abs_diff(key(b))
+    }
+
+    #[test]
+    fn agrees_with_std_on_a_sweep() {
+        let x: [f64; 1000] = core::array::from_fn(|i| (i as f64 - 500.0) * 0.0137);
+        let (s, c) = sin_cos(&x);
+        for i in 0..1000 {
+            let (es, ec) = x[i].sin_cos();
+            assert!(ulps(s[i], es) <= 1, "sin {} = {} not {es}", x[i], s[i]);
+            assert!(ulps(c[i], ec) <= 1, "cos {} = {} not {ec}", x[i], c[i]);
+        }
+    }
+
+    #[test]
+    fn special_values() {
+        let (s, c) = sin_cos(&[0.0, -0.0, f64::NAN, f64::INFINITY, f64::NEG_INFINITY, 1e-310]);
+        assert_eq!((s[0].to_bits(), c[0]), (0.0f64.to_bits(), 1.0));
+        assert_eq!((s[1].to_bits(), c[1]), ((-0.0f64).to_bits(), 1.0));
+        for i in 2..5 {
+            assert!(s[i].is_nan() && c[i].is_nan(), "{i}: {} {}", s[i], c[i]);
+        }
+        assert_eq!((s[5], c[5]), (1e-310, 1.0));
+    }
+
+    #[test]
+    fn tokens_are_the_private_kernel() {
+        let text = kernel_tokens().to_string();
+        assert!(text.contains("fn sin_cos < const K : usize >"), "{text}");
+        assert!(!text.contains("pub"), "{text}");
+        // Nothing outside `core`.
+        assert!(!text.contains("std"), "{text}");
+        assert!(!text.contains("use "), "{text}");
+    }
+}
