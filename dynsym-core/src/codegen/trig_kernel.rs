@@ -12,6 +12,45 @@
 /// (NaN, NaN): outside that range the reduction would no longer be exact.
 #[inline(always)]
 pub fn sin_cos<const K: usize>(x: &[f64; K]) -> ([f64; K], [f64; K]) {
+    // The lanes of one vector register: the angles go through in chunks of this many (the last
+    // padded with zeros), so each chunk is one straight run of packed operations. (With AVX-512
+    // LLVM still splits a chunk of 8 into two 256-bit halves unless told
+    // `-C target-feature=-prefer-256-bit`.)
+    const W: usize = if cfg!(target_feature = "avx512f") {
+        8
+    } else if cfg!(target_feature = "avx") {
+        4
+    } else {
+        2
+    };
+    let mut sin = [0.0; K];
+    let mut cos = [0.0; K];
+    let mut xs = x.chunks_exact(W);
+    let mut ss = sin.chunks_exact_mut(W);
+    let mut cs = cos.chunks_exact_mut(W);
+    for ((x, s), c) in (&mut xs).zip(&mut ss).zip(&mut cs) {
+        let mut lanes = [0.0; W];
+        lanes.copy_from_slice(x);
+        let (ls, lc) = sin_cos_lanes(&lanes);
+        s.copy_from_slice(&ls);
+        c.copy_from_slice(&lc);
+    }
+    // The last K mod W angles (a condition on K, not on the data).
+    if K % W != 0 {
+        let x = xs.remainder();
+        let n = x.len();
+        let mut lanes = [0.0; W];
+        lanes[..n].copy_from_slice(x);
+        let (ls, lc) = sin_cos_lanes(&lanes);
+        ss.into_remainder().copy_from_slice(&ls[..n]);
+        cs.into_remainder().copy_from_slice(&lc[..n]);
+    }
+    (sin, cos)
+}
+
+/// [`sin_cos`] of one chunk of `W` angles: the loop over the lanes that LLVM vectorises.
+#[inline(always)]
+fn sin_cos_lanes<const W: usize>(x: &[f64; W]) -> ([f64; W], [f64; W]) {
     // 2/π, and 1.5·2⁵²: adding it rounds to an integer, whose low bits land in the mantissa.
     const FRAC_2_PI: f64 = f64::from_bits(0x3FE4_5F30_6DC9_C883);
     const ROUND: f64 = 6_755_399_441_055_744.0;
@@ -38,8 +77,8 @@ pub fn sin_cos<const K: usize>(x: &[f64; K]) -> ([f64; K], [f64; K]) {
     const SIGN: u64 = 0x8000_0000_0000_0000;
     const QUIET_NAN: u64 = 0x7FF8_0000_0000_0000;
 
-    let mut sin = [0.0; K];
-    let mut cos = [0.0; K];
+    let mut sin = [0.0; W];
+    let mut cos = [0.0; W];
     for ((&x, sin), cos) in x.iter().zip(sin.iter_mut()).zip(cos.iter_mut()) {
         // Outside the range (NaN and ±∞ included), x becomes NaN and so do both results.
         let inside = f64::from_bits(x.to_bits() & !SIGN) <= LIMIT;
