@@ -1,12 +1,12 @@
 //! Nanoseconds per angle of the generated code's vectorised `sin_cos` kernel
 //! (`dynsym_core::codegen::trig`) against `f64::sin_cos` in a loop, for 6 and 7 angles (the
-//! Panda's and a 7-DOF arm's joint count), in the same run.
+//! UR5's and the Panda's joint counts), in the same run.
 //!
 //! `cargo bench -p dynsym-tests --bench trig [-- --warm-up-time 1 --measurement-time 2]`, and
 //! with `RUSTFLAGS="-C target-cpu=native"` (in its own `CARGO_TARGET_DIR`) for the wider
 //! vectors. Before criterion's figures, one line per lane count gives both per angle and their
-//! ratio from a plain timing loop. Every call takes the next of 64 precomputed random arrays
-//! (|x| ≤ π), inputs and outputs through `black_box`.
+//! ratio from a plain timing loop (the fastest of 200 rounds). Every call takes the next of 64
+//! precomputed random arrays (|x| ≤ π), inputs and outputs through `black_box`.
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use dynsym_core::codegen::trig::compiled::sin_cos;
@@ -67,14 +67,12 @@ fn one<const K: usize>(
 
 fn bench_lanes<const K: usize>(c: &mut Criterion) {
     let xs = inputs::<K>();
-    let calls = 2_000_000;
-    // Warm up, then the better of three alternating rounds each.
-    per_angle(&xs, calls, sin_cos);
-    per_angle(&xs, calls, std_sin_cos);
+    // The fastest of 200 alternating rounds of 20 000 calls each: the machine's other load
+    // only ever slows a round down.
     let (mut kernel, mut std) = (f64::INFINITY, f64::INFINITY);
-    for _ in 0..3 {
-        kernel = kernel.min(per_angle(&xs, calls, sin_cos));
-        std = std.min(per_angle(&xs, calls, std_sin_cos));
+    for _ in 0..200 {
+        kernel = kernel.min(per_angle(&xs, 20_000, sin_cos));
+        std = std.min(per_angle(&xs, 20_000, std_sin_cos));
     }
     eprintln!(
         "K = {K}: kernel {kernel:.2} ns/angle, f64::sin_cos {std:.2} ns/angle, {:.1}× faster",

@@ -1,7 +1,8 @@
 //! The vectorised `sin_cos` kernel of the generated code (`dynsym_core::codegen::trig`)
 //! against `f64::sin_cos`: at most [`MAX_ULPS`] ulp and [`MAX_ABS`] absolute error over the
-//! supported range |x| ≤ 2²⁰ (random, log-uniform and hard points), exact at ±0 and tiny
-//! arguments, NaN for NaN, ±∞ and beyond the range, and the same bits for every lane count.
+//! supported range |x| ≤ 2²⁰ (random, log-uniform and hard points), with at most [`MAX_OFF`]
+//! of the results differing at all; exact at ±0 and tiny arguments; NaN for NaN, ±∞ and beyond
+//! the range; the same bits for every lane count.
 
 use dynsym_core::codegen::trig::compiled::sin_cos;
 use dynsym_tests::Rng;
@@ -11,6 +12,9 @@ use std::f64::consts::{FRAC_PI_2, FRAC_PI_4};
 const MAX_ULPS: u64 = 1;
 /// The stated absolute bound.
 const MAX_ABS: f64 = 1.2e-16;
+/// At most this fraction of the results differ from `f64::sin_cos` at all (about 3 % do: the
+/// polynomials' last bit; an argument reduction that drops a term of its error makes it 15 %).
+const MAX_OFF: f64 = 0.04;
 /// The largest |x| the kernel reduces; beyond it both results are NaN.
 const LIMIT: f64 = 1_048_576.0;
 
@@ -54,8 +58,10 @@ impl Errors {
     fn assert_within(&self, what: &str) {
         eprintln!("{what}: {self:?}");
         assert!(
-            self.ulps <= MAX_ULPS && self.abs <= MAX_ABS,
-            "{what}: {self:?} (bound {MAX_ULPS} ulp, {MAX_ABS:e})"
+            self.ulps <= MAX_ULPS
+                && self.abs <= MAX_ABS
+                && self.off as f64 <= MAX_OFF * self.of as f64,
+            "{what}: {self:?} (bound {MAX_ULPS} ulp, {MAX_ABS:e}, {MAX_OFF} of the results off)"
         );
     }
 }
@@ -120,9 +126,10 @@ fn multiples_of_a_quarter_turn_and_their_neighbours() {
         xs.extend(neighbours(f64::from(k) * FRAC_PI_2));
         xs.extend(neighbours(f64::from(k) * FRAC_PI_4));
     }
-    // The largest multiples within the range.
+    // Every multiple of π/2 up to the limit (the doubles nearest them, where the reduced
+    // argument is smallest).
     let top = (LIMIT / FRAC_PI_2) as i32;
-    for k in top - 100..=top {
+    for k in 10_001..=top {
         xs.extend(neighbours(f64::from(k) * FRAC_PI_2));
         xs.extend(neighbours(-f64::from(k) * FRAC_PI_2));
     }
@@ -134,7 +141,11 @@ fn multiples_of_a_quarter_turn_and_their_neighbours() {
     // accurate reduction gets it to an ulp.
     let (s, _) = sin_cos(&[10_000.0 * FRAC_PI_2]);
     let (want, _) = (10_000.0 * FRAC_PI_2).sin_cos();
-    assert!(want.abs() < 1e-11 && ulps(s[0], want) <= MAX_ULPS, "{} {want}", s[0]);
+    assert!(
+        want.abs() < 1e-11 && ulps(s[0], want) <= MAX_ULPS,
+        "{} {want}",
+        s[0]
+    );
 }
 
 #[test]

@@ -24,8 +24,8 @@ pub mod catalogue;
 pub mod derive;
 pub mod krate;
 mod program;
-pub mod trig;
 pub mod rust;
+pub mod trig;
 
 pub use catalogue::{CATALOGUE, ClosedForms, Selection, Spec, UnknownFunction, select};
 pub use program::{OpCounts, Operand, Program, Rhs, Stmt, Var};

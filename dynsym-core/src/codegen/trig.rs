@@ -60,7 +60,14 @@ mod tests {
 
     #[test]
     fn special_values() {
-        let (s, c) = sin_cos(&[0.0, -0.0, f64::NAN, f64::INFINITY, f64::NEG_INFINITY, 1e-310]);
+        let (s, c) = sin_cos(&[
+            0.0,
+            -0.0,
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            1e-310,
+        ]);
         assert_eq!((s[0].to_bits(), c[0]), (0.0f64.to_bits(), 1.0));
         assert_eq!((s[1].to_bits(), c[1]), ((-0.0f64).to_bits(), 1.0));
         for i in 2..5 {

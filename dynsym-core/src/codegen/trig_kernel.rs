@@ -36,8 +36,8 @@ pub fn sin_cos<const K: usize>(x: &[f64; K]) -> ([f64; K], [f64; K]) {
         c.copy_from_slice(&lc);
     }
     // The last K mod W angles (a condition on K, not on the data).
-    if K % W != 0 {
-        let x = xs.remainder();
+    let x = xs.remainder();
+    if !x.is_empty() {
         let n = x.len();
         let mut lanes = [0.0; W];
         lanes[..n].copy_from_slice(x);
@@ -89,14 +89,16 @@ fn sin_cos_lanes<const W: usize>(x: &[f64; W]) -> ([f64; W], [f64; W]) {
         let quadrant = t.to_bits();
         let k = t - ROUND;
         let a = x - k * P1; // exact (Sterbenz)
+        // Two fast two-sums, s + e1 = a − k·P2 and r + e2 = s − k·P3 exactly: either the first
+        // addend is the larger, or the sum is exact (it then spans at most 52 bits: |k·P2| <
+        // 2⁻¹⁴ with its last bit at 2⁻⁶⁵, a a multiple of 2⁻⁵³; |k·P3| < 2⁻⁴⁸, s a multiple
+        // of 2⁻⁶⁵ and k·P3 of 2⁻⁹⁶) and the error term comes out 0.
         let b = -(k * P2); // exact
-        let s = a + b; // two-sum: s + e1 = a + b exactly
-        let bv = s - a;
-        let e1 = (a - (s - bv)) + (b - bv);
+        let s = a + b;
+        let e1 = b - (s - a);
         let b = -(k * P3); // exact
-        let r = s + b; // two-sum: r + e2 = s + b exactly
-        let bv = r - s;
-        let e2 = (s - (r - bv)) + (b - bv);
+        let r = s + b;
+        let e2 = b - (r - s);
         let y = (e1 + e2) - k * P3T;
 
         // sin(r + y) and cos(r + y) (fdlibm's kernels with the tail y).
