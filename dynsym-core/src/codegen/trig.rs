@@ -8,9 +8,15 @@
 //! data-dependent branch, which LLVM vectorises (packed `mulpd`/`addpd`, or `vmulpd` with AVX).
 //!
 //! Accuracy, as tested against `f64::sin_cos` (`tests/tests/trig.rs` and the unit tests here):
-//! within 1 ulp and 1.2e-16 absolute for |x| ≤ 2²⁰ = 1 048 576 rad, the supported range;
-//! (±0, 1) for ±0, (x, 1) for tiny and subnormal x; NaN, ±∞ and every |x| > 2²⁰ give
-//! (NaN, NaN) in both results, never a finite value outside [−1, 1].
+//! at most 1 ulp and 1.2e-16 absolute for |x| ≤ 2²⁰ = 1 048 576 rad, the supported range
+//! (about 3 % of the results differ from `f64::sin_cos`, by that ulp); (±0, 1) for ±0, (x, 1)
+//! for tiny and subnormal x; NaN, ±∞ and every |x| > 2²⁰ give (NaN, NaN) in both results, never
+//! a finite value outside [−1, 1].
+//!
+//! Speed (`cargo bench -p dynsym-tests --bench trig`, 6 or 7 angles, ns per angle against
+//! `f64::sin_cos`): about 5 against 7 with the default x86-64 target (SSE2, two lanes), about 3
+//! against 7 with `-C target-cpu=native` on an AVX-512 machine (four lanes; eight, and about
+//! 2.3 ns, with `-C target-feature=-prefer-256-bit` as well).
 
 /// The kernel's source: one `pub fn sin_cos<const K: usize>`, using nothing outside `core`.
 pub const KERNEL: &str = include_str!("trig_kernel.rs");

@@ -1,15 +1,16 @@
 /// The sines and cosines of `K` angles at once, `(sin x[i], cos x[i])` lane by lane.
 ///
-/// Branch-free and dependency-free (only `core`), written as one loop over the lanes so that
-/// LLVM vectorises it across angles: Cody–Waite reduction by π/2 with π/2 in three exact parts
-/// and a tail (k·part exact for |k| < 2²¹), error-free sums keeping the reduced argument to
-/// about 150 bits, fdlibm's minimax polynomials on [−π/4, π/4] (degree 13 for sin, 14 for cos;
-/// their own error below 2⁻⁵⁸), and the quadrant chosen with masks from k's low bits.
+/// Branch-free and dependency-free (only `core`): the angles go through in chunks of one
+/// vector register's width, each chunk one loop over its lanes that LLVM vectorises. Cody–Waite
+/// reduction by π/2 (k = round(2x/π) by adding 1.5·2⁵²), π/2 in three parts of at most 32 bits
+/// (k·part exact) and a tail, error-free sums keeping x − k·π/2 to about 150 bits; fdlibm's
+/// minimax polynomials on [−π/4, π/4] (degree 13 for sin, 14 for cos, their own error below
+/// 2⁻⁵⁸) with the reduction's tail folded in; the quadrant chosen with masks from k's low bits.
 ///
-/// Accuracy: for |x| ≤ 2²⁰ (1 048 576) within 1 ulp of the exact value (dynsym's tests measure
-/// at most 1 ulp against `f64::sin_cos`, and an absolute error of at most 1.2e-16). ±0 gives
-/// (±0, 1), a subnormal or tiny x gives (x, 1) exactly; NaN, ±∞ and every |x| > 2²⁰ give
-/// (NaN, NaN): outside that range the reduction would no longer be exact.
+/// Supported range |x| ≤ 2²⁰ (1 048 576 rad): there the results are at most 1 ulp (and 1.2e-16)
+/// from `f64::sin_cos`, and equal to it in about 97 % of cases (tested on random, log-uniform
+/// and every multiple of π/2). ±0 gives (±0, 1), a tiny or subnormal x gives (x, 1) exactly.
+/// NaN, ±∞ and every |x| > 2²⁰ give (NaN, NaN): beyond the range k·part would not be exact.
 #[inline(always)]
 pub fn sin_cos<const K: usize>(x: &[f64; K]) -> ([f64; K], [f64; K]) {
     // The lanes of one vector register: the angles go through in chunks of this many (the last
