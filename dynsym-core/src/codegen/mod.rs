@@ -25,6 +25,7 @@ pub mod derive;
 pub mod krate;
 mod program;
 pub mod rust;
+pub mod trig;
 
 pub use catalogue::{CATALOGUE, ClosedForms, Selection, Spec, UnknownFunction, select};
 pub use program::{OpCounts, Operand, Program, Rhs, Stmt, Var};
