@@ -20,24 +20,44 @@ pub(crate) struct Args {
     libm: LibmArg,
 }
 
-/// `--libm`, shared by `rust` and `crate`.
+/// `--libm` and `--trig`, shared by `rust` and `crate`.
 #[derive(Debug, clap::Args)]
 pub(crate) struct LibmArg {
     /// Take `sin` and `cos` from the `libm` crate (`libm::sincos`) instead of std, for
     /// `#![no_std]`; the code then needs a `libm` dependency (`dynsym crate` adds it).
     #[arg(long)]
     libm: bool,
+    /// How the sines and cosines are computed.
+    #[arg(long, value_enum, default_value_t = TrigChoice::Batched)]
+    trig: TrigChoice,
 }
 
 impl LibmArg {
-    /// Where `sin` and `cos` come from.
-    pub(crate) fn math(&self) -> rust::Math {
-        if self.libm {
-            rust::Math::Libm
-        } else {
-            rust::Math::Std
+    /// Where `sin` and `cos` come from, and whether the angles are batched.
+    pub(crate) fn math(&self) -> rust::Emit {
+        rust::Emit {
+            math: if self.libm {
+                rust::Math::Libm
+            } else {
+                rust::Math::Std
+            },
+            trig: match self.trig {
+                TrigChoice::Batched => rust::Trig::Batched,
+                TrigChoice::Std => rust::Trig::Platform,
+            },
         }
     }
+}
+
+/// `--trig`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
+pub(crate) enum TrigChoice {
+    /// Every angle of a function by one vectorised, branch-free `sin_cos` emitted into the
+    /// module (pure arithmetic: within 1 ulp of std's for |angle| ≤ 2^20 rad, NaN beyond).
+    #[default]
+    Batched,
+    /// One call per angle: `f64::sin_cos` (with `--libm`, `libm::sincos`).
+    Std,
 }
 
 /// `--functions`, shared by `rust`, `program` and `crate`.

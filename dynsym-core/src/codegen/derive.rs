@@ -25,6 +25,8 @@ struct Attr {
     /// `frame = "LINK"` and `frame_point = "X, Y, Z"`.
     frame: Option<syn::LitStr>,
     frame_point: Option<(syn::LitStr, [f64; 3])>,
+    /// `trig = "std"`: one `dynsym::math::sin_cos` per angle instead of the batched kernel.
+    trig: super::rust::Trig,
 }
 
 fn parse_attr(input: &syn::DeriveInput) -> syn::Result<Attr> {
@@ -38,6 +40,7 @@ fn parse_attr(input: &syn::DeriveInput) -> syn::Result<Attr> {
     let mut selection = super::Selection::all();
     let mut frame = None;
     let mut frame_point = None;
+    let mut trig = super::rust::Trig::Batched;
     let mut found = false;
     for attr in input.attrs.iter().filter(|a| a.path().is_ident("dynsym")) {
         found = true;
@@ -74,6 +77,19 @@ fn parse_attr(input: &syn::DeriveInput) -> syn::Result<Attr> {
                     .map_err(|e| syn::Error::new_spanned(&lit, format!("`frame_point`: {e}")))?;
                 frame_point = Some((lit, point));
                 Ok(())
+            } else if meta.path.is_ident("trig") {
+                let lit: syn::LitStr = meta.value()?.parse()?;
+                trig = match lit.value().as_str() {
+                    "batched" => super::rust::Trig::Batched,
+                    "std" => super::rust::Trig::Platform,
+                    _ => {
+                        return Err(syn::Error::new_spanned(
+                            &lit,
+                            "`trig` is `\"batched\"` (default: every angle by one vectorised sin_cos) or `\"std\"` (one `dynsym::math::sin_cos` per angle)",
+                        ));
+                    }
+                };
+                Ok(())
             } else if meta.path.is_ident("tip") {
                 tip = Some(meta.value()?.parse::<syn::LitStr>()?);
                 Ok(())
@@ -94,7 +110,7 @@ fn parse_attr(input: &syn::DeriveInput) -> syn::Result<Attr> {
                 }
             } else {
                 Err(meta.error(
-                    "unknown option of `dynsym`; expected `path = \"…\"`, `numeric`, `functions = \"NAME, …\"`, `tip = \"LINK\"`, `lock = \"JOINT=VALUE\"`, `frame = \"LINK\"`, `frame_point = \"X, Y, Z\"`, `lenient_inertia` or `exact_angles`",
+                    "unknown option of `dynsym`; expected `path = \"…\"`, `numeric`, `functions = \"NAME, …\"`, `tip = \"LINK\"`, `lock = \"JOINT=VALUE\"`, `frame = \"LINK\"`, `frame_point = \"X, Y, Z\"`, `trig = \"std\"`, `lenient_inertia` or `exact_angles`",
                 ))
             }
         });
@@ -125,6 +141,7 @@ fn parse_attr(input: &syn::DeriveInput) -> syn::Result<Attr> {
             selection,
             frame,
             frame_point,
+            trig,
         }),
         None => Err(syn::Error::new(
             Span::call_site(),
@@ -187,7 +204,14 @@ fn try_expand(input: TokenStream, manifest_dir: &Path) -> syn::Result<TokenStrea
     };
     let generated = Functions::with(&mut pool, &robot, &options).and_then(|functions| {
         Ok((
-            module_tokens_with(&pool, &functions, Math::Dynsym)?,
+            module_tokens_with(
+                &pool,
+                &functions,
+                super::rust::Emit {
+                    math: Math::Dynsym,
+                    trig: attr.trig,
+                },
+            )?,
             functions,
         ))
     });

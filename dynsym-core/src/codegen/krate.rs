@@ -107,8 +107,10 @@ pub fn files_with(
     functions: &Functions,
     robot: &Robot,
     source: &str,
-    math: rust::Math,
+    emit: impl Into<rust::Emit>,
 ) -> Result<Vec<(PathBuf, String)>, super::Error> {
+    let emit = emit.into();
+    let math = emit.math;
     let package = package_name(&functions.robot);
     let lib_name = package.replace('-', "_");
     let options = rust::Options {
@@ -116,7 +118,7 @@ pub fn files_with(
     };
     let doc = rust::header(functions, &options);
     let finite = rust::finiteness_doc(functions);
-    let items = module_tokens_with(pool, functions, math)?;
+    let items = module_tokens_with(pool, functions, emit)?;
     let no_std = (math == rust::Math::Libm).then(|| quote::quote!(#![no_std]));
     let lib = rust::format_tokens(quote::quote! {
         #![doc = #doc]

@@ -314,7 +314,7 @@ impl Program {
             batched[i] = true;
             angles.push((sin, cos, x));
         }
-        if angles.len() < 2 {
+        if angles.is_empty() {
             return;
         }
         let stmts = std::mem::take(&mut self.stmts);

@@ -30,6 +30,36 @@ pub enum Math {
     Dynsym,
 }
 
+/// How the generated code computes the sines and cosines of its angles.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Trig {
+    /// Every angle of a function by one call of the module's own vectorised `trig::sin_cos`
+    /// over an array (`codegen::trig`: pure arithmetic, within 1 ulp of std for
+    /// |angle| ≤ 2²⁰ rad, NaN beyond), after the statements the angles need.
+    #[default]
+    Batched,
+    /// One call per angle into the platform ([`Math`]): `--trig std`.
+    Platform,
+}
+
+/// How to emit: where the platform's `sin`/`cos` come from, and whether the angles are batched.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Emit {
+    /// The platform's trigonometry (for [`Trig::Platform`], and angles that depend on a sine).
+    pub math: Math,
+    /// Batched or per angle.
+    pub trig: Trig,
+}
+
+impl From<Math> for Emit {
+    fn from(math: Math) -> Emit {
+        Emit {
+            math,
+            trig: Trig::default(),
+        }
+    }
+}
+
 /// What to emit around the functions.
 #[derive(Clone, Debug, Default)]
 pub struct Options {
@@ -119,13 +149,20 @@ pub fn module_tokens(pool: &Pool, functions: &Functions) -> Result<TokenStream, 
     module_tokens_with(pool, functions, Math::Std)
 }
 
-/// [`module_tokens`], with `sin` and `cos` from `math`.
+/// [`module_tokens`], with `sin` and `cos` as `emit` says ([`Math`] or [`Emit`]).
 pub fn module_tokens_with(
     pool: &Pool,
     functions: &Functions,
-    math: Math,
+    emit: impl Into<Emit>,
 ) -> Result<TokenStream, super::Error> {
-    let programs = functions.programs(pool);
+    let Emit { math, trig } = emit.into();
+    let mut programs = functions.programs(pool);
+    if trig == Trig::Batched {
+        programs.iter_mut().for_each(Program::batch_trig);
+    }
+    let uses = |f: fn(&Stmt) -> bool| programs.iter().any(|p| p.stmts.iter().any(f));
+    let uses_platform = uses(|s| matches!(s, Stmt::SinCos(..)));
+    let uses_kernel = uses(|s| matches!(s, Stmt::SinCosAll(..)));
     for p in &programs {
         if !p.constants_finite() {
             return Err(super::Error::NonFinite {
@@ -170,6 +207,42 @@ pub fn module_tokens_with(
         Math::Libm => quote!(::libm::sincos(x)),
         Math::Dynsym => quote!(::dynsym::math::sin_cos(x)),
     };
+    let platform = uses_platform.then(|| {
+        quote! {
+            /// Sine and cosine of one angle: the only call into the platform.
+            #[allow(clippy::inline_always)]
+            #[inline(always)]
+            fn sin_cos(x: f64) -> (f64, f64) {
+                #sin_cos_body
+            }
+        }
+    });
+    let kernel = uses_kernel.then(|| {
+        let file: syn::File =
+            syn::parse_str(super::trig::KERNEL).expect("the trigonometry kernel parses");
+        let items = file.items;
+        quote! {
+            /// The sines and cosines of a function's angles, all at once: branch-free arithmetic
+            /// that the compiler vectorises across the angles (within 1 ulp of std's for
+            /// |angle| ≤ 2²⁰ rad; NaN beyond, and for NaN or infinite angles).
+            ///
+            /// The polynomial coefficients are fdlibm's (`k_sin.c`, `k_cos.c`): "Copyright (C)
+            /// 1993 by Sun Microsystems, Inc. All rights reserved. Developed at SunPro, a Sun
+            /// Microsystems, Inc. business. Permission to use, copy, modify, and distribute this
+            /// software is freely granted, provided that this notice is preserved."
+            #[allow(
+                clippy::inline_always,
+                clippy::unreadable_literal,
+                clippy::excessive_precision,
+                clippy::cast_lossless,
+                clippy::many_single_char_names,
+                clippy::similar_names
+            )]
+            mod trig {
+                #(#items)*
+            }
+        }
+    });
     Ok(quote! {
         /// Degrees of freedom.
         pub const DOF: usize = #n;
@@ -185,12 +258,8 @@ pub fn module_tokens_with(
                 Params { #( #names: #signs #defaults, )* }
             }
         }
-        /// Sine and cosine of one angle: the only call into the platform.
-        #[allow(clippy::inline_always)]
-        #[inline(always)]
-        fn sin_cos(x: f64) -> (f64, f64) {
-            #sin_cos_body
-        }
+        #platform
+        #kernel
         #( #fns )*
     })
 }
@@ -204,16 +273,16 @@ pub fn module_source(
     module_source_with(pool, functions, options, Math::Std)
 }
 
-/// [`module_source`], with `sin` and `cos` from `math`.
+/// [`module_source`], with `sin` and `cos` as `emit` says ([`Math`] or [`Emit`]).
 pub fn module_source_with(
     pool: &Pool,
     functions: &Functions,
     options: &Options,
-    math: Math,
+    emit: impl Into<Emit>,
 ) -> Result<String, super::Error> {
     let doc = header(functions, options);
     let finite = finiteness_doc(functions);
-    let items = module_tokens_with(pool, functions, math)?;
+    let items = module_tokens_with(pool, functions, emit)?;
     Ok(format_tokens(quote! {
         #![doc = #doc]
         #( #![doc = #finite] )*

@@ -62,7 +62,10 @@ fn sin_cos_lanes<const W: usize>(x: &[f64; W]) -> ([f64; W], [f64; W]) {
     const P3T: f64 = f64::from_bits(0x397B_839A_2520_49C1);
     // The largest |x| reduced (k stays below 2²⁰, so k·P1, k·P2, k·P3 are exact).
     const LIMIT: f64 = 1_048_576.0;
-    // fdlibm's k_sin.c and k_cos.c (Sun Microsystems, freely redistributable).
+    // fdlibm's k_sin.c and k_cos.c: "Copyright (C) 1993 by Sun Microsystems, Inc. All rights
+    // reserved. Developed at SunPro, a Sun Microsystems, Inc. business. Permission to use,
+    // copy, modify, and distribute this software is freely granted, provided that this notice
+    // is preserved."
     const S1: f64 = f64::from_bits(0xBFC5_5555_5555_5549);
     const S2: f64 = f64::from_bits(0x3F81_1111_1110_F8A6);
     const S3: f64 = f64::from_bits(0xBF2A_01A0_19C1_61D5);
