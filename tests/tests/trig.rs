@@ -230,3 +230,38 @@ fn every_lane_count_agrees() {
     let (s, c) = sin_cos::<0>(&[]);
     assert_eq!((s.len(), c.len()), (0, 0));
 }
+
+/// The emitted kernel (private, as a generated module holds it) compiles without a warning in
+/// a `#![no_std]` crate: it needs nothing outside `core`.
+#[test]
+fn emitted_kernel_compiles_under_no_std() {
+    let kernel = dynsym_core::codegen::trig::kernel_tokens().to_string();
+    let source = format!(
+        "#![no_std]\n#![deny(warnings)]\nmod generated {{\n{kernel}\npub fn angles(q: &[f64; 7]) -> ([f64; 7], [f64; 7]) {{ sin_cos(q) }}\n}}\npub use generated::angles;\n"
+    );
+    let dir = std::env::temp_dir().join(format!("dynsym-trig-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("kernel.rs");
+    std::fs::write(&file, source).unwrap();
+    let rustc = std::env::var("RUSTC").unwrap_or_else(|_| "rustc".into());
+    let out = std::process::Command::new(rustc)
+        .args([
+            "--edition",
+            "2024",
+            "--crate-type",
+            "lib",
+            "--emit",
+            "metadata",
+            "-o",
+        ])
+        .arg(dir.join("libkernel.rmeta"))
+        .arg(&file)
+        .output()
+        .expect("rustc runs");
+    std::fs::remove_dir_all(&dir).unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
