@@ -189,7 +189,7 @@ fn try_expand(input: TokenStream, manifest_dir: &Path) -> syn::Result<TokenStrea
     let frame = match &attr.frame {
         Some(lit) => Some(
             super::Frame::named(&robot, &lit.value(), point)
-                .map_err(|e| syn::Error::new_spanned(lit, format!("`frame`: {e}")))?,
+                .map_err(|e| syn::Error::new_spanned(lit, format!("`frame`: {relative}: {e}")))?,
         ),
         None => attr.frame_point.as_ref().map(|_| super::Frame {
             point,
