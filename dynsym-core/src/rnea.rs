@@ -902,6 +902,7 @@ mod tests {
             parameters,
             gravity,
             links,
+            frames: Vec::new(),
         }
     }
 

@@ -39,6 +39,95 @@ pub struct Robot {
     pub gravity: [Quantity; 3],
     /// The links, base to tip; link `i` is moved by joint `i` (coordinate `q_{i+1}`).
     pub links: Vec<Link>,
+    /// Named frames rigidly attached to a link or to the immobile base (a URDF's tool frames,
+    /// `tool0`, `panda_hand_tcp`, and every other link merged away), in a deterministic order
+    /// (a URDF's: the file order of its links; a YAML description's: as written). Their names
+    /// are unique and never the name of a link of [`Robot::links`].
+    pub frames: Vec<FixedFrame>,
+}
+
+/// A frame rigidly attached to a link of the chain, or to the immobile base.
+///
+/// Its pose is given in the frame of `link`: the frame that [`crate::rnea::Rnea::link_poses`]
+/// and the kinematics use for that link (for a URDF, the joint's child link frame after the
+/// joint's motion; for DH, the link frame of the convention), so that its pose in the base
+/// frame is `link_poses(q)[link] · [rotation xyz; 0 1]`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FixedFrame {
+    /// The frame's name (for a URDF, the merged link's name).
+    pub name: String,
+    /// The link of [`Robot::links`] it is attached to (0-based); `None`: the immobile base
+    /// (the frame of the root link, the one gravity is given in).
+    pub link: Option<usize>,
+    /// The frame's origin in the link's frame (m).
+    pub xyz: [f64; 3],
+    /// The frame's axes in the link's frame: a row-major orthonormal rotation matrix
+    /// (`x_link = rotation · x_frame + xyz`).
+    pub rotation: [[f64; 3]; 3],
+}
+
+impl FixedFrame {
+    /// The pose as a homogeneous transform, row-major: `[rotation xyz; 0 0 0 1]`.
+    pub fn transform(&self) -> [[f64; 4]; 4] {
+        let (r, p) = (&self.rotation, &self.xyz);
+        [
+            [r[0][0], r[0][1], r[0][2], p[0]],
+            [r[1][0], r[1][1], r[1][2], p[1]],
+            [r[2][0], r[2][1], r[2][2], p[2]],
+            [0.0, 0.0, 0.0, 1.0],
+        ]
+    }
+
+    /// Roll, pitch, yaw of [`FixedFrame::rotation`] (see [`rotation_rpy`]).
+    pub fn rpy(&self) -> [f64; 3] {
+        rotation_rpy(&self.rotation)
+    }
+}
+
+/// The rotation `R = Rz(yaw) Ry(pitch) Rx(roll)` of `rpy = [roll, pitch, yaw]` (URDF's
+/// fixed-axis roll, pitch, yaw), row-major.
+pub fn rpy_rotation(rpy: [f64; 3]) -> [[f64; 3]; 3] {
+    let (sr, cr) = rpy[0].sin_cos();
+    let (sp, cp) = rpy[1].sin_cos();
+    let (sy, cy) = rpy[2].sin_cos();
+    [
+        [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
+        [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
+        [-sp, cp * sr, cp * cr],
+    ]
+}
+
+/// Roll, pitch, yaw (`R = Rz(yaw) Ry(pitch) Rx(roll)`, pitch in [−π/2, π/2]) of a rotation
+/// matrix, such that [`rpy_rotation`] gives the matrix back to rounding, at gimbal lock too:
+/// pitch and yaw are read off the matrix, and roll from what is left of it once they are
+/// undone (`Rx(roll) = Ry(pitch)ᵀ Rz(yaw)ᵀ R`), so that an ill-determined yaw near pitch = ±π/2
+/// is compensated by the roll. Within 1e-16 of pitch ±π/2 yaw is 0.
+pub fn rotation_rpy(r: &[[f64; 3]; 3]) -> [f64; 3] {
+    let cp = r[0][0].hypot(r[1][0]);
+    // Below 1e-16 (pitch ±π/2 to within the rounding of the f64 of π/2) the yaw is rounding
+    // noise: taking it as 0 changes the matrix by at most that much once the roll compensates.
+    let yaw = if cp < 1e-16 {
+        0.0
+    } else {
+        r[1][0].atan2(r[0][0])
+    };
+    rpy_with_yaw(r, yaw)
+}
+
+/// Roll, pitch, yaw of a rotation matrix for a given yaw: the pitch read off the matrix, the
+/// roll from `Rx(roll) = Ry(pitch)ᵀ Rz(yaw)ᵀ R` (see [`rotation_rpy`]).
+pub fn rpy_with_yaw(r: &[[f64; 3]; 3], yaw: f64) -> [f64; 3] {
+    let pitch = (-r[2][0]).atan2(r[0][0].hypot(r[1][0]));
+    let (sy, cy) = yaw.sin_cos();
+    let (sp, cp) = pitch.sin_cos();
+    // Column 1 of M = Ry(p)ᵀ Rz(y)ᵀ R; for M = Rx(roll) it is (0, cos roll, sin roll).
+    let (a, b, z) = (
+        cy * r[0][1] + sy * r[1][1],
+        -sy * r[0][1] + cy * r[1][1],
+        r[2][1],
+    );
+    let roll = (sp * a + cp * z).atan2(b);
+    [roll, pitch, yaw]
 }
 
 /// A named parameter and its default value.
@@ -233,5 +322,10 @@ impl Robot {
     /// Evaluates a quantity at the parameters' default values.
     pub fn value(&self, q: &Quantity) -> f64 {
         q.eval(&self.parameter_values())
+    }
+
+    /// The fixed frame of this name ([`Robot::frames`]), if there is one.
+    pub fn frame(&self, name: &str) -> Option<&FixedFrame> {
+        self.frames.iter().find(|f| f.name == name)
     }
 }

@@ -36,6 +36,11 @@
 //!   mass, combined centre of mass, and the tensors rotated into the link frame (inertial rpy,
 //!   fixed and locked joints) and combined about the combined centre of mass by the
 //!   parallel-axis theorem.
+//! - Every link merged away (into a coordinate's link or into the base, by fixed joints, locked
+//!   joints or subtrees off the chain, the root included) stays a named frame of
+//!   [`Robot::frames`]: the link it is attached to and its pose in that link's frame, the
+//!   composed transform its inertia is merged by (locked joints at their values). Frames are
+//!   not snapped: only the chain's own angles are.
 //! - Physical consistency (a positive semi-definite tensor obeying the triangle inequality, to
 //!   within [`INERTIA_TOLERANCE`] of the largest principal moment, or of `mass · (1 mm)²` for a
 //!   point mass whose tensor is rounding noise) is checked on these merged
@@ -53,7 +58,7 @@
 use super::LoadOptions;
 use super::error::{Diagnostic, Error};
 use super::model::{
-    Inertia, Joint, JointFrame, JointKind, Link, MAX_ANGLE, MAX_LENGTH, MAX_MAGNITUDE,
+    FixedFrame, Inertia, Joint, JointFrame, JointKind, Link, MAX_ANGLE, MAX_LENGTH, MAX_MAGNITUDE,
     MIN_MAGNITUDE, Quantity, Robot,
 };
 use nalgebra::{Matrix3, Vector3};
@@ -1531,9 +1536,25 @@ impl Builder<'_> {
         let mut parts: Vec<Vec<Part>> = vec![Vec::new(); n + 1];
         let mut merged: Vec<Vec<String>> = vec![Vec::new(); n + 1];
         let mut pre: Vec<Pose> = vec![Pose::identity(); n];
+        // Every link but the chain's own becomes a fixed frame, at its pose in the body frame.
+        let mut frames: Vec<(usize, FixedFrame)> = Vec::new();
+        let chain_child = |body: usize| body.checked_sub(1).map(|i| joints[chain[i]].child);
         let mut stack = vec![(root, 0usize, Pose::identity())];
         while let Some((l, body, pose)) = stack.pop() {
             merged[body].push(link_names[l].to_owned());
+            if chain_child(body) != Some(l) {
+                frames.push((
+                    l,
+                    FixedFrame {
+                        name: link_names[l].to_owned(),
+                        link: body.checked_sub(1),
+                        xyz: pose.xyz.map(clean),
+                        rotation: std::array::from_fn(|r| {
+                            std::array::from_fn(|c| clean(pose.rot[(r, c)]))
+                        }),
+                    },
+                ));
+            }
             if let Some(inertial) = &inertials[l] {
                 parts[body].push(part(l, &pose, inertial));
             }
@@ -1657,12 +1678,15 @@ impl Builder<'_> {
             ));
         }
         let base_links = merged.remove(0);
+        frames.sort_by_key(|(l, _)| *l);
+        let frames = frames.into_iter().map(|(_, f)| f).collect();
         Ok(Import {
             robot: Robot {
                 name,
                 parameters: Vec::new(),
                 gravity: [number(0.0), number(0.0), number(-GRAVITY)],
                 links,
+                frames,
             },
             root: link_names[root].to_owned(),
             tip: link_names[tip].to_owned(),

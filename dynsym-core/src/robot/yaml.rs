@@ -5,7 +5,7 @@
 
 use super::error::{Diagnostic, Error};
 use super::model::{
-    DhParams, Inertia, Joint, JointFrame, JointKind, Link, MAX_ANGLE, MAX_LENGTH, MAX_MAGNITUDE,
+    DhParams, FixedFrame, Inertia, Joint, JointFrame, JointKind, Link, MAX_ANGLE, MAX_LENGTH, MAX_MAGNITUDE,
     MIN_MAGNITUDE, Parameter, Quantity, Robot,
 };
 use super::quantity;
@@ -62,6 +62,7 @@ pub fn parse_with(text: &str, file: &str, symbolic: bool) -> Result<Robot, Error
         file,
         text,
         symbolic,
+        constants: false,
     }
     .robot(raw)
 }
@@ -224,6 +225,19 @@ struct RawRobot {
     parameters: Option<Spanned<RawParams>>,
     gravity: Spanned<Vec<Scalar>>,
     links: Spanned<Vec<RawLink>>,
+    #[serde(default)]
+    frames: Option<Spanned<Vec<RawFrame>>>,
+}
+
+/// One entry of `frames:`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawFrame {
+    name: Spanned<String>,
+    /// A link's name, `base`, or null (`~`: the immobile base, whatever the links are named).
+    link: Spanned<Option<String>>,
+    xyz: Option<Spanned<Vec<Scalar>>>,
+    rpy: Option<Spanned<Vec<Scalar>>>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -327,6 +341,8 @@ struct Validator<'a> {
     text: &'a str,
     /// Whether fields must fit the symbolic derivation ([`parse_with`]).
     symbolic: bool,
+    /// Whether fields are constants, naming no parameter (a frame's pose).
+    constants: bool,
 }
 
 /// The parameters declared so far, for resolving names.
@@ -406,8 +422,10 @@ impl Validator<'_> {
             ));
         }
         let mut links: Vec<Link> = Vec::new();
+        let mut link_lines: Vec<u64> = Vec::new();
         let mut total_mass = 0.0;
         for raw_link in raw.links.value {
+            link_lines.push(raw_link.name.referenced.line());
             if let Some(prev) = links.iter().find(|l| l.name == raw_link.name.value) {
                 return Err(self.at(
                     &raw_link.name.referenced,
@@ -426,6 +444,10 @@ impl Validator<'_> {
                 Some("give at least one link a positive `mass`".into()),
             ));
         }
+        let frames = match raw.frames {
+            Some(raw) => self.frames(raw.value, &links, &link_lines, &scope)?,
+            None => Vec::new(),
+        };
         let parameters = scope
             .names
             .into_iter()
@@ -437,7 +459,130 @@ impl Validator<'_> {
             parameters,
             gravity,
             links,
+            frames,
         })
+    }
+
+    /// The `frames:` list: each attached to a link or the base, its name unique and no link's,
+    /// its pose constant.
+    fn frames(
+        &self,
+        raw: Vec<RawFrame>,
+        links: &[Link],
+        link_lines: &[u64],
+        scope: &Scope,
+    ) -> Result<Vec<FixedFrame>, Error> {
+        let mut frames: Vec<(FixedFrame, u64)> = Vec::new();
+        for f in raw {
+            let name = f.name.value.clone();
+            let loc = &f.name.referenced;
+            if name.trim().is_empty() {
+                return Err(self.at(
+                    loc,
+                    "a frame's `name` is empty".into(),
+                    Some("name the frame, for example `name: tool0`".into()),
+                ));
+            }
+            if let Some(i) = links.iter().position(|l| l.name == name) {
+                return Err(self.at(
+                    loc,
+                    format!(
+                        "frame `{name}` has the name of a link (line {}): a link's own frame is named by the link already",
+                        link_lines[i]
+                    ),
+                    Some("rename the frame; a frame at the link's origin needs no entry".into()),
+                ));
+            }
+            if let Some((_, line)) = frames.iter().find(|(g, _)| g.name == name) {
+                return Err(self.at(
+                    loc,
+                    format!("a second frame named `{name}` (the first at line {line})"),
+                    Some("give every frame a unique name".into()),
+                ));
+            }
+            let link = match f.link.value.as_deref() {
+                None => None,
+                Some(l) => match links.iter().position(|k| k.name == l) {
+                    Some(i) => Some(i),
+                    None if l == "base" => None,
+                    None => {
+                        let near = links
+                            .iter()
+                            .map(|k| k.name.as_str())
+                            .filter(|k| edit_distance(k, l) <= 2)
+                            .min_by_key(|k| edit_distance(k, l));
+                        let help = match near {
+                            Some(k) => format!(
+                                "did you mean `{k}`? `link` is a link's `name`, or `base` for the immobile base"
+                            ),
+                            None => format!(
+                                "`link` is a link's `name` (`{}` … `{}`), or `base` for the immobile base",
+                                links[0].name,
+                                links[links.len() - 1].name
+                            ),
+                        };
+                        return Err(self.at(
+                            &f.link.referenced,
+                            format!("frame `{name}` is attached to link `{l}`, which is not defined"),
+                            Some(help),
+                        ));
+                    }
+                },
+            };
+            let constants = Validator {
+                constants: true,
+                ..*self
+            };
+            let xyz = constants.frame_vector(&f.xyz, &name, "xyz", scope, MAX_LENGTH)?;
+            let rpy = constants.frame_vector(&f.rpy, &name, "rpy", scope, MAX_ANGLE)?;
+            frames.push((
+                FixedFrame {
+                    name,
+                    link,
+                    xyz,
+                    rotation: super::model::rpy_rotation(rpy),
+                },
+                loc.line(),
+            ));
+        }
+        Ok(frames.into_iter().map(|(f, _)| f).collect())
+    }
+
+    /// A frame's `xyz` or `rpy` (zero if absent): three constant numbers, each finite and at
+    /// most `max` in magnitude.
+    fn frame_vector(
+        &self,
+        raw: &Option<Spanned<Vec<Scalar>>>,
+        frame: &str,
+        field: &str,
+        scope: &Scope,
+        max: f64,
+    ) -> Result<[f64; 3], Error> {
+        let Some(raw) = raw else {
+            return Ok([0.0; 3]);
+        };
+        if raw.value.len() != 3 {
+            let n = raw.value.len();
+            return Err(self.at(
+                &raw.referenced,
+                format!(
+                    "frame `{frame}`: `{field}` has {n} {}; it needs 3",
+                    if n == 1 { "entry" } else { "entries" }
+                ),
+                Some(if field == "xyz" {
+                    "write `xyz: [x, y, z]` (m)".into()
+                } else {
+                    "write `rpy: [roll, pitch, yaw]` (rad, R = Rz(yaw) Ry(pitch) Rx(roll))".into()
+                }),
+            ));
+        }
+        let mut out = [0.0; 3];
+        for (i, r) in raw.value.iter().enumerate() {
+            let what = format!("frame `{frame}` {field}[{i}]");
+            let q = self.quantity(r, &what, scope, max)?;
+            out[i] = q.eval(&[]);
+        }
+        Ok(out)
     }
 
     fn parameters(&self, raw: Option<Spanned<RawParams>>) -> Result<Scope, Error> {
@@ -522,6 +667,17 @@ impl Validator<'_> {
             RawScalar::Number(v) => Quantity::Number(*v),
             RawScalar::Text(text) => {
                 let resolve = |name: &str| -> Result<usize, (String, Option<String>)> {
+                    if self.constants {
+                        let what = if scope.names.iter().any(|n| n == name) {
+                            format!("{what} uses parameter `{name}`")
+                        } else {
+                            format!("`{name}` in {what} is not a number")
+                        };
+                        return Err((
+                            format!("{what}: a frame's pose is made of constants"),
+                            Some("write numbers, `pi` and arithmetic of them (`0.2/2`, `pi/2`); parameters are not allowed in `frames`".into()),
+                        ));
+                    }
                     if let Some(i) = scope.names.iter().position(|n| n == name) {
                         return Ok(i);
                     }

@@ -5,9 +5,14 @@
 //! read back bit for bit; an angle that is exactly the `f64` of `k·π/2` is written `pi/2`,
 //! `-pi/2`, `pi`, … (which reads back to the same value). Expressions over parameters are
 //! written with the parentheses their tree needs. A tensor that breaks the triangle inequality
-//! (published data sometimes do) gets `check_triangle_inequality: false`.
+//! (published data sometimes do) gets `check_triangle_inequality: false`. Fixed frames are
+//! written under `frames:`, their rotation as roll, pitch, yaw that read back to it (to a unit
+//! in the last place, bit for bit where such angles are found within two units of the computed ones).
 
-use super::model::{DhParams, Inertia, JointFrame, JointKind, Quantity, Robot};
+use super::model::{
+    DhParams, Inertia, JointFrame, JointKind, Quantity, Robot, rotation_rpy, rpy_rotation,
+    rpy_with_yaw,
+};
 use std::f64::consts::PI;
 use std::fmt::Write as _;
 
@@ -99,7 +104,76 @@ pub fn to_yaml(robot: &Robot, comments: &Comments) -> String {
             }
         }
     }
+    if !robot.frames.is_empty() {
+        out.push_str("frames:\n");
+        // `base` names the immobile base, unless a link is named so: then `~` does.
+        let base = if robot.links.iter().any(|l| l.name == "base") {
+            "~"
+        } else {
+            "base"
+        };
+        for f in &robot.frames {
+            let link = f.link.map_or(base.to_owned(), |i| string(&robot.links[i].name));
+            let rpy = frame_rpy(&f.rotation);
+            let _ = writeln!(out, "  - name: {}", string(&f.name));
+            let _ = writeln!(out, "    link: {link}");
+            let _ = writeln!(
+                out,
+                "    xyz: [{}, {}, {}]",
+                number(f.xyz[0]),
+                number(f.xyz[1]),
+                number(f.xyz[2])
+            );
+            let angle = |x: f64| right_angle(x).map_or_else(|| number(x), |t| format!("\"{t}\""));
+            let _ = writeln!(
+                out,
+                "    rpy: [{}, {}, {}]",
+                angle(rpy[0]),
+                angle(rpy[1]),
+                angle(rpy[2])
+            );
+        }
+    }
     out
+}
+
+/// Roll, pitch, yaw for a frame's rotation ([`rotation_rpy`]), nudged by up to two units in the
+/// last place where that makes [`rpy_rotation`] give the rotation back bit for bit (as it can
+/// for a rotation read from `rpy`, so that a description converts to itself exactly; near
+/// pitch ±π/2 the yaw the matrix still carries is tried too).
+fn frame_rpy(rotation: &[[f64; 3]; 3]) -> [f64; 3] {
+    let rpy = rotation_rpy(rotation);
+    let r = rotation;
+    let mut starts = vec![rpy];
+    if r[0][0] != 0.0 || r[1][0] != 0.0 {
+        starts.push(rpy_with_yaw(r, r[1][0].atan2(r[0][0])));
+    }
+    let nudge = |x: f64, k: i64| -> f64 {
+        let mut y = x;
+        for _ in 0..k.unsigned_abs() {
+            y = if k > 0 { y.next_up() } else { y.next_down() };
+        }
+        y
+    };
+    // Nearest nudges first: by the total number of steps, then in a fixed order.
+    let mut steps: Vec<[i64; 3]> = Vec::new();
+    for a in -2..=2 {
+        for b in -2..=2 {
+            for c in -2..=2 {
+                steps.push([a, b, c]);
+            }
+        }
+    }
+    steps.sort_by_key(|s| s.iter().map(|k| k.abs()).sum::<i64>());
+    starts
+        .iter()
+        .flat_map(|start| {
+            steps
+                .iter()
+                .map(move |s| [nudge(start[0], s[0]), nudge(start[1], s[1]), nudge(start[2], s[2])])
+        })
+        .find(|c| rpy_rotation(*c) == *rotation)
+        .unwrap_or(rpy)
 }
 
 /// Whether the tensor's principal moments break the triangle inequality, by the YAML loader's
