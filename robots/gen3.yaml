@@ -80,3 +80,12 @@ links:
     mass: 0.5006
     com: [-0.000281, -0.011402, -0.029798]
     inertia: { ixx: 0.000587, iyy: 0.000369, izz: 0.000609, ixy: 3e-6, ixz: 3e-6, iyz: 0.000118 }
+frames:
+  - name: base_link
+    link: base
+    xyz: [0, 0, 0]
+    rpy: [0, 0, 0]
+  - name: EndEffector_Link
+    link: Bracelet_Link
+    xyz: [0, 0, -0.0615250000000001]
+    rpy: [3.14159265358979, 1.09937075168372e-32, 0]

@@ -81,3 +81,20 @@ links:
     mass: 0.3
     com: [0, 0, 0.02]
     inertia: { ixx: 0.001, iyy: 0.001, izz: 0.001, ixy: 0, ixz: 0, iyz: 0 }
+frames:
+  - name: world
+    link: base
+    xyz: [0, 0, 0]
+    rpy: [0, 0, 0]
+  - name: iiwa_link_0
+    link: base
+    xyz: [0, 0, 0]
+    rpy: [0, 0, 0]
+  - name: iiwa_link_ee
+    link: iiwa_link_7
+    xyz: [0, 0, 0.045]
+    rpy: [0, -1.57079632679, 0]
+  - name: iiwa_link_ee_kuka
+    link: iiwa_link_7
+    xyz: [0, 0, 0.045]
+    rpy: [2.0682310711021444e-13, -2.0682310711021444e-13, 2.0682310711021444e-13]

@@ -63,3 +63,24 @@ links:
     mass: 0.1879
     com: [0, 0, 0]
     inertia: { ixx: 0.0171364731454, iyy: 0.0171364731454, izz: 0.033822, ixy: 0, ixz: 0, iyz: 0 }
+frames:
+  - name: base_link
+    link: base
+    xyz: [0, 0, 0]
+    rpy: [0, 0, 0]
+  - name: ee_link
+    link: wrist_3_link
+    xyz: [0, 0.0823, 0]
+    rpy: [0, 0, 1.57079632679]
+  - name: base
+    link: base
+    xyz: [0, 0, 0]
+    rpy: [0, 0, 3.1415926535895866]
+  - name: tool0
+    link: wrist_3_link
+    xyz: [0, 0.0823, 0]
+    rpy: [-1.57079632679, 0, 0]
+  - name: world
+    link: base
+    xyz: [0, 0, 0]
+    rpy: [0, 0, 0]

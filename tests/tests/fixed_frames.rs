@@ -2,6 +2,9 @@
 //! against an independent forward kinematics of the URDF file; the YAML `frames:` list and its
 //! errors; `dynsym convert`'s round trip.
 
+// Matrix code: rows and columns by index.
+#![allow(clippy::needless_range_loop)]
+
 use dynsym_core::rnea::Rnea;
 use dynsym_core::robot::{
     self, Error, FixedFrame, LoadOptions, Robot, rotation_rpy, rpy_rotation, yaml, yaml_write,
@@ -363,7 +366,10 @@ fn convert_round_trip_keeps_the_frames() {
     let cases: [(&str, LoadOptions); 6] = [
         ("ur5.urdf", LoadOptions::default()),
         ("ur5.urdf", exact(None, &[])),
-        ("panda.urdf", exact(Some("panda_hand"), &[("panda_finger_joint1", 0.01)])),
+        (
+            "panda.urdf",
+            exact(Some("panda_hand"), &[("panda_finger_joint1", 0.01)]),
+        ),
         ("iiwa14.urdf", LoadOptions::default()),
         ("iiwa14.urdf", exact(None, &[])),
         ("gen3.urdf", exact(None, &[])),
@@ -392,6 +398,7 @@ fn convert_round_trip_keeps_the_frames() {
 }
 
 #[test]
+#[allow(clippy::approx_constant)] // a rounded right angle, on purpose
 fn gimbal_lock_frames_round_trip_through_yaml() {
     let text = format!(
         "{BASE}frames:\n  - {{ name: up, link: l1, xyz: [0.1, 0, 0], rpy: [0.3, \"pi/2\", 0.2] }}\n  - {{ name: down, link: l1, rpy: [-1.2, \"-pi/2\", 2.5] }}\n  - {{ name: near, link: base, rpy: [0.4, 1.5707963, -0.9] }}\n"
@@ -572,15 +579,14 @@ fn yaml_frame_errors_are_located() {
 
 #[test]
 fn yaml_frames_take_constants_only() {
-    let text = BASE.replace(
-        "gravity:",
-        "parameters:\n  d: 0.1\ngravity:",
-    ) + "frames:\n  - { name: tool, link: l1, xyz: [d, 0, 0] }\n";
+    let text = BASE.replace("gravity:", "parameters:\n  d: 0.1\ngravity:")
+        + "frames:\n  - { name: tool, link: l1, xyz: [d, 0, 0] }\n";
     let d = error(&text);
     assert_eq!((d.line, d.column), (17, 35), "{d}");
     assert!(
-        d.message
-            .contains("frame `tool` xyz[0] uses parameter `d`: a frame's pose is made of constants"),
+        d.message.contains(
+            "frame `tool` xyz[0] uses parameter `d`: a frame's pose is made of constants"
+        ),
         "{d}"
     );
     assert!(d.help.unwrap().contains("parameters are not allowed"));

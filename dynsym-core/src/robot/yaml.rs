@@ -5,8 +5,8 @@
 
 use super::error::{Diagnostic, Error};
 use super::model::{
-    DhParams, FixedFrame, Inertia, Joint, JointFrame, JointKind, Link, MAX_ANGLE, MAX_LENGTH, MAX_MAGNITUDE,
-    MIN_MAGNITUDE, Parameter, Quantity, Robot,
+    DhParams, FixedFrame, Inertia, Joint, JointFrame, JointKind, Link, MAX_ANGLE, MAX_LENGTH,
+    MAX_MAGNITUDE, MIN_MAGNITUDE, Parameter, Quantity, Robot,
 };
 use super::quantity;
 use serde::Deserialize;
@@ -523,7 +523,9 @@ impl Validator<'_> {
                         };
                         return Err(self.at(
                             &f.link.referenced,
-                            format!("frame `{name}` is attached to link `{l}`, which is not defined"),
+                            format!(
+                                "frame `{name}` is attached to link `{l}`, which is not defined"
+                            ),
                             Some(help),
                         ));
                     }

@@ -113,7 +113,9 @@ pub fn to_yaml(robot: &Robot, comments: &Comments) -> String {
             "base"
         };
         for f in &robot.frames {
-            let link = f.link.map_or(base.to_owned(), |i| string(&robot.links[i].name));
+            let link = f
+                .link
+                .map_or(base.to_owned(), |i| string(&robot.links[i].name));
             let rpy = frame_rpy(&f.rotation);
             let _ = writeln!(out, "  - name: {}", string(&f.name));
             let _ = writeln!(out, "    link: {link}");
@@ -168,9 +170,13 @@ fn frame_rpy(rotation: &[[f64; 3]; 3]) -> [f64; 3] {
     starts
         .iter()
         .flat_map(|start| {
-            steps
-                .iter()
-                .map(move |s| [nudge(start[0], s[0]), nudge(start[1], s[1]), nudge(start[2], s[2])])
+            steps.iter().map(move |s| {
+                [
+                    nudge(start[0], s[0]),
+                    nudge(start[1], s[1]),
+                    nudge(start[2], s[2]),
+                ]
+            })
         })
         .find(|c| rpy_rotation(*c) == *rotation)
         .unwrap_or(rpy)
