@@ -1,8 +1,12 @@
 //! The derive on every bundled robot: each generated function against the numeric Newton–Euler
 //! and oracles built on it alone (finite differences of its `D` for the Christoffel `C`, forward
 //! kinematics for `P`), never against the derivation's own expressions, at random states.
+//! The kinematics functions likewise: against the Newton–Euler's own transforms
+//! (`Rnea::link_poses`, `jacobian`, `jacobian_dot_qd`, `link_origin_jacobians`), and the
+//! Jacobians against central differences of the generated poses, `J̇ q̇` against differences of
+//! the generated `J q̇` along the motion.
 
-use dynsym::Dynamics;
+use dynsym::{Dynamics, Kinematics};
 use dynsym_core::rnea::Rnea;
 use dynsym_tests::{Rng, entry_err, entry_err_mat, load, rel_err};
 
@@ -67,6 +71,79 @@ struct HardUrdf;
 #[derive(Dynamics)]
 #[dynsym(path = "../robots/panda.yaml", functions = "gravity")]
 struct PandaGravity;
+
+/// The kinematics of other frames than the tip: a middle link, with and without an offset
+/// point, of a URDF and of DH descriptions, symbolic and numeric.
+#[derive(Dynamics)]
+#[dynsym(
+    path = "../robots/ur5.urdf",
+    functions = "link_poses, link_origin_jacobians, frame_pose, jacobian, jacobian_dot_qd",
+    frame = "forearm_link",
+    frame_point = "0.05, -0.03, 0.2"
+)]
+struct Ur5Forearm;
+
+#[derive(Dynamics)]
+#[dynsym(
+    path = "../robots/ur5.urdf",
+    numeric,
+    functions = "link_poses, link_origin_jacobians, frame_pose, jacobian, jacobian_dot_qd",
+    frame = "upper_arm_link"
+)]
+struct Ur5UpperArmNumeric;
+
+#[derive(Dynamics)]
+#[dynsym(
+    path = "../robots/puma560.yaml",
+    functions = "link_poses, link_origin_jacobians, frame_pose, jacobian, jacobian_dot_qd",
+    frame = "link3",
+    frame_point = "0.1, 0.02, -0.15"
+)]
+struct Puma560Link3;
+
+#[derive(Dynamics)]
+#[dynsym(
+    path = "../robots/puma560.yaml",
+    numeric,
+    functions = "link_poses, link_origin_jacobians, frame_pose, jacobian, jacobian_dot_qd",
+    frame = "link4",
+    frame_point = "-0.02, 0.03, 0.05"
+)]
+struct Puma560Link4Numeric;
+
+#[derive(Dynamics)]
+#[dynsym(
+    path = "data/synthetic/hard.yaml",
+    functions = "link_poses, link_origin_jacobians, frame_pose, jacobian, jacobian_dot_qd",
+    frame = "shoulder",
+    frame_point = "0.3, -0.2, 0.1"
+)]
+struct HardLink3;
+
+/// Numeric derives of the kinematics alone, beside the symbolic ones above.
+#[derive(Dynamics)]
+#[dynsym(
+    path = "../robots/ur5.urdf",
+    numeric,
+    functions = "link_poses, link_origin_jacobians, frame_pose, jacobian, jacobian_dot_qd"
+)]
+struct Ur5Numeric;
+
+#[derive(Dynamics)]
+#[dynsym(
+    path = "../robots/panda.yaml",
+    numeric,
+    functions = "link_poses, link_origin_jacobians, frame_pose, jacobian, jacobian_dot_qd"
+)]
+struct PandaNumeric;
+
+#[derive(Dynamics)]
+#[dynsym(
+    path = "../robots/stanford.yaml",
+    numeric,
+    functions = "link_poses, link_origin_jacobians, frame_pose, jacobian, jacobian_dot_qd"
+)]
+struct StanfordNumeric;
 
 /// Two functions, listed out of catalogue order and with spaces.
 #[derive(Dynamics)]
@@ -402,4 +479,423 @@ fn the_checks_catch_what_comparing_products_would_miss() {
     wrong[6][6] *= 1.0 + 2e-8;
     assert!(rel_err(&wrong.concat(), &d.concat()) <= TOLERANCE);
     assert!(entry_err(&wrong.concat(), &d.concat()) > TOLERANCE);
+}
+
+// ------------------------------------------------------------------------------- kinematics
+
+/// The frame of a derive: link `link` (by name; `None` the chain's last) at `point`.
+fn frame_of(
+    robot: &dynsym_core::robot::Robot,
+    link: Option<&str>,
+    point: [f64; 3],
+) -> dynsym_core::codegen::Frame {
+    match link {
+        Some(name) => {
+            dynsym_core::codegen::Frame::named(robot, name, point).unwrap_or_else(|e| panic!("{e}"))
+        }
+        None => dynsym_core::codegen::Frame {
+            point,
+            ..dynsym_core::codegen::Frame::tip(robot)
+        },
+    }
+}
+
+fn flat_pose(t: &[[f64; 4]; 4]) -> Vec<f64> {
+    t.concat()
+}
+
+/// The pose of `point` of link `link`'s frame (the link's axes, the point as origin), from the
+/// Newton–Euler's transforms.
+fn point_pose(rnea: &Rnea, q: &[f64], link: usize, point: &[f64; 3]) -> [[f64; 4]; 4] {
+    let mut t = rnea.link_poses(q)[link];
+    for row in t.iter_mut().take(3) {
+        row[3] += (0..3).map(|c| row[c] * point[c]).sum::<f64>();
+    }
+    t
+}
+
+fn rows<const R: usize, const N: usize>(m: &[[f64; N]; R]) -> Vec<Vec<f64>> {
+    m.iter().map(|r| r.to_vec()).collect()
+}
+
+/// Every generated kinematics function of `R` (derived with `frame`: link name and point; `None`
+/// the tip's origin) against the Newton–Euler's transforms at [`STATES`] random states, per
+/// entry ([`entry_err`]; for the origin Jacobians over all links at once, so that a link origin
+/// on the first joint's axis, an all-zero matrix, is held to the chain's scale). Returns the
+/// worst error of each function.
+fn check_kinematics<R: Kinematics<N>, const N: usize>(
+    robot: &dynsym_core::robot::Robot,
+    name: &str,
+    frame: Option<&str>,
+    point: [f64; 3],
+) -> [f64; 5] {
+    let frame = frame_of(robot, frame, point);
+    let (k, point) = (frame.link, frame.point);
+    let rnea = Rnea::new(robot, &robot.parameter_values());
+    assert_eq!(rnea.dof(), N, "{name}");
+    let p = R::Params::default();
+    let mut rng = Rng::new(0x41e ^ N as u64);
+    let what = [
+        "link_poses",
+        "link_origin_jacobians",
+        "frame_pose",
+        "jacobian",
+        "jacobian_dot_qd",
+    ];
+    let mut worst = [0.0f64; 5];
+    for _ in 0..STATES {
+        let q: [f64; N] = rng.vector(N, std::f64::consts::PI).try_into().unwrap();
+        let qd: [f64; N] = rng.vector(N, 2.0).try_into().unwrap();
+        let poses = R::link_poses(&q, &p);
+        let poses_ref = rnea.link_poses(&q);
+        let pose_err = (0..N)
+            .map(|i| entry_err(&flat_pose(&poses[i]), &flat_pose(&poses_ref[i])))
+            .fold(0.0, f64::max);
+        let origins: Vec<f64> = R::link_origin_jacobians(&q, &p)
+            .iter()
+            .flat_map(|m| m.concat())
+            .collect();
+        let origins_ref: Vec<f64> = rnea
+            .link_origin_jacobians(&q)
+            .iter()
+            .flat_map(|m| m.concat())
+            .collect();
+        let errs = [
+            pose_err,
+            entry_err(&origins, &origins_ref),
+            entry_err(
+                &flat_pose(&R::frame_pose(&q, &p)),
+                &flat_pose(&point_pose(&rnea, &q, k, &point)),
+            ),
+            entry_err_mat(&rows(&R::jacobian(&q, &p)), &rnea.jacobian(&q, k, &point)),
+            entry_err(
+                &R::jacobian_dot_qd(&q, &qd, &p),
+                &rnea.jacobian_dot_qd(&q, &qd, k, &point),
+            ),
+        ];
+        for (w, e) in worst.iter_mut().zip(errs) {
+            *w = w.max(e);
+        }
+    }
+    for (w, f) in worst.iter().zip(what) {
+        assert!(
+            *w <= TOLERANCE,
+            "{name} (frame {}): generated {f} off by {w:e} (tolerance {TOLERANCE:e})",
+            frame.describe()
+        );
+    }
+    println!(
+        "{name}, {}: worst entry errors (link_poses, link_origin_jacobians, frame_pose, jacobian, \
+         jacobian_dot_qd) {:.1e} {:.1e} {:.1e} {:.1e} {:.1e}",
+        frame.describe(),
+        worst[0],
+        worst[1],
+        worst[2],
+        worst[3],
+        worst[4]
+    );
+    worst
+}
+
+#[test]
+fn kinematics_of_the_yaml_robots_agree_with_newton_euler() {
+    let none = [0.0; 3];
+    check_kinematics::<PlanarRr, 2>(&load("planar_rr"), "planar_rr", None, none);
+    check_kinematics::<PlanarRrNumeric, 2>(&load("planar_rr"), "planar_rr (numeric)", None, none);
+    check_kinematics::<DoublePendulum, 2>(&load("double_pendulum"), "double_pendulum", None, none);
+    check_kinematics::<Puma560, 6>(&load("puma560"), "puma560", None, none);
+    check_kinematics::<Stanford, 6>(&load("stanford"), "stanford", None, none);
+    check_kinematics::<StanfordNumeric, 6>(&load("stanford"), "stanford (numeric)", None, none);
+    check_kinematics::<Scara, 4>(&load("scara"), "scara", None, none);
+    check_kinematics::<Panda, 7>(&load("panda"), "panda", None, none);
+    check_kinematics::<PandaNumeric, 7>(&load("panda"), "panda (numeric)", None, none);
+}
+
+#[test]
+fn kinematics_of_the_urdf_robots_agree_with_newton_euler() {
+    let none = dynsym_core::robot::LoadOptions::default();
+    let zero = [0.0; 3];
+    let ur5 = urdf("ur5.urdf", &none);
+    check_kinematics::<Ur5, 6>(&ur5, "ur5", None, zero);
+    check_kinematics::<Ur5Numeric, 6>(&ur5, "ur5 (numeric)", None, zero);
+    check_kinematics::<Iiwa14, 7>(&urdf("iiwa14.urdf", &none), "iiwa14", None, zero);
+    check_kinematics::<Gen3, 7>(&urdf("gen3.urdf", &none), "gen3", None, zero);
+    let hand = dynsym_core::robot::LoadOptions {
+        tip: Some("panda_hand".into()),
+        lock: vec![("panda_finger_joint1".into(), 0.02)],
+        ..Default::default()
+    };
+    let panda = urdf("panda.urdf", &hand);
+    // Cut at the hand, behind fixed joints: the default frame is the last moving link's.
+    assert_eq!(panda.links.last().unwrap().name, "panda_link7");
+    check_kinematics::<PandaHand, 7>(&panda, "panda (hand)", None, zero);
+}
+
+#[test]
+fn kinematics_of_the_synthetic_robots_agree_with_newton_euler() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("data/synthetic");
+    let none = dynsym_core::robot::LoadOptions::default();
+    let hard = dynsym_core::robot::load_with(&dir.join("hard.yaml"), &none).unwrap();
+    check_kinematics::<Hard, 6>(&hard, "hard.yaml", None, [0.0; 3]);
+    check_kinematics::<HardLink3, 6>(&hard, "hard.yaml", Some("shoulder"), [0.3, -0.2, 0.1]);
+    let locked = dynsym_core::robot::LoadOptions {
+        lock: vec![("side_joint".into(), 0.7)],
+        ..Default::default()
+    };
+    let urdf = dynsym_core::robot::load_with(&dir.join("hard.urdf"), &locked).unwrap();
+    check_kinematics::<HardUrdf, 4>(&urdf, "hard.urdf", None, [0.0; 3]);
+}
+
+#[test]
+fn kinematics_of_a_middle_frame_agree_with_newton_euler() {
+    let none = dynsym_core::robot::LoadOptions::default();
+    let ur5 = urdf("ur5.urdf", &none);
+    check_kinematics::<Ur5Forearm, 6>(&ur5, "ur5", Some("forearm_link"), [0.05, -0.03, 0.2]);
+    check_kinematics::<Ur5UpperArmNumeric, 6>(
+        &ur5,
+        "ur5 (numeric)",
+        Some("upper_arm_link"),
+        [0.0; 3],
+    );
+    let puma = load("puma560");
+    check_kinematics::<Puma560Link3, 6>(&puma, "puma560", Some("link3"), [0.1, 0.02, -0.15]);
+    check_kinematics::<Puma560Link4Numeric, 6>(
+        &puma,
+        "puma560 (numeric)",
+        Some("link4"),
+        [-0.02, 0.03, 0.05],
+    );
+    // The frame's Jacobian has no column after its link.
+    let q = [0.3, -0.4, 0.5, 0.6, -0.7, 0.8];
+    let j = Ur5Forearm::jacobian(&q, &Ur5ForearmParams::default());
+    assert!(j.iter().all(|r| r[3..] == [0.0; 3]), "{j:?}");
+    assert!(j.iter().any(|r| r[2] != 0.0), "{j:?}");
+}
+
+// The differences of the generated functions themselves (no oracle).
+
+/// Step of the finite differences (rad or m).
+const H: f64 = 1e-3;
+/// Against fourth-order central differences (step [`H`]) by [`fd_err`], as in
+/// `kinematics_oracle.rs`: truncation `~H⁴` and rounding `~ε/H`.
+const FD_TOLERANCE: f64 = 5e-9;
+
+/// `|a − b| / (|b| + floor)` per entry, the floor `1e-3·max(‖fd‖∞, 1)`: an entry that is
+/// exactly zero is compared at the units' scale, where differences leave rounding noise.
+fn fd_err(a: &[f64], fd: &[f64]) -> f64 {
+    assert_eq!(a.len(), fd.len());
+    let floor = 1e-3 * fd.iter().fold(1.0f64, |m, x| m.max(x.abs()));
+    a.iter()
+        .zip(fd)
+        .map(|(x, y)| (x - y).abs() / (y.abs() + floor))
+        .fold(0.0, f64::max)
+}
+
+/// The fourth-order central difference of `f` at 0 with step `h`, entry by entry.
+fn derivative(h: f64, f: impl Fn(f64) -> Vec<f64>) -> Vec<f64> {
+    let (p1, m1, p2, m2) = (f(h), f(-h), f(2.0 * h), f(-2.0 * h));
+    (0..p1.len())
+        .map(|k| (8.0 * (p1[k] - m1[k]) - (p2[k] - m2[k])) / (12.0 * h))
+        .collect()
+}
+
+/// The base coordinates of `point` (in the pose's frame) and the rotation, row-major.
+fn pose_and_point(t: &[[f64; 4]; 4], point: &[f64; 3]) -> Vec<f64> {
+    let mut v: Vec<f64> = (0..3)
+        .map(|r| t[r][3] + (0..3).map(|c| t[r][c] * point[c]).sum::<f64>())
+        .collect();
+    v.extend(t[..3].iter().flat_map(|row| row[..3].to_vec()));
+    v
+}
+
+/// `[ṗ; ω]` from the derivative `d` of [`pose_and_point`] and the pose: `ω` from the skew part
+/// of `Ṙ Rᵀ`.
+fn twist(d: &[f64], t: &[[f64; 4]; 4]) -> [f64; 6] {
+    let w = |r: usize, c: usize| (0..3).map(|k| d[3 + 3 * r + k] * t[c][k]).sum::<f64>();
+    [
+        d[0],
+        d[1],
+        d[2],
+        (w(2, 1) - w(1, 2)) / 2.0,
+        (w(0, 2) - w(2, 0)) / 2.0,
+        (w(1, 0) - w(0, 1)) / 2.0,
+    ]
+}
+
+/// The Jacobian (rows) of `point` of the pose `pose(q)` by differences in each joint.
+fn jacobian_of<const N: usize>(
+    q: &[f64; N],
+    point: &[f64; 3],
+    pose: impl Fn(&[f64; N]) -> [[f64; 4]; 4],
+) -> Vec<Vec<f64>> {
+    let t = pose(q);
+    let mut out = vec![vec![0.0; N]; 6];
+    for j in 0..N {
+        let d = derivative(H, |s| {
+            let mut x = *q;
+            x[j] += s;
+            pose_and_point(&pose(&x), point)
+        });
+        for (r, v) in twist(&d, &t).into_iter().enumerate() {
+            out[r][j] = v;
+        }
+    }
+    out
+}
+
+fn mat_vec<const N: usize>(m: &[[f64; N]], x: &[f64; N]) -> Vec<f64> {
+    m.iter()
+        .map(|row| row.iter().zip(x).map(|(a, b)| a * b).sum())
+        .collect()
+}
+
+/// The generated Jacobian against differences of the generated `frame_pose` (its point is the
+/// pose's origin) and of the generated `link_poses` (the frame's link, at the point); the origin
+/// Jacobians against differences of `link_poses`; `J̇ q̇` against differences of the generated
+/// `J(q + t q̇) q̇` in `t`. A column's sign flipped must fail each. Returns the worst errors.
+fn check_kinematics_differences<R: Kinematics<N>, const N: usize>(
+    robot: &dynsym_core::robot::Robot,
+    name: &str,
+    frame: Option<&str>,
+    point: [f64; 3],
+) -> [f64; 4] {
+    let frame = frame_of(robot, frame, point);
+    let (k, point) = (frame.link, frame.point);
+    let p = R::Params::default();
+    let mut rng = Rng::new(0xfd ^ N as u64);
+    let mut worst = [0.0f64; 4];
+    for state in 0..8 {
+        let q: [f64; N] = rng.vector(N, std::f64::consts::PI).try_into().unwrap();
+        let qd: [f64; N] = rng.vector(N, 2.0).try_into().unwrap();
+        let j = rows(&R::jacobian(&q, &p));
+        let by_frame = jacobian_of(&q, &[0.0; 3], |x| R::frame_pose(x, &p));
+        let by_link = jacobian_of(&q, &point, |x| R::link_poses(x, &p)[k]);
+        let mut origin_err = 0.0f64;
+        let origins = R::link_origin_jacobians(&q, &p);
+        for (i, jv) in origins.iter().enumerate() {
+            let fd = jacobian_of(&q, &[0.0; 3], |x| R::link_poses(x, &p)[i]);
+            origin_err = origin_err.max(fd_err(&rows(jv).concat(), &fd[..3].concat()));
+        }
+        let step = H / qd.iter().fold(1e-3f64, |m, v| m.max(v.abs()));
+        let jdot_fd = derivative(step, |t| {
+            let x: [f64; N] = std::array::from_fn(|i| q[i] + t * qd[i]);
+            mat_vec(&R::jacobian(&x, &p), &qd)
+        });
+        let jdot = R::jacobian_dot_qd(&q, &qd, &p);
+        let errs = [
+            fd_err(&j.concat(), &by_frame.concat()),
+            fd_err(&j.concat(), &by_link.concat()),
+            origin_err,
+            fd_err(&jdot, &jdot_fd),
+        ];
+        for (w, e) in worst.iter_mut().zip(errs) {
+            *w = w.max(e);
+        }
+        if state == 0 {
+            // The checks see a wrong sign of one column, and of one joint's velocity in J̇ q̇.
+            let live = (0..N)
+                .max_by(|&a, &b| {
+                    let norm = |c: usize| j.iter().map(|r| r[c].abs()).fold(0.0, f64::max);
+                    norm(a).total_cmp(&norm(b))
+                })
+                .unwrap();
+            let mut flipped = j.clone();
+            for row in &mut flipped {
+                row[live] = -row[live];
+            }
+            assert!(
+                fd_err(&flipped.concat(), &by_frame.concat()) > 1.0,
+                "{name}: blind"
+            );
+            let mut wrong = qd;
+            wrong[0] = -wrong[0];
+            let bad = R::jacobian_dot_qd(&q, &wrong, &p);
+            assert!(fd_err(&bad, &jdot_fd) > 1e-3, "{name}: blind J̇ q̇ check");
+        }
+    }
+    let what = [
+        "jacobian vs differences of frame_pose",
+        "jacobian vs differences of link_poses",
+        "link_origin_jacobians vs differences of link_poses",
+        "jacobian_dot_qd vs differences of jacobian · qd",
+    ];
+    for (w, f) in worst.iter().zip(what) {
+        assert!(
+            *w <= FD_TOLERANCE,
+            "{name} ({}): {f}: {w:e} (tolerance {FD_TOLERANCE:e})",
+            frame.describe()
+        );
+    }
+    println!(
+        "{name}, {}: worst errors against differences (J by frame_pose, J by link_poses, origin \
+         Jacobians, J̇ q̇) {:.1e} {:.1e} {:.1e} {:.1e}",
+        frame.describe(),
+        worst[0],
+        worst[1],
+        worst[2],
+        worst[3]
+    );
+    worst
+}
+
+#[test]
+fn generated_jacobians_match_differences_of_the_generated_poses() {
+    let none = dynsym_core::robot::LoadOptions::default();
+    let zero = [0.0; 3];
+    check_kinematics_differences::<PlanarRr, 2>(&load("planar_rr"), "planar_rr", None, zero);
+    check_kinematics_differences::<Puma560, 6>(&load("puma560"), "puma560", None, zero);
+    check_kinematics_differences::<Stanford, 6>(&load("stanford"), "stanford", None, zero);
+    check_kinematics_differences::<Scara, 4>(&load("scara"), "scara", None, zero);
+    check_kinematics_differences::<Panda, 7>(&load("panda"), "panda", None, zero);
+    let ur5 = urdf("ur5.urdf", &none);
+    check_kinematics_differences::<Ur5, 6>(&ur5, "ur5", None, zero);
+    check_kinematics_differences::<Ur5Forearm, 6>(
+        &ur5,
+        "ur5",
+        Some("forearm_link"),
+        [0.05, -0.03, 0.2],
+    );
+    check_kinematics_differences::<Ur5UpperArmNumeric, 6>(
+        &ur5,
+        "ur5 (numeric)",
+        Some("upper_arm_link"),
+        zero,
+    );
+    check_kinematics_differences::<Iiwa14, 7>(&urdf("iiwa14.urdf", &none), "iiwa14", None, zero);
+    check_kinematics_differences::<Gen3, 7>(&urdf("gen3.urdf", &none), "gen3", None, zero);
+    let hand = dynsym_core::robot::LoadOptions {
+        tip: Some("panda_hand".into()),
+        lock: vec![("panda_finger_joint1".into(), 0.02)],
+        ..Default::default()
+    };
+    let panda = urdf("panda.urdf", &hand);
+    check_kinematics_differences::<PandaHand, 7>(&panda, "panda (hand)", None, zero);
+    let puma = load("puma560");
+    check_kinematics_differences::<Puma560Link3, 6>(
+        &puma,
+        "puma560",
+        Some("link3"),
+        [0.1, 0.02, -0.15],
+    );
+    check_kinematics_differences::<Puma560Link4Numeric, 6>(
+        &puma,
+        "puma560 (numeric)",
+        Some("link4"),
+        [-0.02, 0.03, 0.05],
+    );
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("data/synthetic");
+    let hard = dynsym_core::robot::load_with(&dir.join("hard.yaml"), &none).unwrap();
+    check_kinematics_differences::<Hard, 6>(&hard, "hard.yaml", None, zero);
+    check_kinematics_differences::<HardLink3, 6>(
+        &hard,
+        "hard.yaml",
+        Some("shoulder"),
+        [0.3, -0.2, 0.1],
+    );
+    let locked = dynsym_core::robot::LoadOptions {
+        lock: vec![("side_joint".into(), 0.7)],
+        ..Default::default()
+    };
+    let urdf = dynsym_core::robot::load_with(&dir.join("hard.urdf"), &locked).unwrap();
+    check_kinematics_differences::<HardUrdf, 4>(&urdf, "hard.urdf", None, zero);
 }
