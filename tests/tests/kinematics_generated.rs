@@ -376,7 +376,9 @@ fn long_chains_kinematics_agree_with_newton_euler() {
 
 // ---------------------------------------------------------------- snapshot
 
-/// The numeric Rust module of the planar RR's kinematics functions alone.
+/// The numeric Rust module of the planar RR's kinematics functions alone, one platform
+/// `sin_cos` per angle (`dynsym rust --numeric --functions … --trig std`): the batched kernel of
+/// the default has its own tests and would bury the kinematics.
 fn kinematics_module() -> String {
     let mut pool = Pool::new();
     let options = Options {
@@ -387,7 +389,11 @@ fn kinematics_module() -> String {
     let options = rust::Options {
         source: Some("`planar_rr.yaml`".into()),
     };
-    rust::module_source(&pool, &f, &options).expect("finite")
+    let emit = rust::Emit {
+        math: rust::Math::Std,
+        trig: rust::Trig::Platform,
+    };
+    rust::module_source_with(&pool, &f, &options, emit).expect("finite")
 }
 
 #[test]
