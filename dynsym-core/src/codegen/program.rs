@@ -426,11 +426,19 @@ impl fmt::Display for Program {
             match s {
                 Stmt::SinCos(ts, tc, x) => writeln!(f, "  (t{ts}, t{tc}) = sin_cos({})", param(x))?,
                 Stmt::SinCosAll(angles) => {
-                    let name = |t: &Option<u32>| t.map_or_else(|| "_".to_owned(), |t| format!("t{t}"));
-                    let outs: Vec<String> =
-                        angles.iter().map(|a| format!("({}, {})", name(&a.0), name(&a.1))).collect();
+                    let name =
+                        |t: &Option<u32>| t.map_or_else(|| "_".to_owned(), |t| format!("t{t}"));
+                    let outs: Vec<String> = angles
+                        .iter()
+                        .map(|a| format!("({}, {})", name(&a.0), name(&a.1)))
+                        .collect();
                     let xs: Vec<String> = angles.iter().map(|a| param(&a.2)).collect();
-                    writeln!(f, "  [{}] = sin_cos_all([{}])", outs.join(", "), xs.join(", "))?;
+                    writeln!(
+                        f,
+                        "  [{}] = sin_cos_all([{}])",
+                        outs.join(", "),
+                        xs.join(", ")
+                    )?;
                 }
                 Stmt::Let(t, rhs) => {
                     write!(f, "  t{t} = ")?;
