@@ -140,11 +140,8 @@ pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
     let output = if args.rnea {
         let rnea = Rnea::new(&robot, &robot.parameter_values());
         let (t_tip, j_tip, jdot_qd) = if kinematics {
-            let pose = rnea.link_poses(&q)[frame.link];
-            let mut t = pose.map(|r| r.to_vec()).to_vec();
-            for r in 0..3 {
-                t[r][3] += (0..3).map(|c| pose[r][c] * frame.point[c]).sum::<f64>();
-            }
+            let pose = frame.pose_from_link(&rnea.link_poses(&q)[frame.link]);
+            let t = pose.map(|r| r.to_vec()).to_vec();
             let j = rnea.jacobian(&q, frame.link, &frame.point);
             let jd = rnea.jacobian_dot_qd(&q, &qd, frame.link, &frame.point);
             (Some(t), Some(j), Some(jd.to_vec()))

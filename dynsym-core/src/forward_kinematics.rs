@@ -135,11 +135,12 @@ impl Chain {
         out
     }
 
-    /// The pose of the point `point` of link `k`'s frame (that frame's axes), homogeneous and
-    /// row-major: 16 expressions.
-    pub fn frame_pose(&self, pool: &mut Pool, k: usize, point: &V3) -> Vec<ExprId> {
+    /// The pose of the frame at `point` of link `k`'s frame with axes `axes` there (rows),
+    /// homogeneous and row-major: 16 expressions.
+    pub fn frame_pose(&self, pool: &mut Pool, k: usize, point: &V3, axes: &M3) -> Vec<ExprId> {
         let w = self.world(pool, k);
         let (rot, d) = self.point_offset(pool, &w, k, point);
+        let rot = mat_mul(pool, C, &rot, axes);
         let p = vadd(pool, &w.origin[k], &d);
         let mut out = Vec::with_capacity(16);
         push_pose(pool, &mut out, &rot, &p);

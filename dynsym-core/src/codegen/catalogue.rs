@@ -358,7 +358,8 @@ pub const CATALOGUE: &[Spec] = &[
             name: "composed joint transforms",
             build: |b| {
                 let (k, point) = b.frame_point();
-                Some(b.with_chain(|chain, pool| chain.frame_pose(pool, k, &point)))
+                let rotation = b.frame_rotation();
+                Some(b.with_chain(|chain, pool| chain.frame_pose(pool, k, &point, &rotation)))
             },
         }],
         needs_regular_mass_matrix: false,
@@ -612,6 +613,12 @@ impl<'a> Builder<'a> {
     pub fn frame_point(&mut self) -> (usize, crate::kinematics::V3) {
         let point = crate::forward_kinematics::point_expr(self.pool, &self.frame.point);
         (self.frame.link, point)
+    }
+
+    /// The axes of the frame of the functions of one frame in its link's frame, as numbers.
+    pub fn frame_rotation(&mut self) -> crate::kinematics::M3 {
+        let r = self.frame.rotation;
+        std::array::from_fn(|i| crate::forward_kinematics::point_expr(self.pool, &r[i]))
     }
 
     /// The chosen expressions of a catalogue entry, built (and memoised) on first use, with the

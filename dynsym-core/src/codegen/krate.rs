@@ -351,12 +351,7 @@ fn reference_tests(
             .copied()
             .collect();
         let frame = &functions.frame;
-        let mut frame_pose = poses[frame.link];
-        for r in 0..3 {
-            frame_pose[r][3] += (0..3)
-                .map(|c| poses[frame.link][r][c] * frame.point[c])
-                .sum::<f64>();
-        }
+        let frame_pose = frame.pose_from_link(&poses[frame.link]);
         let frame_pose: Vec<f64> = frame_pose.iter().flatten().copied().collect();
         let jacobian: Vec<f64> = rnea
             .jacobian(&q, frame.link, &frame.point)

@@ -297,16 +297,21 @@ pub struct Functions {
 }
 
 /// The frame of the functions of one frame (`frame_pose`, `jacobian`, `jacobian_dot_qd`): a
-/// point fixed in one link's frame, with that frame's axes.
+/// point fixed in one link's frame, and the frame's axes there.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Frame {
-    /// The link (0-based: link `i` is moved by joint `i`).
+    /// The link it moves with (0-based: link `i` is moved by joint `i`).
     pub link: usize,
-    /// The link's name.
+    /// Its name: the link's, or a fixed frame's ([`crate::robot::FixedFrame`]).
     pub name: String,
-    /// The point's coordinates in the link's frame (zeros: its origin).
+    /// Its origin's coordinates in the link's frame (zeros: the link frame's origin).
     pub point: [f64; 3],
+    /// Its axes in the link's frame, row-major (the identity for the link's own frame).
+    pub rotation: [[f64; 3]; 3],
 }
+
+/// The identity rotation.
+const IDENTITY: [[f64; 3]; 3] = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
 
 impl Frame {
     /// The frame of the chain's last link, at its origin: the default.
@@ -319,58 +324,117 @@ impl Frame {
                 .get(link)
                 .map_or_else(String::new, |l| l.name.clone()),
             point: [0.0; 3],
+            rotation: IDENTITY,
         }
     }
 
-    /// The frame of the link of this name, at `point` in its frame.
+    /// The frame of this name — a link of the chain, or a frame fixed to one (a URDF link
+    /// merged by a fixed joint, a YAML `frames:` entry) — moved to `point` of its own axes.
     pub fn named(robot: &Robot, name: &str, point: [f64; 3]) -> Result<Frame, UnknownFrame> {
-        match robot.links.iter().position(|l| l.name == name) {
-            Some(link) => Ok(Frame {
+        if let Some(link) = robot.links.iter().position(|l| l.name == name) {
+            return Ok(Frame {
                 link,
                 name: name.to_owned(),
                 point,
-            }),
-            None => Err(UnknownFrame {
-                name: name.to_owned(),
-                links: robot.links.iter().map(|l| l.name.clone()).collect(),
-            }),
+                rotation: IDENTITY,
+            });
         }
+        let unknown = |base: bool| UnknownFrame {
+            name: name.to_owned(),
+            links: robot.links.iter().map(|l| l.name.clone()).collect(),
+            frames: robot
+                .frames
+                .iter()
+                .filter(|f| f.link.is_some())
+                .map(|f| f.name.clone())
+                .collect(),
+            base,
+        };
+        let fixed = robot.frame(name).ok_or_else(|| unknown(false))?;
+        let link = fixed.link.ok_or_else(|| unknown(true))?;
+        let r = &fixed.rotation;
+        let origin = std::array::from_fn(|i| {
+            fixed.xyz[i] + (0..3).map(|j| r[i][j] * point[j]).sum::<f64>()
+        });
+        Ok(Frame {
+            link,
+            name: name.to_owned(),
+            point: origin,
+            rotation: fixed.rotation,
+        })
     }
 
     /// Its description for the generated documentation.
-    pub fn describe(&self) -> String {
-        if self.point == [0.0; 3] {
-            format!("the origin of link `{}`'s frame", self.name)
+    pub fn describe(&self, robot: &Robot) -> String {
+        let link = robot
+            .links
+            .get(self.link)
+            .map_or("", |l| l.name.as_str());
+        let [x, y, z] = self.point;
+        let at = if self.point == [0.0; 3] {
+            format!("the origin of link `{link}`'s frame")
         } else {
-            let [x, y, z] = self.point;
-            format!(
-                "the point ({x:?}, {y:?}, {z:?}) of link `{}`'s frame",
-                self.name
-            )
+            format!("the point ({x:?}, {y:?}, {z:?}) of link `{link}`'s frame")
+        };
+        if self.name == link && self.rotation == IDENTITY {
+            at
+        } else {
+            format!("`{}`, at {at}", self.name)
         }
+    }
+
+    /// Its pose in the base frame from that of its link, both homogeneous and row-major.
+    pub fn pose_from_link(&self, link: &[[f64; 4]; 4]) -> [[f64; 4]; 4] {
+        let mut out = [[0.0; 4]; 4];
+        out[3][3] = 1.0;
+        for i in 0..3 {
+            for j in 0..3 {
+                out[i][j] = (0..3).map(|k| link[i][k] * self.rotation[k][j]).sum();
+            }
+            out[i][3] = link[i][3] + (0..3).map(|k| link[i][k] * self.point[k]).sum::<f64>();
+        }
+        out
     }
 }
 
-/// A frame name that is not one of the chain's links.
+/// A frame name that is not one of the chain's links or of the frames fixed to them.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct UnknownFrame {
     /// The name asked for.
     pub name: String,
     /// The chain's links, base to tip.
     pub links: Vec<String>,
+    /// The frames fixed to them.
+    pub frames: Vec<String>,
+    /// Whether the name is a frame fixed to the immobile base.
+    pub base: bool,
 }
 
 impl std::fmt::Display for UnknownFrame {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(
-            f,
-            "no link `{}` in the chain; its links are {}\n  help: name one of them; for a link that a fixed joint attaches (a hand, a tool flange), name the chain link it is fixed to and give the offset as the frame's point (`--frame-point X,Y,Z`, or `frame_point = \"X, Y, Z\"` in the derive)",
-            self.name,
-            self.links
+        let list = |names: &[String]| {
+            names
                 .iter()
                 .map(|l| format!("`{l}`"))
                 .collect::<Vec<_>>()
                 .join(", ")
+        };
+        if self.base {
+            write!(
+                f,
+                "frame `{}` is fixed to the immobile base: its pose is constant and its Jacobian zero",
+                self.name
+            )?;
+        } else {
+            write!(f, "no link or frame `{}` in the chain", self.name)?;
+        }
+        write!(f, "; its links are {}", list(&self.links))?;
+        if !self.frames.is_empty() {
+            write!(f, ", and the frames fixed to them {}", list(&self.frames))?;
+        }
+        write!(
+            f,
+            "\n  help: name one of them, optionally with a point of its frame (`--frame-point X,Y,Z`, or `frame_point = \"X, Y, Z\"` in the derive)"
         )
     }
 }
@@ -470,7 +534,7 @@ impl Functions {
         for spec in options.selection.specs() {
             let (roots, form) = b.build(spec);
             let doc = if spec.of_frame {
-                format!("{} The frame: {}.", spec.doc, frame.describe())
+                format!("{} The frame: {}.", spec.doc, frame.describe(robot))
             } else {
                 spec.doc.to_owned()
             };
