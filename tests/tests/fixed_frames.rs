@@ -161,9 +161,12 @@ fn exact(tip: Option<&str>, lock: &[(&str, f64)]) -> LoadOptions {
 /// Each frame's world pose `link_poses(q)[link] · frame` (and each chain link's) against the
 /// file's forward kinematics at random states, to 1e-12; returns the frames as (name, link).
 fn check_urdf(file: &str, options: &LoadOptions) -> Vec<(String, Option<String>)> {
-    let path = robots_dir().join(file);
-    let text = std::fs::read_to_string(&path).unwrap();
-    let import = robot::import_urdf(&path, options).unwrap_or_else(|e| panic!("{e}"));
+    let text = std::fs::read_to_string(robots_dir().join(file)).unwrap();
+    check_urdf_text(file, &text, options)
+}
+
+fn check_urdf_text(file: &str, text: &str, options: &LoadOptions) -> Vec<(String, Option<String>)> {
+    let import = robot::urdf::import(text, file, options).unwrap_or_else(|e| panic!("{e}"));
     let robot = &import.robot;
     let rnea = Rnea::new(robot, &robot.parameter_values());
     let mut rng = Rng::new(11);
@@ -172,7 +175,7 @@ fn check_urdf(file: &str, options: &LoadOptions) -> Vec<(String, Option<String>)
         let q = rng.vector(robot.dof(), PI);
         let mut values: HashMap<String, f64> = import.locked.iter().cloned().collect();
         values.extend(import.joints.iter().cloned().zip(q.iter().copied()));
-        let want = urdf_poses(&text, &values);
+        let want = urdf_poses(text, &values);
         let poses = rnea.link_poses(&q);
         for (i, link) in robot.links.iter().enumerate() {
             worst = worst.max(max_diff(&poses[i], &want[&link.name]));
@@ -287,10 +290,56 @@ fn gen3_frames_match_the_urdf() {
     );
 }
 
+/// A tree: a fixed joint on the chain (between two coordinates), a locked revolute branch off
+/// it with a fixed link behind, a rotated link fixed to the root, and links behind the tip.
+const TREE: &str = r#"<robot name="tree">
+  <link name="root"/>
+  <link name="plate"/>
+  <link name="a"><inertial><mass value="1"/><inertia ixx="0.1" iyy="0.1" izz="0.1" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <link name="a_flange"/>
+  <link name="arm"/>
+  <link name="arm_tool"/>
+  <link name="b"><inertial><mass value="1"/><inertia ixx="0.1" iyy="0.1" izz="0.1" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <link name="tcp"/>
+  <joint name="j1" type="revolute"><parent link="root"/><child link="a"/>
+    <origin xyz="0.1 0.2 0.3" rpy="0.1 0.2 0.3"/><axis xyz="0 0 1"/></joint>
+  <joint name="fix_plate" type="fixed"><parent link="root"/><child link="plate"/>
+    <origin xyz="0 0 -0.05" rpy="0.5 -0.4 2.0"/></joint>
+  <joint name="fix_flange" type="fixed"><parent link="a"/><child link="a_flange"/>
+    <origin xyz="0.3 0 0.1" rpy="0 1.2 0"/></joint>
+  <joint name="j2" type="revolute"><parent link="a_flange"/><child link="b"/>
+    <origin xyz="0 0.2 0" rpy="-0.3 0 0.7"/><axis xyz="1 1 0"/></joint>
+  <joint name="side" type="revolute"><parent link="a"/><child link="arm"/>
+    <origin xyz="0 -0.1 0.2" rpy="0.2 0 0"/><axis xyz="0 1 0"/></joint>
+  <joint name="fix_arm_tool" type="fixed"><parent link="arm"/><child link="arm_tool"/>
+    <origin xyz="0.4 0 0" rpy="0 0 1.5"/></joint>
+  <joint name="fix_tcp" type="fixed"><parent link="b"/><child link="tcp"/>
+    <origin xyz="0 0 0.15" rpy="3.0 0.1 -0.2"/></joint>
+</robot>"#;
+
+#[test]
+fn a_tree_with_fixed_and_locked_joints_keeps_every_merged_link() {
+    let frames = named(&[
+        ("root", None),
+        ("plate", None),
+        ("a_flange", Some("a")),
+        ("arm", Some("a")),
+        ("arm_tool", Some("a")),
+        ("tcp", Some("b")),
+    ]);
+    for value in [0.0, 0.7, -2.5] {
+        let options = exact(Some("b"), &[("side", value)]);
+        assert_eq!(check_urdf_text("tree.urdf", TREE, &options), frames);
+    }
+    // Without the tip the locked branch must be locked anyway: `side` is then at 0.
+    let options = exact(None, &[("side", 0.3)]);
+    assert_eq!(check_urdf_text("tree.urdf", TREE, &options), frames);
+}
+
 #[test]
 fn frames_are_not_snapped_but_their_links_are() {
     // Snapping moves the chain's right angles (1.5708 → π/2), not the frames' poses in their
-    // links: the same frames either way, and still the file's kinematics to the snaps' size.
+    // links: the same frames either way.
     for file in ["ur5.urdf", "iiwa14.urdf", "gen3.urdf", "panda.urdf"] {
         let path = robots_dir().join(file);
         let snapped = robot::import_urdf(&path, &LoadOptions::default()).unwrap();
