@@ -248,15 +248,72 @@ fn the_panda_cut_at_its_hand_defaults_to_panda_link7() {
     let mut args = base.to_vec();
     args.extend_from_slice(&["--frame", "panda_link6"]);
     assert_ne!(default["T_tip"], json(&args)["T_tip"]);
-    // The hand is behind fixed joints, not a frame of the chain: the error says what to do.
+    // The hand sits behind fixed joints: it is a frame fixed to `panda_link7`, 0.107 m along
+    // its z axis and turned by −π/4 about it (the URDF's `panda_hand_joint`).
     let mut args = base.to_vec();
     args.extend_from_slice(&["--frame", "panda_hand"]);
+    let hand = json(&args);
+    args.push("--rnea");
+    let hand_rnea = json(&args);
+    let m = |v: &Value| -> Vec<Vec<f64>> {
+        v.as_array()
+            .unwrap()
+            .iter()
+            .map(|r| {
+                r.as_array()
+                    .unwrap()
+                    .iter()
+                    .map(|x| x.as_f64().unwrap())
+                    .collect()
+            })
+            .collect()
+    };
+    let (t7, th, tr) = (
+        m(&link7["T_tip"]),
+        m(&hand["T_tip"]),
+        m(&hand_rnea["T_tip"]),
+    );
+    for i in 0..4 {
+        for j in 0..4 {
+            assert!((th[i][j] - tr[i][j]).abs() < 1e-12, "T_tip {i} {j}");
+        }
+    }
+    // R7ᵀ R_hand = Rz(−π/4), p_hand = p7 + 0.107 z7.
+    let (c, s) = ((-0.785398163397_f64).cos(), (-0.785398163397_f64).sin());
+    let rz = [[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]];
+    for i in 0..3 {
+        for j in 0..3 {
+            let rel: f64 = (0..3).map(|k| t7[k][i] * th[k][j]).sum();
+            assert!((rel - rz[i][j]).abs() < 1e-12, "R7ᵀ R_hand {i} {j}");
+        }
+        assert!(
+            (th[i][3] - t7[i][3] - 0.107 * t7[i][2]).abs() < 1e-12,
+            "p_hand {i}"
+        );
+    }
+    // Its Jacobian: the same angular rows as link 7's, agreeing with the Newton–Euler's.
+    let (j7, jh, jr) = (
+        m(&link7["J_tip"]),
+        m(&hand["J_tip"]),
+        m(&hand_rnea["J_tip"]),
+    );
+    for r in 0..6 {
+        for c in 0..7 {
+            assert!((jh[r][c] - jr[r][c]).abs() < 1e-12, "J_tip {r} {c}");
+            if r >= 3 {
+                assert!((jh[r][c] - j7[r][c]).abs() < 1e-12, "angular {r} {c}");
+            }
+        }
+    }
+    assert_ne!(j7[0], jh[0]);
+    // A frame fixed to the base has no Jacobian: the error says so and lists the frames.
+    let mut args = base.to_vec();
+    args.extend_from_slice(&["--frame", "panda_link0"]);
     let e = failure(&args);
     assert!(
-        e.contains("panda.urdf") && e.contains("`panda_link7`"),
+        e.contains("panda.urdf") && e.contains("immobile base") && e.contains("`panda_hand_tcp`"),
         "{e}"
     );
-    assert!(e.contains("--frame-point"), "{e}");
 }
 
 #[test]

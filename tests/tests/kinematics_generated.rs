@@ -400,3 +400,92 @@ fn kinematics_module() -> String {
 fn planar_rr_kinematics_module() {
     insta::assert_snapshot!(kinematics_module());
 }
+
+#[derive(dynsym::Dynamics)]
+#[dynsym(
+    path = "../robots/ur5.urdf",
+    numeric,
+    functions = "frame_pose, jacobian, jacobian_dot_qd",
+    frame = "tool0"
+)]
+struct Ur5Tool0;
+
+#[derive(dynsym::Dynamics)]
+#[dynsym(
+    path = "../robots/panda.urdf",
+    tip = "panda_hand",
+    functions = "frame_pose, jacobian, jacobian_dot_qd",
+    frame = "panda_hand_tcp",
+    frame_point = "0.01, -0.02, 0.03"
+)]
+struct PandaTcp;
+
+/// A frame that a fixed joint attaches (the URDF's `tool0`, `panda_hand_tcp` with a point of
+/// it): the generated pose, Jacobian and `J̇ q̇` against the Newton–Euler's pose of the link it
+/// is fixed to composed with the loader's fixed transform, and its Jacobian at that point.
+#[test]
+fn frames_fixed_to_a_link_agree_with_newton_euler() {
+    fn check<const N: usize, R: FramePose<N> + Jacobian<N> + dynsym::JacobianDotQd<N>>(
+        robot: &Robot,
+        frame: &str,
+        point: [f64; 3],
+        p: &R::Params,
+    ) -> f64 {
+        let rnea = Rnea::new(robot, &robot.parameter_values());
+        let fixed = robot.frame(frame).expect("a fixed frame");
+        let link = fixed.link.expect("fixed to a link");
+        // The frame's point in the link's frame: xyz + R point.
+        let at: [f64; 3] = std::array::from_fn(|i| {
+            fixed.xyz[i] + (0..3).map(|j| fixed.rotation[i][j] * point[j]).sum::<f64>()
+        });
+        let mut rng = Rng::new(0xf1ed);
+        let mut worst = 0.0f64;
+        for _ in 0..50 {
+            let q: [f64; N] = std::array::from_fn(|_| rng.uniform(-3.0, 3.0));
+            let qd: [f64; N] = std::array::from_fn(|_| rng.uniform(-2.0, 2.0));
+            let l = rnea.link_poses(&q)[link];
+            let t = fixed.transform();
+            let mut expected = [[0.0; 4]; 4];
+            for i in 0..4 {
+                for j in 0..4 {
+                    expected[i][j] = (0..4).map(|k| l[i][k] * t[k][j]).sum();
+                }
+            }
+            for i in 0..3 {
+                expected[i][3] += (0..3).map(|k| expected[i][k] * point[k]).sum::<f64>();
+            }
+            let pose = R::frame_pose(&q, p);
+            worst = worst.max(entry_err(
+                &pose.iter().flatten().copied().collect::<Vec<_>>(),
+                &expected.iter().flatten().copied().collect::<Vec<_>>(),
+            ));
+            let j = R::jacobian(&q, p);
+            let j: Vec<Vec<f64>> = j.iter().map(|r| r.to_vec()).collect();
+            worst = worst.max(entry_err_mat(&j, &rnea.jacobian(&q, link, &at)));
+            worst = worst.max(entry_err(
+                &R::jacobian_dot_qd(&q, &qd, p),
+                &rnea.jacobian_dot_qd(&q, &qd, link, &at),
+            ));
+        }
+        worst
+    }
+    let ur5 =
+        dynsym_core::robot::load(&dynsym_tests::robots_dir().join("ur5.urdf")).expect("loads");
+    let e = check::<6, Ur5Tool0>(&ur5, "tool0", [0.0; 3], &Default::default());
+    assert!(e < 1e-9, "UR5 tool0: {e:e}");
+    let panda = dynsym_core::robot::load_with(
+        &dynsym_tests::robots_dir().join("panda.urdf"),
+        &dynsym_core::robot::LoadOptions {
+            tip: Some("panda_hand".into()),
+            ..Default::default()
+        },
+    )
+    .expect("loads");
+    let e = check::<7, PandaTcp>(
+        &panda,
+        "panda_hand_tcp",
+        [0.01, -0.02, 0.03],
+        &Default::default(),
+    );
+    assert!(e < 1e-9, "Panda TCP: {e:e}");
+}

@@ -353,9 +353,8 @@ impl Frame {
         let fixed = robot.frame(name).ok_or_else(|| unknown(false))?;
         let link = fixed.link.ok_or_else(|| unknown(true))?;
         let r = &fixed.rotation;
-        let origin = std::array::from_fn(|i| {
-            fixed.xyz[i] + (0..3).map(|j| r[i][j] * point[j]).sum::<f64>()
-        });
+        let origin =
+            std::array::from_fn(|i| fixed.xyz[i] + (0..3).map(|j| r[i][j] * point[j]).sum::<f64>());
         Ok(Frame {
             link,
             name: name.to_owned(),
@@ -366,10 +365,7 @@ impl Frame {
 
     /// Its description for the generated documentation.
     pub fn describe(&self, robot: &Robot) -> String {
-        let link = robot
-            .links
-            .get(self.link)
-            .map_or("", |l| l.name.as_str());
+        let link = robot.links.get(self.link).map_or("", |l| l.name.as_str());
         let [x, y, z] = self.point;
         let at = if self.point == [0.0; 3] {
             format!("the origin of link `{link}`'s frame")
