@@ -133,6 +133,12 @@ pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
     let qd = vector(args.qd.as_deref(), n, "qd")?;
     let qdd = vector(args.qdd.as_deref(), n, "qdd")?;
     let kinematics = args.with.as_ref().is_some_and(|g| g.kinematics);
+    args.frame
+        .check_used(&match (&args.functions, kinematics) {
+            (Some(selection), _) => selection.clone(),
+            (None, true) => Selection::all(),
+            (None, false) => dynsym_core::codegen::select("mass_matrix").expect("a catalogue name"),
+        })?;
     let frame = args
         .frame
         .resolve(&args.input.file, &robot)?

@@ -93,6 +93,20 @@ pub(crate) struct FrameArg {
 }
 
 impl FrameArg {
+    /// An error unless `--frame` and `--frame-point` are absent or some function of `selection`
+    /// is of the frame (`frame_pose`, `jacobian`, `jacobian_dot_qd`): a flag that would change
+    /// nothing is refused rather than ignored.
+    pub(crate) fn check_used(&self, selection: &Selection) -> anyhow::Result<()> {
+        if (self.frame.is_some() || self.frame_point.is_some())
+            && !selection.specs().any(|s| s.of_frame)
+        {
+            anyhow::bail!(
+                "--frame and --frame-point choose the frame of frame_pose, jacobian and jacobian_dot_qd, and none of them is asked for\n  help: add them to --functions (or, for eval, pass --with kinematics), or drop the flag"
+            );
+        }
+        Ok(())
+    }
+
     /// The frame asked for (`None`: the default), or an error naming the file and the links.
     pub(crate) fn resolve(
         &self,
@@ -140,6 +154,7 @@ pub(crate) fn functions(
     input: &Input,
     wanted: &FunctionsArg,
 ) -> anyhow::Result<(Pool, Functions, String)> {
+    wanted.frame.check_used(&wanted.selection())?;
     let robot = input.load()?;
     let options = dynsym_core::codegen::Options {
         selection: wanted.selection(),

@@ -422,3 +422,51 @@ fn bad_groups_points_and_conflicts_are_clear_errors() {
     ]);
     assert!(e.contains("`inf`"), "{e}");
 }
+
+/// `--frame` or `--frame-point` where no function of the frame is computed would change
+/// nothing: an error, not a flag silently ignored.
+#[test]
+fn a_frame_without_a_function_of_it_is_an_error() {
+    let file = robots("ur5.urdf");
+    for args in [
+        vec!["eval", &file, "--q", UR5_Q, "--frame", "forearm_link"],
+        vec!["eval", &file, "--q", UR5_Q, "--frame-point", "0,0,0.1"],
+        vec![
+            "eval",
+            &file,
+            "--q",
+            UR5_Q,
+            "--functions",
+            "gravity",
+            "--frame",
+            "tool0",
+        ],
+        vec!["rust", &file, "--functions", "gravity", "--frame", "tool0"],
+        vec![
+            "program",
+            &file,
+            "--functions",
+            "mass_matrix",
+            "--frame-point",
+            "0,0,1",
+        ],
+    ] {
+        let e = failure(&args);
+        assert!(
+            e.contains("--frame") && e.contains("jacobian"),
+            "{args:?}: {e}"
+        );
+    }
+    // With a function of the frame, the same flags work.
+    let out = stdout(&[
+        "eval",
+        &file,
+        "--q",
+        UR5_Q,
+        "--functions",
+        "jacobian",
+        "--frame",
+        "tool0",
+    ]);
+    assert!(out.contains("\"jacobian\""), "{out}");
+}
