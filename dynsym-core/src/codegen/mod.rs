@@ -381,15 +381,14 @@ impl Frame {
 
     /// Its pose in the base frame from that of its link, both homogeneous and row-major.
     pub fn pose_from_link(&self, link: &[[f64; 4]; 4]) -> [[f64; 4]; 4] {
-        let mut out = [[0.0; 4]; 4];
-        out[3][3] = 1.0;
-        for i in 0..3 {
-            for j in 0..3 {
-                out[i][j] = (0..3).map(|k| link[i][k] * self.rotation[k][j]).sum();
-            }
-            out[i][3] = link[i][3] + (0..3).map(|k| link[i][k] * self.point[k]).sum::<f64>();
-        }
-        out
+        std::array::from_fn(|i| {
+            std::array::from_fn(|j| match (i, j) {
+                (3, 3) => 1.0,
+                (3, _) => 0.0,
+                (_, 3) => link[i][3] + (0..3).map(|k| link[i][k] * self.point[k]).sum::<f64>(),
+                _ => (0..3).map(|k| link[i][k] * self.rotation[k][j]).sum(),
+            })
+        })
     }
 }
 
