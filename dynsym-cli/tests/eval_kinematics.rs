@@ -279,7 +279,10 @@ fn the_panda_cut_at_its_hand_defaults_to_panda_link7() {
         }
     }
     // R7ᵀ R_hand = Rz(−π/4), p_hand = p7 + 0.107 z7.
-    let (c, s) = ((-0.785398163397_f64).cos(), (-0.785398163397_f64).sin());
+    // The URDF's yaw as written (not π/4: fixed frames keep the file's angles).
+    #[allow(clippy::approx_constant)]
+    let yaw: f64 = -0.785_398_163_397;
+    let (c, s) = (yaw.cos(), yaw.sin());
     let rz = [[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]];
     for i in 0..3 {
         for j in 0..3 {
