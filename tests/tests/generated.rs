@@ -581,18 +581,13 @@ fn check_kinematics<R: Kinematics<N>, const N: usize>(
         assert!(
             *w <= TOLERANCE,
             "{name} (frame {}): generated {f} off by {w:e} (tolerance {TOLERANCE:e})",
-            frame.describe()
+            frame.name
         );
     }
     println!(
         "{name}, {}: worst entry errors (link_poses, link_origin_jacobians, frame_pose, jacobian, \
          jacobian_dot_qd) {:.1e} {:.1e} {:.1e} {:.1e} {:.1e}",
-        frame.describe(),
-        worst[0],
-        worst[1],
-        worst[2],
-        worst[3],
-        worst[4]
+        frame.name, worst[0], worst[1], worst[2], worst[3], worst[4]
     );
     worst
 }
@@ -823,17 +818,13 @@ fn check_kinematics_differences<R: Kinematics<N>, const N: usize>(
         assert!(
             *w <= FD_TOLERANCE,
             "{name} ({}): {f}: {w:e} (tolerance {FD_TOLERANCE:e})",
-            frame.describe()
+            frame.name
         );
     }
     println!(
         "{name}, {}: worst errors against differences (J by frame_pose, J by link_poses, origin \
          Jacobians, J̇ q̇) {:.1e} {:.1e} {:.1e} {:.1e}",
-        frame.describe(),
-        worst[0],
-        worst[1],
-        worst[2],
-        worst[3]
+        frame.name, worst[0], worst[1], worst[2], worst[3]
     );
     worst
 }

@@ -451,8 +451,8 @@ fn frames_fixed_to_a_link_agree_with_newton_euler() {
                     expected[i][j] = (0..4).map(|k| l[i][k] * t[k][j]).sum();
                 }
             }
-            for i in 0..3 {
-                expected[i][3] += (0..3).map(|k| expected[i][k] * point[k]).sum::<f64>();
+            for row in expected.iter_mut().take(3) {
+                row[3] += (0..3).map(|k| row[k] * point[k]).sum::<f64>();
             }
             let pose = R::frame_pose(&q, p);
             worst = worst.max(entry_err(
