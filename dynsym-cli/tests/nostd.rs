@@ -24,10 +24,13 @@ fn dynsym(args: &[&str]) -> std::process::Output {
 
 #[test]
 fn rust_libm_calls_only_libm() {
-    // planar_rr's closed forms have lone `sin`s and `cos`s as well as `sin_cos`.
-    let std_text = String::from_utf8(dynsym(&["rust", &robot("planar_rr")]).stdout).unwrap();
+    // planar_rr's closed forms have lone `sin`s and `cos`s as well as `sin_cos`; one platform
+    // call per angle (`--trig std`: the default batched trigonometry calls nothing).
+    let std_text =
+        String::from_utf8(dynsym(&["rust", &robot("planar_rr"), "--trig", "std"]).stdout).unwrap();
     let libm_text =
-        String::from_utf8(dynsym(&["rust", &robot("planar_rr"), "--libm"]).stdout).unwrap();
+        String::from_utf8(dynsym(&["rust", &robot("planar_rr"), "--libm", "--trig", "std"]).stdout)
+            .unwrap();
     assert!(std_text.contains("x.sin_cos()"), "{std_text}");
     assert!(std_text.contains(".sin()") && std_text.contains(".cos()"));
     assert!(libm_text.contains("::libm::sincos(x)"), "{libm_text}");
@@ -73,6 +76,8 @@ fn crate_libm_is_no_std_and_passes_its_tests() {
         "crate",
         &robot("planar_rr"),
         "--libm",
+        "--trig",
+        "std",
         "-o",
         krate.to_str().unwrap(),
     ]);
@@ -101,4 +106,32 @@ fn crate_libm_is_no_std_and_passes_its_tests() {
             .contains("no_std")
     );
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// By default every angle goes through the module's own vectorised `sin_cos`: no call into the
+/// platform at all, with or without `--libm`.
+#[test]
+fn batched_trigonometry_calls_no_platform_function() {
+    for extra in [&[][..], &["--libm"][..]] {
+        let mut args = vec!["rust", "--numeric"];
+        let file = robot("puma560");
+        args.push(&file);
+        args.extend_from_slice(extra);
+        let text = String::from_utf8(dynsym(&args).stdout).unwrap();
+        assert!(text.contains("mod trig {"), "{text}");
+        assert!(text.contains("trig::sin_cos(&["), "{text}");
+        for call in [
+            ".sin_cos()",
+            ".sin()",
+            ".cos()",
+            "::libm::",
+            "fn sin_cos(x: f64)",
+        ] {
+            assert!(!text.contains(call), "{call} with {extra:?}");
+        }
+        assert!(
+            text.contains("at most 2²⁰"),
+            "the finiteness note states the range"
+        );
+    }
 }

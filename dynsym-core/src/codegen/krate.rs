@@ -117,7 +117,7 @@ pub fn files_with(
         source: Some(source.to_owned()),
     };
     let doc = rust::header(functions, &options);
-    let finite = rust::finiteness_doc(functions);
+    let finite = rust::finiteness_doc(functions, emit.trig);
     let items = module_tokens_with(pool, functions, emit)?;
     let no_std = (math == rust::Math::Libm).then(|| quote::quote!(#![no_std]));
     let lib = rust::format_tokens(quote::quote! {

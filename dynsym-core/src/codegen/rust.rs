@@ -119,8 +119,16 @@ pub fn md_code(text: &str) -> String {
 /// joint's `|q|` and every parameter also within `M`, a position is below `2nM`, a coefficient
 /// such as `m·r²` below `4n²M³`, and a torque (`Σ m r² qd²` over `n` links and `n` joints) below
 /// `4n⁴M⁵ = 4n⁴·1e60`: finite for any realistic `n`, since `f64::MAX ≈ 1.8e308`.
-pub fn finiteness_doc(functions: &Functions) -> Vec<String> {
+pub fn finiteness_doc(functions: &Functions, trig: Trig) -> Vec<String> {
     let max = crate::robot::MAX_MAGNITUDE;
+    let angles = match trig {
+        Trig::Batched => {
+            "for a revolute joint's `|q|` at most 2²⁰ = 1048576 rad (its angle enters only through the module's vectorised `sin_cos`, which returns NaN beyond that and for a NaN or infinite angle)"
+        }
+        Trig::Platform => {
+            "for finite `q` (a revolute joint's angle enters only through `sin` and `cos`)"
+        }
+    };
     let params = if functions.params.is_empty() {
         String::new()
     } else {
@@ -132,7 +140,7 @@ pub fn finiteness_doc(functions: &Functions) -> Vec<String> {
         " # Where the results are finite".to_owned(),
         String::new(),
         format!(
-            " Every function returns finite numbers for finite `q` (a revolute joint's angle enters only through `sin` and `cos`) when a prismatic joint's `|q|`, `|qd|`, `|qdd|`, `|tau|`{params} are at most {max:e}: the description's values are at most {max:e} (SI units), so a coefficient such as `m·r²` stays below `4n²·1e36` and a torque below `4n⁴·1e60` for `n` joints, far from `f64::MAX ≈ 1.8e308`."
+            " Every function returns finite numbers {angles} when a prismatic joint's `|q|`, `|qd|`, `|qdd|`, `|tau|`{params} are at most {max:e}: the description's values are at most {max:e} (SI units), so a coefficient such as `m·r²` stays below `4n²·1e36` and a torque below `4n⁴·1e60` for `n` joints, far from `f64::MAX ≈ 1.8e308`."
         ),
     ];
     if functions.get("forward_dynamics").is_some() {
@@ -280,8 +288,9 @@ pub fn module_source_with(
     options: &Options,
     emit: impl Into<Emit>,
 ) -> Result<String, super::Error> {
+    let emit = emit.into();
     let doc = header(functions, options);
-    let finite = finiteness_doc(functions);
+    let finite = finiteness_doc(functions, emit.trig);
     let items = module_tokens_with(pool, functions, emit)?;
     Ok(format_tokens(quote! {
         #![doc = #doc]
