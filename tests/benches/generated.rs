@@ -20,7 +20,9 @@ use dynsym_core::kinematics::Mode;
 use dynsym_core::rnea::Rnea;
 use dynsym_core::robot;
 use dynsym_tests::{Rng, robots_dir};
-use std::hint::black_box;
+
+mod common;
+use common::{STATES, cycle};
 
 #[derive(Dynamics)]
 #[dynsym(path = "../robots/puma560.yaml", numeric)]
@@ -33,9 +35,6 @@ struct Ur5;
 #[derive(Dynamics)]
 #[dynsym(path = "../robots/panda.yaml", numeric)]
 struct Panda;
-
-/// The number of precomputed states cycled through (a power of two: the index is masked).
-const STATES: usize = 64;
 
 /// One random state, as arrays for the generated code and as vectors for the RNEA.
 struct State<const N: usize> {
@@ -67,23 +66,6 @@ fn states<const N: usize>(rnea: &Rnea) -> Vec<State<N>> {
             }
         })
         .collect()
-}
-
-/// Benchmarks `f` on the states in turn, one call per iteration.
-fn cycle<const N: usize, T>(
-    group: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>,
-    id: &str,
-    states: &[State<N>],
-    mut f: impl FnMut(&State<N>) -> T,
-) {
-    group.bench_function(id, |b| {
-        let mut k = 0usize;
-        b.iter(|| {
-            let s = black_box(&states[k % STATES]);
-            k = k.wrapping_add(1);
-            black_box(f(s))
-        })
-    });
 }
 
 fn bench_robot<R: Dynamics<N>, const N: usize>(c: &mut Criterion, name: &str, file: &str) {

@@ -35,6 +35,9 @@ use dynsym_tests::{Rng, robots_dir};
 use nalgebra::{Isometry3, Matrix3, Translation3, Unit, UnitQuaternion, Vector3};
 use std::hint::black_box;
 
+mod common;
+use common::{STATES, cycle};
+
 const KINEMATICS: &str = "link_poses, link_origin_jacobians, frame_pose, jacobian, jacobian_dot_qd";
 
 #[derive(dynsym::Dynamics)]
@@ -61,9 +64,6 @@ struct PandaYaml;
     functions = "link_poses, link_origin_jacobians, frame_pose, jacobian, jacobian_dot_qd"
 )]
 struct Ur5;
-
-/// The number of precomputed states cycled through (a power of two: the index is masked).
-const STATES: usize = 64;
 
 /// One random state, as arrays and as vectors for the RNEA.
 struct State<const N: usize> {
@@ -116,21 +116,6 @@ struct Hand<const N: usize> {
 /// Link frames: rotation and origin in the base frame, and the joint axis in base axes.
 type Frames<const N: usize> = [(Matrix3<f64>, Vector3<f64>, Vector3<f64>); N];
 
-fn rot_x(a: f64) -> Matrix3<f64> {
-    let (s, c) = a.sin_cos();
-    Matrix3::new(1.0, 0.0, 0.0, 0.0, c, -s, 0.0, s, c)
-}
-
-fn rot_y(a: f64) -> Matrix3<f64> {
-    let (s, c) = a.sin_cos();
-    Matrix3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c)
-}
-
-fn rot_z(a: f64) -> Matrix3<f64> {
-    let (s, c) = a.sin_cos();
-    Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0)
-}
-
 fn homogeneous(rot: &Matrix3<f64>, pos: &Vector3<f64>) -> [[f64; 4]; 4] {
     [
         [rot[(0, 0)], rot[(0, 1)], rot[(0, 2)], pos.x],
@@ -157,7 +142,8 @@ impl<const N: usize> Hand<N> {
                 let [x, y, z] = xyz.each_ref().map(|v| v.eval(&params));
                 let [roll, pitch, yaw] = rpy.each_ref().map(|v| v.eval(&params));
                 let [ax, ay, az] = axis.each_ref().map(|v| v.eval(&params));
-                let rot = rot_z(yaw) * rot_y(pitch) * rot_x(roll);
+                let r = robot::rpy_rotation([roll, pitch, yaw]);
+                let rot = Matrix3::from_fn(|i, j| r[i][j]);
                 let pos = Vector3::new(x, y, z);
                 let iso = Isometry3::from_parts(
                     Translation3::from(pos),
@@ -323,23 +309,6 @@ impl<const N: usize> Hand<N> {
         }
         [a.x, a.y, a.z, wd.x, wd.y, wd.z]
     }
-}
-
-/// Benchmarks `f` on the states in turn, one call per iteration.
-fn cycle<const N: usize, T>(
-    group: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>,
-    id: &str,
-    states: &[State<N>],
-    mut f: impl FnMut(&State<N>) -> T,
-) {
-    group.bench_function(id, |b| {
-        let mut k = 0usize;
-        b.iter(|| {
-            let s = black_box(&states[k % STATES]);
-            k = k.wrapping_add(1);
-            black_box(f(s))
-        })
-    });
 }
 
 fn assert_close(what: &str, a: &[f64], b: &[f64]) {

@@ -341,3 +341,40 @@ pub fn kinetic_energy(d: &[Vec<f64>], qd: &[f64]) -> f64 {
         .sum::<f64>()
         / 2.0
 }
+
+/// A JSON file of `tests/data` (a reference's recorded values), by its path there.
+///
+/// # Panics
+///
+/// If it cannot be read or is not JSON.
+pub fn data_json(relative: &str) -> serde_json::Value {
+    let path = data_dir().join(relative);
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path:?}: {e}"));
+    serde_json::from_str(&text).unwrap_or_else(|e| panic!("{path:?}: {e}"))
+}
+
+/// A JSON array of numbers.
+///
+/// # Panics
+///
+/// If `v` is not one.
+pub fn json_vector(v: &serde_json::Value) -> Vec<f64> {
+    v.as_array()
+        .expect("an array")
+        .iter()
+        .map(|x| x.as_f64().expect("a number"))
+        .collect()
+}
+
+/// A JSON array of rows of numbers.
+///
+/// # Panics
+///
+/// If `v` is not one.
+pub fn json_matrix(v: &serde_json::Value) -> Vec<Vec<f64>> {
+    v.as_array()
+        .expect("an array")
+        .iter()
+        .map(json_vector)
+        .collect()
+}

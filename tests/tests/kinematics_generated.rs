@@ -11,8 +11,7 @@ use dynsym_core::expr::{Pool, Tape};
 use dynsym_core::kinematics::Mode;
 use dynsym_core::rnea::Rnea;
 use dynsym_core::robot::{Robot, yaml};
-use dynsym_tests::{Rng, data_dir, entry_err, entry_err_mat, load, planar_chain, random_chain};
-use serde_json::Value;
+use dynsym_tests::{Rng, entry_err, entry_err_mat, load, planar_chain, random_chain};
 
 /// The kinematics functions, in catalogue order.
 const KINEMATICS: &str = "link_poses, link_origin_jacobians, frame_pose, jacobian, jacobian_dot_qd";
@@ -92,24 +91,12 @@ fn rows<const R: usize, const N: usize>(m: &[[f64; N]; R]) -> Vec<Vec<f64>> {
 
 // ---------------------------------------------------------------- Pinocchio's UR5
 
-fn vector(v: &Value) -> Vec<f64> {
-    v.as_array()
-        .expect("an array")
-        .iter()
-        .map(|x| x.as_f64().expect("a number"))
-        .collect()
-}
-
-fn matrix(v: &Value) -> Vec<Vec<f64>> {
-    v.as_array().expect("an array").iter().map(vector).collect()
-}
+use dynsym_tests::{json_matrix as matrix, json_vector as vector};
 
 /// The worst entry errors of the generated `frame_pose` and `jacobian` of `R` against
 /// Pinocchio's `T_tip` and `J_tip` over the reference's 12 states.
 fn against_pinocchio<R: FramePose<6> + Jacobian<6>>(tolerance: f64) -> [f64; 2] {
-    let path = data_dir().join("reference/ur5_pinocchio_ext.json");
-    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path:?}: {e}"));
-    let data: Value = serde_json::from_str(&text).expect("valid JSON");
+    let data = dynsym_tests::data_json("reference/ur5_pinocchio_ext.json");
     assert_eq!(data["tip_joint"], "wrist_3_joint");
     let states = data["states"].as_array().unwrap();
     assert_eq!(states.len(), 12);

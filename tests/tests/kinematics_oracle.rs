@@ -459,22 +459,10 @@ fn coriolis_and_gravity_torques_through_the_jacobians() {
 
 // ---------------------------------------------------------------- Pinocchio's UR5
 
-fn vector(v: &Value) -> Vec<f64> {
-    v.as_array()
-        .expect("an array")
-        .iter()
-        .map(|x| x.as_f64().expect("a number"))
-        .collect()
-}
-
-fn matrix(v: &Value) -> Vec<Vec<f64>> {
-    v.as_array().expect("an array").iter().map(vector).collect()
-}
+use dynsym_tests::{json_matrix as matrix, json_vector as vector};
 
 fn reference() -> Value {
-    let path = data_dir().join("reference/ur5_pinocchio_ext.json");
-    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path:?}: {e}"));
-    serde_json::from_str(&text).expect("valid JSON")
+    dynsym_tests::data_json("reference/ur5_pinocchio_ext.json")
 }
 
 /// The worst entry errors of `T_tip` and `J_tip` over the reference's states, for the UR5

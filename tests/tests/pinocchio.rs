@@ -7,7 +7,7 @@
 use dynsym_core::kinematics::Mode;
 use dynsym_core::rnea::Rnea;
 use dynsym_core::robot::{self, LoadOptions};
-use dynsym_tests::{data_dir, derive, rel_err, rel_err_mat, robots_dir};
+use dynsym_tests::{derive, rel_err, rel_err_mat, robots_dir};
 use serde_json::Value;
 
 /// D, C·qd, g and tau: relative to the largest entry of the reference.
@@ -15,22 +15,10 @@ const TOLERANCE: f64 = 1e-9;
 /// The Christoffel C: the reference's finite differences are accurate to about 1e-9.
 const CHRISTOFFEL_TOLERANCE: f64 = 1e-7;
 
-fn vector(v: &Value) -> Vec<f64> {
-    v.as_array()
-        .expect("an array")
-        .iter()
-        .map(|x| x.as_f64().expect("a number"))
-        .collect()
-}
-
-fn matrix(v: &Value) -> Vec<Vec<f64>> {
-    v.as_array().expect("an array").iter().map(vector).collect()
-}
+use dynsym_tests::{json_matrix as matrix, json_vector as vector};
 
 fn reference() -> Value {
-    let path = data_dir().join("ur5_pinocchio.json");
-    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path:?}: {e}"));
-    serde_json::from_str(&text).expect("valid JSON")
+    dynsym_tests::data_json("ur5_pinocchio.json")
 }
 
 #[test]
