@@ -129,7 +129,7 @@ impl Chain {
         let mut out = Vec::with_capacity(16 * n);
         for j in 0..n {
             let (rot, offset) = self.link_frame(pool, &w, j);
-            let p = vadd(pool, &w.origin[j], &offset);
+            let p = vadd_kept(pool, &offset, &w.origin[j]);
             push_pose(pool, &mut out, &rot, &p);
         }
         out
@@ -141,7 +141,7 @@ impl Chain {
         let w = self.world(pool, k);
         let (rot, d) = self.point_offset(pool, &w, k, point);
         let rot = mat_mul(pool, C, &rot, axes);
-        let p = vadd(pool, &w.origin[k], &d);
+        let p = vadd_kept(pool, &d, &w.origin[k]);
         let mut out = Vec::with_capacity(16);
         push_pose(pool, &mut out, &rot, &p);
         out
