@@ -412,6 +412,15 @@ pub const CATALOGUE: &[Spec] = &[
     },
 ];
 
+/// The kinematics functions of [`CATALOGUE`] (the rest are dynamics).
+pub const KINEMATICS: &[&str] = &[
+    "link_poses",
+    "link_origin_jacobians",
+    "frame_pose",
+    "jacobian",
+    "jacobian_dot_qd",
+];
+
 /// The names of every function, in emission order.
 pub fn names() -> Vec<&'static str> {
     CATALOGUE.iter().map(|s| s.name).collect()
@@ -867,4 +876,19 @@ fn ldlt_solve(pool: &mut Pool, d: &[Vec<ExprId>], b: &[ExprId]) -> Vec<ExprId> {
         x[i] = pool.add_all(&terms);
     }
     x
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{CATALOGUE, KINEMATICS, spec};
+
+    #[test]
+    fn the_kinematics_are_catalogue_entries_after_the_dynamics() {
+        for name in KINEMATICS {
+            assert!(spec(name).is_some(), "{name}");
+        }
+        let first = CATALOGUE.len() - KINEMATICS.len();
+        let tail: Vec<&str> = CATALOGUE[first..].iter().map(|s| s.name).collect();
+        assert_eq!(tail, KINEMATICS);
+    }
 }

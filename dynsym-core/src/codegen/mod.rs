@@ -576,6 +576,21 @@ impl Functions {
         })
     }
 
+    /// What the functions are, for titles: "Equations of motion" unless every one is of the
+    /// kinematics ([`catalogue::KINEMATICS`]), then "Kinematics".
+    pub fn title(&self) -> &'static str {
+        if !self.functions.is_empty()
+            && self
+                .functions
+                .iter()
+                .all(|f| catalogue::KINEMATICS.contains(&f.name))
+        {
+            "Kinematics"
+        } else {
+            "Equations of motion"
+        }
+    }
+
     /// The function of this name.
     pub fn get(&self, name: &str) -> Option<&Function> {
         self.functions.iter().find(|f| f.name == name)
