@@ -22,13 +22,20 @@
 //! assert_eq!(d, matrix(Puma::mass_matrix(&q, &p)));
 //! ```
 
-use crate::{Dynamics, Model};
+use crate::{Dynamics, Kinematics, Model};
 pub use ::nalgebra::{SMatrix, SVector};
 
 /// A row-major `[[f64; N]; N]` (as the generated functions return) as an `SMatrix`:
 /// `matrix(m)[(i, j)] == m[i][j]`.
 #[must_use]
 pub fn matrix<const N: usize>(m: [[f64; N]; N]) -> SMatrix<f64, N, N> {
+    SMatrix::from_fn(|i, j| m[i][j])
+}
+
+/// A row-major `[[f64; C]; R]` (a Jacobian, a pose) as an `SMatrix<f64, R, C>`:
+/// `rows(m)[(i, j)] == m[i][j]`.
+#[must_use]
+pub fn rows<const R: usize, const C: usize>(m: [[f64; C]; R]) -> SMatrix<f64, R, C> {
     SMatrix::from_fn(|i, j| m[i][j])
 }
 
@@ -139,3 +146,49 @@ pub trait DynamicsNalgebra<const N: usize>: Dynamics<N> {
 }
 
 impl<T: Dynamics<N>, const N: usize> DynamicsNalgebra<N> for T {}
+
+/// Every generated kinematics function with nalgebra arguments and results, for every robot
+/// that implements [`Kinematics`]: `R::jacobian_na(&q, &p) * qd` is the frame's twist.
+pub trait KinematicsNalgebra<const N: usize>: Kinematics<N> {
+    /// [`crate::LinkPoses::link_poses`], each pose a 4×4 homogeneous matrix.
+    #[must_use]
+    fn link_poses_na(
+        q: &SVector<f64, N>,
+        p: &<Self as Model<N>>::Params,
+    ) -> [SMatrix<f64, 4, 4>; N] {
+        Self::link_poses(&array(q), p).map(rows)
+    }
+
+    /// [`crate::LinkOriginJacobians::link_origin_jacobians`], each `3 × N`.
+    #[must_use]
+    fn link_origin_jacobians_na(
+        q: &SVector<f64, N>,
+        p: &<Self as Model<N>>::Params,
+    ) -> [SMatrix<f64, 3, N>; N] {
+        Self::link_origin_jacobians(&array(q), p).map(rows)
+    }
+
+    /// [`crate::FramePose::frame_pose`], a 4×4 homogeneous matrix.
+    #[must_use]
+    fn frame_pose_na(q: &SVector<f64, N>, p: &<Self as Model<N>>::Params) -> SMatrix<f64, 4, 4> {
+        rows(Self::frame_pose(&array(q), p))
+    }
+
+    /// [`crate::Jacobian::jacobian`], `6 × N`.
+    #[must_use]
+    fn jacobian_na(q: &SVector<f64, N>, p: &<Self as Model<N>>::Params) -> SMatrix<f64, 6, N> {
+        rows(Self::jacobian(&array(q), p))
+    }
+
+    /// [`crate::JacobianDotQd::jacobian_dot_qd`].
+    #[must_use]
+    fn jacobian_dot_qd_na(
+        q: &SVector<f64, N>,
+        qd: &SVector<f64, N>,
+        p: &<Self as Model<N>>::Params,
+    ) -> SVector<f64, 6> {
+        vector(Self::jacobian_dot_qd(&array(q), &array(qd), p))
+    }
+}
+
+impl<T: Kinematics<N>, const N: usize> KinematicsNalgebra<N> for T {}

@@ -105,3 +105,39 @@ fn extension_trait_matches_the_arrays() {
     }
     check::<Puma>(&PumaParams::default());
 }
+
+/// The kinematics as nalgebra types: non-square row-major results keep their rows (the
+/// Jacobian is `6 × N`, not its transpose), `J qd` is the twist, poses compose.
+#[test]
+fn kinematics_keep_rows_as_rows() {
+    use dynsym::nalgebra::{KinematicsNalgebra, rows};
+    use dynsym::{FramePose, Jacobian, JacobianDotQd, LinkOriginJacobians, LinkPoses};
+    let p = PumaParams::default();
+    let (q, qd) = (vector(Q), vector(QD));
+    let j = Puma::jacobian(&Q, &p);
+    let jn = Puma::jacobian_na(&q, &p);
+    assert_eq!(jn, rows(j));
+    for r in 0..6 {
+        for c in 0..6 {
+            assert_eq!(jn[(r, c)], j[r][c], "J ({r}, {c})");
+        }
+    }
+    let twist = jn * qd;
+    for r in 0..6 {
+        let direct: f64 = (0..6).map(|c| j[r][c] * QD[c]).sum();
+        assert_close(twist[r], direct, "J qd");
+    }
+    let t = Puma::frame_pose_na(&q, &p);
+    assert_eq!(t, rows(Puma::frame_pose(&Q, &p)));
+    assert_eq!(t[(3, 3)], 1.0);
+    let poses = Puma::link_poses_na(&q, &p);
+    assert_eq!(poses[5], t);
+    assert_eq!(poses[2][(0, 3)], Puma::link_poses(&Q, &p)[2][0][3]);
+    let o = Puma::link_origin_jacobians_na(&q, &p);
+    assert_eq!(o[5].fixed_rows::<3>(0), jn.fixed_rows::<3>(0));
+    assert_eq!(o[1][(2, 0)], Puma::link_origin_jacobians(&Q, &p)[1][2][0]);
+    assert_eq!(
+        Puma::jacobian_dot_qd_na(&q, &qd, &p),
+        vector(Puma::jacobian_dot_qd(&Q, &QD, &p))
+    );
+}
