@@ -111,7 +111,6 @@ fn extension_trait_matches_the_arrays() {
 #[test]
 fn kinematics_keep_rows_as_rows() {
     use dynsym::nalgebra::{KinematicsNalgebra, rows};
-    use dynsym::{FramePose, Jacobian, JacobianDotQd, LinkOriginJacobians, LinkPoses};
     let p = PumaParams::default();
     let (q, qd) = (vector(Q), vector(QD));
     let j = Puma::jacobian(&Q, &p);
