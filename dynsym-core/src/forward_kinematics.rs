@@ -60,8 +60,8 @@ pub fn point_expr(pool: &mut Pool, point: &[f64; 3]) -> V3 {
 }
 
 impl Chain {
-    /// Joint frames `0..=last` in the base frame, positions' running sums kept.
-    fn world(&self, pool: &mut Pool, last: usize) -> World {
+    /// The first `count` joint frames in the base frame, positions' running sums kept.
+    fn world(&self, pool: &mut Pool, count: usize) -> World {
         let mut e = identity(pool);
         let mut o = zero3(pool);
         let mut w = World {
@@ -70,7 +70,7 @@ impl Chain {
             step: Vec::new(),
             axis: Vec::new(),
         };
-        for (j, (r, t)) in self.transforms.iter().enumerate().take(last + 1) {
+        for (j, (r, t)) in self.transforms.iter().enumerate().take(count) {
             let step = mat_vec(pool, C, &e, t);
             o = vadd_kept(pool, &step, &o);
             e = mat_mul(pool, C, &e, r);
@@ -122,10 +122,7 @@ impl Chain {
     /// expressions, link by link.
     pub fn link_poses(&self, pool: &mut Pool) -> Vec<ExprId> {
         let n = self.axes.len();
-        if n == 0 {
-            return Vec::new();
-        }
-        let w = self.world(pool, n - 1);
+        let w = self.world(pool, n);
         let mut out = Vec::with_capacity(16 * n);
         for j in 0..n {
             let (rot, offset) = self.link_frame(pool, &w, j);
@@ -138,7 +135,7 @@ impl Chain {
     /// The pose of the frame at `point` of link `k`'s frame with axes `axes` there (rows),
     /// homogeneous and row-major: 16 expressions.
     pub fn frame_pose(&self, pool: &mut Pool, k: usize, point: &V3, axes: &M3) -> Vec<ExprId> {
-        let w = self.world(pool, k);
+        let w = self.world(pool, k + 1);
         let (rot, d) = self.point_offset(pool, &w, k, point);
         let rot = mat_mul(pool, C, &rot, axes);
         let p = vadd_kept(pool, &d, &w.origin[k]);
@@ -151,7 +148,7 @@ impl Chain {
     /// rows 0–2 its linear velocity, rows 3–5 the angular velocity, base axes.
     pub fn jacobian(&self, pool: &mut Pool, k: usize, point: &V3) -> Vec<ExprId> {
         let n = self.axes.len();
-        let w = self.world(pool, k);
+        let w = self.world(pool, k + 1);
         let (_, d) = self.point_offset(pool, &w, k, point);
         let cols = self.columns(pool, &w, k, &d);
         let z = pool.zero();
@@ -169,10 +166,7 @@ impl Chain {
     /// link: `3 n²` expressions.
     pub fn link_origin_jacobians(&self, pool: &mut Pool) -> Vec<ExprId> {
         let n = self.axes.len();
-        if n == 0 {
-            return Vec::new();
-        }
-        let w = self.world(pool, n - 1);
+        let w = self.world(pool, n);
         let z = pool.zero();
         let mut out = vec![z; 3 * n * n];
         for i in 0..n {
@@ -196,7 +190,7 @@ impl Chain {
         k: usize,
         point: &V3,
     ) -> Vec<ExprId> {
-        let w = self.world(pool, k);
+        let w = self.world(pool, k + 1);
         let mut omega = zero3(pool);
         let mut alpha = zero3(pool);
         let mut accel = zero3(pool);

@@ -378,3 +378,28 @@ pub fn json_matrix(v: &serde_json::Value) -> Vec<Vec<f64>> {
         .map(json_vector)
         .collect()
 }
+
+/// The worst error of one entry against finite differences `fd`: `|a − b| / (|b| + floor)`,
+/// the floor `1e-3·max(‖fd‖∞, 1)`. Like [`entry_err`] a small entry is held to its own size,
+/// but an entry that is exactly zero (a link origin on its joint's axis) is compared at the
+/// units' scale (1 m, 1 rad), where the differences leave rounding noise.
+///
+/// # Panics
+///
+/// If the lengths differ.
+pub fn fd_err(a: &[f64], fd: &[f64]) -> f64 {
+    assert_eq!(a.len(), fd.len());
+    let floor = 1e-3 * fd.iter().fold(1.0f64, |m, x| m.max(x.abs()));
+    a.iter()
+        .zip(fd)
+        .map(|(x, y)| (x - y).abs() / (y.abs() + floor))
+        .fold(0.0, f64::max)
+}
+
+/// The fourth-order central difference of `f` at 0 with step `h`, entry by entry.
+pub fn derivative(h: f64, f: impl Fn(f64) -> Vec<f64>) -> Vec<f64> {
+    let (p1, m1, p2, m2) = (f(h), f(-h), f(2.0 * h), f(-2.0 * h));
+    (0..p1.len())
+        .map(|k| (8.0 * (p1[k] - m1[k]) - (p2[k] - m2[k])) / (12.0 * h))
+        .collect()
+}

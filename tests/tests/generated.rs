@@ -8,7 +8,7 @@
 
 use dynsym::{Dynamics, Kinematics};
 use dynsym_core::rnea::Rnea;
-use dynsym_tests::{Rng, entry_err, entry_err_mat, load, rel_err};
+use dynsym_tests::{Rng, derivative, entry_err, entry_err_mat, fd_err, load, rel_err};
 
 #[derive(Dynamics)]
 #[dynsym(path = "../robots/planar_rr.yaml")]
@@ -674,25 +674,6 @@ const H: f64 = 1e-3;
 /// Against fourth-order central differences (step [`H`]) by [`fd_err`], as in
 /// `kinematics_oracle.rs`: truncation `~H⁴` and rounding `~ε/H`.
 const FD_TOLERANCE: f64 = 5e-9;
-
-/// `|a − b| / (|b| + floor)` per entry, the floor `1e-3·max(‖fd‖∞, 1)`: an entry that is
-/// exactly zero is compared at the units' scale, where differences leave rounding noise.
-fn fd_err(a: &[f64], fd: &[f64]) -> f64 {
-    assert_eq!(a.len(), fd.len());
-    let floor = 1e-3 * fd.iter().fold(1.0f64, |m, x| m.max(x.abs()));
-    a.iter()
-        .zip(fd)
-        .map(|(x, y)| (x - y).abs() / (y.abs() + floor))
-        .fold(0.0, f64::max)
-}
-
-/// The fourth-order central difference of `f` at 0 with step `h`, entry by entry.
-fn derivative(h: f64, f: impl Fn(f64) -> Vec<f64>) -> Vec<f64> {
-    let (p1, m1, p2, m2) = (f(h), f(-h), f(2.0 * h), f(-2.0 * h));
-    (0..p1.len())
-        .map(|k| (8.0 * (p1[k] - m1[k]) - (p2[k] - m2[k])) / (12.0 * h))
-        .collect()
-}
 
 /// The base coordinates of `point` (in the pose's frame) and the rotation, row-major.
 fn pose_and_point(t: &[[f64; 4]; 4], point: &[f64; 3]) -> Vec<f64> {

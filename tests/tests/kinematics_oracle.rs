@@ -10,7 +10,9 @@
 
 use dynsym_core::rnea::Rnea;
 use dynsym_core::robot::{self, LoadOptions, Robot, yaml};
-use dynsym_tests::{Rng, bundled, data_dir, entry_err, entry_err_mat, random_chain, robots_dir};
+use dynsym_tests::{
+    Rng, bundled, data_dir, derivative, entry_err, entry_err_mat, fd_err, random_chain, robots_dir,
+};
 use nalgebra::{Matrix3, Vector3};
 use serde_json::Value;
 
@@ -77,19 +79,6 @@ fn robots() -> Vec<(String, Robot)> {
     out
 }
 
-/// The worst error of one entry against finite differences `fd`: `|a − b| / (|b| + floor)`,
-/// the floor `1e-3·max(‖fd‖∞, 1)`. Like [`entry_err`] a small entry is held to its own size,
-/// but an entry that is exactly zero (a link origin on its joint's axis) is compared at the
-/// units' scale (1 m, 1 rad), where the differences leave rounding noise.
-fn fd_err(a: &[f64], fd: &[f64]) -> f64 {
-    assert_eq!(a.len(), fd.len());
-    let floor = 1e-3 * fd.iter().fold(1.0f64, |m, x| m.max(x.abs()));
-    a.iter()
-        .zip(fd)
-        .map(|(x, y)| (x - y).abs() / (y.abs() + floor))
-        .fold(0.0, f64::max)
-}
-
 fn fd_err_mat(a: &[Vec<f64>], fd: &[Vec<f64>]) -> f64 {
     fd_err(&a.concat(), &fd.concat())
 }
@@ -110,14 +99,6 @@ fn split(t: &[[f64; 4]; 4]) -> (Matrix3<f64>, Vector3<f64>) {
 fn at(t: &[[f64; 4]; 4], point: &[f64; 3]) -> Vector3<f64> {
     let (rot, pos) = split(t);
     rot * Vector3::from(*point) + pos
-}
-
-/// The fourth-order central difference of `f` at 0 with step `h`, entry by entry.
-fn derivative(h: f64, f: impl Fn(f64) -> Vec<f64>) -> Vec<f64> {
-    let (p1, m1, p2, m2) = (f(h), f(-h), f(2.0 * h), f(-2.0 * h));
-    (0..p1.len())
-        .map(|k| (8.0 * (p1[k] - m1[k]) - (p2[k] - m2[k])) / (12.0 * h))
-        .collect()
 }
 
 /// The step in `t` along the motion `q + t q̇`: no joint moves by more than `H`.

@@ -235,9 +235,9 @@ fn every_lane_count_agrees() {
 /// a `#![no_std]` crate: it needs nothing outside `core`.
 #[test]
 fn emitted_kernel_compiles_under_no_std() {
-    let kernel = dynsym_core::codegen::trig::kernel_tokens().to_string();
+    let kernel = dynsym_core::codegen::trig::module_tokens().to_string();
     let source = format!(
-        "#![no_std]\n#![deny(warnings)]\nmod generated {{\n{kernel}\npub fn angles(q: &[f64; 7]) -> ([f64; 7], [f64; 7]) {{ sin_cos(q) }}\n}}\npub use generated::angles;\n"
+        "#![no_std]\n#![deny(warnings)]\nmod generated {{\n{kernel}\npub fn angles(q: &[f64; 7]) -> ([f64; 7], [f64; 7]) {{ trig::sin_cos(q) }}\n}}\npub use generated::angles;\n"
     );
     let dir = std::env::temp_dir().join(format!("dynsym-trig-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();

@@ -1,9 +1,10 @@
 //! Rust emission: `proc_macro2` tokens built with `quote`, formatted with `prettyplease`.
 //!
 //! The module of one robot holds `DOF`, a `Params` struct (the description's symbolic
-//! parameters; empty in numeric mode; `Default` gives the description's values), a private
-//! `sin_cos` (the only call into the platform: swap it for `libm::sincos` under `no_std`), and one
-//! function per [`super::Program`], each taking `&[f64; DOF]` arrays and `&Params`. Bodies over
+//! parameters; empty in numeric mode; `Default` gives the description's values), the
+//! trigonometry (by default a private `mod trig`, the vectorised kernel of [`super::trig`], over
+//! all of a function's angles at once; with [`Trig::Platform`] a private `sin_cos` per angle,
+//! std's, `libm::sincos` or `dynsym::math`'s), and one function per [`super::Program`], each taking `&[f64; DOF]` arrays and `&Params`. Bodies over
 //! [`MAX_STATEMENTS`] statements are split into chained helper functions that pass the values
 //! they share through one array, so that rustc's stack stays within bounds in debug builds.
 
@@ -233,32 +234,7 @@ pub fn module_tokens_with(
             }
         }
     });
-    let kernel = uses_kernel.then(|| {
-        let file: syn::File =
-            syn::parse_str(super::trig::KERNEL).expect("the trigonometry kernel parses");
-        let items = file.items;
-        quote! {
-            /// The sines and cosines of a function's angles, all at once: branch-free arithmetic
-            /// that the compiler vectorises across the angles (within 1 ulp of std's for
-            /// |angle| ≤ 2²⁰ rad; NaN beyond, and for NaN or infinite angles).
-            ///
-            /// The polynomial coefficients are fdlibm's (`k_sin.c`, `k_cos.c`): "Copyright (C)
-            /// 1993 by Sun Microsystems, Inc. All rights reserved. Developed at SunPro, a Sun
-            /// Microsystems, Inc. business. Permission to use, copy, modify, and distribute this
-            /// software is freely granted, provided that this notice is preserved."
-            #[allow(
-                clippy::inline_always,
-                clippy::unreadable_literal,
-                clippy::excessive_precision,
-                clippy::cast_lossless,
-                clippy::many_single_char_names,
-                clippy::similar_names
-            )]
-            mod trig {
-                #(#items)*
-            }
-        }
-    });
+    let kernel = uses_kernel.then(super::trig::module_tokens);
     Ok(quote! {
         /// Degrees of freedom.
         pub const DOF: usize = #n;

@@ -21,20 +21,36 @@
 /// The kernel's source: one `pub fn sin_cos<const K: usize>`, using nothing outside `core`.
 pub const KERNEL: &str = include_str!("trig_kernel.rs");
 
-/// The kernel as tokens for a generated module: every item of [`KERNEL`] made private (the
-/// module's own `sin_cos` over an array of angles).
-pub fn kernel_tokens() -> proc_macro2::TokenStream {
-    let mut file: syn::File = syn::parse_str(KERNEL).expect("the trigonometry kernel parses");
-    for item in &mut file.items {
-        if let syn::Item::Fn(f) = item {
-            f.vis = syn::Visibility::Inherited;
+/// The kernel as a generated module holds it: a private `mod trig` of [`KERNEL`]'s items, so
+/// that the module's functions call `trig::sin_cos(&[…])`.
+pub fn module_tokens() -> proc_macro2::TokenStream {
+    let file: syn::File = syn::parse_str(KERNEL).expect("the trigonometry kernel parses");
+    let items = file.items;
+    quote::quote! {
+        /// The sines and cosines of a function's angles, all at once: branch-free arithmetic
+        /// that the compiler vectorises across the angles (within 1 ulp of std's for
+        /// |angle| ≤ 2²⁰ rad; NaN beyond, and for NaN or infinite angles).
+        ///
+        /// The polynomial coefficients are fdlibm's (`k_sin.c`, `k_cos.c`): "Copyright (C)
+        /// 1993 by Sun Microsystems, Inc. All rights reserved. Developed at SunPro, a Sun
+        /// Microsystems, Inc. business. Permission to use, copy, modify, and distribute this
+        /// software is freely granted, provided that this notice is preserved."
+        #[allow(
+            clippy::inline_always,
+            clippy::unreadable_literal,
+            clippy::excessive_precision,
+            clippy::cast_lossless,
+            clippy::many_single_char_names,
+            clippy::similar_names
+        )]
+        mod trig {
+            #(#items)*
         }
     }
-    quote::quote!(#file)
 }
 
 /// The kernel compiled here, for tests, benchmarks and `dynsym eval`: the very source that
-/// [`kernel_tokens`] emits.
+/// [`module_tokens`] emits.
 pub mod compiled {
     include!("trig_kernel.rs");
 }
@@ -42,7 +58,7 @@ pub mod compiled {
 #[cfg(test)]
 mod tests {
     use super::compiled::sin_cos;
-    use super::kernel_tokens;
+    use super::module_tokens;
 
     /// The distance in ulps between two finite doubles of the same sign (or ±0).
     fn ulps(a: f64, b: f64) -> u64 {
@@ -84,11 +100,18 @@ mod tests {
 
     #[test]
     fn tokens_are_the_private_kernel() {
-        let text = kernel_tokens().to_string();
+        let text = module_tokens().to_string();
         assert!(text.contains("fn sin_cos < const K : usize >"), "{text}");
-        assert!(!text.contains("pub"), "{text}");
-        // Nothing outside `core`.
-        assert!(!text.contains("std"), "{text}");
+        // A private module: its `pub` items reach only the generated module around it.
+        assert!(
+            text.contains("mod trig {") && !text.contains("pub mod"),
+            "{text}"
+        );
+        // Nothing outside `core` (no path into `std` or `alloc`; the docs may name std).
+        assert!(
+            !text.contains("std ::") && !text.contains("alloc ::"),
+            "{text}"
+        );
         assert!(!text.contains("use "), "{text}");
     }
 }
