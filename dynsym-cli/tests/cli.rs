@@ -247,6 +247,39 @@ fn generated_crate_builds_and_passes_its_own_tests() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
+/// The generated code fuses `a·b + c` where the target has FMA instructions: a crate built so
+/// passes the same recorded checks (1e-9). Skipped where the machine has no FMA.
+#[test]
+fn generated_crate_with_fused_multiply_adds_passes_its_own_tests() {
+    #[cfg(target_arch = "x86_64")]
+    let fma = std::arch::is_x86_feature_detected!("fma");
+    #[cfg(not(target_arch = "x86_64"))]
+    let fma = false;
+    if !fma {
+        eprintln!("skipped: this machine has no FMA instructions");
+        return;
+    }
+    let dir = scratch("fma");
+    let krate = dir.join("puma");
+    let out = dynsym()
+        .args(["crate", &robot("puma560"), "-o", krate.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let lib = std::fs::read_to_string(krate.join("src/lib.rs")).unwrap();
+    assert!(lib.contains("a.mul_add(b, c)") && lib.matches("fma(").count() > 100);
+    common::assert_crate_tests_pass_with(
+        &krate,
+        &dir.join("target"),
+        &[("RUSTFLAGS", "-C target-feature=+fma")],
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
 /// A fresh scratch folder for one test.
 fn scratch(name: &str) -> std::path::PathBuf {
     let dir = std::env::temp_dir().join(format!("dynsym-cli-{name}-{}", std::process::id()));

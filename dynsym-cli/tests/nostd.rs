@@ -38,13 +38,36 @@ fn rust_libm_calls_only_libm() {
     for std_call in [".sin_cos()", ".sin()", ".cos()"] {
         assert!(!libm_text.contains(std_call), "{std_call} in\n{libm_text}");
     }
-    // Otherwise the same code.
+    // Otherwise the same code, but for the multiply–add, which libm's build never fuses.
+    assert!(libm_text.contains("fn fma(a: f64, b: f64, c: f64) -> f64 {\n    a * b + c\n}"));
+    let (std_text, libm_text) = (without_fma(&std_text), without_fma(&libm_text));
     let normalise = |t: &str| {
         t.replace("::libm::sincos(x)", "x.sin_cos()")
             .replace("::libm::sin(", "SIN(")
             .replace("::libm::cos(", "COS(")
     };
     assert_eq!(normalise(&libm_text), regex_free_calls(&std_text));
+}
+
+/// The text without the item `fn fma` and its doc and attribute lines.
+fn without_fma(text: &str) -> String {
+    let lines: Vec<&str> = text.lines().collect();
+    let start = lines
+        .iter()
+        .position(|l| l.starts_with("fn fma("))
+        .expect("an fma helper");
+    let mut first = start;
+    while first > 0 && (lines[first - 1].starts_with("///") || lines[first - 1].starts_with("#[")) {
+        first -= 1;
+    }
+    let end = start
+        + lines[start..]
+            .iter()
+            .position(|l| *l == "}")
+            .expect("its end");
+    let mut out: Vec<&str> = lines[..first].to_vec();
+    out.extend(&lines[end + 1..]);
+    out.join("\n") + "\n"
 }
 
 /// `x.sin()` as `SIN(x)`, for comparing with the libm form (operands here are single tokens:

@@ -53,8 +53,8 @@ compile_error!(
     "dynsym needs the feature `std` (default) or `libm` for the sine and cosine of the generated code"
 );
 
-/// The sine and cosine that the derive's code calls: `libm`'s with the `libm` feature, else
-/// std's.
+/// The sine, cosine and multiply–add that the derive's code calls: `libm`'s with the `libm`
+/// feature, else std's.
 pub mod math {
     /// `(sin x, cos x)`.
     #[cfg(feature = "libm")]
@@ -102,6 +102,24 @@ pub mod math {
     #[must_use]
     pub fn cos(x: f64) -> f64 {
         x.cos()
+    }
+
+    /// `a·b + c`: one fused multiply–add (one rounding) with std where the target has the
+    /// instruction (`target_feature = "fma"`, as with `-C target-cpu=native` on a current
+    /// x86-64), else a multiplication and an addition (always with `libm`, whose `fma`
+    /// chooses its instruction at run time and would not inline).
+    #[inline(always)]
+    #[must_use]
+    #[allow(clippy::suboptimal_flops)]
+    pub fn mul_add(a: f64, b: f64, c: f64) -> f64 {
+        #[cfg(all(feature = "std", not(feature = "libm"), target_feature = "fma"))]
+        {
+            a.mul_add(b, c)
+        }
+        #[cfg(not(all(feature = "std", not(feature = "libm"), target_feature = "fma")))]
+        {
+            a * b + c
+        }
     }
 }
 

@@ -98,6 +98,9 @@ fn bench_robot<R: Dynamics<N>, const N: usize>(c: &mut Criterion, name: &str, fi
         R::coriolis_torque(&s.q, &s.qd, &p)
     });
     cycle(&mut group, "gravity", &states, |s| R::gravity(&s.q, &p));
+    cycle(&mut group, "nonlinear_effects", &states, |s| {
+        R::nonlinear_effects(&s.q, &s.qd, &p)
+    });
     cycle(&mut group, "inverse_dynamics", &states, |s| {
         R::inverse_dynamics(&s.q, &s.qd, &s.qdd, &p)
     });

@@ -86,6 +86,17 @@ fn bodies_are_straight_line() {
                 );
                 continue;
             }
+            if name == "fma" {
+                // The multiply–add: fused where the target has the instruction.
+                assert_eq!(
+                    lines.iter().map(|l| l.trim()).collect::<Vec<_>>(),
+                    [
+                        "#[cfg(target_feature = \"fma\")] { a.mul_add(b, c) }",
+                        "#[cfg(not(target_feature = \"fma\"))] { a * b + c }"
+                    ]
+                );
+                continue;
+            }
             for line in lines {
                 let code = line.trim();
                 for banned in [
@@ -107,6 +118,7 @@ fn bodies_are_straight_line() {
                     assert!(
                         callee.is_empty()
                             || callee == "sin_cos"
+                            || callee == "fma"
                             || callee.ends_with(".sin")
                             || callee.ends_with(".cos")
                             || callee.contains("_part")

@@ -134,10 +134,15 @@ fn ur5_frame_pose_and_jacobian_agree_with_pinocchio() {
          snapped angles {:.1e}, {:.1e}; exact angles {:.1e}, {:.1e}",
         snapped[0], snapped[1], exact[0], exact[1]
     );
-    // The default frame is the tip's: link_poses' last entry is frame_pose.
+    // The default frame is the tip's: link_poses' last entry is frame_pose (to rounding: the
+    // two sum their terms in different orders).
     let q = [0.1, -0.2, 0.3, -0.4, 0.5, -0.6];
     let p = Ur5Params::default();
-    assert_eq!(Ur5::link_poses(&q, &p)[5], Ur5::frame_pose(&q, &p));
+    let e = entry_err_mat(
+        &rows(&Ur5::link_poses(&q, &p)[5]),
+        &rows(&Ur5::frame_pose(&q, &p)),
+    );
+    assert!(e < 1e-15, "{e:e}");
 }
 
 // ---------------------------------------------------------------- structure

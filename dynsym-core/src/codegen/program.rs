@@ -2,7 +2,7 @@
 //! in id order (children first), with an inspectable text form and operation counts.
 
 use super::{Arg, Function, Functions, Shape};
-use crate::expr::{ExprId, Node, Pool, Symbol};
+use crate::expr::{ExprId, Node, Number, Pool, Symbol};
 use rustc_hash::FxHashMap;
 use std::fmt;
 
@@ -134,6 +134,13 @@ impl Program {
             next += 1;
             next - 1
         };
+        // Sums by their terms scaled to a leading coefficient of 1: the operand, constant and
+        // leading coefficient of the first scheduled.
+        let mut sums: FxHashMap<Vec<(ExprId, Number)>, (Operand, Number, Number)> =
+            FxHashMap::default();
+        // Statements by their right-hand side, so that two nodes that schedule to the same
+        // arithmetic (a sum read through an earlier one) are computed once.
+        let mut seen: FxHashMap<Vec<u64>, Operand> = FxHashMap::default();
         for &id in &order {
             let node = pool.node(id);
             let op = match node {
@@ -180,10 +187,38 @@ impl Program {
                     }
                 }
                 Node::Add(k, ts) => {
-                    let terms = ts.iter().map(|(t, c)| (c.to_f64(), operand[t])).collect();
-                    let t = fresh();
-                    stmts.push(Stmt::Let(t, Rhs::Sum(k.to_f64(), terms)));
-                    Operand::Temp(t)
+                    // A sum proportional to an earlier one, up to its constant, reads it:
+                    // `k + r·(s − k')` costs one multiplication and one addition at most.
+                    let lead = ts[0].1;
+                    let key: Vec<(ExprId, Number)> = if ts.len() >= 2 {
+                        ts.iter().map(|(t, c)| (*t, *c / lead)).collect()
+                    } else {
+                        Vec::new()
+                    };
+                    let earlier = (!key.is_empty()).then(|| sums.get(&key).copied()).flatten();
+                    let rhs = match earlier {
+                        Some((op, k0, lead0)) => {
+                            let r = lead / lead0;
+                            let c = *k - r * k0;
+                            Rhs::Sum(c.to_f64(), vec![(r.to_f64(), op)])
+                        }
+                        None => {
+                            let terms = ts.iter().map(|(t, c)| (c.to_f64(), operand[t])).collect();
+                            Rhs::Sum(k.to_f64(), terms)
+                        }
+                    };
+                    let op = match &rhs {
+                        Rhs::Sum(c, terms)
+                            if *c == 0.0 && terms.len() == 1 && terms[0].0 == 1.0 =>
+                        {
+                            terms[0].1
+                        }
+                        _ => emit(&mut stmts, &mut seen, &mut fresh, rhs),
+                    };
+                    if earlier.is_none() && !key.is_empty() {
+                        sums.insert(key, (op, *k, lead));
+                    }
+                    op
                 }
                 Node::Mul(fs) => {
                     // A negative power reads a reciprocal computed once per base.
@@ -200,9 +235,7 @@ impl Program {
                             factors.push((r, -*e));
                         }
                     }
-                    let t = fresh();
-                    stmts.push(Stmt::Let(t, Rhs::Product(factors)));
-                    Operand::Temp(t)
+                    emit(&mut stmts, &mut seen, &mut fresh, Rhs::Product(factors))
                 }
             };
             operand.insert(id, op);
@@ -334,6 +367,62 @@ impl Program {
         before.extend(after);
         self.stmts = before;
     }
+}
+
+/// Appends `t = rhs` unless an identical statement exists, and returns the operand holding it.
+fn emit(
+    stmts: &mut Vec<Stmt>,
+    seen: &mut FxHashMap<Vec<u64>, Operand>,
+    fresh: &mut impl FnMut() -> u32,
+    rhs: Rhs,
+) -> Operand {
+    let key = rhs_key(&rhs);
+    if let Some(op) = seen.get(&key) {
+        return *op;
+    }
+    let t = fresh();
+    stmts.push(Stmt::Let(t, rhs));
+    seen.insert(key, Operand::Temp(t));
+    Operand::Temp(t)
+}
+
+/// A right-hand side as words, equal exactly when the arithmetic is (bitwise constants).
+fn rhs_key(rhs: &Rhs) -> Vec<u64> {
+    fn operand(out: &mut Vec<u64>, op: &Operand) {
+        match op {
+            Operand::Temp(t) => out.extend([0, u64::from(*t)]),
+            Operand::Const(x) => out.extend([1, x.to_bits()]),
+            Operand::Var(Var::Pi) => out.push(2),
+            Operand::Var(Var::Param(i)) => out.extend([3, *i as u64]),
+            Operand::Var(Var::Arg(a, i)) => out.extend([4 + *a as u64, *i as u64]),
+        }
+    }
+    let mut out = Vec::new();
+    match rhs {
+        Rhs::Sum(k, terms) => {
+            out.extend([0, k.to_bits()]);
+            for (c, x) in terms {
+                out.push(c.to_bits());
+                operand(&mut out, x);
+            }
+        }
+        Rhs::Product(factors) => {
+            out.push(1);
+            for (b, e) in factors {
+                operand(&mut out, b);
+                out.push(u64::from(e.cast_unsigned()));
+            }
+        }
+        Rhs::Sin(x) => {
+            out.push(2);
+            operand(&mut out, x);
+        }
+        Rhs::Cos(x) => {
+            out.push(3);
+            operand(&mut out, x);
+        }
+    }
+    out
 }
 
 /// The temporaries a statement defines.

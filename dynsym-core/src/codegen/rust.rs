@@ -218,7 +218,9 @@ pub fn module_tokens_with(
     } else {
         " Parameters, changeable at run time; `Default` gives the description's values.".to_owned()
     };
-    let fns = programs.iter().map(|p| function_tokens(p, math));
+    let (fns, fma): (Vec<TokenStream>, Vec<bool>) =
+        programs.iter().map(|p| function_tokens(p, math)).unzip();
+    let fma = fma.contains(&true).then(|| fma_tokens(math));
     let sin_cos_body = match math {
         Math::Std => quote!(x.sin_cos()),
         Math::Libm => quote!(::libm::sincos(x)),
@@ -251,9 +253,44 @@ pub fn module_tokens_with(
             }
         }
         #platform
+        #fma
         #kernel
         #( #fns )*
     })
+}
+
+/// The module's private `fma(a, b, c) = a·b + c`: one fused instruction (one rounding) where the
+/// target has it (`target_feature = "fma"`, as with `-C target-cpu=native` on a current x86-64),
+/// else a multiplication and an addition. `libm`'s `fma` dispatches at run time, so with
+/// [`Math::Libm`] it is always the two operations.
+fn fma_tokens(math: Math) -> TokenStream {
+    let body = match math {
+        Math::Std => quote! {
+            #[cfg(target_feature = "fma")]
+            {
+                a.mul_add(b, c)
+            }
+            #[cfg(not(target_feature = "fma"))]
+            {
+                a * b + c
+            }
+        },
+        Math::Libm => quote!(a * b + c),
+        Math::Dynsym => quote!(::dynsym::math::mul_add(a, b, c)),
+    };
+    let doc = if math == Math::Libm {
+        " `a·b + c` as two operations (`libm`'s `fma` chooses its instruction at run time and would not inline)."
+    } else {
+        " `a·b + c`, fused into one instruction (one rounding) where the target has one (`target_feature = \"fma\"`)."
+    };
+    quote! {
+        #[doc = #doc]
+        #[allow(clippy::inline_always, clippy::suboptimal_flops)]
+        #[inline(always)]
+        fn fma(a: f64, b: f64, c: f64) -> f64 {
+            #body
+        }
+    }
 }
 
 /// The formatted source of one robot's module, as a file (`dynsym rust`).
@@ -328,9 +365,54 @@ fn arg_name(a: Arg) -> Ident {
 struct Emitter<'a> {
     program: &'a Program,
     math: Math,
+    /// Products read once, by a sum in the same chunk of statements: not emitted on their own
+    /// but fused into that sum's multiply–adds (their factors, by temporary).
+    fused: FxHashMap<u32, Vec<(Operand, i32)>>,
+    /// Whether a statement called `fma`.
+    uses_fma: std::cell::Cell<bool>,
 }
 
-impl Emitter<'_> {
+impl<'a> Emitter<'a> {
+    fn new(program: &'a Program, math: Math) -> Emitter<'a> {
+        // Per temporary: where it is defined, how often it is read, and by which statement.
+        let mut product_at: FxHashMap<u32, usize> = FxHashMap::default();
+        let mut uses: FxHashMap<u32, (usize, Option<usize>)> = FxHashMap::default();
+        for (i, st) in program.stmts.iter().enumerate() {
+            if let Stmt::Let(t, Rhs::Product(fs)) = st
+                && fs.iter().all(|f| f.1 > 0)
+                && fs.iter().map(|f| f.1).sum::<i32>() >= 2
+            {
+                product_at.insert(*t, i);
+            }
+            let in_sum = matches!(st, Stmt::Let(_, Rhs::Sum(..)));
+            for u in super::program::stmt_uses(st) {
+                let e = uses.entry(u).or_insert((0, None));
+                e.0 += 1;
+                e.1 = in_sum.then_some(i);
+            }
+        }
+        for o in &program.outputs {
+            if let Operand::Temp(t) = o {
+                uses.entry(*t).or_insert((0, None)).0 += 1;
+            }
+        }
+        let mut fused = FxHashMap::default();
+        for (t, at) in product_at {
+            if let Some((1, Some(user))) = uses.get(&t)
+                && at / MAX_STATEMENTS == user / MAX_STATEMENTS
+                && let Stmt::Let(_, Rhs::Product(fs)) = &program.stmts[at]
+            {
+                fused.insert(t, fs.clone());
+            }
+        }
+        Emitter {
+            program,
+            math,
+            fused,
+            uses_fma: std::cell::Cell::new(false),
+        }
+    }
+
     fn operand(&self, op: &Operand) -> TokenStream {
         match op {
             Operand::Temp(t) => {
@@ -391,34 +473,7 @@ impl Emitter<'_> {
                     quote!(#num / (#den))
                 }
             }
-            Rhs::Sum(k, terms) => {
-                let mut out = TokenStream::new();
-                for (i, (c, x)) in terms.iter().enumerate() {
-                    let x = self.operand(x);
-                    let mag = c.abs();
-                    let body = if mag == 1.0 {
-                        x
-                    } else {
-                        let lit = Literal::f64_unsuffixed(mag);
-                        quote!(#lit * #x)
-                    };
-                    out.extend(match (i == 0, *c < 0.0) {
-                        (true, false) => body,
-                        (true, true) => quote!(-#body),
-                        (false, false) => quote!(+ #body),
-                        (false, true) => quote!(- #body),
-                    });
-                }
-                if *k != 0.0 {
-                    let lit = Literal::f64_unsuffixed(k.abs());
-                    out.extend(if *k < 0.0 {
-                        quote!(- #lit)
-                    } else {
-                        quote!(+ #lit)
-                    });
-                }
-                out
-            }
+            Rhs::Sum(k, terms) => self.sum(*k, terms),
         }
     }
 
@@ -445,12 +500,65 @@ impl Emitter<'_> {
                 }
                 out
             }
+            Stmt::Let(t, _) if self.fused.contains_key(t) => TokenStream::new(),
             Stmt::Let(t, rhs) => {
                 let t = temp(*t);
                 let rhs = self.rhs(rhs);
                 quote!(let #t = #rhs;)
             }
         }
+    }
+
+    /// `k + Σ c·x` as a chain of multiply–adds ([`fma`]): the terms of coefficient ±1 added
+    /// first, then one `fma` per scaled term and per product fused into the sum (its last
+    /// factor the multiplier, the rest and the coefficient the multiplicand).
+    fn sum(&self, k: f64, terms: &[(f64, Operand)]) -> TokenStream {
+        let mut acc: Option<TokenStream> = (k != 0.0).then(|| number(k));
+        let mut later = Vec::new();
+        for (c, x) in terms {
+            let fused = matches!(x, Operand::Temp(t) if self.fused.contains_key(t));
+            if c.abs() == 1.0 && !fused {
+                let x = self.operand(x);
+                acc = Some(match (acc, *c < 0.0) {
+                    (None, false) => x,
+                    (None, true) => quote!(-#x),
+                    (Some(a), false) => quote!(#a + #x),
+                    (Some(a), true) => quote!(#a - #x),
+                });
+            } else {
+                later.push((*c, *x));
+            }
+        }
+        for (c, x) in later {
+            // The multiplicand and multiplier of `c·x`.
+            let mut factors: Vec<TokenStream> = Vec::new();
+            if c.abs() != 1.0 {
+                factors.push(number(c));
+            }
+            match x {
+                Operand::Temp(t) if self.fused.contains_key(&t) => {
+                    for (b, e) in &self.fused[&t] {
+                        for _ in 0..*e {
+                            factors.push(self.operand(b));
+                        }
+                    }
+                }
+                other => factors.push(self.operand(&other)),
+            }
+            let last = factors.pop().expect("a factor");
+            let mut head = product(&factors);
+            if c == -1.0 {
+                head = quote!(-#head);
+            }
+            acc = Some(match acc {
+                None => quote!(#head * #last),
+                Some(a) => {
+                    self.uses_fma.set(true);
+                    quote!(fma(#head, #last, #a))
+                }
+            });
+        }
+        acc.unwrap_or_else(|| quote!(0.0))
     }
 }
 
@@ -490,8 +598,14 @@ fn arg_list(p: &Program) -> Vec<TokenStream> {
     args
 }
 
-fn function_tokens(p: &Program, math: Math) -> TokenStream {
-    let e = Emitter { program: p, math };
+/// One function's tokens, and whether they call `fma`.
+fn function_tokens(p: &Program, math: Math) -> (TokenStream, bool) {
+    let e = Emitter::new(p, math);
+    let tokens = function_body(&e, p);
+    (tokens, e.uses_fma.get())
+}
+
+fn function_body(e: &Emitter<'_>, p: &Program) -> TokenStream {
     let name = format_ident!("{}", p.name);
     let doc = format!(" {}", p.doc);
     let args = arg_list(p);
@@ -509,8 +623,8 @@ fn function_tokens(p: &Program, math: Math) -> TokenStream {
         )]
     };
     if p.stmts.len() <= MAX_STATEMENTS {
-        let stmts = p.stmts.iter().map(|s| e.stmt(s));
-        let value = result_value(&e, p);
+        let stmts: Vec<TokenStream> = p.stmts.iter().map(|s| e.stmt(s)).collect();
+        let value = result_value(e, p);
         return quote! {
             #[doc = #doc]
             #[must_use]
@@ -521,7 +635,7 @@ fn function_tokens(p: &Program, math: Math) -> TokenStream {
             }
         };
     }
-    split_function(&e, p, &name, &doc, &args, &ret, &allow)
+    split_function(e, p, &name, &doc, &args, &ret, &allow)
 }
 
 /// The temporaries a statement defines and reads.

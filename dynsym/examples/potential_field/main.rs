@@ -417,7 +417,14 @@ mod panda_tests {
         }
     }
 
+    /// The picture is drawn from plans computed with `a·b + c` as two operations; where the
+    /// generated code fuses them (a target with FMA instructions, `-C target-cpu=native`), the
+    /// last bits of every step differ and so would the SVG, which this test compares exactly.
     #[test]
+    #[cfg_attr(
+        target_feature = "fma",
+        ignore = "the committed SVG is of a build without fused multiply-adds"
+    )]
     fn the_readme_picture_is_current() {
         let runs: Vec<_> = scenarios().iter().map(|s| (s.name, run(s))).collect();
         let svg = picture(&runs).unwrap();
