@@ -52,6 +52,10 @@ struct Input {
     /// Substitute the parameters' values before deriving (smaller expressions).
     #[arg(long)]
     numeric: bool,
+    /// Make every inertial field that is a number a parameter of that value (per link `i`:
+    /// `m{i}`, `cx{i}`, `cy{i}`, `cz{i}`, `ixx{i}` … `iyz{i}`), changeable at run time.
+    #[arg(long, conflicts_with = "numeric")]
+    symbolic_inertia: bool,
     /// URDF: the last link of the serial chain (default: the file's <dynsym tip>, else the
     /// tree's only chain of movable joints).
     #[arg(long, value_name = "LINK")]
@@ -122,7 +126,11 @@ impl Input {
                 ));
             }
         }
-        Ok(loaded.robot)
+        Ok(if self.symbolic_inertia {
+            loaded.robot.with_symbolic_inertia()
+        } else {
+            loaded.robot
+        })
     }
 
     /// The tip and locks given.

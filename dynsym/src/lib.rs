@@ -23,7 +23,10 @@
 //! `lock = "JOINT=VALUE"` (repeatable) and `lenient_inertia`.
 //!
 //! The derive generates `Name::DOF`, a `NameParams` struct (`Default` = the description's
-//! values), each generated function as an inherent associated function, and impls of [`Model`]
+//! values; with symbolic parameters built from the public fields of `NameParamValues` by
+//! `NameParams::new`, which computes once what the functions would otherwise recompute from the
+//! parameters on every call, and changed with `update`), each generated function as an
+//! inherent associated function, and impls of [`Model`]
 //! and of each function's trait ([`MassMatrix`], [`Gravity`], [`Jacobian`], …) for writing code
 //! generic over robots. A robot with every function implements [`Dynamics`], the union of the
 //! dynamics functions, and [`Kinematics`], that of the kinematics ones.
@@ -277,7 +280,7 @@ impl<T, const N: usize> Kinematics<N> for T where
 /// struct PlanarRr;
 ///
 /// let mut arm = dynsym::Robot::<PlanarRr, 2>::default(); // the description's parameters
-/// arm.params.m2 = 2.5;                                   // a heavier payload
+/// arm.params.update(|v| v.m2 = 2.5);                     // a heavier payload
 /// let g = arm.gravity(&[0.1, 0.2]);
 /// assert_eq!(g, PlanarRr::gravity(&[0.1, 0.2], &arm.params));
 /// ```

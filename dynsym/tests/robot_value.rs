@@ -20,7 +20,7 @@ fn methods_are_the_functions_with_the_owned_params() {
     assert_eq!(arm.params, PlanarRrParams::default());
     // A payload changed at run time: the methods see it.
     let before = arm.gravity(&Q);
-    arm.params.m2 += 1.5;
+    arm.params.update(|v| v.m2 += 1.5);
     let p = arm.params;
     assert_ne!(arm.gravity(&Q), before);
     assert_eq!(arm.gravity(&Q), PlanarRr::gravity(&Q, &p));

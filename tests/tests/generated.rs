@@ -324,6 +324,73 @@ fn urdf(file: &str, options: &dynsym_core::robot::LoadOptions) -> dynsym_core::r
     dynsym_core::robot::load_with(&path, options).unwrap_or_else(|e| panic!("{e}"))
 }
 
+#[derive(Dynamics)]
+#[dynsym(path = "../robots/ur5.urdf", symbolic_inertia)]
+struct Ur5Inertial;
+
+#[derive(Dynamics)]
+#[dynsym(path = "../robots/panda.yaml", symbolic_inertia)]
+struct PandaInertial;
+
+#[derive(Dynamics)]
+#[dynsym(path = "../robots/puma560.yaml", symbolic_inertia)]
+struct PumaInertial;
+
+/// Every inertial field a parameter (`symbolic_inertia`): what depends on the parameters alone
+/// is computed once by `Params::new`, and the functions still agree with the Newton–Euler, at
+/// the defaults and after a change at run time.
+#[test]
+fn symbolic_inertia_robots() {
+    let none = dynsym_core::robot::LoadOptions::default();
+    let ur5 = urdf("ur5.urdf", &none).with_symbolic_inertia();
+    assert_eq!(ur5.parameters.len(), 60);
+    check_robot::<Ur5Inertial, 6>(
+        ur5.clone(),
+        "ur5 (inertia symbolic)",
+        &Ur5InertialParams::default(),
+    );
+    let panda = load("panda").with_symbolic_inertia();
+    check_robot::<PandaInertial, 7>(
+        panda,
+        "panda (inertia symbolic)",
+        &PandaInertialParams::default(),
+    );
+    let puma = load("puma560").with_symbolic_inertia();
+    check_robot::<PumaInertial, 6>(
+        puma,
+        "puma560 (inertia symbolic)",
+        &PumaInertialParams::default(),
+    );
+    // A payload on the UR5's last link, set at run time: the prepared values follow.
+    let mut p = Ur5InertialParams::default();
+    p.update(|v| {
+        v.m6 += 2.0;
+        v.cz6 = 0.05;
+        v.ixx6 += 0.01;
+    });
+    assert_eq!(p.values().m6, ur5.parameters[50].value + 2.0);
+    let mut values = ur5.parameter_values();
+    let index = |name: &str| ur5.parameters.iter().position(|q| q.name == name).unwrap();
+    values[index("m6")] += 2.0;
+    values[index("cz6")] = 0.05;
+    values[index("ixx6")] += 0.01;
+    let rnea = Rnea::new(&ur5, &values);
+    let mut rng = Rng::new(0x10ad);
+    for _ in 0..20 {
+        let q: [f64; 6] = rng.vector(6, 3.0).try_into().unwrap();
+        let qd: [f64; 6] = rng.vector(6, 2.0).try_into().unwrap();
+        let qdd: [f64; 6] = rng.vector(6, 3.0).try_into().unwrap();
+        let tau = Ur5Inertial::inverse_dynamics(&q, &qd, &qdd, &p);
+        let e = entry_err(&tau, &rnea.torques(&q, &qd, &qdd));
+        assert!(e <= TOLERANCE, "payload: inverse dynamics off by {e:e}");
+        let d = Ur5Inertial::mass_matrix(&q, &p);
+        let e = entry_err_mat(&mat(d), &rnea.mass_matrix(&q));
+        assert!(e <= TOLERANCE, "payload: mass matrix off by {e:e}");
+        let before = Ur5Inertial::gravity(&q, &Ur5InertialParams::default());
+        assert!(entry_err(&before, &rnea.gravity_torque(&q)) > 1e-3, "blind");
+    }
+}
+
 #[test]
 fn urdf_robots() {
     let none = dynsym_core::robot::LoadOptions::default();
@@ -366,12 +433,14 @@ fn synthetic_robots() {
 fn params_change_the_dynamics_at_run_time() {
     // A heavier second link: the generated function follows the field, and matches the closed
     // forms of MATH.md evaluated with the new mass.
-    let p = PlanarRrParams {
+    let v = PlanarRrParamValues {
         m2: 2.5,
-        ..PlanarRrParams::default()
+        ..PlanarRrParamValues::default()
     };
+    let params = PlanarRrParams::new(v);
     let q = [0.3, -0.7];
-    let d = PlanarRr::mass_matrix(&q, &p);
+    let d = PlanarRr::mass_matrix(&q, &params);
+    let p = params.values();
     let c2 = q[1].cos();
     let d11 = p.m1 * p.ac1 * p.ac1
         + p.m2 * (p.a1 * p.a1 + p.ac2 * p.ac2 + 2.0 * p.a1 * p.ac2 * c2)
@@ -379,9 +448,15 @@ fn params_change_the_dynamics_at_run_time() {
         + p.Izz2;
     let d12 = p.m2 * (p.ac2 * p.ac2 + p.a1 * p.ac2 * c2) + p.Izz2;
     assert!((d[0][0] - d11).abs() < 1e-12 && (d[0][1] - d12).abs() < 1e-12 && d[0][1] == d[1][0]);
-    let g = PlanarRr::gravity(&q, &p);
+    let g = PlanarRr::gravity(&q, &params);
     let g2 = p.m2 * p.ac2 * p.g * (q[0] + q[1]).cos();
     assert!((g[1] - g2).abs() < 1e-12);
+    // `update` computes again what depends on the values: the same as a fresh `new`.
+    let mut changed = PlanarRrParams::default();
+    changed.update(|v| v.m2 = 2.5);
+    assert_eq!(changed, params);
+    assert_eq!(PlanarRr::gravity(&q, &changed), g);
+    assert_ne!(PlanarRr::gravity(&q, &PlanarRrParams::default()), g);
 }
 
 /// A simulator generic over any robot: RK4 on `qdd = forward_dynamics(q, qd, 0)`.

@@ -8,7 +8,7 @@
 //! [`CLOSED_FORM_BUDGET`]); the one of lowest [`super::cost`] is kept. A form may use the chosen expressions of an earlier entry ([`Builder::function`]), even
 //! when that entry was not asked for.
 
-use super::{Arg, Shape, cost};
+use super::{Arg, Shape, cost_with};
 use crate::expr::{ExprId, Number, Pool, Symbol};
 use crate::kinematics::{Algebra, Lowered, Mode};
 use crate::lagrange::{self, Dynamics};
@@ -569,6 +569,9 @@ pub struct Builder<'a> {
     newton_euler: FxHashMap<(bool, bool, bool, bool), Vec<ExprId>>,
     closed: Option<Option<Dynamics>>,
     chosen: FxHashMap<&'static str, (Vec<ExprId>, &'static str)>,
+    /// In symbolic mode with parameters, the argument arrays' symbols: what depends on the
+    /// parameters alone costs nothing ([`super::cost_with`]).
+    inputs: Option<rustc_hash::FxHashSet<Symbol>>,
 }
 
 impl<'a> Builder<'a> {
@@ -582,9 +585,18 @@ impl<'a> Builder<'a> {
     ) -> Builder<'a> {
         let low = Lowered::new(pool, robot, mode);
         let n = low.dof;
-        let tau = (0..n)
+        let tau: Vec<Symbol> = (0..n)
             .map(|i| pool.symbol(&format!("tau{}", i + 1)))
             .collect();
+        let inputs = (mode == Mode::Symbolic && !robot.parameters.is_empty()).then(|| {
+            low.q
+                .iter()
+                .chain(&low.qd)
+                .chain(&low.qdd)
+                .chain(&tau)
+                .copied()
+                .collect()
+        });
         Builder {
             pool,
             robot,
@@ -599,6 +611,7 @@ impl<'a> Builder<'a> {
             newton_euler: FxHashMap::default(),
             closed: None,
             chosen: FxHashMap::default(),
+            inputs,
         }
     }
 
@@ -641,7 +654,7 @@ impl<'a> Builder<'a> {
             let Some(roots) = (form.build)(self) else {
                 continue;
             };
-            let c = cost(self.pool, &roots);
+            let c = cost_with(self.pool, &roots, self.inputs.as_ref());
             if best.as_ref().is_none_or(|b| c < b.2) {
                 best = Some((roots, form.name, c));
             }

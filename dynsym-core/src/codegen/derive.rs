@@ -27,6 +27,9 @@ struct Attr {
     frame_point: Option<(syn::LitStr, [f64; 3])>,
     /// `trig = "std"`: one `dynsym::math::sin_cos` per angle instead of the batched kernel.
     trig: super::rust::Trig,
+    /// `symbolic_inertia`: every numeric inertial field a parameter
+    /// ([`crate::robot::Robot::with_symbolic_inertia`]).
+    symbolic_inertia: bool,
 }
 
 fn parse_attr(input: &syn::DeriveInput) -> syn::Result<Attr> {
@@ -37,6 +40,7 @@ fn parse_attr(input: &syn::DeriveInput) -> syn::Result<Attr> {
     let mut lock = Vec::new();
     let mut lenient_inertia = false;
     let mut exact_angles = false;
+    let mut symbolic_inertia = false;
     let mut selection = super::Selection::all();
     let mut frame = None;
     let mut frame_point = None;
@@ -60,6 +64,9 @@ fn parse_attr(input: &syn::DeriveInput) -> syn::Result<Attr> {
                 Ok(())
             } else if meta.path.is_ident("exact_angles") {
                 exact_angles = true;
+                Ok(())
+            } else if meta.path.is_ident("symbolic_inertia") {
+                symbolic_inertia = true;
                 Ok(())
             } else if meta.path.is_ident("functions") {
                 // functions = "gravity, mass_matrix"
@@ -110,7 +117,7 @@ fn parse_attr(input: &syn::DeriveInput) -> syn::Result<Attr> {
                 }
             } else {
                 Err(meta.error(
-                    "unknown option of `dynsym`; expected `path = \"…\"`, `numeric`, `functions = \"NAME, …\"`, `tip = \"LINK\"`, `lock = \"JOINT=VALUE\"`, `frame = \"LINK\"`, `frame_point = \"X, Y, Z\"`, `trig = \"std\"`, `lenient_inertia` or `exact_angles`",
+                    "unknown option of `dynsym`; expected `path = \"…\"`, `numeric`, `functions = \"NAME, …\"`, `tip = \"LINK\"`, `lock = \"JOINT=VALUE\"`, `frame = \"LINK\"`, `frame_point = \"X, Y, Z\"`, `trig = \"std\"`, `symbolic_inertia`, `lenient_inertia` or `exact_angles`",
                 ))
             }
         });
@@ -130,6 +137,12 @@ fn parse_attr(input: &syn::DeriveInput) -> syn::Result<Attr> {
             "`#[derive(Dynamics)]` needs `#[dynsym(path = \"robot.yaml\")]` naming the robot description",
         ));
     }
+    if symbolic_inertia && mode == Mode::Numeric {
+        return Err(syn::Error::new(
+            Span::call_site(),
+            "`symbolic_inertia` makes the inertial fields parameters and `numeric` folds every parameter into the code: choose one",
+        ));
+    }
     match path {
         Some(path) => Ok(Attr {
             path,
@@ -138,6 +151,7 @@ fn parse_attr(input: &syn::DeriveInput) -> syn::Result<Attr> {
             lock,
             lenient_inertia,
             exact_angles,
+            symbolic_inertia,
             selection,
             frame,
             frame_point,
@@ -185,6 +199,11 @@ fn try_expand(input: TokenStream, manifest_dir: &Path) -> syn::Result<TokenStrea
         };
         syn::Error::new_spanned(&attr.path, message)
     })?;
+    let robot = if attr.symbolic_inertia {
+        robot.with_symbolic_inertia()
+    } else {
+        robot
+    };
     let point = attr.frame_point.as_ref().map_or([0.0; 3], |(_, p)| *p);
     let frame = match &attr.frame {
         Some(lit) => Some(
@@ -223,8 +242,25 @@ fn try_expand(input: TokenStream, manifest_dir: &Path) -> syn::Result<TokenStrea
     let params = format_ident!("{}Params", name);
     let n = proc_macro2::Literal::usize_unsuffixed(functions.dof);
     let file_text = file.display().to_string();
-    let params_doc =
-        format!(" The parameters of [`{name}`]; `Default` gives the values of `{relative}`.");
+    let params_doc = if functions.params.is_empty() {
+        format!(
+            " The parameters of [`{name}`]: none (numeric: every value is folded into the code)."
+        )
+    } else {
+        format!(
+            " The parameters of [`{name}`] as its functions read them: built from [`{name}ParamValues`] by `{name}Params::new` (what depends on the parameters alone computed once); `Default` gives the values of `{relative}`."
+        )
+    };
+    let values_alias = (!functions.params.is_empty()).then(|| {
+        let values = format_ident!("{}ParamValues", name);
+        let doc = format!(
+            " The values of [`{name}`]'s parameters, fields changeable at run time; `Default` gives those of `{relative}`."
+        );
+        quote! {
+            #[doc = #doc]
+            #vis type #values = #module::ParamValues;
+        }
+    });
     let mut inherent = Vec::new();
     let mut trait_impls = Vec::new();
     for f in &functions.functions {
@@ -263,6 +299,7 @@ fn try_expand(input: TokenStream, manifest_dir: &Path) -> syn::Result<TokenStrea
         }
         #[doc = #params_doc]
         #vis type #params = #module::Params;
+        #values_alias
         impl #name {
             /// Degrees of freedom.
             pub const DOF: usize = #n;

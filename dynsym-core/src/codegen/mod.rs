@@ -23,6 +23,7 @@
 pub mod catalogue;
 pub mod derive;
 pub mod krate;
+pub mod prepare;
 mod program;
 pub mod rust;
 pub mod trig;
@@ -35,6 +36,7 @@ use catalogue::Builder;
 use crate::expr::{ExprId, Pool, Symbol};
 use crate::kinematics::Mode;
 use crate::robot::Robot;
+use rustc_hash::FxHashSet;
 
 /// Why code cannot be generated for a robot that loaded: the description is valid (`derive`,
 /// `eval` and `latex` work), but one of the generated functions would not be defined.
@@ -294,6 +296,9 @@ pub struct Functions {
     pub functions: Vec<Function>,
     /// The frame of the functions of one frame.
     pub frame: Frame,
+    /// What the functions compute from the parameters alone, computed once per parameter set
+    /// by the generated `Params::new` (symbolic mode; empty in numeric mode).
+    pub hoisted: prepare::Hoisted,
 }
 
 /// The frame of the functions of one frame (`frame_pose`, `jacobian`, `jacobian_dot_qd`): a
@@ -543,7 +548,7 @@ impl Functions {
                 roots,
             });
         }
-        let symbols = [Arg::Q, Arg::Qd, Arg::Qdd, Arg::Tau]
+        let symbols: Vec<(Arg, Vec<Symbol>)> = [Arg::Q, Arg::Qd, Arg::Qdd, Arg::Tau]
             .into_iter()
             .map(|a| (a, b.symbols(a).to_vec()))
             .collect();
@@ -566,6 +571,16 @@ impl Functions {
             .map(|f| (f.name, f.roots.as_slice()))
             .collect();
         check_finite(pool, &roots)?;
+        let hoisted = if params.is_empty() {
+            prepare::Hoisted::none()
+        } else {
+            let inputs: rustc_hash::FxHashSet<Symbol> = symbols
+                .iter()
+                .flat_map(|(_, s)| s.iter().copied())
+                .collect();
+            let all: Vec<ExprId> = functions.iter().flat_map(|f| f.roots.clone()).collect();
+            prepare::Hoisted::new(pool, &all, &inputs)
+        };
         Ok(Functions {
             robot: robot.name.clone(),
             dof: n,
@@ -573,6 +588,7 @@ impl Functions {
             symbols,
             functions,
             frame,
+            hoisted,
         })
     }
 
@@ -596,6 +612,29 @@ impl Functions {
         self.functions.iter().find(|f| f.name == name)
     }
 
+    /// The straight-line program that computes [`Functions::hoisted`]'s slots from the
+    /// parameters (the generated `Params::new`), or `None` when nothing is hoisted.
+    pub fn prepare_program(&self, pool: &Pool) -> Option<Program> {
+        if self.hoisted.is_empty() {
+            return None;
+        }
+        let f = Function {
+            name: "prepare",
+            doc: "What the functions compute from the parameters alone.".to_owned(),
+            args: Vec::new(),
+            shape: Shape::SCALAR,
+            trait_name: "",
+            form: "parameter-only subexpressions",
+            roots: self.hoisted.slots.clone(),
+        };
+        Some(Program::with_hoisted(
+            pool,
+            self,
+            &f,
+            &prepare::Hoisted::none(),
+        ))
+    }
+
     /// The straight-line program of every function.
     pub fn programs(&self, pool: &Pool) -> Vec<Program> {
         self.functions
@@ -613,11 +652,32 @@ const TRIG_COST: usize = 30;
 /// The cost of computing `roots` as straight-line code: arithmetic operations plus
 /// [`TRIG_COST`] per angle (sine and cosine of one angle are one call).
 pub fn cost(pool: &Pool, roots: &[ExprId]) -> usize {
+    cost_with(pool, roots, None)
+}
+
+/// [`cost`], where with `inputs` (the argument arrays' symbols, symbolic mode) what depends on
+/// the parameters alone is free: `Params::new` computes it once ([`prepare::Hoisted`]), so a
+/// product or a sum costs only its varying factors or terms, and one more for its hoisted part.
+pub fn cost_with(pool: &Pool, roots: &[ExprId], inputs: Option<&FxHashSet<Symbol>>) -> usize {
     use crate::expr::Node;
     let mut total = 0;
     let mut angles = rustc_hash::FxHashSet::default();
-    for id in pool.reachable(roots) {
-        total += match pool.node(id) {
+    let order = pool.reachable(roots);
+    let mut varying: rustc_hash::FxHashMap<ExprId, bool> = rustc_hash::FxHashMap::default();
+    for &id in &order {
+        let node = pool.node(id);
+        let v = match (inputs, node) {
+            (None, _) => true,
+            (Some(inputs), Node::Sym(s)) => inputs.contains(s),
+            (Some(_), Node::Num(_) | Node::Pi) => false,
+            (Some(_), node) => pool.children(node).iter().any(|c| varying[c]),
+        };
+        varying.insert(id, v);
+        if !v {
+            continue;
+        }
+        let fixed = |c: &ExprId| inputs.is_some() && !varying[c];
+        total += match node {
             Node::Num(_) | Node::Sym(_) | Node::Pi => 0,
             Node::Sin(x) | Node::Cos(x) => {
                 if angles.insert(*x) {
@@ -627,16 +687,24 @@ pub fn cost(pool: &Pool, roots: &[ExprId]) -> usize {
                 }
             }
             Node::Add(k, ts) => {
-                ts.len() - 1
-                    + usize::from(!k.is_zero())
-                    + ts.iter()
+                let hoisted = !k.is_zero() || ts.iter().any(|t| fixed(&t.0));
+                let live: Vec<_> = ts.iter().filter(|t| !fixed(&t.0)).collect();
+                (live.len() + usize::from(hoisted)).saturating_sub(1)
+                    + live
+                        .iter()
                         .filter(|t| !t.1.is_one() && !(-t.1).is_one())
                         .count()
             }
             Node::Mul(fs) => {
-                let num: usize = fs.iter().filter(|f| f.1 > 0).map(|f| f.1 as usize).sum();
-                let den: usize = fs
-                    .iter()
+                let hoisted = fs.iter().any(|f| fixed(&f.0));
+                let live = fs.iter().filter(|f| !fixed(&f.0));
+                let num: usize = live
+                    .clone()
+                    .filter(|f| f.1 > 0)
+                    .map(|f| f.1 as usize)
+                    .sum::<usize>()
+                    + usize::from(hoisted);
+                let den: usize = live
                     .filter(|f| f.1 < 0)
                     .map(|f| f.1.unsigned_abs() as usize)
                     .sum();

@@ -1,6 +1,7 @@
 //! Straight-line programs: the nodes reachable from a function's results, one statement each,
 //! in id order (children first), with an inspectable text form and operation counts.
 
+use super::prepare::{Hoisted, Split};
 use super::{Arg, Function, Functions, Shape};
 use crate::expr::{ExprId, Node, Number, Pool, Symbol};
 use rustc_hash::FxHashMap;
@@ -24,6 +25,9 @@ pub enum Var {
     Arg(Arg, usize),
     /// The parameter of this index (a field of `Params`).
     Param(usize),
+    /// The value of this slot of [`Hoisted`], computed from the parameters once (a field of
+    /// `Params`).
+    Prepared(usize),
     /// π.
     Pi,
 }
@@ -116,6 +120,16 @@ pub struct Program {
 impl Program {
     /// Schedules one function of `functions`.
     pub fn new(pool: &Pool, functions: &Functions, f: &Function) -> Program {
+        Program::with_hoisted(pool, functions, f, &functions.hoisted)
+    }
+
+    /// Schedules `f`, reading what `hoisted` holds from `Params` ([`Var::Prepared`]).
+    pub(crate) fn with_hoisted(
+        pool: &Pool,
+        functions: &Functions,
+        f: &Function,
+        hoisted: &Hoisted,
+    ) -> Program {
         let mut vars: FxHashMap<Symbol, Var> = FxHashMap::default();
         for (arg, syms) in &functions.symbols {
             for (i, s) in syms.iter().enumerate() {
@@ -125,8 +139,12 @@ impl Program {
         for (i, p) in functions.params.iter().enumerate() {
             vars.insert(p.symbol, Var::Param(i));
         }
-        let order = pool.reachable(&f.roots);
+        let order = hoisted.reachable(pool, &f.roots);
+        let scheduled: rustc_hash::FxHashSet<ExprId> = order.iter().copied().collect();
         let mut operand: FxHashMap<ExprId, Operand> = FxHashMap::default();
+        for (id, k) in &hoisted.whole {
+            operand.insert(*id, Operand::Var(Var::Prepared(*k)));
+        }
         let mut stmts = Vec::new();
         let mut recips: FxHashMap<ExprId, Operand> = FxHashMap::default();
         let mut next = 0u32;
@@ -143,6 +161,42 @@ impl Program {
         let mut seen: FxHashMap<Vec<u64>, Operand> = FxHashMap::default();
         for &id in &order {
             let node = pool.node(id);
+            if let Some(split) = hoisted.split(id) {
+                // The parameter-only part read from its slot, the rest computed.
+                let op = match split {
+                    Split::Mul(k, rest) => {
+                        let mut factors = vec![(Operand::Var(Var::Prepared(*k)), 1)];
+                        for (b, e) in rest {
+                            if *e > 0 {
+                                factors.push((operand[b], *e));
+                            } else {
+                                let r = *recips.entry(*b).or_insert_with(|| {
+                                    let t = fresh();
+                                    stmts.push(Stmt::Let(t, Rhs::Product(vec![(operand[b], -1)])));
+                                    Operand::Temp(t)
+                                });
+                                factors.push((r, -*e));
+                            }
+                        }
+                        emit(&mut stmts, &mut seen, &mut fresh, Rhs::Product(factors))
+                    }
+                    Split::Add(k, constant, rest) => {
+                        let mut terms: Vec<(f64, Operand)> = k
+                            .iter()
+                            .map(|k| (1.0, Operand::Var(Var::Prepared(*k))))
+                            .collect();
+                        terms.extend(rest.iter().map(|(t, c)| (c.to_f64(), operand[t])));
+                        emit(
+                            &mut stmts,
+                            &mut seen,
+                            &mut fresh,
+                            Rhs::Sum(constant.to_f64(), terms),
+                        )
+                    }
+                };
+                operand.insert(id, op);
+                continue;
+            }
             let op = match node {
                 Node::Num(n) => Operand::Const(n.to_f64()),
                 Node::Pi => Operand::Var(Var::Pi),
@@ -164,8 +218,7 @@ impl Program {
                         let cos = pool.find(&Node::Cos(*x));
                         match (sin, cos) {
                             (Some(s), Some(c))
-                                if order.binary_search(&s).is_ok()
-                                    && order.binary_search(&c).is_ok() =>
+                                if scheduled.contains(&s) && scheduled.contains(&c) =>
                             {
                                 let (ts, tc) = (fresh(), fresh());
                                 stmts.push(Stmt::SinCos(ts, tc, arg));
@@ -394,6 +447,7 @@ fn rhs_key(rhs: &Rhs) -> Vec<u64> {
             Operand::Const(x) => out.extend([1, x.to_bits()]),
             Operand::Var(Var::Pi) => out.push(2),
             Operand::Var(Var::Param(i)) => out.extend([3, *i as u64]),
+            Operand::Var(Var::Prepared(i)) => out.extend([8, *i as u64]),
             Operand::Var(Var::Arg(a, i)) => out.extend([4 + *a as u64, *i as u64]),
         }
     }
@@ -484,6 +538,7 @@ impl fmt::Display for Operand {
             Operand::Const(x) => write!(f, "{x:?}"),
             Operand::Var(Var::Pi) => f.write_str("pi"),
             Operand::Var(Var::Param(i)) => write!(f, "p{i}"),
+            Operand::Var(Var::Prepared(i)) => write!(f, "k{i}"),
             Operand::Var(Var::Arg(a, i)) => {
                 let name = match a {
                     Arg::Q => "q",

@@ -213,14 +213,101 @@ pub fn module_tokens_with(
         .iter()
         .map(|p| if p.value < 0.0 { quote!(-) } else { quote!() })
         .collect();
-    let params_doc = if functions.params.is_empty() {
-        " Parameters: none (numeric description; every value is folded into the code).".to_owned()
-    } else {
-        " Parameters, changeable at run time; `Default` gives the description's values.".to_owned()
-    };
     let (fns, fma): (Vec<TokenStream>, Vec<bool>) =
         programs.iter().map(|p| function_tokens(p, math)).unzip();
-    let fma = fma.contains(&true).then(|| fma_tokens(math));
+    let prepare = functions.prepare_program(pool);
+    if let Some(p) = &prepare
+        && !p.constants_finite()
+    {
+        return Err(super::Error::NonFinite {
+            function: "Params::new".to_owned(),
+        });
+    }
+    let uses_platform = uses_platform
+        || prepare
+            .as_ref()
+            .is_some_and(|p| p.stmts.iter().any(|s| matches!(s, Stmt::SinCos(..))));
+    let (prepare_body, prepare_fma) = match &prepare {
+        Some(p) => {
+            let mut e = Emitter::new(p, math);
+            e.values = quote!(values);
+            let stmts: Vec<TokenStream> = p.stmts.iter().map(|s| e.stmt(s)).collect();
+            let outs: Vec<TokenStream> = p.outputs.iter().map(|o| e.operand(o)).collect();
+            (quote!(#(#stmts)* [#(#outs),*]), e.uses_fma.get())
+        }
+        None => (quote!([]), false),
+    };
+    let fma = (fma.contains(&true) || prepare_fma).then(|| fma_tokens(math));
+    let params = if functions.params.is_empty() {
+        quote! {
+            /// Parameters: none (numeric description; every value is folded into the code).
+            #[derive(Clone, Copy, Debug, Default, PartialEq)]
+            pub struct Params {}
+        }
+    } else {
+        let slots = index(functions.hoisted.slots.len());
+        let params_doc = format!(
+            " The parameters as the functions read them: their [`ParamValues`] and the {} numbers the functions compute from them alone (products of masses and lengths, sums of inertias, …), computed once by [`Params::new`] so that no call recomputes them. Build one from the values (`Params::new`, `From`), change it with [`Params::update`]; `Default` gives the description's values.",
+            functions.hoisted.slots.len()
+        );
+        quote! {
+            /// The parameters' values, changeable at run time; `Default` gives the description's
+            /// values. The functions take them as [`Params`] (`Params::new(values)`).
+            #[allow(non_snake_case)]
+            #[derive(Clone, Copy, Debug, PartialEq)]
+            pub struct ParamValues {
+                #( #[doc = #field_docs] pub #names: f64, )*
+            }
+            impl Default for ParamValues {
+                fn default() -> Self {
+                    ParamValues { #( #names: #signs #defaults, )* }
+                }
+            }
+            #[doc = #params_doc]
+            #[derive(Clone, Copy, Debug, PartialEq)]
+            pub struct Params {
+                values: ParamValues,
+                k: [f64; #slots],
+            }
+            impl Params {
+                /// The parameters of these values, with what depends on them alone computed.
+                #[must_use]
+                #[allow(
+                    clippy::too_many_lines,
+                    clippy::similar_names,
+                    clippy::unreadable_literal,
+                    clippy::excessive_precision,
+                    clippy::approx_constant
+                )]
+                pub fn new(values: ParamValues) -> Params {
+                    let k = { #prepare_body };
+                    Params { values, k }
+                }
+                /// Their values.
+                #[must_use]
+                pub fn values(&self) -> &ParamValues {
+                    &self.values
+                }
+                /// Changes the values (`p.update(|v| v.m2 += 1.5)`) and computes again what
+                /// depends on them.
+                pub fn update(&mut self, change: impl FnOnce(&mut ParamValues)) {
+                    let mut values = self.values;
+                    change(&mut values);
+                    *self = Params::new(values);
+                }
+            }
+            impl Default for Params {
+                fn default() -> Self {
+                    Params::new(ParamValues::default())
+                }
+            }
+            impl From<ParamValues> for Params {
+                fn from(values: ParamValues) -> Params {
+                    Params::new(values)
+                }
+            }
+        }
+    };
     let sin_cos_body = match math {
         Math::Std => quote!(x.sin_cos()),
         Math::Libm => quote!(::libm::sincos(x)),
@@ -240,18 +327,7 @@ pub fn module_tokens_with(
     Ok(quote! {
         /// Degrees of freedom.
         pub const DOF: usize = #n;
-        #[doc = #params_doc]
-        #[allow(non_snake_case)]
-        #[derive(Clone, Copy, Debug, PartialEq)]
-        pub struct Params {
-            #( #[doc = #field_docs] pub #names: f64, )*
-        }
-        #[allow(clippy::derivable_impls)]
-        impl Default for Params {
-            fn default() -> Self {
-                Params { #( #names: #signs #defaults, )* }
-            }
-        }
+        #params
         #platform
         #fma
         #kernel
@@ -370,6 +446,9 @@ struct Emitter<'a> {
     fused: FxHashMap<u32, Vec<(Operand, i32)>>,
     /// Whether a statement called `fma`.
     uses_fma: std::cell::Cell<bool>,
+    /// Where the parameters' values are read: `p.values` in a function, `values` in
+    /// `Params::new`.
+    values: TokenStream,
 }
 
 impl<'a> Emitter<'a> {
@@ -410,6 +489,7 @@ impl<'a> Emitter<'a> {
             math,
             fused,
             uses_fma: std::cell::Cell::new(false),
+            values: quote!(p.values),
         }
     }
 
@@ -423,7 +503,12 @@ impl<'a> Emitter<'a> {
             Operand::Var(Var::Pi) => quote!(::core::f64::consts::PI),
             Operand::Var(Var::Param(i)) => {
                 let f = field_ident(&self.program.params[*i]);
-                quote!(p.#f)
+                let values = &self.values;
+                quote!(#values.#f)
+            }
+            Operand::Var(Var::Prepared(i)) => {
+                let i = index(*i);
+                quote!(p.k[#i])
             }
             Operand::Var(Var::Arg(a, i)) => {
                 let a = arg_name(*a);

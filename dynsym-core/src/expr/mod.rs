@@ -236,7 +236,8 @@ impl Pool {
         id
     }
 
-    fn children(&self, node: &Node) -> Vec<ExprId> {
+    /// The children of a node, in its order.
+    pub fn children(&self, node: &Node) -> Vec<ExprId> {
         match node {
             Node::Num(_) | Node::Sym(_) | Node::Pi => Vec::new(),
             Node::Add(_, ts) => ts.iter().map(|t| t.0).collect(),

@@ -314,6 +314,49 @@ impl Robot {
         self.links.len()
     }
 
+    /// The same robot with every inertial field that is a number — per link `i` (1-based) its
+    /// mass, centre of mass and inertia about it — made a parameter of that value, named
+    /// `m{i}`, `cx{i}`, `cy{i}`, `cz{i}`, `ixx{i}`, `iyy{i}`, `izz{i}`, `ixy{i}`, `ixz{i}`,
+    /// `iyz{i}` (with `_` appended while a name is taken): ten per link, for code whose
+    /// controller changes them at run time or that identifies them. Fields that already use
+    /// parameters are kept.
+    pub fn with_symbolic_inertia(&self) -> Robot {
+        let mut robot = self.clone();
+        let mut taken: std::collections::HashSet<String> =
+            robot.parameters.iter().map(|p| p.name.clone()).collect();
+        let mut parameters = std::mem::take(&mut robot.parameters);
+        for (i, link) in robot.links.iter_mut().enumerate() {
+            let inertia = &mut link.inertia;
+            let [cx, cy, cz] = &mut link.com;
+            let fields: [(&str, &mut Quantity); 10] = [
+                ("m", &mut link.mass),
+                ("cx", cx),
+                ("cy", cy),
+                ("cz", cz),
+                ("ixx", &mut inertia.ixx),
+                ("iyy", &mut inertia.iyy),
+                ("izz", &mut inertia.izz),
+                ("ixy", &mut inertia.ixy),
+                ("ixz", &mut inertia.ixz),
+                ("iyz", &mut inertia.iyz),
+            ];
+            for (field, q) in fields {
+                let Quantity::Number(value) = *q else {
+                    continue;
+                };
+                let mut name = format!("{field}{}", i + 1);
+                while taken.contains(&name) {
+                    name.push('_');
+                }
+                taken.insert(name.clone());
+                *q = Quantity::Param(parameters.len());
+                parameters.push(Parameter { name, value });
+            }
+        }
+        robot.parameters = parameters;
+        robot
+    }
+
     /// The parameters' default values, indexed like [`Robot::parameters`].
     pub fn parameter_values(&self) -> Vec<f64> {
         self.parameters.iter().map(|p| p.value).collect()
