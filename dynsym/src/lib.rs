@@ -171,6 +171,14 @@ pub trait NonlinearEffects<const N: usize>: Model<N> {
     fn nonlinear_effects(q: &[f64; N], qd: &[f64; N], p: &Self::Params) -> [f64; N];
 }
 
+/// The mass matrix and the bias torques in one call.
+pub trait DynamicsTerms<const N: usize>: Model<N> {
+    /// `(D(q), C(q, qd) qd + g(q))`, so that `tau = D qdd + h`: the sines, cosines and
+    /// kinematics they share computed once.
+    #[allow(clippy::type_complexity)]
+    fn dynamics_terms(q: &[f64; N], qd: &[f64; N], p: &Self::Params) -> ([[f64; N]; N], [f64; N]);
+}
+
 /// Inverse dynamics.
 pub trait InverseDynamics<const N: usize>: Model<N> {
     /// `tau = D qdd + C qd + g`.
@@ -204,6 +212,7 @@ pub trait Dynamics<const N: usize>:
     + CoriolisTorque<N>
     + Gravity<N>
     + NonlinearEffects<N>
+    + DynamicsTerms<N>
     + InverseDynamics<N>
     + ForwardDynamics<N>
     + KineticEnergy<N>
@@ -217,6 +226,7 @@ impl<T, const N: usize> Dynamics<N> for T where
         + CoriolisTorque<N>
         + Gravity<N>
         + NonlinearEffects<N>
+        + DynamicsTerms<N>
         + InverseDynamics<N>
         + ForwardDynamics<N>
         + KineticEnergy<N>
@@ -364,6 +374,15 @@ impl<R: NonlinearEffects<N>, const N: usize> Robot<R, N> {
     #[must_use]
     pub fn nonlinear_effects(&self, q: &[f64; N], qd: &[f64; N]) -> [f64; N] {
         R::nonlinear_effects(q, qd, &self.params)
+    }
+}
+
+impl<R: DynamicsTerms<N>, const N: usize> Robot<R, N> {
+    /// [`DynamicsTerms::dynamics_terms`] with [`Robot::params`].
+    #[must_use]
+    #[allow(clippy::type_complexity)]
+    pub fn dynamics_terms(&self, q: &[f64; N], qd: &[f64; N]) -> ([[f64; N]; N], [f64; N]) {
+        R::dynamics_terms(q, qd, &self.params)
     }
 }
 

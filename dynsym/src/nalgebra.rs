@@ -96,6 +96,17 @@ pub trait DynamicsNalgebra<const N: usize>: Dynamics<N> {
         vector(Self::nonlinear_effects(&array(q), &array(qd), p))
     }
 
+    /// [`crate::DynamicsTerms::dynamics_terms`]: `(D, h)`.
+    #[must_use]
+    fn dynamics_terms_na(
+        q: &SVector<f64, N>,
+        qd: &SVector<f64, N>,
+        p: &<Self as Model<N>>::Params,
+    ) -> (SMatrix<f64, N, N>, SVector<f64, N>) {
+        let (d, h) = Self::dynamics_terms(&array(q), &array(qd), p);
+        (matrix(d), vector(h))
+    }
+
     /// [`crate::InverseDynamics::inverse_dynamics`].
     #[must_use]
     fn inverse_dynamics_na(

@@ -191,9 +191,11 @@ fn check_robot<R: Dynamics<N>, const N: usize>(
         "kinetic_energy",
         "potential_energy",
         "nonlinear_effects",
+        "dynamics_terms: D",
+        "dynamics_terms: h",
         "coriolis_matrix",
     ];
-    let mut worst = [0.0f64; 10];
+    let mut worst = [0.0f64; 12];
     for state in 0..STATES {
         let q: [f64; N] = rng.vector(N, std::f64::consts::PI).try_into().unwrap();
         let qd: [f64; N] = rng.vector(N, 2.0).try_into().unwrap();
@@ -229,6 +231,8 @@ fn check_robot<R: Dynamics<N>, const N: usize>(
             rel_err(&[R::kinetic_energy(&q, &qd, p)], &[kinetic]),
             (R::potential_energy(&q, p) - potential).abs() / potential_scale.max(1e-300),
             entry_err(&R::nonlinear_effects(&q, &qd, p), &h),
+            entry_err_mat(&mat(R::dynamics_terms(&q, &qd, p).0), &d),
+            entry_err(&R::dynamics_terms(&q, &qd, p).1, &h),
         ];
         for (w, e) in worst.iter_mut().zip(errs) {
             *w = w.max(e);
@@ -237,11 +241,11 @@ fn check_robot<R: Dynamics<N>, const N: usize>(
         // states: the differences cost 4n inverse dynamics per column.
         if state % 10 == 0 {
             let c_ref = rnea.christoffel_matrix(&q, &qd);
-            worst[9] = worst[9].max(entry_err_mat(&mat(c), &c_ref));
+            worst[11] = worst[11].max(entry_err_mat(&mat(c), &c_ref));
         }
     }
     for (i, (w, f)) in worst.iter().zip(what).enumerate() {
-        let tolerance = if i == 9 {
+        let tolerance = if i == 11 {
             CORIOLIS_TOLERANCE
         } else {
             TOLERANCE

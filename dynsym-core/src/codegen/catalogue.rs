@@ -168,6 +168,41 @@ pub const CATALOGUE: &[Spec] = &[
         of_frame: false,
     },
     Spec {
+        name: "dynamics_terms",
+        trait_name: "DynamicsTerms",
+        doc: "The mass matrix and the bias torques at one state in one call, `(D(q), C(q, qd) qd + g(q))`, with `tau = D qdd + h`: what a computed-torque or operational-space controller needs each cycle, their sines, cosines and kinematics computed once. `D` row-major, as `mass_matrix`.",
+        args: &[Q, Qd],
+        shape: Shape::MATRIX_VECTOR,
+        forms: &[
+            Form {
+                name: "mass_matrix and nonlinear_effects, shared subexpressions once",
+                build: |b| {
+                    let mut roots = b.function("mass_matrix");
+                    roots.extend(b.function("nonlinear_effects"));
+                    Some(roots)
+                },
+            },
+            Form {
+                name: "composite rigid bodies and Newton–Euler on one chain",
+                build: |b| {
+                    let mut roots = b.with_chain(|chain, pool| chain.mass_matrix(pool));
+                    roots.extend(b.newton_euler(true, false, true, false));
+                    Some(roots)
+                },
+            },
+            Form {
+                name: "composite inertia and Newton–Euler",
+                build: |b| {
+                    let mut roots = flat(&b.compact_mass_matrix());
+                    roots.extend(b.newton_euler(true, false, true, false));
+                    Some(roots)
+                },
+            },
+        ],
+        needs_regular_mass_matrix: false,
+        of_frame: false,
+    },
+    Spec {
         name: "inverse_dynamics",
         trait_name: "InverseDynamics",
         doc: "Inverse dynamics: `tau = D(q) qdd + C(q, qd) qd + g(q)`.",

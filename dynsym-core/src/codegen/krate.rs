@@ -226,6 +226,9 @@ fn recorded_check(name: &str) -> Option<&'static str> {
         "nonlinear_effects" => {
             r#"check(i, "nonlinear_effects", rel_err(&nonlinear_effects(&c.q, &c.qd, &p), &add(&c.coriolis_torque, &c.gravity), s), 1e-9);"#
         }
+        "dynamics_terms" => {
+            r#"let (d, h) = dynamics_terms(&c.q, &c.qd, &p); check(i, "dynamics_terms: D (per entry)", entry_err(&flat(&d), &flat(&c.mass_matrix)), 1e-9); check(i, "dynamics_terms: h", rel_err(&h, &add(&c.coriolis_torque, &c.gravity), s), 1e-9);"#
+        }
         "inverse_dynamics" => {
             r#"check(i, "inverse_dynamics", rel_err(&inverse_dynamics(&c.q, &c.qd, &c.qdd, &p), &c.tau, s), 1e-9);"#
         }

@@ -183,71 +183,134 @@ pub enum Dim {
 }
 
 /// The shape of a function's result: nested arrays of `f64`, outermost dimension first, filled
-/// row-major from the function's roots.
+/// row-major from the function's roots; or a tuple of such arrays, filled one after the other.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Shape(pub &'static [Dim]);
+pub enum Shape {
+    /// Nested arrays (no dimension: one number).
+    Array(&'static [Dim]),
+    /// A tuple of nested arrays.
+    Tuple(&'static [&'static [Dim]]),
+}
+
+use Dim::{Dof, Fixed};
 
 impl Shape {
     /// One number.
-    pub const SCALAR: Shape = Shape(&[]);
+    pub const SCALAR: Shape = Shape::Array(&[]);
     /// `[f64; N]`.
-    pub const VECTOR: Shape = Shape(&[Dim::Dof]);
+    pub const VECTOR: Shape = Shape::Array(&[Dof]);
     /// `[[f64; N]; N]`, row-major.
-    pub const MATRIX: Shape = Shape(&[Dim::Dof, Dim::Dof]);
+    pub const MATRIX: Shape = Shape::Array(&[Dof, Dof]);
     /// `[[f64; 4]; 4]`: a homogeneous transform, row-major.
-    pub const POSE: Shape = Shape(&[Dim::Fixed(4), Dim::Fixed(4)]);
+    pub const POSE: Shape = Shape::Array(&[Fixed(4), Fixed(4)]);
     /// `[[[f64; 4]; 4]; N]`: one homogeneous transform per link.
-    pub const POSES: Shape = Shape(&[Dim::Dof, Dim::Fixed(4), Dim::Fixed(4)]);
+    pub const POSES: Shape = Shape::Array(&[Dof, Fixed(4), Fixed(4)]);
     /// `[[f64; N]; 6]`: a geometric Jacobian, rows linear then angular.
-    pub const JACOBIAN: Shape = Shape(&[Dim::Fixed(6), Dim::Dof]);
+    pub const JACOBIAN: Shape = Shape::Array(&[Fixed(6), Dof]);
     /// `[f64; 6]`: linear then angular.
-    pub const SIX: Shape = Shape(&[Dim::Fixed(6)]);
+    pub const SIX: Shape = Shape::Array(&[Fixed(6)]);
     /// `[[[f64; N]; 3]; N]`: one `3 × N` position Jacobian per link.
-    pub const POSITION_JACOBIANS: Shape = Shape(&[Dim::Dof, Dim::Fixed(3), Dim::Dof]);
-
-    /// The lengths of its dimensions for `n` degrees of freedom, outermost first.
-    pub fn dims(self, n: usize) -> Vec<usize> {
-        self.0
-            .iter()
-            .map(|d| match d {
-                Dim::Dof => n,
-                Dim::Fixed(k) => *k,
-            })
-            .collect()
-    }
+    pub const POSITION_JACOBIANS: Shape = Shape::Array(&[Dof, Fixed(3), Dof]);
+    /// `([[f64; N]; N], [f64; N])`: a matrix and a vector.
+    pub const MATRIX_VECTOR: Shape = Shape::Tuple(&[&[Dof, Dof], &[Dof]]);
 
     /// How many numbers it holds for `n` degrees of freedom.
     pub fn len(self, n: usize) -> usize {
-        self.dims(n).iter().product()
+        match self {
+            Shape::Array(dims) => lengths(dims, n).iter().product(),
+            Shape::Tuple(parts) => parts
+                .iter()
+                .map(|d| lengths(d, n).iter().product::<usize>())
+                .sum(),
+        }
     }
 
-    /// The Rust type, `f64` or nested arrays, for `n` degrees of freedom.
+    /// The Rust type, `f64`, nested arrays or a tuple of them, for `n` degrees of freedom.
     pub fn rust_type(self, n: usize) -> proc_macro2::TokenStream {
-        let mut t = quote::quote!(f64);
-        for d in self.dims(n).iter().rev() {
-            let d = proc_macro2::Literal::usize_unsuffixed(*d);
-            t = quote::quote!([#t; #d]);
+        match self {
+            Shape::Array(dims) => array_type(dims, n),
+            Shape::Tuple(parts) => {
+                let parts = parts.iter().map(|d| array_type(d, n));
+                quote::quote!((#(#parts),*))
+            }
         }
-        t
     }
 
     /// `values` (row-major, [`Shape::len`] of them) nested as this shape's arrays, `group`
-    /// making one array of its nested parts (a scalar is `values[0]`).
+    /// making one array of its nested parts (a scalar is `values[0]`) and, for a tuple, the
+    /// tuple of its arrays.
     pub fn nest<T: Clone>(self, n: usize, values: &[T], group: &mut impl FnMut(Vec<T>) -> T) -> T {
-        fn go<T: Clone>(dims: &[usize], values: &[T], group: &mut impl FnMut(Vec<T>) -> T) -> T {
-            match dims.split_first() {
-                None => values[0].clone(),
-                Some((_, rest)) => {
-                    let size: usize = rest.iter().product();
-                    let parts = values
-                        .chunks(size.max(1))
-                        .map(|c| go(rest, c, group))
-                        .collect();
-                    group(parts)
+        match self {
+            Shape::Array(dims) => nest_array(&lengths(dims, n), values, group),
+            Shape::Tuple(parts) => {
+                let mut out = Vec::new();
+                let mut at = 0;
+                for d in parts {
+                    let dims = lengths(d, n);
+                    let size: usize = dims.iter().product();
+                    out.push(nest_array(&dims, &values[at..at + size], group));
+                    at += size;
                 }
+                group(out)
             }
         }
-        go(&self.dims(n), values, group)
+    }
+
+    /// [`Shape::nest`] with a tuple made by `tuple` rather than `group`.
+    pub fn nest_with<T: Clone>(
+        self,
+        n: usize,
+        values: &[T],
+        group: &mut impl FnMut(Vec<T>) -> T,
+        tuple: impl FnOnce(Vec<T>) -> T,
+    ) -> T {
+        match self {
+            Shape::Array(_) => self.nest(n, values, group),
+            Shape::Tuple(parts) => {
+                let mut out = Vec::new();
+                let mut at = 0;
+                for d in parts {
+                    let dims = lengths(d, n);
+                    let size: usize = dims.iter().product();
+                    out.push(nest_array(&dims, &values[at..at + size], group));
+                    at += size;
+                }
+                tuple(out)
+            }
+        }
+    }
+}
+
+/// The lengths of an array's dimensions for `n` degrees of freedom, outermost first.
+fn lengths(dims: &[Dim], n: usize) -> Vec<usize> {
+    dims.iter()
+        .map(|d| match d {
+            Dof => n,
+            Fixed(k) => *k,
+        })
+        .collect()
+}
+
+fn array_type(dims: &[Dim], n: usize) -> proc_macro2::TokenStream {
+    let mut t = quote::quote!(f64);
+    for d in lengths(dims, n).iter().rev() {
+        let d = proc_macro2::Literal::usize_unsuffixed(*d);
+        t = quote::quote!([#t; #d]);
+    }
+    t
+}
+
+fn nest_array<T: Clone>(dims: &[usize], values: &[T], group: &mut impl FnMut(Vec<T>) -> T) -> T {
+    match dims.split_first() {
+        None => values[0].clone(),
+        Some((_, rest)) => {
+            let size: usize = rest.iter().product();
+            let parts = values
+                .chunks(size.max(1))
+                .map(|c| nest_array(rest, c, group))
+                .collect();
+            group(parts)
+        }
     }
 }
 

@@ -662,10 +662,11 @@ fn result_type(p: &Program) -> TokenStream {
 
 fn result_value(e: &Emitter<'_>, p: &Program) -> TokenStream {
     let outs: Vec<TokenStream> = p.outputs.iter().map(|o| e.operand(o)).collect();
-    p.shape.nest(
+    p.shape.nest_with(
         p.dof,
         &outs,
         &mut |parts: Vec<TokenStream>| quote!([#(#parts),*]),
+        |parts: Vec<TokenStream>| quote!((#(#parts),*)),
     )
 }
 
@@ -704,7 +705,8 @@ fn function_body(e: &Emitter<'_>, p: &Program) -> TokenStream {
             clippy::excessive_precision,
             clippy::approx_constant,
             clippy::too_many_lines,
-            clippy::trivially_copy_pass_by_ref
+            clippy::trivially_copy_pass_by_ref,
+            clippy::type_complexity
         )]
     };
     if p.stmts.len() <= MAX_STATEMENTS {
