@@ -198,7 +198,13 @@ pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
 pub(crate) fn run_program(args: &ProgramArgs) -> anyhow::Result<()> {
     let (pool, functions, _) = functions(&args.input, &args.functions)?;
     let mut out = String::new();
-    for p in functions.programs(&pool) {
+    // In symbolic mode, first what `Params::new` computes once from the parameters (the
+    // functions read it as k0, k1, …).
+    let prepare = functions.prepare_program(&pool).map(|mut p| {
+        p.name = "Params::new";
+        p
+    });
+    for p in prepare.into_iter().chain(functions.programs(&pool)) {
         if args.counts {
             out.push_str(&format!(
                 "{:18} {:6} statements  {}\n",

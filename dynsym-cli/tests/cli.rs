@@ -177,7 +177,10 @@ fn rust_prints_the_module_and_program_the_straight_line_form() {
         .output()
         .unwrap();
     let text = String::from_utf8(out.stdout).unwrap();
-    assert!(text.starts_with("fn mass_matrix ("), "{text}");
+    // What Params::new prepares from the parameters first, then the function reading it.
+    assert!(text.starts_with("fn Params::new ("), "{text}");
+    assert!(text.contains("\nfn mass_matrix ("), "{text}");
+    assert!(text.contains("k0"), "{text}");
     assert!(text.contains("t0 = cos(q2)"), "{text}");
     let out = dynsym()
         .args(["program", &robot("planar_rr"), "--function", "nope"])

@@ -1,10 +1,16 @@
-//! Nanoseconds per call of every generated function (numeric mode) of the PUMA 560, the UR5
-//! and the Panda, against the numeric Newton–Euler (`Rnea::torques`), composite-rigid-body
-//! algorithm (`Rnea::mass_matrix_crba`) and gravity (`Rnea::gravity_torque`) in the same run.
+//! Nanoseconds per call of every generated function of the PUMA 560, the UR5 and the Panda —
+//! numeric mode, and for the UR5 and the Panda also with every inertial field a parameter
+//! (`symbolic_inertia`: 60 and 70 fields of `Params`) — against the numeric Newton–Euler
+//! (`Rnea::torques`), composite-rigid-body algorithm (`Rnea::mass_matrix_crba`) and gravity
+//! (`Rnea::gravity_torque`) in the same run, and `mass_matrix` + `nonlinear_effects` as two
+//! calls against `dynamics_terms` as one.
 //!
-//! `cargo bench -p dynsym-tests --bench generated [-- --warm-up-time 1 --measurement-time 2]`
+//! `RUSTFLAGS="-C target-cpu=native" cargo bench -p dynsym-tests --bench generated [-- --warm-up-time 1 --measurement-time 2]`
 //!
-//! Each robot's operation counts are printed once, before its benchmarks. Every call takes the
+//! Each robot's operation counts are printed once, before its benchmarks. At the end a table
+//! prints every function's median with its operation counts, the symbolic mode's ratio to the
+//! numeric, and, for scale, Pinocchio 4.1's figures measured on another run of this kind of
+//! machine (`PINOCCHIO`; not the same run, so the ratios are indicative). Every call takes the
 //! next of 64 precomputed random states, so neither the branch predictor nor the optimiser can
 //! settle on one input; inputs and outputs go through `black_box`.
 
@@ -13,13 +19,14 @@
 #![allow(clippy::approx_constant)]
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use dynsym::Dynamics;
-use dynsym_core::codegen::Functions;
+use dynsym::{Dynamics, Kinematics};
+use dynsym_core::codegen::{Functions, OpCounts};
 use dynsym_core::expr::Pool;
 use dynsym_core::kinematics::Mode;
 use dynsym_core::rnea::Rnea;
-use dynsym_core::robot;
+use dynsym_core::robot::{self, Robot};
 use dynsym_tests::{Rng, robots_dir};
+use std::path::{Path, PathBuf};
 
 mod common;
 use common::{STATES, cycle};
@@ -35,6 +42,35 @@ struct Ur5;
 #[derive(Dynamics)]
 #[dynsym(path = "../robots/panda.yaml", numeric)]
 struct Panda;
+
+#[derive(Dynamics)]
+#[dynsym(path = "../robots/ur5.urdf", symbolic_inertia)]
+struct Ur5Symbolic;
+
+#[derive(Dynamics)]
+#[dynsym(path = "../robots/panda.yaml", symbolic_inertia)]
+struct PandaSymbolic;
+
+/// Pinocchio 4.1 (header-only, -O3 -march=native, this kind of machine, another run), ns per
+/// call: (robot, dynsym function, Pinocchio algorithm, ns).
+const PINOCCHIO: &[(&str, &str, &str, f64)] = &[
+    ("panda", "mass_matrix", "crba", 400.0),
+    ("panda", "coriolis_matrix", "computeCoriolisMatrix", 1950.0),
+    ("panda", "gravity", "computeGeneralizedGravity", 520.0),
+    ("panda", "nonlinear_effects", "nonLinearEffects", 880.0),
+    ("panda", "inverse_dynamics", "rnea", 830.0),
+    ("panda", "forward_dynamics", "aba", 1750.0),
+    ("panda", "link_poses", "forwardKinematics", 210.0),
+    ("panda", "jacobian", "tip Jacobian", 345.0),
+    ("ur5", "mass_matrix", "crba", 325.0),
+    ("ur5", "coriolis_matrix", "computeCoriolisMatrix", 1600.0),
+    ("ur5", "gravity", "computeGeneralizedGravity", 450.0),
+    ("ur5", "nonlinear_effects", "nonLinearEffects", 800.0),
+    ("ur5", "inverse_dynamics", "rnea", 720.0),
+    ("ur5", "forward_dynamics", "aba", 1450.0),
+    ("ur5", "link_poses", "forwardKinematics", 180.0),
+    ("ur5", "jacobian", "tip Jacobian", 292.0),
+];
 
 /// One random state, as arrays for the generated code and as vectors for the RNEA.
 struct State<const N: usize> {
@@ -68,26 +104,45 @@ fn states<const N: usize>(rnea: &Rnea) -> Vec<State<N>> {
         .collect()
 }
 
-fn bench_robot<R: Dynamics<N>, const N: usize>(c: &mut Criterion, name: &str, file: &str) {
-    let robot = robot::load(&robots_dir().join(file)).unwrap_or_else(|e| panic!("{e}"));
-    assert_eq!(robot.dof(), N, "{file}");
-    let rnea = Rnea::new(&robot, &robot.parameter_values());
-
+/// The operation counts of every generated function (and of `Params::new`, as `prepare`).
+fn op_counts(robot: &Robot, mode: Mode, label: &str) -> Vec<(String, OpCounts)> {
     let mut pool = Pool::new();
-    let functions = Functions::new(&mut pool, &robot, Mode::Numeric).expect("generates");
-    eprintln!("{name} ({file}, {N} DOF, numeric): operation counts");
-    for program in functions.programs(&pool) {
-        let counts = program.counts();
-        eprintln!(
-            "  {:<17} {counts} ({} arithmetic)",
-            program.name,
-            counts.arithmetic()
-        );
+    let functions = Functions::new(&mut pool, robot, mode).expect("generates");
+    let mut programs = functions.programs(&pool);
+    programs.iter_mut().for_each(|p| p.batch_trig());
+    let mut out: Vec<(String, OpCounts)> = programs
+        .iter()
+        .map(|p| (p.name.to_owned(), p.counts()))
+        .collect();
+    if let Some(p) = functions.prepare_program(&pool) {
+        out.push(("Params::new".to_owned(), p.counts()));
     }
+    eprintln!(
+        "{label} ({}, {} DOF, {} parameters, {} prepared): operation counts",
+        robot.name,
+        robot.dof(),
+        functions.params.len(),
+        functions.hoisted.slots.len()
+    );
+    for (name, c) in &out {
+        eprintln!("  {name:<22} {c} ({} arithmetic)", c.arithmetic());
+    }
+    out
+}
 
+fn bench_robot<R: Dynamics<N> + Kinematics<N>, const N: usize>(
+    c: &mut Criterion,
+    label: &str,
+    robot: &Robot,
+    mode: Mode,
+    numeric_rnea: bool,
+) -> Vec<(String, OpCounts)> {
+    assert_eq!(robot.dof(), N, "{label}");
+    let rnea = Rnea::new(robot, &robot.parameter_values());
+    let counts = op_counts(robot, mode, label);
     let states = states::<N>(&rnea);
     let p = R::Params::default();
-    let mut group = c.benchmark_group(name);
+    let mut group = c.benchmark_group(label);
     cycle(&mut group, "mass_matrix", &states, |s| {
         R::mass_matrix(&s.q, &p)
     });
@@ -101,6 +156,15 @@ fn bench_robot<R: Dynamics<N>, const N: usize>(c: &mut Criterion, name: &str, fi
     cycle(&mut group, "nonlinear_effects", &states, |s| {
         R::nonlinear_effects(&s.q, &s.qd, &p)
     });
+    cycle(&mut group, "dynamics_terms", &states, |s| {
+        R::dynamics_terms(&s.q, &s.qd, &p)
+    });
+    cycle(&mut group, "mass_matrix+nonlinear_effects", &states, |s| {
+        (
+            R::mass_matrix(&s.q, &p),
+            R::nonlinear_effects(&s.q, &s.qd, &p),
+        )
+    });
     cycle(&mut group, "inverse_dynamics", &states, |s| {
         R::inverse_dynamics(&s.q, &s.qd, &s.qdd, &p)
     });
@@ -113,23 +177,149 @@ fn bench_robot<R: Dynamics<N>, const N: usize>(c: &mut Criterion, name: &str, fi
     cycle(&mut group, "potential_energy", &states, |s| {
         R::potential_energy(&s.q, &p)
     });
-    cycle(&mut group, "rnea", &states, |s| {
-        rnea.torques(&s.q_vec, &s.qd_vec, &s.qdd_vec)
+    cycle(&mut group, "link_poses", &states, |s| {
+        R::link_poses(&s.q, &p)
     });
-    cycle(&mut group, "crba", &states, |s| {
-        rnea.mass_matrix_crba(&s.q_vec)
+    cycle(&mut group, "link_origin_jacobians", &states, |s| {
+        R::link_origin_jacobians(&s.q, &p)
     });
-    cycle(&mut group, "rnea_gravity", &states, |s| {
-        rnea.gravity_torque(&s.q_vec)
+    cycle(&mut group, "frame_pose", &states, |s| {
+        R::frame_pose(&s.q, &p)
     });
+    cycle(&mut group, "jacobian", &states, |s| R::jacobian(&s.q, &p));
+    cycle(&mut group, "jacobian_dot_qd", &states, |s| {
+        R::jacobian_dot_qd(&s.q, &s.qd, &p)
+    });
+    if mode == Mode::Symbolic {
+        cycle(&mut group, "Params::new", &states, |_| R::Params::default());
+    }
+    if numeric_rnea {
+        cycle(&mut group, "rnea", &states, |s| {
+            rnea.torques(&s.q_vec, &s.qd_vec, &s.qdd_vec)
+        });
+        cycle(&mut group, "crba", &states, |s| {
+            rnea.mass_matrix_crba(&s.q_vec)
+        });
+        cycle(&mut group, "rnea_gravity", &states, |s| {
+            rnea.gravity_torque(&s.q_vec)
+        });
+    }
     group.finish();
+    counts
+}
+
+/// Where this run's criterion results go (and are read back for the table).
+fn output_dir() -> PathBuf {
+    let target = std::env::var_os("CARGO_TARGET_DIR").map_or_else(
+        || Path::new(env!("CARGO_MANIFEST_DIR")).join("../target"),
+        PathBuf::from,
+    );
+    target.join("criterion")
+}
+
+/// The median of one benchmark of this run, ns.
+fn median(group: &str, id: &str) -> Option<f64> {
+    let id = id.replace(['/', ':'], "_");
+    let path = output_dir()
+        .join(group)
+        .join(id)
+        .join("new")
+        .join("estimates.json");
+    let text = std::fs::read_to_string(path).ok()?;
+    let v: serde_json::Value = serde_json::from_str(&text).ok()?;
+    v["median"]["point_estimate"].as_f64()
+}
+
+fn load(file: &str) -> Robot {
+    robot::load(&robots_dir().join(file)).unwrap_or_else(|e| panic!("{e}"))
 }
 
 fn bench(c: &mut Criterion) {
-    bench_robot::<Puma560, 6>(c, "puma560", "puma560.yaml");
-    bench_robot::<Ur5, 6>(c, "ur5", "ur5.urdf");
-    bench_robot::<Panda, 7>(c, "panda", "panda.yaml");
+    let puma = load("puma560.yaml");
+    let ur5 = load("ur5.urdf");
+    let panda = load("panda.yaml");
+    let mut table = Vec::new();
+    bench_robot::<Puma560, 6>(c, "puma560", &puma, Mode::Numeric, true);
+    for (name, numeric, symbolic) in [
+        (
+            "ur5",
+            bench_robot::<Ur5, 6> as fn(&mut Criterion, &str, &Robot, Mode, bool) -> _,
+            bench_robot::<Ur5Symbolic, 6> as fn(&mut Criterion, &str, &Robot, Mode, bool) -> _,
+        ),
+        (
+            "panda",
+            bench_robot::<Panda, 7>,
+            bench_robot::<PandaSymbolic, 7>,
+        ),
+    ] {
+        let robot = if name == "ur5" { &ur5 } else { &panda };
+        let n = numeric(c, name, robot, Mode::Numeric, true);
+        let label = format!("{name}_symbolic");
+        let s = symbolic(
+            c,
+            &label,
+            &robot.with_symbolic_inertia(),
+            Mode::Symbolic,
+            false,
+        );
+        table.push((name, n, s));
+    }
+    print_table(&table);
 }
 
-criterion_group!(benches, bench);
+type Counts = Vec<(String, OpCounts)>;
+
+fn print_table(table: &[(&str, Counts, Counts)]) {
+    let count = |c: &Counts, f: &str| {
+        c.iter().find(|(n, _)| n == f).map_or_else(
+            || "–".to_owned(),
+            |(_, c)| format!("{}/{}/{}", c.mul, c.add, c.trig),
+        )
+    };
+    let ns = |x: Option<f64>| x.map_or_else(|| "–".to_owned(), |x| format!("{x:.0}"));
+    println!();
+    println!(
+        "| robot | function | numeric ns | mul/add/trig | symbolic ns | mul/add/trig | symbolic / numeric | Pinocchio (other run) ns | Pinocchio / numeric |"
+    );
+    println!("| --- | --- | ---: | --- | ---: | --- | ---: | --- | ---: |");
+    for (robot, numeric, symbolic) in table {
+        let mut names: Vec<String> = numeric.iter().map(|(n, _)| n.clone()).collect();
+        names.push("mass_matrix+nonlinear_effects".to_owned());
+        names.push("Params::new".to_owned());
+        for f in names {
+            let tn = median(robot, &f);
+            let ts = median(&format!("{robot}_symbolic"), &f);
+            let ratio = match (tn, ts) {
+                (Some(a), Some(b)) => format!("{:.2}", b / a),
+                _ => "–".to_owned(),
+            };
+            let (pin, pin_ratio) = PINOCCHIO.iter().find(|p| p.0 == *robot && p.1 == f).map_or(
+                ("".to_owned(), "".to_owned()),
+                |p| {
+                    (
+                        format!("{} {:.0}", p.2, p.3),
+                        tn.map_or_else(String::new, |t| format!("{:.1}×", p.3 / t)),
+                    )
+                },
+            );
+            println!(
+                "| {robot} | {f} | {} | {} | {} | {} | {ratio} | {pin} | {pin_ratio} |",
+                ns(tn),
+                count(numeric, &f),
+                ns(ts),
+                count(symbolic, &f),
+            );
+        }
+    }
+}
+
+fn config() -> Criterion {
+    Criterion::default().output_directory(&output_dir())
+}
+
+criterion_group! {
+    name = benches;
+    config = config();
+    targets = bench
+}
 criterion_main!(benches);

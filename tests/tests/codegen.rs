@@ -448,3 +448,48 @@ fn an_ill_conditioned_robot_gets_a_forward_tolerance_its_code_meets() {
     let tolerances = forward_tolerances(&load("planar_rr"), Mode::Symbolic);
     assert!(tolerances.iter().all(|t| *t == 1e-9), "{tolerances:?}");
 }
+
+/// The arithmetic per call of every function of `robot`, by name.
+fn arithmetic(robot: &dynsym_core::robot::Robot, mode: Mode) -> Vec<(&'static str, usize)> {
+    let mut pool = Pool::new();
+    let functions = Functions::new(&mut pool, robot, mode).unwrap();
+    functions
+        .programs(&pool)
+        .iter()
+        .map(|p| (p.name, p.counts().arithmetic()))
+        .collect()
+}
+
+#[test]
+fn symbolic_parameters_cost_almost_nothing_per_call() {
+    // What depends on the parameters alone is computed by `Params::new`: with every inertial
+    // field of the Panda a parameter (70; its inertias are full, so numeric mode folds no
+    // zeros), each function's arithmetic per call is within 8 % of the numeric mode's.
+    let panda = load("panda");
+    let numeric = arithmetic(&panda, Mode::Numeric);
+    let symbolic = arithmetic(&panda.with_symbolic_inertia(), Mode::Symbolic);
+    for ((name, n), (_, s)) in numeric.iter().zip(&symbolic) {
+        assert!(
+            *s as f64 <= 1.08 * *n as f64,
+            "{name}: {s} operations symbolic, {n} numeric"
+        );
+    }
+    // The lecture's planar RR: g = (k₁ c₁ + k₂ c₁₂, k₂ c₁₂), two multiplications and two
+    // additions a call (the angle sum one of them), its coefficients prepared.
+    let mut pool = Pool::new();
+    let rr = load("planar_rr");
+    let functions = Functions::new(&mut pool, &rr, Mode::Symbolic).unwrap();
+    let gravity = functions
+        .programs(&pool)
+        .into_iter()
+        .find(|p| p.name == "gravity")
+        .unwrap();
+    let c = gravity.counts();
+    assert_eq!((c.mul, c.add, c.div), (2, 2, 0), "{gravity}");
+    let prepare = functions.prepare_program(&pool).expect("prepared slots");
+    assert!(prepare.outputs.len() >= 5, "{prepare}");
+    // Numeric mode has nothing to prepare.
+    let mut pool = Pool::new();
+    let numeric = Functions::new(&mut pool, &rr, Mode::Numeric).unwrap();
+    assert!(numeric.prepare_program(&pool).is_none());
+}

@@ -642,3 +642,78 @@ impl fmt::Display for Program {
         writeln!(f, "  return [{}]", outs.join(", "))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::{OpCounts, Program};
+    use crate::codegen::prepare::Hoisted;
+    use crate::codegen::{Arg, Frame, Function, Functions, Shape};
+    use crate::expr::{Number, Pool};
+
+    /// One function of `roots` over the joint angles `x`, `y`.
+    fn program(
+        pool: &mut Pool,
+        roots: impl FnOnce(&mut Pool, [crate::expr::ExprId; 2]) -> Vec<crate::expr::ExprId>,
+    ) -> Program {
+        let (sx, sy) = (pool.symbol("q1"), pool.symbol("q2"));
+        let vars = [pool.sym(sx), pool.sym(sy)];
+        let roots = roots(pool, vars);
+        let functions = Functions {
+            robot: "test".into(),
+            dof: 2,
+            params: Vec::new(),
+            symbols: vec![(Arg::Q, vec![sx, sy])],
+            functions: vec![Function {
+                name: "f",
+                doc: String::new(),
+                args: vec![Arg::Q],
+                shape: Shape::VECTOR,
+                trait_name: "",
+                form: "",
+                roots,
+            }],
+            frame: Frame {
+                link: 0,
+                name: String::new(),
+                point: [0.0; 3],
+                rotation: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+            },
+            hoisted: Hoisted::none(),
+        };
+        Program::new(pool, &functions, &functions.functions[0])
+    }
+
+    #[test]
+    fn a_sum_proportional_to_an_earlier_one_reads_it() {
+        let mut pool = Pool::new();
+        let p = program(&mut pool, |pool, [x, y]| {
+            let a = {
+                let (x2, y3) = (pool.scale(x, Number::int(2)), pool.scale(y, Number::int(3)));
+                pool.add(x2, y3)
+            };
+            // 4x + 6y + 1 = 2·a + 1, and −2x − 3y + 5 = 5 − a.
+            let b = {
+                let t = pool.scale(a, Number::int(2));
+                let one = pool.int(1);
+                pool.add(t, one)
+            };
+            let c = {
+                let t = pool.neg(a);
+                let five = pool.int(5);
+                pool.add(t, five)
+            };
+            vec![a, b, c]
+        });
+        // a: 2 mul + 1 add; b: 1 mul + 1 add; c: 1 add (instead of 6 mul + 5 add).
+        assert_eq!(
+            p.counts(),
+            OpCounts {
+                mul: 3,
+                add: 3,
+                div: 0,
+                trig: 0
+            },
+            "{p}"
+        );
+    }
+}

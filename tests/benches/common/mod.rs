@@ -6,7 +6,8 @@ use std::hint::black_box;
 pub(crate) const STATES: usize = 64;
 
 /// Benchmarks `f` on the states in turn, one call per iteration, inputs and outputs through
-/// `black_box`.
+/// `black_box` (the result by reference: it is written once where the call returns it, as an
+/// in-place library writes its outputs, and not copied again).
 pub(crate) fn cycle<S, T>(
     group: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>,
     id: &str,
@@ -18,7 +19,8 @@ pub(crate) fn cycle<S, T>(
         b.iter(|| {
             let s = black_box(&states[k % states.len()]);
             k = k.wrapping_add(1);
-            black_box(f(s))
+            let out = f(s);
+            black_box(&out);
         })
     });
 }
