@@ -53,9 +53,17 @@ struct Input {
     #[arg(long)]
     numeric: bool,
     /// Make every inertial field that is a number a parameter of that value (per link `i`:
-    /// `m{i}`, `cx{i}`, `cy{i}`, `cz{i}`, `ixx{i}` … `iyz{i}`), changeable at run time.
-    #[arg(long, conflicts_with = "numeric")]
-    symbolic_inertia: bool,
+    /// `m{i}`, `cx{i}`, `cy{i}`, `cz{i}`, `ixx{i}` … `iyz{i}`), changeable at run time; with
+    /// `=LINK,…`, only those links' (a payload on the last link, say).
+    #[arg(
+        long,
+        conflicts_with = "numeric",
+        value_name = "LINKS",
+        num_args = 0..=1,
+        require_equals = true,
+        default_missing_value = ""
+    )]
+    symbolic_inertia: Option<String>,
     /// URDF: the last link of the serial chain (default: the file's <dynsym tip>, else the
     /// tree's only chain of movable joints).
     #[arg(long, value_name = "LINK")]
@@ -126,10 +134,29 @@ impl Input {
                 ));
             }
         }
-        Ok(if self.symbolic_inertia {
-            loaded.robot.with_symbolic_inertia()
-        } else {
-            loaded.robot
+        Ok(match self.symbolic_inertia.as_deref() {
+            None => loaded.robot,
+            Some("") => loaded.robot.with_symbolic_inertia(),
+            Some(list) => {
+                let names: Vec<&str> = list.split(',').map(str::trim).collect();
+                loaded
+                    .robot
+                    .with_symbolic_inertia_of(&names)
+                    .map_err(|message| {
+                        dynsym_core::robot::Error::Invalid(Box::new(
+                            dynsym_core::robot::Diagnostic {
+                                file: self.file.display().to_string(),
+                                line: 0,
+                                column: 0,
+                                message,
+                                help: Some(
+                                    "name links of the chain after --symbolic-inertia=, comma-separated (or none, for all)"
+                                        .to_owned(),
+                                ),
+                            },
+                        ))
+                    })?
+            }
         })
     }
 

@@ -1,6 +1,7 @@
 //! Nanoseconds per call of every generated function of the PUMA 560, the UR5 and the Panda —
 //! numeric mode, and for the UR5 and the Panda also with every inertial field a parameter
-//! (`symbolic_inertia`: 60 and 70 fields of `Params`) — against the numeric Newton–Euler
+//! (`symbolic_inertia`: 60 and 70 fields of `Params`) and with those of the last link only (a
+//! payload: 10 fields) — against the numeric Newton–Euler
 //! (`Rnea::torques`), composite-rigid-body algorithm (`Rnea::mass_matrix_crba`) and gravity
 //! (`Rnea::gravity_torque`) in the same run, and `mass_matrix` + `nonlinear_effects` as two
 //! calls against `dynamics_terms` as one.
@@ -50,6 +51,14 @@ struct Ur5Symbolic;
 #[derive(Dynamics)]
 #[dynsym(path = "../robots/panda.yaml", symbolic_inertia)]
 struct PandaSymbolic;
+
+#[derive(Dynamics)]
+#[dynsym(path = "../robots/ur5.urdf", symbolic_inertia = "wrist_3_link")]
+struct Ur5Payload;
+
+#[derive(Dynamics)]
+#[dynsym(path = "../robots/panda.yaml", symbolic_inertia = "panda_link7")]
+struct PandaPayload;
 
 /// Pinocchio 4.1 (header-only, -O3 -march=native, this kind of machine, another run), ns per
 /// call: (robot, dynsym function, Pinocchio algorithm, ns).
@@ -234,42 +243,65 @@ fn load(file: &str) -> Robot {
     robot::load(&robots_dir().join(file)).unwrap_or_else(|e| panic!("{e}"))
 }
 
+/// A benchmark function of one robot type.
+type Bench = fn(&mut Criterion, &str, &Robot, Mode, bool) -> Counts;
+
 fn bench(c: &mut Criterion) {
     let puma = load("puma560.yaml");
     let ur5 = load("ur5.urdf");
     let panda = load("panda.yaml");
     let mut table = Vec::new();
     bench_robot::<Puma560, 6>(c, "puma560", &puma, Mode::Numeric, true);
-    for (name, numeric, symbolic) in [
+    let robots: [(&str, &Robot, &str, [Bench; 3]); 2] = [
         (
             "ur5",
-            bench_robot::<Ur5, 6> as fn(&mut Criterion, &str, &Robot, Mode, bool) -> _,
-            bench_robot::<Ur5Symbolic, 6> as fn(&mut Criterion, &str, &Robot, Mode, bool) -> _,
+            &ur5,
+            "wrist_3_link",
+            [
+                bench_robot::<Ur5, 6>,
+                bench_robot::<Ur5Symbolic, 6>,
+                bench_robot::<Ur5Payload, 6>,
+            ],
         ),
         (
             "panda",
-            bench_robot::<Panda, 7>,
-            bench_robot::<PandaSymbolic, 7>,
+            &panda,
+            "panda_link7",
+            [
+                bench_robot::<Panda, 7>,
+                bench_robot::<PandaSymbolic, 7>,
+                bench_robot::<PandaPayload, 7>,
+            ],
         ),
-    ] {
-        let robot = if name == "ur5" { &ur5 } else { &panda };
+    ];
+    for (name, robot, last, [numeric, symbolic, payload]) in robots {
         let n = numeric(c, name, robot, Mode::Numeric, true);
-        let label = format!("{name}_symbolic");
         let s = symbolic(
             c,
-            &label,
+            &format!("{name}_symbolic"),
             &robot.with_symbolic_inertia(),
             Mode::Symbolic,
             false,
         );
-        table.push((name, n, s));
+        let payload_robot = robot.with_symbolic_inertia_of(&[last]).unwrap();
+        let p = payload(
+            c,
+            &format!("{name}_payload"),
+            &payload_robot,
+            Mode::Symbolic,
+            false,
+        );
+        table.push((name, [n, s, p]));
     }
     print_table(&table);
 }
 
 type Counts = Vec<(String, OpCounts)>;
 
-fn print_table(table: &[(&str, Counts, Counts)]) {
+/// The modes of the table: numeric, every inertial field symbolic, the last link's symbolic.
+const MODES: [&str; 3] = ["", "_symbolic", "_payload"];
+
+fn print_table(table: &[(&str, [Counts; 3])]) {
     let count = |c: &Counts, f: &str| {
         c.iter().find(|(n, _)| n == f).map_or_else(
             || "–".to_owned(),
@@ -279,35 +311,39 @@ fn print_table(table: &[(&str, Counts, Counts)]) {
     let ns = |x: Option<f64>| x.map_or_else(|| "–".to_owned(), |x| format!("{x:.0}"));
     println!();
     println!(
-        "| robot | function | numeric ns | mul/add/trig | symbolic ns | mul/add/trig | symbolic / numeric | Pinocchio (other run) ns | Pinocchio / numeric |"
+        "| robot | function | numeric ns | mul/add/trig | all inertia symbolic ns (ratio) | mul/add/trig | last link symbolic ns (ratio) | mul/add/trig | Pinocchio (other run) ns | Pinocchio / numeric |"
     );
-    println!("| --- | --- | ---: | --- | ---: | --- | ---: | --- | ---: |");
-    for (robot, numeric, symbolic) in table {
-        let mut names: Vec<String> = numeric.iter().map(|(n, _)| n.clone()).collect();
+    println!("| --- | --- | ---: | --- | ---: | --- | ---: | --- | --- | ---: |");
+    for (robot, counts) in table {
+        let mut names: Vec<String> = counts[0].iter().map(|(n, _)| n.clone()).collect();
         names.push("mass_matrix+nonlinear_effects".to_owned());
         names.push("Params::new".to_owned());
         for f in names {
-            let tn = median(robot, &f);
-            let ts = median(&format!("{robot}_symbolic"), &f);
-            let ratio = match (tn, ts) {
-                (Some(a), Some(b)) => format!("{:.2}", b / a),
-                _ => "–".to_owned(),
+            let t: Vec<Option<f64>> = MODES
+                .iter()
+                .map(|m| median(&format!("{robot}{m}"), &f))
+                .collect();
+            let with_ratio = |k: usize| match (t[0], t[k]) {
+                (Some(a), Some(b)) => format!("{b:.0} ({:.2})", b / a),
+                (_, b) => ns(b),
             };
             let (pin, pin_ratio) = PINOCCHIO.iter().find(|p| p.0 == *robot && p.1 == f).map_or(
-                ("".to_owned(), "".to_owned()),
+                (String::new(), String::new()),
                 |p| {
                     (
                         format!("{} {:.0}", p.2, p.3),
-                        tn.map_or_else(String::new, |t| format!("{:.1}×", p.3 / t)),
+                        t[0].map_or_else(String::new, |t| format!("{:.1}×", p.3 / t)),
                     )
                 },
             );
             println!(
-                "| {robot} | {f} | {} | {} | {} | {} | {ratio} | {pin} | {pin_ratio} |",
-                ns(tn),
-                count(numeric, &f),
-                ns(ts),
-                count(symbolic, &f),
+                "| {robot} | {f} | {} | {} | {} | {} | {} | {} | {pin} | {pin_ratio} |",
+                ns(t[0]),
+                count(&counts[0], &f),
+                with_ratio(1),
+                count(&counts[1], &f),
+                with_ratio(2),
+                count(&counts[2], &f),
             );
         }
     }

@@ -340,6 +340,48 @@ struct PandaInertial;
 #[dynsym(path = "../robots/puma560.yaml", symbolic_inertia)]
 struct PumaInertial;
 
+#[derive(Dynamics)]
+#[dynsym(path = "../robots/ur5.urdf", symbolic_inertia = "wrist_3_link")]
+struct Ur5Payload;
+
+/// The last link's inertial fields parameters (`symbolic_inertia = "wrist_3_link"`), the rest
+/// folded: a payload set at run time.
+#[test]
+fn symbolic_inertia_of_one_link() {
+    let none = dynsym_core::robot::LoadOptions::default();
+    let base = urdf("ur5.urdf", &none);
+    let ur5 = base.with_symbolic_inertia_of(&["wrist_3_link"]).unwrap();
+    let names: Vec<&str> = ur5.parameters.iter().map(|p| p.name.as_str()).collect();
+    assert_eq!(
+        names,
+        [
+            "m6", "cx6", "cy6", "cz6", "ixx6", "iyy6", "izz6", "ixy6", "ixz6", "iyz6"
+        ]
+    );
+    check_robot::<Ur5Payload, 6>(
+        ur5.clone(),
+        "ur5 (payload symbolic)",
+        &Ur5PayloadParams::default(),
+    );
+    let mut p = Ur5PayloadParams::default();
+    p.update(|v| {
+        v.m6 += 1.0;
+        v.cx6 = 0.02;
+    });
+    let mut values = ur5.parameter_values();
+    values[0] += 1.0;
+    values[1] = 0.02;
+    let rnea = Rnea::new(&ur5, &values);
+    let q = [0.3, -1.1, 0.8, 0.2, -0.5, 1.4];
+    let e = entry_err(&Ur5Payload::gravity(&q, &p), &rnea.gravity_torque(&q));
+    assert!(e <= TOLERANCE, "payload gravity off by {e:e}");
+    let err = base.with_symbolic_inertia_of(&["tool0"]).unwrap_err();
+    assert!(
+        err.contains("no link `tool0`") && err.contains("`wrist_3_link`"),
+        "{err}"
+    );
+}
+
 /// Every inertial field a parameter (`symbolic_inertia`): what depends on the parameters alone
 /// is computed once by `Params::new`, and the functions still agree with the Newton–Euler, at
 /// the defaults and after a change at run time.

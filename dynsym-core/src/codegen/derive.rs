@@ -28,8 +28,9 @@ struct Attr {
     /// `trig = "std"`: one `dynsym::math::sin_cos` per angle instead of the batched kernel.
     trig: super::rust::Trig,
     /// `symbolic_inertia`: every numeric inertial field a parameter
-    /// ([`crate::robot::Robot::with_symbolic_inertia`]).
-    symbolic_inertia: bool,
+    /// ([`crate::robot::Robot::with_symbolic_inertia`]); `symbolic_inertia = "LINK, …"`: those
+    /// of these links.
+    symbolic_inertia: Option<Option<syn::LitStr>>,
 }
 
 fn parse_attr(input: &syn::DeriveInput) -> syn::Result<Attr> {
@@ -40,7 +41,7 @@ fn parse_attr(input: &syn::DeriveInput) -> syn::Result<Attr> {
     let mut lock = Vec::new();
     let mut lenient_inertia = false;
     let mut exact_angles = false;
-    let mut symbolic_inertia = false;
+    let mut symbolic_inertia = None;
     let mut selection = super::Selection::all();
     let mut frame = None;
     let mut frame_point = None;
@@ -66,7 +67,12 @@ fn parse_attr(input: &syn::DeriveInput) -> syn::Result<Attr> {
                 exact_angles = true;
                 Ok(())
             } else if meta.path.is_ident("symbolic_inertia") {
-                symbolic_inertia = true;
+                // `symbolic_inertia` or `symbolic_inertia = "LINK, …"`.
+                symbolic_inertia = Some(if meta.input.peek(syn::Token![=]) {
+                    Some(meta.value()?.parse::<syn::LitStr>()?)
+                } else {
+                    None
+                });
                 Ok(())
             } else if meta.path.is_ident("functions") {
                 // functions = "gravity, mass_matrix"
@@ -117,7 +123,7 @@ fn parse_attr(input: &syn::DeriveInput) -> syn::Result<Attr> {
                 }
             } else {
                 Err(meta.error(
-                    "unknown option of `dynsym`; expected `path = \"…\"`, `numeric`, `functions = \"NAME, …\"`, `tip = \"LINK\"`, `lock = \"JOINT=VALUE\"`, `frame = \"LINK\"`, `frame_point = \"X, Y, Z\"`, `trig = \"std\"`, `symbolic_inertia`, `lenient_inertia` or `exact_angles`",
+                    "unknown option of `dynsym`; expected `path = \"…\"`, `numeric`, `functions = \"NAME, …\"`, `tip = \"LINK\"`, `lock = \"JOINT=VALUE\"`, `frame = \"LINK\"`, `frame_point = \"X, Y, Z\"`, `trig = \"std\"`, `symbolic_inertia[ = \"LINK, …\"]`, `lenient_inertia` or `exact_angles`",
                 ))
             }
         });
@@ -137,7 +143,7 @@ fn parse_attr(input: &syn::DeriveInput) -> syn::Result<Attr> {
             "`#[derive(Dynamics)]` needs `#[dynsym(path = \"robot.yaml\")]` naming the robot description",
         ));
     }
-    if symbolic_inertia && mode == Mode::Numeric {
+    if symbolic_inertia.is_some() && mode == Mode::Numeric {
         return Err(syn::Error::new(
             Span::call_site(),
             "`symbolic_inertia` makes the inertial fields parameters and `numeric` folds every parameter into the code: choose one",
@@ -199,10 +205,16 @@ fn try_expand(input: TokenStream, manifest_dir: &Path) -> syn::Result<TokenStrea
         };
         syn::Error::new_spanned(&attr.path, message)
     })?;
-    let robot = if attr.symbolic_inertia {
-        robot.with_symbolic_inertia()
-    } else {
-        robot
+    let robot = match &attr.symbolic_inertia {
+        None => robot,
+        Some(None) => robot.with_symbolic_inertia(),
+        Some(Some(lit)) => {
+            let value = lit.value();
+            let names: Vec<&str> = value.split(',').map(str::trim).collect();
+            robot.with_symbolic_inertia_of(&names).map_err(|e| {
+                syn::Error::new_spanned(lit, format!("`symbolic_inertia`: {relative}: {e}"))
+            })?
+        }
     };
     let point = attr.frame_point.as_ref().map_or([0.0; 3], |(_, p)| *p);
     let frame = match &attr.frame {

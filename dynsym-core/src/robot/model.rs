@@ -321,11 +321,36 @@ impl Robot {
     /// controller changes them at run time or that identifies them. Fields that already use
     /// parameters are kept.
     pub fn with_symbolic_inertia(&self) -> Robot {
+        self.symbolic_inertia_where(|_| true)
+    }
+
+    /// [`Robot::with_symbolic_inertia`] for the links of these names only (a payload carried
+    /// by the last link, say), the others' values folded as before; an unknown name is an error
+    /// that lists the chain's links.
+    pub fn with_symbolic_inertia_of(&self, links: &[&str]) -> Result<Robot, String> {
+        let mut chosen = vec![false; self.links.len()];
+        for name in links {
+            let Some(i) = self.links.iter().position(|l| l.name == *name) else {
+                let all: Vec<String> = self.links.iter().map(|l| format!("`{}`", l.name)).collect();
+                return Err(format!(
+                    "no link `{name}` in the chain to make symbolic; its links are {}",
+                    all.join(", ")
+                ));
+            };
+            chosen[i] = true;
+        }
+        Ok(self.symbolic_inertia_where(|i| chosen[i]))
+    }
+
+    fn symbolic_inertia_where(&self, pick: impl Fn(usize) -> bool) -> Robot {
         let mut robot = self.clone();
         let mut taken: std::collections::HashSet<String> =
             robot.parameters.iter().map(|p| p.name.clone()).collect();
         let mut parameters = std::mem::take(&mut robot.parameters);
         for (i, link) in robot.links.iter_mut().enumerate() {
+            if !pick(i) {
+                continue;
+            }
             let inertia = &mut link.inertia;
             let [cx, cy, cz] = &mut link.com;
             let fields: [(&str, &mut Quantity); 10] = [
