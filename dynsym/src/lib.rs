@@ -19,8 +19,10 @@
 //! `numeric` (fold the description's parameters into the code; `Params` is then empty),
 //! `functions = "gravity, mass_matrix"` (generate only these; default all), `frame = "LINK"` and
 //! `frame_point = "X, Y, Z"` (the frame of [`FramePose`], [`Jacobian`] and [`JacobianDotQd`]:
-//! default the last link's origin), `exact_angles`, and for a URDF `tip = "LINK"`,
-//! `lock = "JOINT=VALUE"` (repeatable) and `lenient_inertia`.
+//! default the last link's origin), `exact_angles`, `symbolic_inertia` (every inertial field
+//! that is a number a parameter of `NameParamValues`: `m{i}`, `cx{i}` … `iyz{i}` per link `i`;
+//! `symbolic_inertia = "LINK, …"` for those links only, a payload), `trig = "std"`, and for a
+//! URDF `tip = "LINK"`, `lock = "JOINT=VALUE"` (repeatable) and `lenient_inertia`.
 //!
 //! The derive generates `Name::DOF`, a `NameParams` struct (`Default` = the description's
 //! values; with symbolic parameters built from the public fields of `NameParamValues` by
