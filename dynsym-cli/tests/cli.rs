@@ -199,15 +199,7 @@ fn generated_crate_builds_and_passes_its_own_tests() {
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     let krate = dir.join("planar-rr");
-    let out = dynsym()
-        .args(["crate", &robot("planar_rr"), "-o", krate.to_str().unwrap()])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    write_crate("planar_rr", &krate);
     for f in [
         "Cargo.toml",
         "README.md",
@@ -264,15 +256,7 @@ fn generated_crate_with_fused_multiply_adds_passes_its_own_tests() {
     }
     let dir = scratch("fma");
     let krate = dir.join("puma");
-    let out = dynsym()
-        .args(["crate", &robot("puma560"), "-o", krate.to_str().unwrap()])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    write_crate("puma560", &krate);
     let lib = std::fs::read_to_string(krate.join("src/lib.rs")).unwrap();
     assert!(lib.contains("a.mul_add(b, c)") && lib.matches("fma(").count() > 100);
     common::assert_crate_tests_pass_with(
@@ -281,6 +265,19 @@ fn generated_crate_with_fused_multiply_adds_passes_its_own_tests() {
         &[("RUSTFLAGS", "-C target-feature=+fma")],
     );
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// `dynsym crate` of a bundled robot into `krate`, which must succeed.
+fn write_crate(name: &str, krate: &std::path::Path) {
+    let out = dynsym()
+        .args(["crate", &robot(name), "-o", krate.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
 }
 
 /// A fresh scratch folder for one test.

@@ -243,15 +243,8 @@ impl Shape {
         match self {
             Shape::Array(dims) => nest_array(&lengths(dims, n), values, group),
             Shape::Tuple(parts) => {
-                let mut out = Vec::new();
-                let mut at = 0;
-                for d in parts {
-                    let dims = lengths(d, n);
-                    let size: usize = dims.iter().product();
-                    out.push(nest_array(&dims, &values[at..at + size], group));
-                    at += size;
-                }
-                group(out)
+                let parts = nest_parts(parts, n, values, group);
+                group(parts)
             }
         }
     }
@@ -265,20 +258,28 @@ impl Shape {
         tuple: impl FnOnce(Vec<T>) -> T,
     ) -> T {
         match self {
-            Shape::Array(_) => self.nest(n, values, group),
-            Shape::Tuple(parts) => {
-                let mut out = Vec::new();
-                let mut at = 0;
-                for d in parts {
-                    let dims = lengths(d, n);
-                    let size: usize = dims.iter().product();
-                    out.push(nest_array(&dims, &values[at..at + size], group));
-                    at += size;
-                }
-                tuple(out)
-            }
+            Shape::Array(dims) => nest_array(&lengths(dims, n), values, group),
+            Shape::Tuple(parts) => tuple(nest_parts(parts, n, values, group)),
         }
     }
+}
+
+/// Each array of a tuple, nested, from its run of `values`.
+fn nest_parts<T: Clone>(
+    parts: &[&[Dim]],
+    n: usize,
+    values: &[T],
+    group: &mut impl FnMut(Vec<T>) -> T,
+) -> Vec<T> {
+    let mut out = Vec::new();
+    let mut at = 0;
+    for d in parts {
+        let dims = lengths(d, n);
+        let size: usize = dims.iter().product();
+        out.push(nest_array(&dims, &values[at..at + size], group));
+        at += size;
+    }
+    out
 }
 
 /// The lengths of an array's dimensions for `n` degrees of freedom, outermost first.

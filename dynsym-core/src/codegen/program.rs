@@ -166,18 +166,14 @@ impl Program {
                 let op = match split {
                     Split::Mul(k, rest) => {
                         let mut factors = vec![(Operand::Var(Var::Prepared(*k)), 1)];
-                        for (b, e) in rest {
-                            if *e > 0 {
-                                factors.push((operand[b], *e));
-                            } else {
-                                let r = *recips.entry(*b).or_insert_with(|| {
-                                    let t = fresh();
-                                    stmts.push(Stmt::Let(t, Rhs::Product(vec![(operand[b], -1)])));
-                                    Operand::Temp(t)
-                                });
-                                factors.push((r, -*e));
-                            }
-                        }
+                        push_factors(
+                            &mut factors,
+                            rest,
+                            &operand,
+                            &mut recips,
+                            &mut stmts,
+                            &mut fresh,
+                        );
                         emit(&mut stmts, &mut seen, &mut fresh, Rhs::Product(factors))
                     }
                     Split::Add(k, constant, rest) => {
@@ -274,20 +270,15 @@ impl Program {
                     op
                 }
                 Node::Mul(fs) => {
-                    // A negative power reads a reciprocal computed once per base.
                     let mut factors = Vec::with_capacity(fs.len());
-                    for (b, e) in fs.iter() {
-                        if *e > 0 {
-                            factors.push((operand[b], *e));
-                        } else {
-                            let r = *recips.entry(*b).or_insert_with(|| {
-                                let t = fresh();
-                                stmts.push(Stmt::Let(t, Rhs::Product(vec![(operand[b], -1)])));
-                                Operand::Temp(t)
-                            });
-                            factors.push((r, -*e));
-                        }
-                    }
+                    push_factors(
+                        &mut factors,
+                        fs,
+                        &operand,
+                        &mut recips,
+                        &mut stmts,
+                        &mut fresh,
+                    );
                     emit(&mut stmts, &mut seen, &mut fresh, Rhs::Product(factors))
                 }
             };
@@ -419,6 +410,30 @@ impl Program {
         before.push(Stmt::SinCosAll(angles));
         before.extend(after);
         self.stmts = before;
+    }
+}
+
+/// Appends the factors `fs` of a product to `out`: a negative power reads a reciprocal computed
+/// once per base (`recips`).
+fn push_factors(
+    out: &mut Vec<(Operand, i32)>,
+    fs: &[(ExprId, i32)],
+    operand: &FxHashMap<ExprId, Operand>,
+    recips: &mut FxHashMap<ExprId, Operand>,
+    stmts: &mut Vec<Stmt>,
+    fresh: &mut impl FnMut() -> u32,
+) {
+    for (b, e) in fs {
+        if *e > 0 {
+            out.push((operand[b], *e));
+        } else {
+            let r = *recips.entry(*b).or_insert_with(|| {
+                let t = fresh();
+                stmts.push(Stmt::Let(t, Rhs::Product(vec![(operand[b], -1)])));
+                Operand::Temp(t)
+            });
+            out.push((r, -*e));
+        }
     }
 }
 
