@@ -228,3 +228,62 @@ fn negated_coordinate_axes_take_the_exact_path() {
         );
     }
 }
+
+/// The straight-line programs themselves — sums read through earlier ones, products fused
+/// into sums, parameter-only parts read from `Params::new`'s slots — run on random chains of
+/// 2–10 joints, numeric and with every inertial field a parameter, against the Newton–Euler.
+#[test]
+fn programs_with_prepared_parameters_agree_with_newton_euler() {
+    for n in 2..=10 {
+        let seed = 7000 + n as u64;
+        let base = parse(&random_chain(n, seed), "random.yaml");
+        for (robot, mode) in [
+            (base.clone(), Mode::Numeric),
+            (base.with_symbolic_inertia(), Mode::Symbolic),
+        ] {
+            let mut pool = Pool::new();
+            let f = Functions::with(&mut pool, &robot, &Options::new(mode)).unwrap();
+            let params: Vec<f64> = f.params.iter().map(|p| p.value).collect();
+            assert_eq!(mode == Mode::Symbolic, !f.hoisted.is_empty(), "{n} joints");
+            let prepared = f
+                .prepare_program(&pool)
+                .map_or_else(Vec::new, |p| p.eval(&[], &params, &[]));
+            let mut programs = f.programs(&pool);
+            programs.iter_mut().for_each(|p| p.batch_trig());
+            let rnea = Rnea::new(&robot, &robot.parameter_values());
+            let mut rng = Rng::new(seed);
+            for _ in 0..3 {
+                let (q, qd, qdd) = (rng.vector(n, 2.0), rng.vector(n, 1.5), rng.vector(n, 2.0));
+                let tau = rnea.torques(&q, &qd, &qdd);
+                let args = [
+                    (Arg::Q, q.as_slice()),
+                    (Arg::Qd, qd.as_slice()),
+                    (Arg::Qdd, qdd.as_slice()),
+                    (Arg::Tau, tau.as_slice()),
+                ];
+                let run = |name: &str| {
+                    programs
+                        .iter()
+                        .find(|p| p.name == name)
+                        .unwrap()
+                        .eval(&args, &params, &prepared)
+                };
+                let d = rnea.mass_matrix(&q).concat();
+                let bias = rnea.torques(&q, &qd, &vec![0.0; n]);
+                let mut terms = d.clone();
+                terms.extend(&bias);
+                for (name, got, want) in [
+                    ("mass_matrix", run("mass_matrix"), d.clone()),
+                    ("gravity", run("gravity"), rnea.gravity_torque(&q)),
+                    ("nonlinear_effects", run("nonlinear_effects"), bias.clone()),
+                    ("dynamics_terms", run("dynamics_terms"), terms),
+                    ("inverse_dynamics", run("inverse_dynamics"), tau.clone()),
+                    ("forward_dynamics", run("forward_dynamics"), qdd.clone()),
+                ] {
+                    let e = entry_err(&got, &want);
+                    assert!(e <= TOLERANCE, "{n} joints, {mode:?}: {name} off by {e:e}");
+                }
+            }
+        }
+    }
+}

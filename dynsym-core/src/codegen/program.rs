@@ -296,6 +296,66 @@ impl Program {
         }
     }
 
+    /// Runs the program, for tests of the scheduling: `args` the argument arrays (by [`Arg`]),
+    /// `params` the parameters' values (by [`Var::Param`]), `prepared` the values of
+    /// [`Hoisted`]'s slots (what [`Functions::prepare_program`] returns when run); the outputs,
+    /// row-major. Sines and cosines are `f64`'s.
+    pub fn eval(&self, args: &[(Arg, &[f64])], params: &[f64], prepared: &[f64]) -> Vec<f64> {
+        let size = self
+            .stmts
+            .iter()
+            .flat_map(stmt_defs)
+            .max()
+            .map_or(0, |t| t as usize + 1);
+        let mut temps = vec![f64::NAN; size];
+        let value = |temps: &[f64], op: &Operand| -> f64 {
+            match op {
+                Operand::Temp(t) => temps[*t as usize],
+                Operand::Const(x) => *x,
+                Operand::Var(Var::Pi) => std::f64::consts::PI,
+                Operand::Var(Var::Param(i)) => params[*i],
+                Operand::Var(Var::Prepared(i)) => prepared[*i],
+                Operand::Var(Var::Arg(a, i)) => {
+                    args.iter().find(|(b, _)| b == a).expect("the argument").1[*i]
+                }
+            }
+        };
+        for st in &self.stmts {
+            match st {
+                Stmt::SinCos(s, c, x) => {
+                    let (sv, cv) = value(&temps, x).sin_cos();
+                    temps[*s as usize] = sv;
+                    temps[*c as usize] = cv;
+                }
+                Stmt::SinCosAll(angles) => {
+                    for (s, c, x) in angles {
+                        let (sv, cv) = value(&temps, x).sin_cos();
+                        if let Some(s) = s {
+                            temps[*s as usize] = sv;
+                        }
+                        if let Some(c) = c {
+                            temps[*c as usize] = cv;
+                        }
+                    }
+                }
+                Stmt::Let(t, rhs) => {
+                    let v = match rhs {
+                        Rhs::Sin(x) => value(&temps, x).sin(),
+                        Rhs::Cos(x) => value(&temps, x).cos(),
+                        Rhs::Sum(k, terms) => terms
+                            .iter()
+                            .fold(*k, |acc, (c, x)| acc + c * value(&temps, x)),
+                        Rhs::Product(factors) => factors
+                            .iter()
+                            .fold(1.0, |acc, (b, e)| acc * value(&temps, b).powi(*e)),
+                    };
+                    temps[*t as usize] = v;
+                }
+            }
+        }
+        self.outputs.iter().map(|o| value(&temps, o)).collect()
+    }
+
     /// The operation counts of the whole program.
     pub fn counts(&self) -> OpCounts {
         let mut c = OpCounts::default();
