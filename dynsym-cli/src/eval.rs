@@ -136,7 +136,7 @@ pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
     args.frame
         .check_used(&match (&args.functions, kinematics) {
             (Some(selection), _) => selection.clone(),
-            (None, true) => Selection::all(),
+            (None, true) => Selection::default(),
             (None, false) => dynsym_core::codegen::select("mass_matrix").expect("a catalogue name"),
         })?;
     let frame = args

@@ -8,6 +8,7 @@ pub mod kinematics;
 pub mod lagrange;
 pub mod latex;
 pub mod newton_euler;
+pub mod regressor;
 pub mod rnea;
 pub mod robot;
 mod spatial;

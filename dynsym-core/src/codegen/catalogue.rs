@@ -358,6 +358,40 @@ pub const CATALOGUE: &[Spec] = &[
         of_frame: false,
     },
     Spec {
+        name: "regressor",
+        trait_name: "",
+        doc: "The joint-torque regressor `Y(q, qd, qdd)`, `N × 10N` row-major: `inverse_dynamics = Y π` with `π` the standard parameters (`standard_parameters`: per link `m, m·cx, m·cy, m·cz, Ixx, Ixy, Iyy, Ixz, Iyz, Izz`, about the link frame's origin, link axes), for identification.",
+        args: &[Q, Qd, Qdd],
+        shape: Shape::REGRESSOR,
+        forms: &[Form {
+            name: "∂τ/∂π of the Newton–Euler over symbolic standard parameters",
+            build: |b| {
+                let qd = b.vars(Qd);
+                let qdd = b.vars(Qdd);
+                let gravity = b.low.gravity;
+                Some(b.with_chain(|chain, pool| {
+                    let (standard, symbols) = crate::regressor::standard_chain(pool, chain);
+                    crate::regressor::regressor(pool, &standard, &symbols, &qd, &qdd, &gravity)
+                }))
+            },
+        }],
+        needs_regular_mass_matrix: false,
+        of_frame: false,
+    },
+    Spec {
+        name: "standard_parameters",
+        trait_name: "",
+        doc: "The description's standard parameters `π`, the columns of `regressor`: per link `m, m·cx, m·cy, m·cz, Ixx, Ixy, Iyy, Ixz, Iyz, Izz` (mass, first moment, inertia about the link frame's origin, link axes).",
+        args: &[],
+        shape: Shape::STANDARD,
+        forms: &[Form {
+            name: "m, m c, I_c + m (|c|² 1 − c cᵀ)",
+            build: |b| Some(crate::regressor::standard_values(b.pool, &b.low)),
+        }],
+        needs_regular_mass_matrix: false,
+        of_frame: false,
+    },
+    Spec {
         name: "link_poses",
         trait_name: "LinkPoses",
         doc: "The pose of every link frame in the base frame, homogeneous: `t[i]` is link `i`'s `[[R, p], [0, 1]]`, row-major (`t[i][r][3]` the origin's coordinate `r`).",
@@ -545,10 +579,20 @@ impl Selection {
 }
 
 impl Default for Selection {
+    /// Every function but those of [`OPT_IN`].
     fn default() -> Selection {
-        Selection::all()
+        Selection(
+            CATALOGUE
+                .iter()
+                .map(|s| !OPT_IN.contains(&s.name))
+                .collect(),
+        )
     }
 }
+
+/// The functions generated only when named (or with `all`): the identification functions,
+/// whose results grow with `10N` columns and whose code is several times `inverse_dynamics`'.
+pub const OPT_IN: &[&str] = &["regressor", "standard_parameters"];
 
 /// Whether the expanded closed forms are worth trying, and within what.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -42,7 +42,7 @@ fn parse_attr(input: &syn::DeriveInput) -> syn::Result<Attr> {
     let mut lenient_inertia = false;
     let mut exact_angles = false;
     let mut symbolic_inertia = None;
-    let mut selection = super::Selection::all();
+    let mut selection = super::Selection::default();
     let mut frame = None;
     let mut frame_point = None;
     let mut trig = super::rust::Trig::Batched;
@@ -292,6 +292,10 @@ fn try_expand(input: TokenStream, manifest_dir: &Path) -> syn::Result<TokenStrea
                 #module::#fname(#(#args,)* p)
             }
         });
+        if f.trait_name.is_empty() {
+            // Its result's size is not a function of N alone (no trait can name it yet).
+            continue;
+        }
         let trait_name = format_ident!("{}", f.trait_name);
         trait_impls.push(quote! {
             impl ::dynsym::#trait_name<#n> for #name {

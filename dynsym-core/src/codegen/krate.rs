@@ -229,6 +229,12 @@ fn recorded_check(name: &str) -> Option<&'static str> {
         "dynamics_terms" => {
             r#"let (d, h) = dynamics_terms(&c.q, &c.qd, &p); check(i, "dynamics_terms: D (per entry)", entry_err(&flat(&d), &flat(&c.mass_matrix)), 1e-9); check(i, "dynamics_terms: h", rel_err(&h, &add(&c.coriolis_torque, &c.gravity), s), 1e-9);"#
         }
+        "regressor" => {
+            r#"let y = regressor(&c.q, &c.qd, &c.qdd, &p); let y_pi: Vec<f64> = y.iter().map(|row| row.iter().zip(&STANDARD).map(|(a, b)| a * b).sum()).collect(); check(i, "regressor · standard parameters", rel_err(&y_pi, &c.tau, s), 1e-9);"#
+        }
+        "standard_parameters" => {
+            r#"check(i, "standard_parameters", rel_err(&standard_parameters(&p), &STANDARD, 0.0), 1e-12);"#
+        }
         "inverse_dynamics" => {
             r#"check(i, "inverse_dynamics", rel_err(&inverse_dynamics(&c.q, &c.qd, &c.qdd, &p), &c.tau, s), 1e-9);"#
         }
@@ -258,6 +264,49 @@ fn recorded_check(name: &str) -> Option<&'static str> {
         }
         _ => return None,
     })
+}
+
+/// The standard parameters of `robot` at its parameters' defaults, from the description's
+/// fields alone: per link `m, m c, I_c + m (|c|² 1 − c cᵀ)` in `regressor`'s order.
+fn standard_parameters(robot: &Robot) -> Vec<f64> {
+    let mut out = Vec::with_capacity(10 * robot.dof());
+    for link in &robot.links {
+        let m = robot.value(&link.mass);
+        let c = link.com.each_ref().map(|x| robot.value(x));
+        let i = &link.inertia;
+        let ic = [
+            [
+                robot.value(&i.ixx),
+                robot.value(&i.ixy),
+                robot.value(&i.ixz),
+            ],
+            [
+                robot.value(&i.ixy),
+                robot.value(&i.iyy),
+                robot.value(&i.iyz),
+            ],
+            [
+                robot.value(&i.ixz),
+                robot.value(&i.iyz),
+                robot.value(&i.izz),
+            ],
+        ];
+        let cc: f64 = c.iter().map(|x| x * x).sum();
+        let k = |a: usize, b: usize| ic[a][b] + m * (if a == b { cc } else { 0.0 } - c[a] * c[b]);
+        out.extend([
+            m,
+            m * c[0],
+            m * c[1],
+            m * c[2],
+            k(0, 0),
+            k(0, 1),
+            k(1, 1),
+            k(0, 2),
+            k(1, 2),
+            k(2, 2),
+        ]);
+    }
+    out
 }
 
 /// SplitMix64, for reproducible recorded states.
@@ -412,6 +461,7 @@ fn reference_tests(
             array(&jacobian_dot_qd),
         );
     }
+    let standard = array(&standard_parameters(robot));
     let checks: String = functions
         .functions
         .iter()
@@ -456,6 +506,12 @@ struct Case {{
 #[rustfmt::skip]
 const CASES: [Case; {RECORDED_STATES}] = [
 {cases}];
+
+/// The description's standard parameters, per link `m, m·cx, m·cy, m·cz, Ixx, Ixy, Iyy, Ixz,
+/// Iyz, Izz` about the link frame's origin, from its mass, centre of mass and inertia.
+#[allow(dead_code)]
+#[rustfmt::skip]
+const STANDARD: [f64; 10 * N] = {standard};
 
 /// `max |a − b| / max(max |b|, scale, 1e-300)`.
 #[allow(dead_code)]

@@ -180,6 +180,8 @@ pub enum Dim {
     Dof,
     /// A fixed length (4 for a homogeneous transform, 6 for a twist, 3 for a point).
     Fixed(usize),
+    /// So many per link: `k·N` (the ten standard parameters of every link).
+    PerLink(usize),
 }
 
 /// The shape of a function's result: nested arrays of `f64`, outermost dimension first, filled
@@ -213,6 +215,10 @@ impl Shape {
     pub const POSITION_JACOBIANS: Shape = Shape::Array(&[Dof, Fixed(3), Dof]);
     /// `([[f64; N]; N], [f64; N])`: a matrix and a vector.
     pub const MATRIX_VECTOR: Shape = Shape::Tuple(&[&[Dof, Dof], &[Dof]]);
+    /// `[[f64; 10N]; N]`: the regressor, one row per joint, one column per standard parameter.
+    pub const REGRESSOR: Shape = Shape::Array(&[Dof, Dim::PerLink(10)]);
+    /// `[f64; 10N]`: the standard parameters.
+    pub const STANDARD: Shape = Shape::Array(&[Dim::PerLink(10)]);
 
     /// How many numbers it holds for `n` degrees of freedom.
     pub fn len(self, n: usize) -> usize {
@@ -288,6 +294,7 @@ fn lengths(dims: &[Dim], n: usize) -> Vec<usize> {
         .map(|d| match d {
             Dof => n,
             Fixed(k) => *k,
+            Dim::PerLink(k) => k * n,
         })
         .collect()
 }
@@ -547,11 +554,11 @@ pub struct Options {
 }
 
 impl Options {
-    /// Every function, in this mode.
+    /// Every function but the opt-in ones ([`catalogue::OPT_IN`]), in this mode.
     pub fn new(mode: Mode) -> Options {
         Options {
             mode,
-            selection: Selection::all(),
+            selection: Selection::default(),
             closed_forms: ClosedForms::WithinBudget,
             frame: None,
         }

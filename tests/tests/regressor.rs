@@ -1,0 +1,184 @@
+//! The joint-torque regressor (issue 13): `Y(q, qd, qdd) π = tau` on every bundled robot
+//! against the numeric Newton–Euler, with `π` the description's standard parameters; and the
+//! rank of `Y` stacked over random states (the number of base parameters), the UR5's against
+//! Pinocchio's.
+
+use dynsym_core::codegen::{Arg, Functions, Options, select};
+use dynsym_core::expr::{Pool, Tape};
+use dynsym_core::kinematics::Mode;
+use dynsym_core::rnea::Rnea;
+use dynsym_core::robot::Robot;
+use dynsym_tests::{Rng, bundled, rel_err};
+
+/// The regressor and the standard parameters of `robot` as evaluators, and a call of the
+/// regressor at one state.
+struct Regressor {
+    pool: Pool,
+    functions: Functions,
+    y: Tape,
+    pi: Vec<f64>,
+}
+
+impl Regressor {
+    fn new(robot: &Robot, mode: Mode) -> Regressor {
+        let mut pool = Pool::new();
+        let options = Options {
+            selection: select("regressor, standard_parameters").unwrap(),
+            ..Options::new(mode)
+        };
+        let functions = Functions::with(&mut pool, robot, &options).unwrap();
+        let get = |name: &str| functions.get(name).unwrap().roots.clone();
+        let y = Tape::new(&pool, &get("regressor"));
+        let mut values = vec![0.0; pool.symbol_count()];
+        for p in &functions.params {
+            values[p.symbol.index()] = p.value;
+        }
+        let pi = Tape::new(&pool, &get("standard_parameters")).eval(&values);
+        Regressor {
+            pool,
+            functions,
+            y,
+            pi,
+        }
+    }
+
+    /// `Y` at a state, row-major `n × 10n`.
+    fn at(&self, q: &[f64], qd: &[f64], qdd: &[f64]) -> Vec<f64> {
+        let mut values = vec![0.0; self.pool.symbol_count()];
+        for p in &self.functions.params {
+            values[p.symbol.index()] = p.value;
+        }
+        for (arg, symbols) in &self.functions.symbols {
+            let v = match arg {
+                Arg::Q => q,
+                Arg::Qd => qd,
+                Arg::Qdd => qdd,
+                Arg::Tau => continue,
+            };
+            for (s, x) in symbols.iter().zip(v) {
+                values[s.index()] = *x;
+            }
+        }
+        self.y.eval(&values)
+    }
+}
+
+fn times(y: &[f64], pi: &[f64]) -> Vec<f64> {
+    y.chunks(pi.len())
+        .map(|row| row.iter().zip(pi).map(|(a, b)| a * b).sum())
+        .collect()
+}
+
+#[test]
+fn the_regressor_times_the_standard_parameters_is_the_inverse_dynamics() {
+    for path in bundled() {
+        let robot = dynsym_core::robot::load(&path).unwrap();
+        let n = robot.dof();
+        let rnea = Rnea::new(&robot, &robot.parameter_values());
+        for mode in [Mode::Numeric, Mode::Symbolic] {
+            let r = Regressor::new(&robot, mode);
+            assert_eq!(r.pi.len(), 10 * n);
+            let mut rng = Rng::new(0x5e9 ^ n as u64);
+            for _ in 0..20 {
+                let (q, qd, qdd) = (rng.vector(n, 3.0), rng.vector(n, 2.0), rng.vector(n, 3.0));
+                let y = r.at(&q, &qd, &qdd);
+                let tau = rnea.torques(&q, &qd, &qdd);
+                let e = rel_err(&times(&y, &r.pi), &tau);
+                assert!(e <= 1e-9, "{path:?} {mode:?}: Y π off tau by {e:e}");
+                // Blind check: the parameters of another link in one column are far off.
+                let mut pi = r.pi.clone();
+                pi[0] += 1.0;
+                pi[10 * (n - 1) + 3] += 0.1;
+                assert!(rel_err(&times(&y, &pi), &tau) > 1e-6, "{path:?}: blind");
+            }
+        }
+    }
+}
+
+/// The numerical rank of `Y` stacked over `states` random states: singular values above
+/// `1e-9 ×` the largest.
+fn rank(robot: &Robot, states: usize) -> usize {
+    let n = robot.dof();
+    let r = Regressor::new(robot, Mode::Numeric);
+    let p = 10 * n;
+    let mut rng = Rng::new(0xba5e);
+    let mut rows = Vec::with_capacity(states * n * p);
+    for _ in 0..states {
+        let (q, qd, qdd) = (rng.vector(n, 3.0), rng.vector(n, 2.0), rng.vector(n, 3.0));
+        rows.extend(r.at(&q, &qd, &qdd));
+    }
+    let m = nalgebra::DMatrix::from_row_slice(states * n, p, &rows);
+    let sv = m.singular_values();
+    let top = sv.iter().fold(0.0f64, |a, b| a.max(*b));
+    sv.iter().filter(|s| **s > 1e-9 * top).count()
+}
+
+#[test]
+fn the_ur5_regressor_has_pinocchios_rank() {
+    let data = dynsym_tests::data_json("reference/ur5_pinocchio_ext.json");
+    let robot = dynsym_core::robot::load(&dynsym_tests::robots_dir().join("ur5.urdf")).unwrap();
+    assert_eq!(data["standard_parameters"], 10 * robot.dof());
+    assert_eq!(
+        rank(&robot, 200),
+        data["base_parameters"].as_u64().unwrap() as usize
+    );
+}
+
+#[test]
+fn the_planar_rr_has_six_base_parameters() {
+    // Two parallel revolute joints, gravity in the plane (Khalil and Gautier's rules): of the
+    // twenty standard parameters six combinations enter, ZZ1 + a1²·m2, MX1 + a1·m2, MY1, ZZ2,
+    // MX2 and MY2 (the lecture's centres of mass on the links' x axes make MY1 = MY2 = 0, but
+    // their columns are independent all the same).
+    let robot = dynsym_tests::load("planar_rr");
+    assert_eq!(rank(&robot, 50), 6);
+}
+
+#[derive(dynsym::Dynamics)]
+#[dynsym(
+    path = "../robots/ur5.urdf",
+    numeric,
+    functions = "regressor, standard_parameters, inverse_dynamics"
+)]
+struct Ur5Identification;
+
+#[derive(dynsym::Dynamics)]
+#[dynsym(
+    path = "../robots/planar_rr.yaml",
+    functions = "regressor, standard_parameters"
+)]
+struct PlanarRrIdentification;
+
+/// The derive's compiled `regressor` and `standard_parameters` (the emitted code, not the
+/// evaluator): `Y π` is the generated and the numeric inverse dynamics; with symbolic
+/// parameters `standard_parameters` follows them.
+#[test]
+fn the_derived_regressor_reproduces_the_inverse_dynamics() {
+    let robot = dynsym_core::robot::load(&dynsym_tests::robots_dir().join("ur5.urdf")).unwrap();
+    let rnea = Rnea::new(&robot, &robot.parameter_values());
+    let p = Ur5IdentificationParams::default();
+    let pi = Ur5Identification::standard_parameters(&p);
+    let mut rng = Rng::new(0x1de);
+    for _ in 0..20 {
+        let q: [f64; 6] = rng.vector(6, 3.0).try_into().unwrap();
+        let qd: [f64; 6] = rng.vector(6, 2.0).try_into().unwrap();
+        let qdd: [f64; 6] = rng.vector(6, 3.0).try_into().unwrap();
+        let y = Ur5Identification::regressor(&q, &qd, &qdd, &p);
+        let y_pi: Vec<f64> = y
+            .iter()
+            .map(|r| r.iter().zip(&pi).map(|(a, b)| a * b).sum())
+            .collect();
+        let tau = rnea.torques(&q, &qd, &qdd);
+        assert!(rel_err(&y_pi, &tau) <= 1e-9, "{:e}", rel_err(&y_pi, &tau));
+        let generated = Ur5Identification::inverse_dynamics(&q, &qd, &qdd, &p);
+        assert!(rel_err(&y_pi, &generated) <= 1e-12);
+    }
+    // The lecture's arm: π from its symbolic fields, a heavier second link moves m2's entries.
+    let mut p = PlanarRrIdentificationParams::default();
+    let before = PlanarRrIdentification::standard_parameters(&p);
+    p.update(|v| v.m2 = 2.5);
+    let after = PlanarRrIdentification::standard_parameters(&p);
+    assert_eq!(before[10], 1.0);
+    assert_eq!(after[10], 2.5);
+    assert_eq!(before[..10], after[..10]);
+}
