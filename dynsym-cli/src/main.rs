@@ -3,6 +3,7 @@
 mod convert;
 mod derive;
 mod eval;
+mod identify;
 mod krate;
 mod latex;
 mod output;
@@ -36,6 +37,9 @@ enum Command {
     Text(text::Args),
     /// Write a description (a URDF) as the equivalent YAML description.
     Convert(convert::Args),
+    /// Print the base parameters: the combinations of the standard inertial parameters that
+    /// the joint torques determine (a numerical rank analysis of the regressor).
+    Identify(identify::Args),
     /// Print (or write) the robot's generated Rust module: flattened, branch-free functions.
     Rust(rust::Args),
     /// Print the generated functions as straight-line programs, with operation counts.
@@ -215,6 +219,7 @@ fn main() -> ExitCode {
         Command::Latex(args) => latex::run(&args),
         Command::Text(args) => text::run(&args),
         Command::Convert(args) => convert::run(&args),
+        Command::Identify(args) => identify::run(&args),
         Command::Rust(args) => rust::run(&args),
         Command::Program(args) => rust::run_program(&args),
         Command::Crate(args) => krate::run(&args),

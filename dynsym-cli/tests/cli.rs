@@ -961,3 +961,36 @@ fn on_a_terminal_a_large_text_is_summarised_and_the_spinner_cleared() {
     let text = shown.rsplit("\x1b[2K").next().unwrap();
     assert!(text.starts_with("error: "), "{shown:?}");
 }
+
+#[test]
+fn identify_prints_the_base_parameters() {
+    let out = dynsym()
+        .args(["identify", &robot("planar_rr")])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(text.contains("20 standard parameters"), "{text}");
+    assert!(text.contains("base parameters (6, the rank"), "{text}");
+    assert!(text.contains("  b1 = mx1 + m1 + m2   (= 1.5)"), "{text}");
+    assert!(
+        text.contains("not in the dynamics at all (12): mz1, ixx1"),
+        "{text}"
+    );
+    // The same text twice (a fixed seed).
+    let again = dynsym()
+        .args(["identify", &robot("planar_rr")])
+        .output()
+        .unwrap();
+    assert_eq!(again.stdout, text.as_bytes());
+    let out = dynsym()
+        .args(["identify", "no/such/file.yaml"])
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("no/such/file.yaml"));
+}

@@ -130,3 +130,168 @@ pub fn regressor(
     }
     y
 }
+
+/// The base parameters found by a numerical rank analysis of the regressor: the standard
+/// parameters kept (the columns of `Y` independent of the ones before them, in standard
+/// order), and for each the standard parameters whose columns are combinations of the kept
+/// ones, regrouped into it: `β_b = π_b + Σ c·π_d`, so that `Y π = Y_b β`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BaseParameters {
+    /// Degrees of freedom.
+    pub dof: usize,
+    /// Indices of the kept standard parameters, ascending (the base regressor's columns).
+    pub kept: Vec<usize>,
+    /// Per kept parameter, the dependent parameters regrouped into it with their coefficients.
+    pub regrouped: Vec<Vec<(usize, f64)>>,
+    /// Standard parameters that do not enter the dynamics at all (zero columns).
+    pub absent: Vec<usize>,
+}
+
+impl BaseParameters {
+    /// The base parameters' values from the standard ones.
+    pub fn values(&self, standard: &[f64]) -> Vec<f64> {
+        self.kept
+            .iter()
+            .zip(&self.regrouped)
+            .map(|(&b, group)| {
+                standard[b] + group.iter().map(|(d, c)| c * standard[*d]).sum::<f64>()
+            })
+            .collect()
+    }
+
+    /// The name of standard parameter `i`: `izz2` for link 2's `Izz`.
+    pub fn name(i: usize) -> String {
+        format!("{}{}", STANDARD_NAMES[i % 10], i / 10 + 1)
+    }
+}
+
+/// The regressor of a robot with its numbers folded (numeric mode), as an evaluator.
+pub struct NumericRegressor {
+    tape: crate::expr::Tape,
+    /// Degrees of freedom.
+    pub dof: usize,
+    q: Vec<Symbol>,
+    qd: Vec<Symbol>,
+    qdd: Vec<Symbol>,
+    symbols: usize,
+}
+
+impl NumericRegressor {
+    /// The regressor of `robot`, its parameters at their defaults.
+    pub fn new(robot: &crate::robot::Robot) -> NumericRegressor {
+        let mut pool = Pool::new();
+        let low = Lowered::new(&mut pool, robot, crate::kinematics::Mode::Numeric);
+        let chain = Chain::new(&mut pool, &low);
+        let (standard, symbols) = standard_chain(&mut pool, &chain);
+        let qd: Vec<ExprId> = low.qd.iter().map(|s| pool.sym(*s)).collect();
+        let qdd: Vec<ExprId> = low.qdd.iter().map(|s| pool.sym(*s)).collect();
+        let y = regressor(&mut pool, &standard, &symbols, &qd, &qdd, &low.gravity);
+        NumericRegressor {
+            tape: crate::expr::Tape::new(&pool, &y),
+            dof: low.dof,
+            q: low.q.clone(),
+            qd: low.qd.clone(),
+            qdd: low.qdd.clone(),
+            symbols: pool.symbol_count(),
+        }
+    }
+
+    /// `Y(q, qd, qdd)`, row-major `n × 10n`.
+    pub fn at(&self, q: &[f64], qd: &[f64], qdd: &[f64]) -> Vec<f64> {
+        let mut values = vec![0.0; self.symbols];
+        for (symbols, v) in [(&self.q, q), (&self.qd, qd), (&self.qdd, qdd)] {
+            for (s, x) in symbols.iter().zip(v) {
+                values[s.index()] = *x;
+            }
+        }
+        self.tape.eval(&values)
+    }
+}
+
+/// The base parameters of `robot` by a numerical rank analysis of its regressor stacked over
+/// `states` pseudo-random states (`q` in ±π, `qd` in ±2, `qdd` in ±3; a fixed seed, so the
+/// result is deterministic): a column is kept when what Gram–Schmidt leaves of it against the
+/// kept ones exceeds `1e-8` of its norm; the coefficients of the others by least squares on
+/// the kept columns. The count is the regressor's rank; the coefficients are numbers (exact
+/// to rounding for a numeric description, valid at the parameters' defaults for a symbolic
+/// one whose geometry uses parameters).
+pub fn base_parameters(robot: &crate::robot::Robot, states: usize) -> BaseParameters {
+    let y = NumericRegressor::new(robot);
+    let n = y.dof;
+    let p = 10 * n;
+    let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+    let mut uniform = |scale: f64| {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 * scale - scale
+    };
+    let mut rows: Vec<f64> = Vec::with_capacity(states * n * p);
+    for _ in 0..states {
+        let q: Vec<f64> = (0..n).map(|_| uniform(std::f64::consts::PI)).collect();
+        let qd: Vec<f64> = (0..n).map(|_| uniform(2.0)).collect();
+        let qdd: Vec<f64> = (0..n).map(|_| uniform(3.0)).collect();
+        rows.extend(y.at(&q, &qd, &qdd));
+    }
+    let a = nalgebra::DMatrix::from_row_slice(states * n, p, &rows);
+    let norms: Vec<f64> = (0..p).map(|j| a.column(j).norm()).collect();
+    let top = norms.iter().fold(0.0f64, |m, x| m.max(*x));
+    let mut basis: Vec<nalgebra::DVector<f64>> = Vec::new();
+    let (mut kept, mut absent, mut dependent) = (Vec::new(), Vec::new(), Vec::new());
+    // Link by link, base to tip, each link's mass last: a later link's mass and first moment
+    // along its axis then regroup into the earlier links' parameters, as in the closed-form
+    // rules (Gautier and Khalil), rather than the other way round.
+    let order: Vec<usize> = (0..n)
+        .flat_map(|link| {
+            (1..10)
+                .chain(std::iter::once(0))
+                .map(move |k| 10 * link + k)
+        })
+        .collect();
+    for j in order {
+        if norms[j] <= 1e-12 * top {
+            absent.push(j);
+            continue;
+        }
+        let mut v = a.column(j).into_owned();
+        for _ in 0..2 {
+            for b in &basis {
+                let c = b.dot(&v);
+                v -= b * c;
+            }
+        }
+        let left = v.norm();
+        if left > 1e-8 * norms[j] {
+            basis.push(v / left);
+            kept.push(j);
+        } else {
+            dependent.push(j);
+        }
+    }
+    kept.sort_unstable();
+    absent.sort_unstable();
+    let mut regrouped = vec![Vec::new(); kept.len()];
+    if !dependent.is_empty() {
+        let ak = a.select_columns(&kept);
+        let qr = ak.clone().qr();
+        for &d in &dependent {
+            let rhs = qr.q().transpose() * a.column(d);
+            let c = qr
+                .r()
+                .solve_upper_triangular(&rhs)
+                .expect("independent kept columns");
+            let scale = c.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+            for (k, x) in c.iter().enumerate() {
+                if x.abs() > 1e-10 * scale.max(1.0) {
+                    regrouped[k].push((d, *x));
+                }
+            }
+        }
+    }
+    BaseParameters {
+        dof: n,
+        kept,
+        regrouped,
+        absent,
+    }
+}

@@ -182,3 +182,49 @@ fn the_derived_regressor_reproduces_the_inverse_dynamics() {
     assert_eq!(after[10], 2.5);
     assert_eq!(before[..10], after[..10]);
 }
+
+/// The base parameters by rank analysis: their count is the regressor's rank (the UR5's is
+/// Pinocchio's 36), and the kept columns times the regrouped values reproduce the torques,
+/// `Y_b β = tau`, on every bundled robot.
+#[test]
+fn the_base_parameters_reproduce_the_torques() {
+    use dynsym_core::regressor::{BaseParameters, NumericRegressor, base_parameters};
+    for path in bundled() {
+        let robot = dynsym_core::robot::load(&path).unwrap();
+        let n = robot.dof();
+        let base = base_parameters(&robot, 100);
+        assert_eq!(base.kept.len(), rank(&robot, 100), "{path:?}");
+        // Every standard parameter is kept, regrouped into a kept one, or absent.
+        let mut seen = vec![0usize; 10 * n];
+        for (k, b) in base.kept.iter().enumerate() {
+            seen[*b] += 1;
+            for (d, _) in &base.regrouped[k] {
+                assert!(
+                    !base.kept.contains(d),
+                    "{path:?}: {}",
+                    BaseParameters::name(*d)
+                );
+            }
+        }
+        base.absent.iter().for_each(|a| seen[*a] += 1);
+        assert!(seen.iter().all(|s| *s <= 1), "{path:?}");
+        let r = Regressor::new(&robot, Mode::Numeric);
+        let beta = base.values(&r.pi);
+        let y = NumericRegressor::new(&robot);
+        let rnea = Rnea::new(&robot, &robot.parameter_values());
+        let mut rng = Rng::new(0xb0b ^ n as u64);
+        for _ in 0..10 {
+            let (q, qd, qdd) = (rng.vector(n, 3.0), rng.vector(n, 2.0), rng.vector(n, 3.0));
+            let full = y.at(&q, &qd, &qdd);
+            let yb: Vec<f64> = full
+                .chunks(10 * n)
+                .flat_map(|row| base.kept.iter().map(move |b| row[*b]))
+                .collect();
+            let tau = rnea.torques(&q, &qd, &qdd);
+            let e = rel_err(&times(&yb, &beta), &tau);
+            assert!(e <= 1e-9, "{path:?}: Y_b β off tau by {e:e}");
+        }
+    }
+    let ur5 = dynsym_core::robot::load(&dynsym_tests::robots_dir().join("ur5.urdf")).unwrap();
+    assert_eq!(base_parameters(&ur5, 200).kept.len(), 36);
+}
