@@ -1,9 +1,13 @@
-//! `dynsym identify FILE`: the robot's base parameters — the largest set of combinations of
-//! its standard inertial parameters that the joint torques determine — found by a numerical
-//! rank analysis of the joint-torque regressor (`dynsym_core::regressor::base_parameters`).
+//! `dynsym identify FILE [--data SAMPLES.csv]`: the robot's base parameters — the largest set
+//! of combinations of its standard inertial parameters that the joint torques determine — found
+//! by a numerical rank analysis of the joint-torque regressor
+//! (`dynsym_core::regressor::base_parameters`); with measured samples, their least-squares
+//! estimates with standard deviations (`dynsym_core::regressor::identify`).
 
 use crate::Input;
-use dynsym_core::regressor::{self, BaseParameters};
+use anyhow::{Context, bail};
+use dynsym_core::regressor::{self, BaseParameters, Sample};
+use std::path::Path;
 
 /// Arguments of `dynsym identify`.
 #[derive(Debug, clap::Args)]
@@ -13,11 +17,81 @@ pub(crate) struct Args {
     /// Random states the regressor is stacked over (its rank counts the base parameters).
     #[arg(long, default_value_t = 200, value_parser = clap::value_parser!(u32).range(10..=100_000))]
     states: u32,
+    /// Measured samples, CSV with a header naming the columns `q1`…`qN`, `qd1`…, `qdd1`…,
+    /// `tau1`… (any order; other columns ignored), one sample a row, SI units: estimate the
+    /// base parameters by least squares.
+    #[arg(long, value_name = "SAMPLES.csv")]
+    data: Option<std::path::PathBuf>,
 }
 
-/// A coefficient for printing: twelve significant digits, trailing zeros dropped.
+/// The samples of a CSV file for `n` joints.
+fn read_samples(path: &Path, n: usize) -> anyhow::Result<Vec<Sample>> {
+    let file = path.display();
+    let mut reader = csv::ReaderBuilder::new()
+        .trim(csv::Trim::All)
+        .from_path(path)
+        .with_context(|| format!("{file}: cannot read the samples"))?;
+    let header = reader
+        .headers()
+        .with_context(|| format!("{file}: cannot read the header line"))?
+        .clone();
+    let mut columns = Vec::new();
+    for group in ["q", "qd", "qdd", "tau"] {
+        for i in 1..=n {
+            let name = format!("{group}{i}");
+            let Some(c) = header.iter().position(|h| h == name) else {
+                let expected: Vec<String> = ["q", "qd", "qdd", "tau"]
+                    .iter()
+                    .map(|g| format!("{g}1…{g}{n}"))
+                    .collect();
+                bail!(
+                    "{file}:1: no column `{name}`; the header must name {} ({n} joints)",
+                    expected.join(", ")
+                );
+            };
+            columns.push(c);
+        }
+    }
+    let mut samples = Vec::new();
+    for record in reader.records() {
+        let record = record.with_context(|| format!("{file}: malformed CSV"))?;
+        let line = record.position().map_or(0, csv::Position::line);
+        let mut v = Vec::with_capacity(4 * n);
+        for (k, &c) in columns.iter().enumerate() {
+            let text = record.get(c).unwrap_or("");
+            let x: f64 = text
+                .parse()
+                .ok()
+                .filter(|x: &f64| x.is_finite())
+                .ok_or_else(|| {
+                    anyhow::anyhow!(
+                        "{file}:{line}: `{text}` in column `{}` is not a finite number",
+                        &header[columns[k]]
+                    )
+                })?;
+            v.push(x);
+        }
+        samples.push(Sample {
+            q: v[..n].to_vec(),
+            qd: v[n..2 * n].to_vec(),
+            qdd: v[2 * n..3 * n].to_vec(),
+            tau: v[3 * n..].to_vec(),
+        });
+    }
+    if samples.is_empty() {
+        bail!("{file}: no samples after the header");
+    }
+    Ok(samples)
+}
+
+/// A number for printing: twelve significant digits, trailing zeros dropped; five in
+/// scientific notation below 1e-4 or from 1e7.
 fn number(x: f64) -> String {
-    let text = format!("{:.11e}", x);
+    let a = x.abs();
+    if a != 0.0 && !(1e-4..1e7).contains(&a) {
+        return format!("{x:.4e}");
+    }
+    let text = format!("{x:.11e}");
     let value: f64 = text.parse().unwrap_or(x);
     format!("{value}")
 }
@@ -82,6 +156,34 @@ pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
             absent.join(", ")
         }
     ));
+    if let Some(path) = &args.data {
+        let samples = read_samples(path, n)?;
+        let y = regressor::NumericRegressor::new(&robot);
+        let estimate = regressor::identify(&y, &base, &samples)
+            .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
+        out.push_str(&format!(
+            "least squares over {} samples ({} equations): condition number {}, residual {} N·m (rms)\n",
+            samples.len(),
+            samples.len() * n,
+            number(estimate.condition),
+            number(estimate.residual_rms)
+        ));
+        out.push_str("  base   description   estimate   std. deviation\n");
+        for (k, ((v, e), s)) in values
+            .iter()
+            .zip(&estimate.values)
+            .zip(&estimate.std_dev)
+            .enumerate()
+        {
+            out.push_str(&format!(
+                "  b{:<4} {:>12}  {:>12}  {:>12}\n",
+                k + 1,
+                number(*v),
+                number(*e),
+                number(*s)
+            ));
+        }
+    }
     if !robot.parameters.is_empty() {
         out.push_str(
             "note: the coefficients are numbers at the description's parameter values (the analysis is numerical)\n",

@@ -994,3 +994,77 @@ fn identify_prints_the_base_parameters() {
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("no/such/file.yaml"));
 }
+
+#[test]
+fn identify_estimates_the_base_parameters_from_samples() {
+    let dir = scratch("identify");
+    let robot_path = robot("planar_rr");
+    let arm = dynsym_core::robot::load(std::path::Path::new(&robot_path)).unwrap();
+    let rnea = dynsym_core::rnea::Rnea::new(&arm, &arm.parameter_values());
+    let mut csv = String::from("t, q1, q2, qd1, qd2, qdd1, qdd2, tau1, tau2\n");
+    for k in 0..80 {
+        let t = k as f64 * 0.1;
+        let q = [0.8 * (0.7 * t).sin() + 0.3, 1.1 * (1.3 * t).cos()];
+        let qd = [0.56 * (0.7 * t).cos(), -1.43 * (1.3 * t).sin()];
+        let qdd = [-0.392 * (0.7 * t).sin(), -1.859 * (1.3 * t).cos()];
+        let tau = rnea.torques(&q, &qd, &qdd);
+        csv.push_str(&format!(
+            "{t}, {}, {}, {}, {}, {}, {}, {}, {}\n",
+            q[0], q[1], qd[0], qd[1], qdd[0], qdd[1], tau[0], tau[1]
+        ));
+    }
+    let data = dir.join("samples.csv");
+    std::fs::write(&data, &csv).unwrap();
+    let out = dynsym()
+        .args(["identify", &robot_path, "--data", data.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(
+        text.contains("least squares over 80 samples (160 equations)"),
+        "{text}"
+    );
+    // b1 = mx1 + m1 + m2 = 1.5: the estimate from exact torques is the same number.
+    let row = text
+        .lines()
+        .find(|l| l.trim_start().starts_with("b1 ") && !l.contains('='))
+        .unwrap();
+    let fields: Vec<f64> = row
+        .split_whitespace()
+        .skip(1)
+        .map(|x| x.parse().unwrap())
+        .collect();
+    assert!(
+        (fields[0] - 1.5).abs() < 1e-12 && (fields[1] - 1.5).abs() < 1e-8,
+        "{row}"
+    );
+    // A missing column and a bad number are errors naming the file and the place.
+    std::fs::write(&data, "q1, q2, qd1, qd2, qdd1, qdd2, tau1\n").unwrap();
+    let out = dynsym()
+        .args(["identify", &robot_path, "--data", data.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr).to_string();
+    assert!(err.contains("samples.csv:1: no column `tau2`"), "{err}");
+    std::fs::write(
+        &data,
+        "q1,q2,qd1,qd2,qdd1,qdd2,tau1,tau2\n0,0,0,0,0,0,0,0\n0,0,x,0,0,0,0,0\n",
+    )
+    .unwrap();
+    let out = dynsym()
+        .args(["identify", &robot_path, "--data", data.to_str().unwrap()])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr).to_string();
+    assert!(
+        err.contains("samples.csv:3: `x` in column `qd1` is not a finite number"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -295,3 +295,119 @@ pub fn base_parameters(robot: &crate::robot::Robot, states: usize) -> BaseParame
         absent,
     }
 }
+
+/// One measured state: joint positions, velocities, accelerations and torques.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Sample {
+    /// `q`.
+    pub q: Vec<f64>,
+    /// `qd`.
+    pub qd: Vec<f64>,
+    /// `qdd`.
+    pub qdd: Vec<f64>,
+    /// `tau`.
+    pub tau: Vec<f64>,
+}
+
+/// The least-squares estimate of the base parameters from samples.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Estimate {
+    /// The estimates, one per base parameter.
+    pub values: Vec<f64>,
+    /// Their standard deviations, `σ √((WᵀW)⁻¹)_kk` with `σ²` the residual variance.
+    pub std_dev: Vec<f64>,
+    /// The condition number of the stacked base regressor `W` (its largest singular value over
+    /// its smallest): how well the trajectory excites the parameters.
+    pub condition: f64,
+    /// The root-mean-square torque residual.
+    pub residual_rms: f64,
+}
+
+/// Why an identification cannot be solved.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum IdentifyError {
+    /// Fewer equations than base parameters.
+    #[error(
+        "{rows} torque equations ({samples} samples × {dof} joints) cannot determine {base} base parameters: give at least {needed} samples, more for an estimate of the noise"
+    )]
+    TooFewSamples {
+        /// Samples given.
+        samples: usize,
+        /// Degrees of freedom.
+        dof: usize,
+        /// Equations.
+        rows: usize,
+        /// Base parameters.
+        base: usize,
+        /// The fewest samples that could work.
+        needed: usize,
+    },
+    /// The samples do not excite every base parameter.
+    #[error(
+        "the samples do not excite every base parameter (the stacked regressor's condition number is {condition}): use a trajectory that moves every joint with varied velocities and accelerations"
+    )]
+    NotExciting {
+        /// The condition number, as text.
+        condition: String,
+    },
+}
+
+/// The least-squares estimate (by singular value decomposition) of `base`'s parameters from
+/// `samples` of a robot whose regressor is `y`.
+pub fn identify(
+    y: &NumericRegressor,
+    base: &BaseParameters,
+    samples: &[Sample],
+) -> Result<Estimate, IdentifyError> {
+    let n = y.dof;
+    let b = base.kept.len();
+    let rows = samples.len() * n;
+    if rows <= b {
+        return Err(IdentifyError::TooFewSamples {
+            samples: samples.len(),
+            dof: n,
+            rows,
+            base: b,
+            needed: b / n + 1,
+        });
+    }
+    let mut w = nalgebra::DMatrix::<f64>::zeros(rows, b);
+    let mut t = nalgebra::DVector::<f64>::zeros(rows);
+    for (s, sample) in samples.iter().enumerate() {
+        let full = y.at(&sample.q, &sample.qd, &sample.qdd);
+        for i in 0..n {
+            for (k, col) in base.kept.iter().enumerate() {
+                w[(s * n + i, k)] = full[i * 10 * n + col];
+            }
+            t[s * n + i] = sample.tau[i];
+        }
+    }
+    let svd = w.clone().svd(true, true);
+    let sv = &svd.singular_values;
+    let top = sv.iter().fold(0.0f64, |m, x| m.max(*x));
+    let low = sv.iter().fold(f64::INFINITY, |m, x| m.min(*x));
+    let condition = top / low;
+    if condition.is_nan() || condition >= 1e12 {
+        return Err(IdentifyError::NotExciting {
+            condition: format!("{condition:.3e}"),
+        });
+    }
+    let x = svd.solve(&t, 0.0).expect("a full decomposition");
+    let r = &t - &w * &x;
+    let dof_residual = (rows - b) as f64;
+    let variance = r.norm_squared() / dof_residual;
+    // (WᵀW)⁻¹ = V Σ⁻² Vᵀ.
+    let v_t = svd.v_t.as_ref().expect("V computed");
+    let std_dev = (0..b)
+        .map(|k| {
+            let c: f64 = (0..sv.len()).map(|j| (v_t[(j, k)] / sv[j]).powi(2)).sum();
+            (variance * c).sqrt()
+        })
+        .collect();
+    Ok(Estimate {
+        values: x.iter().copied().collect(),
+        std_dev,
+        condition,
+        residual_rms: (r.norm_squared() / rows as f64).sqrt(),
+    })
+}

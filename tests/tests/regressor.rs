@@ -228,3 +228,112 @@ fn the_base_parameters_reproduce_the_torques() {
     let ur5 = dynsym_core::robot::load(&dynsym_tests::robots_dir().join("ur5.urdf")).unwrap();
     assert_eq!(base_parameters(&ur5, 200).kept.len(), 36);
 }
+
+/// `count` samples of an exciting trajectory, a finite Fourier series per joint (Swevers et
+/// al.): `q_i(t) = q0_i + Σ_l (a_il sin(lωt) − b_il cos(lωt)) / (lω)`, five harmonics of
+/// 0.1 Hz over one period, with the Newton–Euler's torques plus Gaussian noise of deviation
+/// `noise`.
+fn fourier_samples(robot: &Robot, count: usize, noise: f64, seed: u64) -> Vec<Sample> {
+    let n = robot.dof();
+    let rnea = Rnea::new(robot, &robot.parameter_values());
+    let mut rng = Rng::new(seed);
+    let w = 2.0 * std::f64::consts::PI * 0.1;
+    let harmonics = 5;
+    let a: Vec<Vec<f64>> = (0..n).map(|_| rng.vector(harmonics, 0.4)).collect();
+    let b: Vec<Vec<f64>> = (0..n).map(|_| rng.vector(harmonics, 0.4)).collect();
+    let q0 = rng.vector(n, 1.0);
+    let mut gauss = move || {
+        let (u, v) = (rng.uniform(1e-12, 1.0), rng.uniform(0.0, 1.0));
+        (-2.0 * u.ln()).sqrt() * (2.0 * std::f64::consts::PI * v).cos()
+    };
+    (0..count)
+        .map(|k| {
+            let t = 10.0 * k as f64 / count as f64;
+            let mut q = q0.clone();
+            let (mut qd, mut qdd) = (vec![0.0; n], vec![0.0; n]);
+            for i in 0..n {
+                for l in 0..harmonics {
+                    let lw = (l + 1) as f64 * w;
+                    let (s, c) = (lw * t).sin_cos();
+                    q[i] += (a[i][l] * s - b[i][l] * c) / lw;
+                    qd[i] += a[i][l] * c + b[i][l] * s;
+                    qdd[i] += lw * (-a[i][l] * s + b[i][l] * c);
+                }
+            }
+            let mut tau = rnea.torques(&q, &qd, &qdd);
+            tau.iter_mut().for_each(|x| *x += noise * gauss());
+            Sample { q, qd, qdd, tau }
+        })
+        .collect()
+}
+
+use dynsym_core::regressor::{NumericRegressor, Sample, base_parameters, identify};
+
+/// Identification end to end: torques of an exciting trajectory, with noise, give back the
+/// description's base parameters within the noise (each within 5 of its standard deviations),
+/// and without noise to rounding.
+#[test]
+fn least_squares_recovers_the_base_parameters() {
+    for name in ["ur5.urdf", "puma560.yaml", "panda.yaml"] {
+        let robot = dynsym_core::robot::load(&dynsym_tests::robots_dir().join(name)).unwrap();
+        let base = base_parameters(&robot, 100);
+        let y = NumericRegressor::new(&robot);
+        let truth = base.values(&Regressor::new(&robot, Mode::Numeric).pi);
+        let exact = identify(&y, &base, &fourier_samples(&robot, 300, 0.0, 11)).unwrap();
+        let scale = truth.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        for (k, (e, t)) in exact.values.iter().zip(&truth).enumerate() {
+            assert!(
+                (e - t).abs() <= 1e-7 * scale,
+                "{name} b{}: {e} vs {t}",
+                k + 1
+            );
+        }
+        let noisy = identify(&y, &base, &fourier_samples(&robot, 300, 0.05, 12)).unwrap();
+        assert!(noisy.condition.is_finite() && noisy.condition > 1.0);
+        assert!(
+            (noisy.residual_rms - 0.05).abs() < 0.01,
+            "{name}: rms {}",
+            noisy.residual_rms
+        );
+        for (k, ((e, s), t)) in noisy
+            .values
+            .iter()
+            .zip(&noisy.std_dev)
+            .zip(&truth)
+            .enumerate()
+        {
+            assert!(
+                (e - t).abs() <= 5.0 * s,
+                "{name} b{}: {e} ± {s} vs {t}",
+                k + 1
+            );
+        }
+        println!(
+            "{name}: {} base parameters, condition {:.1}, residual {:.4} N·m",
+            truth.len(),
+            noisy.condition,
+            noisy.residual_rms
+        );
+    }
+}
+
+#[test]
+fn too_few_or_unexciting_samples_are_refused() {
+    let robot = dynsym_tests::load("planar_rr");
+    let base = base_parameters(&robot, 50);
+    let y = NumericRegressor::new(&robot);
+    let few = fourier_samples(&robot, 2, 0.0, 3);
+    let e = identify(&y, &base, &few).unwrap_err().to_string();
+    assert!(e.contains("give at least 4 samples"), "{e}");
+    // The arm at rest: only gravity's parameters are excited.
+    let still: Vec<Sample> = (0..20)
+        .map(|_| Sample {
+            q: vec![0.3, 0.2],
+            qd: vec![0.0; 2],
+            qdd: vec![0.0; 2],
+            tau: vec![1.0, 1.0],
+        })
+        .collect();
+    let e = identify(&y, &base, &still).unwrap_err().to_string();
+    assert!(e.contains("do not excite every base parameter"), "{e}");
+}
