@@ -3,7 +3,9 @@
 //! The keys are `dof`, `D` (rows), `C` (rows; not with `--rnea`), `Cqd`, `g` and `tau`
 //! (`D qdd + C qd + g`), with the file's gravity. Scripts depend on this shape: keep it stable.
 //! With `--with kinematics`, `T_tip` (the pose of `--frame`, default the chain's last link, 4×4
-//! rows), `J_tip` (its geometric Jacobian, 6 × N rows, base axes) and `Jdot_qd` (J̇ q̇) follow.
+//! rows), `J_tip` (its geometric Jacobian, 6 × N rows, base axes) and `Jdot_qd` (J̇ q̇) follow;
+//! with `--with regressor`, `Y` (N × 10N rows), `parameters` (10N, `tau = Y · parameters`) and
+//! `base_parameters` (their number).
 //! With `--functions NAMES` the keys are instead `dof` and the named generated functions (rows
 //! for a matrix, nested arrays for the poses), computed by the same expressions as `dynsym rust`
 //! emits.
@@ -51,7 +53,11 @@ pub(crate) struct Args {
     functions: Option<Selection>,
     /// Add groups of keys, comma-separated: `kinematics` adds `T_tip` (the frame's pose, 4×4
     /// rows), `J_tip` (its geometric Jacobian, 6 × N rows: linear then angular velocity, base
-    /// axes) and `Jdot_qd` (J̇ q̇, 6), of `--frame` (default the chain's last link).
+    /// axes) and `Jdot_qd` (J̇ q̇, 6), of `--frame` (default the chain's last link);
+    /// `regressor` adds `Y` (the joint-torque regressor at q, qd, qdd, N × 10N rows; from the
+    /// symbolic Newton–Euler even with `--rnea`), `parameters` (the description's 10N standard
+    /// parameters, per link m, mx, my, mz, ixx, ixy, iyy, ixz, iyz, izz, so that tau = Y ·
+    /// parameters) and `base_parameters` (their number, the rank of Y over random states).
     #[arg(long, value_name = "GROUPS", value_parser = parse_groups, conflicts_with = "functions")]
     with: Option<Groups>,
     #[command(flatten)]
@@ -62,10 +68,11 @@ pub(crate) struct Args {
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub(crate) struct Groups {
     kinematics: bool,
+    regressor: bool,
 }
 
 /// The groups `--with` knows.
-const GROUPS: &[&str] = &["kinematics"];
+const GROUPS: &[&str] = &["kinematics", "regressor"];
 
 /// A `--with` list; an unknown name is an error listing the groups.
 fn parse_groups(text: &str) -> Result<Groups, String> {
@@ -73,6 +80,7 @@ fn parse_groups(text: &str) -> Result<Groups, String> {
     for name in text.split(',').map(str::trim) {
         match name {
             "kinematics" => groups.kinematics = true,
+            "regressor" => groups.regressor = true,
             _ => {
                 return Err(format!(
                     "no group `{name}`; the groups are {} (comma-separated)",
@@ -101,6 +109,12 @@ struct Output {
     j_tip: Option<Vec<Vec<f64>>>,
     #[serde(rename = "Jdot_qd", skip_serializing_if = "Option::is_none")]
     jdot_qd: Option<Vec<f64>>,
+    #[serde(rename = "Y", skip_serializing_if = "Option::is_none")]
+    y: Option<Vec<Vec<f64>>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    parameters: Option<Vec<f64>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    base_parameters: Option<usize>,
 }
 
 fn vector(text: Option<&str>, n: usize, flag: &str) -> anyhow::Result<Vec<f64>> {
@@ -164,6 +178,9 @@ pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
             t_tip,
             j_tip,
             jdot_qd,
+            y: None,
+            parameters: None,
+            base_parameters: None,
         }
     } else {
         let state = State {
@@ -203,8 +220,30 @@ pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
             t_tip: get("frame_pose").map(|t| t.chunks(4).map(<[f64]>::to_vec).collect()),
             j_tip: get("jacobian").map(rows),
             jdot_qd: get("jacobian_dot_qd"),
+            y: None,
+            parameters: None,
+            base_parameters: None,
         }
     };
+    let mut output = output;
+    if args.with.as_ref().is_some_and(|g| g.regressor) {
+        let y = dynsym_core::regressor::NumericRegressor::new(&robot).at(&q, &qd, &qdd);
+        output.y = Some(y.chunks(10 * n).map(<[f64]>::to_vec).collect());
+        let mut pool = Pool::new();
+        let low = dynsym_core::kinematics::Lowered::new(&mut pool, &robot, Mode::Numeric);
+        let standard = dynsym_core::regressor::standard_values(&mut pool, &low);
+        output.parameters = Some(
+            standard
+                .iter()
+                .map(|e| pool.as_number(*e).map_or(f64::NAN, |x| x.to_f64()))
+                .collect(),
+        );
+        output.base_parameters = Some(
+            dynsym_core::regressor::base_parameters(&robot, 200)
+                .kept
+                .len(),
+        );
+    }
     output.check_finite()?;
     let mut text = serde_json::to_string(&output)?;
     text.push('\n');
@@ -353,7 +392,7 @@ impl Output {
                 "pass smaller --qd (it grows with qd squared) or --qdd",
             ),
         ];
-        let tip: Vec<f64> = [&self.t_tip, &self.j_tip]
+        let tip: Vec<f64> = [&self.t_tip, &self.j_tip, &self.y]
             .into_iter()
             .flatten()
             .flatten()
@@ -362,8 +401,8 @@ impl Output {
             .chain(self.jdot_qd.iter().flatten().copied())
             .collect();
         let vectors = vectors.into_iter().chain([(
-            "T_tip, J_tip, Jdot_qd",
-            "the frame's kinematics",
+            "T_tip, J_tip, Jdot_qd, Y",
+            "the frame's kinematics or the regressor",
             &tip,
             "pass a smaller --q of a prismatic joint or --qd",
         )]);

@@ -1068,3 +1068,68 @@ fn identify_estimates_the_base_parameters_from_samples() {
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn eval_with_regressor_adds_y_parameters_and_base_parameters() {
+    let state = [
+        "--q",
+        "0.1,-0.4,0.7,0.2,-0.3,0.5",
+        "--qd",
+        "0.9,0.1,-0.6,0.4,0.3,-0.2",
+        "--qdd",
+        "0.3,-0.2,0.1,0.5,-0.4,0.6",
+    ];
+    for rnea in [false, true] {
+        let mut args = vec!["eval", "../robots/ur5.urdf"];
+        args.extend(state);
+        if rnea {
+            args.push("--rnea");
+        }
+        let plain = dynsym().args(&args).output().unwrap();
+        args.extend(["--with", "regressor"]);
+        let out = dynsym().args(&args).output().unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let (plain, text) = (
+            String::from_utf8(plain.stdout).unwrap(),
+            String::from_utf8(out.stdout).unwrap(),
+        );
+        // The existing keys unchanged, the new ones after them.
+        assert!(
+            text.starts_with(plain.trim_end().trim_end_matches('}')),
+            "{text}"
+        );
+        let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+        assert_eq!(v["base_parameters"], 36);
+        let p: Vec<f64> = v["parameters"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect();
+        assert_eq!(p.len(), 60);
+        let tau: Vec<f64> = v["tau"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect();
+        for (i, row) in v["Y"].as_array().unwrap().iter().enumerate() {
+            let row: Vec<f64> = row
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|x| x.as_f64().unwrap())
+                .collect();
+            let y_p: f64 = row.iter().zip(&p).map(|(a, b)| a * b).sum();
+            assert!(
+                (y_p - tau[i]).abs() <= 1e-9 * (1.0 + tau[i].abs()),
+                "row {i}: {y_p} vs {}",
+                tau[i]
+            );
+        }
+    }
+}
