@@ -156,6 +156,11 @@ pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
             absent.join(", ")
         }
     ));
+    let counts = regressor::model_counts(&robot, &base);
+    out.push_str(&format!(
+        "inverse dynamics with the inertial parameters symbolic, per call: standard {} ({} with the parameter products prepared); regrouped over the base parameters {} ({})\n",
+        counts.standard_raw, counts.standard_prepared, counts.base_raw, counts.base_prepared
+    ));
     if let Some(path) = &args.data {
         let samples = read_samples(path, n)?;
         let y = regressor::NumericRegressor::new(&robot);

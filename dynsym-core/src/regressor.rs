@@ -65,6 +65,16 @@ pub fn standard_values(pool: &mut Pool, low: &Lowered) -> Vec<ExprId> {
 ///
 /// (the inertia about the joint frame's origin, `∫ (|r|² 1 − r rᵀ) dm` with `r = t + r'`).
 pub fn standard_chain(pool: &mut Pool, chain: &Chain) -> (Chain, Vec<Symbol>) {
+    standard_chain_keeping(pool, chain, None)
+}
+
+/// [`standard_chain`] with only the standard parameters of indices `keep` as symbols, the
+/// others zero (the regrouped model over base parameters); every parameter with `None`.
+pub fn standard_chain_keeping(
+    pool: &mut Pool,
+    chain: &Chain,
+    keep: Option<&[usize]>,
+) -> (Chain, Vec<Symbol>) {
     let e = Algebra::Expanded;
     let mut out = chain.clone();
     let mut symbols = Vec::with_capacity(10 * chain.mass.len());
@@ -73,7 +83,17 @@ pub fn standard_chain(pool: &mut Pool, chain: &Chain) -> (Chain, Vec<Symbol>) {
             .iter()
             .map(|name| pool.symbol(&format!("pi{}_{name}", j + 1)))
             .collect();
-        let v: Vec<ExprId> = s.iter().map(|s| pool.sym(*s)).collect();
+        let v: Vec<ExprId> = s
+            .iter()
+            .enumerate()
+            .map(|(k, s)| {
+                if keep.is_none_or(|keep| keep.contains(&(10 * j + k))) {
+                    pool.sym(*s)
+                } else {
+                    pool.zero()
+                }
+            })
+            .collect();
         symbols.extend(&s);
         let m = v[0];
         let h = [v[1], v[2], v[3]];
@@ -410,4 +430,83 @@ pub fn identify(
         condition,
         residual_rms: (r.norm_squared() / rows as f64).sqrt(),
     })
+}
+
+/// Operation counts per call of the inverse dynamics with the inertial parameters symbolic:
+/// over the ten standard parameters of every link (`standard`), and over the base parameters
+/// alone (`base`: the regrouped model, every other standard parameter zero), each as emitted —
+/// with what depends on the parameters alone prepared once (`prepared`) — and without that
+/// (`raw`, every parameter product computed on every call, as a model with parameters as
+/// plain symbols would).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ModelCounts {
+    /// Standard parameters, raw.
+    pub standard_raw: crate::codegen::OpCounts,
+    /// Standard parameters, prepared.
+    pub standard_prepared: crate::codegen::OpCounts,
+    /// Base parameters, raw.
+    pub base_raw: crate::codegen::OpCounts,
+    /// Base parameters, prepared.
+    pub base_prepared: crate::codegen::OpCounts,
+}
+
+/// [`ModelCounts`] of `robot`'s inverse dynamics (its geometry folded).
+pub fn model_counts(robot: &crate::robot::Robot, base: &BaseParameters) -> ModelCounts {
+    use crate::codegen::prepare::Hoisted;
+    use crate::codegen::{Arg, Frame, Function, Functions, Param, Program, Shape};
+    let mut pool = Pool::new();
+    let low = Lowered::new(&mut pool, robot, crate::kinematics::Mode::Numeric);
+    let chain = Chain::new(&mut pool, &low);
+    let (standard, symbols) = standard_chain(&mut pool, &chain);
+    let qd: Vec<ExprId> = low.qd.iter().map(|s| pool.sym(*s)).collect();
+    let qdd: Vec<ExprId> = low.qdd.iter().map(|s| pool.sym(*s)).collect();
+    let tau = standard.inverse_dynamics(&mut pool, &qd, &qdd, &low.gravity);
+    let (regrouped, _) = standard_chain_keeping(&mut pool, &chain, Some(&base.kept));
+    let tau_base = regrouped.inverse_dynamics(&mut pool, &qd, &qdd, &low.gravity);
+    let args = vec![
+        (Arg::Q, low.q.clone()),
+        (Arg::Qd, low.qd.clone()),
+        (Arg::Qdd, low.qdd.clone()),
+    ];
+    let inputs: rustc_hash::FxHashSet<Symbol> =
+        args.iter().flat_map(|(_, s)| s.iter().copied()).collect();
+    let mut counts = |roots: &[ExprId], prepared: bool| {
+        let hoisted = if prepared {
+            Hoisted::new(&mut pool, roots, &inputs)
+        } else {
+            Hoisted::none()
+        };
+        let functions = Functions {
+            robot: robot.name.clone(),
+            dof: low.dof,
+            params: symbols
+                .iter()
+                .enumerate()
+                .map(|(i, s)| Param {
+                    name: BaseParameters::name(i),
+                    value: 0.0,
+                    symbol: *s,
+                })
+                .collect(),
+            symbols: args.clone(),
+            functions: vec![Function {
+                name: "inverse_dynamics",
+                doc: String::new(),
+                args: vec![Arg::Q, Arg::Qd, Arg::Qdd],
+                shape: Shape::VECTOR,
+                trait_name: "",
+                form: "",
+                roots: roots.to_vec(),
+            }],
+            frame: Frame::tip(robot),
+            hoisted,
+        };
+        Program::new(&pool, &functions, &functions.functions[0]).counts()
+    };
+    ModelCounts {
+        standard_raw: counts(&tau, false),
+        standard_prepared: counts(&tau, true),
+        base_raw: counts(&tau_base, false),
+        base_prepared: counts(&tau_base, true),
+    }
 }

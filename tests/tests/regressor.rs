@@ -337,3 +337,30 @@ fn too_few_or_unexciting_samples_are_refused() {
     let e = identify(&y, &base, &still).unwrap_err().to_string();
     assert!(e.contains("do not excite every base parameter"), "{e}");
 }
+
+/// The regrouped model (the inverse dynamics over the base parameters alone) is cheaper than
+/// the standard one, both as plain symbols and with the parameter products prepared.
+#[test]
+fn the_regrouped_model_costs_less() {
+    for name in ["puma560.yaml", "panda.yaml", "ur5.urdf"] {
+        let robot = dynsym_core::robot::load(&dynsym_tests::robots_dir().join(name)).unwrap();
+        let base = base_parameters(&robot, 100);
+        let c = dynsym_core::regressor::model_counts(&robot, &base);
+        println!(
+            "{name}: standard {} ({} prepared), base {} ({} prepared)",
+            c.standard_raw, c.standard_prepared, c.base_raw, c.base_prepared
+        );
+        assert!(
+            c.base_raw.arithmetic() < c.standard_raw.arithmetic(),
+            "{name}"
+        );
+        assert!(
+            c.base_prepared.arithmetic() < c.standard_prepared.arithmetic(),
+            "{name}"
+        );
+        assert!(
+            c.standard_prepared.arithmetic() <= c.standard_raw.arithmetic(),
+            "{name}"
+        );
+    }
+}
