@@ -364,3 +364,63 @@ fn the_regrouped_model_costs_less() {
         );
     }
 }
+
+/// `MATH.md`'s base parameters of the planar RR, at random parameter values: b1 = m1 ac1 +
+/// m2 a1, b3 = θ1 − 2 a1 b1, b4 = m2 ac2, b6 = θ3 − 2 a2 b4 (b2 = b5 = 0).
+#[test]
+fn the_planar_rr_base_parameters_are_the_textbook_combinations() {
+    let mut rng = Rng::new(0x7ab);
+    for _ in 0..5 {
+        let mut robot = dynsym_tests::load("planar_rr");
+        for p in &mut robot.parameters {
+            if p.name != "g" {
+                p.value *= rng.uniform(0.5, 2.0);
+            }
+        }
+        let v = |name: &str| {
+            robot
+                .parameters
+                .iter()
+                .find(|p| p.name == name)
+                .unwrap()
+                .value
+        };
+        let (m1, m2, a1, a2, ac1, ac2, i1, i2) = (
+            v("m1"),
+            v("m2"),
+            v("a1"),
+            v("a2"),
+            v("ac1"),
+            v("ac2"),
+            v("Izz1"),
+            v("Izz2"),
+        );
+        let base = base_parameters(&robot, 60);
+        let names: Vec<String> = base
+            .kept
+            .iter()
+            .map(|k| dynsym_core::regressor::BaseParameters::name(*k))
+            .collect();
+        assert_eq!(names, ["mx1", "my1", "izz1", "mx2", "my2", "izz2"]);
+        let b = base.values(&Regressor::new(&robot, Mode::Numeric).pi);
+        let b1 = m1 * ac1 + m2 * a1;
+        let b4 = m2 * ac2;
+        let theta1 = i1 + m1 * ac1 * ac1 + m2 * a1 * a1;
+        let theta3 = i2 + m2 * ac2 * ac2;
+        let want = [
+            b1,
+            0.0,
+            theta1 - 2.0 * a1 * b1,
+            b4,
+            0.0,
+            theta3 - 2.0 * a2 * b4,
+        ];
+        for (k, (got, want)) in b.iter().zip(want).enumerate() {
+            assert!(
+                (got - want).abs() <= 1e-9 * (1.0 + want.abs()),
+                "b{}: {got} vs {want}",
+                k + 1
+            );
+        }
+    }
+}
