@@ -995,6 +995,14 @@ fn identify_prints_the_base_parameters() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("no/such/file.yaml"));
 }
 
+/// `dynsym identify ROBOT --data DATA`.
+fn identify_data(robot: &str, data: &std::path::Path) -> std::process::Output {
+    dynsym()
+        .args(["identify", robot, "--data", data.to_str().unwrap()])
+        .output()
+        .unwrap()
+}
+
 #[test]
 fn identify_estimates_the_base_parameters_from_samples() {
     let dir = scratch("identify");
@@ -1015,10 +1023,7 @@ fn identify_estimates_the_base_parameters_from_samples() {
     }
     let data = dir.join("samples.csv");
     std::fs::write(&data, &csv).unwrap();
-    let out = dynsym()
-        .args(["identify", &robot_path, "--data", data.to_str().unwrap()])
-        .output()
-        .unwrap();
+    let out = identify_data(&robot_path, &data);
     assert!(
         out.status.success(),
         "{}",
@@ -1045,10 +1050,7 @@ fn identify_estimates_the_base_parameters_from_samples() {
     );
     // A missing column and a bad number are errors naming the file and the place.
     std::fs::write(&data, "q1, q2, qd1, qd2, qdd1, qdd2, tau1\n").unwrap();
-    let out = dynsym()
-        .args(["identify", &robot_path, "--data", data.to_str().unwrap()])
-        .output()
-        .unwrap();
+    let out = identify_data(&robot_path, &data);
     assert!(!out.status.success());
     let err = String::from_utf8_lossy(&out.stderr).to_string();
     assert!(err.contains("samples.csv:1: no column `tau2`"), "{err}");
@@ -1057,10 +1059,7 @@ fn identify_estimates_the_base_parameters_from_samples() {
         "q1,q2,qd1,qd2,qdd1,qdd2,tau1,tau2\n0,0,0,0,0,0,0,0\n0,0,x,0,0,0,0,0\n",
     )
     .unwrap();
-    let out = dynsym()
-        .args(["identify", &robot_path, "--data", data.to_str().unwrap()])
-        .output()
-        .unwrap();
+    let out = identify_data(&robot_path, &data);
     let err = String::from_utf8_lossy(&out.stderr).to_string();
     assert!(
         err.contains("samples.csv:3: `x` in column `qd1` is not a finite number"),

@@ -46,6 +46,24 @@ pub struct Chain {
     pub gravity: V3,
 }
 
+/// The inertia about the origin of a body of mass `m` whose centre of mass is at `c` and whose
+/// inertia about it is `i_c` (the parallel-axis theorem, `I_c + m (|c|² 1 − c cᵀ)`), expanded.
+pub(crate) fn about_origin(pool: &mut Pool, m: ExprId, c: &V3, i_c: &M3) -> M3 {
+    let e = Algebra::Expanded;
+    let cc = dot(pool, e, c, c);
+    std::array::from_fn(|r| {
+        std::array::from_fn(|s| {
+            let ccrs = pool.mul_expanded(c[r], c[s]);
+            let mut pt = pool.neg(ccrs);
+            if r == s {
+                pt = pool.add(pt, cc);
+            }
+            let mpt = pool.mul_expanded(m, pt);
+            pool.add(i_c[r][s], mpt)
+        })
+    })
+}
+
 impl Chain {
     /// The chain of a lowered robot, as compact expressions.
     pub fn new(pool: &mut Pool, low: &Lowered) -> Chain {
@@ -64,19 +82,7 @@ impl Chain {
             let ri = mat_mul(pool, e, &rp, &low.inertia[j]);
             let i_c = mat_mul(pool, e, &ri, &transpose(&rp));
             let m = low.mass[j];
-            let cc = dot(pool, e, &c, &c);
-            let k: M3 = std::array::from_fn(|r| {
-                std::array::from_fn(|s| {
-                    let ccrs = pool.mul_expanded(c[r], c[s]);
-                    let mut pt = pool.neg(ccrs);
-                    if r == s {
-                        pt = pool.add(pt, cc);
-                    }
-                    let mpt = pool.mul_expanded(m, pt);
-                    let x = pool.add(i_c[r][s], mpt);
-                    pool.simplify_trig(x)
-                })
-            });
+            let k = about_origin(pool, m, &c, &i_c).map(|r| r.map(|x| pool.simplify_trig(x)));
             links.push((rp, tp));
             mass.push(m);
             moment.push(vscale(pool, e, m, &c).map(|x| pool.simplify_trig(x)));

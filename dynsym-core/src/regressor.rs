@@ -32,24 +32,12 @@ fn ordered(m: ExprId, h: &V3, k: &M3) -> [ExprId; 10] {
 /// The description's standard parameters, link by link ([`STANDARD_NAMES`]' order): `m`,
 /// `m c` and `I_c + m (|c|² 1 − c cᵀ)` in the link frame.
 pub fn standard_values(pool: &mut Pool, low: &Lowered) -> Vec<ExprId> {
-    let e = Algebra::Expanded;
     let mut out = Vec::with_capacity(10 * low.dof);
     for j in 0..low.dof {
         let m = low.mass[j];
         let c = low.com[j];
         let h: V3 = std::array::from_fn(|r| pool.mul_expanded(m, c[r]));
-        let cc = dot(pool, e, &c, &c);
-        let k: M3 = std::array::from_fn(|r| {
-            std::array::from_fn(|s| {
-                let ccrs = pool.mul_expanded(c[r], c[s]);
-                let mut pt = pool.neg(ccrs);
-                if r == s {
-                    pt = pool.add(pt, cc);
-                }
-                let mpt = pool.mul_expanded(m, pt);
-                pool.add(low.inertia[j][r][s], mpt)
-            })
-        });
+        let k = crate::newton_euler::about_origin(pool, m, &c, &low.inertia[j]);
         out.extend(ordered(m, &h, &k));
     }
     out
@@ -185,6 +173,38 @@ impl BaseParameters {
     }
 }
 
+/// A robot lowered with its numbers folded, its chain, and that chain over symbolic standard
+/// parameters.
+struct Folded {
+    pool: Pool,
+    low: Lowered,
+    chain: Chain,
+    standard: Chain,
+    symbols: Vec<Symbol>,
+    qd: Vec<ExprId>,
+    qdd: Vec<ExprId>,
+}
+
+impl Folded {
+    fn new(robot: &crate::robot::Robot) -> Folded {
+        let mut pool = Pool::new();
+        let low = Lowered::new(&mut pool, robot, crate::kinematics::Mode::Numeric);
+        let chain = Chain::new(&mut pool, &low);
+        let (standard, symbols) = standard_chain(&mut pool, &chain);
+        let qd: Vec<ExprId> = low.qd.iter().map(|s| pool.sym(*s)).collect();
+        let qdd: Vec<ExprId> = low.qdd.iter().map(|s| pool.sym(*s)).collect();
+        Folded {
+            pool,
+            low,
+            chain,
+            standard,
+            symbols,
+            qd,
+            qdd,
+        }
+    }
+}
+
 /// The regressor of a robot with its numbers folded (numeric mode), as an evaluator.
 pub struct NumericRegressor {
     tape: crate::expr::Tape,
@@ -199,12 +219,15 @@ pub struct NumericRegressor {
 impl NumericRegressor {
     /// The regressor of `robot`, its parameters at their defaults.
     pub fn new(robot: &crate::robot::Robot) -> NumericRegressor {
-        let mut pool = Pool::new();
-        let low = Lowered::new(&mut pool, robot, crate::kinematics::Mode::Numeric);
-        let chain = Chain::new(&mut pool, &low);
-        let (standard, symbols) = standard_chain(&mut pool, &chain);
-        let qd: Vec<ExprId> = low.qd.iter().map(|s| pool.sym(*s)).collect();
-        let qdd: Vec<ExprId> = low.qdd.iter().map(|s| pool.sym(*s)).collect();
+        let Folded {
+            mut pool,
+            low,
+            standard,
+            symbols,
+            qd,
+            qdd,
+            ..
+        } = Folded::new(robot);
         let y = regressor(&mut pool, &standard, &symbols, &qd, &qdd, &low.gravity);
         NumericRegressor {
             tape: crate::expr::Tape::new(&pool, &y),
@@ -454,12 +477,15 @@ pub struct ModelCounts {
 pub fn model_counts(robot: &crate::robot::Robot, base: &BaseParameters) -> ModelCounts {
     use crate::codegen::prepare::Hoisted;
     use crate::codegen::{Arg, Frame, Function, Functions, Param, Program, Shape};
-    let mut pool = Pool::new();
-    let low = Lowered::new(&mut pool, robot, crate::kinematics::Mode::Numeric);
-    let chain = Chain::new(&mut pool, &low);
-    let (standard, symbols) = standard_chain(&mut pool, &chain);
-    let qd: Vec<ExprId> = low.qd.iter().map(|s| pool.sym(*s)).collect();
-    let qdd: Vec<ExprId> = low.qdd.iter().map(|s| pool.sym(*s)).collect();
+    let Folded {
+        mut pool,
+        low,
+        chain,
+        standard,
+        symbols,
+        qd,
+        qdd,
+    } = Folded::new(robot);
     let tau = standard.inverse_dynamics(&mut pool, &qd, &qdd, &low.gravity);
     let (regrouped, _) = standard_chain_keeping(&mut pool, &chain, Some(&base.kept));
     let tau_base = regrouped.inverse_dynamics(&mut pool, &qd, &qdd, &low.gravity);
