@@ -20,7 +20,7 @@
 
 use crate::Input;
 use anyhow::{Context, bail};
-use dynsym_core::codegen::{Arg, Frame, Functions, Selection, Shape};
+use dynsym_core::codegen::{Arg, Frame, Functions, Selection, Shape, Sizes};
 use dynsym_core::expr::{Pool, Tape};
 use dynsym_core::kinematics::Mode;
 use dynsym_core::rnea::Rnea;
@@ -250,6 +250,10 @@ pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
     crate::output::print(text.as_bytes())
 }
 
+/// One function evaluated: its name, its values (row-major), its shape and what the shape's
+/// dimensions stand for.
+type Evaluated = (&'static str, Vec<f64>, Shape, Sizes);
+
 /// The state the functions are evaluated at.
 struct State<'a> {
     q: &'a [f64],
@@ -266,7 +270,7 @@ fn evaluate(
     selection: &Selection,
     state: &State<'_>,
     frame: &Frame,
-) -> anyhow::Result<Vec<(&'static str, Vec<f64>, Shape)>> {
+) -> anyhow::Result<Vec<Evaluated>> {
     let mut pool = Pool::new();
     let _stage = crate::progress::stage(&format!(
         "evaluating `{}` ({} joints)",
@@ -296,7 +300,14 @@ fn evaluate(
     Ok(functions
         .functions
         .iter()
-        .map(|f| (f.name, Tape::new(&pool, &f.roots).eval(&values), f.shape))
+        .map(|f| {
+            (
+                f.name,
+                Tape::new(&pool, &f.roots).eval(&values),
+                f.shape,
+                functions.sizes(),
+            )
+        })
         .collect())
 }
 
@@ -311,7 +322,7 @@ fn print_functions(
     let n = robot.dof();
     let mut map = serde_json::Map::new();
     map.insert("dof".into(), n.into());
-    for (name, value, shape) in evaluate(args, robot, selection, state, frame)? {
+    for (name, value, shape, sizes) in evaluate(args, robot, selection, state, frame)? {
         if let Some(k) = value.iter().position(|x| !x.is_finite()) {
             bail!(
                 "`{name}` overflows at this state: entry {} is {}; pass a smaller state (--q of a prismatic joint, --qd, --qdd, --tau), or a state where D is not singular",
@@ -319,7 +330,7 @@ fn print_functions(
                 overflow(value[k])
             );
         }
-        let json = nested_json(shape, n, &value);
+        let json = nested_json(shape, sizes, &value);
         map.insert(name.into(), json);
     }
     let mut text = serde_json::to_string(&map)?;
@@ -328,9 +339,9 @@ fn print_functions(
 }
 
 /// `values` as `shape`'s nested JSON arrays.
-fn nested_json(shape: Shape, n: usize, values: &[f64]) -> serde_json::Value {
+fn nested_json(shape: Shape, sizes: Sizes, values: &[f64]) -> serde_json::Value {
     let leaves: Vec<serde_json::Value> = values.iter().map(|x| serde_json::json!(x)).collect();
-    shape.nest(n, &leaves, &mut serde_json::Value::Array)
+    shape.nest(sizes, &leaves, &mut serde_json::Value::Array)
 }
 
 /// A non-finite result, for messages.

@@ -201,7 +201,7 @@ fn a_crate_of_some_functions_passes_its_recorded_checks() {
         "-o",
         krate.to_str().unwrap(),
         "--functions",
-        "coriolis_matrix,potential_energy,mass_matrix,regressor,standard_parameters",
+        "coriolis_matrix,potential_energy,mass_matrix,regressor,standard_parameters,base_regressor,base_parameters",
     ]);
     assert!(ok, "{err}");
     let tests = std::fs::read_to_string(krate.join("tests/reference.rs")).unwrap();
@@ -212,6 +212,7 @@ fn a_crate_of_some_functions_passes_its_recorded_checks() {
         // Y π = tau, with π recorded from the description's fields.
         "regressor · standard parameters",
         "check(i, \"standard_parameters\"",
+        "base_regressor · base parameters",
     ] {
         assert!(tests.contains(part), "{part}");
     }

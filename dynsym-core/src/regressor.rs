@@ -526,6 +526,7 @@ pub fn model_counts(robot: &crate::robot::Robot, base: &BaseParameters) -> Model
             }],
             frame: Frame::tip(robot),
             hoisted,
+            base: 0,
         };
         Program::new(&pool, &functions, &functions.functions[0]).counts()
     };

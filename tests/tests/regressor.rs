@@ -424,3 +424,35 @@ fn the_planar_rr_base_parameters_are_the_textbook_combinations() {
         }
     }
 }
+
+#[derive(dynsym::Dynamics)]
+#[dynsym(
+    path = "../robots/puma560.yaml",
+    numeric,
+    functions = "base_regressor, base_parameters"
+)]
+struct PumaBase;
+
+/// The derive's `base_regressor` (`6 × 36`) times its `base_parameters` is the Newton–Euler's
+/// torque.
+#[test]
+fn the_derived_base_regressor_reproduces_the_inverse_dynamics() {
+    let robot = dynsym_tests::load("puma560");
+    let rnea = Rnea::new(&robot, &robot.parameter_values());
+    let p = PumaBaseParams::default();
+    let beta = PumaBase::base_parameters(&p);
+    assert_eq!(beta.len(), 36);
+    let mut rng = Rng::new(0xba5);
+    for _ in 0..20 {
+        let q: [f64; 6] = rng.vector(6, 3.0).try_into().unwrap();
+        let qd: [f64; 6] = rng.vector(6, 2.0).try_into().unwrap();
+        let qdd: [f64; 6] = rng.vector(6, 3.0).try_into().unwrap();
+        let y = PumaBase::base_regressor(&q, &qd, &qdd, &p);
+        let tau: Vec<f64> = y
+            .iter()
+            .map(|r| r.iter().zip(&beta).map(|(a, b)| a * b).sum())
+            .collect();
+        let e = rel_err(&tau, &rnea.torques(&q, &qd, &qdd));
+        assert!(e <= 1e-9, "Y_b β off tau by {e:e}");
+    }
+}

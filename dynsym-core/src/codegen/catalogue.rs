@@ -392,6 +392,58 @@ pub const CATALOGUE: &[Spec] = &[
         of_frame: false,
     },
     Spec {
+        name: "base_regressor",
+        trait_name: "",
+        doc: "The base regressor `Y_b(q, qd, qdd)`, `N × B` row-major: the columns of `regressor` of the kept standard parameters, with `inverse_dynamics = Y_b β` (`β = base_parameters`). The base parameters were found by a rank analysis of the regressor at the description's defaults (`dynsym identify` prints them).",
+        args: &[Q, Qd, Qdd],
+        shape: Shape::BASE_REGRESSOR,
+        forms: &[Form {
+            name: "the kept columns of the regressor",
+            build: |b| {
+                let y = b.function("regressor");
+                let p = 10 * b.n;
+                let kept = b.base().kept.clone();
+                Some(
+                    (0..b.n)
+                        .flat_map(|i| kept.iter().map(move |k| i * p + k))
+                        .map(|at| y[at])
+                        .collect(),
+                )
+            },
+        }],
+        needs_regular_mass_matrix: false,
+        of_frame: false,
+    },
+    Spec {
+        name: "base_parameters",
+        trait_name: "",
+        doc: "The description's base parameters `β`, the columns of `base_regressor`: each a kept standard parameter plus those regrouped into it, `β_b = π_b + Σ c π_d`, the coefficients numbers of the description's geometry at its defaults.",
+        args: &[],
+        shape: Shape::BASE,
+        forms: &[Form {
+            name: "regrouped standard parameters",
+            build: |b| {
+                let pi = b.function("standard_parameters");
+                let base = b.base().clone();
+                Some(
+                    base.kept
+                        .iter()
+                        .zip(&base.regrouped)
+                        .map(|(k, group)| {
+                            let mut terms = vec![pi[*k]];
+                            for (d, c) in group {
+                                terms.push(b.pool.scale(pi[*d], Number::float(*c)));
+                            }
+                            b.pool.add_all(&terms)
+                        })
+                        .collect(),
+                )
+            },
+        }],
+        needs_regular_mass_matrix: false,
+        of_frame: false,
+    },
+    Spec {
         name: "link_poses",
         trait_name: "LinkPoses",
         doc: "The pose of every link frame in the base frame, homogeneous: `t[i]` is link `i`'s `[[R, p], [0, 1]]`, row-major (`t[i][r][3]` the origin's coordinate `r`).",
@@ -592,7 +644,15 @@ impl Default for Selection {
 
 /// The functions generated only when named (or with `all`): the identification functions,
 /// whose results grow with `10N` columns and whose code is several times `inverse_dynamics`'.
-pub const OPT_IN: &[&str] = &["regressor", "standard_parameters"];
+pub const OPT_IN: &[&str] = &[
+    "regressor",
+    "standard_parameters",
+    "base_regressor",
+    "base_parameters",
+];
+
+/// The random states the base parameters' rank analysis stacks the regressor over.
+pub const BASE_STATES: usize = 200;
 
 /// Whether the expanded closed forms are worth trying, and within what.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -648,6 +708,7 @@ pub struct Builder<'a> {
     newton_euler: FxHashMap<(bool, bool, bool, bool), Vec<ExprId>>,
     closed: Option<Option<Dynamics>>,
     chosen: FxHashMap<&'static str, (Vec<ExprId>, &'static str)>,
+    base: Option<crate::regressor::BaseParameters>,
     /// In symbolic mode with parameters, the argument arrays' symbols: what depends on the
     /// parameters alone costs nothing ([`super::cost_with`]).
     inputs: Option<rustc_hash::FxHashSet<Symbol>>,
@@ -690,6 +751,7 @@ impl<'a> Builder<'a> {
             newton_euler: FxHashMap::default(),
             closed: None,
             chosen: FxHashMap::default(),
+            base: None,
             inputs,
         }
     }
@@ -741,6 +803,19 @@ impl<'a> Builder<'a> {
         let (roots, form, _) = best.expect("the first form is always available");
         self.chosen.insert(spec.name, (roots.clone(), form));
         (roots, form)
+    }
+
+    /// The base parameters of the robot, by the rank analysis of its regressor at the
+    /// parameters' defaults ([`crate::regressor::base_parameters`]), found once.
+    pub fn base(&mut self) -> &crate::regressor::BaseParameters {
+        let robot = self.robot;
+        self.base
+            .get_or_insert_with(|| crate::regressor::base_parameters(robot, BASE_STATES))
+    }
+
+    /// The number of base parameters, if a function asked for them (else 0).
+    pub fn base_count(&self) -> usize {
+        self.base.as_ref().map_or(0, |b| b.kept.len())
     }
 
     /// The chosen expressions of the catalogue entry of this name.

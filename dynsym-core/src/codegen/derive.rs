@@ -283,7 +283,7 @@ fn try_expand(input: TokenStream, manifest_dir: &Path) -> syn::Result<TokenStrea
             .iter()
             .map(|a| format_ident!("{}", format!("{a:?}").to_lowercase()))
             .collect();
-        let ret = f.shape.rust_type(functions.dof);
+        let ret = f.shape.rust_type(functions.sizes());
         inherent.push(quote! {
             #[doc = #doc]
             #[must_use]

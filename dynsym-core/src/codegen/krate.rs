@@ -232,6 +232,12 @@ fn recorded_check(name: &str) -> Option<&'static str> {
         "regressor" => {
             r#"let y = regressor(&c.q, &c.qd, &c.qdd, &p); let y_pi: Vec<f64> = y.iter().map(|row| row.iter().zip(&STANDARD).map(|(a, b)| a * b).sum()).collect(); check(i, "regressor · standard parameters", rel_err(&y_pi, &c.tau, s), 1e-9);"#
         }
+        "base_regressor" => {
+            r#"let y = base_regressor(&c.q, &c.qd, &c.qdd, &p); let y_b: Vec<f64> = y.iter().map(|row| row.iter().zip(&BASE).map(|(a, b)| a * b).sum()).collect(); check(i, "base_regressor · base parameters", rel_err(&y_b, &c.tau, s), 1e-9);"#
+        }
+        "base_parameters" => {
+            r#"check(i, "base_parameters", rel_err(&base_parameters(&p), &BASE, 0.0), 1e-12);"#
+        }
         "standard_parameters" => {
             r#"check(i, "standard_parameters", rel_err(&standard_parameters(&p), &STANDARD, 0.0), 1e-12);"#
         }
@@ -461,7 +467,16 @@ fn reference_tests(
             array(&jacobian_dot_qd),
         );
     }
-    let standard = array(&standard_parameters(robot));
+    let standard_values = standard_parameters(robot);
+    let standard = array(&standard_values);
+    let base_values = if functions.base > 0 {
+        crate::regressor::base_parameters(robot, super::catalogue::BASE_STATES)
+            .values(&standard_values)
+    } else {
+        Vec::new()
+    };
+    let base_len = base_values.len();
+    let base_values = array(&base_values);
     let checks: String = functions
         .functions
         .iter()
@@ -512,6 +527,11 @@ const CASES: [Case; {RECORDED_STATES}] = [
 #[allow(dead_code)]
 #[rustfmt::skip]
 const STANDARD: [f64; 10 * N] = {standard};
+
+/// The base parameters from those (where generated).
+#[allow(dead_code)]
+#[rustfmt::skip]
+const BASE: [f64; {base_len}] = {base_values};
 
 /// `max |a − b| / max(max |b|, scale, 1e-300)`.
 #[allow(dead_code)]

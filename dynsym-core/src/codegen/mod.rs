@@ -182,6 +182,24 @@ pub enum Dim {
     Fixed(usize),
     /// So many per link: `k·N` (the ten standard parameters of every link).
     PerLink(usize),
+    /// The number of base parameters `B` ([`crate::regressor::base_parameters`]).
+    Base,
+}
+
+/// What a result's dimensions stand for: the degrees of freedom `N` and the number of base
+/// parameters `B` (0 where no function needs it).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Sizes {
+    /// `N`.
+    pub dof: usize,
+    /// `B`.
+    pub base: usize,
+}
+
+impl From<usize> for Sizes {
+    fn from(dof: usize) -> Sizes {
+        Sizes { dof, base: 0 }
+    }
 }
 
 /// The shape of a function's result: nested arrays of `f64`, outermost dimension first, filled
@@ -219,9 +237,13 @@ impl Shape {
     pub const REGRESSOR: Shape = Shape::Array(&[Dof, Dim::PerLink(10)]);
     /// `[f64; 10N]`: the standard parameters.
     pub const STANDARD: Shape = Shape::Array(&[Dim::PerLink(10)]);
+    /// `[[f64; B]; N]`: the base regressor.
+    pub const BASE_REGRESSOR: Shape = Shape::Array(&[Dof, Dim::Base]);
+    /// `[f64; B]`: the base parameters.
+    pub const BASE: Shape = Shape::Array(&[Dim::Base]);
 
     /// How many numbers it holds for `n` degrees of freedom.
-    pub fn len(self, n: usize) -> usize {
+    pub fn len(self, n: impl Into<Sizes> + Copy) -> usize {
         match self {
             Shape::Array(dims) => lengths(dims, n).iter().product(),
             Shape::Tuple(parts) => parts
@@ -232,7 +254,7 @@ impl Shape {
     }
 
     /// The Rust type, `f64`, nested arrays or a tuple of them, for `n` degrees of freedom.
-    pub fn rust_type(self, n: usize) -> proc_macro2::TokenStream {
+    pub fn rust_type(self, n: impl Into<Sizes> + Copy) -> proc_macro2::TokenStream {
         match self {
             Shape::Array(dims) => array_type(dims, n),
             Shape::Tuple(parts) => {
@@ -245,7 +267,12 @@ impl Shape {
     /// `values` (row-major, [`Shape::len`] of them) nested as this shape's arrays, `group`
     /// making one array of its nested parts (a scalar is `values[0]`) and, for a tuple, the
     /// tuple of its arrays.
-    pub fn nest<T: Clone>(self, n: usize, values: &[T], group: &mut impl FnMut(Vec<T>) -> T) -> T {
+    pub fn nest<T: Clone>(
+        self,
+        n: impl Into<Sizes> + Copy,
+        values: &[T],
+        group: &mut impl FnMut(Vec<T>) -> T,
+    ) -> T {
         match self {
             Shape::Array(dims) => nest_array(&lengths(dims, n), values, group),
             Shape::Tuple(parts) => {
@@ -258,7 +285,7 @@ impl Shape {
     /// [`Shape::nest`] with a tuple made by `tuple` rather than `group`.
     pub fn nest_with<T: Clone>(
         self,
-        n: usize,
+        n: impl Into<Sizes> + Copy,
         values: &[T],
         group: &mut impl FnMut(Vec<T>) -> T,
         tuple: impl FnOnce(Vec<T>) -> T,
@@ -273,7 +300,7 @@ impl Shape {
 /// Each array of a tuple, nested, from its run of `values`.
 fn nest_parts<T: Clone>(
     parts: &[&[Dim]],
-    n: usize,
+    n: impl Into<Sizes> + Copy,
     values: &[T],
     group: &mut impl FnMut(Vec<T>) -> T,
 ) -> Vec<T> {
@@ -288,18 +315,20 @@ fn nest_parts<T: Clone>(
     out
 }
 
-/// The lengths of an array's dimensions for `n` degrees of freedom, outermost first.
-fn lengths(dims: &[Dim], n: usize) -> Vec<usize> {
+/// The lengths of an array's dimensions, outermost first.
+fn lengths(dims: &[Dim], sizes: impl Into<Sizes>) -> Vec<usize> {
+    let sizes = sizes.into();
     dims.iter()
         .map(|d| match d {
-            Dof => n,
+            Dof => sizes.dof,
             Fixed(k) => *k,
-            Dim::PerLink(k) => k * n,
+            Dim::PerLink(k) => k * sizes.dof,
+            Dim::Base => sizes.base,
         })
         .collect()
 }
 
-fn array_type(dims: &[Dim], n: usize) -> proc_macro2::TokenStream {
+fn array_type(dims: &[Dim], n: impl Into<Sizes> + Copy) -> proc_macro2::TokenStream {
     let mut t = quote::quote!(f64);
     for d in lengths(dims, n).iter().rev() {
         let d = proc_macro2::Literal::usize_unsuffixed(*d);
@@ -370,6 +399,18 @@ pub struct Functions {
     /// What the functions compute from the parameters alone, computed once per parameter set
     /// by the generated `Params::new` (symbolic mode; empty in numeric mode).
     pub hoisted: prepare::Hoisted,
+    /// The number of base parameters, where a function needs it (else 0).
+    pub base: usize,
+}
+
+impl Functions {
+    /// The sizes its results' dimensions stand for.
+    pub fn sizes(&self) -> Sizes {
+        Sizes {
+            dof: self.dof,
+            base: self.base,
+        }
+    }
 }
 
 /// The frame of the functions of one frame (`frame_pose`, `jacobian`, `jacobian_dot_qd`): a
@@ -624,6 +665,7 @@ impl Functions {
             .map(|a| (a, b.symbols(a).to_vec()))
             .collect();
         let n = b.n;
+        let base = b.base_count();
         drop(b);
         let params = match mode {
             Mode::Numeric => Vec::new(),
@@ -660,6 +702,7 @@ impl Functions {
             functions,
             frame,
             hoisted,
+            base,
         })
     }
 

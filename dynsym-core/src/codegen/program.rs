@@ -109,6 +109,8 @@ pub struct Program {
     pub shape: Shape,
     /// Degrees of freedom.
     pub dof: usize,
+    /// What its result's dimensions stand for.
+    pub sizes: super::Sizes,
     /// Parameter names, indexed by [`Var::Param`].
     pub params: Vec<String>,
     /// The statements, in order.
@@ -290,6 +292,7 @@ impl Program {
             args: f.args.clone(),
             shape: f.shape,
             dof: functions.dof,
+            sizes: functions.sizes(),
             params: functions.params.iter().map(|p| p.name.clone()).collect(),
             stmts,
             outputs: f.roots.iter().map(|r| operand[r]).collect(),
@@ -754,6 +757,7 @@ mod tests {
                 rotation: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
             },
             hoisted: Hoisted::none(),
+            base: 0,
         };
         Program::new(pool, &functions, &functions.functions[0])
     }

@@ -657,13 +657,13 @@ fn product(factors: &[TokenStream]) -> TokenStream {
 }
 
 fn result_type(p: &Program) -> TokenStream {
-    p.shape.rust_type(p.dof)
+    p.shape.rust_type(p.sizes)
 }
 
 fn result_value(e: &Emitter<'_>, p: &Program) -> TokenStream {
     let outs: Vec<TokenStream> = p.outputs.iter().map(|o| e.operand(o)).collect();
     p.shape.nest_with(
-        p.dof,
+        p.sizes,
         &outs,
         &mut |parts: Vec<TokenStream>| quote!([#(#parts),*]),
         |parts: Vec<TokenStream>| quote!((#(#parts),*)),
