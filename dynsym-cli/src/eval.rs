@@ -229,15 +229,7 @@ pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
     if args.with.as_ref().is_some_and(|g| g.regressor) {
         let y = dynsym_core::regressor::NumericRegressor::new(&robot).at(&q, &qd, &qdd);
         output.y = Some(y.chunks(10 * n).map(<[f64]>::to_vec).collect());
-        let mut pool = Pool::new();
-        let low = dynsym_core::kinematics::Lowered::new(&mut pool, &robot, Mode::Numeric);
-        let standard = dynsym_core::regressor::standard_values(&mut pool, &low);
-        output.parameters = Some(
-            standard
-                .iter()
-                .map(|e| pool.as_number(*e).map_or(f64::NAN, |x| x.to_f64()))
-                .collect(),
-        );
+        output.parameters = Some(dynsym_core::regressor::standard_numbers(&robot));
         output.base_parameters = Some(
             dynsym_core::regressor::base_parameters(&robot, 200)
                 .kept
@@ -285,18 +277,15 @@ fn evaluate(
     };
     let functions = Functions::with(&mut pool, robot, &options)
         .map_err(|e| anyhow::anyhow!("{}: {e}", args.input.file.display()))?;
-    let mut values = vec![0.0; pool.symbol_count()];
-    for (arg, symbols) in &functions.symbols {
-        let v = match arg {
-            Arg::Q => state.q,
-            Arg::Qd => state.qd,
-            Arg::Qdd => state.qdd,
-            Arg::Tau => state.tau,
-        };
-        for (s, x) in symbols.iter().zip(v) {
-            values[s.index()] = *x;
-        }
-    }
+    let values = functions.inputs(
+        &pool,
+        &[
+            (Arg::Q, state.q),
+            (Arg::Qd, state.qd),
+            (Arg::Qdd, state.qdd),
+            (Arg::Tau, state.tau),
+        ],
+    );
     Ok(functions
         .functions
         .iter()

@@ -114,18 +114,7 @@ fn line(k: usize, base: &BaseParameters, b: usize, values: &[f64]) -> String {
 pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
     let robot = args.input.load()?;
     let base = regressor::base_parameters(&robot, args.states as usize);
-    // The description's standard parameters, by the same folding as the regressor's.
-    let mut pool = dynsym_core::expr::Pool::new();
-    let low = dynsym_core::kinematics::Lowered::new(
-        &mut pool,
-        &robot,
-        dynsym_core::kinematics::Mode::Numeric,
-    );
-    let standard: Vec<f64> = regressor::standard_values(&mut pool, &low)
-        .iter()
-        .map(|e| pool.as_number(*e).map_or(f64::NAN, |x| x.to_f64()))
-        .collect();
-    let values = base.values(&standard);
+    let values = base.values(&regressor::standard_numbers(&robot));
     let n = robot.dof();
     let mut out = format!(
         "robot `{}`: {} joints, {} standard parameters (per link m, mx, my, mz, ixx, ixy, iyy, ixz, iyz, izz: mass, first moment, inertia about the link frame's origin, link axes)\n",

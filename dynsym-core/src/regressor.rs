@@ -43,6 +43,16 @@ pub fn standard_values(pool: &mut Pool, low: &Lowered) -> Vec<ExprId> {
     out
 }
 
+/// [`standard_values`] of `robot` as numbers, its parameters at their defaults.
+pub fn standard_numbers(robot: &crate::robot::Robot) -> Vec<f64> {
+    let mut pool = Pool::new();
+    let low = Lowered::new(&mut pool, robot, crate::kinematics::Mode::Numeric);
+    standard_values(&mut pool, &low)
+        .iter()
+        .map(|e| pool.as_number(*e).map_or(f64::NAN, |x| x.to_f64()))
+        .collect()
+}
+
 /// `chain` with its inertial data replaced by the standard parameters as fresh symbols
 /// (`pi{j}_{name}`, one per link and parameter, returned in [`STANDARD_NAMES`]' order), moved
 /// from the link frames into the joint frames: with `x_J = R x_L + t`,
@@ -526,7 +536,7 @@ pub fn model_counts(robot: &crate::robot::Robot, base: &BaseParameters) -> Model
             }],
             frame: Frame::tip(robot),
             hoisted,
-            base: 0,
+            base: None,
         };
         Program::new(&pool, &functions, &functions.functions[0]).counts()
     };

@@ -428,18 +428,15 @@ fn an_ill_conditioned_robot_gets_a_forward_tolerance_its_code_meets() {
     let rnea = dynsym_core::rnea::Rnea::new(&robot, &robot.parameter_values());
     for (state, tolerance) in krate::states(2).into_iter().zip(&tolerances) {
         let tau = rnea.torques(&state.q, &state.qd, &state.qdd);
-        let mut values = vec![0.0; pool.symbol_count()];
-        for (arg, symbols) in &functions.symbols {
-            let v = match arg {
-                Arg::Q => &state.q,
-                Arg::Qd => &state.qd,
-                Arg::Qdd => &state.qdd,
-                Arg::Tau => &tau,
-            };
-            for (s, x) in symbols.iter().zip(v) {
-                values[s.index()] = *x;
-            }
-        }
+        let values = functions.inputs(
+            &pool,
+            &[
+                (Arg::Q, &state.q),
+                (Arg::Qd, &state.qd),
+                (Arg::Qdd, &state.qdd),
+                (Arg::Tau, &tau),
+            ],
+        );
         let qdd = tape.eval(&values);
         let err = dynsym_tests::rel_err(&qdd, &state.qdd);
         assert!(err <= *tolerance, "{err:e} > {tolerance:e}");

@@ -289,17 +289,7 @@ fn long_chain(robot: &Robot, link: usize, point: [f64; 3], seed: u64) -> f64 {
     let mut worst = 0.0f64;
     for _ in 0..3 {
         let (q, qd) = (rng.vector(n, 2.0), rng.vector(n, 1.5));
-        let mut values = vec![0.0; pool.symbol_count()];
-        for (arg, symbols) in &f.symbols {
-            let v = match arg {
-                Arg::Q => &q,
-                Arg::Qd => &qd,
-                _ => continue,
-            };
-            for (s, x) in symbols.iter().zip(v) {
-                values[s.index()] = *x;
-            }
-        }
+        let values = f.inputs(&pool, &[(Arg::Q, &q), (Arg::Qd, &qd)]);
         let get = |name: &str| tapes.iter().find(|t| t.0 == name).unwrap().1.eval(&values);
         let poses = rnea.link_poses(&q);
         let mut pose = poses[link];

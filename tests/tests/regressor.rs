@@ -29,10 +29,7 @@ impl Regressor {
         let functions = Functions::with(&mut pool, robot, &options).unwrap();
         let get = |name: &str| functions.get(name).unwrap().roots.clone();
         let y = Tape::new(&pool, &get("regressor"));
-        let mut values = vec![0.0; pool.symbol_count()];
-        for p in &functions.params {
-            values[p.symbol.index()] = p.value;
-        }
+        let values = functions.inputs(&pool, &[]);
         let pi = Tape::new(&pool, &get("standard_parameters")).eval(&values);
         Regressor {
             pool,
@@ -44,21 +41,9 @@ impl Regressor {
 
     /// `Y` at a state, row-major `n × 10n`.
     fn at(&self, q: &[f64], qd: &[f64], qdd: &[f64]) -> Vec<f64> {
-        let mut values = vec![0.0; self.pool.symbol_count()];
-        for p in &self.functions.params {
-            values[p.symbol.index()] = p.value;
-        }
-        for (arg, symbols) in &self.functions.symbols {
-            let v = match arg {
-                Arg::Q => q,
-                Arg::Qd => qd,
-                Arg::Qdd => qdd,
-                Arg::Tau => continue,
-            };
-            for (s, x) in symbols.iter().zip(v) {
-                values[s.index()] = *x;
-            }
-        }
+        let values = self
+            .functions
+            .inputs(&self.pool, &[(Arg::Q, q), (Arg::Qd, qd), (Arg::Qdd, qdd)]);
         self.y.eval(&values)
     }
 }

@@ -33,18 +33,15 @@ fn check(robot: &Robot, seed: u64, states: usize) {
     for _ in 0..states {
         let (q, qd, qdd) = (rng.vector(n, 2.0), rng.vector(n, 1.5), rng.vector(n, 2.0));
         let tau = rnea.torques(&q, &qd, &qdd);
-        let mut values = vec![0.0; pool.symbol_count()];
-        for (arg, symbols) in &f.symbols {
-            let v = match arg {
-                Arg::Q => &q,
-                Arg::Qd => &qd,
-                Arg::Qdd => &qdd,
-                Arg::Tau => &tau,
-            };
-            for (s, x) in symbols.iter().zip(v) {
-                values[s.index()] = *x;
-            }
-        }
+        let values = f.inputs(
+            &pool,
+            &[
+                (Arg::Q, &q),
+                (Arg::Qd, &qd),
+                (Arg::Qdd, &qdd),
+                (Arg::Tau, &tau),
+            ],
+        );
         let get = |name: &str| {
             tapes
                 .iter()

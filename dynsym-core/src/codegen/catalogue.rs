@@ -813,9 +813,9 @@ impl<'a> Builder<'a> {
             .get_or_insert_with(|| crate::regressor::base_parameters(robot, BASE_STATES))
     }
 
-    /// The number of base parameters, if a function asked for them (else 0).
-    pub fn base_count(&self) -> usize {
-        self.base.as_ref().map_or(0, |b| b.kept.len())
+    /// The base parameters, if a function asked for them.
+    pub fn take_base(&mut self) -> Option<crate::regressor::BaseParameters> {
+        self.base.take()
     }
 
     /// The chosen expressions of the catalogue entry of this name.

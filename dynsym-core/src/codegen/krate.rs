@@ -469,12 +469,11 @@ fn reference_tests(
     }
     let standard_values = standard_parameters(robot);
     let standard = array(&standard_values);
-    let base_values = if functions.base > 0 {
-        crate::regressor::base_parameters(robot, super::catalogue::BASE_STATES)
-            .values(&standard_values)
-    } else {
-        Vec::new()
-    };
+    // The regrouping the generated `base_parameters` was built from, on the recorded π.
+    let base_values = functions
+        .base
+        .as_ref()
+        .map_or_else(Vec::new, |b| b.values(&standard_values));
     let base_len = base_values.len();
     let base_values = array(&base_values);
     let checks: String = functions

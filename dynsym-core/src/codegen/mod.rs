@@ -399,16 +399,35 @@ pub struct Functions {
     /// What the functions compute from the parameters alone, computed once per parameter set
     /// by the generated `Params::new` (symbolic mode; empty in numeric mode).
     pub hoisted: prepare::Hoisted,
-    /// The number of base parameters, where a function needs it (else 0).
-    pub base: usize,
+    /// The base parameters, where a function needs them
+    /// ([`crate::regressor::base_parameters`], found once by the builder).
+    pub base: Option<crate::regressor::BaseParameters>,
 }
 
 impl Functions {
+    /// The values of the pool's symbols for evaluating the functions on a
+    /// [`crate::expr::Tape`]: each parameter at its default, the argument arrays as given
+    /// (`(Arg::Q, &q)`, …), every other symbol 0.
+    pub fn inputs(&self, pool: &Pool, args: &[(Arg, &[f64])]) -> Vec<f64> {
+        let mut values = vec![0.0; pool.symbol_count()];
+        for p in &self.params {
+            values[p.symbol.index()] = p.value;
+        }
+        for (arg, symbols) in &self.symbols {
+            if let Some((_, v)) = args.iter().find(|(a, _)| a == arg) {
+                for (s, x) in symbols.iter().zip(v.iter()) {
+                    values[s.index()] = *x;
+                }
+            }
+        }
+        values
+    }
+
     /// The sizes its results' dimensions stand for.
     pub fn sizes(&self) -> Sizes {
         Sizes {
             dof: self.dof,
-            base: self.base,
+            base: self.base.as_ref().map_or(0, |b| b.kept.len()),
         }
     }
 }
@@ -665,7 +684,7 @@ impl Functions {
             .map(|a| (a, b.symbols(a).to_vec()))
             .collect();
         let n = b.n;
-        let base = b.base_count();
+        let base = b.take_base();
         drop(b);
         let params = match mode {
             Mode::Numeric => Vec::new(),

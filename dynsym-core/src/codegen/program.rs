@@ -757,7 +757,7 @@ mod tests {
                 rotation: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
             },
             hoisted: Hoisted::none(),
-            base: 0,
+            base: None,
         };
         Program::new(pool, &functions, &functions.functions[0])
     }
