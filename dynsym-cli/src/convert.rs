@@ -27,6 +27,11 @@ pub(crate) struct Args {
     /// is written as that multiple, with a comment each.
     #[arg(long)]
     exact_angles: bool,
+    /// URDF: read each chain joint's <dynamics damping friction> as its viscous and Coulomb
+    /// friction (default: a rigid-body model, as Pinocchio's; many URDFs carry simulator-tuning
+    /// values there).
+    #[arg(long)]
+    urdf_friction: bool,
 }
 
 pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
@@ -34,6 +39,7 @@ pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
         tip: args.tip.clone(),
         lock: args.lock.clone(),
         exact_angles: args.exact_angles,
+        joint_friction: args.urdf_friction,
         ..LoadOptions::default()
     };
     let text = yaml_text(&args.file, &options)?;
@@ -70,6 +76,19 @@ fn yaml_text(file: &Path, options: &LoadOptions) -> anyhow::Result<String> {
             import.joints.join(", ")
         ),
     ];
+    if !import.dynamics_joints.is_empty() {
+        header.push(if options.joint_friction {
+            format!(
+                "Joint friction from the URDF's <dynamics damping friction> (--urdf-friction) of {}: `viscous` and `coulomb`.",
+                import.dynamics_joints.join(", ")
+            )
+        } else {
+            format!(
+                "Rigid-body model: the <dynamics damping friction> of {} are not read (as Pinocchio's RNEA ignores them; many are simulator-tuning values). Pass --urdf-friction to read them as viscous and Coulomb friction.",
+                import.dynamics_joints.join(", ")
+            )
+        });
+    }
     if import.base_links.len() > 1 {
         header.push(format!(
             "Immobile base (not part of the chain): {}.",

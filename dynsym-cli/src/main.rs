@@ -83,6 +83,11 @@ struct Input {
     /// (`1.5708`, `3.1416`, `1.57079632679`) is taken as that multiple, with a note each.
     #[arg(long)]
     exact_angles: bool,
+    /// URDF: read each chain joint's <dynamics damping friction> as its viscous and Coulomb
+    /// friction (default: a rigid-body model, as Pinocchio's RNEA; many URDFs carry
+    /// simulator-tuning values there).
+    #[arg(long)]
+    urdf_friction: bool,
 }
 
 impl Input {
@@ -171,6 +176,7 @@ impl Input {
             lock: self.lock.clone(),
             lenient_inertia: self.lenient_inertia,
             exact_angles: self.exact_angles,
+            joint_friction: self.urdf_friction,
         }
     }
 }

@@ -59,6 +59,20 @@ fn rust_and_program_emit_only_the_functions_asked_for() {
         "--counts",
     ]);
     assert!(ok);
+    // Every function but `friction`, which a rigid-body model does not have.
+    assert_eq!(
+        text.lines().count(),
+        dynsym_core::codegen::CATALOGUE.len() - 1
+    );
+    assert!(!text.contains("friction"));
+    let (ok, text, _) = run(&[
+        "program",
+        &robot("puma560_drives"),
+        "--functions",
+        "all",
+        "--counts",
+    ]);
+    assert!(ok);
     assert_eq!(text.lines().count(), dynsym_core::codegen::CATALOGUE.len());
 }
 
@@ -76,7 +90,7 @@ fn an_unknown_function_is_an_error_listing_the_valid_ones() {
         assert!(!ok && text.is_empty(), "{command}");
         for part in [
             "no generated function `inertia`",
-            "the functions are mass_matrix, coriolis_matrix, coriolis_torque, gravity, nonlinear_effects",
+            "the functions are mass_matrix, coriolis_matrix, coriolis_torque, gravity, friction, nonlinear_effects",
         ] {
             assert!(err.contains(part), "{command}: {part}: {err}");
         }

@@ -94,6 +94,9 @@ pub struct Lowered {
     pub inertia: Vec<M3>,
     /// Gravity in the base frame.
     pub gravity: V3,
+    /// Per joint its armature, viscous and Coulomb friction, where the description gives them
+    /// ([`crate::robot::JointDynamics`]).
+    pub joint_terms: Vec<[Option<ExprId>; 3]>,
     /// The first field (as ``link `l1` mass``) whose expansion passed [`FIELD_BUDGET`]: it is
     /// lowered unexpanded, which the compact algebra takes as it is and the expanded
     /// derivation refuses.
@@ -222,6 +225,7 @@ impl Lowered {
         let z_axis = [zero, zero, one];
         let mut joints = Vec::with_capacity(n);
         let (mut mass, mut com, mut inertia) = (Vec::new(), Vec::new(), Vec::new());
+        let mut joint_terms = Vec::with_capacity(n);
         for (i, link) in robot.links.iter().enumerate() {
             let name = &link.name;
             let at = |what: &str| format!("link `{name}` {what}");
@@ -303,6 +307,11 @@ impl Lowered {
             inertia.push(std::array::from_fn(|r| {
                 std::array::from_fn(|c| f.get(pool, m[r][c], || at("inertia")))
             }));
+            let fields = link.joint.dynamics.fields();
+            let keys = crate::robot::JOINT_TERMS;
+            joint_terms.push(std::array::from_fn(|k| {
+                fields[k].as_ref().map(|x| f.get(pool, x, || at(keys[k].0)))
+            }));
         }
         let gravity =
             std::array::from_fn(|k| f.get(pool, &robot.gravity[k], || format!("gravity[{k}]")));
@@ -316,12 +325,63 @@ impl Lowered {
             com,
             inertia,
             gravity,
+            joint_terms,
             oversized: f.oversized,
         }
     }
 }
 
 impl Lowered {
+    /// Whether any joint has an armature.
+    pub fn has_armature(&self) -> bool {
+        self.joint_terms.iter().any(|t| t[0].is_some())
+    }
+
+    /// Adds each joint's armature to `D`'s diagonal.
+    pub fn add_armature(&self, pool: &mut Pool, d: &mut [Vec<ExprId>]) {
+        for (i, t) in self.joint_terms.iter().enumerate() {
+            if let Some(ia) = t[0] {
+                d[i][i] = pool.add(d[i][i], ia);
+            }
+        }
+    }
+
+    /// `Ia_i qdd_i` per joint (zero without an armature).
+    pub fn armature_torque(&self, pool: &mut Pool, qdd: &[ExprId]) -> Vec<ExprId> {
+        (0..self.dof)
+            .map(|i| match self.joint_terms[i][0] {
+                Some(ia) => pool.mul(ia, qdd[i]),
+                None => pool.zero(),
+            })
+            .collect()
+    }
+
+    /// The friction torques `Fv_i qd_i + Fc_i sgn(qd_i)`, or `None` if no joint has friction.
+    pub fn friction(&self, pool: &mut Pool, qd: &[ExprId]) -> Option<Vec<ExprId>> {
+        if !self
+            .joint_terms
+            .iter()
+            .any(|t| t[1].is_some() || t[2].is_some())
+        {
+            return None;
+        }
+        Some(
+            (0..self.dof)
+                .map(|i| {
+                    let mut terms = Vec::new();
+                    if let Some(fv) = self.joint_terms[i][1] {
+                        terms.push(pool.mul(fv, qd[i]));
+                    }
+                    if let Some(fc) = self.joint_terms[i][2] {
+                        let s = pool.sign(qd[i]);
+                        terms.push(pool.mul(fc, s));
+                    }
+                    pool.add_all(&terms)
+                })
+                .collect(),
+        )
+    }
+
     /// `X_j = (R, t)`: joint frame `j − 1` (the base for `j = 0`) to joint frame `j`, that is
     /// `post_{j−1} · pre_j · motion_j`, with `x_{j−1} = R x_j + t`.
     pub fn joint_transform(&self, pool: &mut Pool, alg: Algebra, j: usize) -> (M3, V3) {

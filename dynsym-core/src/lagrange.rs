@@ -47,7 +47,8 @@ pub struct Dynamics {
     pub qdd: Vec<Symbol>,
     /// Parameter symbols (symbolic mode; empty in numeric mode), in the description's order.
     pub parameters: Vec<Symbol>,
-    /// `D(q)`, symmetric (`mass_matrix[i][j] == mass_matrix[j][i]`).
+    /// `D(q)`, symmetric (`mass_matrix[i][j] == mass_matrix[j][i]`), the joints' armatures on
+    /// its diagonal.
     pub mass_matrix: Vec<Vec<ExprId>>,
     /// `christoffel[i][j][k] = c_ijk`, symmetric in `i` and `j`.
     pub christoffel: Vec<Vec<Vec<ExprId>>>,
@@ -61,7 +62,10 @@ pub struct Dynamics {
     pub kinetic_energy: ExprId,
     /// `P = −Σ m_i g⃗ · r_c,i`.
     pub potential_energy: ExprId,
-    /// `tau = D qdd + C qd + g`.
+    /// The joints' friction `Fv qd + Fc sgn(qd)`, if any joint has some
+    /// ([`crate::robot::JointDynamics`]).
+    pub friction: Option<Vec<ExprId>>,
+    /// `tau = D qdd + C qd + g` (plus the friction, if any).
     pub tau: Vec<ExprId>,
 }
 
@@ -244,6 +248,7 @@ fn derive_stages(pool: &mut Pool, robot: &Robot, options: Options) -> Result<Dyn
         let twice = pool.add_all(&terms);
         pool.scale(twice, Number::rational(1, 2))
     };
+    let friction = low.friction(pool, &qd);
     let tau = (0..n)
         .map(|k| {
             let mut terms: Vec<ExprId> = (0..n)
@@ -251,6 +256,9 @@ fn derive_stages(pool: &mut Pool, robot: &Robot, options: Options) -> Result<Dyn
                 .collect();
             terms.push(coriolis_torque[k]);
             terms.push(gravity[k]);
+            if let Some(f) = &friction {
+                terms.push(f[k]);
+            }
             pool.add_all(&terms)
         })
         .collect();
@@ -276,6 +284,7 @@ fn derive_stages(pool: &mut Pool, robot: &Robot, options: Options) -> Result<Dyn
         gravity,
         kinetic_energy,
         potential_energy,
+        friction,
         tau,
     })
 }
@@ -417,6 +426,7 @@ pub(crate) fn mass_matrix(pool: &mut Pool, alg: Algebra, low: &Lowered) -> Vec<V
             d[j][i] = e;
         }
     }
+    low.add_armature(pool, &mut d);
     d
 }
 
@@ -650,7 +660,7 @@ pub struct Evaluated {
     pub coriolis_torque: Vec<f64>,
     /// `g(q)`.
     pub gravity: Vec<f64>,
-    /// `D qdd + C qd + g`.
+    /// `D qdd + C qd + g` (plus the friction, if any).
     pub tau: Vec<f64>,
     /// Kinetic energy.
     pub kinetic_energy: f64,

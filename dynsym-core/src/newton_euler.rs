@@ -44,6 +44,10 @@ pub struct Chain {
     pub inertia: Vec<M3>,
     /// Gravity in the base frame.
     pub gravity: V3,
+    /// Per joint its armature (rotor inertia), where the description gives one: part of `D`'s
+    /// diagonal, so of every function here that involves `D` (inverse dynamics, the mass
+    /// matrix, forward dynamics, the kinetic energy).
+    pub armature: Vec<Option<ExprId>>,
 }
 
 /// The inertia about the origin of a body of mass `m` whose centre of mass is at `c` and whose
@@ -97,6 +101,7 @@ impl Chain {
             moment,
             inertia,
             gravity: low.gravity,
+            armature: low.joint_terms.iter().map(|t| t[0]).collect(),
         }
     }
 
@@ -225,6 +230,10 @@ impl Chain {
                 JointKind::Revolute => dot(pool, C, &m, &self.axes[j]),
                 JointKind::Prismatic => dot(pool, C, &f, &self.axes[j]),
             };
+            if let Some(ia) = self.armature[j] {
+                let rotor = pool.mul(ia, qdd[j]);
+                tau[j] = pool.add(tau[j], rotor);
+            }
             f_next = f;
             n_next = m;
         }

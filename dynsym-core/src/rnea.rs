@@ -157,6 +157,8 @@ struct JointData {
     inertia: Matrix3<f64>,
     /// The link's inertia about its frame's origin (for the composite-rigid-body algorithm).
     body: BodyInertia,
+    /// The joint's armature, viscous and Coulomb friction (0 where the description gives none).
+    terms: [f64; 3],
 }
 
 impl JointData {
@@ -344,6 +346,10 @@ impl Rnea {
                     com,
                     inertia,
                     body: BodyInertia::new(mass, com, inertia),
+                    terms: joint
+                        .dynamics
+                        .fields()
+                        .map(|f| f.as_ref().map_or(0.0, |x| x.eval(params))),
                 }
             })
             .collect();
@@ -367,7 +373,9 @@ impl Rnea {
     ///
     /// `gravity` is the gravity acceleration in the base frame (for example `[0, 0, −9.81]`).
     /// Entry `i` is the torque about joint `i`'s axis (revolute) or the force along it
-    /// (prismatic) that link `i − 1` exerts on link `i`, with no external force at the tip.
+    /// (prismatic) that link `i − 1` exerts on link `i`, with no external force at the tip,
+    /// plus the joint's rotor `Ia qdd` where the description gives an armature. No friction:
+    /// that is [`Rnea::torques`]' (and [`Rnea::friction`]).
     ///
     /// # Panics
     ///
@@ -415,9 +423,32 @@ impl Rnea {
             tau[i] = match joint.kind {
                 JointKind::Revolute => (m - joint.axis_point.cross(&f)).dot(&joint.axis),
                 JointKind::Prismatic => f.dot(&joint.axis),
-            };
+            } + joint.terms[0] * qdd[i];
         }
         tau
+    }
+
+    /// The joints' friction `Fv qd + Fc sgn(qd)` (`sgn(0) = 0`), zeros for a rigid-body model.
+    ///
+    /// # Panics
+    ///
+    /// If `qd` does not have [`Rnea::dof`] entries.
+    pub fn friction(&self, qd: &[f64]) -> Vec<f64> {
+        assert_eq!(qd.len(), self.dof(), "qd has {} entries", qd.len());
+        self.joints
+            .iter()
+            .zip(qd)
+            .map(|(j, &v)| {
+                let sign = if v > 0.0 {
+                    1.0
+                } else if v < 0.0 {
+                    -1.0
+                } else {
+                    0.0
+                };
+                j.terms[1] * v + j.terms[2] * sign
+            })
+            .collect()
     }
 
     /// The forward recursion of [`Rnea::inverse_dynamics`]: per link `i`, `A_i(q_i)` and the
@@ -476,13 +507,16 @@ impl Rnea {
         motions
     }
 
-    /// tau with the robot's own gravity.
+    /// The whole model's tau with the robot's own gravity: [`Rnea::inverse_dynamics`] plus
+    /// [`Rnea::friction`].
     ///
     /// # Panics
     ///
     /// As [`Rnea::inverse_dynamics`].
     pub fn torques(&self, q: &[f64], qd: &[f64], qdd: &[f64]) -> Vec<f64> {
-        self.inverse_dynamics(q, qd, qdd, self.gravity)
+        let rigid = self.inverse_dynamics(q, qd, qdd, self.gravity);
+        let friction = self.friction(qd);
+        rigid.iter().zip(friction).map(|(t, f)| t + f).collect()
     }
 
     /// D(q), column j = ID(q, 0, e_j, 0); returned as rows (Vec of rows), symmetric up to roundoff.
@@ -542,10 +576,13 @@ impl Rnea {
         }
         let mut rows = vec![vec![0.0; n]; n];
         for i in 0..n {
+            rows[i][i] = self.joints[i].terms[0];
+        }
+        for i in 0..n {
             let (omega, v) = &motions[i];
             let (f, m) = composite[i].momentum(omega, v);
             for (j, (omega_j, v_j)) in motions[..=i].iter().enumerate() {
-                let d = omega_j.dot(&m) + v_j.dot(&f);
+                let d = omega_j.dot(&m) + v_j.dot(&f) + rows[i][j];
                 rows[i][j] = d;
                 rows[j][i] = d;
             }
@@ -889,6 +926,7 @@ mod tests {
                 kind,
                 frame,
                 offset: num(offset),
+                dynamics: Default::default(),
             },
             mass,
             com,

@@ -408,6 +408,11 @@ impl Chain {
             }
             acc = Some(sum);
         }
+        for (k, ia) in self.armature.iter().enumerate() {
+            if let Some(ia) = ia {
+                d[k * n + k] = pool.add(d[k * n + k], *ia);
+            }
+        }
         d
     }
 
@@ -548,7 +553,10 @@ impl Chain {
         for j in (0..n).rev() {
             let s = self.local_axis(pool, j);
             let uj = inertia[j].apply(pool, &s);
-            let d = sdot(pool, &s, &uj);
+            let mut d = sdot(pool, &s, &uj);
+            if let Some(ia) = self.armature[j] {
+                d = pool.add(d, ia);
+            }
             let sp = sdot(pool, &s, &bias[j]);
             u[j] = pool.sub(tau[j], sp);
             inv_d[j] = pool.pow(d, -1);
@@ -611,6 +619,11 @@ impl Chain {
             terms.push(pool.scale(quad, Number::rational(1, 2)));
             let wh = cross(pool, C, &w, &self.moment[j]);
             terms.push(dot(pool, C, &v, &wh));
+            if let Some(ia) = self.armature[j] {
+                // The rotor's ½ Ia qd².
+                let t = pool.mul_all(&[ia, rate, rate]);
+                terms.push(pool.scale(t, Number::rational(1, 2)));
+            }
         }
         pool.add_all(&terms)
     }

@@ -167,6 +167,13 @@ pub trait Gravity<const N: usize>: Model<N> {
     fn gravity(q: &[f64; N], p: &Self::Params) -> [f64; N];
 }
 
+/// The joints' friction, for a description that gives `viscous` or `coulomb` terms (not part of
+/// [`Dynamics`]: a rigid-body model has none).
+pub trait Friction<const N: usize>: Model<N> {
+    /// `Fv qd + Fc sgn(qd)` per joint, `sgn(0) = 0`.
+    fn friction(qd: &[f64; N], p: &Self::Params) -> [f64; N];
+}
+
 /// The bias torques of a computed-torque loop.
 pub trait NonlinearEffects<const N: usize>: Model<N> {
     /// `C(q, qd) qd + g(q)` in one call.
@@ -368,6 +375,14 @@ impl<R: Gravity<N>, const N: usize> Robot<R, N> {
     #[must_use]
     pub fn gravity(&self, q: &[f64; N]) -> [f64; N] {
         R::gravity(q, &self.params)
+    }
+}
+
+impl<R: Friction<N>, const N: usize> Robot<R, N> {
+    /// [`Friction::friction`] with [`Robot::params`].
+    #[must_use]
+    pub fn friction(&self, qd: &[f64; N]) -> [f64; N] {
+        R::friction(qd, &self.params)
     }
 }
 

@@ -86,6 +86,14 @@ fn bodies_are_straight_line() {
                 );
                 continue;
             }
+            if name == "sgn" {
+                // The sign of a velocity (Coulomb friction), branch-free.
+                assert_eq!(
+                    lines.iter().map(|l| l.trim()).collect::<Vec<_>>(),
+                    ["f64::from(u8::from(x > 0.0)) - f64::from(u8::from(x < 0.0))"]
+                );
+                continue;
+            }
             if name == "fma" {
                 // The multiply–add: fused where the target has the instruction.
                 assert_eq!(
@@ -119,6 +127,7 @@ fn bodies_are_straight_line() {
                         callee.is_empty()
                             || callee == "sin_cos"
                             || callee == "fma"
+                            || callee == "sgn"
                             || callee.ends_with(".sin")
                             || callee.ends_with(".cos")
                             || callee.contains("_part")

@@ -58,6 +58,15 @@ struct Gen3;
 )]
 struct PandaHand;
 
+/// The PUMA 560 with its drives' armature, viscous and Coulomb friction, symbolic and numeric.
+#[derive(Dynamics)]
+#[dynsym(path = "../robots/puma560_drives.yaml")]
+struct Puma560Drives;
+
+#[derive(Dynamics)]
+#[dynsym(path = "../robots/puma560_drives.yaml", numeric)]
+struct Puma560DrivesNumeric;
+
 /// Synthetic robots with what the bundled ones lack (`tests/data/synthetic`).
 #[derive(Dynamics)]
 #[dynsym(path = "data/synthetic/hard.yaml")]
@@ -290,6 +299,84 @@ fn a_derive_of_some_functions_implements_their_traits() {
     );
     let tau = computed_torque::<Ur5Control, 6>(&q, &qd, &qdd);
     assert!(rel_err(&tau, &rnea.torques(&q, &qd, &qdd)) <= TOLERANCE);
+}
+
+#[test]
+fn puma560_drives() {
+    check::<Puma560Drives, 6>("puma560_drives", &Puma560DrivesParams::default());
+    check::<Puma560DrivesNumeric, 6>("puma560_drives", &Puma560DrivesNumericParams::default());
+    // The friction alone, at random velocities and at rest (sgn(0) = 0).
+    let robot = load("puma560_drives");
+    let rnea = Rnea::new(&robot, &robot.parameter_values());
+    let mut rng = Rng::new(31);
+    for k in 0..50 {
+        let mut qd: [f64; 6] = rng.vector(6, 2.0).try_into().unwrap();
+        if k % 5 == 0 {
+            qd[k % 6] = 0.0;
+        }
+        let f =
+            <Puma560Drives as dynsym::Friction<6>>::friction(&qd, &Puma560DrivesParams::default());
+        let g = <Puma560DrivesNumeric as dynsym::Friction<6>>::friction(
+            &qd,
+            &Puma560DrivesNumericParams::default(),
+        );
+        let want = rnea.friction(&qd);
+        assert!(rel_err(&f, &want) <= TOLERANCE, "{f:?} {want:?}");
+        assert!(rel_err(&g, &want) <= TOLERANCE, "{g:?} {want:?}");
+        if k % 5 == 0 {
+            let j = k % 6;
+            assert_eq!(f[j], 0.0, "no Coulomb friction at rest");
+        }
+    }
+}
+
+/// The power balance of the generated functions with friction as a loss: along the motion of
+/// `forward_dynamics` at torques `tau`, `d(K + P)/dt = qd · (tau − friction(qd))`, the time
+/// derivative by a central difference of the generated energies (step 1e-5 s: the
+/// truncation, about h² times the third derivative, stays below 1e-8 of the power); the
+/// friction by the numeric oracle. With `tau = 0` the energy only falls.
+#[test]
+fn puma560_drives_lose_the_friction_power() {
+    type R = Puma560DrivesNumeric;
+    let p = Puma560DrivesNumericParams::default();
+    let robot = load("puma560_drives");
+    let rnea = Rnea::new(&robot, &robot.parameter_values());
+    let mut rng = Rng::new(77);
+    let energy =
+        |q: &[f64; 6], qd: &[f64; 6]| R::kinetic_energy(q, qd, &p) + R::potential_energy(q, &p);
+    for k in 0..40 {
+        let q: [f64; 6] = rng.vector(6, 3.0).try_into().unwrap();
+        let qd: [f64; 6] = rng.vector(6, 2.0).try_into().unwrap();
+        let tau: [f64; 6] = if k % 2 == 0 {
+            [0.0; 6]
+        } else {
+            rng.vector(6, 20.0).try_into().unwrap()
+        };
+        let qdd = R::forward_dynamics(&q, &qd, &tau, &p);
+        let h = 1e-5;
+        let at = |s: f64| {
+            let q: [f64; 6] =
+                std::array::from_fn(|i| q[i] + s * h * qd[i] + 0.5 * (s * h).powi(2) * qdd[i]);
+            let v: [f64; 6] = std::array::from_fn(|i| qd[i] + s * h * qdd[i]);
+            energy(&q, &v)
+        };
+        let de_dt = (at(1.0) - at(-1.0)) / (2.0 * h);
+        let friction = rnea.friction(&qd);
+        let loss: f64 = qd.iter().zip(&friction).map(|(v, f)| v * f).sum();
+        let power: f64 = qd.iter().zip(&tau).map(|(v, t)| v * t).sum::<f64>() - loss;
+        let scale = loss.abs() + qd.iter().zip(&tau).map(|(v, t)| (v * t).abs()).sum::<f64>();
+        assert!(loss > 0.0);
+        assert!(
+            (de_dt - power).abs() <= 1e-6 * scale,
+            "state {k}: dE/dt = {de_dt}, qd · (tau − friction) = {power}"
+        );
+        if k % 2 == 0 {
+            assert!(
+                de_dt < 0.0,
+                "state {k}: unforced, the energy rises ({de_dt})"
+            );
+        }
+    }
 }
 
 #[test]

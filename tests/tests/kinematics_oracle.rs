@@ -336,6 +336,12 @@ fn mass_matrix_from_jacobians(
 ) -> Vec<Vec<f64>> {
     let n = rnea.dof();
     let mut d = vec![vec![0.0; n]; n];
+    // The joints' rotors, Ia qd² / 2 each, on the diagonal (a flipped column keeps them).
+    for (i, link) in robot.links.iter().enumerate() {
+        if let Some(ia) = &link.joint.dynamics.armature {
+            d[i][i] = robot.value(ia);
+        }
+    }
     for i in 0..n {
         let (mass, _, _) = inertial(robot, i);
         let (mut jv, mut jw, inertia) = com_jacobians(rnea, robot, q, i);

@@ -80,6 +80,9 @@ fn d_dot_minus_two_c_is_skew_and_energy_balances() {
             power.push(pool.mul(b, qdd[k]));
         }
         roots.push(pool.add_all(&power));
+        // The joints' friction, a loss of power qd · friction (none for a rigid body).
+        let zero = pool.zero();
+        roots.extend(dy.friction.clone().unwrap_or_else(|| vec![zero; n]));
         let tape = Tape::new(pool, &roots);
         let mut rng = Rng::new(11);
         for _ in 0..STATES {
@@ -104,7 +107,11 @@ fn d_dot_minus_two_c_is_skew_and_energy_balances() {
                 }
             }
             let de_dt = got[n * n];
-            let qd_tau: f64 = v.iter().zip(&e.tau).map(|(x, t)| x * t).sum();
+            let friction = &got[n * n + 1..];
+            let loss: f64 = v.iter().zip(friction).map(|(x, f)| x * f).sum();
+            assert!(loss >= 0.0, "{path:?}: friction puts power in ({loss})");
+            // dE/dt = qd · (tau − friction): the torques' power less the friction's loss.
+            let qd_tau: f64 = v.iter().zip(&e.tau).map(|(x, t)| x * t).sum::<f64>() - loss;
             let scale = v
                 .iter()
                 .zip(&e.tau)

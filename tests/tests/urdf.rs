@@ -14,6 +14,7 @@ fn options(tip: Option<&str>, lock: &[(&str, f64)]) -> LoadOptions {
         lock: lock.iter().map(|(j, v)| ((*j).to_owned(), *v)).collect(),
         lenient_inertia: false,
         exact_angles: false,
+        joint_friction: false,
     }
 }
 

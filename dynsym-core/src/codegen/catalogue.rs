@@ -145,6 +145,22 @@ pub const CATALOGUE: &[Spec] = &[
         of_frame: false,
     },
     Spec {
+        name: "friction",
+        trait_name: "Friction",
+        doc: "The joints' friction torques `Fv qd + Fc sgn(qd)` (viscous and Coulomb, per joint), with `sgn(0) = 0`: part of `nonlinear_effects`, `inverse_dynamics` and `forward_dynamics`. Generated only for a description that gives some.",
+        args: &[Qd],
+        shape: Shape::VECTOR,
+        forms: &[Form {
+            name: "Fv qd + Fc sgn(qd)",
+            build: |b| {
+                let f = b.friction();
+                Some(f.unwrap_or_else(|| vec![b.pool.zero(); b.n]))
+            },
+        }],
+        needs_regular_mass_matrix: false,
+        of_frame: false,
+    },
+    Spec {
         name: "nonlinear_effects",
         trait_name: "NonlinearEffects",
         doc: "The bias torques `C(q, qd) qd + g(q)` in one call (the nonlinear effects).",
@@ -153,11 +169,11 @@ pub const CATALOGUE: &[Spec] = &[
         forms: &[
             Form {
                 name: "Newton–Euler",
-                build: |b| Some(b.newton_euler(true, false, true, false)),
+                build: |b| Some(b.bias(false)),
             },
             Form {
                 name: "Newton–Euler, running sums kept",
-                build: |b| Some(b.newton_euler(true, false, true, true)),
+                build: |b| Some(b.bias(true)),
             },
             Form {
                 name: "coriolis_torque + gravity",
@@ -186,7 +202,7 @@ pub const CATALOGUE: &[Spec] = &[
                 name: "composite rigid bodies and Newton–Euler on one chain",
                 build: |b| {
                     let mut roots = b.with_chain(|chain, pool| chain.mass_matrix(pool));
-                    roots.extend(b.newton_euler(true, false, true, false));
+                    roots.extend(b.bias(false));
                     Some(roots)
                 },
             },
@@ -194,7 +210,7 @@ pub const CATALOGUE: &[Spec] = &[
                 name: "composite inertia and Newton–Euler",
                 build: |b| {
                     let mut roots = flat(&b.compact_mass_matrix());
-                    roots.extend(b.newton_euler(true, false, true, false));
+                    roots.extend(b.bias(false));
                     Some(roots)
                 },
             },
@@ -211,11 +227,17 @@ pub const CATALOGUE: &[Spec] = &[
         forms: &[
             Form {
                 name: "Newton–Euler",
-                build: |b| Some(b.newton_euler(true, true, true, false)),
+                build: |b| {
+                    let tau = b.newton_euler(true, true, true, false);
+                    Some(b.with_friction(tau))
+                },
             },
             Form {
                 name: "Newton–Euler, running sums kept",
-                build: |b| Some(b.newton_euler(true, true, true, true)),
+                build: |b| {
+                    let tau = b.newton_euler(true, true, true, true);
+                    Some(b.with_friction(tau))
+                },
             },
             Form {
                 name: "mass_matrix · qdd + nonlinear_effects",
@@ -247,6 +269,7 @@ pub const CATALOGUE: &[Spec] = &[
                 build: |b| {
                     let qd = b.vars(Qd);
                     let tau = b.vars(Tau);
+                    let tau = b.minus_friction(tau);
                     let gravity = b.low.gravity;
                     Some(b.with_chain(|chain, pool| {
                         chain.forward_dynamics(pool, &qd, &tau, &gravity)
@@ -260,7 +283,7 @@ pub const CATALOGUE: &[Spec] = &[
                         return None;
                     }
                     let d = b.compact_mass_matrix();
-                    let h = b.newton_euler(true, false, true, false);
+                    let h = b.bias(false);
                     Some(b.solve(&d, &h))
                 },
             },
@@ -962,11 +985,41 @@ impl<'a> Builder<'a> {
         self.pool.add_all(&terms)
     }
 
-    /// The chosen `coriolis_torque` plus the chosen `gravity`.
+    /// The chosen `coriolis_torque` plus the chosen `gravity` (plus the friction, if any).
     pub fn separate_bias(&mut self) -> Vec<ExprId> {
         let c = self.function("coriolis_torque");
         let g = self.function("gravity");
-        (0..self.n).map(|k| self.pool.add(c[k], g[k])).collect()
+        let h = (0..self.n).map(|k| self.pool.add(c[k], g[k])).collect();
+        self.with_friction(h)
+    }
+
+    /// The bias torques `C qd + g` by the Newton–Euler ([`Builder::newton_euler`]), plus the
+    /// friction, if any.
+    pub fn bias(&mut self, kept: bool) -> Vec<ExprId> {
+        let h = self.newton_euler(true, false, true, kept);
+        self.with_friction(h)
+    }
+
+    /// The joints' friction `Fv qd + Fc sgn(qd)`, if any joint has some.
+    pub fn friction(&mut self) -> Option<Vec<ExprId>> {
+        let qd = self.vars(Qd);
+        self.low.friction(self.pool, &qd)
+    }
+
+    /// `tau` plus the friction, if any.
+    pub fn with_friction(&mut self, tau: Vec<ExprId>) -> Vec<ExprId> {
+        match self.friction() {
+            Some(f) => (0..self.n).map(|k| self.pool.add(tau[k], f[k])).collect(),
+            None => tau,
+        }
+    }
+
+    /// `tau` minus the friction, if any (what accelerates the rigid bodies).
+    pub fn minus_friction(&mut self, tau: Vec<ExprId>) -> Vec<ExprId> {
+        match self.friction() {
+            Some(f) => (0..self.n).map(|k| self.pool.sub(tau[k], f[k])).collect(),
+            None => tau,
+        }
     }
 
     /// The chosen `mass_matrix` times `qdd`, plus `h`.

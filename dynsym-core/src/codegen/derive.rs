@@ -21,6 +21,7 @@ struct Attr {
     lenient_inertia: bool,
     /// Keep the file's angles (no snapping to multiples of π/2).
     exact_angles: bool,
+    urdf_friction: bool,
     selection: super::Selection,
     /// `frame = "LINK"` and `frame_point = "X, Y, Z"`.
     frame: Option<syn::LitStr>,
@@ -41,6 +42,7 @@ fn parse_attr(input: &syn::DeriveInput) -> syn::Result<Attr> {
     let mut lock = Vec::new();
     let mut lenient_inertia = false;
     let mut exact_angles = false;
+    let mut urdf_friction = false;
     let mut symbolic_inertia = None;
     let mut selection = super::Selection::default();
     let mut frame = None;
@@ -65,6 +67,9 @@ fn parse_attr(input: &syn::DeriveInput) -> syn::Result<Attr> {
                 Ok(())
             } else if meta.path.is_ident("exact_angles") {
                 exact_angles = true;
+                Ok(())
+            } else if meta.path.is_ident("urdf_friction") {
+                urdf_friction = true;
                 Ok(())
             } else if meta.path.is_ident("symbolic_inertia") {
                 // `symbolic_inertia` or `symbolic_inertia = "LINK, …"`.
@@ -123,7 +128,7 @@ fn parse_attr(input: &syn::DeriveInput) -> syn::Result<Attr> {
                 }
             } else {
                 Err(meta.error(
-                    "unknown option of `dynsym`; expected `path = \"…\"`, `numeric`, `functions = \"NAME, …\"`, `tip = \"LINK\"`, `lock = \"JOINT=VALUE\"`, `frame = \"LINK\"`, `frame_point = \"X, Y, Z\"`, `trig = \"std\"`, `symbolic_inertia[ = \"LINK, …\"]`, `lenient_inertia` or `exact_angles`",
+                    "unknown option of `dynsym`; expected `path = \"…\"`, `numeric`, `functions = \"NAME, …\"`, `tip = \"LINK\"`, `lock = \"JOINT=VALUE\"`, `frame = \"LINK\"`, `frame_point = \"X, Y, Z\"`, `trig = \"std\"`, `symbolic_inertia[ = \"LINK, …\"]`, `lenient_inertia`, `exact_angles` or `urdf_friction`",
                 ))
             }
         });
@@ -157,6 +162,7 @@ fn parse_attr(input: &syn::DeriveInput) -> syn::Result<Attr> {
             lock,
             lenient_inertia,
             exact_angles,
+            urdf_friction,
             symbolic_inertia,
             selection,
             frame,
@@ -194,6 +200,7 @@ fn try_expand(input: TokenStream, manifest_dir: &Path) -> syn::Result<TokenStrea
         lock: attr.lock.clone(),
         lenient_inertia: attr.lenient_inertia,
         exact_angles: attr.exact_angles,
+        joint_friction: attr.urdf_friction,
     };
     let robot = crate::robot::load_with(&file, &options).map_err(|e| {
         let message = match &e {

@@ -224,10 +224,13 @@ fn recorded_check(name: &str) -> Option<&'static str> {
         }
         "gravity" => r#"check(i, "gravity", rel_err(&gravity(&c.q, &p), &c.gravity, s), 1e-9);"#,
         "nonlinear_effects" => {
-            r#"check(i, "nonlinear_effects", rel_err(&nonlinear_effects(&c.q, &c.qd, &p), &add(&c.coriolis_torque, &c.gravity), s), 1e-9);"#
+            r#"check(i, "nonlinear_effects", rel_err(&nonlinear_effects(&c.q, &c.qd, &p), &add(&c.coriolis_torque, &c.gravity, &c.friction), s), 1e-9);"#
+        }
+        "friction" => {
+            r#"check(i, "friction", rel_err(&friction(&c.qd, &p), &c.friction, s), 1e-9);"#
         }
         "dynamics_terms" => {
-            r#"let (d, h) = dynamics_terms(&c.q, &c.qd, &p); check(i, "dynamics_terms: D (per entry)", entry_err(&flat(&d), &flat(&c.mass_matrix)), 1e-9); check(i, "dynamics_terms: h", rel_err(&h, &add(&c.coriolis_torque, &c.gravity), s), 1e-9);"#
+            r#"let (d, h) = dynamics_terms(&c.q, &c.qd, &p); check(i, "dynamics_terms: D (per entry)", entry_err(&flat(&d), &flat(&c.mass_matrix)), 1e-9); check(i, "dynamics_terms: h", rel_err(&h, &add(&c.coriolis_torque, &c.gravity, &c.friction), s), 1e-9);"#
         }
         "regressor" => {
             r#"let y = regressor(&c.q, &c.qd, &c.qdd, &p); let y_pi: Vec<f64> = y.iter().map(|row| row.iter().zip(&STANDARD).map(|(a, b)| a * b).sum()).collect(); check(i, "regressor · standard parameters", rel_err(&y_pi, &c.tau, s), 1e-9);"#
@@ -379,7 +382,10 @@ fn reference_tests(
         let coriolis = rnea.coriolis_torque(&q, &qd);
         let gravity = rnea.gravity_torque(&q);
         let tau = rnea.torques(&q, &qd, &qdd);
-        let bias: Vec<f64> = coriolis.iter().zip(&gravity).map(|(c, g)| c + g).collect();
+        let friction = rnea.friction(&qd);
+        let bias: Vec<f64> = (0..n)
+            .map(|k| coriolis[k] + gravity[k] + friction[k])
+            .collect();
         // The size of the torques at this state: errors are measured against it, so that a
         // term that is zero in closed form (gravity across a planar arm) and rounding noise
         // in the recursion compare equal.
@@ -427,6 +433,7 @@ fn reference_tests(
             .chain(christoffel.iter().flatten())
             .chain(&coriolis)
             .chain(&gravity)
+            .chain(&friction)
             .chain(&tau)
             .chain(&link_poses)
             .chain(&origin_jacobians)
@@ -443,7 +450,7 @@ fn reference_tests(
         }
         let _ = writeln!(
             cases,
-            "    Case {{\n        q: {},\n        qd: {},\n        qdd: {},\n        mass_matrix: [{}],\n        coriolis_matrix: [{}],\n        coriolis_torque: {},\n        gravity: {},\n        tau: {},\n        torque_scale: {:?},\n        forward_tolerance: {:?},\n        potential_energy: {:?},\n        potential_scale: {:?},\n        link_poses: {},\n        link_origin_jacobians: {},\n        frame_pose: {},\n        jacobian: {},\n        jacobian_dot_qd: {},\n    }},",
+            "    Case {{\n        q: {},\n        qd: {},\n        qdd: {},\n        mass_matrix: [{}],\n        coriolis_matrix: [{}],\n        coriolis_torque: {},\n        gravity: {},\n        friction: {},\n        tau: {},\n        torque_scale: {:?},\n        forward_tolerance: {:?},\n        potential_energy: {:?},\n        potential_scale: {:?},\n        link_poses: {},\n        link_origin_jacobians: {},\n        frame_pose: {},\n        jacobian: {},\n        jacobian_dot_qd: {},\n    }},",
             array(&q),
             array(&qd),
             array(&qdd),
@@ -455,6 +462,7 @@ fn reference_tests(
                 .join(", "),
             array(&coriolis),
             array(&gravity),
+            array(&friction),
             array(&tau),
             torque_scale,
             forward,
@@ -498,6 +506,8 @@ struct Case {{
     mass_matrix: [[f64; N]; N],
     coriolis_torque: [f64; N],
     gravity: [f64; N],
+    /// The joints' friction (zeros for a rigid-body model).
+    friction: [f64; N],
     tau: [f64; N],
     /// The largest torque at this state (of tau, C qd, g and D qdd).
     torque_scale: f64,
@@ -557,8 +567,8 @@ fn mat_vec(m: &[[f64; N]; N], v: &[f64; N]) -> Vec<f64> {{
 }}
 
 #[allow(dead_code)]
-fn add(a: &[f64; N], b: &[f64; N]) -> Vec<f64> {{
-    a.iter().zip(b).map(|(x, y)| x + y).collect()
+fn add(a: &[f64; N], b: &[f64; N], c: &[f64; N]) -> Vec<f64> {{
+    (0..N).map(|k| a[k] + b[k] + c[k]).collect()
 }}
 
 #[allow(dead_code)]

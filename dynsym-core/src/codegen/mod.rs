@@ -600,6 +600,23 @@ pub fn parse_point(text: &str) -> Result<[f64; 3], String> {
     Ok(point)
 }
 
+/// What a function's documentation adds for a robot with joint terms
+/// ([`crate::robot::JointDynamics`]); nothing for a rigid-body model, whose code stays as it was.
+fn joint_terms_doc(name: &str, armature: bool, friction: bool) -> &'static str {
+    match name {
+        "mass_matrix" | "dynamics_terms" | "kinetic_energy" if armature => {
+            " The joints' armatures (rotor inertias) are on `D`'s diagonal."
+        }
+        "nonlinear_effects" | "dynamics_terms" | "inverse_dynamics" if friction => {
+            " It includes the joints' friction `Fv qd + Fc sgn(qd)` (`friction`)."
+        }
+        "forward_dynamics" if friction => {
+            " The torques are reduced by the joints' friction `Fv qd + Fc sgn(qd)` (`friction`) first."
+        }
+        _ => "",
+    }
+}
+
 /// What [`Functions::with`] generates.
 #[derive(Clone, Debug)]
 pub struct Options {
@@ -662,13 +679,19 @@ impl Functions {
         let frame = options.frame.clone().unwrap_or_else(|| Frame::tip(robot));
         let mut b = Builder::new(pool, robot, mode, options.closed_forms, frame.clone());
         let mut functions = Vec::new();
+        let friction = robot.has_friction();
+        let armature = b.low.has_armature();
         for spec in options.selection.specs() {
+            if spec.name == "friction" && !friction {
+                continue;
+            }
             let (roots, form) = b.build(spec);
-            let doc = if spec.of_frame {
+            let mut doc = if spec.of_frame {
                 format!("{} The frame: {}.", spec.doc, frame.describe(robot))
             } else {
                 spec.doc.to_owned()
             };
+            doc.push_str(joint_terms_doc(spec.name, armature, friction));
             functions.push(Function {
                 name: spec.name,
                 trait_name: spec.trait_name,
@@ -812,6 +835,7 @@ pub fn cost_with(pool: &Pool, roots: &[ExprId], inputs: Option<&FxHashSet<Symbol
         let fixed = |c: &ExprId| inputs.is_some() && !varying[c];
         total += match node {
             Node::Num(_) | Node::Sym(_) | Node::Pi => 0,
+            Node::Sign(_) => 2,
             Node::Sin(x) | Node::Cos(x) => {
                 if angles.insert(*x) {
                     TRIG_COST

@@ -43,6 +43,8 @@ pub enum Rhs {
     Sin(Operand),
     /// `cos x`.
     Cos(Operand),
+    /// `sgn x`: 1, −1, or 0 at 0 (and for NaN), branch-free ([`Node::Sign`]).
+    Sign(Operand),
 }
 
 /// One statement: `t{k} = rhs`, or `(t{s}, t{c}) = sin_cos(x)`.
@@ -237,6 +239,11 @@ impl Program {
                         }
                     }
                 }
+                Node::Sign(x) => {
+                    let t = fresh();
+                    stmts.push(Stmt::Let(t, Rhs::Sign(operand[x])));
+                    Operand::Temp(t)
+                }
                 Node::Add(k, ts) => {
                     // A sum proportional to an earlier one, up to its constant, reads it:
                     // `k + r·(s − k')` costs one multiplication and one addition at most.
@@ -345,6 +352,7 @@ impl Program {
                     let v = match rhs {
                         Rhs::Sin(x) => value(&temps, x).sin(),
                         Rhs::Cos(x) => value(&temps, x).cos(),
+                        Rhs::Sign(x) => crate::expr::sign(value(&temps, x)),
                         Rhs::Sum(k, terms) => terms
                             .iter()
                             .fold(*k, |acc, (c, x)| acc + c * value(&temps, x)),
@@ -375,7 +383,7 @@ impl Program {
             && self.stmts.iter().all(|s| match s {
                 Stmt::SinCos(_, _, x) => op(x),
                 Stmt::SinCosAll(angles) => angles.iter().all(|a| op(&a.2)),
-                Stmt::Let(_, Rhs::Sin(x) | Rhs::Cos(x)) => op(x),
+                Stmt::Let(_, Rhs::Sin(x) | Rhs::Cos(x) | Rhs::Sign(x)) => op(x),
                 Stmt::Let(_, Rhs::Product(fs)) => fs.iter().all(|f| op(&f.0)),
                 Stmt::Let(_, Rhs::Sum(k, ts)) => {
                     k.is_finite() && ts.iter().all(|t| t.0.is_finite() && op(&t.1))
@@ -553,6 +561,10 @@ fn rhs_key(rhs: &Rhs) -> Vec<u64> {
             out.push(3);
             operand(&mut out, x);
         }
+        Rhs::Sign(x) => {
+            out.push(4);
+            operand(&mut out, x);
+        }
     }
     out
 }
@@ -569,7 +581,9 @@ pub(crate) fn stmt_defs(s: &Stmt) -> Vec<u32> {
 /// The temporaries a statement reads.
 pub(crate) fn stmt_uses(s: &Stmt) -> Vec<u32> {
     let ops: Vec<&Operand> = match s {
-        Stmt::SinCos(_, _, x) | Stmt::Let(_, Rhs::Sin(x) | Rhs::Cos(x)) => vec![x],
+        Stmt::SinCos(_, _, x) | Stmt::Let(_, Rhs::Sin(x) | Rhs::Cos(x) | Rhs::Sign(x)) => {
+            vec![x]
+        }
         Stmt::SinCosAll(angles) => angles.iter().map(|a| &a.2).collect(),
         Stmt::Let(_, Rhs::Product(fs)) => fs.iter().map(|f| &f.0).collect(),
         Stmt::Let(_, Rhs::Sum(_, ts)) => ts.iter().map(|t| &t.1).collect(),
@@ -589,6 +603,8 @@ pub(crate) fn stmt_counts(s: &Stmt) -> OpCounts {
         Stmt::SinCos(..) => c.trig = 1,
         Stmt::SinCosAll(angles) => c.trig = angles.len(),
         Stmt::Let(_, Rhs::Sin(_) | Rhs::Cos(_)) => c.trig = 1,
+        // Two comparisons, converted, and one subtraction.
+        Stmt::Let(_, Rhs::Sign(_)) => c.add = 1,
         Stmt::Let(_, Rhs::Sum(k, terms)) => {
             c.add = terms.len() - 1 + usize::from(*k != 0.0);
             c.mul = terms.iter().filter(|(coef, _)| coef.abs() != 1.0).count();
@@ -667,6 +683,7 @@ impl fmt::Display for Program {
                     match rhs {
                         Rhs::Sin(x) => write!(f, "sin({})", param(x))?,
                         Rhs::Cos(x) => write!(f, "cos({})", param(x))?,
+                        Rhs::Sign(x) => write!(f, "sgn({})", param(x))?,
                         Rhs::Product(fs) => {
                             let parts: Vec<String> = fs
                                 .iter()

@@ -238,6 +238,25 @@ pub fn module_tokens_with(
         None => (quote!([]), false),
     };
     let fma = (fma.contains(&true) || prepare_fma).then(|| fma_tokens(math));
+    let sign = programs
+        .iter()
+        .any(|p| {
+            p.stmts
+                .iter()
+                .any(|s| matches!(s, Stmt::Let(_, Rhs::Sign(_))))
+        })
+        .then(|| {
+            quote! {
+                /// `sgn x` of a joint velocity (the Coulomb friction's direction), branch-free:
+                /// 1 for `x > 0`, −1 for `x < 0`, and 0 at ±0 (and for NaN), so that a joint at
+                /// rest has no Coulomb torque.
+                #[allow(clippy::inline_always)]
+                #[inline(always)]
+                fn sgn(x: f64) -> f64 {
+                    f64::from(u8::from(x > 0.0)) - f64::from(u8::from(x < 0.0))
+                }
+            }
+        });
     let params = if functions.params.is_empty() {
         quote! {
             /// Parameters: none (numeric description; every value is folded into the code).
@@ -330,6 +349,7 @@ pub fn module_tokens_with(
         #params
         #platform
         #fma
+        #sign
         #kernel
         #( #fns )*
     })
@@ -535,6 +555,10 @@ impl<'a> Emitter<'a> {
                     Math::Libm => quote!(::libm::cos(#x)),
                     Math::Dynsym => quote!(::dynsym::math::cos(#x)),
                 }
+            }
+            Rhs::Sign(x) => {
+                let x = self.operand(x);
+                quote!(sgn(#x))
             }
             Rhs::Product(factors) => {
                 let mut num = Vec::new();

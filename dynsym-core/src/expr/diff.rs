@@ -12,7 +12,8 @@ impl Pool {
         }
         self.spend(1);
         let d = match self.node(x).clone() {
-            Node::Num(_) | Node::Pi => self.zero(),
+            // sgn is constant but at 0, where its derivative is taken as 0 too.
+            Node::Num(_) | Node::Pi | Node::Sign(_) => self.zero(),
             Node::Sym(t) => {
                 if t == s {
                     self.one()

@@ -42,6 +42,11 @@ fn write_expr(pool: &Pool, id: ExprId, f: &mut fmt::Formatter<'_>) -> fmt::Resul
             write_expr(pool, *x, f)?;
             f.write_str(")")
         }
+        Node::Sign(x) => {
+            f.write_str("sgn(")?;
+            write_expr(pool, *x, f)?;
+            f.write_str(")")
+        }
         Node::Mul(fs) => {
             for (i, &(b, e)) in fs.iter().enumerate() {
                 if i > 0 {

@@ -11,6 +11,7 @@ enum Op {
     Mul(Vec<(u32, i32)>),
     Sin(u32),
     Cos(u32),
+    Sign(u32),
 }
 
 /// A compiled evaluator of several expressions of one pool.
@@ -42,6 +43,7 @@ impl Tape {
                 Node::Mul(fs) => Op::Mul(fs.iter().map(|(b, e)| (s(b), *e)).collect()),
                 Node::Sin(x) => Op::Sin(s(x)),
                 Node::Cos(x) => Op::Cos(s(x)),
+                Node::Sign(x) => Op::Sign(s(x)),
             })
             .collect();
         Tape {
@@ -64,6 +66,7 @@ impl Tape {
                     .fold(1.0, |acc, (b, e)| acc * f64::powi(v[*b as usize], *e)),
                 Op::Sin(x) => v[*x as usize].sin(),
                 Op::Cos(x) => v[*x as usize].cos(),
+                Op::Sign(x) => super::sign(v[*x as usize]),
             };
             v.push(x);
         }

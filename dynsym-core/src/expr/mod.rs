@@ -69,6 +69,15 @@ pub enum Node {
     Sin(ExprId),
     /// `cos(x)`.
     Cos(ExprId),
+    /// `sgn(x)`: 1 for `x > 0`, −1 for `x < 0`, 0 at 0 (the Coulomb friction's sign of a joint
+    /// velocity; its derivative is taken as 0, as everywhere but at 0).
+    Sign(ExprId),
+}
+
+/// `sgn x` as [`Node::Sign`] means it and the generated code computes it: 1 for `x > 0`, −1
+/// for `x < 0`, 0 at ±0 and for NaN.
+pub fn sign(x: f64) -> f64 {
+    f64::from(u8::from(x > 0.0)) - f64::from(u8::from(x < 0.0))
 }
 
 /// Counts of what a pool has done, for benchmarks and notes.
@@ -242,7 +251,7 @@ impl Pool {
             Node::Num(_) | Node::Sym(_) | Node::Pi => Vec::new(),
             Node::Add(_, ts) => ts.iter().map(|t| t.0).collect(),
             Node::Mul(fs) => fs.iter().map(|f| f.0).collect(),
-            Node::Sin(x) | Node::Cos(x) => vec![*x],
+            Node::Sin(x) | Node::Cos(x) | Node::Sign(x) => vec![*x],
         }
     }
 
@@ -620,6 +629,26 @@ impl Pool {
         self.intern(if cosine { Node::Cos(x) } else { Node::Sin(x) })
     }
 
+    /// `sgn(x)` ([`Node::Sign`]), folded for a number and odd: `sgn(−x) = −sgn(x)`.
+    pub fn sign(&mut self, x: ExprId) -> ExprId {
+        if let Some(n) = self.as_number(x) {
+            let v = n.to_f64();
+            return if v > 0.0 {
+                self.one
+            } else if v < 0.0 {
+                self.num(Number::int(-1))
+            } else {
+                self.zero
+            };
+        }
+        if self.reads_negative(x) {
+            let pos = self.neg(x);
+            let s = self.sign(pos);
+            return self.neg(s);
+        }
+        self.intern(Node::Sign(x))
+    }
+
     // ----- the expansion budget -----
 
     /// Runs `f` with `budget` in force over the expansions it does, and reports the first limit
@@ -803,6 +832,10 @@ impl Pool {
                 let x = self.expand(x);
                 self.cos(x)
             }
+            Node::Sign(x) => {
+                let x = self.expand(x);
+                self.sign(x)
+            }
             Node::Add(k, ts) => {
                 let mut acc = LinComb::new();
                 acc.add_constant(k);
@@ -871,6 +904,10 @@ impl Pool {
             Node::Cos(x) => {
                 let x = self.substitute_memo(x, map, memo);
                 self.cos(x)
+            }
+            Node::Sign(x) => {
+                let x = self.substitute_memo(x, map, memo);
+                self.sign(x)
             }
             Node::Add(k, ts) => {
                 let mut acc = LinComb::new();

@@ -186,7 +186,7 @@ impl<'a> Context<'a> {
                 Node::Sym(s) => joints.contains_key(s),
                 Node::Add(_, ts) => ts.iter().any(|t| depends[&t.0]),
                 Node::Mul(fs) => fs.iter().any(|f| depends[&f.0]),
-                Node::Sin(x) | Node::Cos(x) => depends[x],
+                Node::Sin(x) | Node::Cos(x) | Node::Sign(x) => depends[x],
             };
             depends.insert(id, d);
         }
@@ -202,7 +202,7 @@ impl<'a> Context<'a> {
             .filter(|id| {
                 matches!(
                     pool.node(**id),
-                    Node::Sym(_) | Node::Sin(_) | Node::Cos(_) | Node::Pi
+                    Node::Sym(_) | Node::Sin(_) | Node::Cos(_) | Node::Sign(_) | Node::Pi
                 )
             })
             .map(|&id| (ctx.full_key(&Factor::Expr(id)), id))
@@ -275,6 +275,7 @@ impl<'a> Context<'a> {
                     None => Class::of_kind(names::kind(self.pool.symbol_name(*s))),
                 },
                 Node::Sin(_) | Node::Cos(_) if self.depends_on_q(*id) => Class::Trig,
+                Node::Sign(_) if self.depends_on_q(*id) => Class::Velocity,
                 _ if self.depends_on_q(*id) => Class::Joint,
                 _ => Class::Length,
             },

@@ -215,6 +215,16 @@ impl Writer<'_> {
                         format!("{func}({angle})")
                     }
                 }
+                Node::Sign(x) => {
+                    let terms = self.ctx.pool.terms(*x);
+                    let flat = self.ctx.flat(self.ctx.monos(&terms));
+                    let text = self.inline(&flat);
+                    if t {
+                        format!(r"\operatorname{{sgn}}({text})")
+                    } else {
+                        format!("sgn({text})")
+                    }
+                }
                 Node::Add(..) | Node::Mul(_) => {
                     let terms = self.ctx.pool.terms(*id);
                     let flat = self.ctx.flat(self.ctx.monos(&terms));

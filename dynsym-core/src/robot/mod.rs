@@ -31,6 +31,10 @@ pub struct LoadOptions {
     /// Keep every angle as written: without it, constant angle fields within
     /// [`SNAP_TOLERANCE`] of a multiple of π/2 are taken as that multiple ([`snap::snap_angles`]).
     pub exact_angles: bool,
+    /// Read each chain joint's `<dynamics damping="…" friction="…"/>` as its viscous and
+    /// Coulomb friction ([`JointDynamics`]). Off by default: many URDFs carry simulator-tuning
+    /// values there, and a rigid-body model (Pinocchio's RNEA, for one) ignores them.
+    pub joint_friction: bool,
 }
 
 /// A loaded description with what loading noticed.

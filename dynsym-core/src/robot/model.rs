@@ -163,6 +163,50 @@ pub struct Joint {
     pub frame: JointFrame,
     /// Constant added to the joint coordinate: `θ = q + offset` or `d = q + offset`.
     pub offset: Quantity,
+    /// The joint's own terms (rotor inertia, friction); all absent for a rigid-body model.
+    pub dynamics: JointDynamics,
+}
+
+/// The terms a joint adds to the rigid-body dynamics, each absent (zero, and no column of the
+/// regressor) unless the description gives it:
+///
+/// ```text
+/// tau_i = (D(q) qdd + C(q, qd) qd + g(q))_i + Ia_i qdd_i + Fv_i qd_i + Fc_i sgn(qd_i)
+/// ```
+///
+/// with `sgn(0) = 0`. The armature `Ia` is part of `D`'s diagonal (and of the kinetic energy);
+/// the friction `Fv qd + Fc sgn(qd)` is a loss of power `qd · friction` and enters
+/// `nonlinear_effects`, `inverse_dynamics` and `forward_dynamics`, not `C` or `g`.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct JointDynamics {
+    /// `Ia`: the reflected rotor inertia (kg m², or kg for a prismatic joint), zero or positive.
+    pub armature: Option<Quantity>,
+    /// `Fv`: the viscous friction coefficient (N m s/rad, or N s/m), zero or positive.
+    pub viscous: Option<Quantity>,
+    /// `Fc`: the Coulomb friction torque (N m, or N), zero or positive.
+    pub coulomb: Option<Quantity>,
+}
+
+/// The names of the joint terms, in the order of the regressor's columns after the links'
+/// ([`JointDynamics`]): the description's keys and the standard parameters' names.
+pub const JOINT_TERMS: [(&str, &str); 3] =
+    [("armature", "ia"), ("viscous", "fv"), ("coulomb", "fc")];
+
+impl JointDynamics {
+    /// The three fields in [`JOINT_TERMS`]' order.
+    pub fn fields(&self) -> [&Option<Quantity>; 3] {
+        [&self.armature, &self.viscous, &self.coulomb]
+    }
+
+    /// The three fields in [`JOINT_TERMS`]' order, mutable.
+    pub fn fields_mut(&mut self) -> [&mut Option<Quantity>; 3] {
+        [&mut self.armature, &mut self.viscous, &mut self.coulomb]
+    }
+
+    /// Whether any term is given.
+    pub fn any(&self) -> bool {
+        self.fields().iter().any(|f| f.is_some())
+    }
 }
 
 /// The kind of a one-degree-of-freedom joint.
@@ -314,10 +358,32 @@ impl Robot {
         self.links.len()
     }
 
+    /// Whether any joint has friction (`viscous` or `coulomb`): then `friction` is generated.
+    pub fn has_friction(&self) -> bool {
+        self.links
+            .iter()
+            .any(|l| l.joint.dynamics.viscous.is_some() || l.joint.dynamics.coulomb.is_some())
+    }
+
+    /// The joint terms the description gives, in the order of the regressor's columns: per
+    /// joint (0-based) the index into [`JOINT_TERMS`] of each field present.
+    pub fn joint_terms(&self) -> Vec<(usize, usize)> {
+        let mut out = Vec::new();
+        for (i, l) in self.links.iter().enumerate() {
+            for (k, f) in l.joint.dynamics.fields().iter().enumerate() {
+                if f.is_some() {
+                    out.push((i, k));
+                }
+            }
+        }
+        out
+    }
+
     /// The same robot with every inertial field that is a number — per link `i` (1-based) its
     /// mass, centre of mass and inertia about it — made a parameter of that value, named
     /// `m{i}`, `cx{i}`, `cy{i}`, `cz{i}`, `ixx{i}`, `iyy{i}`, `izz{i}`, `ixy{i}`, `ixz{i}`,
-    /// `iyz{i}` (with `_` appended while a name is taken): ten per link, for code whose
+    /// `iyz{i}` (with `_` appended while a name is taken): ten per link, and the joint terms the
+    /// description gives (`ia{i}`, `fv{i}`, `fc{i}`, [`JointDynamics`]), for code whose
     /// controller changes them at run time or that identifies them. Fields that already use
     /// parameters are kept.
     pub fn with_symbolic_inertia(&self) -> Robot {
@@ -365,7 +431,11 @@ impl Robot {
                 ("ixz", &mut inertia.ixz),
                 ("iyz", &mut inertia.iyz),
             ];
-            for (field, q) in fields {
+            let joint = link.joint.dynamics.fields_mut().into_iter();
+            let joint = joint
+                .zip(JOINT_TERMS)
+                .filter_map(|(f, (_, name))| f.as_mut().map(|q| (name, q)));
+            for (field, q) in fields.into_iter().chain(joint) {
                 let Quantity::Number(value) = *q else {
                     continue;
                 };

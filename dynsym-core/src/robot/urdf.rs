@@ -93,6 +93,9 @@ pub struct Import {
     pub joints: Vec<String>,
     /// The URDF type of each chain joint (`revolute`, `continuous`, `prismatic`).
     pub joint_types: Vec<String>,
+    /// The chain joints with a `<dynamics>` element (damping, friction), read as friction only
+    /// with [`LoadOptions::joint_friction`].
+    pub dynamics_joints: Vec<String>,
     /// Every locked joint with its value, in file order.
     pub locked: Vec<(String, f64)>,
     /// For each coordinate, the URDF links merged into its link (its own first).
@@ -359,6 +362,8 @@ struct ScanJoint {
     /// The axis as written, and where `<axis>` is; `None` without `<axis>`.
     axis: Option<([f64; 3], Pos)>,
     mimic: Option<Mimic>,
+    /// `<dynamics damping="…" friction="…"/>` (each 0 where not given) and where it is.
+    dynamics: Option<([f64; 2], Pos)>,
 }
 
 /// What the XML pass found, in file order.
@@ -670,6 +675,30 @@ impl<'a, 'input> Scanner<'a, 'input> {
             }),
             None => None,
         };
+        let dynamics = match self.single(node, "dynamics", &owner)? {
+            Some(d) => {
+                let value = |key: &str| -> Result<f64, Error> {
+                    let v = self
+                        .numbers::<1>(d, key, &owner, MAX_MAGNITUDE)?
+                        .map_or(0.0, |[v]| v);
+                    if v < 0.0 {
+                        let at = d
+                            .attribute_node(key)
+                            .map_or(self.node_pos(d), |a| self.pos(a.range_value().start));
+                        return Err(self.err(
+                            at,
+                            format!("{owner}: <dynamics {key}> is negative ({v})"),
+                            Some(format!(
+                                "`{key}` is a friction coefficient, zero or positive"
+                            )),
+                        ));
+                    }
+                    Ok(v)
+                };
+                Some(([value("damping")?, value("friction")?], self.node_pos(d)))
+            }
+            None => None,
+        };
         Ok(ScanJoint {
             name,
             pos,
@@ -679,6 +708,7 @@ impl<'a, 'input> Scanner<'a, 'input> {
             origin,
             axis,
             mimic,
+            dynamics,
         })
     }
 }
@@ -1654,6 +1684,14 @@ impl Builder<'_> {
                         axis: vector(data.axis),
                     },
                     offset: Quantity::zero(),
+                    dynamics: match (&data.urdf.dynamics, self.options.joint_friction) {
+                        (Some(([damping, friction], _)), true) => crate::robot::JointDynamics {
+                            armature: None,
+                            viscous: Some(number(*damping)),
+                            coulomb: Some(number(*friction)),
+                        },
+                        _ => crate::robot::JointDynamics::default(),
+                    },
                 },
                 mass: number(mass),
                 com: vector(com),
@@ -1694,6 +1732,11 @@ impl Builder<'_> {
             joint_types: chain
                 .iter()
                 .map(|&j| joints[j].kind.name().to_owned())
+                .collect(),
+            dynamics_joints: chain
+                .iter()
+                .filter(|&&j| joints[j].urdf.dynamics.is_some())
+                .map(|&j| joints[j].urdf.name.clone())
                 .collect(),
             locked,
             merged,

@@ -5,8 +5,8 @@
 
 use super::error::{Diagnostic, Error};
 use super::model::{
-    DhParams, FixedFrame, Inertia, Joint, JointFrame, JointKind, Link, MAX_ANGLE, MAX_LENGTH,
-    MAX_MAGNITUDE, MIN_MAGNITUDE, Parameter, Quantity, Robot,
+    DhParams, FixedFrame, Inertia, JOINT_TERMS, Joint, JointDynamics, JointFrame, JointKind, Link,
+    MAX_ANGLE, MAX_LENGTH, MAX_MAGNITUDE, MIN_MAGNITUDE, Parameter, Quantity, Robot,
 };
 use super::quantity;
 use serde::Deserialize;
@@ -254,6 +254,9 @@ struct RawLink {
     com: Spanned<Vec<Scalar>>,
     inertia: Option<Spanned<RawInertia>>,
     check_triangle_inequality: Option<bool>,
+    armature: Option<Scalar>,
+    viscous: Option<Scalar>,
+    coulomb: Option<Scalar>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -1001,6 +1004,32 @@ impl Validator<'_> {
                 Some("a mass is zero or positive, in kilograms".into()),
             ));
         }
+        let mut dynamics = JointDynamics::default();
+        let raws = [&raw.armature, &raw.viscous, &raw.coulomb];
+        for ((field, (key, _)), r) in dynamics.fields_mut().into_iter().zip(JOINT_TERMS).zip(raws) {
+            let Some(r) = r else { continue };
+            let what = format!("link `{name}` {key}");
+            let q = self.quantity(r, &what, scope, MAX_MAGNITUDE)?;
+            let v = q.eval(&scope.values);
+            if v < 0.0 {
+                let unit = match (key, kind) {
+                    ("armature", JointKind::Revolute) => "kg m²",
+                    ("armature", JointKind::Prismatic) => "kg",
+                    ("viscous", JointKind::Revolute) => "N m s/rad",
+                    ("viscous", JointKind::Prismatic) => "N s/m",
+                    (_, JointKind::Revolute) => "N m",
+                    (_, JointKind::Prismatic) => "N",
+                };
+                return Err(self.at(
+                    &r.referenced,
+                    format!("{what} is negative ({v})"),
+                    Some(format!(
+                        "`{key}` is zero or positive, in {unit}: friction takes power out and a rotor adds inertia"
+                    )),
+                ));
+            }
+            *field = Some(q);
+        }
         let com = self.vector3(&raw.com, Some(&name), "com", scope, MAX_LENGTH)?;
         let inertia = match &raw.inertia {
             None => Inertia::zero(),
@@ -1031,6 +1060,7 @@ impl Validator<'_> {
                 kind,
                 frame,
                 offset,
+                dynamics,
             },
             mass,
             com,

@@ -103,6 +103,12 @@ pub fn to_yaml(robot: &Robot, comments: &Comments) -> String {
                 out.push_str("    check_triangle_inequality: false\n");
             }
         }
+        let terms = link.joint.dynamics.fields();
+        for (f, (key, _)) in terms.into_iter().zip(super::model::JOINT_TERMS) {
+            if let Some(x) = f {
+                let _ = writeln!(out, "    {key}: {}", q(x));
+            }
+        }
     }
     if !robot.frames.is_empty() {
         out.push_str("frames:\n");
