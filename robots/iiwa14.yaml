@@ -2,6 +2,10 @@
 #   source and license of the numbers.
 # Serial chain from the root link `world` to the tip `iiwa_link_7`: joints iiwa_joint_1,
 #   iiwa_joint_2, iiwa_joint_3, iiwa_joint_4, iiwa_joint_5, iiwa_joint_6, iiwa_joint_7.
+# Rigid-body model: the <dynamics damping friction> of iiwa_joint_1, iiwa_joint_2, iiwa_joint_3,
+#   iiwa_joint_4, iiwa_joint_5, iiwa_joint_6, iiwa_joint_7 are not read (as Pinocchio's RNEA ignores
+#   them; many are simulator-tuning values). Pass --urdf-friction to read them as viscous and
+#   Coulomb friction.
 # Immobile base (not part of the chain): world, iiwa_link_0.
 # link `world` has no <inertial>: it is massless
 # link `iiwa_link_ee` has no <inertial>: it is massless

@@ -2,6 +2,10 @@
 #   and license of the numbers.
 # Serial chain from the root link `world` to the tip `wrist_3_link`: joints shoulder_pan_joint,
 #   shoulder_lift_joint, elbow_joint, wrist_1_joint, wrist_2_joint, wrist_3_joint.
+# Rigid-body model: the <dynamics damping friction> of shoulder_pan_joint, shoulder_lift_joint,
+#   elbow_joint, wrist_1_joint, wrist_2_joint, wrist_3_joint are not read (as Pinocchio's RNEA
+#   ignores them; many are simulator-tuning values). Pass --urdf-friction to read them as viscous
+#   and Coulomb friction.
 # Immobile base (not part of the chain): world, base_link, base.
 # link `world` has no <inertial>: it is massless
 # Snapped: link `upper_arm_link` rpy[1] = 1.57079632679 taken as π/2 (4.9e-12 rad off); `dynsym

@@ -98,10 +98,10 @@ fn number(x: f64) -> String {
 
 /// The text of one base parameter: `b3 = izz1 + 0.18225·m2 + …`.
 fn line(k: usize, base: &BaseParameters, b: usize, values: &[f64]) -> String {
-    let mut text = format!("  b{} = {}", k + 1, BaseParameters::name(b));
+    let mut text = format!("  b{} = {}", k + 1, base.name(b));
     for (d, c) in &base.regrouped[k] {
         let sign = if *c < 0.0 { '−' } else { '+' };
-        let name = BaseParameters::name(*d);
+        let name = base.name(*d);
         if (c.abs() - 1.0).abs() < 1e-12 {
             text.push_str(&format!(" {sign} {name}"));
         } else {
@@ -116,11 +116,17 @@ pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
     let base = regressor::base_parameters(&robot, args.states as usize);
     let values = base.values(&regressor::standard_numbers(&robot));
     let n = robot.dof();
+    let joint = base.names.len() - 10 * n;
     let mut out = format!(
-        "robot `{}`: {} joints, {} standard parameters (per link m, mx, my, mz, ixx, ixy, iyy, ixz, iyz, izz: mass, first moment, inertia about the link frame's origin, link axes)\n",
+        "robot `{}`: {} joints, {} standard parameters (per link m, mx, my, mz, ixx, ixy, iyy, ixz, iyz, izz: mass, first moment, inertia about the link frame's origin, link axes{})\n",
         robot.name,
         n,
-        10 * n
+        base.names.len(),
+        if joint == 0 {
+            String::new()
+        } else {
+            format!("; then {joint} joint terms: ia armature, fv viscous and fc Coulomb friction")
+        }
     );
     out.push_str(&format!(
         "base parameters ({}, the rank of the regressor stacked over {} random states; each a standard parameter with the ones regrouped into it):\n",
@@ -134,7 +140,7 @@ pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
     let absent: Vec<String> = base
         .absent
         .iter()
-        .map(|i| BaseParameters::name(*i))
+        .map(|i| base.name(*i).to_owned())
         .collect();
     out.push_str(&format!(
         "not in the dynamics at all ({}): {}\n",

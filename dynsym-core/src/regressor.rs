@@ -10,6 +10,10 @@
 //! the symbolic Newton–Euler ([`Chain::inverse_dynamics`]) run with the standard parameters as
 //! symbols, moved into the joint frames linearly (so `tau` stays linear in them and each
 //! derivative is free of them); [`standard_values`] gives the description's `π`.
+//!
+//! After the links' `10N` come the joint terms the description gives
+//! ([`crate::robot::JointDynamics`]), joint by joint in the order armature, viscous, Coulomb
+//! (`ia{i}`, `fv{i}`, `fc{i}`): their columns are `qdd_i`, `qd_i` and `sgn(qd_i)` in row `i`.
 
 use crate::expr::{ExprId, Pool, Symbol};
 use crate::kinematics::{Algebra, Lowered, M3, V3, dot, mat_mul, mat_vec, transpose, vadd};
@@ -30,7 +34,7 @@ fn ordered(m: ExprId, h: &V3, k: &M3) -> [ExprId; 10] {
 }
 
 /// The description's standard parameters, link by link ([`STANDARD_NAMES`]' order): `m`,
-/// `m c` and `I_c + m (|c|² 1 − c cᵀ)` in the link frame.
+/// `m c` and `I_c + m (|c|² 1 − c cᵀ)` in the link frame; then the joint terms it gives.
 pub fn standard_values(pool: &mut Pool, low: &Lowered) -> Vec<ExprId> {
     let mut out = Vec::with_capacity(10 * low.dof);
     for j in 0..low.dof {
@@ -40,7 +44,92 @@ pub fn standard_values(pool: &mut Pool, low: &Lowered) -> Vec<ExprId> {
         let k = crate::newton_euler::about_origin(pool, m, &c, &low.inertia[j]);
         out.extend(ordered(m, &h, &k));
     }
+    out.extend(low.joint_terms.iter().flatten().flatten());
     out
+}
+
+/// The names of a robot's standard parameters, in order: `m1`, `mx1`, … `izz{N}`, then the
+/// joint terms it gives (`ia{i}`, `fv{i}`, `fc{i}`).
+pub fn standard_names(robot: &crate::robot::Robot) -> Vec<String> {
+    let n = robot.dof();
+    let mut names: Vec<String> = (0..10 * n)
+        .map(|i| format!("{}{}", STANDARD_NAMES[i % 10], i / 10 + 1))
+        .collect();
+    for (j, k) in robot.joint_terms() {
+        names.push(format!("{}{}", crate::robot::JOINT_TERMS[k].1, j + 1));
+    }
+    names
+}
+
+/// The inverse dynamics over symbolic standard parameters: a chain whose inertial data are
+/// the links' standard parameters ([`standard_chain`]) and the joint terms as symbols.
+#[derive(Clone, Debug)]
+pub struct Standard {
+    /// The chain, its armatures removed (they are joint terms here).
+    pub chain: Chain,
+    /// The standard parameters' symbols, in order.
+    pub symbols: Vec<Symbol>,
+    /// The joint terms: joint, kind (index into [`crate::robot::JOINT_TERMS`]) and the value
+    /// (its symbol, or zero where not kept).
+    joint: Vec<(usize, usize, ExprId)>,
+}
+
+impl Standard {
+    /// `tau = Y π` at `qd`, `qdd` and gravity `g`, with the joint terms.
+    pub fn inverse_dynamics(
+        &self,
+        pool: &mut Pool,
+        qd: &[ExprId],
+        qdd: &[ExprId],
+        gravity: &V3,
+    ) -> Vec<ExprId> {
+        let mut tau = self.chain.inverse_dynamics(pool, qd, qdd, gravity);
+        for &(i, kind, x) in &self.joint {
+            let by = match kind {
+                0 => qdd[i],
+                1 => qd[i],
+                _ => pool.sign(qd[i]),
+            };
+            let t = pool.mul(x, by);
+            tau[i] = pool.add(tau[i], t);
+        }
+        tau
+    }
+}
+
+/// [`Standard`] of `chain` with the joint terms `joint_terms` (per joint, armature, viscous,
+/// Coulomb, where given: [`Lowered::joint_terms`]); only the standard parameters of indices
+/// `keep` as symbols, the others zero (the regrouped model); every one with `None`.
+pub fn standard_model(
+    pool: &mut Pool,
+    chain: &Chain,
+    joint_terms: &[[Option<ExprId>; 3]],
+    keep: Option<&[usize]>,
+) -> Standard {
+    let (mut chain, mut symbols) = standard_chain_keeping(pool, chain, keep);
+    chain.armature = vec![None; chain.armature.len()];
+    let mut joint = Vec::new();
+    for (i, terms) in joint_terms.iter().enumerate() {
+        for (k, t) in terms.iter().enumerate() {
+            if t.is_none() {
+                continue;
+            }
+            let index = symbols.len();
+            let s = pool.symbol(&format!("pi{}_{}", i + 1, crate::robot::JOINT_TERMS[k].1));
+            symbols.push(s);
+            let x = if keep.is_none_or(|keep| keep.contains(&index)) {
+                pool.sym(s)
+            } else {
+                pool.zero()
+            };
+            joint.push((i, k, x));
+        }
+    }
+    Standard {
+        chain,
+        symbols,
+        joint,
+    }
 }
 
 /// [`standard_values`] of `robot` as numbers, its parameters at their defaults.
@@ -129,20 +218,19 @@ pub fn standard_chain_keeping(
     (out, symbols)
 }
 
-/// `Y = ∂tau/∂π`, `n × 10n` row-major, of the Newton–Euler at `qd`, `qdd` and gravity `g`
-/// over the standard-parameter chain of [`standard_chain`].
+/// `Y = ∂tau/∂π`, `n × P` row-major, of the Newton–Euler at `qd`, `qdd` and gravity `g`
+/// over the standard parameters ([`standard_model`]).
 pub fn regressor(
     pool: &mut Pool,
-    chain: &Chain,
-    symbols: &[Symbol],
+    model: &Standard,
     qd: &[ExprId],
     qdd: &[ExprId],
     gravity: &V3,
 ) -> Vec<ExprId> {
-    let tau = chain.inverse_dynamics(pool, qd, qdd, gravity);
-    let mut y = Vec::with_capacity(tau.len() * symbols.len());
+    let tau = model.inverse_dynamics(pool, qd, qdd, gravity);
+    let mut y = Vec::with_capacity(tau.len() * model.symbols.len());
     for t in &tau {
-        for s in symbols {
+        for s in &model.symbols {
             y.push(pool.diff(*t, *s));
         }
     }
@@ -163,6 +251,8 @@ pub struct BaseParameters {
     pub regrouped: Vec<Vec<(usize, f64)>>,
     /// Standard parameters that do not enter the dynamics at all (zero columns).
     pub absent: Vec<usize>,
+    /// The names of all standard parameters ([`standard_names`]).
+    pub names: Vec<String>,
 }
 
 impl BaseParameters {
@@ -177,9 +267,10 @@ impl BaseParameters {
             .collect()
     }
 
-    /// The name of standard parameter `i`: `izz2` for link 2's `Izz`.
-    pub fn name(i: usize) -> String {
-        format!("{}{}", STANDARD_NAMES[i % 10], i / 10 + 1)
+    /// The name of standard parameter `i`: `izz2` for link 2's `Izz`, `fv3` for joint 3's
+    /// viscous friction.
+    pub fn name(&self, i: usize) -> &str {
+        &self.names[i]
     }
 }
 
@@ -189,8 +280,7 @@ struct Folded {
     pool: Pool,
     low: Lowered,
     chain: Chain,
-    standard: Chain,
-    symbols: Vec<Symbol>,
+    standard: Standard,
     qd: Vec<ExprId>,
     qdd: Vec<ExprId>,
 }
@@ -200,7 +290,7 @@ impl Folded {
         let mut pool = Pool::new();
         let low = Lowered::new(&mut pool, robot, crate::kinematics::Mode::Numeric);
         let chain = Chain::new(&mut pool, &low);
-        let (standard, symbols) = standard_chain(&mut pool, &chain);
+        let standard = standard_model(&mut pool, &chain, &low.joint_terms, None);
         let qd: Vec<ExprId> = low.qd.iter().map(|s| pool.sym(*s)).collect();
         let qdd: Vec<ExprId> = low.qdd.iter().map(|s| pool.sym(*s)).collect();
         Folded {
@@ -208,7 +298,6 @@ impl Folded {
             low,
             chain,
             standard,
-            symbols,
             qd,
             qdd,
         }
@@ -220,6 +309,8 @@ pub struct NumericRegressor {
     tape: crate::expr::Tape,
     /// Degrees of freedom.
     pub dof: usize,
+    /// The number of standard parameters `P` (the columns).
+    pub parameters: usize,
     q: Vec<Symbol>,
     qd: Vec<Symbol>,
     qdd: Vec<Symbol>,
@@ -233,15 +324,15 @@ impl NumericRegressor {
             mut pool,
             low,
             standard,
-            symbols,
             qd,
             qdd,
             ..
         } = Folded::new(robot);
-        let y = regressor(&mut pool, &standard, &symbols, &qd, &qdd, &low.gravity);
+        let y = regressor(&mut pool, &standard, &qd, &qdd, &low.gravity);
         NumericRegressor {
             tape: crate::expr::Tape::new(&pool, &y),
             dof: low.dof,
+            parameters: standard.symbols.len(),
             q: low.q.clone(),
             qd: low.qd.clone(),
             qdd: low.qdd.clone(),
@@ -249,7 +340,7 @@ impl NumericRegressor {
         }
     }
 
-    /// `Y(q, qd, qdd)`, row-major `n × 10n`.
+    /// `Y(q, qd, qdd)`, row-major `n × P`.
     pub fn at(&self, q: &[f64], qd: &[f64], qdd: &[f64]) -> Vec<f64> {
         let mut values = vec![0.0; self.symbols];
         for (symbols, v) in [(&self.q, q), (&self.qd, qd), (&self.qdd, qdd)] {
@@ -271,7 +362,7 @@ impl NumericRegressor {
 pub fn base_parameters(robot: &crate::robot::Robot, states: usize) -> BaseParameters {
     let y = NumericRegressor::new(robot);
     let n = y.dof;
-    let p = 10 * n;
+    let p = y.parameters;
     let mut seed = 0x9e37_79b9_7f4a_7c15u64;
     let mut uniform = |scale: f64| {
         seed ^= seed << 13;
@@ -293,13 +384,15 @@ pub fn base_parameters(robot: &crate::robot::Robot, states: usize) -> BaseParame
     let (mut kept, mut absent, mut dependent) = (Vec::new(), Vec::new(), Vec::new());
     // Link by link, base to tip, each link's mass last: a later link's mass and first moment
     // along its axis then regroup into the earlier links' parameters, as in the closed-form
-    // rules (Gautier and Khalil), rather than the other way round.
+    // rules (Gautier and Khalil), rather than the other way round. The joint terms come last:
+    // an armature whose column is a link's (the first joint's, beside its Izz) regroups into it.
     let order: Vec<usize> = (0..n)
         .flat_map(|link| {
             (1..10)
                 .chain(std::iter::once(0))
                 .map(move |k| 10 * link + k)
         })
+        .chain(10 * n..p)
         .collect();
     for j in order {
         if norms[j] <= 1e-12 * top {
@@ -346,6 +439,7 @@ pub fn base_parameters(robot: &crate::robot::Robot, states: usize) -> BaseParame
         kept,
         regrouped,
         absent,
+        names: standard_names(robot),
     }
 }
 
@@ -430,7 +524,7 @@ pub fn identify(
         let full = y.at(&sample.q, &sample.qd, &sample.qdd);
         for i in 0..n {
             for (k, col) in base.kept.iter().enumerate() {
-                w[(s * n + i, k)] = full[i * 10 * n + col];
+                w[(s * n + i, k)] = full[i * y.parameters + col];
             }
             t[s * n + i] = sample.tau[i];
         }
@@ -492,13 +586,13 @@ pub fn model_counts(robot: &crate::robot::Robot, base: &BaseParameters) -> Model
         low,
         chain,
         standard,
-        symbols,
         qd,
         qdd,
     } = Folded::new(robot);
     let tau = standard.inverse_dynamics(&mut pool, &qd, &qdd, &low.gravity);
-    let (regrouped, _) = standard_chain_keeping(&mut pool, &chain, Some(&base.kept));
+    let regrouped = standard_model(&mut pool, &chain, &low.joint_terms, Some(&base.kept));
     let tau_base = regrouped.inverse_dynamics(&mut pool, &qd, &qdd, &low.gravity);
+    let symbols = &standard.symbols;
     let args = vec![
         (Arg::Q, low.q.clone()),
         (Arg::Qd, low.qd.clone()),
@@ -519,7 +613,7 @@ pub fn model_counts(robot: &crate::robot::Robot, base: &BaseParameters) -> Model
                 .iter()
                 .enumerate()
                 .map(|(i, s)| Param {
-                    name: BaseParameters::name(i),
+                    name: base.name(i).to_owned(),
                     value: 0.0,
                     symbol: *s,
                 })
@@ -537,6 +631,7 @@ pub fn model_counts(robot: &crate::robot::Robot, base: &BaseParameters) -> Model
             frame: Frame::tip(robot),
             hoisted,
             base: None,
+            standard: symbols.len(),
         };
         Program::new(&pool, &functions, &functions.functions[0]).counts()
     };

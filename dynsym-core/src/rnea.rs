@@ -575,8 +575,8 @@ impl Rnea {
             composite[i - 1].add(&outer);
         }
         let mut rows = vec![vec![0.0; n]; n];
-        for i in 0..n {
-            rows[i][i] = self.joints[i].terms[0];
+        for (i, row) in rows.iter_mut().enumerate() {
+            row[i] = self.joints[i].terms[0];
         }
         for i in 0..n {
             let (omega, v) = &motions[i];

@@ -122,7 +122,7 @@ pub fn rel_err_mat(a: &[Vec<f64>], b: &[Vec<f64>]) -> f64 {
 
 /// Parses a plain-text formula (`m2*(ac2^2 + a1*ac2*cos(q2)) + Izz2`) into a pool, so tests can
 /// state closed forms as they are written in `MATH.md`. Names become symbols; `+ - * / ^`,
-/// parentheses, `sin` and `cos` as usual.
+/// parentheses, `sin`, `cos` and `sgn` as usual.
 pub fn formula(pool: &mut Pool, text: &str) -> dynsym_core::expr::ExprId {
     let tokens = tokenize(text);
     let mut pos = 0;
@@ -212,15 +212,15 @@ fn atom(pool: &mut Pool, t: &[String], pos: &mut usize) -> dynsym_core::expr::Ex
     if let Ok(v) = tok.parse::<f64>() {
         return pool.num(dynsym_core::expr::Number::from_decimal(v));
     }
-    if (tok == "sin" || tok == "cos") && t.get(*pos).is_some_and(|s| s == "(") {
+    if (tok == "sin" || tok == "cos" || tok == "sgn") && t.get(*pos).is_some_and(|s| s == "(") {
         *pos += 1;
         let arg = sum(pool, t, pos);
         assert_eq!(t[*pos], ")");
         *pos += 1;
-        return if tok == "sin" {
-            pool.sin(arg)
-        } else {
-            pool.cos(arg)
+        return match tok.as_str() {
+            "sin" => pool.sin(arg),
+            "cos" => pool.cos(arg),
+            _ => pool.sign(arg),
         };
     }
     pool.var(&tok)

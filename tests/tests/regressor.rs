@@ -62,7 +62,7 @@ fn the_regressor_times_the_standard_parameters_is_the_inverse_dynamics() {
         let rnea = Rnea::new(&robot, &robot.parameter_values());
         for mode in [Mode::Numeric, Mode::Symbolic] {
             let r = Regressor::new(&robot, mode);
-            assert_eq!(r.pi.len(), 10 * n);
+            assert_eq!(r.pi.len(), 10 * n + robot.joint_terms().len());
             let mut rng = Rng::new(0x5e9 ^ n as u64);
             for _ in 0..20 {
                 let (q, qd, qdd) = (rng.vector(n, 3.0), rng.vector(n, 2.0), rng.vector(n, 3.0));
@@ -85,7 +85,7 @@ fn the_regressor_times_the_standard_parameters_is_the_inverse_dynamics() {
 fn rank(robot: &Robot, states: usize) -> usize {
     let n = robot.dof();
     let r = Regressor::new(robot, Mode::Numeric);
-    let p = 10 * n;
+    let p = 10 * n + robot.joint_terms().len();
     let mut rng = Rng::new(0xba5e);
     let mut rows = Vec::with_capacity(states * n * p);
     for _ in 0..states {
@@ -173,22 +173,18 @@ fn the_derived_regressor_reproduces_the_inverse_dynamics() {
 /// `Y_b β = tau`, on every bundled robot.
 #[test]
 fn the_base_parameters_reproduce_the_torques() {
-    use dynsym_core::regressor::{BaseParameters, NumericRegressor, base_parameters};
+    use dynsym_core::regressor::{NumericRegressor, base_parameters};
     for path in bundled() {
         let robot = dynsym_core::robot::load(&path).unwrap();
         let n = robot.dof();
         let base = base_parameters(&robot, 100);
         assert_eq!(base.kept.len(), rank(&robot, 100), "{path:?}");
         // Every standard parameter is kept, regrouped into a kept one, or absent.
-        let mut seen = vec![0usize; 10 * n];
+        let mut seen = vec![0usize; base.names.len()];
         for (k, b) in base.kept.iter().enumerate() {
             seen[*b] += 1;
             for (d, _) in &base.regrouped[k] {
-                assert!(
-                    !base.kept.contains(d),
-                    "{path:?}: {}",
-                    BaseParameters::name(*d)
-                );
+                assert!(!base.kept.contains(d), "{path:?}: {}", base.name(*d));
             }
         }
         base.absent.iter().for_each(|a| seen[*a] += 1);
@@ -202,7 +198,7 @@ fn the_base_parameters_reproduce_the_torques() {
             let (q, qd, qdd) = (rng.vector(n, 3.0), rng.vector(n, 2.0), rng.vector(n, 3.0));
             let full = y.at(&q, &qd, &qdd);
             let yb: Vec<f64> = full
-                .chunks(10 * n)
+                .chunks(y.parameters)
                 .flat_map(|row| base.kept.iter().map(move |b| row[*b]))
                 .collect();
             let tau = rnea.torques(&q, &qd, &qdd);
@@ -381,11 +377,7 @@ fn the_planar_rr_base_parameters_are_the_textbook_combinations() {
             v("Izz2"),
         );
         let base = base_parameters(&robot, 60);
-        let names: Vec<String> = base
-            .kept
-            .iter()
-            .map(|k| dynsym_core::regressor::BaseParameters::name(*k))
-            .collect();
+        let names: Vec<String> = base.kept.iter().map(|k| base.name(*k).to_owned()).collect();
         assert_eq!(names, ["mx1", "my1", "izz1", "mx2", "my2", "izz2"]);
         let b = base.values(&Regressor::new(&robot, Mode::Numeric).pi);
         let b1 = m1 * ac1 + m2 * a1;

@@ -36,14 +36,29 @@ fn build(robot: &Robot, mode: Mode) -> Built {
     let qd: Vec<ExprId> = low.qd.iter().map(|s| pool.sym(*s)).collect();
     let tv: Vec<ExprId> = tau.iter().map(|s| pool.sym(*s)).collect();
     let coriolis = chain.coriolis_matrix(&mut pool, &qd);
+    // The chain's algorithms are the rigid bodies' with the joints' armatures; the joints'
+    // friction (where the description gives some) is added to and taken from the torques
+    // around them, as the generated code does.
+    let friction = low.friction(&mut pool, &qd);
+    let tv = match &friction {
+        Some(f) => (0..n).map(|i| pool.sub(tv[i], f[i])).collect(),
+        None => tv,
+    };
     let forward = chain.forward_dynamics(&mut pool, &qd, &tv, &low.gravity);
     let kinetic = chain.kinetic_energy(&mut pool, &qd);
     let mass = chain.mass_matrix(&mut pool);
     let qdd: Vec<ExprId> = low.qdd.iter().map(|s| pool.sym(*s)).collect();
-    let inverse = [
+    let mut inverse = [
         chain.inverse_dynamics(&mut pool, &qd, &qdd, &low.gravity),
         chain.inverse_dynamics_kept_sums(&mut pool, &qd, &qdd, &low.gravity),
     ];
+    if let Some(f) = &friction {
+        for tau in &mut inverse {
+            for i in 0..n {
+                tau[i] = pool.add(tau[i], f[i]);
+            }
+        }
+    }
     Built {
         pool,
         low,

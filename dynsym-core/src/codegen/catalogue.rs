@@ -392,9 +392,10 @@ pub const CATALOGUE: &[Spec] = &[
                 let qd = b.vars(Qd);
                 let qdd = b.vars(Qdd);
                 let gravity = b.low.gravity;
+                let joint_terms = b.low.joint_terms.clone();
                 Some(b.with_chain(|chain, pool| {
-                    let (standard, symbols) = crate::regressor::standard_chain(pool, chain);
-                    crate::regressor::regressor(pool, &standard, &symbols, &qd, &qdd, &gravity)
+                    let model = crate::regressor::standard_model(pool, chain, &joint_terms, None);
+                    crate::regressor::regressor(pool, &model, &qd, &qdd, &gravity)
                 }))
             },
         }],
@@ -424,7 +425,7 @@ pub const CATALOGUE: &[Spec] = &[
             name: "the kept columns of the regressor",
             build: |b| {
                 let y = b.function("regressor");
-                let p = 10 * b.n;
+                let p = y.len() / b.n;
                 let kept = b.base().kept.clone();
                 Some(
                     (0..b.n)

@@ -180,25 +180,33 @@ pub enum Dim {
     Dof,
     /// A fixed length (4 for a homogeneous transform, 6 for a twist, 3 for a point).
     Fixed(usize),
-    /// So many per link: `k·N` (the ten standard parameters of every link).
-    PerLink(usize),
+    /// The number of standard parameters `P`: ten per link and the joint terms the description
+    /// gives ([`crate::regressor::standard_names`]).
+    Standard,
     /// The number of base parameters `B` ([`crate::regressor::base_parameters`]).
     Base,
 }
 
-/// What a result's dimensions stand for: the degrees of freedom `N` and the number of base
-/// parameters `B` (0 where no function needs it).
+/// What a result's dimensions stand for: the degrees of freedom `N`, the number of standard
+/// parameters `P` and the number of base parameters `B` (0 where no function needs it).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Sizes {
     /// `N`.
     pub dof: usize,
+    /// `P`.
+    pub standard: usize,
     /// `B`.
     pub base: usize,
 }
 
 impl From<usize> for Sizes {
+    /// A rigid-body model's: `P = 10 N`, no base parameters.
     fn from(dof: usize) -> Sizes {
-        Sizes { dof, base: 0 }
+        Sizes {
+            dof,
+            standard: 10 * dof,
+            base: 0,
+        }
     }
 }
 
@@ -233,10 +241,10 @@ impl Shape {
     pub const POSITION_JACOBIANS: Shape = Shape::Array(&[Dof, Fixed(3), Dof]);
     /// `([[f64; N]; N], [f64; N])`: a matrix and a vector.
     pub const MATRIX_VECTOR: Shape = Shape::Tuple(&[&[Dof, Dof], &[Dof]]);
-    /// `[[f64; 10N]; N]`: the regressor, one row per joint, one column per standard parameter.
-    pub const REGRESSOR: Shape = Shape::Array(&[Dof, Dim::PerLink(10)]);
-    /// `[f64; 10N]`: the standard parameters.
-    pub const STANDARD: Shape = Shape::Array(&[Dim::PerLink(10)]);
+    /// `[[f64; P]; N]`: the regressor, one row per joint, one column per standard parameter.
+    pub const REGRESSOR: Shape = Shape::Array(&[Dof, Dim::Standard]);
+    /// `[f64; P]`: the standard parameters.
+    pub const STANDARD: Shape = Shape::Array(&[Dim::Standard]);
     /// `[[f64; B]; N]`: the base regressor.
     pub const BASE_REGRESSOR: Shape = Shape::Array(&[Dof, Dim::Base]);
     /// `[f64; B]`: the base parameters.
@@ -322,7 +330,7 @@ fn lengths(dims: &[Dim], sizes: impl Into<Sizes>) -> Vec<usize> {
         .map(|d| match d {
             Dof => sizes.dof,
             Fixed(k) => *k,
-            Dim::PerLink(k) => k * sizes.dof,
+            Dim::Standard => sizes.standard,
             Dim::Base => sizes.base,
         })
         .collect()
@@ -402,6 +410,8 @@ pub struct Functions {
     /// The base parameters, where a function needs them
     /// ([`crate::regressor::base_parameters`], found once by the builder).
     pub base: Option<crate::regressor::BaseParameters>,
+    /// The number of standard parameters `P` (ten per link and the joint terms given).
+    pub standard: usize,
 }
 
 impl Functions {
@@ -427,6 +437,7 @@ impl Functions {
     pub fn sizes(&self) -> Sizes {
         Sizes {
             dof: self.dof,
+            standard: self.standard,
             base: self.base.as_ref().map_or(0, |b| b.kept.len()),
         }
     }
@@ -745,6 +756,7 @@ impl Functions {
             frame,
             hoisted,
             base,
+            standard: 10 * n + robot.joint_terms().len(),
         })
     }
 

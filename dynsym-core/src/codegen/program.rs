@@ -775,6 +775,7 @@ mod tests {
             },
             hoisted: Hoisted::none(),
             base: None,
+            standard: 20,
         };
         Program::new(pool, &functions, &functions.functions[0])
     }

@@ -94,6 +94,8 @@ pub struct Equations {
     pub tau: Vec<Sum>,
     /// Whether `tau` writes the Christoffel symbols' values in (else their names).
     pub coriolis_written_in: bool,
+    /// Whether `tau` ends with the joints' friction `Fv q̇ + Fc sgn(q̇)`, written in.
+    pub friction: bool,
 }
 
 /// A coefficient of the equations is not a finite number (the description's values are so large
@@ -231,6 +233,7 @@ fn equations_in(ctx: &Context<'_>, dy: &Dynamics) -> Equations {
         gravity,
         tau,
         coriolis_written_in: written_in,
+        friction: dy.friction.is_some(),
     }
 }
 
@@ -308,6 +311,9 @@ fn tau(ctx: &Context<'_>, dy: &Dynamics, k: usize, written_in: bool) -> Sum {
             coef: Number::ONE,
             items: vec![power(Factor::G(k + 1), 1)],
         });
+    }
+    if let Some(f) = &dy.friction {
+        terms.extend(ctx.expression(f[k]).terms);
     }
     Sum { terms }
 }
@@ -446,9 +452,20 @@ fn blocks(eq: &Equations, tex: bool) -> Vec<Block> {
             })
             .collect(),
     });
+    let (title_tex, title_text) = if eq.friction {
+        (
+            r"Equations of motion $\tau = D(q) \ddot q + C(q, \dot q) \dot q + g(q) + F_v \dot q + F_c \operatorname{sgn}(\dot q)$, with the joints' friction ($\operatorname{sgn} 0 = 0$)",
+            "equations of motion tau = D(q) qdd + C(q, qd) qd + g(q) + Fv qd + Fc sgn(qd), with the joints' friction (sgn(0) = 0):",
+        )
+    } else {
+        (
+            r"Equations of motion $\tau = D(q) \ddot q + C(q, \dot q) \dot q + g(q)$",
+            "equations of motion tau = D(q) qdd + C(q, qd) qd + g(q):",
+        )
+    };
     out.push(Block {
-        title_tex: r"Equations of motion $\tau = D(q) \ddot q + C(q, \dot q) \dot q + g(q)$".into(),
-        title_text: "equations of motion tau = D(q) qdd + C(q, qd) qd + g(q):".into(),
+        title_tex: title_tex.into(),
+        title_text: title_text.into(),
         lines: eq
             .tau
             .iter()

@@ -6,10 +6,11 @@
 //!    most [`MAX_DEPTH`] levels, before any XML parser sees the text.
 //! 2. `roxmltree` parses the document, and our pass over it reads what the dynamics depend on —
 //!    the robot's name; each link's `<inertial>` (origin, mass, inertia); each joint's type,
-//!    parent, child, origin, axis and mimic; `<dynsym>` — checking the text of every number
+//!    parent, child, origin, axis and mimic (and `<dynamics>` with
+//!    [`LoadOptions::joint_friction`]); `<dynsym>` — checking the text of every number
 //!    (finite, at most [`MAX_MAGNITUDE`](super::model::MAX_MAGNITUDE) in magnitude) and
 //!    recording where it sits, so that errors name the line and column. Everything else
-//!    (`<visual>`, `<collision>`, `<limit>`, `<dynamics>`, `<safety_controller>`,
+//!    (`<visual>`, `<collision>`, `<limit>`, `<dynamics>` by default, `<safety_controller>`,
 //!    `<calibration>`, meshes, materials, transmissions, `<gazebo>`, unknown elements) is not
 //!    read at all and can never make a load fail. (No third-party URDF parser is used: once
 //!    this pass has checked every value the dynamics read, it would add nothing but failures
@@ -147,7 +148,7 @@ pub fn parse(text: &str, file: &str, options: &LoadOptions) -> Result<Robot, Err
 /// Parses a URDF into the serial chain that `options` select, with a record of the conversion.
 pub fn import(text: &str, file: &str, options: &LoadOptions) -> Result<Import, Error> {
     precheck(text, file)?;
-    let scan = Scan::new(text, file)?;
+    let scan = Scan::new(text, file, options.joint_friction)?;
     let mut import = Builder {
         file,
         scan: &scan,
@@ -389,6 +390,8 @@ struct Scanner<'a, 'input> {
     doc: &'a roxmltree::Document<'input>,
     /// Whether `quat_xyzw` is read (`<robot version>` 1.1 or later).
     quaternions: bool,
+    /// Whether `<dynamics damping friction>` is read ([`LoadOptions::joint_friction`]).
+    friction: bool,
 }
 
 impl<'a, 'input> Scanner<'a, 'input> {
@@ -675,8 +678,13 @@ impl<'a, 'input> Scanner<'a, 'input> {
             }),
             None => None,
         };
-        let dynamics = match self.single(node, "dynamics", &owner)? {
-            Some(d) => {
+        let dynamics = match node.children().find(|c| c.has_tag_name("dynamics")) {
+            // Not asked for: only noted, never read, so that it cannot fail a load.
+            Some(d) if !self.friction => Some(([0.0; 2], self.node_pos(d))),
+            Some(_) => {
+                let d = self
+                    .single(node, "dynamics", &owner)?
+                    .expect("a <dynamics> child");
                 let value = |key: &str| -> Result<f64, Error> {
                     let v = self
                         .numbers::<1>(d, key, &owner, MAX_MAGNITUDE)?
@@ -751,7 +759,7 @@ fn reads_quaternions(robot: roxmltree::Node<'_, '_>) -> bool {
 }
 
 impl Scan {
-    fn new(text: &str, file: &str) -> Result<Scan, Error> {
+    fn new(text: &str, file: &str, friction: bool) -> Result<Scan, Error> {
         let doc = roxmltree::Document::parse(text).map_err(|e| {
             let p = e.pos();
             let message = e.to_string();
@@ -774,6 +782,7 @@ impl Scan {
             file,
             doc: &doc,
             quaternions: reads_quaternions(robot),
+            friction,
         };
         if !robot.has_tag_name("robot") {
             return Err(s.err(
