@@ -1021,3 +1021,55 @@ fn load_reports_a_missing_file_and_an_unknown_format() {
         other => panic!("expected Error::UnknownFormat, got {other:?}"),
     }
 }
+
+// ----- joint terms -----
+
+#[test]
+fn negative_friction_or_armature() {
+    for (key, unit) in [
+        ("armature", "kg m²"),
+        ("viscous", "N m s/rad"),
+        ("coulomb", "N m"),
+    ] {
+        let d = expect_error(&base_with(
+            "    inertia: { ixx: 0.1, iyy: 0.1, izz: 0.1 }\n",
+            &format!("    inertia: {{ ixx: 0.1, iyy: 0.1, izz: 0.1 }}\n    {key}: -0.5\n"),
+        ));
+        check(
+            &d,
+            (14, 5 + key.len() as u64 + 2),
+            &[&format!("link `link1` {key} is negative (-0.5)")],
+            Some(&["zero or positive", unit]),
+        );
+    }
+}
+
+#[test]
+fn friction_naming_an_unknown_parameter() {
+    let d = expect_error(&base_with(
+        "    inertia: { ixx: 0.1, iyy: 0.1, izz: 0.1 }\n",
+        "    inertia: { ixx: 0.1, iyy: 0.1, izz: 0.1 }\n    viscous: fv\n",
+    ));
+    assert_eq!((d.line, d.column), (14, 14), "{d}");
+    assert!(d.message.contains("fv"), "{d}");
+}
+
+#[test]
+fn joint_terms_read_back_as_written() {
+    let text = base_with(
+        "    inertia: { ixx: 0.1, iyy: 0.1, izz: 0.1 }\n",
+        "    inertia: { ixx: 0.1, iyy: 0.1, izz: 0.1 }\n    armature: 0.2\n    coulomb: 2 * m1\n",
+    );
+    let robot = robot::yaml::parse(&text, "ok.yaml").unwrap();
+    let j = &robot.links[0].joint.dynamics;
+    assert_eq!(robot.value(j.armature.as_ref().unwrap()), 0.2);
+    assert!(j.viscous.is_none());
+    assert_eq!(robot.value(j.coulomb.as_ref().unwrap()), 2.0);
+    // Written and read back: the same robot.
+    let written = robot::yaml_write::to_yaml(&robot, &Default::default());
+    assert!(
+        written.contains("    armature: 0.2\n    coulomb: \"2 * m1\"\n"),
+        "{written}"
+    );
+    assert_eq!(robot::yaml::parse(&written, "again.yaml").unwrap(), robot);
+}

@@ -67,6 +67,16 @@ struct Puma560Drives;
 #[dynsym(path = "../robots/puma560_drives.yaml", numeric)]
 struct Puma560DrivesNumeric;
 
+/// The iiwa's URDF with its `<dynamics damping>` read as viscous friction (`urdf_friction`).
+#[derive(Dynamics)]
+#[dynsym(
+    path = "../robots/iiwa14.urdf",
+    numeric,
+    urdf_friction,
+    functions = "friction, inverse_dynamics"
+)]
+struct Iiwa14Friction;
+
 /// Synthetic robots with what the bundled ones lack (`tests/data/synthetic`).
 #[derive(Dynamics)]
 #[dynsym(path = "data/synthetic/hard.yaml")]
@@ -327,6 +337,33 @@ fn puma560_drives() {
             let j = k % 6;
             assert_eq!(f[j], 0.0, "no Coulomb friction at rest");
         }
+    }
+}
+
+#[test]
+fn the_derive_reads_urdf_friction_when_asked() {
+    let path = dynsym_tests::robots_dir().join("iiwa14.urdf");
+    let options = dynsym_core::robot::LoadOptions {
+        joint_friction: true,
+        ..Default::default()
+    };
+    let robot = dynsym_core::robot::load_with(&path, &options).unwrap();
+    let rnea = Rnea::new(&robot, &robot.parameter_values());
+    let rigid = dynsym_core::robot::load(&path).unwrap();
+    let rigid = Rnea::new(&rigid, &rigid.parameter_values());
+    let p = Iiwa14FrictionParams::default();
+    let mut rng = Rng::new(5);
+    for _ in 0..20 {
+        let q: [f64; 7] = rng.vector(7, 2.0).try_into().unwrap();
+        let qd: [f64; 7] = rng.vector(7, 2.0).try_into().unwrap();
+        let qdd: [f64; 7] = rng.vector(7, 2.0).try_into().unwrap();
+        let f = <Iiwa14Friction as dynsym::Friction<7>>::friction(&qd, &p);
+        let want: Vec<f64> = qd.iter().map(|v| 0.5 * v).collect();
+        assert!(rel_err(&f, &want) <= TOLERANCE, "{f:?}");
+        let tau = Iiwa14Friction::inverse_dynamics(&q, &qd, &qdd, &p);
+        assert!(rel_err(&tau, &rnea.torques(&q, &qd, &qdd)) <= TOLERANCE);
+        // Blind: the rigid-body torques differ by the friction.
+        assert!(rel_err(&tau, &rigid.torques(&q, &qd, &qdd)) > 1e-3);
     }
 }
 

@@ -255,7 +255,12 @@ use dynsym_core::regressor::{NumericRegressor, Sample, base_parameters, identify
 /// and without noise to rounding.
 #[test]
 fn least_squares_recovers_the_base_parameters() {
-    for name in ["ur5.urdf", "puma560.yaml", "panda.yaml"] {
+    for name in [
+        "ur5.urdf",
+        "puma560.yaml",
+        "panda.yaml",
+        "puma560_drives.yaml",
+    ] {
         let robot = dynsym_core::robot::load(&dynsym_tests::robots_dir().join(name)).unwrap();
         let base = base_parameters(&robot, 100);
         let y = NumericRegressor::new(&robot);
@@ -296,6 +301,43 @@ fn least_squares_recovers_the_base_parameters() {
             noisy.residual_rms
         );
     }
+}
+
+/// Coulomb friction is identified: on the PUMA 560 with its drives, each joint's `fc` is a base
+/// parameter of its own, recovered from noisy torques within the noise (5 standard deviations,
+/// and within 2 % of its value); a rigid-body model fitted to the same torques leaves a
+/// residual many times the noise.
+#[test]
+fn coulomb_friction_is_recovered() {
+    let robot = dynsym_tests::load("puma560_drives");
+    let base = base_parameters(&robot, 100);
+    let y = NumericRegressor::new(&robot);
+    let truth = base.values(&Regressor::new(&robot, Mode::Numeric).pi);
+    let samples = fourier_samples(&robot, 400, 0.05, 21);
+    let est = identify(&y, &base, &samples).unwrap();
+    let mut found = 0;
+    for (k, b) in base.kept.iter().enumerate() {
+        let name = base.name(*b);
+        if !name.starts_with("fc") {
+            continue;
+        }
+        found += 1;
+        assert!(base.regrouped[k].is_empty(), "{name} stands alone");
+        let (e, s, t) = (est.values[k], est.std_dev[k], truth[k]);
+        assert!((e - t).abs() <= 5.0 * s, "{name}: {e} ± {s} vs {t}");
+        assert!((e - t).abs() <= 0.02 * t, "{name}: {e} vs {t}");
+        println!("{name}: {e:.4} ± {s:.4} (description {t})");
+    }
+    assert_eq!(found, 6);
+    // Blind: the rigid-body model cannot explain the friction.
+    let rigid = dynsym_tests::load("puma560");
+    let rigid_base = base_parameters(&rigid, 100);
+    let fit = identify(&NumericRegressor::new(&rigid), &rigid_base, &samples).unwrap();
+    assert!(
+        fit.residual_rms > 20.0 * 0.05,
+        "rigid residual {}",
+        fit.residual_rms
+    );
 }
 
 #[test]

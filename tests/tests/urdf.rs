@@ -1725,3 +1725,62 @@ fn derive_takes_lenient_inertia() {
     let d: Vec<Vec<f64>> = d.iter().map(|r| r.to_vec()).collect();
     assert!(rel_err_mat(&d, &rnea.mass_matrix(&q)) < 1e-12);
 }
+
+/// `<dynamics damping friction>`: read as the joints' viscous and Coulomb friction only with
+/// `joint_friction` (`--urdf-friction`); then checked like every number the dynamics read.
+#[test]
+fn joint_friction_is_read_only_when_asked() {
+    let path = bundled_urdf("iiwa14");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let rigid = robot::import_urdf(&path, &LoadOptions::default()).unwrap();
+    assert!(rigid.robot.links.iter().all(|l| !l.joint.dynamics.any()));
+    assert!(!rigid.robot.has_friction());
+    assert_eq!(rigid.dynamics_joints.len(), 7);
+    let asked = LoadOptions {
+        joint_friction: true,
+        ..LoadOptions::default()
+    };
+    let with = robot::import_urdf(&path, &asked).unwrap();
+    assert!(with.robot.has_friction());
+    for link in &with.robot.links {
+        let d = &link.joint.dynamics;
+        assert_eq!(with.robot.value(d.viscous.as_ref().unwrap()), 0.5);
+        assert_eq!(with.robot.value(d.coulomb.as_ref().unwrap()), 0.0);
+        assert!(d.armature.is_none());
+    }
+    // Everything else is the same robot.
+    let mut stripped = with.robot.clone();
+    for l in &mut stripped.links {
+        l.joint.dynamics = Default::default();
+    }
+    assert_eq!(stripped, rigid.robot);
+    assert!(text.contains("<dynamics damping=\"0.5\"/>"));
+    // Bad values: refused, with their place, when read.
+    let bad = arm(J2).replace(
+        "<axis xyz=\"1 0 0\"/>",
+        "<axis xyz=\"1 0 0\"/><dynamics damping=\"x\" friction=\"0.1\"/>",
+    );
+    assert_eq!(
+        ok(&bad, &none()).links[1].joint.dynamics,
+        Default::default()
+    );
+    let e = err(&bad, &asked);
+    assert!(
+        e.contains("damping=\"x\"") && e.contains("not a number"),
+        "{e}"
+    );
+    assert!(e.starts_with("test.urdf:"), "{e}");
+    let negative = bad.replace("damping=\"x\"", "damping=\"-0.2\"");
+    let e = err(&negative, &asked);
+    assert!(e.contains("<dynamics damping> is negative (-0.2)"), "{e}");
+    let fine = bad.replace("damping=\"x\"", "damping=\"0.2\"");
+    let r = ok(&fine, &asked);
+    let d = &r.links[1].joint.dynamics;
+    assert_eq!(
+        (
+            r.value(d.viscous.as_ref().unwrap()),
+            r.value(d.coulomb.as_ref().unwrap())
+        ),
+        (0.2, 0.1)
+    );
+}
