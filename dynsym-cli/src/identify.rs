@@ -22,6 +22,13 @@ pub(crate) struct Args {
     /// base parameters by least squares.
     #[arg(long, value_name = "SAMPLES.csv")]
     data: Option<std::path::PathBuf>,
+    /// Write the identified description as YAML: the description with every link's inertial
+    /// fields (and the joint terms it gives) set from the estimates. Within each base parameter
+    /// (whose standard parameters the data cannot split) the change from the description goes to
+    /// its most distal link's parameter, the others keep the description's values; refused, with
+    /// nothing written, where the result is not a physical body.
+    #[arg(long, value_name = "OUT.yaml", requires = "data")]
+    write: Option<std::path::PathBuf>,
 }
 
 /// The samples of a CSV file for `n` joints.
@@ -96,6 +103,41 @@ fn number(x: f64) -> String {
     format!("{value}")
 }
 
+/// The identified description's YAML: `robot` with the standard parameters `pi`, checked by
+/// reading it back (a loader's refusal, such as an inertia that is not positive semi-definite,
+/// is an error naming the link, and nothing is written).
+fn identified_yaml(
+    robot: &dynsym_core::robot::Robot,
+    pi: &[f64],
+    data: &Path,
+    target: &Path,
+    samples: usize,
+) -> anyhow::Result<String> {
+    use dynsym_core::robot::yaml_write::{self, Comments};
+    let refuse = |why: String| {
+        anyhow::anyhow!(
+            "{}: not written: the identified parameters are not a physical rigid body: {why}\n  help: the estimates are printed without --write; excite the trajectory more, or keep the link's description values",
+            target.display()
+        )
+    };
+    let identified = regressor::with_standard(robot, pi).map_err(refuse)?;
+    let comments = Comments {
+        header: vec![
+            format!(
+                "Identified by `dynsym identify --data {}` ({samples} samples) from the description `{}`: every link's mass, centre of mass and inertia, and the joint terms, by least squares on the base parameters.",
+                data.display(),
+                robot.name
+            ),
+            "Within each base parameter (its standard parameters are not identifiable apart) the change from the description is put on its most distal link's parameter; the others, and the geometry, are the description's.".into(),
+        ],
+        links: Vec::new(),
+    };
+    let text = yaml_write::to_yaml(&identified, &comments);
+    let shown = target.display().to_string();
+    dynsym_core::robot::yaml::parse(&text, &shown).map_err(|e| refuse(e.to_string()))?;
+    Ok(text)
+}
+
 /// The text of one base parameter: `b3 = izz1 + 0.18225·m2 + …`.
 fn line(k: usize, base: &BaseParameters, b: usize, values: &[f64]) -> String {
     let mut text = format!("  b{} = {}", k + 1, base.name(b));
@@ -168,6 +210,20 @@ pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
             number(estimate.condition),
             number(estimate.residual_rms)
         ));
+        if let Some(target) = &args.write {
+            // Any split consistent with the estimates, then the tip-first basis's split of the
+            // same model: each combination's change lands on its most distal link.
+            let standard = regressor::standard_numbers(&robot);
+            let any = base.standard_from(&estimate.values, &standard);
+            let tip = regressor::base_parameters_tip_first(&robot, args.states as usize);
+            let pi = tip.standard_from(&tip.values(&any), &standard);
+            let text = identified_yaml(&robot, &pi, path, target, samples.len())?;
+            crate::output::write_file(target, text.as_bytes())?;
+            out.push_str(&format!(
+                "wrote the identified description to {}\n",
+                target.display()
+            ));
+        }
         out.push_str("  base   description   estimate   std. deviation\n");
         for (k, ((v, e), s)) in values
             .iter()

@@ -1132,3 +1132,148 @@ fn eval_with_regressor_adds_y_parameters_and_base_parameters() {
         }
     }
 }
+
+/// `identify --write`: torques of a PUMA 560 whose last link carries a 1 kg payload and whose
+/// wrist has more Coulomb friction than the description says; the written description, read
+/// back, gives the true torques (its base parameters are the estimates), and the file is
+/// refused, with nothing written, where the estimates are not a physical body.
+#[test]
+fn identify_writes_the_identified_description() {
+    use dynsym_core::regressor;
+    let dir = scratch("identify-write");
+    let nominal_path = robot("puma560_drives");
+    let nominal_text = std::fs::read_to_string(&nominal_path).unwrap();
+    let truth_text = nominal_text
+        .replacen(
+            "mass: 0.09\n    com: [0, 0, 0.032]",
+            "mass: 1.09\n    com: [0.01, 0, 0.06]",
+            1,
+        )
+        .replacen("coulomb: 0.55444", "coulomb: 0.9", 1);
+    assert_ne!(truth_text, nominal_text);
+    let truth_path = dir.join("truth.yaml");
+    std::fs::write(&truth_path, &truth_text).unwrap();
+    let truth = dynsym_core::robot::load(&truth_path).unwrap();
+    let rnea = dynsym_core::rnea::Rnea::new(&truth, &truth.parameter_values());
+    let mut csv = String::from(
+        "q1,q2,q3,q4,q5,q6,qd1,qd2,qd3,qd4,qd5,qd6,qdd1,qdd2,qdd3,qdd4,qdd5,qdd6,tau1,tau2,tau3,tau4,tau5,tau6\n",
+    );
+    for k in 0..300 {
+        let t = k as f64 * 0.05;
+        let (mut q, mut qd, mut qdd) = ([0.0; 6], [0.0; 6], [0.0; 6]);
+        for i in 0..6 {
+            for h in 1..=3 {
+                let w = 0.3 * h as f64 + 0.17 * i as f64;
+                let a = 0.5 / h as f64;
+                let phase = 0.7 * (i * h) as f64;
+                q[i] += a * (w * t + phase).sin();
+                qd[i] += a * w * (w * t + phase).cos();
+                qdd[i] -= a * w * w * (w * t + phase).sin();
+            }
+        }
+        let tau = rnea.torques(&q, &qd, &qdd);
+        let row: Vec<String> = q
+            .iter()
+            .chain(&qd)
+            .chain(&qdd)
+            .chain(&tau)
+            .map(|x| format!("{x:e}"))
+            .collect();
+        csv.push_str(&row.join(","));
+        csv.push('\n');
+    }
+    let data = dir.join("samples.csv");
+    std::fs::write(&data, &csv).unwrap();
+    let written = dir.join("identified.yaml");
+    let out = dynsym()
+        .args(["identify", &nominal_path, "--data"])
+        .arg(&data)
+        .arg("--write")
+        .arg(&written)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(text.contains("wrote the identified description"), "{text}");
+    let identified = dynsym_core::robot::load(&written).unwrap();
+    let header = std::fs::read_to_string(&written).unwrap();
+    assert!(
+        header.starts_with("# Identified by `dynsym identify --data"),
+        "{header}"
+    );
+    // The identified model's torques are the true ones.
+    let model = dynsym_core::rnea::Rnea::new(&identified, &identified.parameter_values());
+    let nominal = dynsym_core::robot::load(std::path::Path::new(&nominal_path)).unwrap();
+    let nominal = dynsym_core::rnea::Rnea::new(&nominal, &nominal.parameter_values());
+    for k in 0..20 {
+        let s = k as f64;
+        let q: Vec<f64> = (0..6).map(|i| (0.3 * s + i as f64).sin()).collect();
+        let qd: Vec<f64> = (0..6).map(|i| (0.7 * s - i as f64).cos()).collect();
+        let qdd: Vec<f64> = (0..6).map(|i| (1.1 * s + 2.0 * i as f64).sin()).collect();
+        let want = rnea.torques(&q, &qd, &qdd);
+        let got = model.torques(&q, &qd, &qdd);
+        let scale = want.iter().fold(1.0f64, |m, x| m.max(x.abs()));
+        for i in 0..6 {
+            assert!(
+                (got[i] - want[i]).abs() <= 1e-7 * scale,
+                "state {k} joint {i}: {got:?} vs {want:?}"
+            );
+        }
+        // Blind: the description's own torques are off.
+        let before = nominal.torques(&q, &qd, &qdd);
+        assert!(
+            before
+                .iter()
+                .zip(&want)
+                .any(|(a, b)| (a - b).abs() > 1e-3 * scale)
+        );
+    }
+    // Its base parameters are the truth's.
+    let base = regressor::base_parameters(&identified, 100);
+    let got = base.values(&regressor::standard_numbers(&identified));
+    let want = base.values(&regressor::standard_numbers(&truth));
+    for (g, w) in got.iter().zip(&want) {
+        assert!((g - w).abs() <= 1e-7 * w.abs().max(1.0), "{g} vs {w}");
+    }
+    // Estimates that are not a body: nothing written. With joint 6's torques reversed, its
+    // friction (and link 6's inertia about its axis) come out negative.
+    let bad = dir.join("bad.yaml");
+    let zero_csv: String = csv
+        .lines()
+        .enumerate()
+        .map(|(k, l)| {
+            if k == 0 {
+                l.to_owned()
+            } else {
+                // The torques of joint 6 reversed: its friction comes out negative.
+                let mut f: Vec<String> = l.split(',').map(str::to_owned).collect();
+                let last = f.len() - 1;
+                let v: f64 = f[last].parse().unwrap();
+                f[last] = format!("{:e}", -v);
+                f.join(",")
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n");
+    std::fs::write(&data, zero_csv).unwrap();
+    let out = dynsym()
+        .args(["identify", &nominal_path, "--data"])
+        .arg(&data)
+        .arg("--write")
+        .arg(&bad)
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains(
+            "bad.yaml: not written: the identified parameters are not a physical rigid body"
+        ),
+        "{err}"
+    );
+    assert!(!bad.exists());
+}

@@ -360,6 +360,19 @@ impl NumericRegressor {
 /// to rounding for a numeric description, valid at the parameters' defaults for a symbolic
 /// one whose geometry uses parameters).
 pub fn base_parameters(robot: &crate::robot::Robot, states: usize) -> BaseParameters {
+    rank_analysis(robot, states, false)
+}
+
+/// [`base_parameters`] with the links taken from the tip to the base: each base parameter is
+/// then a standard parameter of the most distal link it involves, the others regrouped into it
+/// (the same base parameters as combinations, another basis). [`BaseParameters::standard_from`]
+/// over it puts what the data say about each combination on that distal link, where a payload
+/// or a tool changes the arm.
+pub fn base_parameters_tip_first(robot: &crate::robot::Robot, states: usize) -> BaseParameters {
+    rank_analysis(robot, states, true)
+}
+
+fn rank_analysis(robot: &crate::robot::Robot, states: usize, tip_first: bool) -> BaseParameters {
     let y = NumericRegressor::new(robot);
     let n = y.dof;
     let p = y.parameters;
@@ -386,7 +399,13 @@ pub fn base_parameters(robot: &crate::robot::Robot, states: usize) -> BaseParame
     // along its axis then regroup into the earlier links' parameters, as in the closed-form
     // rules (Gautier and Khalil), rather than the other way round. The joint terms come last:
     // an armature whose column is a link's (the first joint's, beside its Izz) regroups into it.
-    let order: Vec<usize> = (0..n)
+    let links: Vec<usize> = if tip_first {
+        (0..n).rev().collect()
+    } else {
+        (0..n).collect()
+    };
+    let order: Vec<usize> = links
+        .into_iter()
         .flat_map(|link| {
             (1..10)
                 .chain(std::iter::once(0))
@@ -641,4 +660,81 @@ pub fn model_counts(robot: &crate::robot::Robot, base: &BaseParameters) -> Model
         base_raw: counts(&tau_base, false),
         base_prepared: counts(&tau_base, true),
     }
+}
+
+impl BaseParameters {
+    /// Standard parameters whose base parameters are `beta`: the description's `prior` for every
+    /// parameter regrouped into another or absent, and each kept one set so that its base
+    /// parameter is `beta`'s (`π_b = β_b − Σ c·π_d`). The split within a base parameter is not
+    /// identifiable; this one keeps the description's values wherever the data say nothing.
+    pub fn standard_from(&self, beta: &[f64], prior: &[f64]) -> Vec<f64> {
+        let mut pi = prior.to_vec();
+        for (k, &b) in self.kept.iter().enumerate() {
+            let rest: f64 = self.regrouped[k].iter().map(|(d, c)| c * prior[*d]).sum();
+            pi[b] = beta[k] - rest;
+        }
+        pi
+    }
+}
+
+/// `robot` with every link's mass, centre of mass and inertia, and every joint term it gives,
+/// set from standard parameter values `pi` ([`standard_names`]' order) as numbers: `m`,
+/// `c = (m c) / m`, `I_c = I_o − m (|c|² 1 − c cᵀ)`. Fails, naming the link, where a mass is
+/// negative, or zero with a non-zero first moment (no centre of mass), or a joint term is
+/// negative.
+pub fn with_standard(
+    robot: &crate::robot::Robot,
+    pi: &[f64],
+) -> Result<crate::robot::Robot, String> {
+    use crate::robot::Quantity;
+    let n = robot.dof();
+    let mut out = robot.clone();
+    let num = |x: f64| Quantity::Number(if x == 0.0 { 0.0 } else { x });
+    for (j, link) in out.links.iter_mut().enumerate() {
+        let p = &pi[10 * j..10 * j + 10];
+        let m = p[0];
+        let h = [p[1], p[2], p[3]];
+        let scale = p.iter().fold(0.0f64, |a, x| a.max(x.abs())).max(1e-300);
+        if m < 0.0 {
+            return Err(format!(
+                "link `{}`: the mass comes out negative ({m})",
+                link.name
+            ));
+        }
+        let c = if m > 1e-12 * scale {
+            h.map(|x| x / m)
+        } else if h.iter().all(|x| x.abs() <= 1e-12 * scale) {
+            [0.0; 3]
+        } else {
+            return Err(format!(
+                "link `{}`: a first moment ({}, {}, {}) without mass has no centre of mass",
+                link.name, h[0], h[1], h[2]
+            ));
+        };
+        let cc = c[0] * c[0] + c[1] * c[1] + c[2] * c[2];
+        // I_o in Pinocchio's order: ixx, ixy, iyy, ixz, iyz, izz.
+        let shift = |r: usize, s: usize| m * (if r == s { cc } else { 0.0 } - c[r] * c[s]);
+        link.mass = num(m);
+        link.com = c.map(num);
+        link.inertia = crate::robot::Inertia {
+            ixx: num(p[4] - shift(0, 0)),
+            ixy: num(p[5] - shift(0, 1)),
+            iyy: num(p[6] - shift(1, 1)),
+            ixz: num(p[7] - shift(0, 2)),
+            iyz: num(p[8] - shift(1, 2)),
+            izz: num(p[9] - shift(2, 2)),
+        };
+    }
+    for (k, (j, term)) in robot.joint_terms().into_iter().enumerate() {
+        let v = pi[10 * n + k];
+        let (key, _) = crate::robot::JOINT_TERMS[term];
+        if v < 0.0 {
+            return Err(format!(
+                "joint of link `{}`: the {key} comes out negative ({v})",
+                out.links[j].name
+            ));
+        }
+        *out.links[j].joint.dynamics.fields_mut()[term] = Some(num(v));
+    }
+    Ok(out)
 }
