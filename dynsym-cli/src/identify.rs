@@ -138,19 +138,16 @@ fn identified_yaml(
     Ok(text)
 }
 
-/// The text of one base parameter: `b3 = izz1 + 0.18225·m2 + …`.
-fn line(k: usize, base: &BaseParameters, b: usize, values: &[f64]) -> String {
-    let mut text = format!("  b{} = {}", k + 1, base.name(b));
-    for (d, c) in &base.regrouped[k] {
-        let sign = if *c < 0.0 { '−' } else { '+' };
-        let name = base.name(*d);
-        if (c.abs() - 1.0).abs() < 1e-12 {
-            text.push_str(&format!(" {sign} {name}"));
-        } else {
-            text.push_str(&format!(" {sign} {}·{name}", number(c.abs())));
-        }
-    }
-    format!("{text}   (= {})", number(values[k]))
+/// The text of one base parameter: `b3 = izz1 + 0.18225·m2 + …   (= 0.5)`, its value shown as
+/// 0 where it is rounding noise (below 1e-12 of the largest).
+fn line(k: usize, base: &BaseParameters, values: &[f64]) -> String {
+    let top = values.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let v = if values[k].abs() <= 1e-12 * top {
+        0.0
+    } else {
+        values[k]
+    };
+    format!("  b{} = {}   (= {})", k + 1, base.text[k], number(v))
 }
 
 pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
@@ -171,12 +168,12 @@ pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
         }
     );
     out.push_str(&format!(
-        "base parameters ({}, the rank of the regressor stacked over {} random states; each a standard parameter with the ones regrouped into it):\n",
+        "base parameters ({}, the rank of the regressor stacked over {} random states; each over the standard parameters, by the closed-form regrouping rules and the rank analysis):\n",
         base.kept.len(),
         args.states
     ));
-    for (k, &b) in base.kept.iter().enumerate() {
-        out.push_str(&line(k, &base, b, &values));
+    for k in 0..base.len() {
+        out.push_str(&line(k, &base, &values));
         out.push('\n');
     }
     let absent: Vec<String> = base
@@ -200,7 +197,7 @@ pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
     ));
     if let Some(path) = &args.data {
         let samples = read_samples(path, n)?;
-        let y = regressor::NumericRegressor::new(&robot);
+        let y = regressor::NumericRegressor::regrouped(&robot);
         let estimate = regressor::identify(&y, &base, &samples)
             .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
         out.push_str(&format!(
@@ -211,12 +208,8 @@ pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
             number(estimate.residual_rms)
         ));
         if let Some(target) = &args.write {
-            // Any split consistent with the estimates, then the tip-first basis's split of the
-            // same model: each combination's change lands on its most distal link.
             let standard = regressor::standard_numbers(&robot);
-            let any = base.standard_from(&estimate.values, &standard);
-            let tip = regressor::base_parameters_tip_first(&robot, args.states as usize);
-            let pi = tip.standard_from(&tip.values(&any), &standard);
+            let pi = base.standard_from(&estimate.values, &standard);
             let text = identified_yaml(&robot, &pi, path, target, samples.len())?;
             crate::output::write_file(target, text.as_bytes())?;
             out.push_str(&format!(
@@ -240,9 +233,9 @@ pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
             ));
         }
     }
-    if !robot.parameters.is_empty() {
+    if !base.exact {
         out.push_str(
-            "note: the coefficients are numbers at the description's parameter values (the analysis is numerical)\n",
+            "note: where the rank analysis regrouped beyond the closed-form rules, the coefficients are numbers at the description's parameter values\n",
         );
     }
     crate::output::print(out.as_bytes())

@@ -976,7 +976,15 @@ fn identify_prints_the_base_parameters() {
     let text = String::from_utf8(out.stdout).unwrap();
     assert!(text.contains("20 standard parameters"), "{text}");
     assert!(text.contains("base parameters (6, the rank"), "{text}");
-    assert!(text.contains("  b1 = mx1 + m1 + m2   (= 1.5)"), "{text}");
+    assert!(
+        text.contains("  b1 = a1·m1 + mx1 + a1·m2   (= 1.5)"),
+        "{text}"
+    );
+    assert!(
+        text.contains("  b3 = a1^2·m1 + 2·a1·mx1 + izz1 + a1^2·m2   (= 1.35)"),
+        "{text}"
+    );
+    assert!(!text.contains("note:"), "exact: {text}");
     assert!(
         text.contains("not in the dynamics at all (12): mz1, ixx1"),
         "{text}"

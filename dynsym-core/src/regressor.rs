@@ -237,19 +237,36 @@ pub fn regressor(
     y
 }
 
-/// The base parameters found by a numerical rank analysis of the regressor: the standard
-/// parameters kept (the columns of `Y` independent of the ones before them, in standard
-/// order), and for each the standard parameters whose columns are combinations of the kept
-/// ones, regrouped into it: `β_b = π_b + Σ c·π_d`, so that `Y π = Y_b β`.
+/// The base parameters: the closed-form regrouping of Gautier and Khalil (each link's part that
+/// its joint's motion cannot move, moved into the previous link from the tip to the base,
+/// [`regrouped_model`]), then a numerical rank analysis of the regressor over the regrouped
+/// parameters, which drops those that never enter the dynamics and regroups what the rules do
+/// not cover (parallel axes). Each base parameter is a combination of the standard parameters
+/// (`β = K π`), and `Y π = Y_b β` with `Y_b` the kept columns of the regrouped regressor.
 #[derive(Clone, Debug, PartialEq)]
 pub struct BaseParameters {
     /// Degrees of freedom.
     pub dof: usize,
-    /// Indices of the kept standard parameters, ascending (the base regressor's columns).
+    /// Per link, the joint-frame components the closed-form rules moved into the previous link
+    /// ([`STANDARD_NAMES`]' order): the regrouped parameters are the others, then the joint
+    /// terms.
+    pub removed: Vec<[bool; 10]>,
+    /// Indices of the regrouped parameters kept, ascending (the base regressor's columns).
     pub kept: Vec<usize>,
-    /// Per kept parameter, the dependent parameters regrouped into it with their coefficients.
+    /// Per kept parameter, the regrouped parameters the rank analysis found to be combinations
+    /// of the kept ones, with their coefficients (numbers at the description's defaults).
     pub regrouped: Vec<Vec<(usize, f64)>>,
-    /// Standard parameters that do not enter the dynamics at all (zero columns).
+    /// Each base parameter over the standard parameters: `(standard index, coefficient)`, the
+    /// coefficients at the description's defaults.
+    pub combos: Vec<Vec<(usize, f64)>>,
+    /// Each base parameter as text over the standard parameters, its coefficients exact
+    /// expressions of the description's parameters (`mx1 + a1·m1 + a1·m2`).
+    pub text: Vec<String>,
+    /// Whether every coefficient of [`BaseParameters::text`] is exact: not where the rank
+    /// analysis regrouped further with a coefficient other than an integer (a number at the
+    /// defaults) in a description with parameters.
+    pub exact: bool,
+    /// Standard parameters that enter no base parameter (they do not act on the torques).
     pub absent: Vec<usize>,
     /// The names of all standard parameters ([`standard_names`]).
     pub names: Vec<String>,
@@ -258,12 +275,9 @@ pub struct BaseParameters {
 impl BaseParameters {
     /// The base parameters' values from the standard ones.
     pub fn values(&self, standard: &[f64]) -> Vec<f64> {
-        self.kept
+        self.combos
             .iter()
-            .zip(&self.regrouped)
-            .map(|(&b, group)| {
-                standard[b] + group.iter().map(|(d, c)| c * standard[*d]).sum::<f64>()
-            })
+            .map(|c| c.iter().map(|(i, x)| x * standard[*i]).sum())
             .collect()
     }
 
@@ -271,6 +285,16 @@ impl BaseParameters {
     /// viscous friction.
     pub fn name(&self, i: usize) -> &str {
         &self.names[i]
+    }
+
+    /// The number of base parameters.
+    pub fn len(&self) -> usize {
+        self.kept.len()
+    }
+
+    /// Whether there are none.
+    pub fn is_empty(&self) -> bool {
+        self.kept.is_empty()
     }
 }
 
@@ -328,11 +352,37 @@ impl NumericRegressor {
             qdd,
             ..
         } = Folded::new(robot);
-        let y = regressor(&mut pool, &standard, &qd, &qdd, &low.gravity);
+        NumericRegressor::of(&mut pool, &low, &standard, &qd, &qdd)
+    }
+
+    /// The regressor over the regrouped parameters ([`regrouped_model`]) of `robot`: its kept
+    /// columns ([`BaseParameters::kept`]) are the base regressor.
+    pub fn regrouped(robot: &crate::robot::Robot) -> NumericRegressor {
+        let Folded {
+            mut pool,
+            low,
+            chain,
+            qd,
+            qdd,
+            ..
+        } = Folded::new(robot);
+        let removed = removed_of(&pool, &chain);
+        let model = regrouped_model(&mut pool, &chain, &low.joint_terms, &removed, None);
+        NumericRegressor::of(&mut pool, &low, &model, &qd, &qdd)
+    }
+
+    fn of(
+        pool: &mut Pool,
+        low: &Lowered,
+        model: &Standard,
+        qd: &[ExprId],
+        qdd: &[ExprId],
+    ) -> NumericRegressor {
+        let y = regressor(pool, model, qd, qdd, &low.gravity);
         NumericRegressor {
-            tape: crate::expr::Tape::new(&pool, &y),
+            tape: crate::expr::Tape::new(pool, &y),
             dof: low.dof,
-            parameters: standard.symbols.len(),
+            parameters: model.symbols.len(),
             q: low.q.clone(),
             qd: low.qd.clone(),
             qdd: low.qdd.clone(),
@@ -352,28 +402,24 @@ impl NumericRegressor {
     }
 }
 
-/// The base parameters of `robot` by a numerical rank analysis of its regressor stacked over
-/// `states` pseudo-random states (`q` in ±π, `qd` in ±2, `qdd` in ±3; a fixed seed, so the
-/// result is deterministic): a column is kept when what Gram–Schmidt leaves of it against the
-/// kept ones exceeds `1e-8` of its norm; the coefficients of the others by least squares on
-/// the kept columns. The count is the regressor's rank; the coefficients are numbers (exact
-/// to rounding for a numeric description, valid at the parameters' defaults for a symbolic
-/// one whose geometry uses parameters).
+/// The base parameters of `robot` ([`BaseParameters`]): the closed-form regrouping, then the
+/// rank of the regrouped regressor stacked over `states` pseudo-random states (`q` in ±π, `qd`
+/// in ±2, `qdd` in ±3; a fixed seed, so the result is deterministic): a column is kept when what
+/// Gram–Schmidt leaves of it against the kept ones (link by link from the base, each link's mass
+/// last, the joint terms after) exceeds `1e-8` of its norm; the coefficients of the others by
+/// least squares on the kept columns. The count is the regressor's rank.
 pub fn base_parameters(robot: &crate::robot::Robot, states: usize) -> BaseParameters {
-    rank_analysis(robot, states, false)
-}
-
-/// [`base_parameters`] with the links taken from the tip to the base: each base parameter is
-/// then a standard parameter of the most distal link it involves, the others regrouped into it
-/// (the same base parameters as combinations, another basis). [`BaseParameters::standard_from`]
-/// over it puts what the data say about each combination on that distal link, where a payload
-/// or a tool changes the arm.
-pub fn base_parameters_tip_first(robot: &crate::robot::Robot, states: usize) -> BaseParameters {
-    rank_analysis(robot, states, true)
-}
-
-fn rank_analysis(robot: &crate::robot::Robot, states: usize, tip_first: bool) -> BaseParameters {
-    let y = NumericRegressor::new(robot);
+    let Folded {
+        mut pool,
+        low,
+        chain,
+        standard,
+        qd,
+        qdd,
+    } = Folded::new(robot);
+    let removed = removed_of(&pool, &chain);
+    let model = regrouped_model(&mut pool, &chain, &low.joint_terms, &removed, None);
+    let y = NumericRegressor::of(&mut pool, &low, &model, &qd, &qdd);
     let n = y.dof;
     let p = y.parameters;
     let mut seed = 0x9e37_79b9_7f4a_7c15u64;
@@ -393,29 +439,23 @@ fn rank_analysis(robot: &crate::robot::Robot, states: usize, tip_first: bool) ->
     let a = nalgebra::DMatrix::from_row_slice(states * n, p, &rows);
     let norms: Vec<f64> = (0..p).map(|j| a.column(j).norm()).collect();
     let top = norms.iter().fold(0.0f64, |m, x| m.max(*x));
+    // The regrouped parameters' (link, component): link by link from the base, each link's
+    // mass last; the joint terms after.
+    let mut index = Vec::new();
+    for (j, r) in removed.iter().enumerate() {
+        for (i, gone) in r.iter().enumerate() {
+            if !gone {
+                index.push((j, i));
+            }
+        }
+    }
+    let mut order: Vec<usize> = (0..index.len()).collect();
+    order.sort_by_key(|&r| (index[r].0, index[r].1 == 0, index[r].1));
+    order.extend(index.len()..p);
     let mut basis: Vec<nalgebra::DVector<f64>> = Vec::new();
-    let (mut kept, mut absent, mut dependent) = (Vec::new(), Vec::new(), Vec::new());
-    // Link by link, base to tip, each link's mass last: a later link's mass and first moment
-    // along its axis then regroup into the earlier links' parameters, as in the closed-form
-    // rules (Gautier and Khalil), rather than the other way round. The joint terms come last:
-    // an armature whose column is a link's (the first joint's, beside its Izz) regroups into it.
-    let links: Vec<usize> = if tip_first {
-        (0..n).rev().collect()
-    } else {
-        (0..n).collect()
-    };
-    let order: Vec<usize> = links
-        .into_iter()
-        .flat_map(|link| {
-            (1..10)
-                .chain(std::iter::once(0))
-                .map(move |k| 10 * link + k)
-        })
-        .chain(10 * n..p)
-        .collect();
+    let (mut kept, mut dependent) = (Vec::new(), Vec::new());
     for j in order {
         if norms[j] <= 1e-12 * top {
-            absent.push(j);
             continue;
         }
         let mut v = a.column(j).into_owned();
@@ -434,7 +474,6 @@ fn rank_analysis(robot: &crate::robot::Robot, states: usize, tip_first: bool) ->
         }
     }
     kept.sort_unstable();
-    absent.sort_unstable();
     let mut regrouped = vec![Vec::new(); kept.len()];
     if !dependent.is_empty() {
         let ak = a.select_columns(&kept);
@@ -448,18 +487,155 @@ fn rank_analysis(robot: &crate::robot::Robot, states: usize, tip_first: bool) ->
             let scale = c.iter().fold(0.0f64, |m, x| m.max(x.abs()));
             for (k, x) in c.iter().enumerate() {
                 if x.abs() > 1e-10 * scale.max(1.0) {
-                    regrouped[k].push((d, *x));
+                    // An integer to rounding (an armature beside the first link's inertia, a
+                    // sum of two moments) is that integer: the identity is structural.
+                    let r = x.round();
+                    let x = if (x - r).abs() <= 1e-9 * r.abs().max(1.0) {
+                        r
+                    } else {
+                        *x
+                    };
+                    regrouped[k].push((d, x));
                 }
             }
         }
     }
+    // The regrouped parameters over the standard ones, numbers at the defaults.
+    let std_terms = standard_joint_terms(&pool, &standard, n);
+    let rho = regrouped_values(&mut pool, &standard.chain, &low.q, &std_terms, &removed);
+    let combos: Vec<Vec<(usize, f64)>> = kept
+        .iter()
+        .zip(&regrouped)
+        .map(|(k, group)| {
+            let mut terms = vec![rho[*k]];
+            for (d, c) in group {
+                terms.push(pool.scale(rho[*d], crate::expr::Number::float(*c)));
+            }
+            let beta = pool.add_all(&terms);
+            standard
+                .symbols
+                .iter()
+                .enumerate()
+                .filter_map(|(i, s)| {
+                    let c = pool.diff(beta, *s);
+                    let c = pool.as_number(c).map_or(f64::NAN, |x| x.to_f64());
+                    (c != 0.0).then_some((i, c))
+                })
+                .collect()
+        })
+        .collect();
+    let names = standard_names(robot);
+    let absent = (0..names.len())
+        .filter(|i| combos.iter().all(|c| c.iter().all(|(j, _)| j != i)))
+        .collect();
+    let exact =
+        robot.parameters.is_empty() || regrouped.iter().flatten().all(|(_, c)| c.fract() == 0.0);
+    let text = base_texts(robot, &removed, &kept, &regrouped, &names);
     BaseParameters {
         dof: n,
+        removed,
         kept,
         regrouped,
+        combos,
+        text,
+        exact,
         absent,
-        names: standard_names(robot),
+        names,
     }
+}
+
+/// A standard model's joint terms as [`Lowered::joint_terms`] would hold them: its symbols.
+fn standard_joint_terms(pool: &Pool, standard: &Standard, n: usize) -> Vec<[Option<ExprId>; 3]> {
+    let _ = pool;
+    let mut out = vec![[None; 3]; n];
+    for &(i, k, x) in &standard.joint {
+        out[i][k] = Some(x);
+    }
+    out
+}
+
+/// The base parameters as text over the standard parameters, derived with the description's
+/// parameters as symbols (so that the coefficients are exact expressions of its geometry) where
+/// it has some, folded otherwise.
+fn base_texts(
+    robot: &crate::robot::Robot,
+    removed: &[[bool; 10]],
+    kept: &[usize],
+    regrouped: &[Vec<(usize, f64)>],
+    names: &[String],
+) -> Vec<String> {
+    let mode = if robot.parameters.is_empty() {
+        crate::kinematics::Mode::Numeric
+    } else {
+        crate::kinematics::Mode::Symbolic
+    };
+    let mut pool = Pool::new();
+    let low = Lowered::new(&mut pool, robot, mode);
+    let chain = Chain::new(&mut pool, &low);
+    let standard = standard_model(&mut pool, &chain, &low.joint_terms, None);
+    let terms = standard_joint_terms(&pool, &standard, low.dof);
+    let rho = regrouped_values(&mut pool, &standard.chain, &low.q, &terms, removed);
+    kept.iter()
+        .zip(regrouped)
+        .map(|(k, group)| {
+            let mut parts = vec![rho[*k]];
+            for (d, c) in group {
+                parts.push(pool.scale(rho[*d], crate::expr::Number::float(*c)));
+            }
+            let beta = pool.add_all(&parts);
+            let mut text = String::new();
+            for (i, s) in standard.symbols.iter().enumerate() {
+                let c = pool.diff(beta, *s);
+                let c = pool.simplify(c);
+                if pool.is_zero(c) {
+                    continue;
+                }
+                let (negative, magnitude) = match pool.as_number(c) {
+                    Some(x) if x.to_f64() < 0.0 => (true, pool.neg(c)),
+                    None if pool.reads_negative(c) => (true, pool.neg(c)),
+                    _ => (false, c),
+                };
+                let sign = match (text.is_empty(), negative) {
+                    (true, false) => "",
+                    (true, true) => "−",
+                    (false, false) => " + ",
+                    (false, true) => " − ",
+                };
+                text.push_str(sign);
+                if pool.as_number(magnitude).is_some_and(|x| x.to_f64() == 1.0) {
+                    text.push_str(&names[i]);
+                } else {
+                    let coefficient = match pool.as_number(magnitude) {
+                        Some(x) => number_text(x.to_f64()),
+                        None => {
+                            let t = pool.to_text(magnitude).replace('*', "·");
+                            if pool.terms(magnitude).len() > 1 {
+                                format!("({t})")
+                            } else {
+                                t
+                            }
+                        }
+                    };
+                    text.push_str(&format!("{coefficient}·{}", names[i]));
+                }
+            }
+            if text.is_empty() {
+                text.push('0');
+            }
+            text
+        })
+        .collect()
+}
+
+/// A coefficient for printing: twelve significant digits, trailing zeros dropped.
+fn number_text(x: f64) -> String {
+    let a = x.abs();
+    if a != 0.0 && !(1e-4..1e7).contains(&a) {
+        return format!("{x:.4e}");
+    }
+    let text = format!("{x:.11e}");
+    let value: f64 = text.parse().unwrap_or(x);
+    format!("{value}")
 }
 
 /// One measured state: joint positions, velocities, accelerations and torques.
@@ -519,7 +695,8 @@ pub enum IdentifyError {
 }
 
 /// The least-squares estimate (by singular value decomposition) of `base`'s parameters from
-/// `samples` of a robot whose regressor is `y`.
+/// `samples` of a robot whose regressor over the regrouped parameters is `y`
+/// ([`NumericRegressor::regrouped`]).
 pub fn identify(
     y: &NumericRegressor,
     base: &BaseParameters,
@@ -609,9 +786,20 @@ pub fn model_counts(robot: &crate::robot::Robot, base: &BaseParameters) -> Model
         qdd,
     } = Folded::new(robot);
     let tau = standard.inverse_dynamics(&mut pool, &qd, &qdd, &low.gravity);
-    let regrouped = standard_model(&mut pool, &chain, &low.joint_terms, Some(&base.kept));
+    let regrouped = regrouped_model(
+        &mut pool,
+        &chain,
+        &low.joint_terms,
+        &base.removed,
+        Some(&base.kept),
+    );
     let tau_base = regrouped.inverse_dynamics(&mut pool, &qd, &qdd, &low.gravity);
-    let symbols = &standard.symbols;
+    let symbols: Vec<Symbol> = standard
+        .symbols
+        .iter()
+        .chain(&regrouped.symbols)
+        .copied()
+        .collect();
     let args = vec![
         (Arg::Q, low.q.clone()),
         (Arg::Qd, low.qd.clone()),
@@ -632,7 +820,7 @@ pub fn model_counts(robot: &crate::robot::Robot, base: &BaseParameters) -> Model
                 .iter()
                 .enumerate()
                 .map(|(i, s)| Param {
-                    name: base.name(i).to_owned(),
+                    name: format!("p{i}"),
                     value: 0.0,
                     symbol: *s,
                 })
@@ -663,15 +851,57 @@ pub fn model_counts(robot: &crate::robot::Robot, base: &BaseParameters) -> Model
 }
 
 impl BaseParameters {
-    /// Standard parameters whose base parameters are `beta`: the description's `prior` for every
-    /// parameter regrouped into another or absent, and each kept one set so that its base
-    /// parameter is `beta`'s (`π_b = β_b − Σ c·π_d`). The split within a base parameter is not
-    /// identifiable; this one keeps the description's values wherever the data say nothing.
+    /// Standard parameters whose base parameters are `beta`, as close to `prior` (the
+    /// description's) as the base parameters allow: the change `β − K π_prior` is put on one
+    /// standard parameter per base parameter, chosen from the tip (the last link's first, each
+    /// link's mass last, the joint terms first), where a payload or a tool changes an arm; every
+    /// other keeps its prior value. The split within a base parameter is not identifiable.
     pub fn standard_from(&self, beta: &[f64], prior: &[f64]) -> Vec<f64> {
+        let b = self.len();
+        let p = prior.len();
+        let mut k = nalgebra::DMatrix::<f64>::zeros(b, p);
+        for (r, c) in self.combos.iter().enumerate() {
+            for (i, x) in c {
+                k[(r, *i)] = *x;
+            }
+        }
+        let n = self.dof;
+        let mut order: Vec<usize> = (10 * n..p).collect();
+        for link in (0..n).rev() {
+            order.extend((1..10).map(|c| 10 * link + c));
+            order.push(10 * link);
+        }
+        // Columns of K from the tip, kept while independent of the ones before.
+        let mut basis: Vec<nalgebra::DVector<f64>> = Vec::new();
+        let mut chosen = Vec::new();
+        for i in order {
+            let col = k.column(i).into_owned();
+            let norm = col.norm();
+            if norm == 0.0 || chosen.len() == b {
+                continue;
+            }
+            let mut v = col;
+            for _ in 0..2 {
+                for u in &basis {
+                    let c = u.dot(&v);
+                    v -= u * c;
+                }
+            }
+            if v.norm() > 1e-9 * norm {
+                basis.push(v.normalize());
+                chosen.push(i);
+            }
+        }
+        let pi0 = nalgebra::DVector::from_column_slice(prior);
+        let rhs = nalgebra::DVector::from_column_slice(beta) - &k * &pi0;
+        let ks = k.select_columns(&chosen);
+        let delta = ks
+            .lu()
+            .solve(&rhs)
+            .unwrap_or_else(|| nalgebra::DVector::zeros(chosen.len()));
         let mut pi = prior.to_vec();
-        for (k, &b) in self.kept.iter().enumerate() {
-            let rest: f64 = self.regrouped[k].iter().map(|(d, c)| c * prior[*d]).sum();
-            pi[b] = beta[k] - rest;
+        for (d, i) in delta.iter().zip(&chosen) {
+            pi[*i] += d;
         }
         pi
     }
@@ -737,4 +967,253 @@ pub fn with_standard(
         *out.links[j].joint.dynamics.fields_mut()[term] = Some(num(v));
     }
     Ok(out)
+}
+
+// ----- the closed-form regrouping (Gautier and Khalil) -----
+
+/// One body's inertial data about a frame's origin, in its axes: mass, first moment, inertia.
+type Body = (ExprId, V3, M3);
+
+/// `body` given in frame `B`, expressed in frame `A` with `x_A = R x_B + t`:
+///
+/// ```text
+/// h_A = R h + m t,    K_A = R K Rᵀ + 2 (t·h') 1 − t h'ᵀ − h' tᵀ + m (|t|² 1 − t tᵀ),  h' = R h
+/// ```
+fn move_body(pool: &mut Pool, body: &Body, (r, t): &(M3, V3)) -> Body {
+    let e = Algebra::Expanded;
+    let (m, h, k) = body;
+    let hp = mat_vec(pool, e, r, h);
+    let mt: V3 = std::array::from_fn(|a| pool.mul_expanded(*m, t[a]));
+    let h_a = vadd(pool, &hp, &mt);
+    let rk = mat_mul(pool, e, r, k);
+    let k_rot = mat_mul(pool, e, &rk, &transpose(r));
+    let th = dot(pool, e, t, &hp);
+    let tt = dot(pool, e, t, t);
+    let k_a: M3 = std::array::from_fn(|a| {
+        std::array::from_fn(|b| {
+            let mut terms = vec![k_rot[a][b]];
+            let x = pool.mul_expanded(t[a], hp[b]);
+            terms.push(pool.neg(x));
+            let y = pool.mul_expanded(hp[a], t[b]);
+            terms.push(pool.neg(y));
+            let ttab = pool.mul_expanded(t[a], t[b]);
+            let mut shift = pool.neg(ttab);
+            if a == b {
+                let two_th = pool.scale(th, crate::expr::Number::int(2));
+                terms.push(two_th);
+                shift = pool.add(shift, tt);
+            }
+            terms.push(pool.mul_expanded(*m, shift));
+            pool.add_all(&terms)
+        })
+    });
+    (*m, h_a, k_a)
+}
+
+/// The index in [`STANDARD_NAMES`] of the diagonal inertia entry about axis `a` (0 x, 1 y, 2 z).
+const DIAGONAL: [usize; 3] = [4, 6, 9];
+
+/// What the closed-form rules move out of a link, by its joint: revolute about a coordinate axis
+/// `a` of its joint frame, the mass, the first moment along `a` and the inertia about the larger
+/// of the other two axes `c` (Khalil's `M`, `MZ`, `YY` for `a = z`), which with `I_cc (1 − e_a
+/// e_aᵀ)` make a body symmetric about the axis that the joint's motion cannot move; prismatic,
+/// the inertia (massless, it does not change as the joint slides). Anything else: nothing.
+/// Indices into [`STANDARD_NAMES`].
+fn removable(kind: crate::robot::JointKind, axis: Option<usize>) -> [bool; 10] {
+    let mut out = [false; 10];
+    match (kind, axis) {
+        (crate::robot::JointKind::Revolute, Some(a)) => {
+            let c = if a == 2 { 1 } else { 2 };
+            out[0] = true;
+            out[1 + a] = true;
+            out[DIAGONAL[c]] = true;
+        }
+        (crate::robot::JointKind::Prismatic, _) => {
+            out[4..10].fill(true);
+        }
+        _ => {}
+    }
+    out
+}
+
+/// The coordinate axis of the joint frame a joint moves about or along, if its axis is one
+/// (`±x`, `±y`, `±z`, as numbers).
+fn coordinate_axis(pool: &Pool, axis: &V3) -> Option<usize> {
+    let v: Vec<f64> = axis
+        .iter()
+        .map(|x| pool.as_number(*x).map(|n| n.to_f64()))
+        .collect::<Option<_>>()?;
+    let ones: Vec<usize> = (0..3).filter(|&i| v[i].abs() == 1.0).collect();
+    (ones.len() == 1 && v.iter().filter(|x| **x == 0.0).count() == 2).then(|| ones[0])
+}
+
+/// The joint transforms `X_j` at `q_j = 0` (the joint's motion is their last factor, so a body
+/// that motion cannot move sits the same in the previous frame at any `q_j`).
+fn transforms_at_zero(pool: &mut Pool, chain: &Chain, q: &[Symbol]) -> Vec<(M3, V3)> {
+    let zero = pool.zero();
+    chain
+        .transforms
+        .iter()
+        .zip(q)
+        .map(|((r, t), s)| {
+            let map: rustc_hash::FxHashMap<Symbol, ExprId> = [(*s, zero)].into_iter().collect();
+            let mut sub = |x: ExprId| {
+                let y = pool.substitute(x, &map);
+                pool.simplify(y)
+            };
+            (r.map(|row| row.map(&mut sub)), t.map(&mut sub))
+        })
+        .collect()
+}
+
+/// The links' inertial data (joint frames) after the closed-form regrouping, from the tip to the
+/// base: each link's [`removable`] part moved into the previous link (for the first, into the
+/// immobile base, where it plays no part). Per link its ten components in [`STANDARD_NAMES`]'
+/// order, the removed ones zero.
+fn regroup(
+    pool: &mut Pool,
+    bodies: Vec<Body>,
+    at_zero: &[(M3, V3)],
+    removed: &[[bool; 10]],
+) -> Vec<[ExprId; 10]> {
+    let n = bodies.len();
+    let z = pool.zero();
+    let mut bodies = bodies;
+    let mut out = vec![[z; 10]; n];
+    for j in (0..n).rev() {
+        let (m, h, k) = bodies[j];
+        let r = &removed[j];
+        let mut own = ordered(m, &h, &k);
+        let mut piece: Option<Body> = None;
+        if r[0] {
+            // Revolute about axis a: λ = K_cc; the piece (m, h_a e_a, λ (1 − e_a e_aᵀ)).
+            let a = (0..3).find(|a| r[1 + a]).expect("the axis's first moment");
+            let c = if a == 2 { 1 } else { 2 };
+            let b = 3 - a - c;
+            let lambda = k[c][c];
+            let mut ph = [z; 3];
+            ph[a] = h[a];
+            let mut pk = [[z; 3]; 3];
+            pk[b][b] = lambda;
+            pk[c][c] = lambda;
+            piece = Some((m, ph, pk));
+            own[0] = z;
+            own[1 + a] = z;
+            own[DIAGONAL[b]] = pool.sub(k[b][b], lambda);
+            own[DIAGONAL[c]] = z;
+        } else if r[4] {
+            // Prismatic: the inertia, massless.
+            piece = Some((z, [z; 3], k));
+            for x in &mut own[4..10] {
+                *x = z;
+            }
+        }
+        out[j] = own;
+        if let (Some(p), true) = (piece, j > 0) {
+            let (pm, ph, pk) = move_body(pool, &p, &at_zero[j]);
+            let (m0, h0, k0) = bodies[j - 1];
+            let m1 = pool.add(m0, pm);
+            let h1: V3 = std::array::from_fn(|i| pool.add(h0[i], ph[i]));
+            let k1: M3 =
+                std::array::from_fn(|i| std::array::from_fn(|l| pool.add(k0[i][l], pk[i][l])));
+            bodies[j - 1] = (m1, h1, k1);
+        }
+    }
+    out
+}
+
+/// The chain's own inertial data, per link (joint frames).
+fn bodies_of(chain: &Chain) -> Vec<Body> {
+    (0..chain.mass.len())
+        .map(|j| (chain.mass[j], chain.moment[j], chain.inertia[j]))
+        .collect()
+}
+
+/// What the closed-form rules remove per link of a chain ([`removable`]).
+fn removed_of(pool: &Pool, chain: &Chain) -> Vec<[bool; 10]> {
+    chain
+        .kinds
+        .iter()
+        .zip(&chain.axes)
+        .map(|(kind, axis)| removable(*kind, coordinate_axis(pool, axis)))
+        .collect()
+}
+
+/// The regrouped parameters of a chain as expressions of its own inertial data, then its joint
+/// terms: the values the base parameters are combinations of (in the order of
+/// [`regrouped_model`]'s symbols).
+pub fn regrouped_values(
+    pool: &mut Pool,
+    chain: &Chain,
+    q: &[Symbol],
+    joint_terms: &[[Option<ExprId>; 3]],
+    removed: &[[bool; 10]],
+) -> Vec<ExprId> {
+    let at_zero = transforms_at_zero(pool, chain, q);
+    let rho = regroup(pool, bodies_of(chain), &at_zero, removed);
+    let mut out = Vec::new();
+    for (j, comps) in rho.iter().enumerate() {
+        for (i, x) in comps.iter().enumerate() {
+            if !removed[j][i] {
+                out.push(*x);
+            }
+        }
+    }
+    out.extend(joint_terms.iter().flatten().flatten());
+    out
+}
+
+/// The inverse dynamics over the regrouped parameters as symbols (`rho{j}_{name}`, joint-frame
+/// components, the removed ones absent), then the joint terms ([`Standard`]); only those of
+/// indices `keep` as symbols, the others zero, with `Some`.
+pub fn regrouped_model(
+    pool: &mut Pool,
+    chain: &Chain,
+    joint_terms: &[[Option<ExprId>; 3]],
+    removed: &[[bool; 10]],
+    keep: Option<&[usize]>,
+) -> Standard {
+    let mut out = chain.clone();
+    out.armature = vec![None; out.armature.len()];
+    let mut symbols = Vec::new();
+    let z = pool.zero();
+    for (j, gone) in removed.iter().enumerate().take(chain.mass.len()) {
+        let mut v = [z; 10];
+        for (i, name) in STANDARD_NAMES.iter().enumerate() {
+            if gone[i] {
+                continue;
+            }
+            let s = pool.symbol(&format!("rho{}_{name}", j + 1));
+            let index = symbols.len();
+            symbols.push(s);
+            if keep.is_none_or(|keep| keep.contains(&index)) {
+                v[i] = pool.sym(s);
+            }
+        }
+        out.mass[j] = v[0];
+        out.moment[j] = [v[1], v[2], v[3]];
+        out.inertia[j] = [[v[4], v[5], v[7]], [v[5], v[6], v[8]], [v[7], v[8], v[9]]];
+    }
+    let mut joint = Vec::new();
+    for (i, terms) in joint_terms.iter().enumerate() {
+        for (k, t) in terms.iter().enumerate() {
+            if t.is_none() {
+                continue;
+            }
+            let index = symbols.len();
+            let s = pool.symbol(&format!("rho{}_{}", i + 1, crate::robot::JOINT_TERMS[k].1));
+            symbols.push(s);
+            let x = if keep.is_none_or(|keep| keep.contains(&index)) {
+                pool.sym(s)
+            } else {
+                pool.zero()
+            };
+            joint.push((i, k, x));
+        }
+    }
+    Standard {
+        chain: out,
+        symbols,
+        joint,
+    }
 }

@@ -179,19 +179,16 @@ fn the_base_parameters_reproduce_the_torques() {
         let n = robot.dof();
         let base = base_parameters(&robot, 100);
         assert_eq!(base.kept.len(), rank(&robot, 100), "{path:?}");
-        // Every standard parameter is kept, regrouped into a kept one, or absent.
-        let mut seen = vec![0usize; base.names.len()];
-        for (k, b) in base.kept.iter().enumerate() {
-            seen[*b] += 1;
-            for (d, _) in &base.regrouped[k] {
-                assert!(!base.kept.contains(d), "{path:?}: {}", base.name(*d));
+        // A regrouped parameter is kept or regrouped into kept ones, never both.
+        for group in &base.regrouped {
+            for (d, _) in group {
+                assert!(!base.kept.contains(d), "{path:?}");
             }
         }
-        base.absent.iter().for_each(|a| seen[*a] += 1);
-        assert!(seen.iter().all(|s| *s <= 1), "{path:?}");
         let r = Regressor::new(&robot, Mode::Numeric);
         let beta = base.values(&r.pi);
-        let y = NumericRegressor::new(&robot);
+        let y = NumericRegressor::regrouped(&robot);
+        let full_y = NumericRegressor::new(&robot);
         let rnea = Rnea::new(&robot, &robot.parameter_values());
         let mut rng = Rng::new(0xb0b ^ n as u64);
         for _ in 0..10 {
@@ -204,7 +201,29 @@ fn the_base_parameters_reproduce_the_torques() {
             let tau = rnea.torques(&q, &qd, &qdd);
             let e = rel_err(&times(&yb, &beta), &tau);
             assert!(e <= 1e-9, "{path:?}: Y_b β off tau by {e:e}");
+            // A standard parameter in no base parameter does not act: its column is zero.
+            let yp = full_y.at(&q, &qd, &qdd);
+            let top = yp.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+            for a in &base.absent {
+                for row in yp.chunks(full_y.parameters) {
+                    assert!(
+                        row[*a].abs() <= 1e-12 * top,
+                        "{path:?}: {} acts",
+                        base.name(*a)
+                    );
+                }
+            }
         }
+        // Blind: a changed kept combination changes the torques.
+        let mut other = beta.clone();
+        other[0] += 0.5;
+        let (q, qd, qdd) = (rng.vector(n, 3.0), rng.vector(n, 2.0), rng.vector(n, 3.0));
+        let yb: Vec<f64> = y
+            .at(&q, &qd, &qdd)
+            .chunks(y.parameters)
+            .flat_map(|row| base.kept.iter().map(move |b| row[*b]))
+            .collect();
+        assert!(rel_err(&times(&yb, &other), &rnea.torques(&q, &qd, &qdd)) > 1e-9);
     }
     let ur5 = dynsym_core::robot::load(&dynsym_tests::robots_dir().join("ur5.urdf")).unwrap();
     assert_eq!(base_parameters(&ur5, 200).kept.len(), 36);
@@ -263,7 +282,7 @@ fn least_squares_recovers_the_base_parameters() {
     ] {
         let robot = dynsym_core::robot::load(&dynsym_tests::robots_dir().join(name)).unwrap();
         let base = base_parameters(&robot, 100);
-        let y = NumericRegressor::new(&robot);
+        let y = NumericRegressor::regrouped(&robot);
         let truth = base.values(&Regressor::new(&robot, Mode::Numeric).pi);
         let exact = identify(&y, &base, &fourier_samples(&robot, 300, 0.0, 11)).unwrap();
         let scale = truth.iter().fold(0.0f64, |m, x| m.max(x.abs()));
@@ -311,19 +330,19 @@ fn least_squares_recovers_the_base_parameters() {
 fn coulomb_friction_is_recovered() {
     let robot = dynsym_tests::load("puma560_drives");
     let base = base_parameters(&robot, 100);
-    let y = NumericRegressor::new(&robot);
+    let y = NumericRegressor::regrouped(&robot);
     let truth = base.values(&Regressor::new(&robot, Mode::Numeric).pi);
     let samples = fourier_samples(&robot, 400, 0.05, 21);
     let est = identify(&y, &base, &samples).unwrap();
     let mut found = 0;
-    for (k, b) in base.kept.iter().enumerate() {
-        let name = base.name(*b);
+    for (k, name) in base.text.iter().enumerate() {
         if !name.starts_with("fc") {
             continue;
         }
         found += 1;
-        assert!(base.regrouped[k].is_empty(), "{name} stands alone");
+        assert!(base.combos[k].len() == 1, "{name} stands alone");
         let (e, s, t) = (est.values[k], est.std_dev[k], truth[k]);
+        let name = name.as_str();
         assert!((e - t).abs() <= 5.0 * s, "{name}: {e} ± {s} vs {t}");
         assert!((e - t).abs() <= 0.02 * t, "{name}: {e} vs {t}");
         println!("{name}: {e:.4} ± {s:.4} (description {t})");
@@ -332,7 +351,7 @@ fn coulomb_friction_is_recovered() {
     // Blind: the rigid-body model cannot explain the friction.
     let rigid = dynsym_tests::load("puma560");
     let rigid_base = base_parameters(&rigid, 100);
-    let fit = identify(&NumericRegressor::new(&rigid), &rigid_base, &samples).unwrap();
+    let fit = identify(&NumericRegressor::regrouped(&rigid), &rigid_base, &samples).unwrap();
     assert!(
         fit.residual_rms > 20.0 * 0.05,
         "rigid residual {}",
@@ -344,7 +363,7 @@ fn coulomb_friction_is_recovered() {
 fn too_few_or_unexciting_samples_are_refused() {
     let robot = dynsym_tests::load("planar_rr");
     let base = base_parameters(&robot, 50);
-    let y = NumericRegressor::new(&robot);
+    let y = NumericRegressor::regrouped(&robot);
     let few = fourier_samples(&robot, 2, 0.0, 3);
     let e = identify(&y, &base, &few).unwrap_err().to_string();
     assert!(e.contains("give at least 4 samples"), "{e}");
@@ -389,7 +408,7 @@ fn the_regrouped_model_costs_less() {
 }
 
 /// `MATH.md`'s base parameters of the planar RR, at random parameter values: b1 = m1 ac1 +
-/// m2 a1, b3 = θ1 − 2 a1 b1, b4 = m2 ac2, b6 = θ3 − 2 a2 b4 (b2 = b5 = 0).
+/// m2 a1, b3 = θ1, b4 = m2 ac2, b6 = θ3 (b2 = b5 = 0), the coefficients exact in the geometry.
 #[test]
 fn the_planar_rr_base_parameters_are_the_textbook_combinations() {
     let mut rng = Rng::new(0x7ab);
@@ -408,7 +427,7 @@ fn the_planar_rr_base_parameters_are_the_textbook_combinations() {
                 .unwrap()
                 .value
         };
-        let (m1, m2, a1, a2, ac1, ac2, i1, i2) = (
+        let (m1, m2, a1, _a2, ac1, ac2, i1, i2) = (
             v("m1"),
             v("m2"),
             v("a1"),
@@ -419,21 +438,26 @@ fn the_planar_rr_base_parameters_are_the_textbook_combinations() {
             v("Izz2"),
         );
         let base = base_parameters(&robot, 60);
-        let names: Vec<String> = base.kept.iter().map(|k| base.name(*k).to_owned()).collect();
-        assert_eq!(names, ["mx1", "my1", "izz1", "mx2", "my2", "izz2"]);
+        // Exact over the standard parameters (about the link frames at the links' ends).
+        assert_eq!(
+            base.text,
+            [
+                "a1·m1 + mx1 + a1·m2",
+                "my1",
+                "a1^2·m1 + 2·a1·mx1 + izz1 + a1^2·m2",
+                "a2·m2 + mx2",
+                "my2",
+                "a2^2·m2 + 2·a2·mx2 + izz2"
+            ]
+        );
+        assert!(base.exact);
         let b = base.values(&Regressor::new(&robot, Mode::Numeric).pi);
         let b1 = m1 * ac1 + m2 * a1;
         let b4 = m2 * ac2;
         let theta1 = i1 + m1 * ac1 * ac1 + m2 * a1 * a1;
         let theta3 = i2 + m2 * ac2 * ac2;
-        let want = [
-            b1,
-            0.0,
-            theta1 - 2.0 * a1 * b1,
-            b4,
-            0.0,
-            theta3 - 2.0 * a2 * b4,
-        ];
+        // The lecture's combinations.
+        let want = [b1, 0.0, theta1, b4, 0.0, theta3];
         for (k, (got, want)) in b.iter().zip(want).enumerate() {
             assert!(
                 (got - want).abs() <= 1e-9 * (1.0 + want.abs()),
@@ -473,5 +497,66 @@ fn the_derived_base_regressor_reproduces_the_inverse_dynamics() {
             .collect();
         let e = rel_err(&tau, &rnea.torques(&q, &qd, &qdd));
         assert!(e <= 1e-9, "Y_b β off tau by {e:e}");
+    }
+}
+
+#[derive(dynsym::Dynamics)]
+#[dynsym(
+    path = "../robots/planar_rr.yaml",
+    functions = "inverse_dynamics, base_regressor, base_parameters"
+)]
+struct PlanarBase;
+
+/// The generated `base_parameters` of a description with parameters is exact in them: after
+/// changing the link lengths and masses at run time (`Params::update`), it still gives the
+/// lecture's combinations, and `base_regressor · base_parameters` the inverse dynamics.
+#[test]
+fn generated_base_parameters_follow_the_parameters() {
+    let mut rng = Rng::new(0x51);
+    for _ in 0..5 {
+        let mut p = PlanarBaseParams::default();
+        let f: Vec<f64> = (0..8).map(|_| rng.uniform(0.5, 2.0)).collect();
+        p.update(|v| {
+            v.m1 *= f[0];
+            v.m2 *= f[1];
+            v.a1 *= f[2];
+            v.a2 *= f[3];
+            v.ac1 *= f[4];
+            v.ac2 *= f[5];
+            v.Izz1 *= f[6];
+            v.Izz2 *= f[7];
+        });
+        let v = *p.values();
+        let b = PlanarBase::base_parameters(&p);
+        let want = [
+            v.m1 * v.ac1 + v.m2 * v.a1,
+            0.0,
+            v.Izz1 + v.m1 * v.ac1 * v.ac1 + v.m2 * v.a1 * v.a1,
+            v.m2 * v.ac2,
+            0.0,
+            v.Izz2 + v.m2 * v.ac2 * v.ac2,
+        ];
+        for k in 0..6 {
+            assert!(
+                (b[k] - want[k]).abs() <= 1e-12 * (1.0 + want[k].abs()),
+                "b{}: {} vs {}",
+                k + 1,
+                b[k],
+                want[k]
+            );
+        }
+        let (q, qd, qdd) = (rng.vector(2, 3.0), rng.vector(2, 2.0), rng.vector(2, 3.0));
+        let (q, qd, qdd): ([f64; 2], [f64; 2], [f64; 2]) = (
+            q.try_into().unwrap(),
+            qd.try_into().unwrap(),
+            qdd.try_into().unwrap(),
+        );
+        let y = PlanarBase::base_regressor(&q, &qd, &qdd, &p);
+        let tau: Vec<f64> = y
+            .iter()
+            .map(|row| row.iter().zip(&b).map(|(a, c)| a * c).sum())
+            .collect();
+        let want = PlanarBase::inverse_dynamics(&q, &qd, &qdd, &p);
+        assert!(rel_err(&tau, &want) <= 1e-9, "{tau:?} vs {want:?}");
     }
 }

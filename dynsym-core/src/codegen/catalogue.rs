@@ -418,21 +418,33 @@ pub const CATALOGUE: &[Spec] = &[
     Spec {
         name: "base_regressor",
         trait_name: "",
-        doc: "The base regressor `Y_b(q, qd, qdd)`, `N × B` row-major: the columns of `regressor` of the kept standard parameters, with `inverse_dynamics = Y_b β` (`β = base_parameters`). The base parameters were found by a rank analysis of the regressor at the description's defaults (`dynsym identify` prints them).",
+        doc: "The base regressor `Y_b(q, qd, qdd)`, `N × B` row-major, with `inverse_dynamics = Y_b β` (`β = base_parameters`): the regressor over the parameters regrouped by the closed-form rules (each link's part its joint cannot move, carried into the previous link), the columns the rank analysis keeps (`dynsym identify` prints each base parameter over the standard ones).",
         args: &[Q, Qd, Qdd],
         shape: Shape::BASE_REGRESSOR,
         forms: &[Form {
-            name: "the kept columns of the regressor",
+            name: "∂τ/∂β of the Newton–Euler over the regrouped parameters",
             build: |b| {
-                let y = b.function("regressor");
-                let p = y.len() / b.n;
-                let kept = b.base().kept.clone();
-                Some(
-                    (0..b.n)
-                        .flat_map(|i| kept.iter().map(move |k| i * p + k))
+                let qd = b.vars(Qd);
+                let qdd = b.vars(Qdd);
+                let gravity = b.low.gravity;
+                let joint_terms = b.low.joint_terms.clone();
+                let base = b.base().clone();
+                let n = b.n;
+                Some(b.with_chain(|chain, pool| {
+                    let model = crate::regressor::regrouped_model(
+                        pool,
+                        chain,
+                        &joint_terms,
+                        &base.removed,
+                        Some(&base.kept),
+                    );
+                    let y = crate::regressor::regressor(pool, &model, &qd, &qdd, &gravity);
+                    let p = model.symbols.len();
+                    (0..n)
+                        .flat_map(|i| base.kept.iter().map(move |k| i * p + k))
                         .map(|at| y[at])
-                        .collect(),
-                )
+                        .collect()
+                }))
             },
         }],
         needs_regular_mass_matrix: false,
@@ -441,27 +453,35 @@ pub const CATALOGUE: &[Spec] = &[
     Spec {
         name: "base_parameters",
         trait_name: "",
-        doc: "The description's base parameters `β`, the columns of `base_regressor`: each a kept standard parameter plus those regrouped into it, `β_b = π_b + Σ c π_d`, the coefficients numbers of the description's geometry at its defaults.",
+        doc: "The description's base parameters `β`, the columns of `base_regressor`: combinations of the standard parameters, exact in the description's parameters where the closed-form rules cover them (`dynsym identify` prints them).",
         args: &[],
         shape: Shape::BASE,
         forms: &[Form {
-            name: "regrouped standard parameters",
+            name: "regrouped parameters of the description's links",
             build: |b| {
-                let pi = b.function("standard_parameters");
+                let q = b.low.q.clone();
+                let joint_terms = b.low.joint_terms.clone();
                 let base = b.base().clone();
-                Some(
+                Some(b.with_chain(|chain, pool| {
+                    let rho = crate::regressor::regrouped_values(
+                        pool,
+                        chain,
+                        &q,
+                        &joint_terms,
+                        &base.removed,
+                    );
                     base.kept
                         .iter()
                         .zip(&base.regrouped)
                         .map(|(k, group)| {
-                            let mut terms = vec![pi[*k]];
+                            let mut terms = vec![rho[*k]];
                             for (d, c) in group {
-                                terms.push(b.pool.scale(pi[*d], Number::float(*c)));
+                                terms.push(pool.scale(rho[*d], Number::float(*c)));
                             }
-                            b.pool.add_all(&terms)
+                            pool.add_all(&terms)
                         })
-                        .collect(),
-                )
+                        .collect()
+                }))
             },
         }],
         needs_regular_mass_matrix: false,

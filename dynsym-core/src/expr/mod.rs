@@ -565,7 +565,7 @@ impl Pool {
 
     /// Whether the canonical form of an angle reads as negative (its first term, or its
     /// constant when it has none, is negative).
-    fn reads_negative(&self, x: ExprId) -> bool {
+    pub fn reads_negative(&self, x: ExprId) -> bool {
         match self.node(x) {
             Node::Num(n) => n.is_negative(),
             Node::Add(k, ts) => ts.first().map_or(k.is_negative(), |t| t.1.is_negative()),
