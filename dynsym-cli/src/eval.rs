@@ -4,8 +4,9 @@
 //! (`D qdd + C qd + g`), with the file's gravity. Scripts depend on this shape: keep it stable.
 //! With `--with kinematics`, `T_tip` (the pose of `--frame`, default the chain's last link, 4×4
 //! rows), `J_tip` (its geometric Jacobian, 6 × N rows, base axes) and `Jdot_qd` (J̇ q̇) follow;
-//! with `--with regressor`, `Y` (N × 10N rows), `parameters` (10N, `tau = Y · parameters`) and
-//! `base_parameters` (their number).
+//! with `--with regressor`, `Y` (N × P rows), `parameters` (P = 10N and the joint terms given,
+//! `tau = Y · parameters`) and `base_parameters` (their number). A description with joint
+//! friction adds `friction` (`Fv qd + Fc sgn(qd)` at `qd`, part of `tau`).
 //! With `--functions NAMES` the keys are instead `dof` and the named generated functions (rows
 //! for a matrix, nested arrays for the poses), computed by the same expressions as `dynsym rust`
 //! emits.
@@ -115,6 +116,9 @@ struct Output {
     parameters: Option<Vec<f64>>,
     #[serde(skip_serializing_if = "Option::is_none")]
     base_parameters: Option<usize>,
+    /// The joints' friction at `qd`, for a description that gives some (then part of `tau`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    friction: Option<Vec<f64>>,
 }
 
 fn vector(text: Option<&str>, n: usize, flag: &str) -> anyhow::Result<Vec<f64>> {
@@ -181,6 +185,7 @@ pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
             y: None,
             parameters: None,
             base_parameters: None,
+            friction: robot.has_friction().then(|| rnea.friction(&qd)),
         }
     } else {
         let state = State {
@@ -196,6 +201,9 @@ pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
             "mass_matrix, coriolis_matrix, coriolis_torque, gravity, inverse_dynamics".to_owned();
         if kinematics {
             names.push_str(", frame_pose, jacobian, jacobian_dot_qd");
+        }
+        if robot.has_friction() {
+            names.push_str(", friction");
         }
         let selection = dynsym_core::codegen::select(&names).expect("catalogue names");
         let values = evaluate(args, &robot, &selection, &state, &frame)?;
@@ -223,12 +231,18 @@ pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
             y: None,
             parameters: None,
             base_parameters: None,
+            friction: get("friction"),
         }
     };
     let mut output = output;
     if args.with.as_ref().is_some_and(|g| g.regressor) {
-        let y = dynsym_core::regressor::NumericRegressor::new(&robot).at(&q, &qd, &qdd);
-        output.y = Some(y.chunks(10 * n).map(<[f64]>::to_vec).collect());
+        let regressor = dynsym_core::regressor::NumericRegressor::new(&robot);
+        let y = regressor.at(&q, &qd, &qdd);
+        output.y = Some(
+            y.chunks(regressor.parameters)
+                .map(<[f64]>::to_vec)
+                .collect(),
+        );
         output.parameters = Some(dynsym_core::regressor::standard_numbers(&robot));
         output.base_parameters = Some(
             dynsym_core::regressor::base_parameters(&robot, 200)
@@ -400,12 +414,21 @@ impl Output {
             .copied()
             .chain(self.jdot_qd.iter().flatten().copied())
             .collect();
-        let vectors = vectors.into_iter().chain([(
-            "T_tip, J_tip, Jdot_qd, Y",
-            "the frame's kinematics or the regressor",
-            &tip,
-            "pass a smaller --q of a prismatic joint or --qd",
-        )]);
+        let none = Vec::new();
+        let vectors = vectors.into_iter().chain([
+            (
+                "T_tip, J_tip, Jdot_qd, Y",
+                "the frame's kinematics or the regressor",
+                &tip,
+                "pass a smaller --q of a prismatic joint or --qd",
+            ),
+            (
+                "friction",
+                "the joints' friction",
+                self.friction.as_ref().unwrap_or(&none),
+                "pass smaller --qd",
+            ),
+        ]);
         for (key, what, v, fix) in vectors {
             if let Some(k) = v.iter().position(|x| !x.is_finite()) {
                 bail!(

@@ -1285,3 +1285,71 @@ fn identify_writes_the_identified_description() {
     );
     assert!(!bad.exists());
 }
+
+/// `dynsym eval` of a description with joint friction: a `friction` key (`Fv qd + Fc sgn(qd)`,
+/// 0 for a joint at rest), part of `tau`, the same from the generated code and `--rnea`; the
+/// regressor's columns include the joint terms. A rigid-body description has no such key.
+#[test]
+fn eval_prints_the_friction_of_a_description_with_joint_terms() {
+    let state = [
+        "--q",
+        "0.1,-0.4,0.7,0.2,-0.3,0.5",
+        "--qd",
+        "0.9,0,-0.6,0.4,0.3,-0.2",
+        "--qdd",
+        "0.3,-0.2,0.1,0.5,-0.4,0.6",
+    ];
+    let nums = |v: &serde_json::Value| -> Vec<f64> {
+        v.as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect()
+    };
+    let mut seen = Vec::new();
+    for rnea in [false, true] {
+        let mut args = vec![
+            "eval",
+            "../robots/puma560_drives.yaml",
+            "--with",
+            "regressor",
+        ];
+        args.extend(state);
+        if rnea {
+            args.push("--rnea");
+        }
+        let out = dynsym().args(&args).output().unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        let f = nums(&v["friction"]);
+        // Joint 1: Fv = 5.80182, Fc = 25.9836 at qd = 0.9; joint 2 at rest.
+        assert!((f[0] - (5.80182 * 0.9 + 25.9836)).abs() < 1e-9, "{f:?}");
+        assert_eq!(f[1], 0.0);
+        let p = nums(&v["parameters"]);
+        assert_eq!(p.len(), 78);
+        let tau = nums(&v["tau"]);
+        for (i, row) in v["Y"].as_array().unwrap().iter().enumerate() {
+            let y_pi: f64 = nums(row).iter().zip(&p).map(|(a, b)| a * b).sum();
+            assert!(
+                (y_pi - tau[i]).abs() <= 1e-9 * (1.0 + tau[i].abs()),
+                "row {i}"
+            );
+        }
+        assert_eq!(v["base_parameters"], 52);
+        seen.push(f);
+    }
+    assert!(
+        seen[0]
+            .iter()
+            .zip(&seen[1])
+            .all(|(a, b)| (a - b).abs() < 1e-12)
+    );
+    let mut args = vec!["eval", "../robots/puma560.yaml"];
+    args.extend(state);
+    let out = dynsym().args(&args).output().unwrap();
+    assert!(!String::from_utf8_lossy(&out.stdout).contains("friction"));
+}
