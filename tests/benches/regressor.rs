@@ -1,5 +1,5 @@
-//! Nanoseconds per call of the generated joint-torque regressor `Y(q, qd, qdd)` of the UR5 and
-//! the Panda (numeric mode) against the generated `inverse_dynamics` and the tape evaluator of
+//! Nanoseconds per call of the generated joint-torque regressor `Y(q, qd, qdd)` and base
+//! regressor `Y_b` of the UR5 and the Panda (numeric mode) against the generated `inverse_dynamics` and the tape evaluator of
 //! the same expressions (`NumericRegressor`, what `dynsym identify` uses) in the same run; for
 //! scale, Pinocchio 4.1's `computeJointTorqueRegressor` on another run of this kind of machine
 //! (Panda 1,580 ns, UR5 1,230 ns).
@@ -20,7 +20,7 @@ use common::{STATES, cycle};
 #[dynsym(
     path = "../robots/ur5.urdf",
     numeric,
-    functions = "regressor, inverse_dynamics"
+    functions = "regressor, base_regressor, inverse_dynamics"
 )]
 struct Ur5;
 
@@ -28,7 +28,7 @@ struct Ur5;
 #[dynsym(
     path = "../robots/panda.yaml",
     numeric,
-    functions = "regressor, inverse_dynamics"
+    functions = "regressor, base_regressor, inverse_dynamics"
 )]
 struct Panda;
 
@@ -55,7 +55,8 @@ fn bench(c: &mut Criterion) {
     for (name, robot) in [("ur5", &ur5), ("panda", &panda)] {
         let mut pool = dynsym_core::expr::Pool::new();
         let options = dynsym_core::codegen::Options {
-            selection: dynsym_core::codegen::select("regressor, inverse_dynamics").unwrap(),
+            selection: dynsym_core::codegen::select("regressor, base_regressor, inverse_dynamics")
+                .unwrap(),
             ..dynsym_core::codegen::Options::new(dynsym_core::kinematics::Mode::Numeric)
         };
         let functions = dynsym_core::codegen::Functions::with(&mut pool, robot, &options).unwrap();
@@ -70,6 +71,9 @@ fn bench(c: &mut Criterion) {
     cycle(&mut group, "regressor", &s6, |s| {
         Ur5::regressor(&s.q, &s.qd, &s.qdd, &p6)
     });
+    cycle(&mut group, "base_regressor", &s6, |s| {
+        Ur5::base_regressor(&s.q, &s.qd, &s.qdd, &p6)
+    });
     cycle(&mut group, "inverse_dynamics", &s6, |s| {
         Ur5::inverse_dynamics(&s.q, &s.qd, &s.qdd, &p6)
     });
@@ -83,6 +87,9 @@ fn bench(c: &mut Criterion) {
     let mut group = c.benchmark_group("panda");
     cycle(&mut group, "regressor", &s7, |s| {
         Panda::regressor(&s.q, &s.qd, &s.qdd, &p7)
+    });
+    cycle(&mut group, "base_regressor", &s7, |s| {
+        Panda::base_regressor(&s.q, &s.qd, &s.qdd, &p7)
     });
     cycle(&mut group, "inverse_dynamics", &s7, |s| {
         Panda::inverse_dynamics(&s.q, &s.qd, &s.qdd, &p7)
