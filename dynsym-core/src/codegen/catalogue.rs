@@ -383,7 +383,7 @@ pub const CATALOGUE: &[Spec] = &[
     Spec {
         name: "regressor",
         trait_name: "",
-        doc: "The joint-torque regressor `Y(q, qd, qdd)`, `N × 10N` row-major: `inverse_dynamics = Y π` with `π` the standard parameters (`standard_parameters`: per link `m, m·cx, m·cy, m·cz, Ixx, Ixy, Iyy, Ixz, Iyz, Izz`, about the link frame's origin, link axes), for identification.",
+        doc: "The joint-torque regressor `Y(q, qd, qdd)`, `N × P` row-major: `inverse_dynamics = Y π` with `π` the standard parameters (`standard_parameters`: per link `m, m·cx, m·cy, m·cz, Ixx, Ixy, Iyy, Ixz, Iyz, Izz`, about the link frame's origin, link axes; then the joint terms the description gives, `Ia, Fv, Fc` per joint, whose columns are `qdd_i`, `qd_i`, `sgn(qd_i)`), for identification.",
         args: &[Q, Qd, Qdd],
         shape: Shape::REGRESSOR,
         forms: &[Form {
@@ -405,7 +405,7 @@ pub const CATALOGUE: &[Spec] = &[
     Spec {
         name: "standard_parameters",
         trait_name: "",
-        doc: "The description's standard parameters `π`, the columns of `regressor`: per link `m, m·cx, m·cy, m·cz, Ixx, Ixy, Iyy, Ixz, Iyz, Izz` (mass, first moment, inertia about the link frame's origin, link axes).",
+        doc: "The description's standard parameters `π`, the columns of `regressor`: per link `m, m·cx, m·cy, m·cz, Ixx, Ixy, Iyy, Ixz, Iyz, Izz` (mass, first moment, inertia about the link frame's origin, link axes), then the joint terms it gives (armature, viscous, Coulomb friction, joint by joint).",
         args: &[],
         shape: Shape::STANDARD,
         forms: &[Form {

@@ -703,6 +703,19 @@ impl Functions {
                 spec.doc.to_owned()
             };
             doc.push_str(joint_terms_doc(spec.name, armature, friction));
+            if spec.name == "base_parameters" {
+                let base = b.base();
+                let list: Vec<String> = base
+                    .text
+                    .iter()
+                    .enumerate()
+                    .map(|(k, t)| format!("`b{} = {t}`", k + 1))
+                    .collect();
+                doc.push_str(&format!(
+                    " Over the standard parameters (`standard_parameters`' names): {}.",
+                    list.join(", ")
+                ));
+            }
             functions.push(Function {
                 name: spec.name,
                 trait_name: spec.trait_name,
