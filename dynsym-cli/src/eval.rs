@@ -291,6 +291,10 @@ fn evaluate(
     };
     let functions = Functions::with(&mut pool, robot, &options)
         .map_err(|e| anyhow::anyhow!("{}: {e}", args.input.file.display()))?;
+    // The base parameters (`beta` of `base_inverse_dynamics`) at the description's values.
+    let beta = functions.base.as_ref().map_or_else(Vec::new, |b| {
+        b.values(&dynsym_core::regressor::standard_numbers(robot))
+    });
     let values = functions.inputs(
         &pool,
         &[
@@ -298,6 +302,7 @@ fn evaluate(
             (Arg::Qd, state.qd),
             (Arg::Qdd, state.qdd),
             (Arg::Tau, state.tau),
+            (Arg::Beta, &beta),
         ],
     );
     Ok(functions

@@ -1173,6 +1173,40 @@ pub fn regrouped_model(
     removed: &[[bool; 10]],
     keep: Option<&[usize]>,
 ) -> Standard {
+    regrouped_model_with(pool, chain, joint_terms, removed, &mut |pool, index, s| {
+        if keep.is_none_or(|keep| keep.contains(&index)) {
+            pool.sym(s)
+        } else {
+            pool.zero()
+        }
+    })
+}
+
+/// [`regrouped_model`] with the kept regrouped parameters `kept` taking the values `beta` (the
+/// base parameters as the arguments of a generated function), the others zero: the regrouped
+/// model `tau = Y_b beta`.
+pub fn regrouped_model_over(
+    pool: &mut Pool,
+    chain: &Chain,
+    joint_terms: &[[Option<ExprId>; 3]],
+    removed: &[[bool; 10]],
+    kept: &[usize],
+    beta: &[ExprId],
+) -> Standard {
+    regrouped_model_with(pool, chain, joint_terms, removed, &mut |pool, index, _| {
+        kept.iter()
+            .position(|k| *k == index)
+            .map_or_else(|| pool.zero(), |at| beta[at])
+    })
+}
+
+fn regrouped_model_with(
+    pool: &mut Pool,
+    chain: &Chain,
+    joint_terms: &[[Option<ExprId>; 3]],
+    removed: &[[bool; 10]],
+    value: &mut dyn FnMut(&mut Pool, usize, Symbol) -> ExprId,
+) -> Standard {
     let mut out = chain.clone();
     out.armature = vec![None; out.armature.len()];
     let mut symbols = Vec::new();
@@ -1186,9 +1220,7 @@ pub fn regrouped_model(
             let s = pool.symbol(&format!("rho{}_{name}", j + 1));
             let index = symbols.len();
             symbols.push(s);
-            if keep.is_none_or(|keep| keep.contains(&index)) {
-                v[i] = pool.sym(s);
-            }
+            v[i] = value(pool, index, s);
         }
         out.mass[j] = v[0];
         out.moment[j] = [v[1], v[2], v[3]];
@@ -1203,11 +1235,7 @@ pub fn regrouped_model(
             let index = symbols.len();
             let s = pool.symbol(&format!("rho{}_{}", i + 1, crate::robot::JOINT_TERMS[k].1));
             symbols.push(s);
-            let x = if keep.is_none_or(|keep| keep.contains(&index)) {
-                pool.sym(s)
-            } else {
-                pool.zero()
-            };
+            let x = value(pool, index, s);
             joint.push((i, k, x));
         }
     }

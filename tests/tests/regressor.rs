@@ -472,9 +472,16 @@ fn the_planar_rr_base_parameters_are_the_textbook_combinations() {
 #[dynsym(
     path = "../robots/puma560.yaml",
     numeric,
-    functions = "base_regressor, base_parameters"
+    functions = "base_regressor, base_parameters, base_inverse_dynamics"
 )]
 struct PumaBase;
+
+#[derive(dynsym::Dynamics)]
+#[dynsym(
+    path = "../robots/puma560_drives.yaml",
+    functions = "base_regressor, base_parameters, base_inverse_dynamics"
+)]
+struct PumaDrivesBase;
 
 /// The derive's `base_regressor` (`6 × 36`) times its `base_parameters` is the Newton–Euler's
 /// torque.
@@ -497,6 +504,42 @@ fn the_derived_base_regressor_reproduces_the_inverse_dynamics() {
             .collect();
         let e = rel_err(&tau, &rnea.torques(&q, &qd, &qdd));
         assert!(e <= 1e-9, "Y_b β off tau by {e:e}");
+    }
+}
+
+/// The regrouped model `base_inverse_dynamics(q, qd, qdd, β)`: at the description's base
+/// parameters the Newton–Euler's torques; at any other `β` (estimates) `Y_b β`, linear in `β`;
+/// with the drives' friction too.
+#[test]
+fn the_regrouped_model_is_the_base_regressor_times_beta() {
+    let mut rng = Rng::new(0xbe7a);
+    let robot = dynsym_tests::load("puma560");
+    let rnea = Rnea::new(&robot, &robot.parameter_values());
+    let drives = dynsym_tests::load("puma560_drives");
+    let rnea_drives = Rnea::new(&drives, &drives.parameter_values());
+    let p = PumaBaseParams::default();
+    let pd = PumaDrivesBaseParams::default();
+    let beta = PumaBase::base_parameters(&p);
+    let beta_d = PumaDrivesBase::base_parameters(&pd);
+    assert_eq!(beta_d.len(), 52);
+    for _ in 0..20 {
+        let q: [f64; 6] = rng.vector(6, 3.0).try_into().unwrap();
+        let qd: [f64; 6] = rng.vector(6, 2.0).try_into().unwrap();
+        let qdd: [f64; 6] = rng.vector(6, 3.0).try_into().unwrap();
+        let tau = PumaBase::base_inverse_dynamics(&q, &qd, &qdd, &beta, &p);
+        assert!(rel_err(&tau, &rnea.torques(&q, &qd, &qdd)) <= 1e-9);
+        let tau = PumaDrivesBase::base_inverse_dynamics(&q, &qd, &qdd, &beta_d, &pd);
+        assert!(rel_err(&tau, &rnea_drives.torques(&q, &qd, &qdd)) <= 1e-9);
+        let other: [f64; 36] =
+            std::array::from_fn(|k| beta[k] * (1.0 + 0.3 * rng.uniform(-1.0, 1.0)));
+        let y = PumaBase::base_regressor(&q, &qd, &qdd, &p);
+        let want: Vec<f64> = y
+            .iter()
+            .map(|r| r.iter().zip(&other).map(|(a, b)| a * b).sum())
+            .collect();
+        let got = PumaBase::base_inverse_dynamics(&q, &qd, &qdd, &other, &p);
+        assert!(rel_err(&got, &want) <= 1e-9, "{got:?} vs {want:?}");
+        assert!(rel_err(&got, &rnea.torques(&q, &qd, &qdd)) > 1e-6, "blind");
     }
 }
 

@@ -45,7 +45,7 @@ pub struct Spec {
     pub of_frame: bool,
 }
 
-use Arg::{Q, Qd, Qdd, Tau};
+use Arg::{Beta, Q, Qd, Qdd, Tau};
 
 /// Every function dynsym generates, in emission order.
 pub const CATALOGUE: &[Spec] = &[
@@ -488,6 +488,37 @@ pub const CATALOGUE: &[Spec] = &[
         of_frame: false,
     },
     Spec {
+        name: "base_inverse_dynamics",
+        trait_name: "",
+        doc: "The regrouped model: inverse dynamics over the base parameters `beta` alone (`base_parameters` for the description's, or estimates from `dynsym identify`), `tau = Y_b(q, qd, qdd) beta` as one Newton–Euler over the regrouped parameters, the others zero: what an identified robot's controller calls.",
+        args: &[Q, Qd, Qdd, Beta],
+        shape: Shape::VECTOR,
+        forms: &[Form {
+            name: "Newton–Euler over the regrouped parameters",
+            build: |b| {
+                let qd = b.vars(Qd);
+                let qdd = b.vars(Qdd);
+                let gravity = b.low.gravity;
+                let joint_terms = b.low.joint_terms.clone();
+                let base = b.base().clone();
+                let beta = b.vars(Beta);
+                Some(b.with_chain(|chain, pool| {
+                    let model = crate::regressor::regrouped_model_over(
+                        pool,
+                        chain,
+                        &joint_terms,
+                        &base.removed,
+                        &base.kept,
+                        &beta,
+                    );
+                    model.inverse_dynamics(pool, &qd, &qdd, &gravity)
+                }))
+            },
+        }],
+        needs_regular_mass_matrix: false,
+        of_frame: false,
+    },
+    Spec {
         name: "link_poses",
         trait_name: "LinkPoses",
         doc: "The pose of every link frame in the base frame, homogeneous: `t[i]` is link `i`'s `[[R, p], [0, 1]]`, row-major (`t[i][r][3]` the origin's coordinate `r`).",
@@ -693,6 +724,7 @@ pub const OPT_IN: &[&str] = &[
     "standard_parameters",
     "base_regressor",
     "base_parameters",
+    "base_inverse_dynamics",
 ];
 
 /// The random states the base parameters' rank analysis stacks the regressor over.
@@ -747,6 +779,8 @@ pub struct Builder<'a> {
     /// Degrees of freedom.
     pub n: usize,
     tau: Vec<Symbol>,
+    /// The base parameters' symbols (`beta{k}`), made with the base parameters.
+    beta: Vec<Symbol>,
     mass_matrix: Option<Vec<Vec<ExprId>>>,
     chain: Option<Chain>,
     newton_euler: FxHashMap<(bool, bool, bool, bool), Vec<ExprId>>,
@@ -790,6 +824,7 @@ impl<'a> Builder<'a> {
             low,
             n,
             tau,
+            beta: Vec::new(),
             mass_matrix: None,
             chain: None,
             newton_euler: FxHashMap::default(),
@@ -807,6 +842,7 @@ impl<'a> Builder<'a> {
             Qd => &self.low.qd,
             Qdd => &self.low.qdd,
             Tau => &self.tau,
+            Beta => &self.beta,
         }
     }
 
@@ -852,9 +888,14 @@ impl<'a> Builder<'a> {
     /// The base parameters of the robot, by the rank analysis of its regressor at the
     /// parameters' defaults ([`crate::regressor::base_parameters`]), found once.
     pub fn base(&mut self) -> &crate::regressor::BaseParameters {
-        let robot = self.robot;
-        self.base
-            .get_or_insert_with(|| crate::regressor::base_parameters(robot, BASE_STATES))
+        if self.base.is_none() {
+            let base = crate::regressor::base_parameters(self.robot, BASE_STATES);
+            self.beta = (0..base.len())
+                .map(|k| self.pool.symbol(&format!("beta{}", k + 1)))
+                .collect();
+            self.base = Some(base);
+        }
+        self.base.as_ref().expect("just found")
     }
 
     /// The base parameters, if a function asked for them.

@@ -288,14 +288,19 @@ fn try_expand(input: TokenStream, manifest_dir: &Path) -> syn::Result<TokenStrea
         let args: Vec<_> = f
             .args
             .iter()
-            .map(|a| format_ident!("{}", format!("{a:?}").to_lowercase()))
+            .map(|a| format_ident!("{}", a.name()))
+            .collect();
+        let lens: Vec<_> = f
+            .args
+            .iter()
+            .map(|a| proc_macro2::Literal::usize_unsuffixed(a.len(functions.sizes())))
             .collect();
         let ret = f.shape.rust_type(functions.sizes());
         inherent.push(quote! {
             #[doc = #doc]
             #[must_use]
             #[inline]
-            pub fn #fname(#(#args: &[f64; #n],)* p: &#params) -> #ret {
+            pub fn #fname(#(#args: &[f64; #lens],)* p: &#params) -> #ret {
                 #module::#fname(#(#args,)* p)
             }
         });

@@ -238,6 +238,9 @@ fn recorded_check(name: &str) -> Option<&'static str> {
         "base_regressor" => {
             r#"let y = base_regressor(&c.q, &c.qd, &c.qdd, &p); let y_b: Vec<f64> = y.iter().map(|row| row.iter().zip(&BASE).map(|(a, b)| a * b).sum()).collect(); check(i, "base_regressor · base parameters", rel_err(&y_b, &c.tau, s), 1e-9);"#
         }
+        "base_inverse_dynamics" => {
+            r#"check(i, "base_inverse_dynamics at the base parameters", rel_err(&base_inverse_dynamics(&c.q, &c.qd, &c.qdd, &BASE, &p), &c.tau, s), 1e-9);"#
+        }
         "base_parameters" => {
             r#"check(i, "base_parameters", rel_err(&base_parameters(&p), &BASE, 0.0), 1e-12);"#
         }

@@ -171,6 +171,29 @@ pub enum Arg {
     Qdd,
     /// Joint forces and torques `tau`.
     Tau,
+    /// The base parameters `beta` (`B` of them, [`crate::regressor::base_parameters`]).
+    Beta,
+}
+
+impl Arg {
+    /// Its length: `N`, or `B` for [`Arg::Beta`].
+    pub fn len(self, sizes: Sizes) -> usize {
+        match self {
+            Arg::Beta => sizes.base,
+            _ => sizes.dof,
+        }
+    }
+
+    /// Its name in the generated code (`q`, `qd`, `qdd`, `tau`, `beta`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Arg::Q => "q",
+            Arg::Qd => "qd",
+            Arg::Qdd => "qdd",
+            Arg::Tau => "tau",
+            Arg::Beta => "beta",
+        }
+    }
 }
 
 /// One dimension of a result array.
@@ -726,7 +749,7 @@ impl Functions {
                 roots,
             });
         }
-        let symbols: Vec<(Arg, Vec<Symbol>)> = [Arg::Q, Arg::Qd, Arg::Qdd, Arg::Tau]
+        let symbols: Vec<(Arg, Vec<Symbol>)> = [Arg::Q, Arg::Qd, Arg::Qdd, Arg::Tau, Arg::Beta]
             .into_iter()
             .map(|a| (a, b.symbols(a).to_vec()))
             .collect();

@@ -633,15 +633,7 @@ impl fmt::Display for Operand {
             Operand::Var(Var::Pi) => f.write_str("pi"),
             Operand::Var(Var::Param(i)) => write!(f, "p{i}"),
             Operand::Var(Var::Prepared(i)) => write!(f, "k{i}"),
-            Operand::Var(Var::Arg(a, i)) => {
-                let name = match a {
-                    Arg::Q => "q",
-                    Arg::Qd => "qd",
-                    Arg::Qdd => "qdd",
-                    Arg::Tau => "tau",
-                };
-                write!(f, "{name}{}", i + 1)
-            }
+            Operand::Var(Var::Arg(a, i)) => write!(f, "{}{}", a.name(), i + 1),
         }
     }
 }

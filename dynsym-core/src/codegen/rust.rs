@@ -135,7 +135,7 @@ pub fn finiteness_doc(functions: &Functions, trig: Trig) -> Vec<String> {
         " and every field of `Params` (one that a description's field divides by, also away from 0)"
             .to_owned()
     };
-    let used: Vec<super::Arg> = [Arg::Q, Arg::Qd, Arg::Qdd, Arg::Tau]
+    let used: Vec<super::Arg> = [Arg::Q, Arg::Qd, Arg::Qdd, Arg::Tau, Arg::Beta]
         .into_iter()
         .filter(|a| *a == Arg::Q || functions.functions.iter().any(|f| f.args.contains(a)))
         .collect();
@@ -447,15 +447,7 @@ fn index(i: usize) -> Literal {
 }
 
 fn arg_name(a: Arg) -> Ident {
-    format_ident!(
-        "{}",
-        match a {
-            Arg::Q => "q",
-            Arg::Qd => "qd",
-            Arg::Qdd => "qdd",
-            Arg::Tau => "tau",
-        }
-    )
+    format_ident!("{}", a.name())
 }
 
 struct Emitter<'a> {
@@ -695,11 +687,11 @@ fn result_value(e: &Emitter<'_>, p: &Program) -> TokenStream {
 }
 
 fn arg_list(p: &Program) -> Vec<TokenStream> {
-    let n = index(p.dof);
     let mut args: Vec<TokenStream> = p
         .args
         .iter()
         .map(|a| {
+            let n = index(a.len(p.sizes));
             let a = arg_name(*a);
             quote!(#a: &[f64; #n])
         })

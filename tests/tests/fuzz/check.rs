@@ -468,6 +468,8 @@ fn generated_agrees(
             Arg::Qd => qd,
             Arg::Qdd => qdd,
             Arg::Tau => tau,
+            // No base parameters among the functions checked here.
+            Arg::Beta => continue,
         };
         for (s, x) in symbols.iter().zip(v) {
             values[s.index()] = *x;
