@@ -254,11 +254,35 @@ fn generated_crate_with_fused_multiply_adds_passes_its_own_tests() {
         eprintln!("skipped: this machine has no FMA instructions");
         return;
     }
+    // The PUMA with its drives and every function: the friction, the joint terms' regressor
+    // columns and the regrouped model in a crate too.
     let dir = scratch("fma");
     let krate = dir.join("puma");
-    write_crate("puma560", &krate);
+    let out = dynsym()
+        .args([
+            "crate",
+            &robot("puma560_drives"),
+            "--functions",
+            "all",
+            "-o",
+        ])
+        .arg(&krate)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let lib = std::fs::read_to_string(krate.join("src/lib.rs")).unwrap();
     assert!(lib.contains("a.mul_add(b, c)") && lib.matches("fma(").count() > 100);
+    for f in [
+        "pub fn friction(",
+        "pub fn base_inverse_dynamics(",
+        "fn sgn(x: f64)",
+    ] {
+        assert!(lib.contains(f), "{f}");
+    }
     common::assert_crate_tests_pass_with(
         &krate,
         &dir.join("target"),

@@ -318,6 +318,12 @@ fn standard_parameters(robot: &Robot) -> Vec<f64> {
             k(2, 2),
         ]);
     }
+    // Then the joint terms the description gives, joint by joint.
+    for link in &robot.links {
+        for x in link.joint.dynamics.fields().into_iter().flatten() {
+            out.push(robot.value(x));
+        }
+    }
     out
 }
 
@@ -480,6 +486,7 @@ fn reference_tests(
     }
     let standard_values = standard_parameters(robot);
     let standard = array(&standard_values);
+    let standard_len = standard_values.len();
     // The regrouping the generated `base_parameters` was built from, on the recorded π.
     let base_values = functions
         .base
@@ -538,7 +545,7 @@ const CASES: [Case; {RECORDED_STATES}] = [
 /// Iyz, Izz` about the link frame's origin, from its mass, centre of mass and inertia.
 #[allow(dead_code)]
 #[rustfmt::skip]
-const STANDARD: [f64; 10 * N] = {standard};
+const STANDARD: [f64; {standard_len}] = {standard};
 
 /// The base parameters from those (where generated).
 #[allow(dead_code)]
