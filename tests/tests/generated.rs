@@ -67,6 +67,16 @@ struct Puma560Drives;
 #[dynsym(path = "../robots/puma560_drives.yaml", numeric)]
 struct Puma560DrivesNumeric;
 
+/// The planar RR with its joint terms as parameters, and the PUMA's drives made parameters
+/// by `symbolic_inertia` (with every inertial field).
+#[derive(Dynamics)]
+#[dynsym(path = "data/synthetic/planar_rr_drives.yaml")]
+struct PlanarRrDrives;
+
+#[derive(Dynamics)]
+#[dynsym(path = "../robots/puma560_drives.yaml", symbolic_inertia)]
+struct Puma560DrivesSymbolic;
+
 /// The iiwa's URDF with its `<dynamics damping>` read as viscous friction (`urdf_friction`).
 #[derive(Dynamics)]
 #[dynsym(
@@ -338,6 +348,61 @@ fn puma560_drives() {
             assert_eq!(f[j], 0.0, "no Coulomb friction at rest");
         }
     }
+}
+
+/// Joint terms that are parameters: checked at the defaults and after a change at run time
+/// against the Newton–Euler of the changed description (and blind against the old one).
+#[test]
+fn symbolic_joint_terms_follow_their_parameters() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("data/synthetic/planar_rr_drives.yaml");
+    let robot = dynsym_core::robot::load(&path).unwrap();
+    check_robot::<PlanarRrDrives, 2>(
+        robot.clone(),
+        "planar_rr_drives",
+        &PlanarRrDrivesParams::default(),
+    );
+    let mut p = PlanarRrDrivesParams::default();
+    p.update(|v| {
+        v.Fc2 = 1.7;
+        v.Ia1 = 0.4;
+        v.Fv1 = 0.9;
+    });
+    let mut changed = robot.clone();
+    for q in &mut changed.parameters {
+        match q.name.as_str() {
+            "Fc2" => q.value = 1.7,
+            "Ia1" => q.value = 0.4,
+            "Fv1" => q.value = 0.9,
+            _ => {}
+        }
+    }
+    check_robot::<PlanarRrDrives, 2>(changed.clone(), "planar_rr_drives, changed", &p);
+    let old = Rnea::new(&robot, &robot.parameter_values());
+    let (q, qd, qdd) = ([0.3, -0.2], [0.5, -0.7], [0.1, 0.4]);
+    assert!(
+        rel_err(
+            &PlanarRrDrives::inverse_dynamics(&q, &qd, &qdd, &p),
+            &old.torques(&q, &qd, &qdd)
+        ) > 1e-3
+    );
+    // All of the PUMA's inertia and drive terms as parameters: a changed wrist friction.
+    let puma = load("puma560_drives").with_symbolic_inertia();
+    assert!(puma.parameters.iter().any(|p| p.name == "fc6"));
+    check_robot::<Puma560DrivesSymbolic, 6>(
+        puma.clone(),
+        "puma560_drives symbolic",
+        &Puma560DrivesSymbolicParams::default(),
+    );
+    let mut p = Puma560DrivesSymbolicParams::default();
+    p.update(|v| v.fc6 = 2.5);
+    let mut changed = puma;
+    changed
+        .parameters
+        .iter_mut()
+        .filter(|q| q.name == "fc6")
+        .for_each(|q| q.value = 2.5);
+    check_robot::<Puma560DrivesSymbolic, 6>(changed, "puma560_drives symbolic, changed", &p);
 }
 
 #[test]
