@@ -91,17 +91,7 @@ fn read_samples(path: &Path, n: usize) -> anyhow::Result<Vec<Sample>> {
     Ok(samples)
 }
 
-/// A number for printing: twelve significant digits, trailing zeros dropped; five in
-/// scientific notation below 1e-4 or from 1e7.
-fn number(x: f64) -> String {
-    let a = x.abs();
-    if a != 0.0 && !(1e-4..1e7).contains(&a) {
-        return format!("{x:.4e}");
-    }
-    let text = format!("{x:.11e}");
-    let value: f64 = text.parse().unwrap_or(x);
-    format!("{value}")
-}
+use regressor::number_text as number;
 
 /// The identified description's YAML: `robot` with the standard parameters `pi`, checked by
 /// reading it back (a loader's refusal, such as an inertia that is not positive semi-definite,

@@ -98,15 +98,13 @@ impl Standard {
 }
 
 /// [`Standard`] of `chain` with the joint terms `joint_terms` (per joint, armature, viscous,
-/// Coulomb, where given: [`Lowered::joint_terms`]); only the standard parameters of indices
-/// `keep` as symbols, the others zero (the regrouped model); every one with `None`.
+/// Coulomb, where given: [`Lowered::joint_terms`]).
 pub fn standard_model(
     pool: &mut Pool,
     chain: &Chain,
     joint_terms: &[[Option<ExprId>; 3]],
-    keep: Option<&[usize]>,
 ) -> Standard {
-    let (mut chain, mut symbols) = standard_chain_keeping(pool, chain, keep);
+    let (mut chain, mut symbols) = standard_chain(pool, chain);
     chain.armature = vec![None; chain.armature.len()];
     let mut joint = Vec::new();
     for (i, terms) in joint_terms.iter().enumerate() {
@@ -114,15 +112,9 @@ pub fn standard_model(
             if t.is_none() {
                 continue;
             }
-            let index = symbols.len();
             let s = pool.symbol(&format!("pi{}_{}", i + 1, crate::robot::JOINT_TERMS[k].1));
             symbols.push(s);
-            let x = if keep.is_none_or(|keep| keep.contains(&index)) {
-                pool.sym(s)
-            } else {
-                pool.zero()
-            };
-            joint.push((i, k, x));
+            joint.push((i, k, pool.sym(s)));
         }
     }
     Standard {
@@ -152,17 +144,6 @@ pub fn standard_numbers(robot: &crate::robot::Robot) -> Vec<f64> {
 ///
 /// (the inertia about the joint frame's origin, `∫ (|r|² 1 − r rᵀ) dm` with `r = t + r'`).
 pub fn standard_chain(pool: &mut Pool, chain: &Chain) -> (Chain, Vec<Symbol>) {
-    standard_chain_keeping(pool, chain, None)
-}
-
-/// [`standard_chain`] with only the standard parameters of indices `keep` as symbols, the
-/// others zero (the regrouped model over base parameters); every parameter with `None`.
-pub fn standard_chain_keeping(
-    pool: &mut Pool,
-    chain: &Chain,
-    keep: Option<&[usize]>,
-) -> (Chain, Vec<Symbol>) {
-    let e = Algebra::Expanded;
     let mut out = chain.clone();
     let mut symbols = Vec::with_capacity(10 * chain.mass.len());
     for j in 0..chain.mass.len() {
@@ -170,47 +151,12 @@ pub fn standard_chain_keeping(
             .iter()
             .map(|name| pool.symbol(&format!("pi{}_{name}", j + 1)))
             .collect();
-        let v: Vec<ExprId> = s
-            .iter()
-            .enumerate()
-            .map(|(k, s)| {
-                if keep.is_none_or(|keep| keep.contains(&(10 * j + k))) {
-                    pool.sym(*s)
-                } else {
-                    pool.zero()
-                }
-            })
-            .collect();
+        let v: Vec<ExprId> = s.iter().map(|s| pool.sym(*s)).collect();
         symbols.extend(&s);
         let m = v[0];
         let h = [v[1], v[2], v[3]];
         let k: M3 = [[v[4], v[5], v[7]], [v[5], v[6], v[8]], [v[7], v[8], v[9]]];
-        let (r, t) = chain.links[j];
-        let hp = mat_vec(pool, e, &r, &h);
-        let mt: V3 = std::array::from_fn(|a| pool.mul_expanded(m, t[a]));
-        let h_joint = vadd(pool, &hp, &mt);
-        let rk = mat_mul(pool, e, &r, &k);
-        let k_rot = mat_mul(pool, e, &rk, &transpose(&r));
-        let th = dot(pool, e, &t, &hp);
-        let tt = dot(pool, e, &t, &t);
-        let k_joint: M3 = std::array::from_fn(|a| {
-            std::array::from_fn(|b| {
-                let mut terms = vec![k_rot[a][b]];
-                let x = pool.mul_expanded(t[a], hp[b]);
-                terms.push(pool.neg(x));
-                let y = pool.mul_expanded(hp[a], t[b]);
-                terms.push(pool.neg(y));
-                let ttab = pool.mul_expanded(t[a], t[b]);
-                let mut shift = pool.neg(ttab);
-                if a == b {
-                    let two_th = pool.scale(th, crate::expr::Number::int(2));
-                    terms.push(two_th);
-                    shift = pool.add(shift, tt);
-                }
-                terms.push(pool.mul_expanded(m, shift));
-                pool.add_all(&terms)
-            })
-        });
+        let (m, h_joint, k_joint) = move_body(pool, &(m, h, k), &chain.links[j]);
         out.mass[j] = m;
         out.moment[j] = h_joint;
         out.inertia[j] = k_joint;
@@ -314,7 +260,7 @@ impl Folded {
         let mut pool = Pool::new();
         let low = Lowered::new(&mut pool, robot, crate::kinematics::Mode::Numeric);
         let chain = Chain::new(&mut pool, &low);
-        let standard = standard_model(&mut pool, &chain, &low.joint_terms, None);
+        let standard = standard_model(&mut pool, &chain, &low.joint_terms);
         let qd: Vec<ExprId> = low.qd.iter().map(|s| pool.sym(*s)).collect();
         let qdd: Vec<ExprId> = low.qdd.iter().map(|s| pool.sym(*s)).collect();
         Folded {
@@ -572,7 +518,7 @@ fn base_texts(
     let mut pool = Pool::new();
     let low = Lowered::new(&mut pool, robot, mode);
     let chain = Chain::new(&mut pool, &low);
-    let standard = standard_model(&mut pool, &chain, &low.joint_terms, None);
+    let standard = standard_model(&mut pool, &chain, &low.joint_terms);
     let terms = standard_joint_terms(&pool, &standard, low.dof);
     let rho = regrouped_values(&mut pool, &standard.chain, &low.q, &terms, removed);
     kept.iter()
@@ -627,8 +573,9 @@ fn base_texts(
         .collect()
 }
 
-/// A coefficient for printing: twelve significant digits, trailing zeros dropped.
-fn number_text(x: f64) -> String {
+/// A number for printing: twelve significant digits, trailing zeros dropped; five in
+/// scientific notation below 1e-4 or from 1e7.
+pub fn number_text(x: f64) -> String {
     let a = x.abs();
     if a != 0.0 && !(1e-4..1e7).contains(&a) {
         return format!("{x:.4e}");

@@ -394,7 +394,7 @@ pub const CATALOGUE: &[Spec] = &[
                 let gravity = b.low.gravity;
                 let joint_terms = b.low.joint_terms.clone();
                 Some(b.with_chain(|chain, pool| {
-                    let model = crate::regressor::standard_model(pool, chain, &joint_terms, None);
+                    let model = crate::regressor::standard_model(pool, chain, &joint_terms);
                     crate::regressor::regressor(pool, &model, &qd, &qdd, &gravity)
                 }))
             },
@@ -424,27 +424,14 @@ pub const CATALOGUE: &[Spec] = &[
         forms: &[Form {
             name: "∂τ/∂β of the Newton–Euler over the regrouped parameters",
             build: |b| {
-                let qd = b.vars(Qd);
-                let qdd = b.vars(Qdd);
-                let gravity = b.low.gravity;
-                let joint_terms = b.low.joint_terms.clone();
-                let base = b.base().clone();
-                let n = b.n;
-                Some(b.with_chain(|chain, pool| {
-                    let model = crate::regressor::regrouped_model(
-                        pool,
-                        chain,
-                        &joint_terms,
-                        &base.removed,
-                        Some(&base.kept),
-                    );
-                    let y = crate::regressor::regressor(pool, &model, &qd, &qdd, &gravity);
-                    let p = model.symbols.len();
-                    (0..n)
-                        .flat_map(|i| base.kept.iter().map(move |k| i * p + k))
-                        .map(|at| y[at])
-                        .collect()
-                }))
+                let (tau, symbols) = b.regrouped_torques(None);
+                let kept: Vec<Symbol> = b.base().kept.iter().map(|k| symbols[*k]).collect();
+                Some(
+                    tau.iter()
+                        .flat_map(|t| kept.iter().map(move |s| (*t, *s)))
+                        .map(|(t, s)| b.pool.diff(t, s))
+                        .collect(),
+                )
             },
         }],
         needs_regular_mass_matrix: false,
@@ -496,23 +483,8 @@ pub const CATALOGUE: &[Spec] = &[
         forms: &[Form {
             name: "Newton–Euler over the regrouped parameters",
             build: |b| {
-                let qd = b.vars(Qd);
-                let qdd = b.vars(Qdd);
-                let gravity = b.low.gravity;
-                let joint_terms = b.low.joint_terms.clone();
-                let base = b.base().clone();
                 let beta = b.vars(Beta);
-                Some(b.with_chain(|chain, pool| {
-                    let model = crate::regressor::regrouped_model_over(
-                        pool,
-                        chain,
-                        &joint_terms,
-                        &base.removed,
-                        &base.kept,
-                        &beta,
-                    );
-                    model.inverse_dynamics(pool, &qd, &qdd, &gravity)
-                }))
+                Some(b.regrouped_torques(Some(beta)).0)
             },
         }],
         needs_regular_mass_matrix: false,
@@ -896,6 +868,39 @@ impl<'a> Builder<'a> {
             self.base = Some(base);
         }
         self.base.as_ref().expect("just found")
+    }
+
+    /// The torques of the regrouped model on the Newton–Euler chain
+    /// ([`crate::regressor::regrouped_model`]), with the model's symbols: the kept regrouped
+    /// parameters as symbols (`None`: differentiated, the base regressor) or as `beta` (the
+    /// regrouped model over given base parameters), the others zero.
+    pub fn regrouped_torques(&mut self, beta: Option<Vec<ExprId>>) -> (Vec<ExprId>, Vec<Symbol>) {
+        let qd = self.vars(Qd);
+        let qdd = self.vars(Qdd);
+        let gravity = self.low.gravity;
+        let joint_terms = self.low.joint_terms.clone();
+        let base = self.base().clone();
+        self.with_chain(|chain, pool| {
+            let model = match &beta {
+                None => crate::regressor::regrouped_model(
+                    pool,
+                    chain,
+                    &joint_terms,
+                    &base.removed,
+                    Some(&base.kept),
+                ),
+                Some(beta) => crate::regressor::regrouped_model_over(
+                    pool,
+                    chain,
+                    &joint_terms,
+                    &base.removed,
+                    &base.kept,
+                    beta,
+                ),
+            };
+            let tau = model.inverse_dynamics(pool, &qd, &qdd, &gravity);
+            (tau, model.symbols)
+        })
     }
 
     /// The base parameters, if a function asked for them.
