@@ -167,6 +167,36 @@ pub trait Gravity<const N: usize>: Model<N> {
     fn gravity(q: &[f64; N], p: &Self::Params) -> [f64; N];
 }
 
+/// The derivatives of the inverse dynamics.
+pub trait InverseDynamicsDerivatives<const N: usize>: Model<N> {
+    /// `(∂tau/∂q, ∂tau/∂qd)` at `(q, qd, qdd)`, row `i` the torque, column `j` the input.
+    #[allow(clippy::type_complexity)]
+    fn inverse_dynamics_derivatives(
+        q: &[f64; N],
+        qd: &[f64; N],
+        qdd: &[f64; N],
+        p: &Self::Params,
+    ) -> ([[f64; N]; N], [[f64; N]; N]);
+}
+
+/// The inverse of the mass matrix.
+pub trait InverseMassMatrix<const N: usize>: Model<N> {
+    /// `D(q)⁻¹`.
+    fn inverse_mass_matrix(q: &[f64; N], p: &Self::Params) -> [[f64; N]; N];
+}
+
+/// The derivatives of the forward dynamics.
+pub trait ForwardDynamicsDerivatives<const N: usize>: Model<N> {
+    /// `(∂qdd/∂q, ∂qdd/∂qd, ∂qdd/∂tau)` at `(q, qd, tau)`; the last is `D⁻¹`.
+    #[allow(clippy::type_complexity)]
+    fn forward_dynamics_derivatives(
+        q: &[f64; N],
+        qd: &[f64; N],
+        tau: &[f64; N],
+        p: &Self::Params,
+    ) -> ([[f64; N]; N], [[f64; N]; N], [[f64; N]; N]);
+}
+
 /// The joints' friction, for a description that gives `viscous` or `coulomb` terms (not part of
 /// [`Dynamics`]: a rigid-body model has none).
 pub trait Friction<const N: usize>: Model<N> {

@@ -491,6 +491,104 @@ pub const CATALOGUE: &[Spec] = &[
         of_frame: false,
     },
     Spec {
+        name: "inverse_dynamics_derivatives",
+        trait_name: "InverseDynamicsDerivatives",
+        doc: "The derivatives of `inverse_dynamics` at `(q, qd, qdd)`: `(∂tau/∂q, ∂tau/∂qd)`, each row-major, row `i` the torque `tau_i`, column `j` the input (`∂tau/∂qdd` is `mass_matrix`). Coulomb friction's `sgn` counts as constant (its derivative is 0 but at rest). For linearising the dynamics (MPC, DDP, direct collocation).",
+        args: &[Q, Qd, Qdd],
+        shape: Shape::MATRIX_PAIR,
+        forms: &[
+            Form {
+                name: "∂ of inverse_dynamics",
+                build: |b| {
+                    let tau = b.function("inverse_dynamics");
+                    Some(b.derivatives(&tau, &[Q, Qd]))
+                },
+            },
+            Form {
+                name: "∂ of the Newton–Euler, running sums kept",
+                build: |b| {
+                    let tau = b.newton_euler(true, true, true, true);
+                    let tau = b.with_friction(tau);
+                    Some(b.derivatives(&tau, &[Q, Qd]))
+                },
+            },
+            Form {
+                name: "∂ of mass_matrix · qdd + nonlinear_effects",
+                build: |b| {
+                    let h = b.function("nonlinear_effects");
+                    let tau = b.inertial_plus(&h);
+                    Some(b.derivatives(&tau, &[Q, Qd]))
+                },
+            },
+        ],
+        needs_regular_mass_matrix: false,
+        of_frame: false,
+    },
+    Spec {
+        name: "inverse_mass_matrix",
+        trait_name: "InverseMassMatrix",
+        doc: "`D(q)⁻¹`, row-major, symmetric, by the unrolled `LDLᵀ` of `D` solved for the unit vectors.",
+        args: &[Q],
+        shape: Shape::MATRIX,
+        forms: &[
+            Form {
+                name: "LDLᵀ of mass_matrix, unit columns",
+                build: |b| {
+                    if !b.cubic_affordable() {
+                        return None;
+                    }
+                    let d = b.function("mass_matrix");
+                    let d: Vec<Vec<ExprId>> = d.chunks(b.n).map(<[ExprId]>::to_vec).collect();
+                    Some(b.inverse(&d))
+                },
+            },
+            Form {
+                name: "LDLᵀ of the composite-inertia D, unit columns",
+                build: |b| {
+                    let d = b.compact_mass_matrix();
+                    Some(b.inverse(&d))
+                },
+            },
+        ],
+        needs_regular_mass_matrix: true,
+        of_frame: false,
+    },
+    Spec {
+        name: "forward_dynamics_derivatives",
+        trait_name: "ForwardDynamicsDerivatives",
+        doc: "The derivatives of `forward_dynamics` at `(q, qd, tau)`: `(∂qdd/∂q, ∂qdd/∂qd, ∂qdd/∂tau)`, each row-major, row `i` the acceleration `qdd_i`, column `j` the input; `∂qdd/∂x = −D⁻¹ ∂tau/∂x` at `qdd = forward_dynamics(q, qd, tau)`, and `∂qdd/∂tau = D⁻¹`.",
+        args: &[Q, Qd, Tau],
+        shape: Shape::MATRIX_TRIPLE,
+        forms: &[Form {
+            name: "−D⁻¹ ∂tau/∂x at qdd = forward_dynamics",
+            build: |b| {
+                let n = b.n;
+                let qdd = b.function("forward_dynamics");
+                let dtau = b.function("inverse_dynamics_derivatives");
+                let minv = b.function("inverse_mass_matrix");
+                let map: FxHashMap<Symbol, ExprId> =
+                    b.symbols(Qdd).iter().copied().zip(qdd).collect();
+                let dtau = b.pool.substitute_all(&dtau, &map);
+                let mut out = Vec::with_capacity(3 * n * n);
+                for part in dtau.chunks(n * n) {
+                    for i in 0..n {
+                        for j in 0..n {
+                            let terms: Vec<ExprId> = (0..n)
+                                .map(|k| b.pool.mul(minv[i * n + k], part[k * n + j]))
+                                .collect();
+                            let s = b.pool.add_all(&terms);
+                            out.push(b.pool.neg(s));
+                        }
+                    }
+                }
+                out.extend(minv);
+                Some(out)
+            },
+        }],
+        needs_regular_mass_matrix: true,
+        of_frame: false,
+    },
+    Spec {
         name: "link_poses",
         trait_name: "LinkPoses",
         doc: "The pose of every link frame in the base frame, homogeneous: `t[i]` is link `i`'s `[[R, p], [0, 1]]`, row-major (`t[i][r][3]` the origin's coordinate `r`).",
@@ -697,6 +795,9 @@ pub const OPT_IN: &[&str] = &[
     "base_regressor",
     "base_parameters",
     "base_inverse_dynamics",
+    "inverse_dynamics_derivatives",
+    "inverse_mass_matrix",
+    "forward_dynamics_derivatives",
 ];
 
 /// The random states the base parameters' rank analysis stacks the regressor over.
@@ -1103,6 +1204,44 @@ impl<'a> Builder<'a> {
                 self.pool.add_all(&terms)
             })
             .collect()
+    }
+
+    /// `∂f/∂x` for each argument array `x` of `args` in turn: per argument an `f.len() × N`
+    /// row-major block, row `i` the output `f_i`, column `j` the argument's entry `j` (forward
+    /// mode over the pool: memoised per node and symbol, so each partial is a shared node).
+    pub fn derivatives(&mut self, f: &[ExprId], args: &[Arg]) -> Vec<ExprId> {
+        let mut out = Vec::new();
+        for arg in args {
+            let xs = self.symbols(*arg).to_vec();
+            for y in f {
+                for x in &xs {
+                    out.push(self.pool.diff(*y, *x));
+                }
+            }
+        }
+        out
+    }
+
+    /// `d⁻¹` row-major by [`ldlt_solve`] of the unit vectors (one factorisation: its nodes are
+    /// shared across the columns).
+    pub fn inverse(&mut self, d: &[Vec<ExprId>]) -> Vec<ExprId> {
+        let n = d.len();
+        let (zero, one) = (self.pool.zero(), self.pool.one());
+        let columns: Vec<Vec<ExprId>> = (0..n)
+            .map(|j| {
+                let e: Vec<ExprId> = (0..n).map(|i| if i == j { one } else { zero }).collect();
+                ldlt_solve(self.pool, d, &e)
+            })
+            .collect();
+        // Symmetric: the upper triangle from the columns, mirrored.
+        let mut out = vec![zero; n * n];
+        for i in 0..n {
+            for j in i..n {
+                out[i * n + j] = columns[j][i];
+                out[j * n + i] = columns[j][i];
+            }
+        }
+        out
     }
 
     /// `D x = tau − h`, by [`ldlt_solve`].

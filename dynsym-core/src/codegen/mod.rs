@@ -264,6 +264,10 @@ impl Shape {
     pub const POSITION_JACOBIANS: Shape = Shape::Array(&[Dof, Fixed(3), Dof]);
     /// `([[f64; N]; N], [f64; N])`: a matrix and a vector.
     pub const MATRIX_VECTOR: Shape = Shape::Tuple(&[&[Dof, Dof], &[Dof]]);
+    /// `([[f64; N]; N], [[f64; N]; N])`: two matrices (derivatives by `q` and `qd`).
+    pub const MATRIX_PAIR: Shape = Shape::Tuple(&[&[Dof, Dof], &[Dof, Dof]]);
+    /// Three matrices (derivatives by `q`, `qd` and `tau`).
+    pub const MATRIX_TRIPLE: Shape = Shape::Tuple(&[&[Dof, Dof], &[Dof, Dof], &[Dof, Dof]]);
     /// `[[f64; P]; N]`: the regressor, one row per joint, one column per standard parameter.
     pub const REGRESSOR: Shape = Shape::Array(&[Dof, Dim::Standard]);
     /// `[f64; P]`: the standard parameters.

@@ -885,6 +885,18 @@ impl Pool {
         self.substitute_memo(id, map, &mut memo)
     }
 
+    /// [`Pool::substitute`] over several expressions, their shared nodes replaced once.
+    pub fn substitute_all(
+        &mut self,
+        ids: &[ExprId],
+        map: &FxHashMap<Symbol, ExprId>,
+    ) -> Vec<ExprId> {
+        let mut memo: FxHashMap<ExprId, ExprId> = FxHashMap::default();
+        ids.iter()
+            .map(|id| self.substitute_memo(*id, map, &mut memo))
+            .collect()
+    }
+
     fn substitute_memo(
         &mut self,
         id: ExprId,
