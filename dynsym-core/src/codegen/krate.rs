@@ -241,6 +241,15 @@ fn recorded_check(name: &str) -> Option<&'static str> {
         "base_inverse_dynamics" => {
             r#"check(i, "base_inverse_dynamics at the base parameters", rel_err(&base_inverse_dynamics(&c.q, &c.qd, &c.qdd, &BASE, &p), &c.tau, s), 1e-9);"#
         }
+        "inverse_dynamics_derivatives" => {
+            r#"let (a, b) = inverse_dynamics_derivatives(&c.q, &c.qd, &c.qdd, &p); check(i, "inverse_dynamics_derivatives: ∂tau/∂q (per entry)", entry_err(&flat(&a), &c.derivatives[..N * N]), 1e-7); check(i, "inverse_dynamics_derivatives: ∂tau/∂qd (per entry)", entry_err(&flat(&b), &c.derivatives[N * N..2 * N * N]), 1e-7);"#
+        }
+        "inverse_mass_matrix" => {
+            r#"check(i, "inverse_mass_matrix (per entry)", entry_err(&flat(&inverse_mass_matrix(&c.q, &p)), &c.derivatives[4 * N * N..]), 1e-9);"#
+        }
+        "forward_dynamics_derivatives" => {
+            r#"let (a, b, m) = forward_dynamics_derivatives(&c.q, &c.qd, &c.tau, &p); check(i, "forward_dynamics_derivatives: ∂qdd/∂q (per entry)", entry_err(&flat(&a), &c.derivatives[2 * N * N..3 * N * N]), 1e-7); check(i, "forward_dynamics_derivatives: ∂qdd/∂qd (per entry)", entry_err(&flat(&b), &c.derivatives[3 * N * N..4 * N * N]), 1e-7); check(i, "forward_dynamics_derivatives: ∂qdd/∂tau (per entry)", entry_err(&flat(&m), &c.derivatives[4 * N * N..]), 1e-9);"#
+        }
         "base_parameters" => {
             r#"check(i, "base_parameters", rel_err(&base_parameters(&p), &BASE, 0.0), 1e-12);"#
         }
@@ -323,6 +332,52 @@ fn standard_parameters(robot: &Robot) -> Vec<f64> {
         for x in link.joint.dynamics.fields().into_iter().flatten() {
             out.push(robot.value(x));
         }
+    }
+    out
+}
+
+/// The derivatives a crate records (see the `derivatives` of its `Case`): ∂tau/∂q and ∂tau/∂qd
+/// of the Newton–Euler at `qdd`, ∂qdd/∂q and ∂qdd/∂qd of its forward dynamics (an LU solve of
+/// its `D`) at `tau`, by fourth-order central differences with step 1e-3, and `D⁻¹`.
+fn recorded_derivatives(rnea: &Rnea, q: &[f64], qd: &[f64], qdd: &[f64], tau: &[f64]) -> Vec<f64> {
+    let n = q.len();
+    let forward = |q: &[f64], qd: &[f64]| -> Vec<f64> {
+        let d = rnea.mass_matrix(q);
+        let h = rnea.torques(q, qd, &vec![0.0; n]);
+        let dm = nalgebra::DMatrix::from_fn(n, n, |i, j| d[i][j]);
+        let rhs = nalgebra::DVector::from_fn(n, |i, _| tau[i] - h[i]);
+        dm.lu()
+            .solve(&rhs)
+            .map_or_else(|| vec![f64::NAN; n], |x| x.iter().copied().collect())
+    };
+    let jacobian = |f: &dyn Fn(&[f64]) -> Vec<f64>, x: &[f64]| -> Vec<f64> {
+        let step = 1e-3;
+        let at = |j: usize, s: f64| {
+            let mut y = x.to_vec();
+            y[j] += s * step;
+            f(&y)
+        };
+        let columns: Vec<Vec<f64>> = (0..n)
+            .map(|j| {
+                let (p1, m1, p2, m2) = (at(j, 1.0), at(j, -1.0), at(j, 2.0), at(j, -2.0));
+                (0..n)
+                    .map(|i| (8.0 * (p1[i] - m1[i]) - (p2[i] - m2[i])) / (12.0 * step))
+                    .collect()
+            })
+            .collect();
+        (0..n)
+            .flat_map(|i| columns.iter().map(move |c| c[i]))
+            .collect()
+    };
+    let mut out = jacobian(&|x| rnea.torques(x, qd, qdd), q);
+    out.extend(jacobian(&|x| rnea.torques(q, x, qdd), qd));
+    out.extend(jacobian(&|x| forward(x, qd), q));
+    out.extend(jacobian(&|x| forward(q, x), qd));
+    let d = rnea.mass_matrix(q);
+    let dm = nalgebra::DMatrix::from_fn(n, n, |i, j| d[i][j]);
+    match dm.try_inverse() {
+        Some(inv) => out.extend(inv.transpose().iter().copied()),
+        None => out.extend(vec![f64::NAN; n * n]),
     }
     out
 }
@@ -433,6 +488,18 @@ fn reference_tests(
             .flatten()
             .collect();
         let jacobian_dot_qd = rnea.jacobian_dot_qd(&q, &qd, frame.link, &frame.point);
+        let derivatives = if [
+            "inverse_dynamics_derivatives",
+            "inverse_mass_matrix",
+            "forward_dynamics_derivatives",
+        ]
+        .iter()
+        .any(|f| functions.get(f).is_some())
+        {
+            recorded_derivatives(&rnea, &q, &qd, &qdd, &tau)
+        } else {
+            vec![0.0; 5 * n * n]
+        };
         let terms = rnea.potential_energy_terms(&q);
         let potential: f64 = terms.iter().sum();
         let potential_scale: f64 = terms.iter().map(|t| t.abs()).sum();
@@ -448,7 +515,8 @@ fn reference_tests(
             .chain(&origin_jacobians)
             .chain(&frame_pose)
             .chain(&jacobian)
-            .chain(&jacobian_dot_qd);
+            .chain(&jacobian_dot_qd)
+            .chain(&derivatives);
         if !recorded
             .chain([&torque_scale, &forward, &potential, &potential_scale])
             .all(|x| x.is_finite())
@@ -459,7 +527,7 @@ fn reference_tests(
         }
         let _ = writeln!(
             cases,
-            "    Case {{\n        q: {},\n        qd: {},\n        qdd: {},\n        mass_matrix: [{}],\n        coriolis_matrix: [{}],\n        coriolis_torque: {},\n        gravity: {},\n        friction: {},\n        tau: {},\n        torque_scale: {:?},\n        forward_tolerance: {:?},\n        potential_energy: {:?},\n        potential_scale: {:?},\n        link_poses: {},\n        link_origin_jacobians: {},\n        frame_pose: {},\n        jacobian: {},\n        jacobian_dot_qd: {},\n    }},",
+            "    Case {{\n        q: {},\n        qd: {},\n        qdd: {},\n        mass_matrix: [{}],\n        coriolis_matrix: [{}],\n        coriolis_torque: {},\n        gravity: {},\n        friction: {},\n        tau: {},\n        torque_scale: {:?},\n        forward_tolerance: {:?},\n        potential_energy: {:?},\n        potential_scale: {:?},\n        link_poses: {},\n        link_origin_jacobians: {},\n        frame_pose: {},\n        jacobian: {},\n        jacobian_dot_qd: {},\n        derivatives: {},\n    }},",
             array(&q),
             array(&qd),
             array(&qdd),
@@ -482,6 +550,7 @@ fn reference_tests(
             array(&frame_pose),
             array(&jacobian),
             array(&jacobian_dot_qd),
+            array(&derivatives),
         );
     }
     let standard_values = standard_parameters(robot);
@@ -535,6 +604,10 @@ struct Case {{
     frame_pose: [f64; 16],
     jacobian: [f64; 6 * N],
     jacobian_dot_qd: [f64; 6],
+    /// ∂tau/∂q, ∂tau/∂qd at qdd, ∂qdd/∂q, ∂qdd/∂qd at tau, and D⁻¹, row-major one after the
+    /// other, by fourth-order central differences of the Newton–Euler (step 1e-3: good to about
+    /// 1e-10 of each matrix; zeros where the crate has no derivatives).
+    derivatives: [f64; 5 * N * N],
 }}
 
 #[rustfmt::skip]
