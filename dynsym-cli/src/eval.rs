@@ -5,7 +5,10 @@
 //! With `--with kinematics`, `T_tip` (the pose of `--frame`, default the chain's last link, 4×4
 //! rows), `J_tip` (its geometric Jacobian, 6 × N rows, base axes) and `Jdot_qd` (J̇ q̇) follow;
 //! with `--with regressor`, `Y` (N × P rows), `parameters` (P = 10N and the joint terms given,
-//! `tau = Y · parameters`) and `base_parameters` (their number). A description with joint
+//! `tau = Y · parameters`) and `base_parameters` (their number); with `--with derivatives`,
+//! `dtau_dq`, `dtau_dqd` (at q, qd, qdd), `dqdd_dq`, `dqdd_dqd` (at q, qd and tau = the inverse
+//! dynamics at qdd: the same state) and `Minv`, each N × N rows, row the output, column the
+//! input (from the generated expressions, also with `--rnea`). A description with joint
 //! friction adds `friction` (`Fv qd + Fc sgn(qd)` at `qd`, part of `tau`).
 //! With `--functions NAMES` the keys are instead `dof` and the named generated functions (rows
 //! for a matrix, nested arrays for the poses), computed by the same expressions as `dynsym rust`
@@ -55,10 +58,13 @@ pub(crate) struct Args {
     /// Add groups of keys, comma-separated: `kinematics` adds `T_tip` (the frame's pose, 4×4
     /// rows), `J_tip` (its geometric Jacobian, 6 × N rows: linear then angular velocity, base
     /// axes) and `Jdot_qd` (J̇ q̇, 6), of `--frame` (default the chain's last link);
-    /// `regressor` adds `Y` (the joint-torque regressor at q, qd, qdd, N × 10N rows; from the
-    /// symbolic Newton–Euler even with `--rnea`), `parameters` (the description's 10N standard
-    /// parameters, per link m, mx, my, mz, ixx, ixy, iyy, ixz, iyz, izz, so that tau = Y ·
-    /// parameters) and `base_parameters` (their number, the rank of Y over random states).
+    /// `regressor` adds `Y` (the joint-torque regressor at q, qd, qdd, N × P rows; from the
+    /// symbolic Newton–Euler even with `--rnea`), `parameters` (the description's P standard
+    /// parameters, per link m, mx, my, mz, ixx, ixy, iyy, ixz, iyz, izz, then its joint terms,
+    /// so that tau = Y · parameters) and `base_parameters` (their number, the rank of Y over
+    /// random states); `derivatives` adds `dtau_dq`, `dtau_dqd` (at q, qd, qdd), `dqdd_dq`,
+    /// `dqdd_dqd` (at q, qd and tau = the inverse dynamics at qdd) and `Minv`, N × N rows each
+    /// (from the generated expressions even with `--rnea`).
     #[arg(long, value_name = "GROUPS", value_parser = parse_groups, conflicts_with = "functions")]
     with: Option<Groups>,
     #[command(flatten)]
@@ -70,10 +76,11 @@ pub(crate) struct Args {
 pub(crate) struct Groups {
     kinematics: bool,
     regressor: bool,
+    derivatives: bool,
 }
 
 /// The groups `--with` knows.
-const GROUPS: &[&str] = &["kinematics", "regressor"];
+const GROUPS: &[&str] = &["kinematics", "regressor", "derivatives"];
 
 /// A `--with` list; an unknown name is an error listing the groups.
 fn parse_groups(text: &str) -> Result<Groups, String> {
@@ -82,6 +89,7 @@ fn parse_groups(text: &str) -> Result<Groups, String> {
         match name {
             "kinematics" => groups.kinematics = true,
             "regressor" => groups.regressor = true,
+            "derivatives" => groups.derivatives = true,
             _ => {
                 return Err(format!(
                     "no group `{name}`; the groups are {} (comma-separated)",
@@ -93,7 +101,7 @@ fn parse_groups(text: &str) -> Result<Groups, String> {
     Ok(groups)
 }
 
-#[derive(Debug, Serialize)]
+#[derive(Debug, Default, Serialize)]
 struct Output {
     dof: usize,
     #[serde(rename = "D")]
@@ -119,6 +127,16 @@ struct Output {
     /// The joints' friction at `qd`, for a description that gives some (then part of `tau`).
     #[serde(skip_serializing_if = "Option::is_none")]
     friction: Option<Vec<f64>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    dtau_dq: Option<Vec<Vec<f64>>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    dtau_dqd: Option<Vec<Vec<f64>>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    dqdd_dq: Option<Vec<Vec<f64>>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    dqdd_dqd: Option<Vec<Vec<f64>>>,
+    #[serde(rename = "Minv", skip_serializing_if = "Option::is_none")]
+    minv: Option<Vec<Vec<f64>>>,
 }
 
 fn vector(text: Option<&str>, n: usize, flag: &str) -> anyhow::Result<Vec<f64>> {
@@ -186,6 +204,7 @@ pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
             parameters: None,
             base_parameters: None,
             friction: robot.has_friction().then(|| rnea.friction(&qd)),
+            ..Output::default()
         }
     } else {
         let state = State {
@@ -232,6 +251,7 @@ pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
             parameters: None,
             base_parameters: None,
             friction: get("friction"),
+            ..Output::default()
         }
     };
     let mut output = output;
@@ -249,6 +269,35 @@ pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
                 .kept
                 .len(),
         );
+    }
+    if args.with.as_ref().is_some_and(|g| g.derivatives) {
+        // At (q, qd, qdd), and forward dynamics at tau = the inverse dynamics there: one state.
+        let tau = output.tau.clone();
+        let state = State {
+            q: &q,
+            qd: &qd,
+            qdd: &qdd,
+            tau: &tau,
+        };
+        let selection = dynsym_core::codegen::select(
+            "inverse_dynamics_derivatives, forward_dynamics_derivatives, inverse_mass_matrix",
+        )
+        .expect("catalogue names");
+        let values = evaluate(args, &robot, &selection, &state, &frame)?;
+        let get = |name: &str| values.iter().find(|v| v.0 == name).map(|v| v.1.clone());
+        let rows = |x: &[f64]| x.chunks(n).map(<[f64]>::to_vec).collect::<Vec<_>>();
+        let (Some(id), Some(fd), Some(minv)) = (
+            get("inverse_dynamics_derivatives"),
+            get("forward_dynamics_derivatives"),
+            get("inverse_mass_matrix"),
+        ) else {
+            bail!("internal error: a generated function is missing");
+        };
+        output.dtau_dq = Some(rows(&id[..n * n]));
+        output.dtau_dqd = Some(rows(&id[n * n..]));
+        output.dqdd_dq = Some(rows(&fd[..n * n]));
+        output.dqdd_dqd = Some(rows(&fd[n * n..2 * n * n]));
+        output.minv = Some(rows(&minv));
     }
     output.check_finite()?;
     let mut text = serde_json::to_string(&output)?;
@@ -377,6 +426,36 @@ impl Output {
                 "the Coriolis matrix",
                 self.c.as_ref(),
                 "pass smaller --qd",
+            ),
+            (
+                "dtau_dq",
+                "a derivative",
+                self.dtau_dq.as_ref(),
+                "pass smaller --qd or --qdd",
+            ),
+            (
+                "dtau_dqd",
+                "a derivative",
+                self.dtau_dqd.as_ref(),
+                "pass smaller --qd",
+            ),
+            (
+                "dqdd_dq",
+                "a derivative",
+                self.dqdd_dq.as_ref(),
+                "pass smaller --qd or --qdd",
+            ),
+            (
+                "dqdd_dqd",
+                "a derivative",
+                self.dqdd_dqd.as_ref(),
+                "pass smaller --qd",
+            ),
+            (
+                "Minv",
+                "the inverse mass matrix",
+                self.minv.as_ref(),
+                "the description's numbers are too large",
             ),
         ];
         for (key, what, m, fix) in matrices {

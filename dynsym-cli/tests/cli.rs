@@ -1377,3 +1377,75 @@ fn eval_prints_the_friction_of_a_description_with_joint_terms() {
     let out = dynsym().args(&args).output().unwrap();
     assert!(!String::from_utf8_lossy(&out.stdout).contains("friction"));
 }
+
+/// `eval --with derivatives` of the UR5 at one of Pinocchio's recorded states: the existing
+/// keys unchanged, then the five matrices, each within 1e-9 of Pinocchio's.
+#[test]
+fn eval_with_derivatives_adds_pinocchios_five_matrices() {
+    let data: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../tests/data/reference/ur5_pinocchio_ext.json"
+        ))
+        .unwrap(),
+    )
+    .unwrap();
+    let s = &data["states"][3];
+    let list = |v: &serde_json::Value| -> String {
+        v.as_array()
+            .unwrap()
+            .iter()
+            .map(|x| format!("{:e}", x.as_f64().unwrap()))
+            .collect::<Vec<_>>()
+            .join(",")
+    };
+    let (q, qd, qdd) = (list(&s["q"]), list(&s["qd"]), list(&s["qdd"]));
+    let args = [
+        "eval",
+        "../robots/ur5.urdf",
+        "--q",
+        &q,
+        "--qd",
+        &qd,
+        "--qdd",
+        &qdd,
+    ];
+    let plain = dynsym().args(args).output().unwrap();
+    let out = dynsym()
+        .args(args)
+        .args(["--with", "derivatives"])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let (plain, text) = (
+        String::from_utf8(plain.stdout).unwrap(),
+        String::from_utf8(out.stdout).unwrap(),
+    );
+    assert!(
+        text.starts_with(plain.trim_end().trim_end_matches('}')),
+        "{text}"
+    );
+    let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    for key in ["dtau_dq", "dtau_dqd", "dqdd_dq", "dqdd_dqd", "Minv"] {
+        let flat = |m: &serde_json::Value| -> Vec<f64> {
+            m.as_array()
+                .unwrap()
+                .iter()
+                .flat_map(|r| r.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()))
+                .collect()
+        };
+        let (got, want) = (flat(&v[key]), flat(&s[key]));
+        assert_eq!(got.len(), 36, "{key}");
+        let top = want.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        let e = got
+            .iter()
+            .zip(&want)
+            .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()))
+            / top;
+        assert!(e <= 1e-9, "{key} off Pinocchio's by {e:e}");
+    }
+}
