@@ -1,0 +1,135 @@
+//! Nanoseconds per call of the generated derivatives of the dynamics (issue 14) of the UR5 and
+//! the Panda (numeric mode): `inverse_dynamics_derivatives`, `forward_dynamics_derivatives` and
+//! `inverse_mass_matrix`, against, in the same run, what a user has without them — forward
+//! differences of the generated `inverse_dynamics` (`2N + 1` calls for `∂tau/∂q` and
+//! `∂tau/∂qd`) — and the numeric code (the `Vec`-based Newton–Euler's CRBA and an LU inverse
+//! for `D⁻¹`). For scale, Pinocchio 4.1 (another run of this kind of machine, ns, Panda / UR5):
+//! `computeRNEADerivatives` 3,040 / 2,620, `computeABADerivatives` 4,440 / 3,690,
+//! `computeMinverse` 1,160 / 970.
+//!
+//! `RUSTFLAGS="-C target-cpu=native" cargo bench -p dynsym-tests --bench derivatives`
+
+#![allow(clippy::approx_constant)]
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use dynsym_tests::{Rng, robots_dir};
+
+mod common;
+use common::{STATES, cycle};
+
+#[derive(dynsym::Dynamics)]
+#[dynsym(
+    path = "../robots/ur5.urdf",
+    numeric,
+    functions = "inverse_dynamics, inverse_dynamics_derivatives, forward_dynamics_derivatives, inverse_mass_matrix"
+)]
+struct Ur5;
+
+#[derive(dynsym::Dynamics)]
+#[dynsym(
+    path = "../robots/panda.yaml",
+    numeric,
+    functions = "inverse_dynamics, inverse_dynamics_derivatives, forward_dynamics_derivatives, inverse_mass_matrix"
+)]
+struct Panda;
+
+struct State<const N: usize> {
+    q: [f64; N],
+    qd: [f64; N],
+    qdd: [f64; N],
+}
+
+fn states<const N: usize>() -> Vec<State<N>> {
+    let mut rng = Rng::new(0xd3 ^ N as u64);
+    (0..STATES)
+        .map(|_| State {
+            q: rng.vector(N, std::f64::consts::PI).try_into().unwrap(),
+            qd: rng.vector(N, 2.0).try_into().unwrap(),
+            qdd: rng.vector(N, 3.0).try_into().unwrap(),
+        })
+        .collect()
+}
+
+/// `(∂tau/∂q, ∂tau/∂qd)` by forward differences of `id`: `2N + 1` calls.
+fn differences<const N: usize>(
+    id: impl Fn(&[f64; N], &[f64; N], &[f64; N]) -> [f64; N],
+    s: &State<N>,
+) -> ([[f64; N]; N], [[f64; N]; N]) {
+    let h = 1e-7;
+    let t0 = id(&s.q, &s.qd, &s.qdd);
+    let (mut a, mut b) = ([[0.0; N]; N], [[0.0; N]; N]);
+    for j in 0..N {
+        let mut q = s.q;
+        q[j] += h;
+        let t = id(&q, &s.qd, &s.qdd);
+        let mut qd = s.qd;
+        qd[j] += h;
+        let u = id(&s.q, &qd, &s.qdd);
+        for i in 0..N {
+            a[i][j] = (t[i] - t0[i]) / h;
+            b[i][j] = (u[i] - t0[i]) / h;
+        }
+    }
+    (a, b)
+}
+
+macro_rules! group {
+    ($c:expr, $name:literal, $robot:ident, $params:ident, $n:literal, $file:literal) => {{
+        let robot = dynsym_core::robot::load(&robots_dir().join($file)).unwrap();
+        let rnea = dynsym_core::rnea::Rnea::new(&robot, &robot.parameter_values());
+        let s = states::<$n>();
+        let p = $params::default();
+        let tau: Vec<[f64; $n]> = s
+            .iter()
+            .map(|s| $robot::inverse_dynamics(&s.q, &s.qd, &s.qdd, &p))
+            .collect();
+        let with_tau: Vec<(&State<$n>, [f64; $n])> = s.iter().zip(tau).collect();
+        let mut group = $c.benchmark_group($name);
+        cycle(&mut group, "inverse_dynamics_derivatives", &s, |s| {
+            $robot::inverse_dynamics_derivatives(&s.q, &s.qd, &s.qdd, &p)
+        });
+        cycle(&mut group, "differences of inverse_dynamics", &s, |s| {
+            differences(|q, qd, qdd| $robot::inverse_dynamics(q, qd, qdd, &p), s)
+        });
+        cycle(
+            &mut group,
+            "forward_dynamics_derivatives",
+            &with_tau,
+            |(s, tau)| $robot::forward_dynamics_derivatives(&s.q, &s.qd, tau, &p),
+        );
+        cycle(&mut group, "inverse_mass_matrix", &s, |s| {
+            $robot::inverse_mass_matrix(&s.q, &p)
+        });
+        cycle(&mut group, "numeric crba + LU inverse", &s, |s| {
+            let d = rnea.mass_matrix_crba(&s.q);
+            nalgebra::DMatrix::from_fn($n, $n, |i, j| d[i][j]).try_inverse()
+        });
+        cycle(&mut group, "inverse_dynamics", &s, |s| {
+            $robot::inverse_dynamics(&s.q, &s.qd, &s.qdd, &p)
+        });
+        group.finish();
+    }};
+}
+
+fn bench(c: &mut Criterion) {
+    for (name, file) in [("ur5", "ur5.urdf"), ("panda", "panda.yaml")] {
+        let robot = dynsym_core::robot::load(&robots_dir().join(file)).unwrap();
+        let mut pool = dynsym_core::expr::Pool::new();
+        let options = dynsym_core::codegen::Options {
+            selection: dynsym_core::codegen::select(
+                "inverse_dynamics, inverse_dynamics_derivatives, forward_dynamics_derivatives, inverse_mass_matrix",
+            )
+            .unwrap(),
+            ..dynsym_core::codegen::Options::new(dynsym_core::kinematics::Mode::Numeric)
+        };
+        let functions = dynsym_core::codegen::Functions::with(&mut pool, &robot, &options).unwrap();
+        for p in functions.programs(&pool) {
+            eprintln!("{name} {:<30} {}", p.name, p.counts());
+        }
+    }
+    group!(c, "ur5", Ur5, Ur5Params, 6, "ur5.urdf");
+    group!(c, "panda", Panda, PandaParams, 7, "panda.yaml");
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
