@@ -520,6 +520,29 @@ pub const CATALOGUE: &[Spec] = &[
                     Some(b.derivatives(&tau, &[Q, Qd]))
                 },
             },
+            Form {
+                // (C qd)_k = Σ_ij c_ijk qd_i qd_j with c symmetric in i, j, so ∂(C qd)/∂qd = 2 C.
+                name: "∂ of inverse_dynamics by q; 2 coriolis_matrix + Fv by qd",
+                build: |b| {
+                    let tau = b.function("inverse_dynamics");
+                    let mut out = b.derivatives(&tau, &[Q]);
+                    let c = b.function("coriolis_matrix");
+                    let two = Number::int(2);
+                    let n = b.n;
+                    let viscous: Vec<Option<ExprId>> =
+                        b.low.joint_terms.iter().map(|t| t[1]).collect();
+                    for (k, x) in c.iter().enumerate() {
+                        let mut e = b.pool.scale(*x, two);
+                        if k / n == k % n
+                            && let Some(fv) = viscous[k / n]
+                        {
+                            e = b.pool.add(e, fv);
+                        }
+                        out.push(e);
+                    }
+                    Some(out)
+                },
+            },
         ],
         needs_regular_mass_matrix: false,
         of_frame: false,
