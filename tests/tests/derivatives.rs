@@ -276,6 +276,15 @@ struct Panda;
 )]
 struct PumaDrives;
 
+/// The planar RR with its parameters kept (`Params`, prepared slots) and its drives' terms as
+/// parameters too.
+#[derive(dynsym::Dynamics)]
+#[dynsym(
+    path = "data/synthetic/planar_rr_drives.yaml",
+    functions = "inverse_dynamics_derivatives, inverse_mass_matrix, forward_dynamics_derivatives"
+)]
+struct PlanarDrives;
+
 /// The derive's compiled code (scheduling, fused multiply–adds, split bodies) against the same
 /// finite differences, through the traits.
 #[test]
@@ -285,8 +294,14 @@ fn derived_code_agrees_with_differences() {
     where
         R: InverseDynamicsDerivatives<N> + InverseMassMatrix<N> + ForwardDynamicsDerivatives<N>,
     {
-        let robot = dynsym_tests::load(name);
-        let rnea = Rnea::new(&robot, &robot.parameter_values());
+        run_at::<R, N>(&dynsym_tests::load(name), p);
+    }
+    fn run_at<R, const N: usize>(robot: &Robot, p: &R::Params)
+    where
+        R: InverseDynamicsDerivatives<N> + InverseMassMatrix<N> + ForwardDynamicsDerivatives<N>,
+    {
+        let name = &robot.name;
+        let rnea = Rnea::new(robot, &robot.parameter_values());
         let mut rng = Rng::new(0x77);
         for _ in 0..5 {
             let q: [f64; N] = rng.vector(N, 2.0).try_into().unwrap();
@@ -322,5 +337,13 @@ fn derived_code_agrees_with_differences() {
         }
     }
     run::<Panda, 7>("panda", &PandaParams::default());
+    run_at::<PlanarDrives, 2>(
+        &dynsym_core::robot::load(
+            &std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join("data/synthetic/planar_rr_drives.yaml"),
+        )
+        .unwrap(),
+        &PlanarDrivesParams::default(),
+    );
     run::<PumaDrives, 6>("puma560_drives", &PumaDrivesParams::default());
 }
