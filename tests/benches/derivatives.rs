@@ -12,10 +12,10 @@
 #![allow(clippy::approx_constant)]
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use dynsym_tests::{Rng, robots_dir};
+use dynsym_tests::robots_dir;
 
 mod common;
-use common::{STATES, cycle};
+use common::{State, cycle, states};
 
 #[derive(dynsym::Dynamics)]
 #[dynsym(
@@ -32,23 +32,6 @@ struct Ur5;
     functions = "inverse_dynamics, inverse_dynamics_derivatives, forward_dynamics_derivatives, inverse_mass_matrix"
 )]
 struct Panda;
-
-struct State<const N: usize> {
-    q: [f64; N],
-    qd: [f64; N],
-    qdd: [f64; N],
-}
-
-fn states<const N: usize>() -> Vec<State<N>> {
-    let mut rng = Rng::new(0xd3 ^ N as u64);
-    (0..STATES)
-        .map(|_| State {
-            q: rng.vector(N, std::f64::consts::PI).try_into().unwrap(),
-            qd: rng.vector(N, 2.0).try_into().unwrap(),
-            qdd: rng.vector(N, 3.0).try_into().unwrap(),
-        })
-        .collect()
-}
 
 /// `(∂tau/∂q, ∂tau/∂qd)` by forward differences of `id`: `2N + 1` calls.
 fn differences<const N: usize>(
@@ -77,7 +60,7 @@ macro_rules! group {
     ($c:expr, $name:literal, $robot:ident, $params:ident, $n:literal, $file:literal) => {{
         let robot = dynsym_core::robot::load(&robots_dir().join($file)).unwrap();
         let rnea = dynsym_core::rnea::Rnea::new(&robot, &robot.parameter_values());
-        let s = states::<$n>();
+        let s = states::<$n>(0xd3);
         let p = $params::default();
         let tau: Vec<[f64; $n]> = s
             .iter()

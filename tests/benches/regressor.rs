@@ -11,10 +11,10 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use dynsym_core::regressor::NumericRegressor;
-use dynsym_tests::{Rng, robots_dir};
+use dynsym_tests::robots_dir;
 
 mod common;
-use common::{STATES, cycle};
+use common::{cycle, states};
 
 #[derive(dynsym::Dynamics)]
 #[dynsym(
@@ -32,23 +32,6 @@ struct Ur5;
 )]
 struct Panda;
 
-struct State<const N: usize> {
-    q: [f64; N],
-    qd: [f64; N],
-    qdd: [f64; N],
-}
-
-fn states<const N: usize>() -> Vec<State<N>> {
-    let mut rng = Rng::new(0x7e9 ^ N as u64);
-    (0..STATES)
-        .map(|_| State {
-            q: rng.vector(N, std::f64::consts::PI).try_into().unwrap(),
-            qd: rng.vector(N, 2.0).try_into().unwrap(),
-            qdd: rng.vector(N, 3.0).try_into().unwrap(),
-        })
-        .collect()
-}
-
 fn bench(c: &mut Criterion) {
     let ur5 = dynsym_core::robot::load(&robots_dir().join("ur5.urdf")).unwrap();
     let panda = dynsym_core::robot::load(&robots_dir().join("panda.yaml")).unwrap();
@@ -65,7 +48,7 @@ fn bench(c: &mut Criterion) {
         }
     }
     let tape6 = NumericRegressor::new(&ur5);
-    let s6 = states::<6>();
+    let s6 = states::<6>(0x7e9);
     let p6 = Ur5Params::default();
     let mut group = c.benchmark_group("ur5");
     cycle(&mut group, "regressor", &s6, |s| {
@@ -82,7 +65,7 @@ fn bench(c: &mut Criterion) {
     });
     group.finish();
     let tape7 = NumericRegressor::new(&panda);
-    let s7 = states::<7>();
+    let s7 = states::<7>(0x7e9);
     let p7 = PandaParams::default();
     let mut group = c.benchmark_group("panda");
     cycle(&mut group, "regressor", &s7, |s| {

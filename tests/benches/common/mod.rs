@@ -24,3 +24,24 @@ pub(crate) fn cycle<S, T>(
         })
     });
 }
+
+/// A state of positions, velocities and accelerations (the regressor and derivative benches').
+#[allow(dead_code)] // not every bench uses it
+pub(crate) struct State<const N: usize> {
+    pub(crate) q: [f64; N],
+    pub(crate) qd: [f64; N],
+    pub(crate) qdd: [f64; N],
+}
+
+/// [`STATES`] pseudo-random states from `seed`: `q` in ±π, `qd` in ±2, `qdd` in ±3.
+#[allow(dead_code)] // not every bench uses it
+pub(crate) fn states<const N: usize>(seed: u64) -> Vec<State<N>> {
+    let mut rng = dynsym_tests::Rng::new(seed ^ N as u64);
+    (0..STATES)
+        .map(|_| State {
+            q: rng.vector(N, std::f64::consts::PI).try_into().unwrap(),
+            qd: rng.vector(N, 2.0).try_into().unwrap(),
+            qdd: rng.vector(N, 3.0).try_into().unwrap(),
+        })
+        .collect()
+}
