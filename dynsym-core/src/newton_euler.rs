@@ -240,3 +240,235 @@ impl Chain {
         tau
     }
 }
+
+/// `a + b + c`.
+fn vadd3(pool: &mut Pool, a: &V3, b: &V3, c: &V3) -> V3 {
+    let x = vadd(pool, a, b);
+    vadd(pool, &x, c)
+}
+
+impl Chain {
+    /// `∂tau/∂q`, row-major `n × n` (row `i` the torque, column `j` the joint), by forward-mode
+    /// tangents of the recursion: joint `j`'s coordinate enters only its own transform, where
+    /// `R_j = R_j⁰ Rot(u, q_j)` gives `d(R_jᵀ v)/dq_j = −u × R_jᵀ v` and `d(R_j v)/dq_j =
+    /// R_j (u × v)` (revolute), and `dt_j/dq_j = R_j u` (prismatic). The tangents of the links
+    /// before `j` are zero and fold away, so column `j` costs the links from `j` on going out
+    /// and every link coming back.
+    pub fn inverse_dynamics_dq(
+        &self,
+        pool: &mut Pool,
+        qd: &[ExprId],
+        qdd: &[ExprId],
+        gravity: &V3,
+    ) -> Vec<ExprId> {
+        let n = self.axes.len();
+        let z = pool.zero();
+        let zero3 = [z, z, z];
+        // The primal recursion, every intermediate kept.
+        let mut omega = zero3;
+        let mut alpha = zero3;
+        let mut accel = gravity.map(|g| pool.neg(g));
+        let (mut w_in, mut a_rot, mut om, mut al, mut ac) =
+            (Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new());
+        let (mut prev_om, mut prev_al) = (Vec::new(), Vec::new());
+        for j in 0..n {
+            let (r, t) = &self.transforms[j];
+            let a = self.axes[j];
+            prev_om.push(omega);
+            prev_al.push(alpha);
+            let wt = cross(pool, C, &omega, t);
+            let wwt = cross(pool, C, &omega, &wt);
+            let at = cross(pool, C, &alpha, t);
+            let acc = vadd3(pool, &accel, &at, &wwt);
+            let ar = mat_t_vec(pool, C, r, &acc);
+            let w = mat_t_vec(pool, C, r, &omega);
+            let wd = mat_t_vec(pool, C, r, &alpha);
+            a_rot.push(ar);
+            w_in.push((w, wd));
+            match self.kinds[j] {
+                JointKind::Revolute => {
+                    let aqd = vscale(pool, C, qd[j], &a);
+                    let aqdd = vscale(pool, C, qdd[j], &a);
+                    omega = vadd(pool, &w, &aqd);
+                    let wa = cross(pool, C, &w, &aqd);
+                    alpha = vadd3(pool, &wd, &aqdd, &wa);
+                    accel = ar;
+                }
+                JointKind::Prismatic => {
+                    omega = w;
+                    alpha = wd;
+                    let aqd = vscale(pool, C, qd[j], &a);
+                    let aqdd = vscale(pool, C, qdd[j], &a);
+                    let co = cross(pool, C, &omega, &aqd);
+                    let co = vadd(pool, &co, &co);
+                    accel = vadd3(pool, &ar, &co, &aqdd);
+                }
+            }
+            om.push(omega);
+            al.push(alpha);
+            ac.push(accel);
+        }
+        let mut f = vec![zero3; n];
+        let mut m = vec![zero3; n];
+        for j in (0..n).rev() {
+            let (fj, nj) = self.body_wrench(pool, &om[j], &al[j], &ac[j], j);
+            let (mut fs, mut ns) = (fj, nj);
+            if j + 1 < n {
+                let (r, t) = &self.transforms[j + 1];
+                let rf = mat_vec(pool, C, r, &f[j + 1]);
+                let rn = mat_vec(pool, C, r, &m[j + 1]);
+                let trf = cross(pool, C, t, &rf);
+                fs = vadd(pool, &fs, &rf);
+                ns = vadd3(pool, &ns, &rn, &trf);
+            }
+            f[j] = fs;
+            m[j] = ns;
+        }
+        let mut out = vec![z; n * n];
+        for col in 0..n {
+            // Forward tangents.
+            let (mut d_om, mut d_al, mut d_ac) = (zero3, zero3, zero3);
+            let (mut t_om, mut t_al, mut t_ac) = (vec![zero3; n], vec![zero3; n], vec![zero3; n]);
+            for j in col..n {
+                let (r, t) = &self.transforms[j];
+                let a = self.axes[j];
+                let here = j == col;
+                let revolute = self.kinds[j] == JointKind::Revolute;
+                let (po, pa) = (prev_om[j], prev_al[j]);
+                let dwt = cross(pool, C, &d_om, t);
+                let w_t = cross(pool, C, &po, t);
+                let x1 = cross(pool, C, &d_om, &w_t);
+                let x2 = cross(pool, C, &po, &dwt);
+                let dat = cross(pool, C, &d_al, t);
+                let mut dacc = vadd3(pool, &d_ac, &dat, &x1);
+                dacc = vadd(pool, &dacc, &x2);
+                if here && !revolute {
+                    // dt/dq = R u.
+                    let dt = mat_vec(pool, C, r, &a);
+                    let adt = cross(pool, C, &pa, &dt);
+                    let wdt = cross(pool, C, &po, &dt);
+                    let wwdt = cross(pool, C, &po, &wdt);
+                    dacc = vadd3(pool, &dacc, &adt, &wwdt);
+                }
+                let mut dar = mat_t_vec(pool, C, r, &dacc);
+                let mut dw = mat_t_vec(pool, C, r, &d_om);
+                let mut dwd = mat_t_vec(pool, C, r, &d_al);
+                if here && revolute {
+                    // d(Rᵀ v)/dq = −u × Rᵀ v.
+                    let (w, wd) = w_in[j];
+                    let x = cross(pool, C, &a_rot[j], &a);
+                    dar = vadd(pool, &dar, &x);
+                    let x = cross(pool, C, &w, &a);
+                    dw = vadd(pool, &dw, &x);
+                    let x = cross(pool, C, &wd, &a);
+                    dwd = vadd(pool, &dwd, &x);
+                }
+                if revolute {
+                    let aqd = vscale(pool, C, qd[j], &a);
+                    d_om = dw;
+                    let x = cross(pool, C, &dw, &aqd);
+                    d_al = vadd(pool, &dwd, &x);
+                    d_ac = dar;
+                } else {
+                    d_om = dw;
+                    d_al = dwd;
+                    let aqd = vscale(pool, C, qd[j], &a);
+                    let co = cross(pool, C, &d_om, &aqd);
+                    let co = vadd(pool, &co, &co);
+                    d_ac = vadd(pool, &dar, &co);
+                }
+                t_om[j] = d_om;
+                t_al[j] = d_al;
+                t_ac[j] = d_ac;
+            }
+            // Backward tangents.
+            let (mut df_next, mut dn_next) = (zero3, zero3);
+            for j in (0..n).rev() {
+                let (df, dn) = if j >= col {
+                    self.body_wrench_tangent(pool, j, (&om[j], &t_om[j]), &t_al[j], &t_ac[j])
+                } else {
+                    (zero3, zero3)
+                };
+                let (mut fs, mut ns) = (df, dn);
+                if j + 1 < n {
+                    let (r, t) = &self.transforms[j + 1];
+                    let mut rdf = mat_vec(pool, C, r, &df_next);
+                    let mut rdn = mat_vec(pool, C, r, &dn_next);
+                    let mut dt = zero3;
+                    if j + 1 == col {
+                        let a = self.axes[j + 1];
+                        if self.kinds[j + 1] == JointKind::Revolute {
+                            // d(R v)/dq = R (u × v).
+                            let x = cross(pool, C, &a, &f[j + 1]);
+                            let x = mat_vec(pool, C, r, &x);
+                            rdf = vadd(pool, &rdf, &x);
+                            let x = cross(pool, C, &a, &m[j + 1]);
+                            let x = mat_vec(pool, C, r, &x);
+                            rdn = vadd(pool, &rdn, &x);
+                        } else {
+                            dt = mat_vec(pool, C, r, &a);
+                        }
+                    }
+                    let rf = mat_vec(pool, C, r, &f[j + 1]);
+                    let x = cross(pool, C, t, &rdf);
+                    let y = cross(pool, C, &dt, &rf);
+                    fs = vadd(pool, &fs, &rdf);
+                    ns = vadd3(pool, &ns, &rdn, &x);
+                    ns = vadd(pool, &ns, &y);
+                }
+                out[j * n + col] = match self.kinds[j] {
+                    JointKind::Revolute => dot(pool, C, &ns, &self.axes[j]),
+                    JointKind::Prismatic => dot(pool, C, &fs, &self.axes[j]),
+                };
+                df_next = fs;
+                dn_next = ns;
+            }
+        }
+        out
+    }
+
+    /// `(F, N)` of link `j` moving with `ω`, `ω̇`, `a` (see the module's formulas).
+    fn body_wrench(&self, pool: &mut Pool, w: &V3, wd: &V3, a: &V3, j: usize) -> (V3, V3) {
+        let h = &self.moment[j];
+        let k = &self.inertia[j];
+        let ma = vscale(pool, C, self.mass[j], a);
+        let ah = cross(pool, C, wd, h);
+        let wh = cross(pool, C, w, h);
+        let wwh = cross(pool, C, w, &wh);
+        let f = vadd3(pool, &ma, &ah, &wwh);
+        let ka = mat_vec(pool, C, k, wd);
+        let kw = mat_vec(pool, C, k, w);
+        let wkw = cross(pool, C, w, &kw);
+        let ha = cross(pool, C, h, a);
+        (f, vadd3(pool, &ka, &wkw, &ha))
+    }
+
+    /// The tangent of [`Chain::body_wrench`] for tangents `dω`, `dω̇`, `da` at `ω`.
+    fn body_wrench_tangent(
+        &self,
+        pool: &mut Pool,
+        j: usize,
+        (w, dw): (&V3, &V3),
+        dwd: &V3,
+        da: &V3,
+    ) -> (V3, V3) {
+        let h = &self.moment[j];
+        let k = &self.inertia[j];
+        let mda = vscale(pool, C, self.mass[j], da);
+        let dah = cross(pool, C, dwd, h);
+        let wh = cross(pool, C, w, h);
+        let dwh = cross(pool, C, dw, h);
+        let x1 = cross(pool, C, dw, &wh);
+        let x2 = cross(pool, C, w, &dwh);
+        let f = vadd3(pool, &mda, &dah, &x1);
+        let f = vadd(pool, &f, &x2);
+        let kda = mat_vec(pool, C, k, dwd);
+        let kw = mat_vec(pool, C, k, w);
+        let kdw = mat_vec(pool, C, k, dw);
+        let y1 = cross(pool, C, dw, &kw);
+        let y2 = cross(pool, C, w, &kdw);
+        let hda = cross(pool, C, h, da);
+        let nn = vadd3(pool, &kda, &y1, &y2);
+        (f, vadd(pool, &nn, &hda))
+    }
+}

@@ -521,6 +521,19 @@ pub const CATALOGUE: &[Spec] = &[
                 },
             },
             Form {
+                name: "tangents of the Newton–Euler by q; 2 coriolis_matrix + Fv by qd",
+                build: |b| {
+                    let qd = b.vars(Qd);
+                    let qdd = b.vars(Qdd);
+                    let gravity = b.low.gravity;
+                    let mut out = b.with_chain(|chain, pool| {
+                        chain.inverse_dynamics_dq(pool, &qd, &qdd, &gravity)
+                    });
+                    out.extend(b.twice_coriolis_plus_viscous());
+                    Some(out)
+                },
+            },
+            Form {
                 // (C qd)_k = Σ_ij c_ijk qd_i qd_j with c symmetric in i, j, so ∂(C qd)/∂qd = 2 C.
                 name: "∂ of inverse_dynamics by q; 2 coriolis_matrix + Fv by qd",
                 build: |b| {
@@ -1243,6 +1256,25 @@ impl<'a> Builder<'a> {
             }
         }
         out
+    }
+
+    /// `∂(C qd + friction)/∂qd = 2 C + diag(Fv)`, row-major (the Christoffel symbols are
+    /// symmetric in their first two indices).
+    pub fn twice_coriolis_plus_viscous(&mut self) -> Vec<ExprId> {
+        let c = self.function("coriolis_matrix");
+        let two = Number::int(2);
+        let n = self.n;
+        let viscous: Vec<Option<ExprId>> = self.low.joint_terms.iter().map(|t| t[1]).collect();
+        c.iter()
+            .enumerate()
+            .map(|(k, x)| {
+                let e = self.pool.scale(*x, two);
+                match viscous[k / n] {
+                    Some(fv) if k / n == k % n => self.pool.add(e, fv),
+                    _ => e,
+                }
+            })
+            .collect()
     }
 
     /// `d⁻¹` row-major by [`ldlt_solve`] of the unit vectors (one factorisation: its nodes are
