@@ -598,27 +598,8 @@ pub const CATALOGUE: &[Spec] = &[
         forms: &[Form {
             name: "−D⁻¹ ∂tau/∂x at qdd = forward_dynamics",
             build: |b| {
-                let n = b.n;
                 let qdd = b.function("forward_dynamics");
-                let dtau = b.function("inverse_dynamics_derivatives");
-                let minv = b.function("inverse_mass_matrix");
-                let map: FxHashMap<Symbol, ExprId> =
-                    b.symbols(Qdd).iter().copied().zip(qdd).collect();
-                let dtau = b.pool.substitute_all(&dtau, &map);
-                let mut out = Vec::with_capacity(3 * n * n);
-                for part in dtau.chunks(n * n) {
-                    for i in 0..n {
-                        for j in 0..n {
-                            let terms: Vec<ExprId> = (0..n)
-                                .map(|k| b.pool.mul(minv[i * n + k], part[k * n + j]))
-                                .collect();
-                            let s = b.pool.add_all(&terms);
-                            out.push(b.pool.neg(s));
-                        }
-                    }
-                }
-                out.extend(minv);
-                Some(out)
+                Some(b.forward_derivatives(qdd))
             },
         }],
         needs_regular_mass_matrix: true,
@@ -1255,6 +1236,30 @@ impl<'a> Builder<'a> {
                 }
             }
         }
+        out
+    }
+
+    /// `(∂qdd/∂q, ∂qdd/∂qd, D⁻¹)` row-major: `−D⁻¹ ∂tau/∂x` with the chosen
+    /// `inverse_dynamics_derivatives` taken at `qdd` (the forward dynamics' expressions).
+    pub fn forward_derivatives(&mut self, qdd: Vec<ExprId>) -> Vec<ExprId> {
+        let n = self.n;
+        let dtau = self.function("inverse_dynamics_derivatives");
+        let minv = self.function("inverse_mass_matrix");
+        let map: FxHashMap<Symbol, ExprId> = self.symbols(Qdd).iter().copied().zip(qdd).collect();
+        let dtau = self.pool.substitute_all(&dtau, &map);
+        let mut out = Vec::with_capacity(3 * n * n);
+        for part in dtau.chunks(n * n) {
+            for i in 0..n {
+                for j in 0..n {
+                    let terms: Vec<ExprId> = (0..n)
+                        .map(|k| self.pool.mul(minv[i * n + k], part[k * n + j]))
+                        .collect();
+                    let s = self.pool.add_all(&terms);
+                    out.push(self.pool.neg(s));
+                }
+            }
+        }
+        out.extend(minv);
         out
     }
 
