@@ -141,6 +141,19 @@ impl Chain {
         gravity: &V3,
         keep: bool,
     ) -> Vec<ExprId> {
+        self.passes(pool, qd, qdd, gravity, keep).tau
+    }
+
+    /// The recursion out and back, every intermediate kept (for the tangents of
+    /// [`Chain::inverse_dynamics_dq`]).
+    fn passes(
+        &self,
+        pool: &mut Pool,
+        qd: &[ExprId],
+        qdd: &[ExprId],
+        gravity: &V3,
+        keep: bool,
+    ) -> Passes {
         // `old + a (+ b)`: with `keep`, `old` kept as one term; otherwise in the plain form's
         // order of operations (its pool, and so its generated code, unchanged).
         let join = |pool: &mut Pool, old: &V3, a: &V3, b: Option<&V3>| {
@@ -164,11 +177,12 @@ impl Chain {
         let mut omega = zero3;
         let mut alpha = zero3;
         let mut accel = gravity.map(|g| pool.neg(g));
-        let mut forces = Vec::with_capacity(n);
-        let mut moments = Vec::with_capacity(n);
+        let mut p = Passes::default();
+        let mut wrenches = Vec::with_capacity(n);
         for j in 0..n {
             let (r, t) = &self.transforms[j];
             let a = self.axes[j];
+            p.prev.push((omega, alpha));
             // Acceleration of J_j's origin, from the previous frame's motion.
             let wt = cross(pool, C, &omega, t);
             let wwt = cross(pool, C, &omega, &wt);
@@ -177,6 +191,7 @@ impl Chain {
             accel = mat_t_vec(pool, C, r, &acc);
             let w = mat_t_vec(pool, C, r, &omega);
             let wd = mat_t_vec(pool, C, r, &alpha);
+            p.rotated.push((w, wd, accel));
             match self.kinds[j] {
                 JointKind::Revolute => {
                     let aqd = vscale(pool, C, qd[j], &a);
@@ -195,50 +210,50 @@ impl Chain {
                     accel = join(pool, &accel, &coriolis, Some(&aqdd));
                 }
             }
-            let h = &self.moment[j];
-            let k = &self.inertia[j];
-            // F = m a + ω̇ × h + ω × (ω × h)
-            let ma = vscale(pool, C, self.mass[j], &accel);
-            let ah = cross(pool, C, &alpha, h);
-            let wh = cross(pool, C, &omega, h);
-            let wwh = cross(pool, C, &omega, &wh);
-            let f = vadd(pool, &ma, &ah);
-            forces.push(vadd(pool, &f, &wwh));
-            // N = K ω̇ + ω × (K ω) + h × a
-            let ka = mat_vec(pool, C, k, &alpha);
-            let kw = mat_vec(pool, C, k, &omega);
-            let wkw = cross(pool, C, &omega, &kw);
-            let ha = cross(pool, C, h, &accel);
-            let m = vadd(pool, &ka, &wkw);
-            moments.push(vadd(pool, &m, &ha));
+            p.motion.push((omega, alpha, accel));
+            // Each body's wrench as it comes (the order of the pool's nodes, so of the code).
+            p.f.push(zero3);
+            p.m.push(zero3);
+            wrenches.push(self.body_wrench(pool, &omega, &alpha, &accel, j));
         }
-        let mut tau = vec![z; n];
-        let (mut f_next, mut n_next) = (zero3, zero3);
+        p.tau = vec![z; n];
         for j in (0..n).rev() {
-            let mut f = forces[j];
-            let mut m = moments[j];
+            let (mut f, mut m) = wrenches[j];
             if j + 1 < n {
                 let (r, t) = &self.transforms[j + 1];
-                let rf = mat_vec(pool, C, r, &f_next);
-                let rn = mat_vec(pool, C, r, &n_next);
+                let rf = mat_vec(pool, C, r, &p.f[j + 1]);
+                let rn = mat_vec(pool, C, r, &p.m[j + 1]);
                 let trf = cross(pool, C, t, &rf);
                 f = join(pool, &rf, &f, None);
                 m = join(pool, &rn, &m, None);
                 m = vadd(pool, &m, &trf);
             }
-            tau[j] = match self.kinds[j] {
+            p.tau[j] = match self.kinds[j] {
                 JointKind::Revolute => dot(pool, C, &m, &self.axes[j]),
                 JointKind::Prismatic => dot(pool, C, &f, &self.axes[j]),
             };
             if let Some(ia) = self.armature[j] {
                 let rotor = pool.mul(ia, qdd[j]);
-                tau[j] = pool.add(tau[j], rotor);
+                p.tau[j] = pool.add(p.tau[j], rotor);
             }
-            f_next = f;
-            n_next = m;
+            p.f[j] = f;
+            p.m[j] = m;
         }
-        tau
+        p
     }
+}
+
+/// The Newton–Euler recursion's intermediates, per link: the previous link's `(ω, ω̇)`, those
+/// and the origin's acceleration rotated into this joint frame `(Rᵀω, Rᵀω̇, Rᵀa)`, the link's
+/// own `(ω, ω̇, a)`, the force and moment it receives from the link before, and the torques.
+#[derive(Default)]
+struct Passes {
+    prev: Vec<(V3, V3)>,
+    rotated: Vec<(V3, V3, V3)>,
+    motion: Vec<(V3, V3, V3)>,
+    f: Vec<V3>,
+    m: Vec<V3>,
+    tau: Vec<ExprId>,
 }
 
 /// `a + b + c`.
@@ -264,66 +279,7 @@ impl Chain {
         let n = self.axes.len();
         let z = pool.zero();
         let zero3 = [z, z, z];
-        // The primal recursion, every intermediate kept.
-        let mut omega = zero3;
-        let mut alpha = zero3;
-        let mut accel = gravity.map(|g| pool.neg(g));
-        let (mut w_in, mut a_rot, mut om, mut al, mut ac) =
-            (Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new());
-        let (mut prev_om, mut prev_al) = (Vec::new(), Vec::new());
-        for j in 0..n {
-            let (r, t) = &self.transforms[j];
-            let a = self.axes[j];
-            prev_om.push(omega);
-            prev_al.push(alpha);
-            let wt = cross(pool, C, &omega, t);
-            let wwt = cross(pool, C, &omega, &wt);
-            let at = cross(pool, C, &alpha, t);
-            let acc = vadd3(pool, &accel, &at, &wwt);
-            let ar = mat_t_vec(pool, C, r, &acc);
-            let w = mat_t_vec(pool, C, r, &omega);
-            let wd = mat_t_vec(pool, C, r, &alpha);
-            a_rot.push(ar);
-            w_in.push((w, wd));
-            match self.kinds[j] {
-                JointKind::Revolute => {
-                    let aqd = vscale(pool, C, qd[j], &a);
-                    let aqdd = vscale(pool, C, qdd[j], &a);
-                    omega = vadd(pool, &w, &aqd);
-                    let wa = cross(pool, C, &w, &aqd);
-                    alpha = vadd3(pool, &wd, &aqdd, &wa);
-                    accel = ar;
-                }
-                JointKind::Prismatic => {
-                    omega = w;
-                    alpha = wd;
-                    let aqd = vscale(pool, C, qd[j], &a);
-                    let aqdd = vscale(pool, C, qdd[j], &a);
-                    let co = cross(pool, C, &omega, &aqd);
-                    let co = vadd(pool, &co, &co);
-                    accel = vadd3(pool, &ar, &co, &aqdd);
-                }
-            }
-            om.push(omega);
-            al.push(alpha);
-            ac.push(accel);
-        }
-        let mut f = vec![zero3; n];
-        let mut m = vec![zero3; n];
-        for j in (0..n).rev() {
-            let (fj, nj) = self.body_wrench(pool, &om[j], &al[j], &ac[j], j);
-            let (mut fs, mut ns) = (fj, nj);
-            if j + 1 < n {
-                let (r, t) = &self.transforms[j + 1];
-                let rf = mat_vec(pool, C, r, &f[j + 1]);
-                let rn = mat_vec(pool, C, r, &m[j + 1]);
-                let trf = cross(pool, C, t, &rf);
-                fs = vadd(pool, &fs, &rf);
-                ns = vadd3(pool, &ns, &rn, &trf);
-            }
-            f[j] = fs;
-            m[j] = ns;
-        }
+        let p = self.passes(pool, qd, qdd, gravity, false);
         let mut out = vec![z; n * n];
         for col in 0..n {
             // Forward tangents.
@@ -334,7 +290,7 @@ impl Chain {
                 let a = self.axes[j];
                 let here = j == col;
                 let revolute = self.kinds[j] == JointKind::Revolute;
-                let (po, pa) = (prev_om[j], prev_al[j]);
+                let (po, pa) = p.prev[j];
                 let dwt = cross(pool, C, &d_om, t);
                 let w_t = cross(pool, C, &po, t);
                 let x1 = cross(pool, C, &d_om, &w_t);
@@ -355,8 +311,8 @@ impl Chain {
                 let mut dwd = mat_t_vec(pool, C, r, &d_al);
                 if here && revolute {
                     // d(Rᵀ v)/dq = −u × Rᵀ v.
-                    let (w, wd) = w_in[j];
-                    let x = cross(pool, C, &a_rot[j], &a);
+                    let (w, wd, ar) = p.rotated[j];
+                    let x = cross(pool, C, &ar, &a);
                     dar = vadd(pool, &dar, &x);
                     let x = cross(pool, C, &w, &a);
                     dw = vadd(pool, &dw, &x);
@@ -385,7 +341,13 @@ impl Chain {
             let (mut df_next, mut dn_next) = (zero3, zero3);
             for j in (0..n).rev() {
                 let (df, dn) = if j >= col {
-                    self.body_wrench_tangent(pool, j, (&om[j], &t_om[j]), &t_al[j], &t_ac[j])
+                    self.body_wrench_tangent(
+                        pool,
+                        j,
+                        (&p.motion[j].0, &t_om[j]),
+                        &t_al[j],
+                        &t_ac[j],
+                    )
                 } else {
                     (zero3, zero3)
                 };
@@ -399,17 +361,17 @@ impl Chain {
                         let a = self.axes[j + 1];
                         if self.kinds[j + 1] == JointKind::Revolute {
                             // d(R v)/dq = R (u × v).
-                            let x = cross(pool, C, &a, &f[j + 1]);
+                            let x = cross(pool, C, &a, &p.f[j + 1]);
                             let x = mat_vec(pool, C, r, &x);
                             rdf = vadd(pool, &rdf, &x);
-                            let x = cross(pool, C, &a, &m[j + 1]);
+                            let x = cross(pool, C, &a, &p.m[j + 1]);
                             let x = mat_vec(pool, C, r, &x);
                             rdn = vadd(pool, &rdn, &x);
                         } else {
                             dt = mat_vec(pool, C, r, &a);
                         }
                     }
-                    let rf = mat_vec(pool, C, r, &f[j + 1]);
+                    let rf = mat_vec(pool, C, r, &p.f[j + 1]);
                     let x = cross(pool, C, t, &rdf);
                     let y = cross(pool, C, &dt, &rf);
                     fs = vadd(pool, &fs, &rdf);
