@@ -1,5 +1,6 @@
 //! Spatial-vector algorithms on compact expressions, as methods of [`Chain`]: the Coriolis
-//! matrix of the Christoffel symbols (`O(n²)` nodes), the articulated-body forward dynamics
+//! matrix of the Christoffel symbols (`O(n²)` nodes), the derivatives of the inverse dynamics
+//! (`O(n²)`), the articulated-body forward dynamics
 //! (`O(n)`, one division per joint) and the kinetic energy (`O(n)`).
 //!
 //! A spatial motion is `(ω, v)` (angular part, linear part at a reference point), a spatial
@@ -27,6 +28,23 @@
 //! ```
 //!
 //! (`İ^C` is symmetric, and `s_j · (s_k ×* μ) = −s_k · (s_j ×* μ)`), so every entry is `O(1)`.
+//!
+//! **Derivatives of the inverse dynamics** (the same suffix sums; derived in `MATH.md`). With
+//! the accelerations `a_k = a_{k−1} + s_k q̈_k + ṡ_k q̇_k` (`a_{−1} = (0, −g⃗)`), the links'
+//! forces' suffix sums `f^C_k = Σ_{b≥k} (I_b a_b + v_b ×* μ_b)`, `y_m = I^C_m s_m`,
+//! `γ_m = İ^C_m s_m − s_m ×* μ^C_m` and `β_j = s_j × a_{j−1} + ṡ_j × v_{j−1}`:
+//!
+//! ```text
+//! ∂τ_m/∂q_j  = γ_m · ṡ_j − y_m · β_j                    (m ≥ j)
+//! ∂τ_m/∂q_j  = s_m · (s_j ×* f^C_j − I^C_j β_j + İ^C_j ṡ_j + ṡ_j ×* μ^C_j)   (m < j)
+//! ∂τ_m/∂q̇_j = 2 ṡ_j · y_m + s_j · γ_m                  (m ≥ j)
+//! ∂τ_m/∂q̇_j = s_m · (2 I^C_j ṡ_j + İ^C_j s_j + s_j ×* μ^C_j)                (m < j)
+//! ```
+//!
+//! (`∂τ/∂q̇ = 2 C`): moving `q_j` moves links `j…` rigidly about `s_j`, under which every
+//! pairing is invariant, so only what comes from before joint `j` (`v_{j−1}`, `a_{j−1}`)
+//! contributes. Every entry is `O(1)`: a fixed-base arm's zero column (a vertical first axis
+//! under gravity along it) folds away.
 //!
 //! **Forward dynamics**: Featherstone's articulated-body algorithm in the joint frames, gravity
 //! as the base acceleration `−g⃗`. **Kinetic energy**: `Σ_b ½ m v·v + v·(ω × h) + ½ ω·K ω` by the
@@ -211,6 +229,22 @@ impl Rigid {
             k: symadd_kept(pool, &fresh.k, &self.k),
         }
     }
+}
+
+/// What [`Chain::base_dynamics`] computes, per joint.
+#[derive(Default)]
+struct BaseDynamics {
+    axes: Vec<S6>,
+    rates: Vec<S6>,
+    vel: Vec<S6>,
+    links: Vec<Rigid>,
+    mu: Vec<S6>,
+    ic: Vec<Rigid>,
+    rc: Vec<Rigid>,
+    muc: Vec<S6>,
+    y: Vec<S6>,
+    rs: Vec<S6>,
+    sm: Vec<S6>,
 }
 
 /// A general symmetric spatial matrix `[[A, B], [Bᵀ, D]]` (an articulated inertia).
@@ -416,38 +450,33 @@ impl Chain {
         d
     }
 
-    /// The Coriolis matrix `C(q, qd)` of the Christoffel symbols of `D`
-    /// (`C_kj = Σ_i c_ijk qd_i`, `MATH.md`), row-major `n × n`, in `O(n²)` nodes (see the
-    /// module documentation). Pass [`Pool::zero`] for velocities that are zero.
-    ///
-    /// # Panics
-    ///
-    /// If `qd` does not have one entry per joint.
-    pub fn coriolis_matrix(&self, pool: &mut Pool, qd: &[ExprId]) -> Vec<ExprId> {
+    /// The base-frame quantities that the Coriolis matrix and the derivatives of the inverse
+    /// dynamics share (see the module documentation): per joint its axis `s_k`, `ṡ_k`, the
+    /// link's velocity `v_k`, inertia `I_k` and momentum `μ_k`, the suffix sums `I^C_k`, `İ^C_k`,
+    /// `μ^C_k`, and `I^C_k s_k`, `İ^C_k s_k`, `s_k ×* μ^C_k`.
+    fn base_dynamics(&self, pool: &mut Pool, qd: &[ExprId]) -> BaseDynamics {
         let n = self.axes.len();
         assert_eq!(qd.len(), n, "one velocity per joint");
         let z = pool.zero();
-        // World kinematics: joint axes, velocities, the links' inertias, their time
-        // derivatives and momenta, all in the base frame at the base origin.
         let mut e = identity(pool);
         let mut o = zero3(pool);
         let mut vel: S6 = (zero3(pool), zero3(pool));
-        let mut axes = Vec::with_capacity(n);
-        let mut axis_rates = Vec::with_capacity(n);
-        let mut links: Vec<(Rigid, Rigid, S6)> = Vec::with_capacity(n);
+        let mut w = BaseDynamics::default();
+        let mut inertia_rates = Vec::with_capacity(n);
         for (j, &rate) in qd.iter().enumerate() {
             let (s, inertia) = self.world_link(pool, j, &mut e, &mut o);
             let k = inertia.k;
             let h = inertia.h;
-            axis_rates.push(mcross(pool, &vel, &s));
+            w.rates.push(mcross(pool, &vel, &s));
             let sq = smul(pool, rate, &s);
             vel = sadd_kept(pool, &sq, &vel);
-            axes.push(s);
+            w.axes.push(s);
+            w.vel.push(vel);
             // The momentum I v, and İ = v ×* I − I v×: mass 0, first moment the linear
             // momentum, K̇ = 2 (h·v) 1 − v hᵀ − h vᵀ + Ω K + (Ω K)ᵀ.
             let mu = inertia.apply(pool, &vel);
-            let (w, v) = vel;
-            let wk = skew_mul(pool, &w, &k);
+            let (om, v) = vel;
+            let wk = skew_mul(pool, &om, &k);
             let hv = dot(pool, C, &h, &v);
             let hv2 = times(pool, Number::int(2), hv);
             let kd = symmetric(pool, |pool, a, b| {
@@ -461,55 +490,158 @@ impl Chain {
                 }
                 s
             });
-            let rate = Rigid {
+            inertia_rates.push(Rigid {
                 m: z,
                 h: mu.1,
                 k: kd,
-            };
-            links.push((inertia, rate, mu));
+            });
+            w.links.push(inertia);
+            w.mu.push(mu);
         }
-        // Suffix sums, and per joint F_k, Y_k = I^C_k s_k, G_k.
-        let mut f = vec![(zero3(pool), zero3(pool)); n];
-        let mut y = f.clone();
-        let mut g = f.clone();
-        let mut acc: Option<(Rigid, Rigid, S6)> = None;
+        let zero = (zero3(pool), zero3(pool));
+        w.ic = vec![w.links[0]; n];
+        w.rc = inertia_rates.clone();
+        w.muc = vec![zero; n];
+        w.y = vec![zero; n];
+        w.rs = vec![zero; n];
+        w.sm = vec![zero; n];
         for k in (0..n).rev() {
-            let (i, r, mu) = &links[k];
-            let sum = match &acc {
-                None => (*i, *r, *mu),
-                Some((ai, ar, amu)) => (
-                    ai.add_to(pool, i),
-                    ar.add_to(pool, r),
-                    sadd_kept(pool, mu, amu),
-                ),
-            };
-            let (ic, rc, muc) = &sum;
-            let s = &axes[k];
-            let isd = ic.apply(pool, &axis_rates[k]);
-            // F_k = I^C ṡ + ½ (İ^C s + s ×* μ), G_k = ½ (İ^C s − s ×* μ).
-            let rs = rc.apply(pool, s);
-            let sm = fcross(pool, s, muc);
-            let plus = sadd(pool, &rs, &sm);
+            if k + 1 < n {
+                w.ic[k] = w.ic[k + 1].add_to(pool, &w.links[k]);
+                w.rc[k] = w.rc[k + 1].add_to(pool, &inertia_rates[k]);
+                w.muc[k] = sadd_kept(pool, &w.mu[k], &w.muc[k + 1]);
+            } else {
+                w.ic[k] = w.links[k];
+                w.muc[k] = w.mu[k];
+            }
+            let s = &w.axes[k];
+            w.y[k] = w.ic[k].apply(pool, s);
+            w.rs[k] = w.rc[k].apply(pool, s);
+            w.sm[k] = fcross(pool, s, &w.muc[k]);
+        }
+        w
+    }
+
+    /// The Coriolis matrix `C(q, qd)` of the Christoffel symbols of `D`
+    /// (`C_kj = Σ_i c_ijk qd_i`, `MATH.md`), row-major `n × n`, in `O(n²)` nodes (see the
+    /// module documentation). Pass [`Pool::zero`] for velocities that are zero.
+    ///
+    /// # Panics
+    ///
+    /// If `qd` does not have one entry per joint.
+    pub fn coriolis_matrix(&self, pool: &mut Pool, qd: &[ExprId]) -> Vec<ExprId> {
+        let n = self.axes.len();
+        let w = self.base_dynamics(pool, qd);
+        // Per joint F_k = I^C ṡ + ½ (İ^C s + s ×* μ), G_k = ½ (İ^C s − s ×* μ).
+        let mut f = Vec::with_capacity(n);
+        let mut g = Vec::with_capacity(n);
+        for k in 0..n {
+            let isd = w.ic[k].apply(pool, &w.rates[k]);
+            let plus = sadd(pool, &w.rs[k], &w.sm[k]);
             let plus = shalf(pool, &plus);
-            f[k] = sadd(pool, &isd, &plus);
-            y[k] = ic.apply(pool, s);
-            let minus = ssub(pool, &rs, &sm);
-            g[k] = shalf(pool, &minus);
-            acc = Some(sum);
+            f.push(sadd(pool, &isd, &plus));
+            let minus = ssub(pool, &w.rs[k], &w.sm[k]);
+            g.push(shalf(pool, &minus));
         }
         let mut c = Vec::with_capacity(n * n);
-        for j in 0..n {
-            for k in 0..n {
+        for (j, gj) in g.iter().enumerate() {
+            for (k, fk) in f.iter().enumerate() {
                 c.push(if j <= k {
-                    sdot(pool, &axes[j], &f[k])
+                    sdot(pool, &w.axes[j], fk)
                 } else {
-                    let a = sdot(pool, &axis_rates[k], &y[j]);
-                    let b = sdot(pool, &axes[k], &g[j]);
+                    let a = sdot(pool, &w.rates[k], &w.y[j]);
+                    let b = sdot(pool, &w.axes[k], gj);
                     pool.add(a, b)
                 });
             }
         }
         c
+    }
+
+    /// `(∂tau/∂q, ∂tau/∂qd)` of the rigid bodies' inverse dynamics, each row-major `n × n`, in
+    /// `O(n²)` nodes by the base-frame formulas of the module documentation (no friction: add
+    /// the viscous diagonal to `∂tau/∂qd`). `qdd` may be expressions (a forward dynamics'): the
+    /// accelerations keep them as single terms.
+    ///
+    /// # Panics
+    ///
+    /// If `qd` or `qdd` does not have one entry per joint.
+    pub fn inverse_dynamics_derivatives(
+        &self,
+        pool: &mut Pool,
+        qd: &[ExprId],
+        qdd: &[ExprId],
+        gravity: &V3,
+    ) -> Vec<ExprId> {
+        let n = self.axes.len();
+        assert_eq!(qdd.len(), n, "one acceleration per joint");
+        let w = self.base_dynamics(pool, qd);
+        // Accelerations a_k (gravity as the base's −g⃗), the links' forces f_k = I a + v ×* μ
+        // and their suffix sums.
+        let mut acc: S6 = (zero3(pool), vneg(pool, gravity));
+        let mut before = Vec::with_capacity(n); // a_{k−1}
+        let mut force = Vec::with_capacity(n);
+        for k in 0..n {
+            before.push(acc);
+            let sdq = smul(pool, qd[k], &w.rates[k]);
+            let a = sadd_kept(pool, &sdq, &acc);
+            let sq = smul(pool, qdd[k], &w.axes[k]);
+            acc = sadd_kept(pool, &a, &sq);
+            let ia = w.links[k].apply(pool, &acc);
+            let vm = fcross(pool, &w.vel[k], &w.mu[k]);
+            force.push(sadd(pool, &ia, &vm));
+        }
+        for k in (0..n.saturating_sub(1)).rev() {
+            force[k] = sadd_kept(pool, &force[k], &force[k + 1]);
+        }
+        let z = pool.zero();
+        let zero: S6 = (zero3(pool), zero3(pool));
+        let mut dq = vec![z; n * n];
+        let mut dqd = vec![z; n * n];
+        // Per row m: İ^C s − s ×* μ^C, paired with ṡ_j (by q) and s_j (by qd).
+        let g2: Vec<S6> = (0..n).map(|m| ssub(pool, &w.rs[m], &w.sm[m])).collect();
+        for j in 0..n {
+            let (s, sd) = (w.axes[j], w.rates[j]);
+            let v_before = if j == 0 { zero } else { w.vel[j - 1] };
+            // β_j = s_j × a_{j−1} + ṡ_j × v_{j−1}.
+            let sa = mcross(pool, &s, &before[j]);
+            let sv = mcross(pool, &sd, &v_before);
+            let beta = sadd(pool, &sa, &sv);
+            let two_sd = (
+                sd.0.map(|x| times(pool, Number::int(2), x)),
+                sd.1.map(|x| times(pool, Number::int(2), x)),
+            );
+            for m in j..n {
+                // ∂tau_m/∂q_j = −y_m·β_j + (İ^C s − s ×* μ^C)_m·ṡ_j,
+                // ∂tau_m/∂qd_j = 2 ṡ_j·y_m + s_j·(İ^C s − s ×* μ^C)_m.
+                let a = sdot(pool, &w.y[m], &beta);
+                let b = sdot(pool, &g2[m], &sd);
+                dq[m * n + j] = pool.sub(b, a);
+                let a = sdot(pool, &two_sd, &w.y[m]);
+                let b = sdot(pool, &s, &g2[m]);
+                dqd[m * n + j] = pool.add(a, b);
+            }
+            if j > 0 {
+                // Rows m < j: s_m·Φ_j with Φ_j = s_j ×* f^C_j − I^C_j β_j + İ^C_j ṡ_j
+                // + ṡ_j ×* μ^C_j, and s_m·(2 I^C_j ṡ_j + İ^C_j s_j + s_j ×* μ^C_j).
+                let sf = fcross(pool, &s, &force[j]);
+                let ib = w.ic[j].apply(pool, &beta);
+                let rsd = w.rc[j].apply(pool, &sd);
+                let sdm = fcross(pool, &sd, &w.muc[j]);
+                let phi = ssub(pool, &sf, &ib);
+                let phi = sadd(pool, &phi, &rsd);
+                let phi = sadd(pool, &phi, &sdm);
+                let isd = w.ic[j].apply(pool, &two_sd);
+                let psi = sadd(pool, &isd, &w.rs[j]);
+                let psi = sadd(pool, &psi, &w.sm[j]);
+                for m in 0..j {
+                    dq[m * n + j] = sdot(pool, &w.axes[m], &phi);
+                    dqd[m * n + j] = sdot(pool, &w.axes[m], &psi);
+                }
+            }
+        }
+        dq.extend(dqd);
+        dq
     }
 
     /// Forward dynamics `qdd = D⁻¹ (tau − C qd − g)` by the articulated-body algorithm, in

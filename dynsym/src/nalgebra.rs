@@ -203,3 +203,62 @@ pub trait KinematicsNalgebra<const N: usize>: Kinematics<N> {
 }
 
 impl<T: Kinematics<N>, const N: usize> KinematicsNalgebra<N> for T {}
+
+/// [`crate::InverseDynamicsDerivatives`] with nalgebra arguments and results.
+pub trait InverseDynamicsDerivativesNalgebra<const N: usize>:
+    crate::InverseDynamicsDerivatives<N>
+{
+    /// `(∂tau/∂q, ∂tau/∂qd)`, rows the torques.
+    #[must_use]
+    fn inverse_dynamics_derivatives_na(
+        q: &SVector<f64, N>,
+        qd: &SVector<f64, N>,
+        qdd: &SVector<f64, N>,
+        p: &<Self as Model<N>>::Params,
+    ) -> (SMatrix<f64, N, N>, SMatrix<f64, N, N>) {
+        let (dq, dqd) = Self::inverse_dynamics_derivatives(&array(q), &array(qd), &array(qdd), p);
+        (matrix(dq), matrix(dqd))
+    }
+}
+
+impl<T: crate::InverseDynamicsDerivatives<N>, const N: usize> InverseDynamicsDerivativesNalgebra<N>
+    for T
+{
+}
+
+/// [`crate::InverseMassMatrix`] with nalgebra arguments and results.
+pub trait InverseMassMatrixNalgebra<const N: usize>: crate::InverseMassMatrix<N> {
+    /// `D(q)⁻¹`.
+    #[must_use]
+    fn inverse_mass_matrix_na(
+        q: &SVector<f64, N>,
+        p: &<Self as Model<N>>::Params,
+    ) -> SMatrix<f64, N, N> {
+        matrix(Self::inverse_mass_matrix(&array(q), p))
+    }
+}
+
+impl<T: crate::InverseMassMatrix<N>, const N: usize> InverseMassMatrixNalgebra<N> for T {}
+
+/// [`crate::ForwardDynamicsDerivatives`] with nalgebra arguments and results.
+pub trait ForwardDynamicsDerivativesNalgebra<const N: usize>:
+    crate::ForwardDynamicsDerivatives<N>
+{
+    /// `(∂qdd/∂q, ∂qdd/∂qd, ∂qdd/∂tau = D⁻¹)`, rows the accelerations.
+    #[must_use]
+    fn forward_dynamics_derivatives_na(
+        q: &SVector<f64, N>,
+        qd: &SVector<f64, N>,
+        tau: &SVector<f64, N>,
+        p: &<Self as Model<N>>::Params,
+    ) -> (SMatrix<f64, N, N>, SMatrix<f64, N, N>, SMatrix<f64, N, N>) {
+        let (dq, dqd, dtau) =
+            Self::forward_dynamics_derivatives(&array(q), &array(qd), &array(tau), p);
+        (matrix(dq), matrix(dqd), matrix(dtau))
+    }
+}
+
+impl<T: crate::ForwardDynamicsDerivatives<N>, const N: usize> ForwardDynamicsDerivativesNalgebra<N>
+    for T
+{
+}

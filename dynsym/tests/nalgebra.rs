@@ -140,3 +140,41 @@ fn kinematics_keep_rows_as_rows() {
         vector(Puma::jacobian_dot_qd(&Q, &QD, &p))
     );
 }
+
+#[derive(dynsym::Dynamics)]
+#[dynsym(
+    path = "../robots/puma560.yaml",
+    functions = "mass_matrix, inverse_dynamics, inverse_dynamics_derivatives, inverse_mass_matrix, forward_dynamics_derivatives"
+)]
+struct PumaDerivatives;
+
+/// The derivatives as nalgebra types: rows kept, `∂qdd/∂tau = D⁻¹`, `D⁻¹ D = 1`, and
+/// `∂qdd/∂x = −D⁻¹ ∂tau/∂x` at the same state with nalgebra's products.
+#[test]
+fn derivatives_keep_rows_as_rows() {
+    use dynsym::nalgebra::{
+        ForwardDynamicsDerivativesNalgebra, InverseDynamicsDerivativesNalgebra,
+        InverseMassMatrixNalgebra,
+    };
+    use dynsym::{InverseDynamics, InverseDynamicsDerivatives, MassMatrix};
+    let p = PumaDerivativesParams::default();
+    let qdd = [0.5, -0.2, 0.9, -1.4, 0.3, 0.7];
+    let (q, qd) = (vector(Q), vector(QD));
+    let (dq, dqd) = PumaDerivatives::inverse_dynamics_derivatives(&Q, &QD, &qdd, &p);
+    let (ndq, ndqd) = PumaDerivatives::inverse_dynamics_derivatives_na(&q, &qd, &vector(qdd), &p);
+    assert_eq!((ndq, ndqd), (matrix(dq), matrix(dqd)));
+    assert_eq!(ndq[(1, 2)], dq[1][2]);
+    assert!(
+        (ndq - ndq.transpose()).abs().max() > 1e-3,
+        "∂tau/∂q symmetric here"
+    );
+    let minv = PumaDerivatives::inverse_mass_matrix_na(&q, &p);
+    let product = minv * matrix(PumaDerivatives::mass_matrix(&Q, &p));
+    assert!((product - SMatrix::<f64, 6, 6>::identity()).abs().max() < 1e-12);
+    let tau = vector(PumaDerivatives::inverse_dynamics(&Q, &QD, &qdd, &p));
+    let (fq, fqd, ftau) = PumaDerivatives::forward_dynamics_derivatives_na(&q, &qd, &tau, &p);
+    assert!((ftau - minv).abs().max() < 1e-12);
+    let scale = |m: &SMatrix<f64, 6, 6>| 1.0 + m.abs().max();
+    assert!((fq + minv * ndq).abs().max() < 1e-9 * scale(&fq));
+    assert!((fqd + minv * ndqd).abs().max() < 1e-9 * scale(&fqd));
+}

@@ -134,6 +134,82 @@ fn every_bundled_robot_agrees_with_differences_of_the_newton_euler() {
     }
 }
 
+/// Every form of `inverse_dynamics_derivatives` and `forward_dynamics_derivatives`, not only
+/// the one the generator picks, against the differences of the Newton–Euler (numeric mode, two
+/// random states per robot): a form that loses today may win on another robot.
+#[test]
+fn every_form_of_the_derivatives_agrees_with_differences() {
+    use dynsym_core::codegen::catalogue::{Builder, spec};
+    use dynsym_core::codegen::{ClosedForms, Frame};
+    for path in bundled() {
+        let robot = dynsym_core::robot::load(&path).unwrap();
+        let name = &robot.name;
+        let n = robot.dof();
+        let rnea = Rnea::new(&robot, &robot.parameter_values());
+        let mut pool = Pool::new();
+        let mut b = Builder::new(
+            &mut pool,
+            &robot,
+            Mode::Numeric,
+            ClosedForms::Never,
+            Frame::tip(&robot),
+        );
+        let symbols: Vec<_> = [Arg::Q, Arg::Qd, Arg::Qdd, Arg::Tau]
+            .map(|a| b.symbols(a).to_vec())
+            .into();
+        let mut forms = Vec::new();
+        for entry in [
+            "inverse_dynamics_derivatives",
+            "forward_dynamics_derivatives",
+        ] {
+            for form in spec(entry).unwrap().forms {
+                if let Some(roots) = form.build_with(&mut b) {
+                    forms.push((entry, form.name, roots));
+                }
+            }
+        }
+        drop(b);
+        assert!(forms.len() >= 7, "{name}: {} forms", forms.len());
+        let mut rng = Rng::new(0xf0f0);
+        for _ in 0..2 {
+            let (q, qd, qdd) = (rng.vector(n, 2.0), rng.vector(n, 1.5), rng.vector(n, 2.0));
+            let tau = rnea.torques(&q, &qd, &qdd);
+            let mut values = vec![0.0; pool.symbol_count()];
+            for (syms, x) in symbols.iter().zip([&q, &qd, &qdd, &tau]) {
+                for (s, v) in syms.iter().zip(x) {
+                    values[s.index()] = *v;
+                }
+            }
+            let fd = |q: &[f64], qd: &[f64], tau: &[f64]| {
+                dynsym_tests::forward_dynamics(&rnea, q, qd, tau)
+            };
+            let want_id = [
+                jacobian(|x| rnea.torques(x, &qd, &qdd), &q),
+                jacobian(|x| rnea.torques(&q, x, &qdd), &qd),
+            ];
+            let want_fd = [
+                jacobian(|x| fd(x, &qd, &tau), &q),
+                jacobian(|x| fd(&q, x, &tau), &qd),
+            ];
+            for (entry, form, roots) in &forms {
+                let got = Tape::new(&pool, roots).eval(&values);
+                let want = if *entry == "inverse_dynamics_derivatives" {
+                    &want_id
+                } else {
+                    &want_fd
+                };
+                for (k, w) in want.iter().enumerate() {
+                    let e = entry_err(&got[k * n * n..(k + 1) * n * n], w);
+                    assert!(
+                        e <= TOLERANCE,
+                        "{name}: {entry} by `{form}`, block {k}: {e:e}"
+                    );
+                }
+            }
+        }
+    }
+}
+
 /// At rest with no acceleration the torques are gravity's: `∂tau/∂q = ∂g/∂q`, and `∂tau/∂qd`
 /// is the viscous friction's diagonal (zero for a rigid body).
 #[test]

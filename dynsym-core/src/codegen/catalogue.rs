@@ -24,6 +24,14 @@ pub struct Form {
     build: fn(&mut Builder<'_>) -> Option<Vec<ExprId>>,
 }
 
+impl Form {
+    /// This form's expressions, or `None` where it is not affordable for the robot (what
+    /// [`Builder::build`] compares; tests check every form, chosen or not).
+    pub fn build_with(&self, b: &mut Builder<'_>) -> Option<Vec<ExprId>> {
+        (self.build)(b)
+    }
+}
+
 /// One generated function.
 pub struct Spec {
     /// The Rust name.
@@ -521,6 +529,14 @@ pub const CATALOGUE: &[Spec] = &[
                 },
             },
             Form {
+                name: "base-frame analytical derivatives (shared with coriolis_matrix) + Fv",
+                build: |b| {
+                    let qd = b.vars(Qd);
+                    let qdd = b.vars(Qdd);
+                    Some(b.analytical_derivatives(&qd, &qdd))
+                },
+            },
+            Form {
                 name: "tangents of the Newton–Euler by q; 2 coriolis_matrix + Fv by qd",
                 build: |b| {
                     let qd = b.vars(Qd);
@@ -595,13 +611,49 @@ pub const CATALOGUE: &[Spec] = &[
         doc: "The derivatives of `forward_dynamics` at `(q, qd, tau)`: `(∂qdd/∂q, ∂qdd/∂qd, ∂qdd/∂tau)`, each row-major, row `i` the acceleration `qdd_i`, column `j` the input; `∂qdd/∂x = −D⁻¹ ∂tau/∂x` at `qdd = forward_dynamics(q, qd, tau)`, and `∂qdd/∂tau = D⁻¹`.",
         args: &[Q, Qd, Tau],
         shape: Shape::MATRIX_TRIPLE,
-        forms: &[Form {
-            name: "−D⁻¹ ∂tau/∂x at qdd = forward_dynamics",
-            build: |b| {
-                let qdd = b.function("forward_dynamics");
-                Some(b.forward_derivatives(qdd))
+        forms: &[
+            Form {
+                name: "−D⁻¹ ∂tau/∂x, the chosen derivatives at qdd = forward_dynamics",
+                build: |b| {
+                    let qdd = b.function("forward_dynamics");
+                    let dtau = b.function("inverse_dynamics_derivatives");
+                    let map: FxHashMap<Symbol, ExprId> =
+                        b.symbols(Qdd).iter().copied().zip(qdd).collect();
+                    let dtau = b.pool.substitute_all(&dtau, &map);
+                    Some(b.forward_derivatives(&dtau))
+                },
             },
-        }],
+            Form {
+                name: "−D⁻¹ ∂tau/∂x, base-frame derivatives at qdd = forward_dynamics",
+                build: |b| {
+                    let qd = b.vars(Qd);
+                    let qdd = b.function("forward_dynamics");
+                    let dtau = b.analytical_derivatives(&qd, &qdd);
+                    Some(b.forward_derivatives(&dtau))
+                },
+            },
+            Form {
+                name: "−D⁻¹ ∂tau/∂x, base-frame derivatives at qdd = D⁻¹ (tau − nonlinear_effects)",
+                build: |b| {
+                    let qd = b.vars(Qd);
+                    let tau = b.vars(Tau);
+                    let h = b.function("nonlinear_effects");
+                    let minv = b.function("inverse_mass_matrix");
+                    let n = b.n;
+                    let rhs: Vec<ExprId> = (0..n).map(|i| b.pool.sub(tau[i], h[i])).collect();
+                    let qdd: Vec<ExprId> = (0..n)
+                        .map(|i| {
+                            let terms: Vec<ExprId> = (0..n)
+                                .map(|k| b.pool.mul(minv[i * n + k], rhs[k]))
+                                .collect();
+                            b.pool.add_all(&terms)
+                        })
+                        .collect();
+                    let dtau = b.analytical_derivatives(&qd, &qdd);
+                    Some(b.forward_derivatives(&dtau))
+                },
+            },
+        ],
         needs_regular_mass_matrix: true,
         of_frame: false,
     },
@@ -1239,14 +1291,11 @@ impl<'a> Builder<'a> {
         out
     }
 
-    /// `(∂qdd/∂q, ∂qdd/∂qd, D⁻¹)` row-major: `−D⁻¹ ∂tau/∂x` with the chosen
-    /// `inverse_dynamics_derivatives` taken at `qdd` (the forward dynamics' expressions).
-    pub fn forward_derivatives(&mut self, qdd: Vec<ExprId>) -> Vec<ExprId> {
+    /// `(∂qdd/∂q, ∂qdd/∂qd, D⁻¹)` row-major: `−D⁻¹ ∂tau/∂x` for `dtau` the derivatives
+    /// `(∂tau/∂q, ∂tau/∂qd)` taken at the forward dynamics' `qdd`.
+    pub fn forward_derivatives(&mut self, dtau: &[ExprId]) -> Vec<ExprId> {
         let n = self.n;
-        let dtau = self.function("inverse_dynamics_derivatives");
         let minv = self.function("inverse_mass_matrix");
-        let map: FxHashMap<Symbol, ExprId> = self.symbols(Qdd).iter().copied().zip(qdd).collect();
-        let dtau = self.pool.substitute_all(&dtau, &map);
         let mut out = Vec::with_capacity(3 * n * n);
         for part in dtau.chunks(n * n) {
             for i in 0..n {
@@ -1260,6 +1309,23 @@ impl<'a> Builder<'a> {
             }
         }
         out.extend(minv);
+        out
+    }
+
+    /// `(∂tau/∂q, ∂tau/∂qd)` row-major at `(qd, qdd)` by [`Chain::inverse_dynamics_derivatives`],
+    /// the viscous friction on `∂tau/∂qd`'s diagonal. `qdd` may be expressions.
+    pub fn analytical_derivatives(&mut self, qd: &[ExprId], qdd: &[ExprId]) -> Vec<ExprId> {
+        let gravity = self.low.gravity;
+        let n = self.n;
+        let viscous: Vec<Option<ExprId>> = self.low.joint_terms.iter().map(|t| t[1]).collect();
+        let mut out = self
+            .with_chain(|chain, pool| chain.inverse_dynamics_derivatives(pool, qd, qdd, &gravity));
+        for (k, fv) in viscous.iter().enumerate() {
+            if let Some(fv) = fv {
+                let at = n * n + k * n + k;
+                out[at] = self.pool.add(out[at], *fv);
+            }
+        }
         out
     }
 
