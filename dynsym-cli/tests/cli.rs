@@ -283,10 +283,20 @@ fn generated_crate_with_fused_multiply_adds_passes_its_own_tests() {
     ] {
         assert!(lib.contains(f), "{f}");
     }
+    // Its `forward_dynamics_derivatives` is over `MAX_STATEMENTS`: split for builds with debug
+    // assertions, whole without. The other crate tests and the derives build the split one;
+    // this build, without debug assertions, builds and checks the whole one.
+    let whole =
+        lib.find("#[cfg(not(debug_assertions))]\n/// The derivatives of `forward_dynamics`");
+    assert!(whole.is_some_and(|at| lib[at..].contains("pub fn forward_dynamics_derivatives(")));
+    assert!(lib.contains("fn forward_dynamics_derivatives_part1("));
     common::assert_crate_tests_pass_with(
         &krate,
         &dir.join("target"),
-        &[("RUSTFLAGS", "-C target-feature=+fma")],
+        &[
+            ("RUSTFLAGS", "-C target-feature=+fma"),
+            ("CARGO_PROFILE_DEV_DEBUG_ASSERTIONS", "false"),
+        ],
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }

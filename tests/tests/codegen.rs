@@ -50,15 +50,30 @@ fn emission_is_byte_identical() {
 
 /// The bodies of the emitted functions: name and lines, from `fn name(` to the closing `}`.
 fn bodies(source: &str) -> Vec<(String, Vec<&str>)> {
+    bodies_in(source, false)
+}
+
+/// The bodies of the functions the dev profile compiles (`release`: false) or release does:
+/// a body between `rust::MAX_STATEMENTS` and `rust::MAX_RELEASE_STATEMENTS` is emitted split
+/// under `cfg(debug_assertions)` and whole under `cfg(not(debug_assertions))`.
+fn bodies_in(source: &str, release: bool) -> Vec<(String, Vec<&str>)> {
     let mut out = Vec::new();
     let mut current: Option<(String, Vec<&str>)> = None;
+    let mut cfg: Option<bool> = None; // Some(true): release only; Some(false): dev only
     for line in source.lines() {
+        if line == "#[cfg(not(debug_assertions))]" {
+            cfg = Some(true);
+        } else if line == "#[cfg(debug_assertions)]" {
+            cfg = Some(false);
+        }
         if let Some(rest) = line
             .strip_prefix("pub fn ")
             .or_else(|| line.strip_prefix("fn "))
         {
             let name = rest.split('(').next().unwrap_or_default().to_owned();
-            current = Some((name, Vec::new()));
+            let skip = cfg.is_some_and(|c| c != release);
+            cfg = None;
+            current = (!skip).then(|| (name, Vec::new()));
         } else if line == "}" {
             if let Some(c) = current.take() {
                 out.push(c);
@@ -162,6 +177,28 @@ fn large_bodies_are_split_into_chained_functions() {
         split > 0,
         "the Panda's Coriolis matrix is over {} statements and must be split",
         rust::MAX_STATEMENTS
+    );
+    // Release compiles it whole: one body, no parts, the same names.
+    let release = bodies_in(&source, true);
+    assert!(release.iter().all(|(name, _)| !name.contains("_part")));
+    let names = |fns: &[(String, Vec<&str>)]| {
+        let mut v: Vec<String> = fns
+            .iter()
+            .map(|f| f.0.clone())
+            .filter(|n| !n.contains("_part"))
+            .collect();
+        v.sort();
+        v
+    };
+    assert_eq!(names(&release), names(&fns));
+    let whole = release
+        .iter()
+        .find(|(n, _)| n == "coriolis_matrix")
+        .expect("coriolis_matrix");
+    assert!(
+        whole.1.len() > rust::MAX_STATEMENTS,
+        "{} lines",
+        whole.1.len()
     );
 }
 

@@ -635,22 +635,8 @@ pub const CATALOGUE: &[Spec] = &[
             Form {
                 name: "−D⁻¹ ∂tau/∂x, base-frame derivatives at qdd = D⁻¹ (tau − nonlinear_effects)",
                 build: |b| {
-                    let qd = b.vars(Qd);
-                    let tau = b.vars(Tau);
-                    let h = b.function("nonlinear_effects");
                     let minv = b.function("inverse_mass_matrix");
-                    let n = b.n;
-                    let rhs: Vec<ExprId> = (0..n).map(|i| b.pool.sub(tau[i], h[i])).collect();
-                    let qdd: Vec<ExprId> = (0..n)
-                        .map(|i| {
-                            let terms: Vec<ExprId> = (0..n)
-                                .map(|k| b.pool.mul(minv[i * n + k], rhs[k]))
-                                .collect();
-                            b.pool.add_all(&terms)
-                        })
-                        .collect();
-                    let dtau = b.analytical_derivatives(&qd, &qdd);
-                    Some(b.forward_derivatives(&dtau))
+                    Some(b.forward_derivatives_by(minv))
                 },
             },
         ],
@@ -1291,11 +1277,38 @@ impl<'a> Builder<'a> {
         out
     }
 
-    /// `(∂qdd/∂q, ∂qdd/∂qd, D⁻¹)` row-major: `−D⁻¹ ∂tau/∂x` for `dtau` the derivatives
-    /// `(∂tau/∂q, ∂tau/∂qd)` taken at the forward dynamics' `qdd`.
-    pub fn forward_derivatives(&mut self, dtau: &[ExprId]) -> Vec<ExprId> {
+    /// [`Builder::forward_derivatives_with`] with `qdd = minv (tau − h)`, `h` the chosen
+    /// `nonlinear_effects`, and the base-frame derivatives
+    /// ([`Builder::analytical_derivatives`]).
+    pub fn forward_derivatives_by(&mut self, minv: Vec<ExprId>) -> Vec<ExprId> {
+        let qd = self.vars(Qd);
+        let tau = self.vars(Tau);
+        let h = self.function("nonlinear_effects");
         let n = self.n;
+        let rhs: Vec<ExprId> = (0..n).map(|i| self.pool.sub(tau[i], h[i])).collect();
+        let qdd: Vec<ExprId> = (0..n)
+            .map(|i| {
+                let terms: Vec<ExprId> = (0..n)
+                    .map(|k| self.pool.mul(minv[i * n + k], rhs[k]))
+                    .collect();
+                self.pool.add_all(&terms)
+            })
+            .collect();
+        let dtau = self.analytical_derivatives(&qd, &qdd);
+        self.forward_derivatives_with(&dtau, minv)
+    }
+
+    /// `(∂qdd/∂q, ∂qdd/∂qd, D⁻¹)` row-major with the chosen `inverse_mass_matrix`
+    /// ([`Builder::forward_derivatives_with`]).
+    pub fn forward_derivatives(&mut self, dtau: &[ExprId]) -> Vec<ExprId> {
         let minv = self.function("inverse_mass_matrix");
+        self.forward_derivatives_with(dtau, minv)
+    }
+
+    /// `(∂qdd/∂q, ∂qdd/∂qd, D⁻¹)` row-major: `−D⁻¹ ∂tau/∂x` for `dtau` the derivatives
+    /// `(∂tau/∂q, ∂tau/∂qd)` taken at the forward dynamics' `qdd`, and `minv` = `D⁻¹`.
+    pub fn forward_derivatives_with(&mut self, dtau: &[ExprId], minv: Vec<ExprId>) -> Vec<ExprId> {
+        let n = self.n;
         let mut out = Vec::with_capacity(3 * n * n);
         for part in dtau.chunks(n * n) {
             for i in 0..n {

@@ -6,7 +6,9 @@
 //! all of a function's angles at once; with [`Trig::Platform`] a private `sin_cos` per angle,
 //! std's, `libm::sincos` or `dynsym::math`'s), and one function per [`super::Program`], each taking `&[f64; DOF]` arrays and `&Params`. Bodies over
 //! [`MAX_STATEMENTS`] statements are split into chained helper functions that pass the values
-//! they share through one array, so that rustc's stack stays within bounds in debug builds.
+//! they share through one array, so that rustc's stack stays within bounds in debug builds;
+//! up to [`MAX_RELEASE_STATEMENTS`] they are emitted a second time whole, for the builds
+//! without `debug_assertions` (one body is about twice as fast as the split one).
 
 use super::{Arg, Functions, Operand, Program, Rhs, Stmt, Var};
 use crate::expr::Pool;
@@ -14,8 +16,15 @@ use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::{format_ident, quote};
 use rustc_hash::{FxHashMap, FxHashSet};
 
-/// The most statements one emitted function body holds before it is split.
+/// The most statements one emitted function body holds before it is split (in the builds with
+/// `debug_assertions`, the dev profile, where rustc's stack overflows on bodies of ~3,000).
 pub const MAX_STATEMENTS: usize = 1500;
+
+/// The most statements one body holds in the builds without `debug_assertions` (release):
+/// there a function between the two limits is emitted twice, split for the dev profile and
+/// whole for release, because the split's shared array costs a store and a load per crossing
+/// value (the Panda's `forward_dynamics_derivatives`: 1.97 µs split, 1.13 µs whole).
+pub const MAX_RELEASE_STATEMENTS: usize = 16_000;
 
 /// Where the generated code's `sin` and `cos` come from: the only calls into the platform.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -229,7 +238,7 @@ pub fn module_tokens_with(
             .is_some_and(|p| p.stmts.iter().any(|s| matches!(s, Stmt::SinCos(..))));
     let (prepare_body, prepare_fma) = match &prepare {
         Some(p) => {
-            let mut e = Emitter::new(p, math);
+            let mut e = Emitter::new(p, math, usize::MAX);
             e.values = quote!(values);
             let stmts: Vec<TokenStream> = p.stmts.iter().map(|s| e.stmt(s)).collect();
             let outs: Vec<TokenStream> = p.outputs.iter().map(|o| e.operand(o)).collect();
@@ -464,7 +473,9 @@ struct Emitter<'a> {
 }
 
 impl<'a> Emitter<'a> {
-    fn new(program: &'a Program, math: Math) -> Emitter<'a> {
+    /// `chunk`: the body is split every `chunk` statements (a product is fused into its one user
+    /// only within a chunk).
+    fn new(program: &'a Program, math: Math, chunk: usize) -> Emitter<'a> {
         // Per temporary: where it is defined, how often it is read, and by which statement.
         let mut product_at: FxHashMap<u32, usize> = FxHashMap::default();
         let mut uses: FxHashMap<u32, (usize, Option<usize>)> = FxHashMap::default();
@@ -490,7 +501,7 @@ impl<'a> Emitter<'a> {
         let mut fused = FxHashMap::default();
         for (t, at) in product_at {
             if let Some((1, Some(user))) = uses.get(&t)
-                && at / MAX_STATEMENTS == user / MAX_STATEMENTS
+                && at / chunk == user / chunk
                 && let Stmt::Let(_, Rhs::Product(fs)) = &program.stmts[at]
             {
                 fused.insert(t, fs.clone());
@@ -702,12 +713,21 @@ fn arg_list(p: &Program) -> Vec<TokenStream> {
 
 /// One function's tokens, and whether they call `fma`.
 fn function_tokens(p: &Program, math: Math) -> (TokenStream, bool) {
-    let e = Emitter::new(p, math);
-    let tokens = function_body(&e, p);
-    (tokens, e.uses_fma.get())
+    let len = p.stmts.len();
+    let whole = (len <= MAX_RELEASE_STATEMENTS).then(|| Emitter::new(p, math, usize::MAX));
+    let split = (len > MAX_STATEMENTS).then(|| Emitter::new(p, math, MAX_STATEMENTS));
+    let tokens = function_body(whole.as_ref(), split.as_ref(), p);
+    let fma = whole.iter().chain(&split).any(|e| e.uses_fma.get());
+    (tokens, fma)
 }
 
-fn function_body(e: &Emitter<'_>, p: &Program) -> TokenStream {
+/// `whole`: the emitter of the body as one function (if it is emitted so), `split`: of the
+/// body split into parts (if over [`MAX_STATEMENTS`]).
+fn function_body(
+    whole_emitter: Option<&Emitter<'_>>,
+    split_emitter: Option<&Emitter<'_>>,
+    p: &Program,
+) -> TokenStream {
     let name = format_ident!("{}", p.name);
     let doc = format!(" {}", p.doc);
     let args = arg_list(p);
@@ -725,10 +745,10 @@ fn function_body(e: &Emitter<'_>, p: &Program) -> TokenStream {
             clippy::type_complexity
         )]
     };
-    if p.stmts.len() <= MAX_STATEMENTS {
+    let whole = |e: &Emitter<'_>| {
         let stmts: Vec<TokenStream> = p.stmts.iter().map(|s| e.stmt(s)).collect();
         let value = result_value(e, p);
-        return quote! {
+        quote! {
             #[doc = #doc]
             #[must_use]
             #allow
@@ -736,9 +756,22 @@ fn function_body(e: &Emitter<'_>, p: &Program) -> TokenStream {
                 #(#stmts)*
                 #value
             }
-        };
+        }
+    };
+    match (whole_emitter, split_emitter) {
+        (Some(w), None) => return whole(w),
+        (None, Some(s)) => return split_function(s, p, &name, &doc, &args, &ret, &allow),
+        _ => {}
     }
-    split_function(e, p, &name, &doc, &args, &ret, &allow)
+    let (w, s) = (whole_emitter.expect("both"), split_emitter.expect("both"));
+    let allow_split = quote!(#[cfg(debug_assertions)] #allow);
+    let split = split_function(s, p, &name, &doc, &args, &ret, &allow_split);
+    let whole = whole(w);
+    quote! {
+        #split
+        #[cfg(not(debug_assertions))]
+        #whole
+    }
 }
 
 /// The temporaries a statement defines and reads.
