@@ -156,7 +156,6 @@ fn derivatives_keep_rows_as_rows() {
         ForwardDynamicsDerivativesNalgebra, InverseDynamicsDerivativesNalgebra,
         InverseMassMatrixNalgebra,
     };
-    use dynsym::{InverseDynamics, InverseDynamicsDerivatives, MassMatrix};
     let p = PumaDerivativesParams::default();
     let qdd = [0.5, -0.2, 0.9, -1.4, 0.3, 0.7];
     let (q, qd) = (vector(Q), vector(QD));
