@@ -63,10 +63,13 @@ pub(crate) enum TrigChoice {
 /// `--functions`, shared by `rust`, `program` and `crate`.
 #[derive(Debug, clap::Args)]
 pub(crate) struct FunctionsArg {
-    /// Generate only these functions, comma-separated (default: all): mass_matrix,
-    /// coriolis_matrix, coriolis_torque, gravity, nonlinear_effects, inverse_dynamics,
-    /// forward_dynamics, kinetic_energy, potential_energy, link_poses, link_origin_jacobians,
-    /// frame_pose, jacobian, jacobian_dot_qd.
+    /// Generate only these functions, comma-separated, or `all` (default: all but the
+    /// opt-in ones): mass_matrix, coriolis_matrix, coriolis_torque, gravity,
+    /// nonlinear_effects, dynamics_terms, inverse_dynamics, forward_dynamics, kinetic_energy,
+    /// potential_energy, friction, link_poses, link_origin_jacobians, frame_pose, jacobian,
+    /// jacobian_dot_qd; opt-in: regressor, standard_parameters, base_regressor,
+    /// base_parameters, base_inverse_dynamics, inverse_dynamics_derivatives,
+    /// inverse_mass_matrix, forward_dynamics_derivatives.
     #[arg(long, value_name = "NAMES", alias = "function", value_parser = parse_selection)]
     functions: Option<Selection>,
     #[command(flatten)]

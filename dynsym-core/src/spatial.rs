@@ -88,6 +88,13 @@ fn sadd_kept(pool: &mut Pool, fresh: &S6, old: &S6) -> S6 {
     )
 }
 
+/// Suffix sums in place, each running sum kept ([`add_kept`]): `x_k ← x_k + x_{k+1} + …`.
+fn suffix_sums(pool: &mut Pool, x: &mut [S6]) {
+    for k in (0..x.len().saturating_sub(1)).rev() {
+        x[k] = sadd_kept(pool, &x[k], &x[k + 1]);
+    }
+}
+
 /// [`add_kept`] of matrices.
 fn madd_kept(pool: &mut Pool, fresh: &M3, old: &M3) -> M3 {
     std::array::from_fn(|i| std::array::from_fn(|j| add_kept(pool, fresh[i][j], old[i][j])))
@@ -591,9 +598,69 @@ impl Chain {
             let vm = fcross(pool, &w.vel[k], &w.mu[k]);
             force.push(sadd(pool, &ia, &vm));
         }
-        for k in (0..n.saturating_sub(1)).rev() {
-            force[k] = sadd_kept(pool, &force[k], &force[k + 1]);
+        suffix_sums(pool, &mut force);
+        self.derivatives_from(pool, &w, &before, &force)
+    }
+
+    /// The forward dynamics' accelerations and the derivatives of the inverse dynamics there,
+    /// on one set of base-frame quantities: the bias torques `h = C qd + g` (no friction) as
+    /// `s_m · f⁰^C_m` with `f⁰` the links' forces at `qdd = 0`, then `qdd = solve(h)`, then the
+    /// forces `f = f⁰ + I_k Σ_{i≤k} s_i qdd_i` and [`Chain::inverse_dynamics_derivatives`]'s
+    /// formulas. Returns `(qdd, derivatives)`.
+    pub fn forward_dynamics_and_derivatives(
+        &self,
+        pool: &mut Pool,
+        qd: &[ExprId],
+        gravity: &V3,
+        solve: impl FnOnce(&mut Pool, &[ExprId]) -> Vec<ExprId>,
+    ) -> (Vec<ExprId>, Vec<ExprId>) {
+        let n = self.axes.len();
+        let w = self.base_dynamics(pool, qd);
+        let mut acc: S6 = (zero3(pool), vneg(pool, gravity));
+        let mut bias_before = Vec::with_capacity(n);
+        let mut rest = Vec::with_capacity(n); // f⁰_k
+        for k in 0..n {
+            bias_before.push(acc);
+            let sdq = smul(pool, qd[k], &w.rates[k]);
+            acc = sadd_kept(pool, &sdq, &acc);
+            let ia = w.links[k].apply(pool, &acc);
+            let vm = fcross(pool, &w.vel[k], &w.mu[k]);
+            rest.push(sadd(pool, &ia, &vm));
         }
+        let mut rest_sums = rest.clone();
+        suffix_sums(pool, &mut rest_sums);
+        let h: Vec<ExprId> = (0..n)
+            .map(|m| sdot(pool, &w.axes[m], &rest_sums[m]))
+            .collect();
+        let qdd = solve(pool, &h);
+        assert_eq!(qdd.len(), n, "one acceleration per joint");
+        // α_k = Σ_{i≤k} s_i qdd_i; a_k = a⁰_k + α_k.
+        let zero: S6 = (zero3(pool), zero3(pool));
+        let mut alpha = zero;
+        let mut before = Vec::with_capacity(n);
+        let mut force = Vec::with_capacity(n);
+        for k in 0..n {
+            before.push(sadd(pool, &bias_before[k], &alpha));
+            let sq = smul(pool, qdd[k], &w.axes[k]);
+            alpha = sadd_kept(pool, &sq, &alpha);
+            let ia = w.links[k].apply(pool, &alpha);
+            force.push(sadd_kept(pool, &ia, &rest[k]));
+        }
+        suffix_sums(pool, &mut force);
+        let d = self.derivatives_from(pool, &w, &before, &force);
+        (qdd, d)
+    }
+
+    /// The formulas of [`Chain::inverse_dynamics_derivatives`] from the base-frame quantities,
+    /// the accelerations before each joint `a_{k−1}` and the forces' suffix sums `f^C_k`.
+    fn derivatives_from(
+        &self,
+        pool: &mut Pool,
+        w: &BaseDynamics,
+        before: &[S6],
+        force: &[S6],
+    ) -> Vec<ExprId> {
+        let n = self.axes.len();
         let z = pool.zero();
         let zero: S6 = (zero3(pool), zero3(pool));
         let mut dq = vec![z; n * n];

@@ -639,6 +639,10 @@ pub const CATALOGUE: &[Spec] = &[
                     Some(b.forward_derivatives_by(minv))
                 },
             },
+            Form {
+                name: "−D⁻¹ ∂tau/∂x, base-frame derivatives at qdd = D⁻¹ (tau − h), h from the same base-frame forces",
+                build: |b| Some(b.forward_derivatives_shared()),
+            },
         ],
         needs_regular_mass_matrix: true,
         of_frame: false,
@@ -1329,17 +1333,56 @@ impl<'a> Builder<'a> {
     /// the viscous friction on `∂tau/∂qd`'s diagonal. `qdd` may be expressions.
     pub fn analytical_derivatives(&mut self, qd: &[ExprId], qdd: &[ExprId]) -> Vec<ExprId> {
         let gravity = self.low.gravity;
-        let n = self.n;
-        let viscous: Vec<Option<ExprId>> = self.low.joint_terms.iter().map(|t| t[1]).collect();
         let mut out = self
             .with_chain(|chain, pool| chain.inverse_dynamics_derivatives(pool, qd, qdd, &gravity));
-        for (k, fv) in viscous.iter().enumerate() {
-            if let Some(fv) = fv {
+        self.add_viscous(&mut out);
+        out
+    }
+
+    /// Adds the viscous friction to the diagonal of `∂tau/∂qd`, the second block of `dtau`.
+    fn add_viscous(&mut self, dtau: &mut [ExprId]) {
+        let n = self.n;
+        for k in 0..n {
+            if let Some(fv) = self.low.joint_terms[k][1] {
                 let at = n * n + k * n + k;
-                out[at] = self.pool.add(out[at], *fv);
+                dtau[at] = self.pool.add(dtau[at], fv);
             }
         }
-        out
+    }
+
+    /// `(∂qdd/∂q, ∂qdd/∂qd, D⁻¹)` row-major with `qdd = D⁻¹ (tau − h − friction)`, `D⁻¹` the
+    /// chosen `inverse_mass_matrix`, and `h` and the derivatives from one set of base-frame
+    /// quantities ([`Chain::forward_dynamics_and_derivatives`]).
+    pub fn forward_derivatives_shared(&mut self) -> Vec<ExprId> {
+        let n = self.n;
+        let minv = self.function("inverse_mass_matrix");
+        let qd = self.vars(Qd);
+        let tau = self.vars(Tau);
+        let friction = self.friction();
+        let gravity = self.low.gravity;
+        let m = minv.clone();
+        let (_, mut dtau) = self.with_chain(|chain, pool| {
+            chain.forward_dynamics_and_derivatives(pool, &qd, &gravity, |pool, h| {
+                let rhs: Vec<ExprId> = (0..n)
+                    .map(|i| {
+                        let r = pool.sub(tau[i], h[i]);
+                        match &friction {
+                            Some(f) => pool.sub(r, f[i]),
+                            None => r,
+                        }
+                    })
+                    .collect();
+                (0..n)
+                    .map(|i| {
+                        let terms: Vec<ExprId> =
+                            (0..n).map(|k| pool.mul(m[i * n + k], rhs[k])).collect();
+                        pool.add_all(&terms)
+                    })
+                    .collect()
+            })
+        });
+        self.add_viscous(&mut dtau);
+        self.forward_derivatives_with(&dtau, minv)
     }
 
     /// `∂(C qd + friction)/∂qd = 2 C + diag(Fv)`, row-major (the Christoffel symbols are
