@@ -619,9 +619,9 @@ impl Chain {
         let mut acc: S6 = (zero3(pool), vneg(pool, gravity));
         let mut bias_before = Vec::with_capacity(n);
         let mut rest = Vec::with_capacity(n); // f⁰_k
-        for k in 0..n {
+        for (k, &rate) in qd.iter().enumerate() {
             bias_before.push(acc);
-            let sdq = smul(pool, qd[k], &w.rates[k]);
+            let sdq = smul(pool, rate, &w.rates[k]);
             acc = sadd_kept(pool, &sdq, &acc);
             let ia = w.links[k].apply(pool, &acc);
             let vm = fcross(pool, &w.vel[k], &w.mu[k]);
