@@ -2,8 +2,9 @@
 //! the Panda (numeric mode): `inverse_dynamics_derivatives`, `forward_dynamics_derivatives` and
 //! `inverse_mass_matrix`, against, in the same run, what a user has without them — forward
 //! differences of the generated `inverse_dynamics` (`2N + 1` calls for `∂tau/∂q` and
-//! `∂tau/∂qd`) — and the numeric code (the `Vec`-based Newton–Euler's CRBA and an LU inverse
-//! for `D⁻¹`). For scale, Pinocchio 4.1 (another run of this kind of machine, ns, Panda / UR5):
+//! `∂tau/∂qd`) and of the generated `forward_dynamics` — and the numeric code (forward
+//! differences of the `Vec`-based Newton–Euler and of its CRBA + LU forward dynamics; its CRBA
+//! and an LU inverse for `D⁻¹`). For scale, Pinocchio 4.1 (another run of this kind of machine, ns, Panda / UR5):
 //! `computeRNEADerivatives` 3,040 / 2,620, `computeABADerivatives` 4,440 / 3,690,
 //! `computeMinverse` 1,160 / 970.
 //!
@@ -21,7 +22,7 @@ use common::{State, cycle, states};
 #[dynsym(
     path = "../robots/ur5.urdf",
     numeric,
-    functions = "inverse_dynamics, inverse_dynamics_derivatives, forward_dynamics_derivatives, inverse_mass_matrix"
+    functions = "inverse_dynamics, forward_dynamics, inverse_dynamics_derivatives, forward_dynamics_derivatives, inverse_mass_matrix"
 )]
 struct Ur5;
 
@@ -29,25 +30,27 @@ struct Ur5;
 #[dynsym(
     path = "../robots/panda.yaml",
     numeric,
-    functions = "inverse_dynamics, inverse_dynamics_derivatives, forward_dynamics_derivatives, inverse_mass_matrix"
+    functions = "inverse_dynamics, forward_dynamics, inverse_dynamics_derivatives, forward_dynamics_derivatives, inverse_mass_matrix"
 )]
 struct Panda;
 
-/// `(∂tau/∂q, ∂tau/∂qd)` by forward differences of `id`: `2N + 1` calls.
+/// `(∂y/∂q, ∂y/∂qd)` by forward differences of `y = f(q, qd, x)` (the inverse dynamics at
+/// `x = qdd`, the forward dynamics at `x = tau`): `2N + 1` calls.
 fn differences<const N: usize>(
-    id: impl Fn(&[f64; N], &[f64; N], &[f64; N]) -> [f64; N],
+    f: impl Fn(&[f64; N], &[f64; N], &[f64; N]) -> [f64; N],
     s: &State<N>,
+    x: &[f64; N],
 ) -> ([[f64; N]; N], [[f64; N]; N]) {
     let h = 1e-7;
-    let t0 = id(&s.q, &s.qd, &s.qdd);
+    let t0 = f(&s.q, &s.qd, x);
     let (mut a, mut b) = ([[0.0; N]; N], [[0.0; N]; N]);
     for j in 0..N {
         let mut q = s.q;
         q[j] += h;
-        let t = id(&q, &s.qd, &s.qdd);
+        let t = f(&q, &s.qd, x);
         let mut qd = s.qd;
         qd[j] += h;
-        let u = id(&s.q, &qd, &s.qdd);
+        let u = f(&s.q, &qd, x);
         for i in 0..N {
             a[i][j] = (t[i] - t0[i]) / h;
             b[i][j] = (u[i] - t0[i]) / h;
@@ -72,13 +75,53 @@ macro_rules! group {
             $robot::inverse_dynamics_derivatives(&s.q, &s.qd, &s.qdd, &p)
         });
         cycle(&mut group, "differences of inverse_dynamics", &s, |s| {
-            differences(|q, qd, qdd| $robot::inverse_dynamics(q, qd, qdd, &p), s)
+            differences(
+                |q, qd, qdd| $robot::inverse_dynamics(q, qd, qdd, &p),
+                s,
+                &s.qdd,
+            )
         });
+        cycle(
+            &mut group,
+            "numeric differences of the Newton–Euler",
+            &s,
+            |s| {
+                let f = |q: &[f64; $n], qd: &[f64; $n], qdd: &[f64; $n]| -> [f64; $n] {
+                    rnea.torques(q, qd, qdd).try_into().unwrap()
+                };
+                differences(f, s, &s.qdd)
+            },
+        );
         cycle(
             &mut group,
             "forward_dynamics_derivatives",
             &with_tau,
             |(s, tau)| $robot::forward_dynamics_derivatives(&s.q, &s.qd, tau, &p),
+        );
+        cycle(
+            &mut group,
+            "differences of forward_dynamics",
+            &with_tau,
+            |(s, tau)| {
+                differences(
+                    |q, qd, tau| $robot::forward_dynamics(q, qd, tau, &p),
+                    s,
+                    tau,
+                )
+            },
+        );
+        cycle(
+            &mut group,
+            "numeric differences of the forward dynamics",
+            &with_tau,
+            |(s, tau)| {
+                let f = |q: &[f64; $n], qd: &[f64; $n], tau: &[f64; $n]| -> [f64; $n] {
+                    dynsym_tests::forward_dynamics(&rnea, q, qd, tau)
+                        .try_into()
+                        .unwrap()
+                };
+                differences(f, s, tau)
+            },
         );
         cycle(&mut group, "inverse_mass_matrix", &s, |s| {
             $robot::inverse_mass_matrix(&s.q, &p)
@@ -100,7 +143,7 @@ fn bench(c: &mut Criterion) {
         let mut pool = dynsym_core::expr::Pool::new();
         let options = dynsym_core::codegen::Options {
             selection: dynsym_core::codegen::select(
-                "inverse_dynamics, inverse_dynamics_derivatives, forward_dynamics_derivatives, inverse_mass_matrix",
+                "inverse_dynamics, forward_dynamics, inverse_dynamics_derivatives, forward_dynamics_derivatives, inverse_mass_matrix",
             )
             .unwrap(),
             ..dynsym_core::codegen::Options::new(dynsym_core::kinematics::Mode::Numeric)
