@@ -135,24 +135,32 @@ fn every_bundled_robot_agrees_with_differences_of_the_newton_euler() {
 }
 
 /// Every form of `inverse_dynamics_derivatives` and `forward_dynamics_derivatives`, not only
-/// the one the generator picks, against the differences of the Newton–Euler (numeric mode, two
-/// random states per robot): a form that loses today may win on another robot.
+/// the one the generator picks, against the differences of the Newton–Euler (numeric mode, and
+/// symbolic for descriptions with parameters; two random states each): a form that loses today
+/// may win on another robot.
 #[test]
 fn every_form_of_the_derivatives_agrees_with_differences() {
     use dynsym_core::codegen::catalogue::{Builder, spec};
     use dynsym_core::codegen::{ClosedForms, Frame};
+    let mut cases = Vec::new();
     for path in bundled() {
         let robot = dynsym_core::robot::load(&path).unwrap();
+        if !robot.parameters.is_empty() {
+            cases.push((robot.clone(), Mode::Symbolic));
+        }
+        cases.push((robot, Mode::Numeric));
+    }
+    for (robot, mode) in &cases {
         let name = &robot.name;
         let n = robot.dof();
-        let rnea = Rnea::new(&robot, &robot.parameter_values());
+        let rnea = Rnea::new(robot, &robot.parameter_values());
         let mut pool = Pool::new();
         let mut b = Builder::new(
             &mut pool,
-            &robot,
-            Mode::Numeric,
+            robot,
+            *mode,
             ClosedForms::Never,
-            Frame::tip(&robot),
+            Frame::tip(robot),
         );
         let symbols: Vec<_> = [Arg::Q, Arg::Qd, Arg::Qdd, Arg::Tau]
             .map(|a| b.symbols(a).to_vec())
@@ -175,6 +183,11 @@ fn every_form_of_the_derivatives_agrees_with_differences() {
             let (q, qd, qdd) = (rng.vector(n, 2.0), rng.vector(n, 1.5), rng.vector(n, 2.0));
             let tau = rnea.torques(&q, &qd, &qdd);
             let mut values = vec![0.0; pool.symbol_count()];
+            for p in &robot.parameters {
+                if let Some(s) = pool.find_symbol(&p.name) {
+                    values[s.index()] = p.value;
+                }
+            }
             for (syms, x) in symbols.iter().zip([&q, &qd, &qdd, &tau]) {
                 for (s, v) in syms.iter().zip(x) {
                     values[s.index()] = *v;
