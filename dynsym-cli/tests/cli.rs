@@ -294,7 +294,8 @@ fn generated_crate_with_fused_multiply_adds_passes_its_own_tests() {
         &krate,
         &dir.join("target"),
         &[
-            ("RUSTFLAGS", "-C target-feature=+fma"),
+            // No warning either: a user's `-D warnings` build must pass.
+            ("RUSTFLAGS", "-C target-feature=+fma -D warnings"),
             ("CARGO_PROFILE_DEV_DEBUG_ASSERTIONS", "false"),
         ],
     );

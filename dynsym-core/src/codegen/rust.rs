@@ -735,6 +735,7 @@ fn function_body(
     let allow = quote! {
         #[allow(
             unused_variables,
+            unused_parens,
             clippy::let_and_return,
             clippy::similar_names,
             clippy::unreadable_literal,
