@@ -1,5 +1,6 @@
-//! Nanoseconds per call of the generated derivatives of the dynamics (issue 14) of the UR5 and
-//! the Panda (numeric mode): `inverse_dynamics_derivatives`, `forward_dynamics_derivatives` and
+//! Nanoseconds per call of the generated derivatives of the dynamics (issue 14) of the UR5, the
+//! Panda and the KUKA iiwa 14 (numeric mode; the iiwa is the arm of Pinocchio's published
+//! generated-code figures: 1.4 µs, 2.5 µs and 0.5 µs on a 3.8 GHz desktop): `inverse_dynamics_derivatives`, `forward_dynamics_derivatives` and
 //! `inverse_mass_matrix`, against, in the same run, what a user has without them — forward
 //! differences of the generated `inverse_dynamics` (`2N + 1` calls for `∂tau/∂q` and
 //! `∂tau/∂qd`) and of the generated `forward_dynamics` — and the numeric code (forward
@@ -33,6 +34,14 @@ struct Ur5;
     functions = "inverse_dynamics, forward_dynamics, inverse_dynamics_derivatives, forward_dynamics_derivatives, inverse_mass_matrix"
 )]
 struct Panda;
+
+#[derive(dynsym::Dynamics)]
+#[dynsym(
+    path = "../robots/iiwa14.urdf",
+    numeric,
+    functions = "inverse_dynamics, forward_dynamics, inverse_dynamics_derivatives, forward_dynamics_derivatives, inverse_mass_matrix"
+)]
+struct Iiwa;
 
 /// `(∂y/∂q, ∂y/∂qd)` by forward differences of `y = f(q, qd, x)` (the inverse dynamics at
 /// `x = qdd`, the forward dynamics at `x = tau`): `2N + 1` calls.
@@ -138,7 +147,11 @@ macro_rules! group {
 }
 
 fn bench(c: &mut Criterion) {
-    for (name, file) in [("ur5", "ur5.urdf"), ("panda", "panda.yaml")] {
+    for (name, file) in [
+        ("ur5", "ur5.urdf"),
+        ("panda", "panda.yaml"),
+        ("iiwa", "iiwa14.urdf"),
+    ] {
         let robot = dynsym_core::robot::load(&robots_dir().join(file)).unwrap();
         let mut pool = dynsym_core::expr::Pool::new();
         let options = dynsym_core::codegen::Options {
@@ -155,6 +168,7 @@ fn bench(c: &mut Criterion) {
     }
     group!(c, "ur5", Ur5, Ur5Params, 6, "ur5.urdf");
     group!(c, "panda", Panda, PandaParams, 7, "panda.yaml");
+    group!(c, "iiwa", Iiwa, IiwaParams, 7, "iiwa14.urdf");
 }
 
 criterion_group!(benches, bench);
