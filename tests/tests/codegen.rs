@@ -54,7 +54,7 @@ fn bodies(source: &str) -> Vec<(String, Vec<&str>)> {
 }
 
 /// The bodies of the functions the dev profile compiles (`release`: false) or release does:
-/// a body between `rust::MAX_STATEMENTS` and `rust::MAX_RELEASE_STATEMENTS` is emitted split
+/// a body over `rust::MAX_STATEMENTS` statements with at most `rust::MAX_WHOLE_LETS` `let`s is emitted split
 /// under `cfg(debug_assertions)` and whole under `cfg(not(debug_assertions))`.
 fn bodies_in(source: &str, release: bool) -> Vec<(String, Vec<&str>)> {
     let mut out = Vec::new();
@@ -200,6 +200,52 @@ fn large_bodies_are_split_into_chained_functions() {
         "{} lines",
         whole.1.len()
     );
+}
+
+/// A body with more `let`s than `rust::MAX_WHOLE_LETS` is split in every build (whole, LLVM's
+/// debug-information writer overflows rustc's stack, in release with `debug = true` too); one
+/// under it is emitted whole for release as well.
+#[test]
+fn bodies_with_too_many_lets_are_split_in_every_build() {
+    let robot = dynsym_core::robot::yaml::parse(&dynsym_tests::random_chain(10, 7), "chain10")
+        .expect("a valid chain");
+    let mut pool = Pool::new();
+    let options = dynsym_core::codegen::Options {
+        selection: dynsym_core::codegen::select(
+            "inverse_dynamics, inverse_dynamics_derivatives, forward_dynamics_derivatives",
+        )
+        .expect("catalogue names"),
+        ..dynsym_core::codegen::Options::new(Mode::Numeric)
+    };
+    let f = Functions::with(&mut pool, &robot, &options).expect("generates");
+    let source = rust::module_source(&pool, &f, &rust::Options { source: None }).expect("finite");
+    let lets = |lines: &[&str]| {
+        lines
+            .iter()
+            .filter(|l| l.trim_start().starts_with("let "))
+            .count()
+    };
+    for release in [false, true] {
+        let fns = bodies_in(&source, release);
+        let limit = if release {
+            rust::MAX_WHOLE_LETS
+        } else {
+            rust::MAX_STATEMENTS
+        };
+        for (name, lines) in &fns {
+            assert!(
+                lets(lines) <= limit + 64,
+                "{name} (release: {release}): {} lets in one body",
+                lets(lines)
+            );
+        }
+        // The forward-dynamics derivatives of ten joints are over the limit: split in both.
+        assert!(
+            fns.iter()
+                .any(|(n, _)| n == "forward_dynamics_derivatives_part1"),
+            "release: {release}"
+        );
+    }
 }
 
 // ----- issue 8: no panic, no partial output, escaped text -----

@@ -7,7 +7,7 @@
 //! std's, `libm::sincos` or `dynsym::math`'s), and one function per [`super::Program`], each taking `&[f64; DOF]` arrays and `&Params`. Bodies over
 //! [`MAX_STATEMENTS`] statements are split into chained helper functions that pass the values
 //! they share through one array, so that rustc's stack stays within bounds in debug builds;
-//! up to [`MAX_RELEASE_STATEMENTS`] they are emitted a second time whole, for the builds
+//! up to [`MAX_WHOLE_LETS`] `let`s they are emitted a second time whole, for the builds
 //! without `debug_assertions` (one body is about twice as fast as the split one).
 
 use super::{Arg, Functions, Operand, Program, Rhs, Stmt, Var};
@@ -20,11 +20,15 @@ use rustc_hash::{FxHashMap, FxHashSet};
 /// `debug_assertions`, the dev profile, where rustc's stack overflows on bodies of ~3,000).
 pub const MAX_STATEMENTS: usize = 1500;
 
-/// The most statements one body holds in the builds without `debug_assertions` (release):
-/// there a function between the two limits is emitted twice, split for the dev profile and
-/// whole for release, because the split's shared array costs a store and a load per crossing
-/// value (the Panda's `forward_dynamics_derivatives`: 1.97 µs split, 1.13 µs whole).
-pub const MAX_RELEASE_STATEMENTS: usize = 16_000;
+/// The most `let`s a body over [`MAX_STATEMENTS`] statements may have to be emitted a second
+/// time whole, for the builds without `debug_assertions` (release): the split's shared array
+/// costs a store and a load per crossing value (the Panda's `forward_dynamics_derivatives`,
+/// 1,784 `let`s: 1.97 µs split, 1.13 µs whole). Above it the body is split in every build:
+/// each `let` opens a lexical scope inside the previous one, and with debug information (any
+/// profile with `debug` set, release too) LLVM's DWARF writer recurses once per scope and
+/// overflows rustc's stack at about 3,000 (measured: 3,255 `let`s crash a release build with
+/// `debug = true`, 1,796 build in every profile).
+pub const MAX_WHOLE_LETS: usize = 2_000;
 
 /// Where the generated code's `sin` and `cos` come from: the only calls into the platform.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -714,7 +718,10 @@ fn arg_list(p: &Program) -> Vec<TokenStream> {
 /// One function's tokens, and whether they call `fma`.
 fn function_tokens(p: &Program, math: Math) -> (TokenStream, bool) {
     let len = p.stmts.len();
-    let whole = (len <= MAX_RELEASE_STATEMENTS).then(|| Emitter::new(p, math, usize::MAX));
+    let whole = Emitter::new(p, math, usize::MAX);
+    // The statements emitted as `let`s (a product fused into its one user is not).
+    let lets = len - whole.fused.len();
+    let whole = (len <= MAX_STATEMENTS || lets <= MAX_WHOLE_LETS).then_some(whole);
     let split = (len > MAX_STATEMENTS).then(|| Emitter::new(p, math, MAX_STATEMENTS));
     let tokens = function_body(whole.as_ref(), split.as_ref(), p);
     let fma = whole.iter().chain(&split).any(|e| e.uses_fma.get());
