@@ -15,23 +15,35 @@ fn module(robot: &dynsym_core::robot::Robot, mode: Mode) -> String {
     rust::module_source(&pool, &f, &options).expect("finite")
 }
 
+/// The module of the functions of `list`, its documentation line naming `source`.
+fn module_of(
+    robot: &dynsym_core::robot::Robot,
+    mode: Mode,
+    list: &str,
+    source: Option<&str>,
+) -> String {
+    let mut pool = Pool::new();
+    let options = dynsym_core::codegen::Options {
+        selection: dynsym_core::codegen::select(list).expect("catalogue names"),
+        ..dynsym_core::codegen::Options::new(mode)
+    };
+    let f = Functions::with(&mut pool, robot, &options).expect("generates");
+    let options = rust::Options {
+        source: source.map(str::to_owned),
+    };
+    rust::module_source(&pool, &f, &options).expect("finite")
+}
+
 /// The module of the dynamics functions only (the kinematics have their own snapshot).
 #[test]
 fn planar_rr_module() {
-    let robot = load("planar_rr");
-    let mut pool = Pool::new();
-    let options = dynsym_core::codegen::Options {
-        selection: dynsym_core::codegen::select(
-            "mass_matrix, coriolis_matrix, coriolis_torque, gravity, nonlinear_effects, inverse_dynamics, forward_dynamics, kinetic_energy, potential_energy",
-        )
-        .expect("catalogue names"),
-        ..dynsym_core::codegen::Options::new(Mode::Symbolic)
-    };
-    let f = Functions::with(&mut pool, &robot, &options).expect("generates");
-    let options = rust::Options {
-        source: Some("`planar_rr.yaml`".into()),
-    };
-    insta::assert_snapshot!(rust::module_source(&pool, &f, &options).expect("finite"));
+    let source = module_of(
+        &load("planar_rr"),
+        Mode::Symbolic,
+        "mass_matrix, coriolis_matrix, coriolis_torque, gravity, nonlinear_effects, inverse_dynamics, forward_dynamics, kinetic_energy, potential_energy",
+        Some("`planar_rr.yaml`"),
+    );
+    insta::assert_snapshot!(source);
 }
 
 #[test]
@@ -209,16 +221,12 @@ fn large_bodies_are_split_into_chained_functions() {
 fn bodies_with_too_many_lets_are_split_in_every_build() {
     let robot = dynsym_core::robot::yaml::parse(&dynsym_tests::random_chain(10, 7), "chain10")
         .expect("a valid chain");
-    let mut pool = Pool::new();
-    let options = dynsym_core::codegen::Options {
-        selection: dynsym_core::codegen::select(
-            "inverse_dynamics, inverse_dynamics_derivatives, forward_dynamics_derivatives",
-        )
-        .expect("catalogue names"),
-        ..dynsym_core::codegen::Options::new(Mode::Numeric)
-    };
-    let f = Functions::with(&mut pool, &robot, &options).expect("generates");
-    let source = rust::module_source(&pool, &f, &rust::Options { source: None }).expect("finite");
+    let source = module_of(
+        &robot,
+        Mode::Numeric,
+        "inverse_dynamics, inverse_dynamics_derivatives, forward_dynamics_derivatives",
+        None,
+    );
     let lets = |lines: &[&str]| {
         lines
             .iter()
