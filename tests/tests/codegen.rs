@@ -247,13 +247,23 @@ fn bodies_with_too_many_lets_are_split_in_every_build() {
                 lets(lines)
             );
         }
-        // The forward-dynamics derivatives of ten joints are over the limit: split in both.
+        // The forward-dynamics derivatives of ten joints are over the limit: split in both,
+        // the parts inlined back into one body in release.
         assert!(
             fns.iter()
                 .any(|(n, _)| n == "forward_dynamics_derivatives_part1"),
             "release: {release}"
         );
     }
+    let part = source
+        .find("fn forward_dynamics_derivatives_part1(")
+        .expect("split");
+    let attributes = &source[source[..part].rfind("\n}\n").unwrap_or(0)..part];
+    assert!(
+        attributes.contains("#[cfg_attr(not(debug_assertions), inline(always))]")
+            && attributes.contains("#[cfg_attr(debug_assertions, inline(never))]"),
+        "{attributes}"
+    );
 }
 
 // ----- issue 8: no panic, no partial output, escaped text -----

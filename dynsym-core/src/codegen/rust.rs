@@ -8,7 +8,8 @@
 //! [`MAX_STATEMENTS`] statements are split into chained helper functions that pass the values
 //! they share through one array, so that rustc's stack stays within bounds in debug builds;
 //! up to [`MAX_WHOLE_LETS`] `let`s they are emitted a second time whole, for the builds
-//! without `debug_assertions` (one body is about twice as fast as the split one).
+//! without `debug_assertions` (one body is about twice as fast as the split one); above it,
+//! those builds inline the parts back into one function (`inline(always)`).
 
 use super::{Arg, Functions, Operand, Program, Rhs, Stmt, Var};
 use crate::expr::Pool;
@@ -768,12 +769,31 @@ fn function_body(
     };
     match (whole_emitter, split_emitter) {
         (Some(w), None) => return whole(w),
-        (None, Some(s)) => return split_function(s, p, &name, &doc, &args, &ret, &allow),
+        (None, Some(s)) => {
+            // Split in every build: release inlines the parts back into one body (the array
+            // then lives in registers; a 10-joint chain's FD derivatives, 3,255 `let`s: 4.25 µs
+            // with the parts kept apart, 3.25 µs inlined, 3.21 µs as one body), and each
+            // part keeps its own debug-information scopes, so the nesting stays bounded.
+            let inline = quote! {
+                #[cfg_attr(debug_assertions, inline(never))]
+                #[cfg_attr(not(debug_assertions), inline(always))]
+            };
+            return split_function(s, p, &name, &doc, &args, &ret, &allow, &inline);
+        }
         _ => {}
     }
     let (w, s) = (whole_emitter.expect("both"), split_emitter.expect("both"));
     let allow_split = quote!(#[cfg(debug_assertions)] #allow);
-    let split = split_function(s, p, &name, &doc, &args, &ret, &allow_split);
+    let split = split_function(
+        s,
+        p,
+        &name,
+        &doc,
+        &args,
+        &ret,
+        &allow_split,
+        &quote!(#[inline(never)]),
+    );
     let whole = whole(w);
     quote! {
         #split
@@ -796,6 +816,7 @@ fn split_function(
     args: &[TokenStream],
     ret: &TokenStream,
     allow: &TokenStream,
+    inline: &TokenStream,
 ) -> TokenStream {
     let chunks: Vec<&[Stmt]> = p.stmts.chunks(MAX_STATEMENTS).collect();
     let mut defined_in: FxHashMap<u32, usize> = FxHashMap::default();
@@ -873,7 +894,7 @@ fn split_function(
         let b = body(ci);
         parts.push(quote! {
             #allow
-            #[inline(never)]
+            #inline
             fn #part(#(#args,)* s: &mut [f64; #size]) {
                 #b
             }
