@@ -1111,6 +1111,31 @@ fn identify_estimates_the_base_parameters_from_samples() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
+/// `dynsym` with `args` (an `eval`) and `--with group`, which must succeed and print the
+/// existing keys unchanged, the group's after them; its JSON.
+fn eval_with(args: &[&str], group: &str) -> Value {
+    let plain = dynsym().args(args).output().unwrap();
+    let out = dynsym()
+        .args(args)
+        .args(["--with", group])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let (plain, text) = (
+        String::from_utf8(plain.stdout).unwrap(),
+        String::from_utf8(out.stdout).unwrap(),
+    );
+    assert!(
+        text.starts_with(plain.trim_end().trim_end_matches('}')),
+        "{text}"
+    );
+    serde_json::from_str(&text).unwrap()
+}
+
 #[test]
 fn eval_with_regressor_adds_y_parameters_and_base_parameters() {
     let state = [
@@ -1127,24 +1152,7 @@ fn eval_with_regressor_adds_y_parameters_and_base_parameters() {
         if rnea {
             args.push("--rnea");
         }
-        let plain = dynsym().args(&args).output().unwrap();
-        args.extend(["--with", "regressor"]);
-        let out = dynsym().args(&args).output().unwrap();
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
-        let (plain, text) = (
-            String::from_utf8(plain.stdout).unwrap(),
-            String::from_utf8(out.stdout).unwrap(),
-        );
-        // The existing keys unchanged, the new ones after them.
-        assert!(
-            text.starts_with(plain.trim_end().trim_end_matches('}')),
-            "{text}"
-        );
-        let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+        let v = eval_with(&args, "regressor");
         assert_eq!(v["base_parameters"], 36);
         let p: Vec<f64> = v["parameters"]
             .as_array()
@@ -1421,26 +1429,7 @@ fn eval_with_derivatives_adds_pinocchios_five_matrices() {
         "--qdd",
         &qdd,
     ];
-    let plain = dynsym().args(args).output().unwrap();
-    let out = dynsym()
-        .args(args)
-        .args(["--with", "derivatives"])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let (plain, text) = (
-        String::from_utf8(plain.stdout).unwrap(),
-        String::from_utf8(out.stdout).unwrap(),
-    );
-    assert!(
-        text.starts_with(plain.trim_end().trim_end_matches('}')),
-        "{text}"
-    );
-    let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let v = eval_with(&args, "derivatives");
     for key in ["dtau_dq", "dtau_dqd", "dqdd_dq", "dqdd_dqd", "Minv"] {
         let flat = |m: &serde_json::Value| -> Vec<f64> {
             m.as_array()

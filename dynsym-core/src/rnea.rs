@@ -519,6 +519,21 @@ impl Rnea {
         rigid.iter().zip(friction).map(|(t, f)| t + f).collect()
     }
 
+    /// `qdd` with `D qdd = tau − torques(q, qd, 0)` (friction included), by an LU solve of
+    /// [`Rnea::mass_matrix`]: the forward dynamics of the oracle. `None` where `D` is singular.
+    ///
+    /// # Panics
+    ///
+    /// If `q`, `qd` or `tau` does not have [`Rnea::dof`] entries.
+    pub fn forward_dynamics(&self, q: &[f64], qd: &[f64], tau: &[f64]) -> Option<Vec<f64>> {
+        let n = self.dof();
+        let d = self.mass_matrix(q);
+        let h = self.torques(q, qd, &vec![0.0; n]);
+        let dm = nalgebra::DMatrix::from_fn(n, n, |i, j| d[i][j]);
+        let rhs = nalgebra::DVector::from_fn(n, |i, _| tau[i] - h[i]);
+        dm.lu().solve(&rhs).map(|x| x.iter().copied().collect())
+    }
+
     /// D(q), column j = ID(q, 0, e_j, 0); returned as rows (Vec of rows), symmetric up to roundoff.
     ///
     /// # Panics
@@ -848,6 +863,28 @@ impl Rnea {
             })
             .collect()
     }
+}
+
+/// `∂f/∂x` by fourth-order central differences with `step` (truncation `O(step⁴)`), row-major:
+/// row `i` the output `f_i`, column `j` the input `x_j`.
+pub fn differences(f: &dyn Fn(&[f64]) -> Vec<f64>, x: &[f64], step: f64) -> Vec<f64> {
+    let at = |j: usize, s: f64| {
+        let mut y = x.to_vec();
+        y[j] += s * step;
+        f(&y)
+    };
+    let columns: Vec<Vec<f64>> = (0..x.len())
+        .map(|j| {
+            let (p1, m1, p2, m2) = (at(j, 1.0), at(j, -1.0), at(j, 2.0), at(j, -2.0));
+            (0..p1.len())
+                .map(|i| (8.0 * (p1[i] - m1[i]) - (p2[i] - m2[i])) / (12.0 * step))
+                .collect()
+        })
+        .collect();
+    let m = columns.first().map_or(0, Vec::len);
+    (0..m)
+        .flat_map(|i| columns.iter().map(move |c| c[i]))
+        .collect()
 }
 
 #[cfg(test)]

@@ -602,18 +602,18 @@ impl Chain {
         self.derivatives_from(pool, &w, &before, &force)
     }
 
-    /// The forward dynamics' accelerations and the derivatives of the inverse dynamics there,
-    /// on one set of base-frame quantities: the bias torques `h = C qd + g` (no friction) as
+    /// The derivatives of the inverse dynamics at the forward dynamics' accelerations, on one set of
+    /// base-frame quantities: the bias torques `h = C qd + g` (no friction) as
     /// `s_m · f⁰^C_m` with `f⁰` the links' forces at `qdd = 0`, then `qdd = solve(h)`, then the
     /// forces `f = f⁰ + I_k Σ_{i≤k} s_i qdd_i` and [`Chain::inverse_dynamics_derivatives`]'s
-    /// formulas. Returns `(qdd, derivatives)`.
+    /// formulas at that `qdd`: `(∂tau/∂q, ∂tau/∂qd)`, each row-major `n × n`.
     pub fn forward_dynamics_and_derivatives(
         &self,
         pool: &mut Pool,
         qd: &[ExprId],
         gravity: &V3,
         solve: impl FnOnce(&mut Pool, &[ExprId]) -> Vec<ExprId>,
-    ) -> (Vec<ExprId>, Vec<ExprId>) {
+    ) -> Vec<ExprId> {
         let n = self.axes.len();
         let w = self.base_dynamics(pool, qd);
         let mut acc: S6 = (zero3(pool), vneg(pool, gravity));
@@ -647,8 +647,7 @@ impl Chain {
             force.push(sadd_kept(pool, &ia, &rest[k]));
         }
         suffix_sums(pool, &mut force);
-        let d = self.derivatives_from(pool, &w, &before, &force);
-        (qdd, d)
+        self.derivatives_from(pool, &w, &before, &force)
     }
 
     /// The formulas of [`Chain::inverse_dynamics_derivatives`] from the base-frame quantities,

@@ -320,17 +320,7 @@ pub fn entry_err_mat(a: &[Vec<f64>], b: &[Vec<f64>]) -> f64 {
 /// `qdd` with `D qdd = tau − ID(q, qd, 0)`, from the Newton–Euler alone (an LU solve of its `D`):
 /// the oracle of forward dynamics.
 pub fn forward_dynamics(rnea: &Rnea, q: &[f64], qd: &[f64], tau: &[f64]) -> Vec<f64> {
-    let n = q.len();
-    let d = rnea.mass_matrix(q);
-    let h = rnea.torques(q, qd, &vec![0.0; n]);
-    let dm = nalgebra::DMatrix::from_fn(n, n, |i, j| d[i][j]);
-    let rhs = nalgebra::DVector::from_fn(n, |i, _| tau[i] - h[i]);
-    dm.lu()
-        .solve(&rhs)
-        .expect("D regular")
-        .iter()
-        .copied()
-        .collect()
+    rnea.forward_dynamics(q, qd, tau).expect("D regular")
 }
 
 /// `½ qdᵀ D qd`: the oracle of the kinetic energy, over the Newton–Euler's `D` (rows).

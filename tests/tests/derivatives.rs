@@ -46,26 +46,9 @@ impl Derivatives {
     }
 }
 
-/// `∂f/∂x_j` by the fourth-order central difference, as columns of a row-major matrix.
+/// `∂f/∂x` by fourth-order central differences with [`STEP`], row-major.
 fn jacobian(f: impl Fn(&[f64]) -> Vec<f64>, x: &[f64]) -> Vec<f64> {
-    let n = x.len();
-    let at = |j: usize, s: f64| {
-        let mut y = x.to_vec();
-        y[j] += s * STEP;
-        f(&y)
-    };
-    let columns: Vec<Vec<f64>> = (0..n)
-        .map(|j| {
-            let (p1, m1, p2, m2) = (at(j, 1.0), at(j, -1.0), at(j, 2.0), at(j, -2.0));
-            (0..p1.len())
-                .map(|i| (8.0 * (p1[i] - m1[i]) - (p2[i] - m2[i])) / (12.0 * STEP))
-                .collect()
-        })
-        .collect();
-    let m = columns[0].len();
-    (0..m)
-        .flat_map(|i| columns.iter().map(move |c| c[i]))
-        .collect()
+    dynsym_core::rnea::differences(&f, x, STEP)
 }
 
 fn check(robot: &Robot, mode: Mode, states: usize, seed: u64) {

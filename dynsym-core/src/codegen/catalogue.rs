@@ -555,20 +555,7 @@ pub const CATALOGUE: &[Spec] = &[
                 build: |b| {
                     let tau = b.function("inverse_dynamics");
                     let mut out = b.derivatives(&tau, &[Q]);
-                    let c = b.function("coriolis_matrix");
-                    let two = Number::int(2);
-                    let n = b.n;
-                    let viscous: Vec<Option<ExprId>> =
-                        b.low.joint_terms.iter().map(|t| t[1]).collect();
-                    for (k, x) in c.iter().enumerate() {
-                        let mut e = b.pool.scale(*x, two);
-                        if k / n == k % n
-                            && let Some(fv) = viscous[k / n]
-                        {
-                            e = b.pool.add(e, fv);
-                        }
-                        out.push(e);
-                    }
+                    out.extend(b.twice_coriolis_plus_viscous());
                     Some(out)
                 },
             },
@@ -1290,14 +1277,7 @@ impl<'a> Builder<'a> {
         let h = self.function("nonlinear_effects");
         let n = self.n;
         let rhs: Vec<ExprId> = (0..n).map(|i| self.pool.sub(tau[i], h[i])).collect();
-        let qdd: Vec<ExprId> = (0..n)
-            .map(|i| {
-                let terms: Vec<ExprId> = (0..n)
-                    .map(|k| self.pool.mul(minv[i * n + k], rhs[k]))
-                    .collect();
-                self.pool.add_all(&terms)
-            })
-            .collect();
+        let qdd = times_vector(self.pool, &minv, &rhs);
         let dtau = self.analytical_derivatives(&qd, &qdd);
         self.forward_derivatives_with(&dtau, minv)
     }
@@ -1361,7 +1341,7 @@ impl<'a> Builder<'a> {
         let friction = self.friction();
         let gravity = self.low.gravity;
         let m = minv.clone();
-        let (_, mut dtau) = self.with_chain(|chain, pool| {
+        let mut dtau = self.with_chain(|chain, pool| {
             chain.forward_dynamics_and_derivatives(pool, &qd, &gravity, |pool, h| {
                 let rhs: Vec<ExprId> = (0..n)
                     .map(|i| {
@@ -1372,13 +1352,7 @@ impl<'a> Builder<'a> {
                         }
                     })
                     .collect();
-                (0..n)
-                    .map(|i| {
-                        let terms: Vec<ExprId> =
-                            (0..n).map(|k| pool.mul(m[i * n + k], rhs[k])).collect();
-                        pool.add_all(&terms)
-                    })
-                    .collect()
+                times_vector(pool, &m, &rhs)
             })
         });
         self.add_viscous(&mut dtau);
@@ -1432,6 +1406,17 @@ impl<'a> Builder<'a> {
         let rhs: Vec<ExprId> = (0..self.n).map(|i| self.pool.sub(tau[i], h[i])).collect();
         ldlt_solve(self.pool, d, &rhs)
     }
+}
+
+/// `m v` for `m` row-major `n × n`, `n` the length of `v`.
+fn times_vector(pool: &mut Pool, m: &[ExprId], v: &[ExprId]) -> Vec<ExprId> {
+    let n = v.len();
+    (0..n)
+        .map(|i| {
+            let terms: Vec<ExprId> = (0..n).map(|k| pool.mul(m[i * n + k], v[k])).collect();
+            pool.add_all(&terms)
+        })
+        .collect()
 }
 
 /// `m`'s entries, row-major.

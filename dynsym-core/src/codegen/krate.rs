@@ -342,33 +342,10 @@ fn standard_parameters(robot: &Robot) -> Vec<f64> {
 fn recorded_derivatives(rnea: &Rnea, q: &[f64], qd: &[f64], qdd: &[f64], tau: &[f64]) -> Vec<f64> {
     let n = q.len();
     let forward = |q: &[f64], qd: &[f64]| -> Vec<f64> {
-        let d = rnea.mass_matrix(q);
-        let h = rnea.torques(q, qd, &vec![0.0; n]);
-        let dm = nalgebra::DMatrix::from_fn(n, n, |i, j| d[i][j]);
-        let rhs = nalgebra::DVector::from_fn(n, |i, _| tau[i] - h[i]);
-        dm.lu()
-            .solve(&rhs)
-            .map_or_else(|| vec![f64::NAN; n], |x| x.iter().copied().collect())
+        rnea.forward_dynamics(q, qd, tau)
+            .unwrap_or_else(|| vec![f64::NAN; n])
     };
-    let jacobian = |f: &dyn Fn(&[f64]) -> Vec<f64>, x: &[f64]| -> Vec<f64> {
-        let step = 1e-3;
-        let at = |j: usize, s: f64| {
-            let mut y = x.to_vec();
-            y[j] += s * step;
-            f(&y)
-        };
-        let columns: Vec<Vec<f64>> = (0..n)
-            .map(|j| {
-                let (p1, m1, p2, m2) = (at(j, 1.0), at(j, -1.0), at(j, 2.0), at(j, -2.0));
-                (0..n)
-                    .map(|i| (8.0 * (p1[i] - m1[i]) - (p2[i] - m2[i])) / (12.0 * step))
-                    .collect()
-            })
-            .collect();
-        (0..n)
-            .flat_map(|i| columns.iter().map(move |c| c[i]))
-            .collect()
-    };
+    let jacobian = |f: &dyn Fn(&[f64]) -> Vec<f64>, x: &[f64]| crate::rnea::differences(f, x, 1e-3);
     let mut out = jacobian(&|x| rnea.torques(x, qd, qdd), q);
     out.extend(jacobian(&|x| rnea.torques(q, x, qdd), qd));
     out.extend(jacobian(&|x| forward(x, qd), q));
