@@ -3,20 +3,20 @@
 # Serial chain from the root link `base_link` to the tip `Bracelet_Link`: joints Actuator1,
 #   Actuator2, Actuator3, Actuator4, Actuator5, Actuator6, Actuator7.
 # link `EndEffector_Link` has no <inertial>: it is massless
-# Snapped: link `Shoulder_Link` rpy[0] = 3.1416 taken as π (7.3e-6 rad off); `dynsym convert
-#   --exact-angles` keeps the file's values.
-# Snapped: link `HalfArm1_Link` rpy[0] = 1.5708 taken as π/2 (3.7e-6 rad off); `dynsym convert
-#   --exact-angles` keeps the file's values.
-# Snapped: link `HalfArm2_Link` rpy[0] = -1.5708 taken as -π/2 (3.7e-6 rad off); `dynsym convert
-#   --exact-angles` keeps the file's values.
-# Snapped: link `ForeArm_Link` rpy[0] = 1.5708 taken as π/2 (3.7e-6 rad off); `dynsym convert
-#   --exact-angles` keeps the file's values.
-# Snapped: link `SphericalWrist1_Link` rpy[0] = -1.5708 taken as -π/2 (3.7e-6 rad off); `dynsym
-#   convert --exact-angles` keeps the file's values.
-# Snapped: link `SphericalWrist2_Link` rpy[0] = 1.5708 taken as π/2 (3.7e-6 rad off); `dynsym
-#   convert --exact-angles` keeps the file's values.
-# Snapped: link `Bracelet_Link` rpy[0] = -1.5708 taken as -π/2 (3.7e-6 rad off); `dynsym convert
-#   --exact-angles` keeps the file's values.
+# Kept as written: link `Shoulder_Link` rpy[0] = 3.1416 (7.3e-6 rad from π); `dynsym convert
+#   --snap-angles` takes it as π.
+# Kept as written: link `HalfArm1_Link` rpy[0] = 1.5708 (3.7e-6 rad from π/2); `dynsym convert
+#   --snap-angles` takes it as π/2.
+# Kept as written: link `HalfArm2_Link` rpy[0] = -1.5708 (3.7e-6 rad from -π/2); `dynsym convert
+#   --snap-angles` takes it as -π/2.
+# Kept as written: link `ForeArm_Link` rpy[0] = 1.5708 (3.7e-6 rad from π/2); `dynsym convert
+#   --snap-angles` takes it as π/2.
+# Kept as written: link `SphericalWrist1_Link` rpy[0] = -1.5708 (3.7e-6 rad from -π/2); `dynsym
+#   convert --snap-angles` takes it as -π/2.
+# Kept as written: link `SphericalWrist2_Link` rpy[0] = 1.5708 (3.7e-6 rad from π/2); `dynsym
+#   convert --snap-angles` takes it as π/2.
+# Kept as written: link `Bracelet_Link` rpy[0] = -1.5708 (3.7e-6 rad from -π/2); `dynsym convert
+#   --snap-angles` takes it as -π/2.
 # Each link: its joint's origin (xyz, rpy as R = Rz(yaw) Ry(pitch) Rx(roll)) and unit axis; mass,
 #   com and inertia (about the com, link axes) of everything rigidly attached to it. Gravity (0, 0,
 #   -9.81) in the root link's frame; units SI.
@@ -26,7 +26,7 @@ links:
   - name: Shoulder_Link
     # URDF joint `Actuator1` (continuous)
     joint: revolute
-    origin: { xyz: [0, 0, 0.15643], rpy: ["pi", 0, 0] }
+    origin: { xyz: [0, 0, 0.15643], rpy: [3.1416, 0, 0] }
     axis: [0, 0, 1]
     mass: 1.3773
     com: [-2.3e-5, -0.010364, -0.07336]
@@ -34,7 +34,7 @@ links:
   - name: HalfArm1_Link
     # URDF joint `Actuator2` (revolute)
     joint: revolute
-    origin: { xyz: [0, 0.005375, -0.12838], rpy: ["pi/2", 0, 0] }
+    origin: { xyz: [0, 0.005375, -0.12838], rpy: [1.5708, 0, 0] }
     axis: [0, 0, 1]
     mass: 1.1636
     com: [-4.4e-5, -0.09958, -0.013278]
@@ -42,7 +42,7 @@ links:
   - name: HalfArm2_Link
     # URDF joint `Actuator3` (continuous)
     joint: revolute
-    origin: { xyz: [0, -0.21038, -0.006375], rpy: ["-pi/2", 0, 0] }
+    origin: { xyz: [0, -0.21038, -0.006375], rpy: [-1.5708, 0, 0] }
     axis: [0, 0, 1]
     mass: 1.1636
     com: [-4.4e-5, -0.006641, -0.117892]
@@ -50,7 +50,7 @@ links:
   - name: ForeArm_Link
     # URDF joint `Actuator4` (revolute)
     joint: revolute
-    origin: { xyz: [0, 0.006375, -0.21038], rpy: ["pi/2", 0, 0] }
+    origin: { xyz: [0, 0.006375, -0.21038], rpy: [1.5708, 0, 0] }
     axis: [0, 0, 1]
     mass: 0.9302
     com: [-1.8e-5, -0.075478, -0.015006]
@@ -58,7 +58,7 @@ links:
   - name: SphericalWrist1_Link
     # URDF joint `Actuator5` (continuous)
     joint: revolute
-    origin: { xyz: [0, -0.20843, -0.006375], rpy: ["-pi/2", 0, 0] }
+    origin: { xyz: [0, -0.20843, -0.006375], rpy: [-1.5708, 0, 0] }
     axis: [0, 0, 1]
     mass: 0.6781
     com: [1e-6, -0.009432, -0.063883]
@@ -66,7 +66,7 @@ links:
   - name: SphericalWrist2_Link
     # URDF joint `Actuator6` (revolute)
     joint: revolute
-    origin: { xyz: [0, 0.00017505, -0.10593], rpy: ["pi/2", 0, 0] }
+    origin: { xyz: [0, 0.00017505, -0.10593], rpy: [1.5708, 0, 0] }
     axis: [0, 0, 1]
     mass: 0.6781
     com: [1e-6, -0.045483, -0.00965]
@@ -75,7 +75,7 @@ links:
     # URDF joint `Actuator7` (continuous)
     # merged rigidly: Bracelet_Link, EndEffector_Link
     joint: revolute
-    origin: { xyz: [0, -0.10593, -0.00017505], rpy: ["-pi/2", 0, 0] }
+    origin: { xyz: [0, -0.10593, -0.00017505], rpy: [-1.5708, 0, 0] }
     axis: [0, 0, 1]
     mass: 0.5006
     com: [-0.000281, -0.011402, -0.029798]

@@ -10,18 +10,26 @@
 # link `world` has no <inertial>: it is massless
 # link `iiwa_link_ee` has no <inertial>: it is massless
 # link `iiwa_link_ee_kuka` has no <inertial>: it is massless
-# Snapped: link `iiwa_link_2` rpy[0] = 1.57079632679 taken as π/2 (4.9e-12 rad off); `dynsym
-#   convert --exact-angles` keeps the file's values.
-# Snapped: link `iiwa_link_3` rpy[0] = 1.57079632679 taken as π/2 (4.9e-12 rad off); `dynsym
-#   convert --exact-angles` keeps the file's values.
-# Snapped: link `iiwa_link_4` rpy[0] = 1.57079632679 taken as π/2 (4.9e-12 rad off); `dynsym
-#   convert --exact-angles` keeps the file's values.
-# Snapped: link `iiwa_link_5` rpy[0] = -1.57079632679 taken as -π/2 (4.9e-12 rad off); `dynsym
-#   convert --exact-angles` keeps the file's values.
-# Snapped: link `iiwa_link_6` rpy[0] = 1.57079632679 taken as π/2 (4.9e-12 rad off); `dynsym
-#   convert --exact-angles` keeps the file's values.
-# Snapped: link `iiwa_link_7` rpy[0] = -1.57079632679 taken as -π/2 (4.9e-12 rad off); `dynsym
-#   convert --exact-angles` keeps the file's values.
+# Exact: link `iiwa_link_2` rpy[0] = 1.57079632679 taken as π/2 (4.9e-12 rad off), decimal rounding
+#   (within 1e-9 rad).
+# Exact: link `iiwa_link_2` rpy[2] = 3.14159265359 taken as π (2.1e-13 rad off), decimal rounding
+#   (within 1e-9 rad).
+# Exact: link `iiwa_link_3` rpy[0] = 1.57079632679 taken as π/2 (4.9e-12 rad off), decimal rounding
+#   (within 1e-9 rad).
+# Exact: link `iiwa_link_3` rpy[2] = 3.14159265359 taken as π (2.1e-13 rad off), decimal rounding
+#   (within 1e-9 rad).
+# Exact: link `iiwa_link_4` rpy[0] = 1.57079632679 taken as π/2 (4.9e-12 rad off), decimal rounding
+#   (within 1e-9 rad).
+# Exact: link `iiwa_link_5` rpy[0] = -1.57079632679 taken as -π/2 (4.9e-12 rad off), decimal
+#   rounding (within 1e-9 rad).
+# Exact: link `iiwa_link_5` rpy[1] = 3.14159265359 taken as π (2.1e-13 rad off), decimal rounding
+#   (within 1e-9 rad).
+# Exact: link `iiwa_link_6` rpy[0] = 1.57079632679 taken as π/2 (4.9e-12 rad off), decimal rounding
+#   (within 1e-9 rad).
+# Exact: link `iiwa_link_7` rpy[0] = -1.57079632679 taken as -π/2 (4.9e-12 rad off), decimal
+#   rounding (within 1e-9 rad).
+# Exact: link `iiwa_link_7` rpy[1] = 3.14159265359 taken as π (2.1e-13 rad off), decimal rounding
+#   (within 1e-9 rad).
 # Each link: its joint's origin (xyz, rpy as R = Rz(yaw) Ry(pitch) Rx(roll)) and unit axis; mass,
 #   com and inertia (about the com, link axes) of everything rigidly attached to it. Gravity (0, 0,
 #   -9.81) in the root link's frame; units SI.

@@ -8,10 +8,10 @@
 #   and Coulomb friction.
 # Immobile base (not part of the chain): world, base_link, base.
 # link `world` has no <inertial>: it is massless
-# Snapped: link `upper_arm_link` rpy[1] = 1.57079632679 taken as π/2 (4.9e-12 rad off); `dynsym
-#   convert --exact-angles` keeps the file's values.
-# Snapped: link `wrist_1_link` rpy[1] = 1.57079632679 taken as π/2 (4.9e-12 rad off); `dynsym
-#   convert --exact-angles` keeps the file's values.
+# Exact: link `upper_arm_link` rpy[1] = 1.57079632679 taken as π/2 (4.9e-12 rad off), decimal
+#   rounding (within 1e-9 rad).
+# Exact: link `wrist_1_link` rpy[1] = 1.57079632679 taken as π/2 (4.9e-12 rad off), decimal
+#   rounding (within 1e-9 rad).
 # Each link: its joint's origin (xyz, rpy as R = Rz(yaw) Ry(pitch) Rx(roll)) and unit axis; mass,
 #   com and inertia (about the com, link axes) of everything rigidly attached to it. Gravity (0, 0,
 #   -9.81) in the root link's frame; units SI.

@@ -23,9 +23,22 @@ pub(crate) struct Args {
     /// URDF: the value of a joint off the chain (rad or m); repeatable. Others are locked at 0.
     #[arg(long, value_name = "JOINT=VALUE", value_parser = crate::parse_lock)]
     lock: Vec<(String, f64)>,
-    /// Keep every angle as written: without it, an angle within 1e-5 rad of a multiple of π/2
-    /// is written as that multiple, with a comment each.
-    #[arg(long)]
+    /// Write every angle within TOL rad (default 1e-5) of a multiple of π/2 as that multiple,
+    /// with a comment each. Without it the file's angles are written as they are (but for
+    /// decimals of π/2 within 1e-9 rad, written as exact), with a comment on each angle that it
+    /// would snap.
+    #[arg(
+        long,
+        value_name = "TOL",
+        num_args = 0..=1,
+        require_equals = true,
+        default_missing_value = "1e-5",
+        value_parser = crate::parse_snap_tolerance
+    )]
+    snap_angles: Option<f64>,
+    /// Write every angle bit for bit as in the file, even the decimals of π/2 within 1e-9 rad
+    /// that are otherwise written as exact (`1.57079632679`).
+    #[arg(long, conflicts_with = "snap_angles")]
     exact_angles: bool,
     /// URDF: read each chain joint's <dynamics damping friction> as its viscous and Coulomb
     /// friction (default: a rigid-body model, as Pinocchio's; many URDFs carry simulator-tuning
@@ -38,6 +51,7 @@ pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
     let options = LoadOptions {
         tip: args.tip.clone(),
         lock: args.lock.clone(),
+        snap_angles: args.snap_angles,
         exact_angles: args.exact_angles,
         joint_friction: args.urdf_friction,
         ..LoadOptions::default()
@@ -53,7 +67,7 @@ fn yaml_text(file: &Path, options: &LoadOptions) -> anyhow::Result<String> {
     if robot::format_of(file, &source) != Some(Format::Urdf) {
         let loaded = robot::load_reporting(file, options, false)?;
         let mut header = vec![format!("Converted by `dynsym convert` from {shown}.")];
-        header.extend(snap_comments(&loaded.snaps));
+        header.extend(snap_comments(&loaded.angles));
         let comments = Comments {
             header,
             links: Vec::new(),
@@ -107,7 +121,7 @@ fn yaml_text(file: &Path, options: &LoadOptions) -> anyhow::Result<String> {
         ));
     }
     header.extend(import.notes.iter().cloned());
-    header.extend(snap_comments(&import.snaps));
+    header.extend(snap_comments(&import.angles));
     header.push(
         "Each link: its joint's origin (xyz, rpy as R = Rz(yaw) Ry(pitch) Rx(roll)) and unit axis; mass, com and inertia (about the com, link axes) of everything rigidly attached to it. Gravity (0, 0, -9.81) in the root link's frame; units SI."
             .into(),
@@ -131,10 +145,30 @@ fn yaml_text(file: &Path, options: &LoadOptions) -> anyhow::Result<String> {
     ))
 }
 
-/// One comment line per angle taken as a multiple of π/2.
-fn snap_comments(snaps: &[robot::Snap]) -> Vec<String> {
-    snaps
+/// One comment line per angle taken as a multiple of π/2, or kept as written near one.
+fn snap_comments(angles: &robot::Angles) -> Vec<String> {
+    // Rounding of 0 (`2.7629e-18` for a zero angle) goes unsaid.
+    let rounded = angles
+        .rounded
         .iter()
-        .map(|s| format!("Snapped: {s}; `dynsym convert --exact-angles` keeps the file's values."))
-        .collect()
+        .filter(|s| s.quarter_turns != 0)
+        .map(|s| {
+            format!(
+                "Exact: {s}, decimal rounding (within {:.0e} rad).",
+                robot::ROUNDING_TOLERANCE
+            )
+        });
+    let snapped = angles.snapped.iter().map(|s| {
+        format!(
+            "Snapped: {s} by --snap-angles; without it `dynsym convert` keeps the file's values."
+        )
+    });
+    let kept = angles.kept.iter().map(|s| {
+        format!(
+            "Kept as written: {}; `dynsym convert --snap-angles` takes it as {}.",
+            s.describe_kept(),
+            s.used_text()
+        )
+    });
+    rounded.chain(snapped).chain(kept).collect()
 }

@@ -135,7 +135,7 @@ pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
     drop(stage);
     let fallbacks = pool.rational_fallbacks();
     if fallbacks > 0 {
-        crate::output::note(&format!(
+        crate::notes::defer(format!(
             "note: {fallbacks} operations on exact rationals overflowed i128 and fell back to f64 (their results lose exact cancellation only)"
         ));
     }

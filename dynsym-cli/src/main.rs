@@ -6,6 +6,7 @@ mod eval;
 mod identify;
 mod krate;
 mod latex;
+mod notes;
 mod output;
 mod progress;
 mod rust;
@@ -79,10 +80,30 @@ struct Input {
     /// flaw), with a warning each, instead of refusing the file.
     #[arg(long)]
     lenient_inertia: bool,
-    /// Keep every angle as written: without it, an angle within 1e-5 rad of a multiple of π/2
-    /// (`1.5708`, `3.1416`, `1.57079632679`) is taken as that multiple, with a note each.
-    #[arg(long)]
+    /// Take every angle within TOL rad (default 1e-5) of a multiple of π/2 (`1.5708`,
+    /// `3.1416`) as that multiple: a model that differs from the file, with smaller code. Without
+    /// it the file's angles are the model, but for decimals of π/2 within 1e-9 rad
+    /// (`1.57079632679`), which are taken as exact.
+    #[arg(
+        long,
+        value_name = "TOL",
+        num_args = 0..=1,
+        require_equals = true,
+        default_missing_value = "1e-5",
+        value_parser = parse_snap_tolerance
+    )]
+    snap_angles: Option<f64>,
+    /// Keep every angle bit for bit as written, even the decimals of π/2 within 1e-9 rad that
+    /// the default takes as exact (`1.57079632679`).
+    #[arg(long, conflicts_with = "snap_angles")]
     exact_angles: bool,
+    /// Print no notes or warnings on standard error (errors still are).
+    #[arg(short, long, conflicts_with = "verbose")]
+    quiet: bool,
+    /// Print every note and warning on a line of its own: each angle near a multiple of π/2
+    /// (also the decimals of π/2 taken as exact), each warning.
+    #[arg(short, long)]
+    verbose: bool,
     /// URDF: read each chain joint's <dynamics damping friction> as its viscous and Coulomb
     /// friction (default: a rigid-body model, as Pinocchio's RNEA; many URDFs carry
     /// simulator-tuning values there).
@@ -134,14 +155,8 @@ impl Input {
         let loaded = dynsym_core::robot::load_reporting(&self.file, &options, symbolic)?;
         static WARNED: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
         if !WARNED.swap(true, std::sync::atomic::Ordering::Relaxed) {
-            for w in loaded.warnings {
-                output::note(&format!("warning: {w}"));
-            }
-            for s in &loaded.snaps {
-                output::note(&format!(
-                    "note: {s}; --exact-angles keeps the file's values"
-                ));
-            }
+            notes::set_level(self.quiet, self.verbose);
+            notes::loaded(&self.file, &loaded, self.mode());
         }
         Ok(match self.symbolic_inertia.as_deref() {
             None => loaded.robot,
@@ -175,10 +190,24 @@ impl Input {
             tip: self.tip.clone(),
             lock: self.lock.clone(),
             lenient_inertia: self.lenient_inertia,
+            snap_angles: self.snap_angles,
             exact_angles: self.exact_angles,
             joint_friction: self.urdf_friction,
         }
     }
+}
+
+/// `TOL` of `--snap-angles=TOL`: an angle in rad, above 0 and at most
+/// [`dynsym_core::robot::MAX_SNAP_TOLERANCE`].
+pub(crate) fn parse_snap_tolerance(text: &str) -> Result<f64, String> {
+    let max = dynsym_core::robot::MAX_SNAP_TOLERANCE;
+    text.trim()
+        .parse::<f64>()
+        .ok()
+        .filter(|t| *t > 0.0 && *t <= max)
+        .ok_or_else(|| {
+            format!("`{text}` is not a tolerance in rad between 0 and {max} (such as 1e-5, the default of a bare --snap-angles)")
+        })
 }
 
 /// `JOINT=VALUE` of `--lock`.
@@ -236,7 +265,10 @@ fn main() -> ExitCode {
 /// The exit status of a command's result, with its error reported on standard error.
 fn exit(result: anyhow::Result<()>) -> ExitCode {
     match result {
-        Ok(()) => ExitCode::SUCCESS,
+        Ok(()) => {
+            notes::flush();
+            ExitCode::SUCCESS
+        }
         Err(e) if e.chain().any(|c| c.is::<output::BrokenPipe>()) => {
             ExitCode::from(output::BROKEN_PIPE_STATUS)
         }

@@ -19,7 +19,12 @@
 //! `numeric` (fold the description's parameters into the code; `Params` is then empty),
 //! `functions = "gravity, mass_matrix"` (generate only these; default all), `frame = "LINK"` and
 //! `frame_point = "X, Y, Z"` (the frame of [`FramePose`], [`Jacobian`] and [`JacobianDotQd`]:
-//! default the last link's origin), `exact_angles`, `symbolic_inertia` (every inertial field
+//! default the last link's origin), `snap_angles` (take every angle within 1e-5 rad of a
+//! multiple of π/2 as that multiple, a model that differs from the file but smaller code;
+//! `snap_angles = 1e-4` for another tolerance; without it the file's angles are the model, but
+//! for decimals of π/2 within 1e-9 rad such as `1.57079632679`, and the generated `DOF`'s docs
+//! say which angles it would snap and what that would save), `exact_angles` (every angle bit
+//! for bit, even those decimals), `symbolic_inertia` (every inertial field
 //! that is a number a parameter of `NameParamValues`: `m{i}`, `cx{i}` … `iyz{i}` per link `i`;
 //! `symbolic_inertia = "LINK, …"` for those links only, a payload), `trig = "std"`, and for a
 //! URDF `tip = "LINK"`, `lock = "JOINT=VALUE"` (repeatable) and `lenient_inertia`.

@@ -342,7 +342,11 @@ fn frames_are_not_snapped_but_their_links_are() {
     // links: the same frames either way.
     for file in ["ur5.urdf", "iiwa14.urdf", "gen3.urdf", "panda.urdf"] {
         let path = robots_dir().join(file);
-        let snapped = robot::import_urdf(&path, &LoadOptions::default()).unwrap();
+        let snap = LoadOptions {
+            snap_angles: Some(robot::SNAP_TOLERANCE),
+            ..LoadOptions::default()
+        };
+        let snapped = robot::import_urdf(&path, &snap).unwrap();
         let written = robot::import_urdf(&path, &exact(None, &[])).unwrap();
         assert_eq!(snapped.robot.frames, written.robot.frames, "{file}");
         assert!(!snapped.robot.frames.is_empty());

@@ -13,6 +13,7 @@ fn options(tip: Option<&str>, lock: &[(&str, f64)]) -> LoadOptions {
         tip: tip.map(str::to_owned),
         lock: lock.iter().map(|(j, v)| ((*j).to_owned(), *v)).collect(),
         lenient_inertia: false,
+        snap_angles: None,
         exact_angles: false,
         joint_friction: false,
     }
@@ -159,13 +160,14 @@ fn ur5_is_one_chain_with_its_fixed_frames_merged() {
     );
     assert_eq!(import.base_links, ["world", "base_link", "base"]);
     assert_eq!(import.merged[5], ["wrist_3_link", "ee_link", "tool0"]);
-    // The URDF's rounded right angle `1.57079632679` is snapped to π/2 (4.9e-12 rad off),
-    // and kept as written with `exact_angles`.
+    // The URDF's rounded right angle `1.57079632679` is taken as π/2 (4.9e-12 rad off: decimal
+    // rounding), and kept bit for bit with `exact_angles`.
     let robot::JointFrame::Origin { rpy, .. } = &import.robot.links[1].joint.frame else {
         panic!("an origin");
     };
     assert_eq!(rpy[1], robot::Quantity::Number(std::f64::consts::FRAC_PI_2));
-    assert_eq!(import.snaps.len(), 2, "{:?}", import.snaps);
+    assert_eq!(import.angles.rounded.len(), 2, "{:?}", import.angles);
+    assert!(import.angles.snapped.is_empty() && import.angles.kept.is_empty());
     let exact = LoadOptions {
         exact_angles: true,
         ..LoadOptions::default()

@@ -19,7 +19,10 @@ struct Attr {
     tip: Option<syn::LitStr>,
     lock: Vec<(String, f64)>,
     lenient_inertia: bool,
-    /// Keep the file's angles (no snapping to multiples of π/2).
+    /// `snap_angles[ = TOL]`: angles within the tolerance of a multiple of π/2 taken as that
+    /// multiple (default: as written, [`crate::robot::LoadOptions::snap_angles`]).
+    snap_angles: Option<f64>,
+    /// `exact_angles`: every angle bit for bit, even decimals of π/2.
     exact_angles: bool,
     urdf_friction: bool,
     selection: super::Selection,
@@ -41,7 +44,8 @@ fn parse_attr(input: &syn::DeriveInput) -> syn::Result<Attr> {
     let mut tip = None;
     let mut lock = Vec::new();
     let mut lenient_inertia = false;
-    let mut exact_angles = false;
+    let mut snap_angles = None;
+    let mut exact_angles = None;
     let mut urdf_friction = false;
     let mut symbolic_inertia = None;
     let mut selection = super::Selection::default();
@@ -66,7 +70,37 @@ fn parse_attr(input: &syn::DeriveInput) -> syn::Result<Attr> {
                 lenient_inertia = true;
                 Ok(())
             } else if meta.path.is_ident("exact_angles") {
-                exact_angles = true;
+                // Every angle bit for bit as written, even decimals of π/2.
+                exact_angles = Some(syn::spanned::Spanned::span(&meta.path));
+                Ok(())
+            } else if meta.path.is_ident("snap_angles") {
+                // `snap_angles` or `snap_angles = 1e-4` (or `"1e-4"`).
+                let tolerance = if meta.input.peek(syn::Token![=]) {
+                    let value = meta.value()?;
+                    let (text, span) = if value.peek(syn::LitStr) {
+                        let lit: syn::LitStr = value.parse()?;
+                        (lit.value(), lit.span())
+                    } else {
+                        let lit: syn::LitFloat = value.parse()?;
+                        (lit.base10_digits().to_owned(), lit.span())
+                    };
+                    text.trim()
+                        .parse::<f64>()
+                        .ok()
+                        .filter(|t| *t > 0.0 && *t <= crate::robot::MAX_SNAP_TOLERANCE)
+                        .ok_or_else(|| {
+                            syn::Error::new(
+                                span,
+                                format!(
+                                    "`snap_angles` takes a tolerance in rad between 0 and {} (`snap_angles = 1e-5`, the default of `snap_angles`)",
+                                    crate::robot::MAX_SNAP_TOLERANCE
+                                ),
+                            )
+                        })?
+                } else {
+                    crate::robot::SNAP_TOLERANCE
+                };
+                snap_angles = Some(tolerance);
                 Ok(())
             } else if meta.path.is_ident("urdf_friction") {
                 urdf_friction = true;
@@ -128,7 +162,7 @@ fn parse_attr(input: &syn::DeriveInput) -> syn::Result<Attr> {
                 }
             } else {
                 Err(meta.error(
-                    "unknown option of `dynsym`; expected `path = \"…\"`, `numeric`, `functions = \"NAME, …\"`, `tip = \"LINK\"`, `lock = \"JOINT=VALUE\"`, `frame = \"LINK\"`, `frame_point = \"X, Y, Z\"`, `trig = \"std\"`, `symbolic_inertia[ = \"LINK, …\"]`, `lenient_inertia`, `exact_angles` or `urdf_friction`",
+                    "unknown option of `dynsym`; expected `path = \"…\"`, `numeric`, `functions = \"NAME, …\"`, `tip = \"LINK\"`, `lock = \"JOINT=VALUE\"`, `frame = \"LINK\"`, `frame_point = \"X, Y, Z\"`, `trig = \"std\"`, `symbolic_inertia[ = \"LINK, …\"]`, `lenient_inertia`, `snap_angles[ = TOL]`, `exact_angles` or `urdf_friction`",
                 ))
             }
         });
@@ -148,6 +182,12 @@ fn parse_attr(input: &syn::DeriveInput) -> syn::Result<Attr> {
             "`#[derive(Dynamics)]` needs `#[dynsym(path = \"robot.yaml\")]` naming the robot description",
         ));
     }
+    if let (Some(span), Some(_)) = (exact_angles, snap_angles) {
+        return Err(syn::Error::new(
+            span,
+            "`exact_angles` (every angle as written) and `snap_angles` contradict each other: choose one",
+        ));
+    }
     if symbolic_inertia.is_some() && mode == Mode::Numeric {
         return Err(syn::Error::new(
             Span::call_site(),
@@ -161,7 +201,8 @@ fn parse_attr(input: &syn::DeriveInput) -> syn::Result<Attr> {
             tip,
             lock,
             lenient_inertia,
-            exact_angles,
+            snap_angles,
+            exact_angles: exact_angles.is_some(),
             urdf_friction,
             symbolic_inertia,
             selection,
@@ -199,10 +240,11 @@ fn try_expand(input: TokenStream, manifest_dir: &Path) -> syn::Result<TokenStrea
         tip: attr.tip.as_ref().map(syn::LitStr::value),
         lock: attr.lock.clone(),
         lenient_inertia: attr.lenient_inertia,
+        snap_angles: attr.snap_angles,
         exact_angles: attr.exact_angles,
         joint_friction: attr.urdf_friction,
     };
-    let robot = crate::robot::load_with(&file, &options).map_err(|e| {
+    let loaded = crate::robot::load_reporting(&file, &options, false).map_err(|e| {
         let message = match &e {
             crate::robot::Error::Io { source, .. } => format!(
                 "cannot read the robot description `{relative}` (a path relative to the crate's Cargo.toml): {source}"
@@ -212,6 +254,15 @@ fn try_expand(input: TokenStream, manifest_dir: &Path) -> syn::Result<TokenStrea
         };
         syn::Error::new_spanned(&attr.path, message)
     })?;
+    // Angles kept as written that `snap_angles` would take as exact: said in the docs.
+    let angles_doc = super::angles::kept_angles_note(
+        &loaded.robot,
+        &loaded.angles.kept,
+        attr.mode,
+        "the option `snap_angles`",
+    )
+    .map(|note| format!(" Angles of `{relative}`: {note}."));
+    let robot = loaded.robot;
     let robot = match &attr.symbolic_inertia {
         None => robot,
         Some(None) => robot.with_symbolic_inertia(),
@@ -280,6 +331,7 @@ fn try_expand(input: TokenStream, manifest_dir: &Path) -> syn::Result<TokenStrea
             #vis type #values = #module::ParamValues;
         }
     });
+    let angles_doc = angles_doc.map(|doc| quote! { #[doc = ""] #[doc = #doc] });
     let mut inherent = Vec::new();
     let mut trait_impls = Vec::new();
     for f in &functions.functions {
@@ -330,6 +382,7 @@ fn try_expand(input: TokenStream, manifest_dir: &Path) -> syn::Result<TokenStrea
         #values_alias
         impl #name {
             /// Degrees of freedom.
+            #angles_doc
             pub const DOF: usize = #n;
             #(#inherent)*
         }

@@ -20,6 +20,7 @@
 //! once, sines and cosines of one angle together, in id order) and counts its operations;
 //! [`rust`] emits it as Rust.
 
+pub mod angles;
 pub mod catalogue;
 pub mod derive;
 pub mod krate;

@@ -11,7 +11,7 @@ pub mod yaml_write;
 pub use error::{Diagnostic, Error};
 pub use model::*;
 pub use quantity::MAX_FIELD_TERMS;
-pub use snap::{SNAP_TOLERANCE, Snap};
+pub use snap::{Angles, MAX_SNAP_TOLERANCE, ROUNDING_TOLERANCE, SNAP_TOLERANCE, Snap};
 
 use std::path::Path;
 
@@ -28,8 +28,14 @@ pub struct LoadOptions {
     /// Load a URDF whose moving bodies' inertia is not physically consistent (beyond
     /// [`urdf::INERTIA_TOLERANCE`]), with a warning for each, instead of refusing it.
     pub lenient_inertia: bool,
-    /// Keep every angle as written: without it, constant angle fields within
-    /// [`SNAP_TOLERANCE`] of a multiple of π/2 are taken as that multiple ([`snap::snap_angles`]).
+    /// `None` (the default): every angle as written, but for the decimals of π/2 within
+    /// [`ROUNDING_TOLERANCE`] (`1.57079632679`), taken as exact. `Some(tol)`: constant angle
+    /// fields within `tol` of a multiple of π/2 are taken as that multiple (the option
+    /// `--snap-angles`, whose default tolerance is [`SNAP_TOLERANCE`]); see [`Angles::apply`].
+    pub snap_angles: Option<f64>,
+    /// Every angle bit for bit as written, even the decimals of π/2 within
+    /// [`ROUNDING_TOLERANCE`] that the default takes as exact (`--exact-angles`); not with
+    /// [`LoadOptions::snap_angles`].
     pub exact_angles: bool,
     /// Read each chain joint's `<dynamics damping="…" friction="…"/>` as its viscous and
     /// Coulomb friction ([`JointDynamics`]). Off by default: many URDFs carry simulator-tuning
@@ -40,12 +46,12 @@ pub struct LoadOptions {
 /// A loaded description with what loading noticed.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Loaded {
-    /// The robot, its angles snapped unless [`LoadOptions::exact_angles`].
+    /// The robot, its angles as [`LoadOptions::snap_angles`] says.
     pub robot: Robot,
     /// What was accepted although it is suspect, each located in the file.
     pub warnings: Vec<Diagnostic>,
-    /// Every angle taken as an exact multiple of π/2.
-    pub snaps: Vec<Snap>,
+    /// The angles near multiples of π/2: taken as exact, or kept as written.
+    pub angles: Angles,
 }
 
 /// The formats dynsym reads.
@@ -123,26 +129,55 @@ pub fn load_reporting(path: &Path, options: &LoadOptions, symbolic: bool) -> Res
                     help: Some("remove --tip and --lock".into()),
                 })));
             }
+            check_snap_tolerance(&file, options)?;
             let mut robot = yaml::parse_with(&text, &file, symbolic)?;
-            let snaps = if options.exact_angles {
-                Vec::new()
-            } else {
-                snap::snap_angles(&mut robot)
-            };
+            let angles = Angles::apply(&mut robot, options);
             Ok(Loaded {
                 robot,
                 warnings: Vec::new(),
-                snaps,
+                angles,
             })
         }
         Some(Format::Urdf) => urdf::import(&text, &file, options).map(|i| Loaded {
             robot: i.robot,
             warnings: i.warnings,
-            snaps: i.snaps,
+            angles: i.angles,
         }),
         None => Err(Error::UnknownFormat {
             path: path.to_owned(),
         }),
+    }
+}
+
+/// Refuses a snapping tolerance that is not a small positive angle, or one given with
+/// [`LoadOptions::exact_angles`].
+pub(crate) fn check_snap_tolerance(file: &str, options: &LoadOptions) -> Result<(), Error> {
+    if options.exact_angles && options.snap_angles.is_some() {
+        return Err(Error::Invalid(Box::new(Diagnostic {
+            file: file.to_owned(),
+            line: 0,
+            column: 0,
+            message:
+                "exact angles (every angle as written) and snapping angles contradict each other"
+                    .into(),
+            help: Some("give --exact-angles or --snap-angles, not both".into()),
+        })));
+    }
+    match options.snap_angles {
+        Some(t) if !(t > 0.0 && t <= MAX_SNAP_TOLERANCE) => {
+            Err(Error::Invalid(Box::new(Diagnostic {
+                file: file.to_owned(),
+                line: 0,
+                column: 0,
+                message: format!(
+                    "the angle snapping tolerance {t} is not between 0 and {MAX_SNAP_TOLERANCE} rad"
+                ),
+                help: Some(format!(
+                    "give a tolerance in rad, such as --snap-angles={SNAP_TOLERANCE:e} (the default of --snap-angles)"
+                )),
+            })))
+        }
+        _ => Ok(()),
     }
 }
 

@@ -108,9 +108,9 @@ pub struct Import {
     /// What was accepted although it is suspect (with [`LoadOptions::lenient_inertia`]: the
     /// moving bodies whose inertia is not physically consistent), each located in the file.
     pub warnings: Vec<Diagnostic>,
-    /// The angles of the chain taken as exact multiples of π/2 (none with
-    /// [`LoadOptions::exact_angles`]); see [`super::snap::snap_angles`].
-    pub snaps: Vec<super::Snap>,
+    /// The angles of the chain near multiples of π/2: taken as exact, or kept as written
+    /// ([`LoadOptions::snap_angles`]); see [`super::Angles::apply`].
+    pub angles: super::Angles,
 }
 
 /// Whether `text` looks like a URDF document: its first element is `<robot`.
@@ -147,6 +147,7 @@ pub fn parse(text: &str, file: &str, options: &LoadOptions) -> Result<Robot, Err
 
 /// Parses a URDF into the serial chain that `options` select, with a record of the conversion.
 pub fn import(text: &str, file: &str, options: &LoadOptions) -> Result<Import, Error> {
+    super::check_snap_tolerance(file, options)?;
     precheck(text, file)?;
     let scan = Scan::new(text, file, options.joint_friction)?;
     let mut import = Builder {
@@ -155,9 +156,7 @@ pub fn import(text: &str, file: &str, options: &LoadOptions) -> Result<Import, E
         options,
     }
     .build()?;
-    if !options.exact_angles {
-        import.snaps = super::snap::snap_angles(&mut import.robot);
-    }
+    import.angles = super::Angles::apply(&mut import.robot, options);
     Ok(import)
 }
 
@@ -1752,7 +1751,7 @@ impl Builder<'_> {
             base_links,
             notes,
             warnings,
-            snaps: Vec::new(),
+            angles: super::Angles::default(),
         })
     }
 }

@@ -1,0 +1,55 @@
+//! The note on angles a description keeps as written although they lie near multiples of π/2:
+//! one line per robot, with what taking them as exact would save in the generated mass matrix.
+
+use super::{Functions, Options, Program};
+use crate::expr::Pool;
+use crate::kinematics::Mode;
+use crate::robot::{Robot, SNAP_TOLERANCE, Snap, snap};
+
+/// Robots up to this many joints get the saving measured (two derivations of the mass matrix,
+/// a fraction of a second); larger ones get the note without it.
+pub const MAX_NOTE_DOF: usize = 12;
+
+/// The multiplications of the generated `mass_matrix` of `robot` in `mode`, if it derives.
+pub fn mass_matrix_muls(robot: &Robot, mode: Mode) -> Option<usize> {
+    let mut pool = Pool::new();
+    let options = Options {
+        selection: super::select("mass_matrix").ok()?,
+        ..Options::new(mode)
+    };
+    let functions = Functions::with(&mut pool, robot, &options).ok()?;
+    let f = functions.get("mass_matrix")?;
+    Some(Program::new(&pool, &functions, f).counts().mul)
+}
+
+/// One line saying that `kept` (the angles of `robot`, loaded as written, within
+/// [`SNAP_TOLERANCE`] of a multiple of π/2) are kept as written, which is the largest, what
+/// `option` (`--snap-angles`, `snap_angles`) would do, and, for robots of at most
+/// [`MAX_NOTE_DOF`] joints, the generated mass matrix's multiplications both ways in `mode`.
+/// `None` when nothing is near.
+pub fn kept_angles_note(robot: &Robot, kept: &[Snap], mode: Mode, option: &str) -> Option<String> {
+    let largest = kept.iter().max_by(|a, b| a.off().total_cmp(&b.off()))?;
+    let count = match kept.len() {
+        1 => "1 angle".to_owned(),
+        n => format!("{n} angles"),
+    };
+    let mut line = format!(
+        "{count} within {SNAP_TOLERANCE:.0e} rad of a multiple of π/2 kept as written (the farthest: {}); {option} takes them as exact",
+        largest.describe_kept()
+    );
+    if robot.dof() <= MAX_NOTE_DOF {
+        let mut snapped = robot.clone();
+        snap::snap_angles(&mut snapped, SNAP_TOLERANCE);
+        if let (Some(written), Some(exact)) = (
+            mass_matrix_muls(robot, mode),
+            mass_matrix_muls(&snapped, mode),
+        ) {
+            line.push_str(&format!(
+                ", a model that differs from the file (mass_matrix: {written} mul as written, {exact} snapped)"
+            ));
+            return Some(line);
+        }
+    }
+    line.push_str(", a model that differs from the file");
+    Some(line)
+}
