@@ -50,22 +50,20 @@ pub(crate) struct Args {
     /// Compute with the numeric Newton–Euler instead (D by columns; C omitted).
     #[arg(long, conflicts_with = "functions")]
     rnea: bool,
-    /// Print these generated functions instead, comma-separated, by name (mass_matrix,
-    /// coriolis_matrix, coriolis_torque, gravity, nonlinear_effects, inverse_dynamics,
-    /// forward_dynamics, kinetic_energy, potential_energy; `all`).
-    #[arg(long, value_name = "NAMES", value_parser = crate::rust::parse_selection)]
+    #[arg(
+        long,
+        value_name = "NAMES",
+        value_parser = crate::rust::parse_selection,
+        help = functions_help()
+    )]
     functions: Option<Selection>,
-    /// Add groups of keys, comma-separated: `kinematics` adds `T_tip` (the frame's pose, 4×4
-    /// rows), `J_tip` (its geometric Jacobian, 6 × N rows: linear then angular velocity, base
-    /// axes) and `Jdot_qd` (J̇ q̇, 6), of `--frame` (default the chain's last link);
-    /// `regressor` adds `Y` (the joint-torque regressor at q, qd, qdd, N × P rows; from the
-    /// symbolic Newton–Euler even with `--rnea`), `parameters` (the description's P standard
-    /// parameters, per link m, mx, my, mz, ixx, ixy, iyy, ixz, iyz, izz, then its joint terms,
-    /// so that tau = Y · parameters) and `base_parameters` (their number, the rank of Y over
-    /// random states); `derivatives` adds `dtau_dq`, `dtau_dqd` (at q, qd, qdd), `dqdd_dq`,
-    /// `dqdd_dqd` (at q, qd and tau = the inverse dynamics at qdd) and `Minv`, N × N rows each
-    /// (from the generated expressions even with `--rnea`).
-    #[arg(long, value_name = "GROUPS", value_parser = parse_groups, conflicts_with = "functions")]
+    #[arg(
+        long,
+        value_name = "GROUPS",
+        value_parser = parse_groups,
+        conflicts_with = "functions",
+        help = groups_help()
+    )]
     with: Option<Groups>,
     #[command(flatten)]
     frame: crate::rust::FrameArg,
@@ -79,10 +77,60 @@ pub(crate) struct Groups {
     derivatives: bool,
 }
 
-/// The groups `--with` knows.
-const GROUPS: &[&str] = &["kinematics", "regressor", "derivatives"];
+/// The groups `--with` knows: each name, the keys it adds (in order) and what they are.
+const GROUPS: &[(&str, &[&str], &str)] = &[
+    (
+        "kinematics",
+        &["T_tip", "J_tip", "Jdot_qd"],
+        "the pose of --frame (default the chain's last link, 4×4 rows), its geometric Jacobian (6 × N rows: linear then angular velocity, base axes) and J̇ q̇ (6)",
+    ),
+    (
+        "regressor",
+        &["Y", "parameters", "base_parameters"],
+        "the joint-torque regressor at q, qd, qdd (N × P rows, from the symbolic Newton–Euler even with --rnea), the description's P standard parameters (per link m, mx, my, mz, ixx, ixy, iyy, ixz, iyz, izz, then its joint terms: tau = Y · parameters) and their number of base parameters (the rank of Y over random states)",
+    ),
+    (
+        "derivatives",
+        &["dtau_dq", "dtau_dqd", "dqdd_dq", "dqdd_dqd", "Minv"],
+        "∂tau/∂q, ∂tau/∂qd at q, qd, qdd; ∂qdd/∂q, ∂qdd/∂qd at q, qd and tau = the inverse dynamics at qdd; D⁻¹; N × N rows each, from the generated expressions even with --rnea",
+    ),
+];
 
-/// A `--with` list; an unknown name is an error listing the groups.
+/// The names of [`GROUPS`], for messages.
+fn group_names() -> String {
+    GROUPS.iter().map(|g| g.0).collect::<Vec<_>>().join(", ")
+}
+
+/// `--with`'s help, from [`GROUPS`].
+fn groups_help() -> String {
+    let each: Vec<String> = GROUPS
+        .iter()
+        .map(|(name, keys, what)| format!("`{name}` adds {} ({what})", keys.join(", ")))
+        .collect();
+    format!(
+        "Add groups of keys after the default ones, comma-separated; the groups are {} (group names, not key names): {}",
+        group_names(),
+        each.join("; ")
+    )
+}
+
+/// `eval --functions`' help, from the catalogue.
+fn functions_help() -> String {
+    let names = dynsym_core::codegen::catalogue::names();
+    let tau: Vec<&str> = dynsym_core::codegen::CATALOGUE
+        .iter()
+        .filter(|s| s.args.contains(&Arg::Tau))
+        .map(|s| s.name)
+        .collect();
+    format!(
+        "Print these generated functions instead, comma-separated, by name, or `all`: {} (`friction` only for a robot with joint friction; --tau gives the torques of {})",
+        names.join(", "),
+        tau.join(" and ")
+    )
+}
+
+/// A `--with` list; an unknown name is an error listing the groups (and, for a key's name,
+/// the group that adds it).
 fn parse_groups(text: &str) -> Result<Groups, String> {
     let mut groups = Groups::default();
     for name in text.split(',').map(str::trim) {
@@ -91,10 +139,20 @@ fn parse_groups(text: &str) -> Result<Groups, String> {
             "regressor" => groups.regressor = true,
             "derivatives" => groups.derivatives = true,
             _ => {
-                return Err(format!(
-                    "no group `{name}`; the groups are {} (comma-separated)",
-                    GROUPS.join(", ")
-                ));
+                let key = GROUPS
+                    .iter()
+                    .find(|g| g.1.iter().any(|k| k.eq_ignore_ascii_case(name)));
+                return Err(match key {
+                    Some((group, keys, _)) => format!(
+                        "`{name}` is a key, not a group: the group `{group}` adds it (with {}); the groups are {} (comma-separated)",
+                        keys.join(", "),
+                        group_names()
+                    ),
+                    None => format!(
+                        "no group `{name}`; the groups are {} (comma-separated)",
+                        group_names()
+                    ),
+                });
             }
         }
     }
@@ -162,7 +220,39 @@ fn vector(text: Option<&str>, n: usize, flag: &str) -> anyhow::Result<Vec<f64>> 
     Ok(values)
 }
 
+/// An error when `--tau` is given and no function asked for reads it: a flag that would change
+/// nothing is refused rather than ignored.
+fn check_tau_used(args: &Args) -> anyhow::Result<()> {
+    let reads_tau = |s: &&dynsym_core::codegen::Spec| s.args.contains(&Arg::Tau);
+    if args.tau.is_none()
+        || args
+            .functions
+            .as_ref()
+            .is_some_and(|sel| sel.specs().any(|s| reads_tau(&s)))
+    {
+        return Ok(());
+    }
+    let readers: Vec<String> = dynsym_core::codegen::CATALOGUE
+        .iter()
+        .filter(reads_tau)
+        .map(|s| format!("`{}`", s.name))
+        .collect();
+    let why = match (&args.functions, args.rnea) {
+        (Some(_), _) => "the functions named in --functions take no torques",
+        (None, true) => "--rnea prints the inverse dynamics' `tau` at --qdd and takes no torques",
+        (None, false) => {
+            "without --functions, eval prints the inverse dynamics' `tau` at --qdd and takes no torques"
+        }
+    };
+    bail!(
+        "--tau is read only by {} (through --functions); {why}\n  help: drop --tau, or pass --functions {} (without --rnea)",
+        readers.join(" and "),
+        readers.first().map_or("", |r| r.trim_matches('`'))
+    )
+}
+
 pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
+    check_tau_used(args)?;
     let robot = args.input.load()?;
     let n = robot.dof();
     let q = vector(Some(&args.q), n, "q")?;

@@ -62,8 +62,41 @@ pub(crate) fn note(text: &str) {
     });
 }
 
+/// The most bytes of one file or folder name (`NAME_MAX` on Linux, and on macOS's APFS).
+const NAME_MAX: usize = 255;
+
+/// The most bytes of a whole path (`PATH_MAX` on Linux, with its terminating zero).
+const PATH_MAX: usize = 4096;
+
+/// An error unless every name of `path` fits in [`NAME_MAX`] bytes and the path in
+/// [`PATH_MAX`]: said before anything is written, rather than as the system's "File name too
+/// long" about a temporary name.
+fn check_length(path: &Path) -> anyhow::Result<()> {
+    use std::os::unix::ffi::OsStrExt as _;
+    for part in path.components() {
+        let bytes = part.as_os_str().as_bytes().len();
+        if bytes > NAME_MAX {
+            let name = part.as_os_str().to_string_lossy();
+            let start: String = name.chars().take(24).collect();
+            bail!(
+                "{}: the name `{start}…` is {bytes} bytes long, and a file or folder name may have at most {NAME_MAX} bytes (NAME_MAX on Linux)\n  help: choose a shorter name for -o",
+                path.display()
+            );
+        }
+    }
+    let bytes = path.as_os_str().as_bytes().len();
+    if bytes >= PATH_MAX {
+        bail!(
+            "the path given to -o is {bytes} bytes long, and a path may have at most {} bytes (PATH_MAX on Linux)\n  help: choose a shorter path, or write from a folder nearer the output",
+            PATH_MAX - 1
+        );
+    }
+    Ok(())
+}
+
 /// A temporary sibling of `path` (same folder, so the rename is atomic), created by `create`;
-/// a name already taken (left by another process) is skipped, never reused.
+/// a name already taken (left by another process) is skipped, never reused. Its name is
+/// `.NAME.TAG-PID`, with `NAME` shortened where the whole would pass [`NAME_MAX`] bytes.
 fn create_sibling(
     path: &Path,
     tag: &str,
@@ -80,7 +113,16 @@ fn create_sibling(
         } else {
             format!("{pid}-{k}")
         };
-        let tmp = path.with_file_name(format!(".{name}.{tag}-{suffix}"));
+        let mut short = name.as_str();
+        let room = NAME_MAX.saturating_sub(tag.len() + suffix.len() + 3);
+        if short.len() > room {
+            let mut end = room;
+            while !short.is_char_boundary(end) {
+                end -= 1;
+            }
+            short = &short[..end];
+        }
+        let tmp = path.with_file_name(format!(".{short}.{tag}-{suffix}"));
         match create(&tmp) {
             Ok(()) => return Ok(tmp),
             Err(e) if e.kind() == io::ErrorKind::AlreadyExists => continue,
@@ -181,6 +223,7 @@ pub(crate) fn write_file(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
     if path.file_name().is_none() {
         bail!("{} is not a file name", path.display());
     }
+    check_length(path)?;
     match file_target(path)? {
         Target::Stdout => print(bytes),
         Target::Stderr => {
@@ -262,14 +305,82 @@ fn kind(m: &fs::Metadata) -> &'static str {
 }
 
 /// Writes a folder of `(relative path, contents)` at `dir` atomically. An existing `dir` is
-/// replaced only with `force`, and only if `dynsym crate` wrote it (or it is empty); a symlink to
-/// a folder is followed (it stays a symlink).
+/// replaced only with `force`, and only if `dynsym crate` wrote it (or it is empty) and it holds
+/// nothing but what the generator writes (and what building it adds: `Cargo.lock`, Cargo's
+/// `target/`); a symlink to a folder is followed (it stays a symlink). Writers of folders in
+/// one parent folder take turns ([`ParentLock`]), so concurrent runs onto the same `dir` each
+/// leave a complete crate and nothing beside it.
 pub(crate) fn write_dir(
     dir: &Path,
     files: &[(PathBuf, String)],
     force: bool,
 ) -> anyhow::Result<()> {
     write_dir_with(dir, files, force, &|from, to| fs::rename(from, to))
+}
+
+/// An exclusive `flock` on a folder, held until dropped (the system releases it if the process
+/// dies): a lock with no file of its own, so nothing is left behind.
+struct ParentLock {
+    _file: Option<fs::File>,
+}
+
+impl ParentLock {
+    /// Waits for the lock on `parent`. Where it is not a folder (the write then fails with
+    /// that) or the file system cannot lock (some network file systems), no lock.
+    fn take(parent: &Path) -> ParentLock {
+        let parent = if parent.as_os_str().is_empty() {
+            Path::new(".")
+        } else {
+            parent
+        };
+        ParentLock {
+            _file: fs::File::open(parent).ok().filter(|f| f.lock().is_ok()),
+        }
+    }
+}
+
+/// How many entries an error lists before "and N more".
+const LISTED: usize = 10;
+
+/// What in `dir` (an existing crate folder) is not one of `files` nor a folder holding them, nor
+/// what building the crate adds (`Cargo.lock`, a `target/` with Cargo's `CACHEDIR.TAG`): the
+/// entries `--force` would delete, relative to `dir`, folders with a trailing `/`, sorted.
+fn unexpected_entries(dir: &Path, files: &[(PathBuf, String)]) -> io::Result<Vec<String>> {
+    let expected: Vec<&Path> = files.iter().map(|(p, _)| p.as_path()).collect();
+    let holds = |rel: &Path| expected.iter().any(|p| p.starts_with(rel) && *p != rel);
+    let mut out = Vec::new();
+    let mut pending = vec![PathBuf::new()];
+    while let Some(rel) = pending.pop() {
+        let mut entries: Vec<(PathBuf, bool)> = fs::read_dir(dir.join(&rel))?
+            .map(|e| {
+                let e = e?;
+                Ok((rel.join(e.file_name()), e.file_type()?.is_dir()))
+            })
+            .collect::<io::Result<_>>()?;
+        entries.sort();
+        for (path, is_dir) in entries {
+            let top = rel.as_os_str().is_empty();
+            let built = top
+                && ((path == Path::new("Cargo.lock") && !is_dir)
+                    || (path == Path::new("target")
+                        && is_dir
+                        && dir.join("target/CACHEDIR.TAG").is_file()));
+            if built || (!is_dir && expected.contains(&path.as_path())) {
+                continue;
+            }
+            if is_dir && holds(&path) {
+                pending.push(path);
+                continue;
+            }
+            let mut shown = path.to_string_lossy().into_owned();
+            if is_dir {
+                shown.push('/');
+            }
+            out.push(shown);
+        }
+    }
+    out.sort();
+    Ok(out)
 }
 
 /// [`write_dir`] with the rename to use (the tests make it fail).
@@ -282,8 +393,11 @@ fn write_dir_with(
     if dir.file_name().is_none() {
         bail!("{} is not a folder name", dir.display());
     }
+    check_length(dir)?;
     let shown = dir.display();
     let target = follow_links(dir)?;
+    // From the look at what is there to the last rename, no other writer in this folder.
+    let _lock = ParentLock::take(target.parent().unwrap_or(Path::new("")));
     let replace = match fs::symlink_metadata(&target) {
         Err(e) if e.kind() == io::ErrorKind::NotFound => false,
         Err(e) => return Err(anyhow::Error::new(e).context(format!("cannot write {shown}"))),
@@ -302,6 +416,29 @@ fn write_dir_with(
             if !empty && !is_generated_crate(&target) {
                 bail!(
                     "{shown} is a folder that `dynsym crate` did not write (its Cargo.toml and src/lib.rs do not say \"generated by dynsym\"); --force replaces only such a folder: remove it yourself or choose another folder"
+                );
+            }
+            let extra = unexpected_entries(&target, files)
+                .with_context(|| format!("cannot read {shown}"))?;
+            if !extra.is_empty() {
+                let mut list = extra
+                    .iter()
+                    .take(LISTED)
+                    .cloned()
+                    .collect::<Vec<_>>()
+                    .join(", ");
+                if extra.len() > LISTED {
+                    list.push_str(&format!(" and {} more", extra.len() - LISTED));
+                }
+                bail!(
+                    "{shown} holds {} that `dynsym crate` did not write, which --force would delete: {list}\n  help: move {} out of the folder (or delete {} yourself) and run again, or write the crate to another folder",
+                    if extra.len() == 1 {
+                        "an entry"
+                    } else {
+                        "entries"
+                    },
+                    if extra.len() == 1 { "it" } else { "them" },
+                    if extra.len() == 1 { "it" } else { "them" },
                 );
             }
             true

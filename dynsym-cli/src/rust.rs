@@ -23,8 +23,10 @@ pub(crate) struct Args {
 /// `--libm` and `--trig`, shared by `rust` and `crate`.
 #[derive(Debug, clap::Args)]
 pub(crate) struct LibmArg {
-    /// Take `sin` and `cos` from the `libm` crate (`libm::sincos`) instead of std, for
-    /// `#![no_std]`; the code then needs a `libm` dependency (`dynsym crate` adds it).
+    /// Code for `#![no_std]`: no std calls (`a·b + c` for the fused multiply–adds). The
+    /// default batched trigonometry is plain arithmetic and needs nothing; with `--trig std`,
+    /// `sin` and `cos` come from the `libm` crate (`libm::sincos`), and then only does the code
+    /// need a `libm` dependency (`dynsym crate` adds it just then).
     #[arg(long)]
     libm: bool,
     /// How the sines and cosines are computed.
@@ -63,17 +65,28 @@ pub(crate) enum TrigChoice {
 /// `--functions`, shared by `rust`, `program` and `crate`.
 #[derive(Debug, clap::Args)]
 pub(crate) struct FunctionsArg {
-    /// Generate only these functions, comma-separated, or `all` (default: all but the
-    /// opt-in ones): mass_matrix, coriolis_matrix, coriolis_torque, gravity,
-    /// nonlinear_effects, dynamics_terms, inverse_dynamics, forward_dynamics, kinetic_energy,
-    /// potential_energy, friction, link_poses, link_origin_jacobians, frame_pose, jacobian,
-    /// jacobian_dot_qd; opt-in: regressor, standard_parameters, base_regressor,
-    /// base_parameters, base_inverse_dynamics, inverse_dynamics_derivatives,
-    /// inverse_mass_matrix, forward_dynamics_derivatives.
-    #[arg(long, value_name = "NAMES", alias = "function", value_parser = parse_selection)]
+    #[arg(
+        long,
+        value_name = "NAMES",
+        alias = "function",
+        value_parser = parse_selection,
+        help = functions_help()
+    )]
     functions: Option<Selection>,
     #[command(flatten)]
     pub(crate) frame: FrameArg,
+}
+
+/// `--functions`' help, from the catalogue.
+fn functions_help() -> String {
+    use dynsym_core::codegen::catalogue::{OPT_IN, names};
+    let (opt_in, default): (Vec<&str>, Vec<&str>) =
+        names().into_iter().partition(|n| OPT_IN.contains(n));
+    format!(
+        "Generate only these functions, comma-separated, or `all` (default: all but the opt-in ones): {}; opt-in: {}. `friction` is generated only for a robot with joint friction (named for one without, it is an error; `all` skips it)",
+        default.join(", "),
+        opt_in.join(", ")
+    )
 }
 
 impl FunctionsArg {

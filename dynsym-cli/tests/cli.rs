@@ -1449,3 +1449,164 @@ fn eval_with_derivatives_adds_pinocchios_five_matrices() {
         assert!(e <= 1e-9, "{key} off Pinocchio's by {e:e}");
     }
 }
+
+#[test]
+fn crate_force_refuses_to_delete_what_a_user_added_to_a_generated_crate() {
+    let dir = scratch("force-added");
+    let rr = robot("planar_rr");
+    let krate = dir.join("krate");
+    write_crate("planar_rr", &krate);
+    let lib = std::fs::read_to_string(krate.join("src/lib.rs")).unwrap();
+    std::fs::create_dir_all(krate.join("examples")).unwrap();
+    std::fs::write(krate.join("examples/run.rs"), "fn main() {}").unwrap();
+    std::fs::create_dir_all(krate.join(".git/objects")).unwrap();
+    std::fs::write(krate.join("src/extra.rs"), "// mine").unwrap();
+    for k in 0..10 {
+        std::fs::write(krate.join(format!("note{k:02}.txt")), "mine").unwrap();
+    }
+    let force = || {
+        dynsym()
+            .args(["crate", &rr, "-o", krate.to_str().unwrap(), "--force"])
+            .output()
+            .unwrap()
+    };
+    let out = force();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("holds entries that `dynsym crate` did not write, which --force would delete: .git/, examples/, note00.txt,"),
+        "{err}"
+    );
+    // Thirteen entries, ten listed; `src/extra.rs` is the last, left off.
+    assert!(err.contains("note07.txt and 3 more\n"), "{err}");
+    assert!(err.contains("help: move them out of the folder"), "{err}");
+    // Nothing changed, nothing beside it.
+    assert_eq!(
+        std::fs::read_to_string(krate.join("src/lib.rs")).unwrap(),
+        lib
+    );
+    assert!(krate.join("examples/run.rs").is_file() && krate.join(".git/objects").is_dir());
+    assert_eq!(entries(&dir), ["krate"]);
+    // What building the crate adds (Cargo.lock, Cargo's target/) may go.
+    for extra in ["examples", ".git"] {
+        std::fs::remove_dir_all(krate.join(extra)).unwrap();
+    }
+    std::fs::remove_file(krate.join("src/extra.rs")).unwrap();
+    for k in 0..10 {
+        std::fs::remove_file(krate.join(format!("note{k:02}.txt"))).unwrap();
+    }
+    std::fs::create_dir_all(krate.join("target/debug")).unwrap();
+    std::fs::write(
+        krate.join("target/CACHEDIR.TAG"),
+        "Signature: 8a477f597d28d172789f06886806bc55",
+    )
+    .unwrap();
+    std::fs::write(krate.join("Cargo.lock"), "# built").unwrap();
+    let out = force();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert_eq!(entries(&krate), ["Cargo.toml", "README.md", "src", "tests"]);
+    // A `target` without Cargo's tag is the user's.
+    std::fs::create_dir_all(krate.join("target")).unwrap();
+    let out = force();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("holds an entry that `dynsym crate` did not write, which --force would delete: target/\n"), "{err}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn concurrent_crate_force_onto_one_folder_leaves_one_complete_crate_and_nothing_else() {
+    // Each run's two renames interleaved with another's: `.krate.old-PID` folders were left.
+    let dir = scratch("force-race");
+    let rr = robot("planar_rr");
+    let krate = dir.join("krate");
+    write_crate("planar_rr", &krate);
+    for round in 0..3 {
+        let children: Vec<std::process::Child> = (0..4)
+            .map(|_| {
+                raw()
+                    .args(["crate", &rr, "-o", krate.to_str().unwrap(), "--force"])
+                    .stdout(std::process::Stdio::null())
+                    .stderr(std::process::Stdio::piped())
+                    .spawn()
+                    .unwrap()
+            })
+            .collect();
+        for child in children {
+            let out = child.wait_with_output().unwrap();
+            assert!(
+                out.status.success(),
+                "round {round}: {}",
+                String::from_utf8_lossy(&out.stderr)
+            );
+        }
+        assert_eq!(entries(&dir), ["krate"], "round {round}: no strays");
+        assert_eq!(entries(&krate), ["Cargo.toml", "README.md", "src", "tests"]);
+        assert_eq!(entries(&krate.join("src")), ["lib.rs"]);
+        assert_eq!(entries(&krate.join("tests")), ["reference.rs"]);
+        let lib = std::fs::read_to_string(krate.join("src/lib.rs")).unwrap();
+        assert!(lib.contains("pub fn forward_dynamics("), "round {round}");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn o_takes_any_name_of_up_to_255_bytes_and_says_the_limit_past_it() {
+    // A 250-byte name failed: the temporary sibling `.NAME.tmp-PID` was past 255 bytes.
+    let dir = scratch("long-name");
+    let rr = robot("planar_rr");
+    let long = "a".repeat(250);
+    let file = dir.join(format!("{long}.rs"));
+    let out = dynsym()
+        .args(["rust", &rr, "-o", file.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        std::fs::read_to_string(&file)
+            .unwrap()
+            .contains("pub fn gravity(")
+    );
+    let folder = dir.join(&long);
+    for force in [false, true] {
+        let mut cmd = dynsym();
+        cmd.args(["crate", &rr, "-o", folder.to_str().unwrap()]);
+        if force {
+            cmd.arg("--force");
+        }
+        let out = cmd.output().unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+    assert!(folder.join("src/lib.rs").is_file());
+    assert_eq!(entries(&dir), [long.clone(), format!("{long}.rs")]);
+    // Past 255 bytes: said before anything is written.
+    let too_long = "b".repeat(256);
+    for args in [
+        vec!["rust", rr.as_str(), "-o"],
+        vec!["crate", rr.as_str(), "-o"],
+        vec!["derive", rr.as_str(), "-o"],
+    ] {
+        let target = dir.join(&too_long);
+        let out = dynsym().args(&args).arg(&target).output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{err}");
+        assert!(
+            err.contains("is 256 bytes long, and a file or folder name may have at most 255 bytes (NAME_MAX on Linux)"),
+            "{args:?}: {err}"
+        );
+        assert!(err.contains("help: choose a shorter name for -o"), "{err}");
+    }
+    assert_eq!(entries(&dir), [long.clone(), format!("{long}.rs")]);
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -128,7 +128,7 @@ fn with_kinematics_appends_three_keys_after_the_unchanged_ones() {
         for rnea in [false, true] {
             let mut base = vec!["eval", &file, "--q", q, "--qd", qd];
             if n == 2 {
-                base.extend_from_slice(&["--qdd", "0.1,0.2", "--tau", "0.3,-0.1"]);
+                base.extend_from_slice(&["--qdd", "0.1,0.2"]);
             }
             if rnea {
                 base.push("--rnea");

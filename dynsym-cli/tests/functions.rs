@@ -234,3 +234,222 @@ fn a_crate_of_some_functions_passes_its_recorded_checks() {
     common::assert_crate_tests_pass(&krate, &dir.join("target"));
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// A file of the workspace, from its root.
+fn workspace_file(relative: &str) -> String {
+    format!("{}/../{relative}", env!("CARGO_MANIFEST_DIR"))
+}
+
+/// The keys of a JSON object, in order.
+fn keys(text: &str) -> Vec<String> {
+    let v: Value = serde_json::from_str(text).unwrap();
+    v.as_object().unwrap().keys().cloned().collect()
+}
+
+#[test]
+fn every_catalogue_function_alone_runs_through_program_rust_eval_and_crate() {
+    // `--functions base_inverse_dynamics` alone panicked in all four: its `beta` was sized
+    // before the base parameters were found. Each name alone, so that a function that needs
+    // another's pieces fails here. A robot with joint friction, so that `friction` exists.
+    let file = workspace_file("tests/data/synthetic/planar_rr_drives.yaml");
+    for spec in dynsym_core::codegen::CATALOGUE {
+        let name = spec.name;
+        let (ok, text, err) = run(&["program", &file, "--functions", name]);
+        assert!(ok, "program {name}: {err}");
+        let head = format!("fn {name} (");
+        assert!(
+            text.lines().any(|l| l.starts_with(&head)),
+            "program {name}: {text}"
+        );
+        let (ok, text, err) = run(&["rust", &file, "--functions", name]);
+        assert!(ok, "rust {name}: {err}");
+        assert!(text.contains(&format!("pub fn {name}(")), "rust {name}");
+        let mut args = vec!["eval", &file, "--functions", name, "--q", "0.3,-0.6"];
+        args.extend(["--qd", "0.4,0.9", "--qdd", "-1,2"]);
+        if spec.args.contains(&dynsym_core::codegen::Arg::Tau) {
+            args.extend(["--tau", "1.5,-0.5"]);
+        }
+        let (ok, text, err) = run(&args);
+        assert!(ok, "eval {name}: {err}");
+        let mut want = vec!["dof".to_owned(), name.to_owned()];
+        want.sort();
+        assert_eq!(keys(&text), want, "eval {name}");
+    }
+    // The base parameters' torques agree with the inverse dynamics (beta = the description's).
+    let state = ["--q", "0.3,-0.6", "--qd", "0.4,0.9", "--qdd", "-1,2"];
+    let value = |name: &str| -> Vec<f64> {
+        let (ok, text, err) = run(&[&["eval", &file, "--functions", name][..], &state].concat());
+        assert!(ok, "{err}");
+        let v: Value = serde_json::from_str(&text).unwrap();
+        v[name]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect()
+    };
+    let (base, tau) = (value("base_inverse_dynamics"), value("inverse_dynamics"));
+    for (a, b) in base.iter().zip(&tau) {
+        assert!((a - b).abs() <= 1e-9 * (1.0 + b.abs()), "{base:?} {tau:?}");
+    }
+    let dir = std::env::temp_dir().join(format!("dynsym-functions-alone-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let krate = dir.join("base");
+    let (ok, _, err) = run(&[
+        "crate",
+        &file,
+        "-o",
+        krate.to_str().unwrap(),
+        "--functions",
+        "base_inverse_dynamics",
+    ]);
+    assert!(ok, "{err}");
+    let lib = std::fs::read_to_string(krate.join("src/lib.rs")).unwrap();
+    assert!(lib.contains("pub fn base_inverse_dynamics("), "{lib}");
+    let tests = std::fs::read_to_string(krate.join("tests/reference.rs")).unwrap();
+    assert!(tests.contains("base_inverse_dynamics"), "{tests}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn parameters_named_as_the_generated_inputs_do_not_replace_them() {
+    // A parameter `tau1` was the same symbol as forward_dynamics' torque `tau[0]`, `beta1` as
+    // base_inverse_dynamics' `beta[0]`, `pi1_m` as the regressor's standard parameter: the
+    // functions read the parameters instead of their arguments (or panicked).
+    let file = workspace_file("dynsym/tests/data/colliding_names.yaml");
+    let (ok, text, err) = run(&[
+        "rust",
+        &file,
+        "--functions",
+        "forward_dynamics,base_inverse_dynamics",
+    ]);
+    assert!(ok, "{err}");
+    let body = |name: &str| {
+        let start = text.find(&format!("pub fn {name}(")).unwrap();
+        let end = text[start..].find("\n}\n").unwrap();
+        &text[start..start + end]
+    };
+    for arg in ["tau[0]", "tau[1]"] {
+        assert!(body("forward_dynamics").contains(arg), "{arg}");
+    }
+    for arg in ["beta[0]", "beta[2]"] {
+        assert!(body("base_inverse_dynamics").contains(arg), "{arg}");
+    }
+    // The crate's recorded checks (values of the numeric Newton–Euler) pass.
+    let dir = std::env::temp_dir().join(format!("dynsym-functions-names-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let krate = dir.join("names");
+    let (ok, _, err) = run(&[
+        "crate",
+        &file,
+        "-o",
+        krate.to_str().unwrap(),
+        "--functions",
+        "inverse_dynamics,forward_dynamics,regressor,standard_parameters,base_regressor,base_parameters,base_inverse_dynamics",
+    ]);
+    assert!(ok, "{err}");
+    common::assert_crate_tests_pass(&krate, &dir.join("target"));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn friction_asked_for_a_robot_without_friction_is_an_error_saying_how_to_add_it() {
+    let rr = robot("planar_rr");
+    for command in ["rust", "program", "crate", "eval"] {
+        let mut args = vec![command, rr.as_str(), "--functions", "gravity,friction"];
+        if command == "crate" {
+            args.extend(["-o", "never-written"]);
+        }
+        if command == "eval" {
+            args.extend(["--q", "0,0"]);
+        }
+        let (ok, text, err) = run(&args);
+        assert!(!ok && text.is_empty(), "{command}");
+        for part in [
+            "planar_rr.yaml: `friction` was asked for, and robot `planar_rr` has no joint friction",
+            "give joints `viscous:` and/or `coulomb:`",
+            "--urdf-friction",
+        ] {
+            assert!(err.contains(part), "{command}: {part}: {err}");
+        }
+        assert!(!std::path::Path::new("never-written").exists());
+    }
+    // `all` is every function the robot has.
+    let (ok, text, err) = run(&["rust", &rr, "--functions", "all"]);
+    assert!(ok && !text.contains("fn friction("), "{err}");
+}
+
+#[test]
+fn eval_refuses_torques_that_nothing_it_prints_reads() {
+    let rr = robot("planar_rr");
+    for extra in [
+        &["--rnea"][..],
+        &[][..],
+        &["--functions", "gravity,inverse_dynamics"][..],
+    ] {
+        let args = [
+            &["eval", rr.as_str(), "--q", "0.1,0.2", "--tau", "1,2"][..],
+            extra,
+        ]
+        .concat();
+        let (ok, text, err) = run(&args);
+        assert!(!ok && text.is_empty(), "{extra:?}");
+        assert!(
+            err.contains(
+                "--tau is read only by `forward_dynamics` and `forward_dynamics_derivatives`"
+            ),
+            "{extra:?}: {err}"
+        );
+    }
+    let (ok, text, err) = run(&[
+        "eval",
+        &rr,
+        "--q",
+        "0.1,0.2",
+        "--tau",
+        "1,2",
+        "--functions",
+        "forward_dynamics",
+    ]);
+    assert!(ok && text.contains("forward_dynamics"), "{err}");
+}
+
+#[test]
+fn help_lists_every_catalogue_function_and_the_groups_of_with() {
+    for command in ["rust", "program", "crate", "eval"] {
+        let (ok, text, err) = run(&[command, "--help"]);
+        assert!(ok, "{err}");
+        let words: Vec<&str> = text
+            .split(|c: char| !(c.is_ascii_alphanumeric() || c == '_'))
+            .collect();
+        for name in dynsym_core::codegen::catalogue::names() {
+            assert!(
+                words.contains(&name),
+                "{command} --help lacks {name}: {text}"
+            );
+        }
+    }
+    let (_, text, _) = run(&["eval", "--help"]);
+    let flat = text.split_whitespace().collect::<Vec<_>>().join(" ");
+    assert!(
+        flat.contains(
+            "the groups are kinematics, regressor, derivatives (group names, not key names)"
+        ),
+        "{flat}"
+    );
+    let (ok, _, err) = run(&[
+        "eval",
+        &robot("planar_rr"),
+        "--q",
+        "0,0",
+        "--with",
+        "regressor,parameters",
+    ]);
+    assert!(!ok);
+    assert!(
+        err.contains("`parameters` is a key, not a group: the group `regressor` adds it"),
+        "{err}"
+    );
+}

@@ -158,3 +158,35 @@ fn batched_trigonometry_calls_no_platform_function() {
         );
     }
 }
+
+/// `--libm` with the default batched trigonometry calls nothing of libm: the crate is
+/// `#![no_std]` and depends on nothing (it added an unused `libm` dependency).
+#[test]
+fn crate_libm_depends_on_libm_only_where_its_code_calls_it() {
+    let dir =
+        std::env::temp_dir().join(format!("dynsym-crate-libm-batched-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let krate = dir.join("planar-rr");
+    dynsym(&[
+        "crate",
+        &robot("planar_rr"),
+        "--libm",
+        "-o",
+        krate.to_str().unwrap(),
+    ]);
+    let cargo_toml = std::fs::read_to_string(krate.join("Cargo.toml")).unwrap();
+    assert!(cargo_toml.contains("[dependencies]\n\n"), "{cargo_toml}");
+    assert!(!cargo_toml.contains("libm"), "{cargo_toml}");
+    let lib = std::fs::read_to_string(krate.join("src/lib.rs")).unwrap();
+    assert!(
+        lib.contains("#![no_std]") && !lib.contains("::libm::"),
+        "{lib}"
+    );
+    let readme = std::fs::read_to_string(krate.join("README.md")).unwrap();
+    assert!(
+        readme.contains("`#![no_std]`, with no dependencies"),
+        "{readme}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}

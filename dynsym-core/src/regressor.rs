@@ -112,7 +112,7 @@ pub fn standard_model(
             if t.is_none() {
                 continue;
             }
-            let s = pool.symbol(&format!("pi{}_{}", i + 1, crate::robot::JOINT_TERMS[k].1));
+            let s = pool.fresh_symbol(&format!("pi{}_{}", i + 1, crate::robot::JOINT_TERMS[k].1));
             symbols.push(s);
             joint.push((i, k, pool.sym(s)));
         }
@@ -149,7 +149,7 @@ pub fn standard_chain(pool: &mut Pool, chain: &Chain) -> (Chain, Vec<Symbol>) {
     for j in 0..chain.mass.len() {
         let s: Vec<Symbol> = STANDARD_NAMES
             .iter()
-            .map(|name| pool.symbol(&format!("pi{}_{name}", j + 1)))
+            .map(|name| pool.fresh_symbol(&format!("pi{}_{name}", j + 1)))
             .collect();
         let v: Vec<ExprId> = s.iter().map(|s| pool.sym(*s)).collect();
         symbols.extend(&s);
@@ -1164,7 +1164,7 @@ fn regrouped_model_with(
             if gone[i] {
                 continue;
             }
-            let s = pool.symbol(&format!("rho{}_{name}", j + 1));
+            let s = pool.fresh_symbol(&format!("rho{}_{name}", j + 1));
             let index = symbols.len();
             symbols.push(s);
             v[i] = value(pool, index, s);
@@ -1180,7 +1180,7 @@ fn regrouped_model_with(
                 continue;
             }
             let index = symbols.len();
-            let s = pool.symbol(&format!("rho{}_{}", i + 1, crate::robot::JOINT_TERMS[k].1));
+            let s = pool.fresh_symbol(&format!("rho{}_{}", i + 1, crate::robot::JOINT_TERMS[k].1));
             symbols.push(s);
             let x = value(pool, index, s);
             joint.push((i, k, x));

@@ -63,3 +63,81 @@ fn a_partial_derive_has_just_its_methods() {
         GravityOnly::gravity(&Q, &GravityOnlyParams::default())
     );
 }
+
+/// The planar RR with its parameters named as the generated code names its own inputs: the
+/// torques `tau1`, `tau2` (the masses), the base parameters `beta1` (a length), the standard
+/// and regrouped parameters `pi1_m` (a length), `rho1_m` (gravity).
+#[derive(dynsym::Dynamics)]
+#[dynsym(path = "tests/data/colliding_names.yaml", functions = "all")]
+struct CollidingNames;
+
+/// The planar RR's inverse dynamics by hand (`MATH.md`), for the parameters of
+/// `colliding_names.yaml`.
+fn planar_rr_torques(
+    v: &CollidingNamesParamValues,
+    q: &[f64; 2],
+    qd: &[f64; 2],
+    qdd: &[f64; 2],
+) -> [f64; 2] {
+    let (m1, m2, a1, g) = (v.tau1, v.tau2, v.beta1, v.rho1_m);
+    let (c2, s2) = (q[1].cos(), q[1].sin());
+    let d11 = v.Izz1
+        + v.Izz2
+        + m1 * v.ac1 * v.ac1
+        + m2 * (a1 * a1 + v.ac2 * v.ac2 + 2.0 * a1 * v.ac2 * c2);
+    let d12 = v.Izz2 + m2 * (v.ac2 * v.ac2 + a1 * v.ac2 * c2);
+    let d22 = v.Izz2 + m2 * v.ac2 * v.ac2;
+    let h = m2 * a1 * v.ac2 * s2;
+    let g1 = (m1 * v.ac1 + m2 * a1) * g * q[0].cos() + m2 * v.ac2 * g * (q[0] + q[1]).cos();
+    let g2 = m2 * v.ac2 * g * (q[0] + q[1]).cos();
+    [
+        d11 * qdd[0] + d12 * qdd[1] - h * (2.0 * qd[0] * qd[1] + qd[1] * qd[1]) + g1,
+        d12 * qdd[0] + d22 * qdd[1] + h * qd[0] * qd[0] + g2,
+    ]
+}
+
+fn close(a: &[f64], b: &[f64]) -> bool {
+    a.len() == b.len()
+        && a.iter()
+            .zip(b)
+            .all(|(x, y)| (x - y).abs() <= 1e-9 * (1.0 + y.abs()))
+}
+
+fn times<const C: usize>(rows: &[[f64; C]; 2], x: &[f64; C]) -> [f64; 2] {
+    rows.map(|r| r.iter().zip(x).map(|(a, b)| a * b).sum())
+}
+
+#[test]
+fn parameters_named_as_the_generated_inputs_do_not_replace_them() {
+    let mut p = CollidingNamesParams::default();
+    for change in [0.0, 0.7] {
+        p.update(|v| {
+            v.tau1 += change;
+            v.beta1 += change / 2.0;
+            v.rho1_m -= change;
+        });
+        let expected = planar_rr_torques(p.values(), &Q, &QD, &QDD);
+        let tau = CollidingNames::inverse_dynamics(&Q, &QD, &QDD, &p);
+        assert!(close(&tau, &expected), "{tau:?} against {expected:?}");
+        // forward_dynamics reads its `tau`, not the parameters `tau1`, `tau2`.
+        let qdd = CollidingNames::forward_dynamics(&Q, &QD, &tau, &p);
+        assert!(close(&qdd, &QDD), "{qdd:?} against {QDD:?}");
+        // base_inverse_dynamics reads its `beta`, not the parameter `beta1`.
+        let beta = CollidingNames::base_parameters(&p);
+        let base = CollidingNames::base_inverse_dynamics(&Q, &QD, &QDD, &beta, &p);
+        assert!(close(&base, &expected), "{base:?} against {expected:?}");
+        let other = beta.map(|b| 2.0 * b);
+        let doubled = CollidingNames::base_inverse_dynamics(&Q, &QD, &QDD, &other, &p);
+        assert!(close(&doubled, &expected.map(|t| 2.0 * t)), "{doubled:?}");
+        // The regressors differentiate by their own symbols, not by `pi1_m` or `rho1_m`.
+        let y = CollidingNames::regressor(&Q, &QD, &QDD, &p);
+        let pi = CollidingNames::standard_parameters(&p);
+        assert!(close(&times(&y, &pi), &expected), "{:?}", times(&y, &pi));
+        let yb = CollidingNames::base_regressor(&Q, &QD, &QDD, &p);
+        assert!(
+            close(&times(&yb, &beta), &expected),
+            "{:?}",
+            times(&yb, &beta)
+        );
+    }
+}

@@ -771,13 +771,14 @@ impl std::error::Error for UnknownFunction {}
 /// once.
 pub fn select(list: &str) -> Result<Selection, UnknownFunction> {
     let mut chosen = vec![false; CATALOGUE.len()];
+    let mut named = vec![false; CATALOGUE.len()];
     for name in list.split(',').map(str::trim) {
         if name == "all" {
             chosen.iter_mut().for_each(|c| *c = true);
             continue;
         }
         match CATALOGUE.iter().position(|s| s.name == name) {
-            Some(i) => chosen[i] = true,
+            Some(i) => (chosen[i], named[i]) = (true, true),
             None => {
                 return Err(UnknownFunction {
                     name: name.to_owned(),
@@ -785,17 +786,27 @@ pub fn select(list: &str) -> Result<Selection, UnknownFunction> {
             }
         }
     }
-    Ok(Selection(chosen))
+    Ok(Selection(chosen, named))
 }
 
-/// A subset of [`CATALOGUE`].
+/// A subset of [`CATALOGUE`], and which of its functions were named (rather than implied by
+/// `all` or the default).
 #[derive(Clone, Debug, PartialEq, Eq)]
-pub struct Selection(Vec<bool>);
+pub struct Selection(Vec<bool>, Vec<bool>);
 
 impl Selection {
     /// Every function.
     pub fn all() -> Selection {
-        Selection(vec![true; CATALOGUE.len()])
+        Selection(vec![true; CATALOGUE.len()], vec![false; CATALOGUE.len()])
+    }
+
+    /// Whether the function of this name was named in the list (not only implied by `all`):
+    /// `friction` named for a robot without friction is an error, `all` skips it.
+    pub fn names(&self, name: &str) -> bool {
+        CATALOGUE
+            .iter()
+            .position(|s| s.name == name)
+            .is_some_and(|i| self.1[i])
     }
 
     /// Whether every function is in it.
@@ -829,6 +840,7 @@ impl Default for Selection {
                 .iter()
                 .map(|s| !OPT_IN.contains(&s.name))
                 .collect(),
+            vec![false; CATALOGUE.len()],
         )
     }
 }
@@ -923,7 +935,7 @@ impl<'a> Builder<'a> {
         let low = Lowered::new(pool, robot, mode);
         let n = low.dof;
         let tau: Vec<Symbol> = (0..n)
-            .map(|i| pool.symbol(&format!("tau{}", i + 1)))
+            .map(|i| pool.fresh_symbol(&format!("tau{}", i + 1)))
             .collect();
         let inputs = (mode == Mode::Symbolic && !robot.parameters.is_empty()).then(|| {
             low.q
@@ -965,8 +977,12 @@ impl<'a> Builder<'a> {
         }
     }
 
-    /// The variables of an argument array, as expressions.
+    /// The variables of an argument array, as expressions (for [`Arg::Beta`], the base
+    /// parameters are found first: their number is the array's length).
     pub fn vars(&mut self, arg: Arg) -> Vec<ExprId> {
+        if arg == Beta {
+            self.base();
+        }
         let symbols = self.symbols(arg).to_vec();
         symbols.iter().map(|s| self.pool.sym(*s)).collect()
     }
@@ -1010,7 +1026,7 @@ impl<'a> Builder<'a> {
         if self.base.is_none() {
             let base = crate::regressor::base_parameters(self.robot, BASE_STATES);
             self.beta = (0..base.len())
-                .map(|k| self.pool.symbol(&format!("beta{}", k + 1)))
+                .map(|k| self.pool.fresh_symbol(&format!("beta{}", k + 1)))
                 .collect();
             self.base = Some(base);
         }

@@ -65,6 +65,11 @@ pub enum Error {
         /// The function.
         function: String,
     },
+    /// `friction` was asked for by name, and the robot gives no joint friction.
+    NoFriction {
+        /// The robot's name.
+        robot: String,
+    },
 }
 
 impl std::fmt::Display for Error {
@@ -84,6 +89,10 @@ impl std::fmt::Display for Error {
             Error::ParameterName { name } => write!(
                 f,
                 "parameter `{name}` cannot name a field of the generated `Params` (a Rust keyword, or not an identifier)\n  help: rename the parameter"
+            ),
+            Error::NoFriction { robot } => write!(
+                f,
+                "`friction` was asked for, and robot `{robot}` has no joint friction (its friction torques would be zero): no such function is generated\n  help: give joints `viscous:` and/or `coulomb:` friction (YAML; robots/README.md, \"Joint terms\"), or for a URDF read its <dynamics damping friction> with --urdf-friction (the derive: `urdf_friction`); or leave `friction` out of the list (`all` includes it only for a robot with friction)"
             ),
             Error::NonFinite { function } => write!(
                 f,
@@ -705,6 +714,11 @@ impl Functions {
         {
             return Err(Error::ParameterName {
                 name: p.name.clone(),
+            });
+        }
+        if options.selection.names("friction") && !robot.has_friction() {
+            return Err(Error::NoFriction {
+                robot: robot.name.clone(),
             });
         }
         if options

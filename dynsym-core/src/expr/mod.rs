@@ -321,6 +321,16 @@ impl Pool {
         s
     }
 
+    /// A new symbol named `name` for display only: never equal to another symbol, and never
+    /// what [`Pool::symbol`] or [`Pool::find_symbol`] return for that name, so the inputs a
+    /// program makes for itself (the torques `tau1`, the base parameters `beta1`) cannot
+    /// collide with a description's parameter of the same name.
+    pub fn fresh_symbol(&mut self, name: &str) -> Symbol {
+        let s = Symbol(self.symbols.len() as u32);
+        self.symbols.push(name.to_owned());
+        s
+    }
+
     /// The expression of a symbol of this name.
     pub fn var(&mut self, name: &str) -> ExprId {
         let s = self.symbol(name);
