@@ -336,6 +336,15 @@ fn parameters_named_as_the_generated_inputs_do_not_replace_them() {
     for arg in ["beta[0]", "beta[2]"] {
         assert!(body("base_inverse_dynamics").contains(arg), "{arg}");
     }
+    // `program`'s text tells them apart: the torque `tau1`, the parameter `p.tau2`.
+    let (ok, text, err) = run(&["program", &file, "--functions", "forward_dynamics"]);
+    assert!(ok, "{err}");
+    let words: Vec<&str> = text
+        .split(|c: char| !(c.is_ascii_alphanumeric() || c == '_' || c == '.'))
+        .collect();
+    for word in ["tau1", "tau2", "p.tau2", "p.beta1"] {
+        assert!(words.contains(&word), "{word}: {text}");
+    }
     // The crate's recorded checks (values of the numeric Newton–Euler) pass.
     let dir = std::env::temp_dir().join(format!("dynsym-functions-names-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);

@@ -648,8 +648,24 @@ impl fmt::Display for Program {
             self.counts(),
             self.stmts.len()
         )?;
+        // A parameter by its name, or as `p.NAME` where the name reads as one of the text's own
+        // (`tau1`, `beta2`, `t3`, `k0`): the text stays unambiguous.
         let param = |op: &Operand| match op {
-            Operand::Var(Var::Param(i)) => self.params[*i].clone(),
+            Operand::Var(Var::Param(i)) => {
+                let name = &self.params[*i];
+                let own = ["qdd", "qd", "q", "tau", "beta", "t", "k", "p"]
+                    .iter()
+                    .any(|p| {
+                        name.strip_prefix(p).is_some_and(|rest| {
+                            !rest.is_empty() && rest.bytes().all(|b| b.is_ascii_digit())
+                        })
+                    });
+                if own || name == "pi" {
+                    format!("p.{name}")
+                } else {
+                    name.clone()
+                }
+            }
             other => other.to_string(),
         };
         for s in &self.stmts {
