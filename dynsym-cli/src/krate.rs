@@ -31,7 +31,7 @@ pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
     let files = krate::files_with(&pool, &functions, &robot, &source, args.libm.math())?;
     drop(stage);
     crate::output::write_dir(&args.output, &files, args.force)?;
-    crate::output::note(&format!(
+    crate::notes::defer(format!(
         "wrote crate `{}` to {}",
         krate::package_name(&functions.robot),
         args.output.display()

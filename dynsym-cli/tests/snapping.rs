@@ -265,3 +265,33 @@ fn derive_notes_fallbacks_from_exact_rationals() {
     let (_, err) = run(&["derive", &iiwa, "--numeric", "--counts"]);
     assert!(!err.contains("fell back"), "{err}");
 }
+
+#[test]
+fn quiet_silences_every_note_and_the_default_prints_one_line() {
+    let dir = std::env::temp_dir().join(format!("dynsym-cli-quiet-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("rr");
+    let rr = robot("planar_rr.yaml");
+    let (_, err) = run(&[
+        "crate",
+        &rr,
+        "-o",
+        out.to_str().unwrap(),
+        "--functions",
+        "gravity",
+    ]);
+    let (_, quiet) = run(&[
+        "crate",
+        &rr,
+        "-o",
+        out.to_str().unwrap(),
+        "--force",
+        "--functions",
+        "gravity",
+        "-q",
+    ]);
+    let _ = std::fs::remove_dir_all(&dir);
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(err.starts_with("wrote crate `"), "{err}");
+    assert_eq!(quiet, "");
+}
