@@ -45,6 +45,12 @@ pub(crate) struct Args {
     /// values there).
     #[arg(long)]
     urdf_friction: bool,
+    /// Print no notes or warnings on standard error (errors still are).
+    #[arg(short, long, conflicts_with = "verbose")]
+    quiet: bool,
+    /// Print every note and warning on a line of its own.
+    #[arg(short, long)]
+    verbose: bool,
 }
 
 pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
@@ -56,12 +62,16 @@ pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
         joint_friction: args.urdf_friction,
         ..LoadOptions::default()
     };
-    let text = yaml_text(&args.file, &options)?;
-    crate::output::write_file(&args.output, text.as_bytes())
+    crate::notes::set_level(args.quiet, args.verbose);
+    let (text, loaded) = yaml_text(&args.file, &options)?;
+    crate::output::write_file(&args.output, text.as_bytes())?;
+    crate::notes::loaded(&args.file, &loaded, dynsym_core::kinematics::Mode::Numeric);
+    Ok(())
 }
 
 /// The YAML text of a description, with comments recording where it came from.
-fn yaml_text(file: &Path, options: &LoadOptions) -> anyhow::Result<String> {
+/// With the loaded robot, for the notes.
+fn yaml_text(file: &Path, options: &LoadOptions) -> anyhow::Result<(String, robot::Loaded)> {
     let source = robot::read(file)?;
     let shown = file.display().to_string();
     if robot::format_of(file, &source) != Some(Format::Urdf) {
@@ -72,7 +82,7 @@ fn yaml_text(file: &Path, options: &LoadOptions) -> anyhow::Result<String> {
             header,
             links: Vec::new(),
         };
-        return Ok(yaml_write::to_yaml(&loaded.robot, &comments));
+        return Ok((yaml_write::to_yaml(&loaded.robot, &comments), loaded));
     }
     let import = robot::urdf::import(&source, &shown, options)?;
     let name = file
@@ -139,10 +149,13 @@ fn yaml_text(file: &Path, options: &LoadOptions) -> anyhow::Result<String> {
             lines
         })
         .collect();
-    Ok(yaml_write::to_yaml(
-        &import.robot,
-        &Comments { header, links },
-    ))
+    let text = yaml_write::to_yaml(&import.robot, &Comments { header, links });
+    let loaded = robot::Loaded {
+        robot: import.robot,
+        warnings: import.warnings,
+        angles: import.angles,
+    };
+    Ok((text, loaded))
 }
 
 /// One comment line per angle taken as a multiple of π/2, or kept as written near one.

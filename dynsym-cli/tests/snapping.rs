@@ -201,7 +201,12 @@ fn convert_writes_the_file_values_with_comments_or_snaps_with_snap_angles() {
         snapped.to_str().unwrap(),
         "--snap-angles",
     ]);
-    run(&["convert", &gen3, "-o", kept.to_str().unwrap()]);
+    let (_, note) = run(&["convert", &gen3, "-o", kept.to_str().unwrap()]);
+    assert_eq!(note.lines().count(), 1, "{note}");
+    assert!(
+        note.contains("7 angles within 1e-5 rad of a multiple of π/2 kept as written"),
+        "{note}"
+    );
     let snapped = std::fs::read_to_string(&snapped).unwrap();
     let kept = std::fs::read_to_string(&kept).unwrap();
     let _ = std::fs::remove_dir_all(&dir);
