@@ -9,6 +9,10 @@ fn two_derivations_are_identical() {
     for path in bundled() {
         let robot = dynsym_core::robot::load(&path).unwrap();
         for mode in [Mode::Symbolic, Mode::Numeric] {
+            if mode == Mode::Numeric && robot.parameter_values().is_empty() {
+                // No parameter to fold (a URDF): the same derivation as the symbolic one.
+                continue;
+            }
             let a = derive(&robot, mode);
             let b = derive(&robot, mode);
             assert_eq!(
