@@ -2,8 +2,8 @@
 //! emitter, `dynsym program`, `dynsym crate`, the derive and `dynsym eval` all iterate
 //! [`CATALOGUE`]; a user may ask for a subset ([`select`]).
 //!
-//! Each entry lists the forms its expressions may take. The first, polynomial in the joints, is
-//! always built; every further one is built where it is affordable (`O(n³)` forms up to
+//! Each entry lists the forms its expressions may take. One, polynomial in the joints, is
+//! always built; every other one is built where it is affordable (`O(n³)` forms up to
 //! [`CUBIC_FORM_MAX_DOF`] joints, the expanded closed forms of [`crate::lagrange`] only within
 //! [`CLOSED_FORM_BUDGET`]); the one of lowest [`super::cost`] is kept. A form may use the chosen expressions of an earlier entry ([`Builder::function`]), even
 //! when that entry was not asked for.
@@ -44,7 +44,7 @@ pub struct Spec {
     pub args: &'static [Arg],
     /// The result shape.
     pub shape: Shape,
-    /// The forms it may take; the first is always available.
+    /// The forms it may take; at least one is always available.
     pub forms: &'static [Form],
     /// Whether it divides by `D`'s pivots, so that `D` must be regular
     /// ([`super::check_mass_matrix`]).
@@ -66,7 +66,7 @@ pub const CATALOGUE: &[Spec] = &[
         forms: &[
             Form {
                 name: "composite inertia, joint frames",
-                build: |b| Some(flat(&b.compact_mass_matrix())),
+                build: |b| b.cubic_affordable().then(|| flat(&b.compact_mass_matrix())),
             },
             Form {
                 name: "composite rigid bodies, base frame",
@@ -217,6 +217,9 @@ pub const CATALOGUE: &[Spec] = &[
             Form {
                 name: "composite inertia and Newton–Euler",
                 build: |b| {
+                    if !b.cubic_affordable() {
+                        return None;
+                    }
                     let mut roots = flat(&b.compact_mass_matrix());
                     roots.extend(b.bias(false));
                     Some(roots)
@@ -342,6 +345,9 @@ pub const CATALOGUE: &[Spec] = &[
             Form {
                 name: "½ qdᵀ D qd, composite-inertia D",
                 build: |b| {
+                    if !b.cubic_affordable() {
+                        return None;
+                    }
                     let d = b.compact_mass_matrix();
                     Some(vec![b.quadratic_form(&d)])
                 },
@@ -573,9 +579,6 @@ pub const CATALOGUE: &[Spec] = &[
             Form {
                 name: "LDLᵀ of mass_matrix, unit columns",
                 build: |b| {
-                    if !b.cubic_affordable() {
-                        return None;
-                    }
                     let d = b.function("mass_matrix");
                     let d: Vec<Vec<ExprId>> = d.chunks(b.n).map(<[ExprId]>::to_vec).collect();
                     Some(b.inverse(&d))
@@ -584,6 +587,9 @@ pub const CATALOGUE: &[Spec] = &[
             Form {
                 name: "LDLᵀ of the composite-inertia D, unit columns",
                 build: |b| {
+                    if !b.cubic_affordable() {
+                        return None;
+                    }
                     let d = b.compact_mass_matrix();
                     Some(b.inverse(&d))
                 },
@@ -879,10 +885,12 @@ pub fn closed_forms_affordable(robot: &Robot) -> bool {
     robot.dof() <= CLOSED_FORM_MAX_DOF
 }
 
-/// The most joints for which forms with `O(n³)` nodes are built (the Coriolis matrix by
-/// differentiating `D`, forward dynamics by an unrolled `LDLᵀ`): on the 6–7-joint arms they are
-/// often the cheapest, on long chains the `O(n²)` and `O(n)` spatial algorithms always are
-/// (planar 40: Coriolis matrix cost 870 k against 13 k).
+/// The most joints for which forms with `O(n³)` nodes or operations are built (the Coriolis
+/// matrix by differentiating `D`, forward dynamics by an unrolled `LDLᵀ`, the composite-inertia
+/// `D` of the joint frames and what reads it): on the 6–7-joint arms they are often the
+/// cheapest, on long chains the `O(n²)` and `O(n)` spatial algorithms always are (planar 40:
+/// Coriolis matrix cost 870 k against 13 k; planar 100: the joint frames' `D` cost 401 k and
+/// 65 k pool nodes against the base frame's 53 k and 23 k).
 pub const CUBIC_FORM_MAX_DOF: usize = 12;
 
 /// The shared pieces the forms are built from, each built once on first use.
@@ -999,7 +1007,7 @@ impl<'a> Builder<'a> {
                 best = Some((roots, form.name, c));
             }
         }
-        let (roots, form, _) = best.expect("the first form is always available");
+        let (roots, form, _) = best.expect("one form of every entry is always available");
         self.chosen.insert(spec.name, (roots.clone(), form));
         (roots, form)
     }

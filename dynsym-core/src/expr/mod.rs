@@ -146,7 +146,8 @@ struct Meter {
 #[derive(Debug)]
 pub struct Pool {
     nodes: Vec<Node>,
-    memo: FxHashMap<Node, ExprId>,
+    /// The ids of `nodes`, found by their node's hash (each node is stored once, in `nodes`).
+    memo: hashbrown::HashTable<ExprId>,
     symbols: Vec<String>,
     symbol_ids: FxHashMap<String, Symbol>,
     expand_memo: FxHashMap<ExprId, ExprId>,
@@ -200,7 +201,7 @@ impl Pool {
     pub fn new() -> Self {
         let mut pool = Pool {
             nodes: Vec::new(),
-            memo: FxHashMap::default(),
+            memo: hashbrown::HashTable::new(),
             symbols: Vec::new(),
             symbol_ids: FxHashMap::default(),
             expand_memo: FxHashMap::default(),
@@ -224,8 +225,15 @@ impl Pool {
         number::fallbacks() - self.fallbacks_at
     }
 
+    fn hash_node(node: &Node) -> u64 {
+        use std::hash::BuildHasher;
+        rustc_hash::FxBuildHasher.hash_one(node)
+    }
+
     fn intern(&mut self, node: Node) -> ExprId {
-        if let Some(&id) = self.memo.get(&node) {
+        let hash = Self::hash_node(&node);
+        let nodes = &self.nodes;
+        if let Some(&id) = self.memo.find(hash, |id| nodes[id.index()] == node) {
             self.shared += 1;
             return id;
         }
@@ -240,8 +248,10 @@ impl Pool {
             };
             self.spend(1 + operands as u64);
         }
-        self.nodes.push(node.clone());
-        self.memo.insert(node, id);
+        self.nodes.push(node);
+        let nodes = &self.nodes;
+        self.memo
+            .insert_unique(hash, id, |id| Self::hash_node(&nodes[id.index()]));
         id
     }
 
@@ -257,7 +267,10 @@ impl Pool {
 
     /// The id of a node, if the pool holds it.
     pub fn find(&self, node: &Node) -> Option<ExprId> {
-        self.memo.get(node).copied()
+        let nodes = &self.nodes;
+        self.memo
+            .find(Self::hash_node(node), |id| nodes[id.index()] == *node)
+            .copied()
     }
 
     /// The node of an id.
