@@ -190,7 +190,8 @@ pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
             source: Some(source),
         },
         args.libm.math(),
-    )?;
+    )
+    .map_err(|e| anyhow::anyhow!("{}: {e}", args.input.file.display()))?;
     drop(stage);
     match &args.output {
         Some(path) => crate::output::write_file(path, text.as_bytes()),
@@ -207,7 +208,12 @@ pub(crate) fn run_program(args: &ProgramArgs) -> anyhow::Result<()> {
         p.name = "Params::new";
         p
     });
-    for p in prepare.into_iter().chain(functions.programs(&pool)) {
+    let programs = functions.programs(&pool);
+    if !args.counts {
+        dynsym_core::codegen::check_emitted_size(functions.dof, &programs)
+            .map_err(|e| anyhow::anyhow!("{}: {e}", args.input.file.display()))?;
+    }
+    for p in prepare.into_iter().chain(programs) {
         if args.counts {
             out.push_str(&format!(
                 "{:18} {:6} statements  {}\n",

@@ -65,6 +65,19 @@ pub enum Error {
         /// The function.
         function: String,
     },
+    /// The generated functions outgrow a limit: their expressions while `function` is built
+    /// ([`Options::pool_limit`], in bytes), or the straight-line statements of the functions
+    /// while they are emitted ([`MAX_STATEMENTS_EMITTED`]).
+    TooLarge {
+        /// The robot's joints.
+        dof: usize,
+        /// The function being built, or `None` for the statements of all of them.
+        function: Option<&'static str>,
+        /// How large it had grown: bytes of expressions, or statements.
+        size: usize,
+        /// The limit passed.
+        limit: usize,
+    },
 }
 
 impl std::fmt::Display for Error {
@@ -90,8 +103,53 @@ impl std::fmt::Display for Error {
                 "a constant of `{function}` overflows f64: the description's values are too large\n  help: keep every value within ±{:e} (SI units: m, kg, kg·m²)",
                 crate::robot::MAX_MAGNITUDE
             ),
+            Error::TooLarge {
+                dof,
+                function: Some(function),
+                size,
+                limit,
+            } => write!(
+                f,
+                "the generated functions of this {dof}-joint chain grow too large: building `{function}` passed {} MB of expressions (the limit is {} MB)\n  help: ask for fewer functions (`--functions gravity,inverse_dynamics`: the Newton–Euler ones grow linearly with the joints, the matrices quadratically), or use `dynsym eval --rnea` (numeric Newton–Euler, any length)",
+                size / 1_000_000,
+                limit / 1_000_000
+            ),
+            Error::TooLarge {
+                dof,
+                function: None,
+                size,
+                limit,
+            } => write!(
+                f,
+                "the generated code of this {dof}-joint chain is too large: {size} statements, more than the {limit} that are emitted\n  help: ask for fewer functions (`--functions gravity,inverse_dynamics`: the Newton–Euler ones grow linearly with the joints, the matrices quadratically), or use `dynsym eval` (the same expressions, evaluated without code) or `dynsym eval --rnea`"
+            ),
         }
     }
+}
+
+/// The most bytes of expressions ([`crate::expr::Pool::bytes`]) that [`Functions::with`] builds
+/// by default ([`Options::pool_limit`]): a 1,000-link spatial chain's `dynsym eval` takes
+/// 2.6 GB, the default functions of 600 links 2.9 GB; past it the build stops at once with
+/// [`Error::TooLarge`] rather than exhausting memory.
+pub const POOL_LIMIT: usize = 4_000_000_000;
+
+/// The most straight-line statements (over every function) that the module emitters turn into
+/// Rust ([`rust::module_tokens`]; `dynsym program` prints as many): tokens and formatting take
+/// about 1 KB per statement (a 100-link chain's module, 1.5 M statements, 1.6 GB).
+pub const MAX_STATEMENTS_EMITTED: usize = 3_000_000;
+
+/// [`Error::TooLarge`] if the programs have more than [`MAX_STATEMENTS_EMITTED`] statements.
+pub fn check_emitted_size(dof: usize, programs: &[Program]) -> Result<(), Error> {
+    let size: usize = programs.iter().map(|p| p.stmts.len()).sum();
+    if size > MAX_STATEMENTS_EMITTED {
+        return Err(Error::TooLarge {
+            dof,
+            function: None,
+            size,
+            limit: MAX_STATEMENTS_EMITTED,
+        });
+    }
+    Ok(())
 }
 
 impl std::error::Error for Error {}
@@ -666,6 +724,8 @@ pub struct Options {
     pub closed_forms: ClosedForms,
     /// The frame of `frame_pose`, `jacobian` and `jacobian_dot_qd`; `None`: [`Frame::tip`].
     pub frame: Option<Frame>,
+    /// The most bytes of expressions the functions may take ([`POOL_LIMIT`] by default).
+    pub pool_limit: usize,
 }
 
 impl Options {
@@ -676,6 +736,7 @@ impl Options {
             selection: Selection::default(),
             closed_forms: ClosedForms::WithinBudget,
             frame: None,
+            pool_limit: POOL_LIMIT,
         }
     }
 }
@@ -715,51 +776,63 @@ impl Functions {
             check_mass_matrix(robot)?;
         }
         let frame = options.frame.clone().unwrap_or_else(|| Frame::tip(robot));
-        let mut b = Builder::new(pool, robot, mode, options.closed_forms, frame.clone());
-        let mut functions = Vec::new();
-        let friction = robot.has_friction();
-        let armature = b.low.has_armature();
-        for spec in options.selection.specs() {
-            if spec.name == "friction" && !friction {
-                continue;
-            }
+        let mut building = "";
+        let built = pool.within_size_limit(options.pool_limit, |pool| {
+            let building = &mut building;
+            let mut b = Builder::new(pool, robot, mode, options.closed_forms, frame.clone());
+            let mut functions = Vec::new();
+            let friction = robot.has_friction();
+            let armature = b.low.has_armature();
+            for spec in options.selection.specs() {
+                if spec.name == "friction" && !friction {
+                    continue;
+                }
+                *building = spec.name;
             let (roots, form) = b.build(spec);
-            let mut doc = if spec.of_frame {
-                format!("{} The frame: {}.", spec.doc, frame.describe(robot))
-            } else {
-                spec.doc.to_owned()
-            };
-            doc.push_str(joint_terms_doc(spec.name, armature, friction));
-            if spec.name == "base_parameters" {
-                let base = b.base();
-                let list: Vec<String> = base
-                    .text
-                    .iter()
-                    .enumerate()
-                    .map(|(k, t)| format!("`b{} = {t}`", k + 1))
-                    .collect();
-                doc.push_str(&format!(
-                    " Over the standard parameters (`standard_parameters`' names): {}.",
-                    list.join(", ")
-                ));
+                let mut doc = if spec.of_frame {
+                    format!("{} The frame: {}.", spec.doc, frame.describe(robot))
+                } else {
+                    spec.doc.to_owned()
+                };
+                doc.push_str(joint_terms_doc(spec.name, armature, friction));
+                if spec.name == "base_parameters" {
+                    let base = b.base();
+                    let list: Vec<String> = base
+                        .text
+                        .iter()
+                        .enumerate()
+                        .map(|(k, t)| format!("`b{} = {t}`", k + 1))
+                        .collect();
+                    doc.push_str(&format!(
+                        " Over the standard parameters (`standard_parameters`' names): {}.",
+                        list.join(", ")
+                    ));
+                }
+                functions.push(Function {
+                    name: spec.name,
+                    trait_name: spec.trait_name,
+                    doc,
+                    args: spec.args.to_vec(),
+                    shape: spec.shape,
+                    form,
+                    roots,
+                });
             }
-            functions.push(Function {
-                name: spec.name,
-                trait_name: spec.trait_name,
-                doc,
-                args: spec.args.to_vec(),
-                shape: spec.shape,
-                form,
-                roots,
-            });
-        }
-        let symbols: Vec<(Arg, Vec<Symbol>)> = [Arg::Q, Arg::Qd, Arg::Qdd, Arg::Tau, Arg::Beta]
-            .into_iter()
-            .map(|a| (a, b.symbols(a).to_vec()))
-            .collect();
-        let n = b.n;
-        let base = b.take_base();
-        drop(b);
+            let symbols: Vec<(Arg, Vec<Symbol>)> = [Arg::Q, Arg::Qd, Arg::Qdd, Arg::Tau, Arg::Beta]
+                .into_iter()
+                .map(|a| (a, b.symbols(a).to_vec()))
+                .collect();
+            let n = b.n;
+            let base = b.take_base();
+            (functions, symbols, n, base)
+        });
+        let too_large = |full: crate::expr::PoolFull, function| Error::TooLarge {
+            dof: robot.dof(),
+            function: Some(function),
+            size: full.bytes,
+            limit: full.limit,
+        };
+        let (functions, symbols, n, base) = built.map_err(|full| too_large(full, building))?;
         let params = match mode {
             Mode::Numeric => Vec::new(),
             Mode::Symbolic => robot
@@ -785,7 +858,10 @@ impl Functions {
                 .flat_map(|(_, s)| s.iter().copied())
                 .collect();
             let all: Vec<ExprId> = functions.iter().flat_map(|f| f.roots.clone()).collect();
-            prepare::Hoisted::new(pool, &all, &inputs)
+            pool.within_size_limit(options.pool_limit, |pool| {
+                prepare::Hoisted::new(pool, &all, &inputs)
+            })
+            .map_err(|full| too_large(full, "Params::new"))?
         };
         Ok(Functions {
             robot: robot.name.clone(),
@@ -874,15 +950,16 @@ pub fn cost_with(pool: &Pool, roots: &[ExprId], inputs: Option<&FxHashSet<Symbol
     let mut varying: rustc_hash::FxHashMap<ExprId, bool> = rustc_hash::FxHashMap::default();
     for &id in &order {
         let node = pool.node(id);
-        let v = match (inputs, node) {
-            (None, _) => true,
-            (Some(inputs), Node::Sym(s)) => inputs.contains(s),
-            (Some(_), Node::Num(_) | Node::Pi) => false,
-            (Some(_), node) => pool.children(node).iter().any(|c| varying[c]),
-        };
-        varying.insert(id, v);
-        if !v {
-            continue;
+        if let Some(inputs) = inputs {
+            let v = match node {
+                Node::Sym(s) => inputs.contains(s),
+                Node::Num(_) | Node::Pi => false,
+                node => pool.children(node).iter().any(|c| varying[c]),
+            };
+            varying.insert(id, v);
+            if !v {
+                continue;
+            }
         }
         let fixed = |c: &ExprId| inputs.is_some() && !varying[c];
         total += match node {

@@ -188,6 +188,7 @@ pub fn module_tokens_with(
 ) -> Result<TokenStream, super::Error> {
     let Emit { math, trig } = emit.into();
     let mut programs = functions.programs(pool);
+    super::check_emitted_size(functions.dof, &programs)?;
     if trig == Trig::Batched {
         programs.iter_mut().for_each(Program::batch_trig);
     }
@@ -628,10 +629,12 @@ impl<'a> Emitter<'a> {
 
     /// `k + Σ c·x` as a chain of multiply–adds ([`fma`]): the terms of coefficient ±1 added
     /// first, then one `fma` per scaled term and per product fused into the sum (its last
-    /// factor the multiplier, the rest and the coefficient the multiplicand).
+    /// factor the multiplier, the rest and the coefficient the multiplicand). Past
+    /// [`MAX_FMA_NESTING`] nested calls the chain goes on in a block, one `let` per stretch.
     fn sum(&self, k: f64, terms: &[(f64, Operand)]) -> TokenStream {
         let mut acc: Option<TokenStream> = (k != 0.0).then(|| number(k));
         let mut later = Vec::new();
+        let (mut nesting, mut stretches) = (0, Vec::new());
         for (c, x) in terms {
             let fused = matches!(x, Operand::Temp(t) if self.fused.contains_key(t));
             if c.abs() == 1.0 && !fused {
@@ -669,15 +672,30 @@ impl<'a> Emitter<'a> {
             }
             acc = Some(match acc {
                 None => quote!(#head * #last),
-                Some(a) => {
+                Some(mut a) => {
                     self.uses_fma.set(true);
+                    nesting += 1;
+                    if nesting > MAX_FMA_NESTING {
+                        stretches.push(quote!(let partial_sum = #a;));
+                        (a, nesting) = (quote!(partial_sum), 1);
+                    }
                     quote!(fma(#head, #last, #a))
                 }
             });
         }
-        acc.unwrap_or_else(|| quote!(0.0))
+        let acc = acc.unwrap_or_else(|| quote!(0.0));
+        if stretches.is_empty() {
+            acc
+        } else {
+            quote!({ #(#stretches)* #acc })
+        }
     }
 }
+
+/// The most `fma` calls nested in one expression: the parsers of the generated code (`syn` for
+/// the formatting, `rustc`) recurse once per call, and a 100-link chain's sums of a hundred
+/// fused terms overflowed the 8 MB stack of the main thread.
+const MAX_FMA_NESTING: usize = 48;
 
 /// `a * b * c`.
 fn product(factors: &[TokenStream]) -> TokenStream {

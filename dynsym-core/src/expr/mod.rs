@@ -142,12 +142,33 @@ struct Meter {
     exceeded: Option<Exceeded>,
 }
 
+/// What [`Pool::bytes`] counts per node besides its operands: the node, its hash and its entry
+/// in the hash table (an id and a control byte, at most 7/8 full).
+pub const NODE_BYTES: usize = std::mem::size_of::<Node>() + 8 + 6;
+
+/// A pool reached the size limit of [`Pool::within_size_limit`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct PoolFull {
+    /// The nodes it held.
+    pub nodes: usize,
+    /// The bytes it would have held with the next node ([`Pool::bytes`]).
+    pub bytes: usize,
+    /// The limit.
+    pub limit: usize,
+}
+
 /// The arena of expressions.
 #[derive(Debug)]
 pub struct Pool {
     nodes: Vec<Node>,
     /// The ids of `nodes`, found by their node's hash (each node is stored once, in `nodes`).
     memo: hashbrown::HashTable<ExprId>,
+    /// The hash of each node of `nodes`, so that growing `memo` hashes no node again.
+    hashes: Vec<u64>,
+    /// The bytes the nodes hold, estimated ([`Pool::bytes`]).
+    bytes: usize,
+    /// The most `bytes` may reach ([`Pool::within_size_limit`]).
+    size_limit: usize,
     symbols: Vec<String>,
     symbol_ids: FxHashMap<String, Symbol>,
     expand_memo: FxHashMap<ExprId, ExprId>,
@@ -202,6 +223,9 @@ impl Pool {
         let mut pool = Pool {
             nodes: Vec::new(),
             memo: hashbrown::HashTable::new(),
+            hashes: Vec::new(),
+            bytes: 0,
+            size_limit: usize::MAX,
             symbols: Vec::new(),
             symbol_ids: FxHashMap::default(),
             expand_memo: FxHashMap::default(),
@@ -237,6 +261,7 @@ impl Pool {
             self.shared += 1;
             return id;
         }
+        self.grow(&node);
         let id = ExprId(u32::try_from(self.nodes.len()).expect("expression pool overflow"));
         debug_assert!(self.children(&node).iter().all(|c| *c < id));
         if self.meter.is_some() {
@@ -249,10 +274,55 @@ impl Pool {
             self.spend(1 + operands as u64);
         }
         self.nodes.push(node);
-        let nodes = &self.nodes;
-        self.memo
-            .insert_unique(hash, id, |id| Self::hash_node(&nodes[id.index()]));
+        self.hashes.push(hash);
+        let hashes = &self.hashes;
+        self.memo.insert_unique(hash, id, |id| hashes[id.index()]);
         id
+    }
+
+    /// Counts a new node's bytes; past the size limit in force, unwinds to
+    /// [`Pool::within_size_limit`] (the node not added).
+    fn grow(&mut self, node: &Node) {
+        let operands = match node {
+            Node::Add(_, ts) => std::mem::size_of_val::<[(ExprId, Number)]>(ts),
+            Node::Mul(fs) => std::mem::size_of_val::<[(ExprId, i32)]>(fs),
+            _ => 0,
+        };
+        let bytes = self.bytes + NODE_BYTES + operands;
+        if bytes > self.size_limit {
+            std::panic::resume_unwind(Box::new(PoolFull {
+                nodes: self.nodes.len(),
+                bytes,
+                limit: self.size_limit,
+            }));
+        }
+        self.bytes = bytes;
+    }
+
+    /// The bytes the pool's nodes hold, estimated: per node its [`Node`], its hash and its entry
+    /// in the hash table, and its operands.
+    pub fn bytes(&self) -> usize {
+        self.bytes
+    }
+
+    /// `f` with the pool limited to `limit` bytes ([`Pool::bytes`]): the first node that would
+    /// pass it stops `f` at once (the pool unwinds, without the panic hook: nothing is printed)
+    /// and the result is [`PoolFull`]; the pool stays valid (every node complete), but what `f`
+    /// was building is lost. Other panics pass through. Requires unwinding (`panic = "abort"`
+    /// turns the stop into an abort).
+    pub fn within_size_limit<T>(
+        &mut self,
+        limit: usize,
+        f: impl FnOnce(&mut Pool) -> T,
+    ) -> Result<T, PoolFull> {
+        let outer = self.size_limit;
+        self.size_limit = limit.min(outer);
+        let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| f(self)));
+        self.size_limit = outer;
+        result.map_err(|payload| match payload.downcast::<PoolFull>() {
+            Ok(full) => *full,
+            Err(other) => std::panic::resume_unwind(other),
+        })
     }
 
     /// The children of a node, in its order.
@@ -966,7 +1036,12 @@ impl Pool {
             if std::mem::replace(&mut seen[id.index()], true) {
                 continue;
             }
-            stack.extend(self.children(self.node(id)));
+            match self.node(id) {
+                Node::Num(_) | Node::Sym(_) | Node::Pi => {}
+                Node::Add(_, ts) => stack.extend(ts.iter().map(|t| t.0)),
+                Node::Mul(fs) => stack.extend(fs.iter().map(|f| f.0)),
+                Node::Sin(x) | Node::Cos(x) | Node::Sign(x) => stack.push(*x),
+            }
         }
         seen.iter()
             .enumerate()
