@@ -39,7 +39,11 @@ fn run(path: &str, mode: Mode, all: bool) {
     let frame = Frame::tip(&robot);
     let start = Instant::now();
     let mut b = Builder::new(&mut pool, &robot, mode, ClosedForms::Never, frame);
-    println!("{path}: lowered, pool {} ({:.2} s)", b.pool.len(), start.elapsed().as_secs_f64());
+    println!(
+        "{path}: lowered, pool {} ({:.2} s)",
+        b.pool.len(),
+        start.elapsed().as_secs_f64()
+    );
     for spec in CATALOGUE {
         if !all && OPT_IN.contains(&spec.name) {
             continue;
@@ -66,5 +70,9 @@ fn run(path: &str, mode: Mode, all: bool) {
         }
         b.build(spec);
     }
-    println!("total pool {} ({:.2} s)", b.pool.len(), start.elapsed().as_secs_f64());
+    println!(
+        "total pool {} ({:.2} s)",
+        b.pool.len(),
+        start.elapsed().as_secs_f64()
+    );
 }

@@ -1492,4 +1492,141 @@ mod tests {
         let tail: Vec<&str> = CATALOGUE[first..].iter().map(|s| s.name).collect();
         assert_eq!(tail, KINEMATICS);
     }
+
+    /// An `n`-link spatial chain (general origins and axes), numbers only.
+    fn spatial_chain(n: usize) -> crate::robot::Robot {
+        let mut s = format!("name: spatial{n}\ngravity: [0.3, -0.2, -9.81]\nlinks:\n");
+        for i in 1..=n {
+            let x = 0.1 + 0.01 * i as f64;
+            s += &format!(
+                "  - name: link{i}\n    joint: revolute\n    origin: {{ xyz: [{x}, 0.02, -0.03], rpy: [0.3, {x}, -0.7] }}\n    axis: [0.48, 0.6, 0.64]\n    mass: {}\n    com: [0.05, -0.02, {x}]\n    inertia: {{ ixx: 0.03, iyy: 0.04, izz: 0.05, ixy: 0.001 }}\n",
+                1.0 + 0.1 * i as f64
+            );
+        }
+        crate::robot::yaml::parse(&s, "spatial.yaml").unwrap_or_else(|e| panic!("{e}"))
+    }
+
+    /// The pool bytes of `dynsym eval`'s functions on an `n`-link spatial chain.
+    fn eval_bytes(n: usize) -> usize {
+        let robot = spatial_chain(n);
+        let mut pool = crate::expr::Pool::new();
+        let options = crate::codegen::Options {
+            selection: super::select(
+                "mass_matrix, coriolis_matrix, coriolis_torque, gravity, inverse_dynamics",
+            )
+            .unwrap(),
+            closed_forms: super::ClosedForms::Never,
+            ..crate::codegen::Options::new(crate::kinematics::Mode::Numeric)
+        };
+        crate::codegen::Functions::with(&mut pool, &robot, &options).unwrap();
+        pool.bytes()
+    }
+
+    /// What `dynsym eval` builds grows at most like the entries of `D` and `C` (n²), with a
+    /// constant that keeps 1,000 links within memory (the joint frames' composite-inertia `D`,
+    /// 22 nodes per n², is no longer built past `CUBIC_FORM_MAX_DOF` joints).
+    #[test]
+    fn the_expressions_of_eval_grow_at_most_like_the_matrices() {
+        let sizes: Vec<usize> = [20, 40, 80].map(eval_bytes).to_vec();
+        for (k, n) in [20usize, 40, 80].iter().enumerate() {
+            let per = sizes[k] / (n * n);
+            assert!(per < 20_000, "{n} links: {} bytes, {per} per n²", sizes[k]);
+        }
+        // 6.6 KB per n² at 80 links (with the joint frames' D, about 10 KB).
+        assert!(sizes[2] / (80 * 80) < 8_000, "{sizes:?}");
+        for k in 1..3 {
+            let ratio = sizes[k] as f64 / sizes[k - 1] as f64;
+            assert!(ratio <= 4.0, "x{ratio:.2} from {sizes:?}");
+        }
+    }
+
+    /// Past the size limit, code generation stops at once with an error that names the function
+    /// being built, how large it had grown and the limit, and has built no more than the limit.
+    #[test]
+    fn a_size_limit_stops_code_generation_with_what_to_do() {
+        let robot = spatial_chain(40);
+        let limit = eval_bytes(40) / 2;
+        let mut pool = crate::expr::Pool::new();
+        let options = crate::codegen::Options {
+            pool_limit: limit,
+            ..crate::codegen::Options::new(crate::kinematics::Mode::Numeric)
+        };
+        let e = match crate::codegen::Functions::with(&mut pool, &robot, &options) {
+            Err(e) => e,
+            Ok(_) => panic!("built past the limit"),
+        };
+        let crate::codegen::Error::TooLarge {
+            dof,
+            function: Some(function),
+            size,
+            limit: l,
+        } = e
+        else {
+            panic!("{e:?}")
+        };
+        assert_eq!((dof, l), (40, limit));
+        assert!(size > limit && spec(function).is_some(), "{e}");
+        assert!(pool.bytes() <= limit, "{} bytes built", pool.bytes());
+        let text = e.to_string();
+        for part in [
+            "40-joint",
+            function,
+            "MB",
+            "--functions",
+            "dynsym eval --rnea",
+        ] {
+            assert!(text.contains(part), "{part}: {text}");
+        }
+        // The pool is whole: it builds the functions afresh within the default limit.
+        let f = crate::codegen::Functions::new(&mut pool, &robot, crate::kinematics::Mode::Numeric);
+        assert!(f.is_ok());
+    }
+
+    /// The emitters refuse more statements than they can format, saying how many.
+    #[test]
+    fn too_many_statements_are_refused_before_emitting() {
+        let robot = spatial_chain(20);
+        let mut pool = crate::expr::Pool::new();
+        let f = crate::codegen::Functions::new(&mut pool, &robot, crate::kinematics::Mode::Numeric)
+            .unwrap();
+        let programs = f.programs(&pool);
+        let total: usize = programs.iter().map(|p| p.stmts.len()).sum();
+        assert!(crate::codegen::check_emitted_size_within(20, &programs, total).is_ok());
+        let e = crate::codegen::check_emitted_size_within(20, &programs, total - 1).unwrap_err();
+        let text = e.to_string();
+        let count = format!("{total} statements");
+        for part in [count.as_str(), "--functions", "dynsym eval"] {
+            assert!(text.contains(part), "{part}: {text}");
+        }
+    }
+
+    /// A sum of many fused terms is emitted in stretches of at most `MAX_FMA_NESTING` nested
+    /// `fma` calls (a 100-link chain's overflowed the stack of the code's parser).
+    #[test]
+    fn long_fused_sums_nest_a_bounded_depth() {
+        let robot = spatial_chain(70);
+        let mut pool = crate::expr::Pool::new();
+        let options = crate::codegen::Options {
+            selection: super::select("kinetic_energy").unwrap(),
+            ..crate::codegen::Options::new(crate::kinematics::Mode::Numeric)
+        };
+        let f = crate::codegen::Functions::with(&mut pool, &robot, &options).unwrap();
+        let code = crate::codegen::rust::module_source(&pool, &f, &Default::default()).unwrap();
+        assert!(code.contains("partial_sum"));
+        // The deepest nesting of `fma(` calls: a stack of open brackets, marked where `fma(`.
+        let (mut open, mut depth, mut deepest) = (Vec::new(), 0, 0);
+        for (i, c) in code.char_indices() {
+            match c {
+                '(' => {
+                    let fma = code[..i].ends_with("fma");
+                    depth += usize::from(fma);
+                    deepest = deepest.max(depth);
+                    open.push(fma);
+                }
+                ')' => depth -= usize::from(open.pop().unwrap()),
+                _ => {}
+            }
+        }
+        assert!((40..=48).contains(&deepest), "{deepest} nested fma calls");
+    }
 }

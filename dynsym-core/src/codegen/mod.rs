@@ -135,18 +135,27 @@ pub const POOL_LIMIT: usize = 4_000_000_000;
 
 /// The most straight-line statements (over every function) that the module emitters turn into
 /// Rust ([`rust::module_tokens`]; `dynsym program` prints as many): tokens and formatting take
-/// about 1 KB per statement (a 100-link chain's module, 1.5 M statements, 1.6 GB).
-pub const MAX_STATEMENTS_EMITTED: usize = 3_000_000;
+/// about 4.7 KB per statement (a 100-link spatial chain's module: 347 k statements, 1.6 GB).
+pub const MAX_STATEMENTS_EMITTED: usize = 800_000;
 
 /// [`Error::TooLarge`] if the programs have more than [`MAX_STATEMENTS_EMITTED`] statements.
 pub fn check_emitted_size(dof: usize, programs: &[Program]) -> Result<(), Error> {
+    check_emitted_size_within(dof, programs, MAX_STATEMENTS_EMITTED)
+}
+
+/// [`Error::TooLarge`] if the programs have more than `limit` statements.
+pub fn check_emitted_size_within(
+    dof: usize,
+    programs: &[Program],
+    limit: usize,
+) -> Result<(), Error> {
     let size: usize = programs.iter().map(|p| p.stmts.len()).sum();
-    if size > MAX_STATEMENTS_EMITTED {
+    if size > limit {
         return Err(Error::TooLarge {
             dof,
             function: None,
             size,
-            limit: MAX_STATEMENTS_EMITTED,
+            limit,
         });
     }
     Ok(())
@@ -788,7 +797,7 @@ impl Functions {
                     continue;
                 }
                 *building = spec.name;
-            let (roots, form) = b.build(spec);
+                let (roots, form) = b.build(spec);
                 let mut doc = if spec.of_frame {
                     format!("{} The frame: {}.", spec.doc, frame.describe(robot))
                 } else {

@@ -270,3 +270,37 @@ fn angle_sums_fold_back() {
     let s = p.simplify(e);
     assert_eq!(p.terms(s).len(), 2);
 }
+
+#[test]
+fn a_size_limit_stops_construction_at_the_first_node_past_it() {
+    let mut pool = Pool::new();
+    let x = pool.var("x");
+    let before = (pool.len(), pool.bytes());
+    let limit = before.1 + 100 * NODE_BYTES;
+    let mut built = 0;
+    let full = pool
+        .within_size_limit(limit, |pool| {
+            let mut acc = x;
+            for k in 2..1_000_000 {
+                let power = pool.pow(x, k);
+                acc = pool.add(acc, power);
+                built += 1;
+            }
+            acc
+        })
+        .unwrap_err();
+    assert!(full.bytes > limit && full.limit == limit, "{full:?}");
+    assert!(pool.bytes() <= limit && built < 100, "{built} sums built");
+    assert_eq!(full.nodes, pool.len());
+    // The pool is whole and unlimited again: what it holds is found, and it grows.
+    let x2 = pool.pow(x, 2);
+    assert_eq!(pool.find(pool.node(x2)), Some(x2));
+    let y = pool.var("y");
+    let sum = pool.add(x2, y);
+    assert!(pool.len() > full.nodes && pool.find(pool.node(sum)) == Some(sum));
+    // Other panics pass through.
+    let other = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        pool.within_size_limit(usize::MAX, |_| panic!("another"))
+    }));
+    assert!(other.is_err());
+}
