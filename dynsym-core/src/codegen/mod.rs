@@ -128,9 +128,10 @@ impl std::fmt::Display for Error {
 }
 
 /// The most bytes of expressions ([`crate::expr::Pool::bytes`]) that [`Functions::with`] builds
-/// by default ([`Options::pool_limit`]): a 1,000-link spatial chain's `dynsym eval` takes
-/// 2.6 GB, the default functions of 600 links 2.9 GB; past it the build stops at once with
-/// [`Error::TooLarge`] rather than exhausting memory.
+/// by default ([`Options::pool_limit`]): a 1,000-link spatial chain's `dynsym eval` fits (3.6 GB
+/// peak), its default functions for `dynsym rust` pass it while building
+/// `link_origin_jacobians`; past it the build stops at once with [`Error::TooLarge`] rather than
+/// exhausting memory.
 pub const POOL_LIMIT: usize = 4_000_000_000;
 
 /// The most straight-line statements (over every function) that the module emitters turn into
