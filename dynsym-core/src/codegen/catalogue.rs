@@ -2,8 +2,8 @@
 //! emitter, `dynsym program`, `dynsym crate`, the derive and `dynsym eval` all iterate
 //! [`CATALOGUE`]; a user may ask for a subset ([`select`]).
 //!
-//! Each entry lists the forms its expressions may take. The first, polynomial in the joints, is
-//! always built; every further one is built where it is affordable (`O(n³)` forms up to
+//! Each entry lists the forms its expressions may take. One, polynomial in the joints, is
+//! always built; every other one is built where it is affordable (`O(n³)` forms up to
 //! [`CUBIC_FORM_MAX_DOF`] joints, the expanded closed forms of [`crate::lagrange`] only within
 //! [`CLOSED_FORM_BUDGET`]); the one of lowest [`super::cost`] is kept. A form may use the chosen expressions of an earlier entry ([`Builder::function`]), even
 //! when that entry was not asked for.
@@ -44,7 +44,7 @@ pub struct Spec {
     pub args: &'static [Arg],
     /// The result shape.
     pub shape: Shape,
-    /// The forms it may take; the first is always available.
+    /// The forms it may take; at least one is always available.
     pub forms: &'static [Form],
     /// Whether it divides by `D`'s pivots, so that `D` must be regular
     /// ([`super::check_mass_matrix`]).
@@ -66,7 +66,7 @@ pub const CATALOGUE: &[Spec] = &[
         forms: &[
             Form {
                 name: "composite inertia, joint frames",
-                build: |b| Some(flat(&b.compact_mass_matrix())),
+                build: |b| b.cubic_affordable().then(|| flat(&b.compact_mass_matrix())),
             },
             Form {
                 name: "composite rigid bodies, base frame",
@@ -217,6 +217,9 @@ pub const CATALOGUE: &[Spec] = &[
             Form {
                 name: "composite inertia and Newton–Euler",
                 build: |b| {
+                    if !b.cubic_affordable() {
+                        return None;
+                    }
                     let mut roots = flat(&b.compact_mass_matrix());
                     roots.extend(b.bias(false));
                     Some(roots)
@@ -342,6 +345,9 @@ pub const CATALOGUE: &[Spec] = &[
             Form {
                 name: "½ qdᵀ D qd, composite-inertia D",
                 build: |b| {
+                    if !b.cubic_affordable() {
+                        return None;
+                    }
                     let d = b.compact_mass_matrix();
                     Some(vec![b.quadratic_form(&d)])
                 },
@@ -573,9 +579,6 @@ pub const CATALOGUE: &[Spec] = &[
             Form {
                 name: "LDLᵀ of mass_matrix, unit columns",
                 build: |b| {
-                    if !b.cubic_affordable() {
-                        return None;
-                    }
                     let d = b.function("mass_matrix");
                     let d: Vec<Vec<ExprId>> = d.chunks(b.n).map(<[ExprId]>::to_vec).collect();
                     Some(b.inverse(&d))
@@ -584,6 +587,9 @@ pub const CATALOGUE: &[Spec] = &[
             Form {
                 name: "LDLᵀ of the composite-inertia D, unit columns",
                 build: |b| {
+                    if !b.cubic_affordable() {
+                        return None;
+                    }
                     let d = b.compact_mass_matrix();
                     Some(b.inverse(&d))
                 },
@@ -891,10 +897,12 @@ pub fn closed_forms_affordable(robot: &Robot) -> bool {
     robot.dof() <= CLOSED_FORM_MAX_DOF
 }
 
-/// The most joints for which forms with `O(n³)` nodes are built (the Coriolis matrix by
-/// differentiating `D`, forward dynamics by an unrolled `LDLᵀ`): on the 6–7-joint arms they are
-/// often the cheapest, on long chains the `O(n²)` and `O(n)` spatial algorithms always are
-/// (planar 40: Coriolis matrix cost 870 k against 13 k).
+/// The most joints for which forms with `O(n³)` nodes or operations are built (the Coriolis
+/// matrix by differentiating `D`, forward dynamics by an unrolled `LDLᵀ`, the composite-inertia
+/// `D` of the joint frames and what reads it): on the 6–7-joint arms they are often the
+/// cheapest, on long chains the `O(n²)` and `O(n)` spatial algorithms always are (planar 40:
+/// Coriolis matrix cost 870 k against 13 k; planar 100: the joint frames' `D` cost 401 k and
+/// 65 k pool nodes against the base frame's 53 k and 23 k).
 pub const CUBIC_FORM_MAX_DOF: usize = 12;
 
 /// The shared pieces the forms are built from, each built once on first use.
@@ -1015,7 +1023,7 @@ impl<'a> Builder<'a> {
                 best = Some((roots, form.name, c));
             }
         }
-        let (roots, form, _) = best.expect("the first form is always available");
+        let (roots, form, _) = best.expect("one form of every entry is always available");
         self.chosen.insert(spec.name, (roots.clone(), form));
         (roots, form)
     }
@@ -1499,5 +1507,142 @@ mod tests {
         let first = CATALOGUE.len() - KINEMATICS.len();
         let tail: Vec<&str> = CATALOGUE[first..].iter().map(|s| s.name).collect();
         assert_eq!(tail, KINEMATICS);
+    }
+
+    /// An `n`-link spatial chain (general origins and axes), numbers only.
+    fn spatial_chain(n: usize) -> crate::robot::Robot {
+        let mut s = format!("name: spatial{n}\ngravity: [0.3, -0.2, -9.81]\nlinks:\n");
+        for i in 1..=n {
+            let x = 0.1 + 0.01 * i as f64;
+            s += &format!(
+                "  - name: link{i}\n    joint: revolute\n    origin: {{ xyz: [{x}, 0.02, -0.03], rpy: [0.3, {x}, -0.7] }}\n    axis: [0.48, 0.6, 0.64]\n    mass: {}\n    com: [0.05, -0.02, {x}]\n    inertia: {{ ixx: 0.03, iyy: 0.04, izz: 0.05, ixy: 0.001 }}\n",
+                1.0 + 0.1 * i as f64
+            );
+        }
+        crate::robot::yaml::parse(&s, "spatial.yaml").unwrap_or_else(|e| panic!("{e}"))
+    }
+
+    /// The pool bytes of `dynsym eval`'s functions on an `n`-link spatial chain.
+    fn eval_bytes(n: usize) -> usize {
+        let robot = spatial_chain(n);
+        let mut pool = crate::expr::Pool::new();
+        let options = crate::codegen::Options {
+            selection: super::select(
+                "mass_matrix, coriolis_matrix, coriolis_torque, gravity, inverse_dynamics",
+            )
+            .unwrap(),
+            closed_forms: super::ClosedForms::Never,
+            ..crate::codegen::Options::new(crate::kinematics::Mode::Numeric)
+        };
+        crate::codegen::Functions::with(&mut pool, &robot, &options).unwrap();
+        pool.bytes()
+    }
+
+    /// What `dynsym eval` builds grows at most like the entries of `D` and `C` (n²), with a
+    /// constant that keeps 1,000 links within memory (the joint frames' composite-inertia `D`,
+    /// 22 nodes per n², is no longer built past `CUBIC_FORM_MAX_DOF` joints).
+    #[test]
+    fn the_expressions_of_eval_grow_at_most_like_the_matrices() {
+        let sizes: Vec<usize> = [20, 40, 80].map(eval_bytes).to_vec();
+        for (k, n) in [20usize, 40, 80].iter().enumerate() {
+            let per = sizes[k] / (n * n);
+            assert!(per < 20_000, "{n} links: {} bytes, {per} per n²", sizes[k]);
+        }
+        // 6.6 KB per n² at 80 links (with the joint frames' D, about 10 KB).
+        assert!(sizes[2] / (80 * 80) < 8_000, "{sizes:?}");
+        for k in 1..3 {
+            let ratio = sizes[k] as f64 / sizes[k - 1] as f64;
+            assert!(ratio <= 4.0, "x{ratio:.2} from {sizes:?}");
+        }
+    }
+
+    /// Past the size limit, code generation stops at once with an error that names the function
+    /// being built, how large it had grown and the limit, and has built no more than the limit.
+    #[test]
+    fn a_size_limit_stops_code_generation_with_what_to_do() {
+        let robot = spatial_chain(40);
+        let limit = eval_bytes(40) / 2;
+        let mut pool = crate::expr::Pool::new();
+        let options = crate::codegen::Options {
+            pool_limit: limit,
+            ..crate::codegen::Options::new(crate::kinematics::Mode::Numeric)
+        };
+        let e = match crate::codegen::Functions::with(&mut pool, &robot, &options) {
+            Err(e) => e,
+            Ok(_) => panic!("built past the limit"),
+        };
+        let crate::codegen::Error::TooLarge {
+            dof,
+            function: Some(function),
+            size,
+            limit: l,
+        } = e
+        else {
+            panic!("{e:?}")
+        };
+        assert_eq!((dof, l), (40, limit));
+        assert!(size > limit && spec(function).is_some(), "{e}");
+        assert!(pool.bytes() <= limit, "{} bytes built", pool.bytes());
+        let text = e.to_string();
+        for part in [
+            "40-joint",
+            function,
+            "MB",
+            "--functions",
+            "dynsym eval --rnea",
+        ] {
+            assert!(text.contains(part), "{part}: {text}");
+        }
+        // The pool is whole: it builds the functions afresh within the default limit.
+        let f = crate::codegen::Functions::new(&mut pool, &robot, crate::kinematics::Mode::Numeric);
+        assert!(f.is_ok());
+    }
+
+    /// The emitters refuse more statements than they can format, saying how many.
+    #[test]
+    fn too_many_statements_are_refused_before_emitting() {
+        let robot = spatial_chain(20);
+        let mut pool = crate::expr::Pool::new();
+        let f = crate::codegen::Functions::new(&mut pool, &robot, crate::kinematics::Mode::Numeric)
+            .unwrap();
+        let programs = f.programs(&pool);
+        let total: usize = programs.iter().map(|p| p.stmts.len()).sum();
+        assert!(crate::codegen::check_emitted_size_within(20, &programs, total).is_ok());
+        let e = crate::codegen::check_emitted_size_within(20, &programs, total - 1).unwrap_err();
+        let text = e.to_string();
+        let count = format!("{total} statements");
+        for part in [count.as_str(), "--functions", "dynsym eval"] {
+            assert!(text.contains(part), "{part}: {text}");
+        }
+    }
+
+    /// A sum of many fused terms is emitted in stretches of at most `MAX_FMA_NESTING` nested
+    /// `fma` calls (a 100-link chain's overflowed the stack of the code's parser).
+    #[test]
+    fn long_fused_sums_nest_a_bounded_depth() {
+        let robot = spatial_chain(70);
+        let mut pool = crate::expr::Pool::new();
+        let options = crate::codegen::Options {
+            selection: super::select("kinetic_energy").unwrap(),
+            ..crate::codegen::Options::new(crate::kinematics::Mode::Numeric)
+        };
+        let f = crate::codegen::Functions::with(&mut pool, &robot, &options).unwrap();
+        let code = crate::codegen::rust::module_source(&pool, &f, &Default::default()).unwrap();
+        assert!(code.contains("partial_sum"));
+        // The deepest nesting of `fma(` calls: a stack of open brackets, marked where `fma(`.
+        let (mut open, mut depth, mut deepest) = (Vec::new(), 0, 0);
+        for (i, c) in code.char_indices() {
+            match c {
+                '(' => {
+                    let fma = code[..i].ends_with("fma");
+                    depth += usize::from(fma);
+                    deepest = deepest.max(depth);
+                    open.push(fma);
+                }
+                ')' => depth -= usize::from(open.pop().unwrap()),
+                _ => {}
+            }
+        }
+        assert!((40..=48).contains(&deepest), "{deepest} nested fma calls");
     }
 }
