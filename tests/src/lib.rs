@@ -20,7 +20,7 @@ pub fn data_dir() -> PathBuf {
 
 /// Every bundled robot description, sorted by file name: each YAML file and each URDF file,
 /// except a YAML file that `dynsym convert` wrote from a URDF beside it (`ur5.yaml` from
-/// `ur5.urdf`), which `tests/urdf.rs` checks to be identical to its URDF.
+/// `ur5.urdf`), which `tests/tests/suite/urdf.rs` checks to be identical to its URDF.
 pub fn bundled() -> Vec<PathBuf> {
     let mut files: Vec<PathBuf> = std::fs::read_dir(robots_dir())
         .expect("robots/ exists")
@@ -392,4 +392,31 @@ pub fn derivative(h: f64, f: impl Fn(f64) -> Vec<f64>) -> Vec<f64> {
     (0..p1.len())
         .map(|k| (8.0 * (p1[k] - m1[k]) - (p2[k] - m2[k])) / (12.0 * h))
         .collect()
+}
+
+/// A temporary folder of a test, removed with its contents when dropped, also when the test
+/// panics; it dereferences to its path.
+pub struct Scratch(tempfile::TempDir);
+
+impl std::ops::Deref for Scratch {
+    type Target = std::path::Path;
+    fn deref(&self) -> &std::path::Path {
+        self.0.path()
+    }
+}
+
+impl AsRef<std::path::Path> for Scratch {
+    fn as_ref(&self) -> &std::path::Path {
+        self.0.path()
+    }
+}
+
+/// A new, empty temporary folder `dynsym-NAME-…` (see [`Scratch`]).
+pub fn scratch(name: &str) -> Scratch {
+    Scratch(
+        tempfile::Builder::new()
+            .prefix(&format!("dynsym-{name}-"))
+            .tempdir()
+            .expect("a temporary folder"),
+    )
 }

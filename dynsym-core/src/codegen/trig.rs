@@ -7,7 +7,7 @@
 //! minimax polynomials, the quadrant chosen with bit masks: one loop over the lanes without a
 //! data-dependent branch, which LLVM vectorises (packed `mulpd`/`addpd`, or `vmulpd` with AVX).
 //!
-//! Accuracy, as tested against `f64::sin_cos` (`tests/tests/trig.rs` and the unit tests here):
+//! Accuracy, as tested against `f64::sin_cos` (`tests/tests/suite/trig.rs` and the unit tests here):
 //! at most 1 ulp and 1.2e-16 absolute for |x| ≤ 2²⁰ = 1 048 576 rad, the supported range
 //! (about 3 % of the results differ from `f64::sin_cos`, by that ulp); (±0, 1) for ±0, (x, 1)
 //! for tiny and subnormal x; NaN, ±∞ and every |x| > 2²⁰ give (NaN, NaN) in both results, never

@@ -884,12 +884,21 @@ mod tests {
         assert!(!over("(a + b)^2 - a^2 - 2*a*b", 3));
         assert!(!over("(1 + 2 + 3)^16 * sin(a + b)^3 / (c + d)^2", 3));
         assert!(!over("a / (a + b) + 2 / (b + a)", 2));
-        // Each step is bounded: a product of large sums stops at the limit.
-        let t = std::time::Instant::now();
-        assert!(over(
-            &format!("({big}) * ({big}) * ({big})"),
-            MAX_FIELD_TERMS
-        ));
-        assert!(t.elapsed().as_secs_f64() < 1.0);
+        // Each step is bounded: a product of large sums stops at the limit, within the work
+        // allowed plus one product of two sums at the term limit.
+        let product = parse(&format!("({big}) * ({big}) * ({big})"), &resolve).unwrap();
+        let limit = MAX_FIELD_TERMS as u64;
+        let mut counter = Counter {
+            limit: MAX_FIELD_TERMS,
+            work: 0,
+            max_work: 4 * limit * limit + 1_000_000,
+            opaque: Vec::new(),
+        };
+        assert!(counter.poly(&product).is_err());
+        assert!(
+            counter.work <= counter.max_work + limit * limit,
+            "{} units of work",
+            counter.work
+        );
     }
 }

@@ -266,8 +266,11 @@ mod tests {
 
     #[test]
     fn writes_atomically_and_reports_the_path() {
-        let dir = std::env::temp_dir().join(format!("potential_field_{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
+        let tmp = tempfile::Builder::new()
+            .prefix("potential_field_")
+            .tempdir()
+            .unwrap();
+        let dir = tmp.path();
         let path = dir.join("a.svg");
         write_atomically(&path, b"<svg/>").unwrap();
         assert_eq!(std::fs::read(&path).unwrap(), b"<svg/>");

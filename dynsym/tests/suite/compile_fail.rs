@@ -1,5 +1,6 @@
 //! The derive's errors are compile errors at the right span (`tests/ui/*.rs` beside their
-//! `.stderr`; regenerate with `TRYBUILD=overwrite cargo test -p dynsym --test compile_fail`).
+//! `.stderr`; regenerate with
+//! `TRYBUILD=overwrite cargo test -p dynsym --test suite compile_fail::`).
 //!
 //! trybuild builds each case as a crate in `target/tests/trybuild/dynsym`, whose
 //! `CARGO_MANIFEST_DIR` is that folder: the cases name their descriptions from there

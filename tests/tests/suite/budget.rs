@@ -1,6 +1,6 @@
 //! The expansion budget (issue 8, rows 11 and 17): a symbolic field or a derivation whose
 //! expanded closed forms explode ends in an error naming it and suggesting `--numeric`, within
-//! seconds; the code generator falls back to its compact forms; flat sums are not nesting.
+//! the budget's units of work; the code generator falls back to its compact forms; flat sums are not nesting.
 
 use dynsym_core::codegen::{Arg, Functions};
 use dynsym_core::expr::{Pool, Tape};
@@ -9,7 +9,6 @@ use dynsym_core::lagrange::{self, Error, Options};
 use dynsym_core::rnea::Rnea;
 use dynsym_core::robot::{Robot, yaml};
 use dynsym_tests::{Rng, derive, rel_err, rel_err_mat};
-use std::time::Instant;
 
 /// A two-link arm with `field` as link 1's `key` (`mass` or `com`, given whole).
 fn two_link(mass: &str, com: &str) -> String {
@@ -50,6 +49,23 @@ fn planar(n: usize) -> String {
         );
     }
     s
+}
+
+/// [`lagrange::derive`] and the units of work it spent ([`Pool::work_spent`]).
+fn derive_counting(
+    pool: &mut Pool,
+    robot: &Robot,
+    options: Options,
+) -> (Result<lagrange::Dynamics, Error>, u64) {
+    let unlimited = dynsym_core::expr::Budget {
+        max_terms: usize::MAX,
+        max_work: u64::MAX,
+    };
+    pool.with_budget(unlimited, |pool| {
+        let result = lagrange::derive(pool, robot, options);
+        (result, pool.work_spent())
+    })
+    .0
 }
 
 fn parse(text: &str) -> Robot {
@@ -102,20 +118,19 @@ fn an_oversized_symbolic_field_is_refused_at_its_line() {
             "link `link1` com[0]",
         ),
     ] {
-        let start = Instant::now();
         let e = yaml::parse_with(&text, "budget.yaml", true).unwrap_err();
         let e = e.to_string();
-        assert!(start.elapsed().as_secs_f64() < 5.0);
         for part in [place, field, "more than 1000 terms", "--numeric"] {
             assert!(e.contains(part), "{part}: {e}");
         }
         // Not refused when the parameters are to be folded in.
         let robot = parse(&text);
         // The derivation refuses it as well, naming the field, before expanding anything large.
-        let start = Instant::now();
         let mut pool = Pool::new();
-        let e = lagrange::derive(&mut pool, &robot, Options::default()).unwrap_err();
-        assert!(start.elapsed().as_secs_f64() < 5.0);
+        let (e, work) = derive_counting(&mut pool, &robot, Options::default());
+        let e = e.unwrap_err();
+        assert!(work < 1_000, "{work} units of work");
+        assert!(pool.len() < 1_000, "a pool of {} nodes", pool.len());
         assert_eq!(
             e,
             Error::Field {
@@ -186,11 +201,12 @@ fn a_40_link_chain_ends_in_an_error_and_the_generator_falls_back() {
     let robot = parse(&planar(40));
     // Unbudgeted, the expanded derivation of a 13-link chain ran out of 10 GB; a 40-link one
     // now passes the budget (it would take seconds and gigabytes), and stops within it.
-    let start = Instant::now();
     let mut pool = Pool::new();
-    let e = lagrange::derive(&mut pool, &robot, Options::default()).unwrap_err();
-    let seconds = start.elapsed().as_secs_f64();
-    assert!(seconds < 60.0, "{seconds} s");
+    let (e, work) = derive_counting(&mut pool, &robot, Options::default());
+    let e = e.unwrap_err();
+    // Within the budget's work, plus what the last step overshoots by.
+    let most = lagrange::DERIVE_BUDGET.max_work;
+    assert!(work <= most + most / 10, "{work} units of work");
     assert!(
         matches!(
             e,

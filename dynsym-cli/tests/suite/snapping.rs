@@ -64,8 +64,7 @@ fn derive_notes_every_snap_and_exact_angles_keeps_the_values() {
 
 #[test]
 fn convert_comments_every_snap_and_writes_exact_angles() {
-    let dir = std::env::temp_dir().join(format!("dynsym-cli-snap-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = crate::common::scratch("cli-snap");
     let snapped = dir.join("snapped.yaml");
     let kept = dir.join("kept.yaml");
     run(&["convert", &gen3(), "-o", snapped.to_str().unwrap()]);

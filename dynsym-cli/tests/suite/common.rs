@@ -1,4 +1,4 @@
-//! Shared by the CLI's test files.
+//! Shared by the modules of the CLI's tests.
 
 use std::path::Path;
 
@@ -25,4 +25,31 @@ pub(crate) fn assert_crate_tests_pass_with(krate: &Path, target: &Path, env: &[(
         String::from_utf8_lossy(&test.stderr)
     );
     assert!(log.contains("1 passed"), "{log}");
+}
+
+/// A temporary folder of a test, removed with its contents when dropped, also when the test
+/// panics; it dereferences to its path.
+pub(crate) struct Scratch(tempfile::TempDir);
+
+impl std::ops::Deref for Scratch {
+    type Target = Path;
+    fn deref(&self) -> &Path {
+        self.0.path()
+    }
+}
+
+impl AsRef<Path> for Scratch {
+    fn as_ref(&self) -> &Path {
+        self.0.path()
+    }
+}
+
+/// A new, empty temporary folder `dynsym-NAME-…` (see [`Scratch`]).
+pub(crate) fn scratch(name: &str) -> Scratch {
+    Scratch(
+        tempfile::Builder::new()
+            .prefix(&format!("dynsym-{name}-"))
+            .tempdir()
+            .expect("a temporary folder"),
+    )
 }

@@ -1,6 +1,6 @@
 //! The `dynsym` command as a user runs it.
 
-mod common;
+use crate::common;
 
 use assert_cmd::Command;
 use serde_json::Value;
@@ -136,8 +136,7 @@ fn eval_rejects_a_state_of_the_wrong_size() {
 
 #[test]
 fn a_bad_description_is_reported_with_its_place_and_no_output() {
-    let dir = std::env::temp_dir().join(format!("dynsym-cli-test-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = common::scratch("cli-test");
     let file = dir.join("bad.yaml");
     std::fs::write(&file, "name: x\ngravity: [0, 0, -9.81]\nlinks:\n  - name: a\n    joint: revolute\n    dh: { a: 1 }\n    mass: -2\n    com: [0, 0, 0]\n").unwrap();
     let out = dynsym()
@@ -195,9 +194,7 @@ fn rust_prints_the_module_and_program_the_straight_line_form() {
 
 #[test]
 fn generated_crate_builds_and_passes_its_own_tests() {
-    let dir = std::env::temp_dir().join(format!("dynsym-crate-test-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = common::scratch("crate-test");
     let krate = dir.join("planar-rr");
     write_crate("planar_rr", &krate);
     for f in [
@@ -315,12 +312,9 @@ fn write_crate(name: &str, krate: &std::path::Path) {
     );
 }
 
-/// A fresh scratch folder for one test.
-fn scratch(name: &str) -> std::path::PathBuf {
-    let dir = std::env::temp_dir().join(format!("dynsym-cli-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+/// A fresh scratch folder for one test, removed when dropped.
+fn scratch(name: &str) -> common::Scratch {
+    common::scratch(&format!("cli-{name}"))
 }
 
 /// The names in a folder, sorted.
@@ -879,10 +873,8 @@ fn a_long_chain_stops_at_the_budget_saying_how_large_and_what_to_use() {
         vec!["latex", path, "--numeric"],
         vec!["derive", path],
     ] {
-        let start = std::time::Instant::now();
+        // Stopped by the budget (its limit named below), not by the time it took.
         let out = dynsym().args(&args).output().unwrap();
-        let seconds = start.elapsed().as_secs_f64();
-        assert!(seconds < 30.0, "{args:?}: {seconds} s");
         let err = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(1), "{args:?}: {err}");
         assert!(out.stdout.is_empty(), "{args:?}");

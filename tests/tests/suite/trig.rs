@@ -239,8 +239,7 @@ fn emitted_kernel_compiles_under_no_std() {
     let source = format!(
         "#![no_std]\n#![deny(warnings)]\nmod generated {{\n{kernel}\npub fn angles(q: &[f64; 7]) -> ([f64; 7], [f64; 7]) {{ trig::sin_cos(q) }}\n}}\npub use generated::angles;\n"
     );
-    let dir = std::env::temp_dir().join(format!("dynsym-trig-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = dynsym_tests::scratch("trig");
     let file = dir.join("kernel.rs");
     std::fs::write(&file, source).unwrap();
     let rustc = std::env::var("RUSTC").unwrap_or_else(|_| "rustc".into());

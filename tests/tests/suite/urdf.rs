@@ -203,7 +203,8 @@ fn bundled_yaml_conversions_are_up_to_date() {
         if !yaml_path.exists() || path.file_stem().is_some_and(|s| s == "panda") {
             continue;
         }
-        let out = tempdir().join(yaml_path.file_name().unwrap());
+        let dir = tempdir();
+        let out = dir.join(yaml_path.file_name().unwrap());
         Command::cargo_bin("dynsym")
             .unwrap()
             .arg("convert")
@@ -1036,16 +1037,8 @@ fn file_format_is_chosen_by_extension_or_content() {
 
 // ----- the command line -----
 
-fn tempdir() -> PathBuf {
-    use std::sync::atomic::{AtomicUsize, Ordering};
-    static N: AtomicUsize = AtomicUsize::new(0);
-    let dir = std::env::temp_dir().join(format!(
-        "dynsym-urdf-{}-{}",
-        std::process::id(),
-        N.fetch_add(1, Ordering::SeqCst)
-    ));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+fn tempdir() -> dynsym_tests::Scratch {
+    dynsym_tests::scratch("urdf")
 }
 
 #[test]

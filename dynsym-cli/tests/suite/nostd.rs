@@ -1,7 +1,7 @@
 //! `--libm`: `dynsym rust` and `dynsym crate` emit code whose only calls into the platform are
 //! the `libm` crate's, and the crate is `#![no_std]`, depends on `libm` and passes its tests.
 
-mod common;
+use crate::common;
 
 use std::process::Command;
 
@@ -91,9 +91,7 @@ fn regex_free_calls(text: &str) -> String {
 
 #[test]
 fn crate_libm_is_no_std_and_passes_its_tests() {
-    let dir = std::env::temp_dir().join(format!("dynsym-crate-libm-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = common::scratch("crate-libm");
     let krate = dir.join("planar-rr");
     dynsym(&[
         "crate",

@@ -1,7 +1,7 @@
 //! Generating some of the functions (issue 9): `--functions` on `rust`, `program`, `crate` and
 //! `eval`; an unknown name lists the valid ones; a singular `D` refuses only what divides by it.
 
-mod common;
+use crate::common;
 
 use assert_cmd::Command;
 use serde_json::Value;
@@ -168,8 +168,7 @@ fn eval_prints_named_functions_that_agree_with_the_default_keys() {
 
 #[test]
 fn a_singular_mass_matrix_refuses_only_forward_dynamics() {
-    let dir = std::env::temp_dir().join(format!("dynsym-functions-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = common::scratch("functions");
     let file = dir.join("massless_tip.yaml");
     std::fs::write(
         &file,
@@ -205,9 +204,7 @@ fn a_singular_mass_matrix_refuses_only_forward_dynamics() {
 fn a_crate_of_some_functions_passes_its_recorded_checks() {
     // The PUMA (a C that is not symmetric): the recorded C by the Christoffel definition over
     // the Newton–Euler's D, P by forward kinematics.
-    let dir = std::env::temp_dir().join(format!("dynsym-functions-crate-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = common::scratch("functions-crate");
     let krate = dir.join("puma");
     let (ok, _, err) = run(&[
         "crate",

@@ -193,7 +193,12 @@ fn regressions() {
     let mut failed = Vec::new();
     for file in &files {
         let mut child = Command::new(std::env::current_exe().expect("the test binary"))
-            .args(["regressions", "--exact", "--nocapture", "--test-threads=1"])
+            .args([
+                "fuzz::regressions",
+                "--exact",
+                "--nocapture",
+                "--test-threads=1",
+            ])
             .env("DYNSYM_FUZZ_REPLAY", file)
             .stdout(std::process::Stdio::piped())
             .stderr(std::process::Stdio::piped())

@@ -27,8 +27,7 @@ fn dynsym() -> Command {
 
 #[test]
 fn an_oversized_symbolic_field_is_located_and_numeric_mode_works() {
-    let dir = std::env::temp_dir().join(format!("dynsym-budget-test-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = crate::common::scratch("budget-test");
     let file = dir.join("power.yaml");
     std::fs::write(&file, ROBOT).unwrap();
     let path = file.to_str().unwrap();
@@ -37,9 +36,8 @@ fn an_oversized_symbolic_field_is_located_and_numeric_mode_works() {
         vec!["latex", path],
         vec!["text", path],
     ] {
-        let start = std::time::Instant::now();
+        // Refused by the loader (the field's place), before any derivation.
         let out = dynsym().args(&args).output().unwrap();
-        assert!(start.elapsed().as_secs_f64() < 10.0, "{args:?}");
         let err = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(1), "{args:?}: {err}");
         assert!(out.stdout.is_empty(), "{args:?}");

@@ -84,7 +84,11 @@ pub fn all(q: &[f64; N]) -> f64 {{
 
 #[test]
 fn derive_builds_in_a_no_std_crate_with_libm() {
-    let root = std::env::temp_dir().join(format!("dynsym-nostd-{}", std::process::id()));
+    let tmp = tempfile::Builder::new()
+        .prefix("dynsym-nostd-")
+        .tempdir()
+        .unwrap();
+    let root = tmp.path();
     // Symbolic and numeric, each with every function.
     let (ok, log) = build(&root.join("symbolic"), "planar_rr.yaml", "", &["libm"]);
     assert!(ok, "the no_std crate did not build:\n{log}");

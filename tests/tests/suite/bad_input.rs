@@ -991,8 +991,7 @@ fn origin_xyz_with_one_entry() {
 
 #[test]
 fn load_reports_a_missing_file_and_an_unknown_format() {
-    let dir = std::env::temp_dir().join(format!("dynsym-bad-input-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = dynsym_tests::scratch("bad-input");
 
     let missing = dir.join("no_such_robot.yaml");
     let e = robot::load(&missing).unwrap_err();

@@ -556,8 +556,7 @@ fn every_bundled_robot_renders_in_katex() {
         eprintln!("skipped: node or KaTeX missing (npm install --prefix target/katex katex)");
         return;
     };
-    let dir = std::env::temp_dir().join(format!("dynsym-katex-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = dynsym_tests::scratch("katex");
     let mut files = Vec::new();
     for (name, tex) in shared_latex(&Options::default()) {
         let file = dir.join(format!("{name}.tex"));
@@ -598,7 +597,8 @@ fn katex_check_rejects_bad_latex() {
         );
         return;
     };
-    let file = std::env::temp_dir().join(format!("dynsym-bad-{}.tex", std::process::id()));
+    let dir = dynsym_tests::scratch("bad-tex");
+    let file = dir.join("bad.tex");
     std::fs::write(&file, "\\begin{align*}\nx &= \\frac{1}{\n\\end{align*}\n").unwrap();
     let out = std::process::Command::new("node")
         .arg(workspace().join(".ci/katex-check.js"))
@@ -625,8 +625,7 @@ fn cli_prints_and_writes_the_same_bytes() {
         String::from_utf8(printed.stdout.clone()).unwrap(),
         latex_of("planar_rr", &Options::default())
     );
-    let dir = std::env::temp_dir().join(format!("dynsym-cli-latex-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = dynsym_tests::scratch("cli-latex");
     let out = dir.join("rr.tex");
     let written = dynsym()
         .args(["latex", "--standalone", "--digits", "3", "-o"])
@@ -657,8 +656,7 @@ fn cli_prints_and_writes_the_same_bytes() {
 
 #[test]
 fn cli_error_leaves_no_file() {
-    let dir = std::env::temp_dir().join(format!("dynsym-cli-latex-err-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = dynsym_tests::scratch("cli-latex-err");
     let bad = dir.join("bad.yaml");
     std::fs::write(&bad, "name: x\nlinks: []\ngravity: [0, 0, -9.81]\n").unwrap();
     let out = dir.join("out.tex");

@@ -181,8 +181,7 @@ links:
     com: [0.1, 0, 0]
     inertia: { ixx: 0.01, iyy: 0.01, izz: 0.01 }
 "#;
-    let dir = std::env::temp_dir().join(format!("dynsym-snap-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = dynsym_tests::scratch("snap");
     let path = dir.join("dh.yaml");
     std::fs::write(&path, text).unwrap();
     let loaded = robot::load_reporting(&path, &LoadOptions::default(), false)
