@@ -129,8 +129,11 @@ fn an_oversized_symbolic_field_is_refused_at_its_line() {
         let mut pool = Pool::new();
         let (e, work) = derive_counting(&mut pool, &robot, Options::default());
         let e = e.unwrap_err();
-        assert!(work < 1_000, "{work} units of work");
-        assert!(pool.len() < 1_000, "a pool of {} nodes", pool.len());
+        // A hundredth of the budget (26,075 units: lowering the robot), where expanding the
+        // field would pass the whole budget.
+        let most = lagrange::DERIVE_BUDGET.max_work / 100;
+        assert!(work <= most, "{work} units of work");
+        assert!(pool.len() as u64 <= most, "a pool of {} nodes", pool.len());
         assert_eq!(
             e,
             Error::Field {

@@ -23,3 +23,20 @@ mod snapping;
 mod spatial_algorithms;
 mod trig;
 mod urdf;
+
+/// The tests' temporary folders go away with their contents, also when a test panics.
+#[test]
+fn a_scratch_folder_is_removed_also_when_its_test_panics() {
+    let mut path = None;
+    let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        let dir = dynsym_tests::scratch("panics");
+        std::fs::create_dir(dir.join("sub")).unwrap();
+        std::fs::write(dir.join("sub").join("file"), "x").unwrap();
+        path = Some(dir.to_path_buf());
+        panic!("a failing test");
+    }));
+    assert!(result.is_err());
+    let path = path.expect("the folder was made");
+    assert!(path.starts_with(std::env::temp_dir()), "{}", path.display());
+    assert!(!path.exists(), "{} is left", path.display());
+}
