@@ -270,7 +270,7 @@ mod tests {
             .prefix("potential_field_")
             .tempdir()
             .unwrap();
-        let dir = tmp.path();
+        let dir = tmp.path().to_path_buf();
         let path = dir.join("a.svg");
         write_atomically(&path, b"<svg/>").unwrap();
         assert_eq!(std::fs::read(&path).unwrap(), b"<svg/>");

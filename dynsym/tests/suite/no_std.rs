@@ -109,5 +109,5 @@ fn derive_builds_in_a_no_std_crate_with_libm() {
         log.contains("dynsym needs the feature `std` (default) or `libm`"),
         "{log}"
     );
-    let _ = std::fs::remove_dir_all(&root);
+    drop(tmp);
 }
