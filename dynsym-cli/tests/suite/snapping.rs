@@ -189,8 +189,7 @@ fn a_command_that_fails_prints_its_error_alone() {
 
 #[test]
 fn convert_writes_the_file_values_with_comments_or_snaps_with_snap_angles() {
-    let dir = std::env::temp_dir().join(format!("dynsym-cli-snap-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = crate::common::scratch("cli-snap");
     let snapped = dir.join("snapped.yaml");
     let kept = dir.join("kept.yaml");
     let gen3 = robot("gen3.urdf");
@@ -209,7 +208,6 @@ fn convert_writes_the_file_values_with_comments_or_snaps_with_snap_angles() {
     );
     let snapped = std::fs::read_to_string(&snapped).unwrap();
     let kept = std::fs::read_to_string(&kept).unwrap();
-    let _ = std::fs::remove_dir_all(&dir);
     // Comments may wrap; join the lines of the header.
     let header = |text: &str| -> String {
         text.lines()
@@ -273,8 +271,7 @@ fn derive_notes_fallbacks_from_exact_rationals() {
 
 #[test]
 fn quiet_silences_every_note_and_the_default_prints_one_line() {
-    let dir = std::env::temp_dir().join(format!("dynsym-cli-quiet-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = crate::common::scratch("cli-quiet");
     let out = dir.join("rr");
     let rr = robot("planar_rr.yaml");
     let (_, err) = run(&[
@@ -295,7 +292,6 @@ fn quiet_silences_every_note_and_the_default_prints_one_line() {
         "gravity",
         "-q",
     ]);
-    let _ = std::fs::remove_dir_all(&dir);
     assert_eq!(err.lines().count(), 1, "{err}");
     assert!(err.starts_with("wrote crate `"), "{err}");
     assert_eq!(quiet, "");
