@@ -31,8 +31,24 @@ pub(crate) struct Args {
     write: Option<std::path::PathBuf>,
 }
 
-/// The samples of a CSV file for `n` joints.
-fn read_samples(path: &Path, n: usize) -> anyhow::Result<Vec<Sample>> {
+/// At most 60 characters of a field for an error message, then `…`.
+fn quoted(text: &str) -> String {
+    const MAX: usize = 60;
+    if text.chars().count() <= MAX {
+        text.to_owned()
+    } else {
+        format!("{}…", text.chars().take(MAX).collect::<String>())
+    }
+}
+
+/// The least-squares estimate from the samples of a CSV file for `n` joints, read as it
+/// streams: one record at a time into the accumulator ([`regressor::LeastSquares`]).
+fn estimate_from(
+    path: &Path,
+    y: &regressor::NumericRegressor,
+    base: &BaseParameters,
+) -> anyhow::Result<regressor::Estimate> {
+    let n = y.dof;
     let file = path.display();
     let mut reader = csv::ReaderBuilder::new()
         .trim(csv::Trim::All)
@@ -46,7 +62,8 @@ fn read_samples(path: &Path, n: usize) -> anyhow::Result<Vec<Sample>> {
     for group in ["q", "qd", "qdd", "tau"] {
         for i in 1..=n {
             let name = format!("{group}{i}");
-            let Some(c) = header.iter().position(|h| h == name) else {
+            let mut at = header.iter().enumerate().filter(|(_, h)| *h == name);
+            let Some((c, _)) = at.next() else {
                 let expected: Vec<String> = ["q", "qd", "qdd", "tau"]
                     .iter()
                     .map(|g| format!("{g}1…{g}{n}"))
@@ -56,14 +73,29 @@ fn read_samples(path: &Path, n: usize) -> anyhow::Result<Vec<Sample>> {
                     expected.join(", ")
                 );
             };
+            if let Some((again, _)) = at.next() {
+                bail!(
+                    "{file}:1: the header names `{name}` twice, as columns {} and {}: keep one",
+                    c + 1,
+                    again + 1
+                );
+            }
             columns.push(c);
         }
     }
-    let mut samples = Vec::new();
-    for record in reader.records() {
-        let record = record.with_context(|| format!("{file}: malformed CSV"))?;
-        let line = record.position().map_or(0, csv::Position::line);
-        let mut v = Vec::with_capacity(4 * n);
+    let mut ls = regressor::LeastSquares::new(base, n);
+    let mut record = csv::StringRecord::new();
+    let mut sample = Sample {
+        q: vec![0.0; n],
+        qd: vec![0.0; n],
+        qdd: vec![0.0; n],
+        tau: vec![0.0; n],
+    };
+    while reader
+        .read_record(&mut record)
+        .with_context(|| format!("{file}: malformed CSV"))?
+    {
+        let line = record.position().map_or(0, csv::Position::line) as usize;
         for (k, &c) in columns.iter().enumerate() {
             let text = record.get(c).unwrap_or("");
             let x: f64 = text
@@ -72,23 +104,33 @@ fn read_samples(path: &Path, n: usize) -> anyhow::Result<Vec<Sample>> {
                 .filter(|x: &f64| x.is_finite())
                 .ok_or_else(|| {
                     anyhow::anyhow!(
-                        "{file}:{line}: `{text}` in column `{}` is not a finite number",
-                        &header[columns[k]]
+                        "{file}:{line}: `{}` in column `{}` is not a finite number",
+                        quoted(text),
+                        &header[c]
                     )
                 })?;
-            v.push(x);
+            let group = match k / n {
+                0 => &mut sample.q,
+                1 => &mut sample.qd,
+                2 => &mut sample.qdd,
+                _ => &mut sample.tau,
+            };
+            group[k % n] = x;
         }
-        samples.push(Sample {
-            q: v[..n].to_vec(),
-            qd: v[n..2 * n].to_vec(),
-            qdd: v[2 * n..3 * n].to_vec(),
-            tau: v[3 * n..].to_vec(),
-        });
+        ls.add(y, &sample, line).map_err(|e| located(path, &e))?;
     }
-    if samples.is_empty() {
+    if ls.samples() == 0 {
         bail!("{file}: no samples after the header");
     }
-    Ok(samples)
+    ls.finish().map_err(|e| located(path, &e))
+}
+
+/// An identification error with the file, and the line where it is about one.
+fn located(path: &Path, e: &regressor::IdentifyError) -> anyhow::Error {
+    match e.line() {
+        Some(line) => anyhow::anyhow!("{}:{line}: {e}", path.display()),
+        None => anyhow::anyhow!("{}: {e}", path.display()),
+    }
 }
 
 use regressor::number_text as number;
@@ -140,7 +182,30 @@ fn line(k: usize, base: &BaseParameters, values: &[f64]) -> String {
     format!("  b{} = {}   (= {})", k + 1, base.text[k], number(v))
 }
 
+/// Refuses a `--write` target that is a folder or the `--data` file itself (by another path,
+/// a symlink or a hard link), before any work.
+fn check_target(target: &Path, data: &Path) -> anyhow::Result<()> {
+    let shown = target.display();
+    if target.is_dir() {
+        bail!(
+            "{shown} is a folder; --write names the YAML file to write, such as {}",
+            target.join("identified.yaml").display()
+        );
+    }
+    if same_file::is_same_file(target, data).unwrap_or(false) {
+        let size = std::fs::metadata(data).map_or(0, |m| m.len());
+        bail!(
+            "{shown} is the samples file that --data reads ({}, {size} bytes), by this or another path or link: writing the description there would destroy the samples; give --write another file name",
+            data.display()
+        );
+    }
+    Ok(())
+}
+
 pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
+    if let (Some(target), Some(data)) = (&args.write, &args.data) {
+        check_target(target, data)?;
+    }
     let robot = args.input.load()?;
     let base = regressor::base_parameters(&robot, args.states as usize);
     let values = base.values(&regressor::standard_numbers(&robot));
@@ -185,41 +250,30 @@ pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
         "inverse dynamics with the inertial parameters symbolic, per call: standard {} ({} with the parameter products prepared); regrouped over the base parameters {} ({})\n",
         counts.standard_raw, counts.standard_prepared, counts.base_raw, counts.base_prepared
     ));
+    let mut wrote = None;
     if let Some(path) = &args.data {
-        let samples = read_samples(path, n)?;
         let y = regressor::NumericRegressor::regrouped(&robot);
-        let estimate = regressor::identify(&y, &base, &samples)
-            .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
+        let estimate = estimate_from(path, &y, &base)?;
         out.push_str(&format!(
             "least squares over {} samples ({} equations): condition number {}, residual {} N·m (rms)\n",
-            samples.len(),
-            samples.len() * n,
+            estimate.samples,
+            estimate.samples * n,
             number(estimate.condition),
             number(estimate.residual_rms)
         ));
         if let Some(target) = &args.write {
             let standard = regressor::standard_numbers(&robot);
             let pi = base.standard_from(&estimate.values, &standard);
-            let text = identified_yaml(&robot, &pi, path, target, samples.len())?;
+            let text = identified_yaml(&robot, &pi, path, target, estimate.samples)?;
             crate::output::write_file(target, text.as_bytes())?;
-            out.push_str(&format!(
-                "wrote the identified description to {}\n",
-                target.display()
-            ));
+            wrote = Some(target);
         }
-        out.push_str("  base   description   estimate   std. deviation\n");
-        for (k, ((v, e), s)) in values
-            .iter()
-            .zip(&estimate.values)
-            .zip(&estimate.std_dev)
-            .enumerate()
-        {
-            out.push_str(&format!(
-                "  b{:<4} {:>12}  {:>12}  {:>12}\n",
-                k + 1,
-                number(*v),
-                number(*e),
-                number(*s)
+        out.push_str(&table(&values, &estimate));
+        if let Some(o) = &estimate.outlier {
+            crate::output::note(&format!(
+                "note: {}:{}: {o}: an outlier? the fit includes it",
+                path.display(),
+                o.line
             ));
         }
     }
@@ -228,5 +282,72 @@ pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
             "note: where the rank analysis regrouped beyond the closed-form rules, the coefficients are numbers at the description's parameter values\n",
         );
     }
-    crate::output::print(out.as_bytes())
+    crate::output::print(out.as_bytes())?;
+    if let Some(target) = wrote {
+        crate::output::note(&format!(
+            "wrote the identified description to {}",
+            target.display()
+        ));
+    }
+    Ok(())
+}
+
+/// An estimate and its standard deviation as text: the estimate to the digits its deviation
+/// justifies plus one (rounded to a tenth of the deviation's leading digit), the deviation to
+/// the same place (two significant digits); twelve significant digits where the deviation is
+/// zero or below 1e-12 of the estimate.
+fn with_deviation(e: f64, s: f64) -> (String, String) {
+    if !(s > 0.0) || s < 1e-12 * e.abs() {
+        return (number(e), format!("{s:.1e}"));
+    }
+    // The place of the last digit shown: a tenth of the deviation's leading digit.
+    let place = s.log10().floor() as i32 - 1;
+    let big = e.abs().max(s);
+    if (-15..=6).contains(&place) && big < 1e7 {
+        let decimals = (-place).max(0) as usize;
+        let round = |x: f64| {
+            let unit = 10f64.powi(place);
+            let r = (x / unit).round() * unit;
+            if r == 0.0 { 0.0 } else { r }
+        };
+        (
+            format!("{:.decimals$}", round(e)),
+            format!("{:.decimals$}", round(s)),
+        )
+    } else {
+        let digits = (big.log10().floor() as i32 - place).clamp(0, 16) as usize;
+        (format!("{e:.digits$e}"), format!("{s:.1e}"))
+    }
+}
+
+/// The estimates' table: per base parameter its description value, estimate and standard
+/// deviation, in right-aligned columns.
+fn table(values: &[f64], estimate: &regressor::Estimate) -> String {
+    let mut rows = vec![[
+        "base".to_owned(),
+        "description".to_owned(),
+        "estimate".to_owned(),
+        "std. deviation".to_owned(),
+    ]];
+    for (k, ((v, e), s)) in values
+        .iter()
+        .zip(&estimate.values)
+        .zip(&estimate.std_dev)
+        .enumerate()
+    {
+        let (e, s) = with_deviation(*e, *s);
+        rows.push([format!("b{}", k + 1), number(*v), e, s]);
+    }
+    let width: Vec<usize> = (0..4)
+        .map(|c| rows.iter().map(|r| r[c].chars().count()).max().unwrap_or(0))
+        .collect();
+    let mut out = String::new();
+    for row in &rows {
+        out.push_str(&format!("  {:<w$}", row[0], w = width[0]));
+        for c in 1..4 {
+            out.push_str(&format!("  {:>w$}", row[c], w = width[c]));
+        }
+        out.push('\n');
+    }
+    out
 }

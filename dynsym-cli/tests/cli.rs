@@ -1111,6 +1111,194 @@ fn identify_estimates_the_base_parameters_from_samples() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
+/// The planar RR's samples along a smooth trajectory as CSV (with a time column), the torques
+/// of `arm` plus a deterministic ripple of amplitude `noise`.
+fn planar_csv(arm: &dynsym_core::robot::Robot, count: usize, noise: f64) -> String {
+    let rnea = dynsym_core::rnea::Rnea::new(arm, &arm.parameter_values());
+    let mut csv = String::from("t, q1, q2, qd1, qd2, qdd1, qdd2, tau1, tau2\n");
+    for k in 0..count {
+        let t = k as f64 * 0.1;
+        let q = [0.8 * (0.7 * t).sin() + 0.3, 1.1 * (1.3 * t).cos()];
+        let qd = [0.56 * (0.7 * t).cos(), -1.43 * (1.3 * t).sin()];
+        let qdd = [-0.392 * (0.7 * t).sin(), -1.859 * (1.3 * t).cos()];
+        let tau = rnea.torques(&q, &qd, &qdd);
+        let ripple = |j: f64| noise * (7.3 * t + j).sin() * (3.1 * t * j).cos();
+        csv.push_str(&format!(
+            "{t}, {}, {}, {}, {}, {}, {}, {}, {}\n",
+            q[0],
+            q[1],
+            qd[0],
+            qd[1],
+            qdd[0],
+            qdd[1],
+            tau[0] + ripple(1.0),
+            tau[1] + ripple(2.0)
+        ));
+    }
+    csv
+}
+
+/// `csv` with the field of `column` (0-based, the time first) on data row `row` (1-based)
+/// replaced by `text`.
+fn with_field(csv: &str, row: usize, column: usize, text: &str) -> String {
+    let mut lines: Vec<String> = csv.lines().map(str::to_owned).collect();
+    let mut fields: Vec<&str> = lines[row].split(", ").collect();
+    fields[column] = text;
+    lines[row] = fields.join(", ");
+    lines.join("\n") + "\n"
+}
+
+/// Bad samples are errors at their line, naming the column, with exit status 1 and nothing on
+/// standard output: torques of 1e300 (which gave `inf` estimates), values of 1e155 (which hung
+/// the SVD), a duplicate column, a megabyte field (quoted to 60 characters), and an outlier
+/// that ruins the fit (which was reported as a trajectory that does not excite).
+#[test]
+fn identify_refuses_bad_samples_at_their_line() {
+    let dir = scratch("identify-bad");
+    let robot_path = robot("planar_rr");
+    let arm = dynsym_core::robot::load(std::path::Path::new(&robot_path)).unwrap();
+    let good = planar_csv(&arm, 60, 0.0);
+    let data = dir.join("samples.csv");
+    let long = "7".repeat(1 << 20);
+    let cases: [(String, &str); 5] = [
+        (
+            with_field(&good, 5, 7, "1e300"),
+            "samples.csv:6: `tau1` = 1e300 is beyond ±1e12: samples are in SI units",
+        ),
+        (
+            with_field(&good, 9, 4, "1e155"),
+            "samples.csv:10: `qd2` = 1e155 is beyond ±1e12",
+        ),
+        (
+            good.replacen("t, q1,", "qdd2, q1,", 1),
+            "samples.csv:1: the header names `qdd2` twice, as columns 1 and 7: keep one",
+        ),
+        (
+            with_field(&good, 3, 3, &format!("{long}x")),
+            &format!(
+                "samples.csv:4: `{}…` in column `qd1` is not a finite number",
+                &long[..60]
+            ),
+        ),
+        (
+            with_field(&good, 12, 4, "3e8"),
+            "samples.csv:13: `qd2` = 3e8 is ",
+        ),
+    ];
+    for (csv, want) in &cases {
+        std::fs::write(&data, csv).unwrap();
+        let out = identify_data(&robot_path, &data);
+        let err = String::from_utf8_lossy(&out.stderr).to_string();
+        assert_eq!(out.status.code(), Some(1), "{err}");
+        assert!(
+            out.stdout.is_empty(),
+            "{}",
+            String::from_utf8_lossy(&out.stdout)
+        );
+        assert!(err.contains(want), "want `{want}` in {err}");
+        assert!(err.len() < 1000, "{} bytes of error", err.len());
+    }
+    let err = {
+        std::fs::write(&data, &cases[4].0).unwrap();
+        String::from_utf8(identify_data(&robot_path, &data).stderr).unwrap()
+    };
+    assert!(
+        err.contains("an outlier") && !err.contains("do not excite"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// The estimates' table: right-aligned columns, each estimate to the digits its standard
+/// deviation justifies plus one (the deviation to the same place, two significant digits).
+#[test]
+fn identify_prints_estimates_to_their_deviations_digits() {
+    let dir = scratch("identify-table");
+    let robot_path = robot("planar_rr");
+    let arm = dynsym_core::robot::load(std::path::Path::new(&robot_path)).unwrap();
+    let data = dir.join("samples.csv");
+    std::fs::write(&data, planar_csv(&arm, 200, 0.02)).unwrap();
+    let out = identify_data(&robot_path, &data);
+    assert!(out.status.success());
+    let text = String::from_utf8(out.stdout).unwrap();
+    let table: Vec<&str> = text
+        .lines()
+        .skip_while(|l| !l.contains("std. deviation"))
+        .take(7)
+        .collect();
+    assert_eq!(table.len(), 7, "{text}");
+    let width = table[0].chars().count();
+    for row in &table {
+        assert_eq!(row.chars().count(), width, "aligned: {text}");
+    }
+    for row in &table[1..] {
+        let f: Vec<&str> = row.split_whitespace().collect();
+        let (e, s) = (f[2], f[3]);
+        let decimals = |x: &str| x.split('.').nth(1).map_or(0, str::len);
+        assert_eq!(decimals(e), decimals(s), "{row}");
+        let sd: f64 = s.parse().unwrap();
+        assert!(sd > 0.0, "{row}");
+        let significant = s.trim_start_matches(['0', '.']).replace('.', "");
+        assert_eq!(significant.len(), 2, "two digits of {s}: {row}");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// `--write` onto the `--data` file (by its path, another path, a symlink or a hard link) is
+/// refused before any work, naming the samples that would be lost, and the file stays as it
+/// was; onto a folder, it says so and what to give instead.
+#[test]
+fn identify_write_refuses_its_own_data_and_a_folder() {
+    let dir = scratch("identify-own");
+    let robot_path = robot("planar_rr");
+    let arm = dynsym_core::robot::load(std::path::Path::new(&robot_path)).unwrap();
+    let data = dir.join("samples.csv");
+    let csv = planar_csv(&arm, 40, 0.0);
+    std::fs::write(&data, &csv).unwrap();
+    std::os::unix::fs::symlink(&data, dir.join("link.csv")).unwrap();
+    std::fs::hard_link(&data, dir.join("hard.csv")).unwrap();
+    let other = dir.join("sub/../samples.csv");
+    std::fs::create_dir(dir.join("sub")).unwrap();
+    for target in [
+        data.clone(),
+        other,
+        dir.join("link.csv"),
+        dir.join("hard.csv"),
+    ] {
+        let out = dynsym()
+            .args(["identify", &robot_path, "--data"])
+            .arg(&data)
+            .arg("--write")
+            .arg(&target)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{err}");
+        assert!(
+            err.contains("is the samples file that --data reads")
+                && err.contains(&format!("{} bytes", csv.len()))
+                && err.contains("would destroy the samples"),
+            "{err}"
+        );
+        assert_eq!(std::fs::read_to_string(&data).unwrap(), csv);
+    }
+    let out = dynsym()
+        .args(["identify", &robot_path, "--data"])
+        .arg(&data)
+        .arg("--write")
+        .arg(dir.join("sub"))
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("sub is a folder; --write names the YAML file to write, such as")
+            && err.contains("identified.yaml"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
 /// `dynsym` with `args` (an `eval`) and `--with group`, which must succeed and print the
 /// existing keys unchanged, the group's after them; its JSON.
 fn eval_with(args: &[&str], group: &str) -> Value {
@@ -1249,7 +1437,15 @@ fn identify_writes_the_identified_description() {
         String::from_utf8_lossy(&out.stderr)
     );
     let text = String::from_utf8(out.stdout).unwrap();
-    assert!(text.contains("wrote the identified description"), "{text}");
+    assert!(!text.contains("wrote"), "{text}");
+    let note = String::from_utf8(out.stderr).unwrap();
+    assert!(
+        note.contains(&format!(
+            "wrote the identified description to {}",
+            written.display()
+        )),
+        "{note}"
+    );
     let identified = dynsym_core::robot::load(&written).unwrap();
     let header = std::fs::read_to_string(&written).unwrap();
     assert!(

@@ -4,6 +4,7 @@
 pub mod codegen;
 pub mod expr;
 pub mod forward_kinematics;
+pub mod identification;
 pub mod kinematics;
 pub mod lagrange;
 pub mod latex;

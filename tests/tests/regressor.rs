@@ -380,6 +380,104 @@ fn too_few_or_unexciting_samples_are_refused() {
     assert!(e.contains("do not excite every base parameter"), "{e}");
 }
 
+/// Whether `a` is within `tol` of `b`, relative.
+fn close(a: f64, b: f64, tol: f64) -> bool {
+    (a - b).abs() <= tol * b.abs()
+}
+
+/// The least squares accumulate as the samples stream: the accumulator holds the same numbers
+/// after 10 samples as after 3,000 (memory independent of the count), and its estimate, standard
+/// deviations, condition number and residual are those of the SVD of the whole stacked base
+/// regressor.
+#[test]
+fn streamed_least_squares_hold_a_fixed_size_and_match_the_stacked_svd() {
+    use dynsym_core::regressor::LeastSquares;
+    let robot = dynsym_tests::load("puma560_drives");
+    let base = base_parameters(&robot, 100);
+    let y = NumericRegressor::regrouped(&robot);
+    let samples = fourier_samples(&robot, 3000, 0.05, 5);
+    let mut ls = LeastSquares::new(&base, y.dof);
+    let mut held = Vec::new();
+    for (k, s) in samples.iter().enumerate() {
+        ls.add(&y, s, k + 1).unwrap();
+        if k + 1 == 10 || k + 1 == samples.len() {
+            held.push(ls.held());
+        }
+    }
+    assert_eq!(held[0], held[1], "held numbers grow with the samples");
+    let b = base.len();
+    assert!(held[0] < 10 * (b + 1) * (b + 1), "{} numbers", held[0]);
+    let est = ls.finish().unwrap();
+    // The stacked regressor, solved whole.
+    let n = y.dof;
+    let rows = samples.len() * n;
+    let mut w = nalgebra::DMatrix::<f64>::zeros(rows, b);
+    let mut t = nalgebra::DVector::<f64>::zeros(rows);
+    for (s, sample) in samples.iter().enumerate() {
+        let full = y.at(&sample.q, &sample.qd, &sample.qdd);
+        for i in 0..n {
+            for (k, col) in base.kept.iter().enumerate() {
+                w[(s * n + i, k)] = full[i * y.parameters + col];
+            }
+            t[s * n + i] = sample.tau[i];
+        }
+    }
+    let svd = w.clone().svd(true, true);
+    let x = svd.solve(&t, 0.0).unwrap();
+    let sv = &svd.singular_values;
+    let condition = sv.max() / sv.min();
+    let r = &t - &w * &x;
+    let rms = (r.norm_squared() / rows as f64).sqrt();
+    let var = r.norm_squared() / (rows - b) as f64;
+    let v_t = svd.v_t.as_ref().unwrap();
+    for k in 0..b {
+        let sd = (var * (0..b).map(|j| (v_t[(j, k)] / sv[j]).powi(2)).sum::<f64>()).sqrt();
+        assert!(
+            (est.values[k] - x[k]).abs() <= 1e-9 * x[k].abs().max(sd),
+            "b{}: {} vs {}",
+            k + 1,
+            est.values[k],
+            x[k]
+        );
+        assert!(close(est.std_dev[k], sd, 1e-8), "sd b{}", k + 1);
+    }
+    assert!(close(est.condition, condition, 1e-8));
+    assert!(close(est.residual_rms, rms, 1e-9));
+    assert_eq!(est.samples, samples.len());
+    assert_eq!(est.outlier, None);
+}
+
+/// Samples beyond the bounds that keep the least squares finite (a torque of 1e300, a velocity
+/// of 1e155) are refused, naming the sample and the column; an outlier that ruins the fit is
+/// named rather than reported as a trajectory that does not excite.
+#[test]
+fn out_of_range_and_outlier_samples_are_named() {
+    use dynsym_core::regressor::IdentifyError;
+    let robot = dynsym_tests::load("planar_rr");
+    let base = base_parameters(&robot, 50);
+    let y = NumericRegressor::regrouped(&robot);
+    let good = fourier_samples(&robot, 40, 0.0, 3);
+    let mut bad = good.clone();
+    bad[6].tau[1] = 1e300;
+    let e = identify(&y, &base, &bad).unwrap_err();
+    assert_eq!(e.line(), Some(7));
+    let text = e.to_string();
+    assert!(text.starts_with("`tau2` = 1e300 is beyond ±1e12"), "{text}");
+    let mut bad = good.clone();
+    bad[3].qd[0] = -1e155;
+    let e = identify(&y, &base, &bad).unwrap_err();
+    assert!(
+        matches!(&e, IdentifyError::OutOfRange { line: 4, column, .. } if column == "qd1"),
+        "{e}"
+    );
+    let mut bad = good.clone();
+    bad[11].qd[1] = 1e9;
+    let e = identify(&y, &base, &bad).unwrap_err();
+    assert_eq!(e.line(), Some(12), "{e}");
+    assert!(e.to_string().starts_with("`qd2` = 1e9 is "), "{e}");
+    assert!(e.to_string().contains("an outlier"), "{e}");
+}
+
 /// The regrouped model (the inverse dynamics over the base parameters alone) is cheaper than
 /// the standard one, both as plain symbols and with the parameter products prepared.
 #[test]
