@@ -1,8 +1,10 @@
-//! `dynsym identify FILE [--data SAMPLES.csv]`: the robot's base parameters — the largest set
-//! of combinations of its standard inertial parameters that the joint torques determine — found
-//! by a numerical rank analysis of the joint-torque regressor
-//! (`dynsym_core::regressor::base_parameters`); with measured samples, their least-squares
-//! estimates with standard deviations (`dynsym_core::regressor::identify`).
+//! `dynsym identify FILE [--data SAMPLES.csv [--write OUT.yaml]]`: the robot's base
+//! parameters — the largest set of combinations of its standard inertial parameters that the
+//! joint torques determine — by the closed-form regrouping rules, then a numerical rank analysis
+//! of the regressor over what they leave (`dynsym_core::regressor::base_parameters`); with
+//! measured samples, their least-squares estimates with standard deviations, accumulated as the
+//! file streams (`dynsym_core::regressor::LeastSquares`); with `--write`, the closest physically
+//! consistent description that reproduces them (`dynsym_core::regressor::consistent_standard`).
 
 use crate::Input;
 use anyhow::{Context, bail};
@@ -23,10 +25,12 @@ pub(crate) struct Args {
     #[arg(long, value_name = "SAMPLES.csv")]
     data: Option<std::path::PathBuf>,
     /// Write the identified description as YAML: the description with every link's inertial
-    /// fields (and the joint terms it gives) set from the estimates. Within each base parameter
-    /// (whose standard parameters the data cannot split) the change from the description goes to
-    /// its most distal link's parameter, the others keep the description's values; refused, with
-    /// nothing written, where the result is not a physical body.
+    /// fields (and the joint terms it gives) set to standard parameters that reproduce the
+    /// estimated base parameters and are physically consistent (positive masses, inertias within
+    /// the triangle inequalities, non-negative joint terms), the closest such to the
+    /// description's; parameters that enter no base parameter keep the description's values
+    /// where they can. Refused, with nothing written and the base parameter named, where no
+    /// consistent body reproduces the estimates. Not the --data file, nor a folder.
     #[arg(long, value_name = "OUT.yaml", requires = "data")]
     write: Option<std::path::PathBuf>,
 }
@@ -160,7 +164,7 @@ fn identified_yaml(
                 data.display(),
                 robot.name
             ),
-            "Within each base parameter (its standard parameters are not identifiable apart) the change from the description is put on its most distal link's parameter; the others, and the geometry, are the description's.".into(),
+            "Of the standard parameters that reproduce the estimated base parameters, those of the physically consistent bodies closest to the description (positive masses, inertias within the triangle inequalities, non-negative joint terms; the distance of the links' pseudo-inertias); those that enter no base parameter keep the description's centre of mass and inertia where consistency allows; the geometry is the description's.".into(),
         ],
         links: Vec::new(),
     };
@@ -168,6 +172,20 @@ fn identified_yaml(
     let shown = target.display().to_string();
     dynsym_core::robot::yaml::parse(&text, &shown).map_err(|e| refuse(e.to_string()))?;
     Ok(text)
+}
+
+/// The write-back's refusal: the base parameter no physically consistent body reproduces.
+fn inconsistent(
+    target: &Path,
+    base: &BaseParameters,
+    e: &regressor::Inconsistent,
+) -> anyhow::Error {
+    anyhow::anyhow!(
+        "{}: not written: {e}; b{} = {}\n  help: no rigid bodies with positive masses, inertias within the triangle inequalities and non-negative joint terms give these torques: the estimates are printed without --write; check the samples' signs and units, or excite the trajectory more",
+        target.display(),
+        e.base + 1,
+        base.text[e.base]
+    )
 }
 
 /// The text of one base parameter: `b3 = izz1 + 0.18225·m2 + …   (= 0.5)`, its value shown as
@@ -263,7 +281,8 @@ pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
         ));
         if let Some(target) = &args.write {
             let standard = regressor::standard_numbers(&robot);
-            let pi = base.standard_from(&estimate.values, &standard);
+            let pi = regressor::consistent_standard(&base, &estimate.values, &standard)
+                .map_err(|e| inconsistent(target, &base, &e))?;
             let text = identified_yaml(&robot, &pi, path, target, estimate.samples)?;
             crate::output::write_file(target, text.as_bytes())?;
             wrote = Some(target);

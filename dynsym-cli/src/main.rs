@@ -38,7 +38,9 @@ enum Command {
     /// Write a description (a URDF) as the equivalent YAML description.
     Convert(convert::Args),
     /// Print the base parameters: the combinations of the standard inertial parameters that
-    /// the joint torques determine (a numerical rank analysis of the regressor).
+    /// the joint torques determine (the closed-form regrouping rules, then a numerical rank
+    /// analysis of what they leave); with --data, their least-squares estimates from measured
+    /// samples; with --write, the closest physically consistent description that has them.
     Identify(identify::Args),
     /// Print (or write) the robot's generated Rust module: flattened, branch-free functions.
     Rust(rust::Args),

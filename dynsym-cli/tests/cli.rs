@@ -1518,8 +1518,8 @@ fn identify_writes_the_identified_description() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(
         err.contains(
-            "bad.yaml: not written: the identified parameters are not a physical rigid body"
-        ),
+            "bad.yaml: not written: no physically consistent body reproduces base parameter b"
+        ) && err.contains("; b"),
         "{err}"
     );
     assert!(!bad.exists());

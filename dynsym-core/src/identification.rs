@@ -379,3 +379,428 @@ pub fn identify(
     }
     ls.finish()
 }
+
+// ----- the write-back: the closest physically consistent standard parameters -----
+
+/// Why no physically consistent set of standard parameters reproduces the estimated base
+/// parameters: the base parameter the nearest consistent ones miss most (relative to its
+/// scale), what it is and what they give.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error(
+    "no physically consistent body reproduces base parameter b{} (= {wanted:e}): the nearest consistent standard parameters give {nearest:e}",
+    .base + 1
+)]
+pub struct Inconsistent {
+    /// The base parameter's index.
+    pub base: usize,
+    /// Its estimate.
+    pub wanted: f64,
+    /// What the nearest consistent standard parameters give.
+    pub nearest: f64,
+}
+
+/// The write-back's limit on Newton steps (a feasible problem takes a few hundred at most on
+/// the bundled robots).
+pub const MAX_PROJECTIONS: usize = 5_000;
+
+/// The smallest eigenvalue a written link's scaled pseudo-inertia keeps: strictly positive
+/// mass and inertia, far below anything measurable.
+const MARGIN: f64 = 1e-12;
+
+/// Per link, the pseudo-inertia `J = [[Σ, h], [hᵀ, m]]` with `Σ = ½ tr(I) 1 − I` (the second
+/// moment `∫ r rᵀ dm` about the link frame's origin) of standard parameters `p`, scaled as
+/// `D J D / M` with `D = diag(1/L, 1/L, 1/L, 1)`.
+fn pseudo_inertia(p: &[f64], mass: f64, length: f64) -> nalgebra::Matrix4<f64> {
+    let i = nalgebra::Matrix3::new(p[4], p[5], p[7], p[5], p[6], p[8], p[7], p[8], p[9]);
+    let sigma = nalgebra::Matrix3::identity() * (0.5 * i.trace()) - i;
+    let mut j = nalgebra::Matrix4::zeros();
+    let l2 = length * length;
+    for r in 0..3 {
+        for c in 0..3 {
+            j[(r, c)] = sigma[(r, c)] / (l2 * mass);
+        }
+        j[(r, 3)] = p[1 + r] / (length * mass);
+        j[(3, r)] = j[(r, 3)];
+    }
+    j[(3, 3)] = p[0] / mass;
+    j
+}
+
+/// The standard parameters of a scaled pseudo-inertia ([`pseudo_inertia`]'s inverse:
+/// `I = tr(Σ) 1 − Σ`).
+fn from_pseudo_inertia(j: &nalgebra::Matrix4<f64>, mass: f64, length: f64) -> [f64; 10] {
+    let l2 = length * length;
+    let sigma = nalgebra::Matrix3::from_fn(|r, c| 0.5 * (j[(r, c)] + j[(c, r)]) * l2 * mass);
+    let i = nalgebra::Matrix3::identity() * sigma.trace() - sigma;
+    let h = |r: usize| 0.5 * (j[(r, 3)] + j[(3, r)]) * length * mass;
+    [
+        j[(3, 3)] * mass,
+        h(0),
+        h(1),
+        h(2),
+        i[(0, 0)],
+        i[(0, 1)],
+        i[(1, 1)],
+        i[(0, 2)],
+        i[(1, 2)],
+        i[(2, 2)],
+    ]
+}
+
+/// The entries of a symmetric 4×4 as 10 coordinates whose Euclidean norm is its Frobenius
+/// norm (off-diagonal entries times √2).
+fn svec(j: &nalgebra::Matrix4<f64>, out: &mut [f64]) {
+    let mut k = 0;
+    for r in 0..4 {
+        for c in r..4 {
+            out[k] = if r == c {
+                j[(r, c)]
+            } else {
+                std::f64::consts::SQRT_2 * j[(r, c)]
+            };
+            k += 1;
+        }
+    }
+}
+
+/// [`svec`]'s inverse.
+fn smat(x: &[f64]) -> nalgebra::Matrix4<f64> {
+    let mut j = nalgebra::Matrix4::zeros();
+    let mut k = 0;
+    for r in 0..4 {
+        for c in r..4 {
+            let v = if r == c {
+                x[k]
+            } else {
+                x[k] / std::f64::consts::SQRT_2
+            };
+            j[(r, c)] = v;
+            j[(c, r)] = v;
+            k += 1;
+        }
+    }
+    j
+}
+
+/// The coordinates of the write-back: per link the [`svec`] of its scaled pseudo-inertia, then
+/// each joint term over its scale; a linear bijection of the standard parameters in which
+/// physical consistency is a positive semi-definite `J` per link and non-negative joint terms.
+struct Coordinates {
+    dof: usize,
+    /// Per link, the mass and length of its scale (the description's mass and radius of
+    /// gyration about the link frame's origin, or the arm's mean where those are zero).
+    links: Vec<(f64, f64)>,
+    /// Per joint term, its scale.
+    terms: Vec<f64>,
+}
+
+impl Coordinates {
+    fn new(base: &BaseParameters, prior: &[f64]) -> Coordinates {
+        let n = base.dof;
+        let masses: Vec<f64> = (0..n).map(|j| prior[10 * j]).filter(|m| *m > 0.0).collect();
+        let total: f64 = masses.iter().sum();
+        let mass = if total > 0.0 && total.is_finite() {
+            total / masses.len() as f64
+        } else {
+            1.0
+        };
+        // The links' radius of gyration about their frames' origins, over the whole arm.
+        let second: f64 = (0..n)
+            .map(|j| 0.25 * (prior[10 * j + 4] + prior[10 * j + 6] + prior[10 * j + 9]))
+            .sum();
+        let length = if total > 0.0 && second > 0.0 && (second / total).is_finite() {
+            (second / total).sqrt()
+        } else {
+            1.0
+        };
+        let torque = mass * length * 9.81;
+        let terms = base.names[10 * n..]
+            .iter()
+            .map(|name| {
+                if name.starts_with("ia") {
+                    mass * length * length
+                } else {
+                    torque
+                }
+            })
+            .collect();
+        let links = (0..n)
+            .map(|j| {
+                let m = prior[10 * j];
+                let r2 = 0.5 * (prior[10 * j + 4] + prior[10 * j + 6] + prior[10 * j + 9]) / m;
+                if m > 1e-6 * mass && r2 > 0.0 && r2.is_finite() {
+                    (m, r2.sqrt())
+                } else {
+                    (mass, length)
+                }
+            })
+            .collect();
+        Coordinates {
+            dof: n,
+            links,
+            terms,
+        }
+    }
+
+    fn to_x(&self, pi: &[f64]) -> DVector<f64> {
+        let mut x = DVector::zeros(pi.len());
+        for j in 0..self.dof {
+            let (mass, length) = self.links[j];
+            let jm = pseudo_inertia(&pi[10 * j..10 * j + 10], mass, length);
+            svec(&jm, &mut x.as_mut_slice()[10 * j..10 * j + 10]);
+        }
+        for (k, s) in self.terms.iter().enumerate() {
+            x[10 * self.dof + k] = pi[10 * self.dof + k] / s;
+        }
+        x
+    }
+
+    fn to_pi(&self, x: &DVector<f64>) -> Vec<f64> {
+        let mut pi = vec![0.0; x.len()];
+        for j in 0..self.dof {
+            let jm = smat(&x.as_slice()[10 * j..10 * j + 10]);
+            pi[10 * j..10 * j + 10].copy_from_slice(&from_pseudo_inertia(
+                &jm,
+                self.links[j].0,
+                self.links[j].1,
+            ));
+        }
+        for (k, s) in self.terms.iter().enumerate() {
+            pi[10 * self.dof + k] = x[10 * self.dof + k] * s;
+        }
+        pi
+    }
+
+    /// The nearest physically consistent point (Frobenius norm): each link's `J` with its
+    /// eigenvalues raised to at least [`MARGIN`], each joint term raised to 0.
+    fn project_consistent_with(&self, x: &mut DVector<f64>, margin: f64) {
+        for j in 0..self.dof {
+            let slot = &mut x.as_mut_slice()[10 * j..10 * j + 10];
+            let jm = smat(slot);
+            let eigen = jm.symmetric_eigen();
+            if eigen.eigenvalues.min() >= margin {
+                continue;
+            }
+            let clipped = eigen.eigenvalues.map(|l| l.max(margin));
+            let back = &eigen.eigenvectors
+                * nalgebra::Matrix4::from_diagonal(&clipped)
+                * eigen.eigenvectors.transpose();
+            svec(&back, slot);
+        }
+        for v in x.as_mut_slice()[10 * self.dof..].iter_mut() {
+            *v = v.max(margin);
+        }
+    }
+}
+
+/// The barrier of the consistent cone at `x` (`−Σ log det J_j − Σ log x_term`): its value,
+/// gradient and (block-diagonal) Hessian, or `None` where `x` is not strictly inside.
+fn barrier(coords: &Coordinates, x: &DVector<f64>) -> Option<(f64, DVector<f64>, DMatrix<f64>)> {
+    let p = x.len();
+    let (mut value, mut g, mut h) = (0.0, DVector::zeros(p), DMatrix::zeros(p, p));
+    let unit = |a: usize| {
+        let mut e = [0.0; 10];
+        e[a] = 1.0;
+        smat(&e)
+    };
+    let basis: Vec<nalgebra::Matrix4<f64>> = (0..10).map(unit).collect();
+    for j in 0..coords.dof {
+        let jm = smat(&x.as_slice()[10 * j..10 * j + 10]);
+        let chol = jm.cholesky()?;
+        value -= 2.0 * chol.l().diagonal().iter().map(|d| d.ln()).sum::<f64>();
+        let inv = chol.inverse();
+        let mut col = [0.0; 10];
+        for (a, e) in basis.iter().enumerate() {
+            g[10 * j + a] = -(inv * e).trace();
+            svec(&(inv * e * inv), &mut col);
+            for (c, v) in col.iter().enumerate() {
+                h[(10 * j + c, 10 * j + a)] = *v;
+            }
+        }
+    }
+    for i in 10 * coords.dof..p {
+        if x[i] <= 0.0 {
+            return None;
+        }
+        value -= x[i].ln();
+        g[i] = -1.0 / x[i];
+        h[(i, i)] = 1.0 / (x[i] * x[i]);
+    }
+    Some((value, g, h))
+}
+
+/// The projection of `reference` onto the standard parameters that are physically consistent
+/// and reproduce `beta` (`K π = β`), in [`Coordinates`]: a log-barrier interior-point method
+/// (Newton steps from a strictly consistent start that need not reproduce `beta`, the equality
+/// residual driven to zero on the way; Boyd and Vandenberghe's infeasible-start Newton method),
+/// the barrier's weight divided by ten until its bound on the distance's excess is below 1e-12.
+fn project(
+    coords: &Coordinates,
+    k: &DMatrix<f64>,
+    beta: &DVector<f64>,
+    reference: &[f64],
+) -> Result<Vec<f64>, Inconsistent> {
+    let p = reference.len();
+    let b = k.nrows();
+    // K over the coordinates: its columns at the coordinates' unit vectors.
+    let mut a = DMatrix::<f64>::zeros(b, p);
+    for c in 0..p {
+        let mut e = DVector::zeros(p);
+        e[c] = 1.0;
+        let pi = DVector::from_vec(coords.to_pi(&e));
+        a.set_column(c, &(k * pi));
+    }
+    let scale: Vec<f64> = (0..b).map(|r| a.row(r).norm().max(beta[r].abs())).collect();
+    let x_ref = coords.to_x(reference);
+    // A strictly consistent start: the reference with each link's eigenvalues raised to 1e-2.
+    let mut x = x_ref.clone();
+    coords.project_consistent_with(&mut x, 1e-2);
+    let mut nu = DVector::<f64>::zeros(b);
+    // The barrier's "degree": 4 per link, 1 per joint term.
+    let degree = (4 * coords.dof + p - 10 * coords.dof) as f64;
+    let mut t = 1.0;
+    let residual = |x: &DVector<f64>, nu: &DVector<f64>, t: f64| {
+        barrier(coords, x).map(|(_, g, _)| {
+            let dual = (x - &x_ref) * t + g + a.transpose() * nu;
+            let primal = &a * x - beta;
+            (dual.norm_squared() + primal.norm_squared()).sqrt()
+        })
+    };
+    let mut steps = 0;
+    loop {
+        for _ in 0..100 {
+            steps += 1;
+            let (_, g, h) = barrier(coords, &x).expect("strictly inside");
+            let dual = (&x - &x_ref) * t + &g + a.transpose() * &nu;
+            let primal = &a * &x - beta;
+            let mut kkt = DMatrix::<f64>::zeros(p + b, p + b);
+            kkt.view_mut((0, 0), (p, p))
+                .copy_from(&(h + DMatrix::identity(p, p) * t));
+            kkt.view_mut((0, p), (p, b)).copy_from(&a.transpose());
+            kkt.view_mut((p, 0), (b, p)).copy_from(&a);
+            let mut rhs = DVector::<f64>::zeros(p + b);
+            rhs.rows_mut(0, p).copy_from(&(-&dual));
+            rhs.rows_mut(p, b).copy_from(&(-&primal));
+            let Some(step) = kkt.lu().solve(&rhs) else {
+                break;
+            };
+            let (dx, dnu) = (step.rows(0, p).into_owned(), step.rows(p, b).into_owned());
+            let before = (dual.norm_squared() + primal.norm_squared()).sqrt();
+            let mut s = 1.0;
+            let mut taken = false;
+            while s > 1e-12 {
+                let (xs, nus) = (&x + &dx * s, &nu + &dnu * s);
+                if let Some(after) = residual(&xs, &nus, t)
+                    && after <= (1.0 - 0.01 * s) * before
+                {
+                    x = xs;
+                    nu = nus;
+                    taken = true;
+                    break;
+                }
+                s *= 0.5;
+            }
+            let primal = &a * &x - beta;
+            let met = primal
+                .iter()
+                .zip(&scale)
+                .all(|(r, sc)| r.abs() <= 1e-12 * sc);
+            if !taken || (met && dx.norm() * s <= 1e-13 * (1.0 + x.norm())) {
+                break;
+            }
+        }
+        let primal = &a * &x - beta;
+        let met = primal
+            .iter()
+            .zip(&scale)
+            .all(|(r, sc)| r.abs() <= 1e-11 * sc);
+        if !met {
+            let worst = (0..b)
+                .max_by(|i, j| {
+                    (primal[*i].abs() / scale[*i]).total_cmp(&(primal[*j].abs() / scale[*j]))
+                })
+                .unwrap_or(0);
+            return Err(Inconsistent {
+                base: worst,
+                wanted: beta[worst],
+                nearest: beta[worst] + primal[worst],
+            });
+        }
+        if degree / t <= 1e-12 || steps >= MAX_PROJECTIONS {
+            return Ok(coords.to_pi(&x));
+        }
+        t *= 10.0;
+    }
+}
+
+/// Standard parameters whose base parameters are `beta` (to rounding) and that are physically
+/// consistent — per link a positive mass and a positive-definite inertia about the centre of
+/// mass within the triangle inequalities (the pseudo-inertia `J ≻ 0`, Wensing et al. 2017),
+/// every joint term non-negative — the closest such to `prior` (the description's) in the
+/// Frobenius norm of the links' scaled pseudo-inertias ([`Coordinates`]).
+///
+/// Then the standard parameters that enter no base parameter ([`BaseParameters::absent`]) are
+/// set back to the description's centre-of-mass coordinate and inertia about the centre of mass
+/// (at the new mass and centre of mass), on every link that stays consistent so: they change
+/// no base parameter, and the distance alone would move them with the others.
+pub fn consistent_standard(
+    base: &BaseParameters,
+    beta: &[f64],
+    prior: &[f64],
+) -> Result<Vec<f64>, Inconsistent> {
+    let p = prior.len();
+    let mut k = DMatrix::<f64>::zeros(base.len(), p);
+    for (r, c) in base.combos.iter().enumerate() {
+        for (i, x) in c {
+            k[(r, *i)] = *x;
+        }
+    }
+    let beta = DVector::from_column_slice(beta);
+    let coords = Coordinates::new(base, prior);
+    let mut out = project(&coords, &k, &beta, prior)?;
+    let absent = |i: usize| base.absent.contains(&i);
+    for j in 0..base.dof {
+        let at = 10 * j;
+        let (m0, m1) = (prior[at], out[at]);
+        if m1 <= 0.0 || (at..at + 10).all(|i| !absent(i)) {
+            continue;
+        }
+        let mut link: [f64; 10] = std::array::from_fn(|i| out[at + i]);
+        let c0: [f64; 3] = std::array::from_fn(|a| {
+            if m0 > 0.0 {
+                prior[at + 1 + a] / m0
+            } else {
+                0.0
+            }
+        });
+        for a in 0..3 {
+            if absent(at + 1 + a) {
+                link[1 + a] = m1 * c0[a];
+            }
+        }
+        let c: [f64; 3] = std::array::from_fn(|a| link[1 + a] / m1);
+        let square = |v: &[f64; 3]| v.iter().map(|x| x * x).sum::<f64>();
+        let (cc0, cc) = (square(&c0), square(&c));
+        let entries = [(0, 0), (0, 1), (1, 1), (0, 2), (1, 2), (2, 2)];
+        for (slot, (r, s)) in entries.into_iter().enumerate() {
+            if absent(at + 4 + slot) {
+                let delta = if r == s { 1.0 } else { 0.0 };
+                let about_com = prior[at + 4 + slot] - m0 * (delta * cc0 - c0[r] * c0[s]);
+                link[4 + slot] = about_com + m1 * (delta * cc - c[r] * c[s]);
+            }
+        }
+        let (mass, length) = coords.links[j];
+        let j_link = pseudo_inertia(&link, mass, length);
+        if j_link.symmetric_eigenvalues().min() >= 0.5 * MARGIN {
+            out[at..at + 10].copy_from_slice(&link);
+        }
+    }
+    // Rounding noise (1e-111 where the description has 0) is 0.
+    for link in out[..10 * base.dof].chunks_mut(10) {
+        let top = link.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        for v in link.iter_mut().filter(|v| v.abs() <= 1e-15 * top) {
+            *v = 0.0;
+        }
+    }
+    Ok(out)
+}

@@ -585,7 +585,9 @@ pub fn number_text(x: f64) -> String {
     format!("{value}")
 }
 
-pub use crate::identification::{Estimate, IdentifyError, LeastSquares, Sample, identify};
+pub use crate::identification::{
+    Estimate, IdentifyError, Inconsistent, LeastSquares, Sample, consistent_standard, identify,
+};
 
 /// Operation counts per call of the inverse dynamics with the inertial parameters symbolic:
 /// over the ten standard parameters of every link (`standard`), and over the base parameters

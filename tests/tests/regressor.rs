@@ -478,6 +478,101 @@ fn out_of_range_and_outlier_samples_are_named() {
     assert!(e.to_string().contains("an outlier"), "{e}");
 }
 
+/// `robot` with standard parameters `pi`, written as YAML and read back by the loader, which
+/// checks every link's mass and inertia (positive semi-definite, triangle inequalities).
+fn written(robot: &Robot, pi: &[f64]) -> (Robot, String) {
+    use dynsym_core::robot::yaml_write::{Comments, to_yaml};
+    let identified = dynsym_core::regressor::with_standard(robot, pi).unwrap();
+    let comments = Comments {
+        header: Vec::new(),
+        links: Vec::new(),
+    };
+    let text = to_yaml(&identified, &comments);
+    let back = dynsym_core::robot::yaml::parse(&text, "written.yaml").unwrap();
+    (back, text)
+}
+
+/// The write-back of `identify --write`: the standard parameters reproduce the estimated base
+/// parameters to 1e-9, every written link is physically consistent (the loader's checks, with
+/// no `check_triangle_inequality: false`), including where the description's own links are not
+/// (the PUMA 560's links 1 and 3) and a link 1.5 times heavier; the parameters that enter no
+/// base parameter keep the description's values where the link stays consistent; and estimates
+/// no consistent body has are refused, naming the base parameter.
+#[test]
+fn the_write_back_is_the_closest_consistent_description() {
+    use dynsym_core::regressor::{consistent_standard, standard_numbers};
+    let check = |robot: &Robot, truth: &Robot| {
+        let base = base_parameters(robot, 100);
+        let beta = base.values(&standard_numbers(truth));
+        let pi = consistent_standard(&base, &beta, &standard_numbers(robot)).unwrap();
+        let got = base.values(&pi);
+        let scale = beta.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        for (k, (g, w)) in got.iter().zip(&beta).enumerate() {
+            assert!(
+                (g - w).abs() <= 1e-9 * w.abs().max(1e-3 * scale),
+                "{} b{}: {g} vs {w}",
+                robot.name,
+                k + 1
+            );
+        }
+        let (back, text) = written(robot, &pi);
+        assert!(!text.contains("check_triangle_inequality"), "{text}");
+        (base, pi, back)
+    };
+    // Heavier links: every link 1.5 times heavier, and the UR5's wrist with a payload.
+    for name in ["ur5", "puma560", "puma560_drives"] {
+        let robot = dynsym_tests::load(name);
+        let text = std::fs::read_to_string(dynsym_tests::robots_dir().join(format!("{name}.yaml")))
+            .unwrap();
+        let heavier = text.replace("mass: ", "mass: 1.5 * ");
+        let truth = dynsym_core::robot::yaml::parse(&heavier, "heavier.yaml").unwrap();
+        check(&robot, &truth);
+    }
+    // The planar arm (link 2 not a thin rod, so its inertia has room) with link 2 5 % heavier:
+    // the parameters that enter no base parameter keep the description's values.
+    let planar = std::fs::read_to_string(dynsym_tests::robots_dir().join("planar_rr.yaml"))
+        .unwrap()
+        .replace(
+            "inertia: { iyy: Izz2, izz: Izz2 }",
+            "inertia: { ixx: 0.05, iyy: Izz2, izz: Izz2 }",
+        );
+    let robot = dynsym_core::robot::yaml::parse(&planar, "planar.yaml").unwrap();
+    let truth =
+        dynsym_core::robot::yaml::parse(&planar.replace("m2: 1.0", "m2: 1.05"), "truth.yaml")
+            .unwrap();
+    let (base, pi, back) = check(&robot, &truth);
+    let prior = standard_numbers(&robot);
+    assert!(base.absent.contains(&16), "iyy2 enters no base parameter");
+    assert_ne!(pi[10], prior[10], "m2 moves");
+    let values = back.parameter_values();
+    let link = &back.links[1];
+    let number = |q: &dynsym_core::robot::Quantity| q.eval(&values);
+    assert!(
+        (number(&link.inertia.iyy) - 0.1).abs() <= 1e-12,
+        "{:?}",
+        link.inertia
+    );
+    assert!(
+        (number(&link.inertia.ixx) - 0.05).abs() <= 1e-12,
+        "{:?}",
+        link.inertia
+    );
+    assert!(number(&link.com[2]).abs() <= 1e-12);
+    // No consistent body: link 2's inertia about its joint axis (b6) negative.
+    let mut beta = base.values(&prior);
+    let k = base.text.iter().position(|t| t.contains("izz2")).unwrap();
+    beta[k] = -0.1;
+    let e = consistent_standard(&base, &beta, &prior).unwrap_err();
+    assert_eq!(e.base, k, "{e}");
+    assert!(
+        e.to_string().starts_with(&format!(
+            "no physically consistent body reproduces base parameter b{}",
+            k + 1
+        )),
+        "{e}"
+    );
+}
+
 /// The regrouped model (the inverse dynamics over the base parameters alone) is cheaper than
 /// the standard one, both as plain symbols and with the parameter products prepared.
 #[test]
