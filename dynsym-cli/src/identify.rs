@@ -316,7 +316,7 @@ pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
 /// the same place (two significant digits); twelve significant digits where the deviation is
 /// zero or below 1e-12 of the estimate.
 fn with_deviation(e: f64, s: f64) -> (String, String) {
-    if !(s > 0.0) || s < 1e-12 * e.abs() {
+    if s.is_nan() || s <= 0.0 || s < 1e-12 * e.abs() {
         return (number(e), format!("{s:.1e}"));
     }
     // The place of the last digit shown: a tenth of the deviation's leading digit.

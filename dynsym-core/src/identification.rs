@@ -582,7 +582,7 @@ impl Coordinates {
                 continue;
             }
             let clipped = eigen.eigenvalues.map(|l| l.max(margin));
-            let back = &eigen.eigenvectors
+            let back = eigen.eigenvectors
                 * nalgebra::Matrix4::from_diagonal(&clipped)
                 * eigen.eigenvectors.transpose();
             svec(&back, slot);
