@@ -684,63 +684,6 @@ pub fn model_counts(robot: &crate::robot::Robot, base: &BaseParameters) -> Model
     }
 }
 
-impl BaseParameters {
-    /// Standard parameters whose base parameters are `beta`, as close to `prior` (the
-    /// description's) as the base parameters allow: the change `β − K π_prior` is put on one
-    /// standard parameter per base parameter, chosen from the tip (the last link's first, each
-    /// link's mass last, the joint terms first), where a payload or a tool changes an arm; every
-    /// other keeps its prior value. The split within a base parameter is not identifiable.
-    pub fn standard_from(&self, beta: &[f64], prior: &[f64]) -> Vec<f64> {
-        let b = self.len();
-        let p = prior.len();
-        let mut k = nalgebra::DMatrix::<f64>::zeros(b, p);
-        for (r, c) in self.combos.iter().enumerate() {
-            for (i, x) in c {
-                k[(r, *i)] = *x;
-            }
-        }
-        let n = self.dof;
-        let mut order: Vec<usize> = (10 * n..p).collect();
-        for link in (0..n).rev() {
-            order.extend((1..10).map(|c| 10 * link + c));
-            order.push(10 * link);
-        }
-        // Columns of K from the tip, kept while independent of the ones before.
-        let mut basis: Vec<nalgebra::DVector<f64>> = Vec::new();
-        let mut chosen = Vec::new();
-        for i in order {
-            let col = k.column(i).into_owned();
-            let norm = col.norm();
-            if norm == 0.0 || chosen.len() == b {
-                continue;
-            }
-            let mut v = col;
-            for _ in 0..2 {
-                for u in &basis {
-                    let c = u.dot(&v);
-                    v -= u * c;
-                }
-            }
-            if v.norm() > 1e-9 * norm {
-                basis.push(v.normalize());
-                chosen.push(i);
-            }
-        }
-        let pi0 = nalgebra::DVector::from_column_slice(prior);
-        let rhs = nalgebra::DVector::from_column_slice(beta) - &k * &pi0;
-        let ks = k.select_columns(&chosen);
-        let delta = ks
-            .lu()
-            .solve(&rhs)
-            .unwrap_or_else(|| nalgebra::DVector::zeros(chosen.len()));
-        let mut pi = prior.to_vec();
-        for (d, i) in delta.iter().zip(&chosen) {
-            pi[*i] += d;
-        }
-        pi
-    }
-}
-
 /// `robot` with every link's mass, centre of mass and inertia, and every joint term it gives,
 /// set from standard parameter values `pi` ([`standard_names`]' order) as numbers: `m`,
 /// `c = (m c) / m`, `I_c = I_o − m (|c|² 1 − c cᵀ)`. Fails, naming the link, where a mass is
