@@ -1449,3 +1449,64 @@ fn eval_with_derivatives_adds_pinocchios_five_matrices() {
         assert!(e <= 1e-9, "{key} off Pinocchio's by {e:e}");
     }
 }
+
+#[test]
+fn a_field_whose_powers_overflow_an_exponent_is_refused_at_its_place() {
+    // (((m1^16)^16)…)^16, eight levels: m1^(2^32), |value| 1.54. Exponents were i32 and wrapped
+    // to 0, so `derive`, `rust` and the derive dropped m1 from d11; seven levels ran `rust` for
+    // minutes and gigabytes, multiplying the power out one factor at a time.
+    let dir = std::env::temp_dir().join(format!("dynsym-cli-degree-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let planar = std::fs::read_to_string(robot("planar_rr")).unwrap();
+    let with_mass = |mass: &str| {
+        planar
+            .replacen("  m1: 1.0\n", "  m1: 1.0000000001\n", 1)
+            .replacen("    mass: m1\n", &format!("    mass: \"{mass}\"\n"), 1)
+    };
+    let line = with_mass("X")
+        .lines()
+        .position(|l| l.contains("mass: \"X\""))
+        .unwrap()
+        + 1;
+    for (levels, degree) in [(8, "4294967296"), (7, "268435456")] {
+        let mass = format!("{}m1{}", "(".repeat(levels), ")^16".repeat(levels));
+        let file = dir.join(format!("overflow{levels}.yaml"));
+        std::fs::write(&file, with_mass(&mass)).unwrap();
+        let path = file.to_str().unwrap();
+        for args in [
+            vec!["derive", path],
+            vec!["rust", path],
+            vec!["rust", "--functions", "gravity", path],
+            vec!["eval", path, "--q", "0.3,0.4"],
+            vec!["eval", "--rnea", path, "--q", "0.3,0.4"],
+        ] {
+            let out = dynsym().args(&args).output().unwrap();
+            assert!(!out.status.success(), "{args:?}");
+            assert!(out.stdout.is_empty(), "{args:?}: no partial output");
+            let err = String::from_utf8_lossy(&out.stderr);
+            assert!(
+                err.contains(&format!(
+                    "overflow{levels}.yaml:{line}:11: link `link1` mass has monomials of degree {degree} in its parameters"
+                )) && err.contains("the most a field may have is 64")
+                    && err.contains("as a parameter of its own"),
+                "{args:?}: {err}"
+            );
+        }
+    }
+    // At the bound, every path agrees with the numeric Newton–Euler.
+    let file = dir.join("degree64.yaml");
+    std::fs::write(&file, with_mass("(m1^16)^4")).unwrap();
+    let path = file.to_str().unwrap();
+    let closed = json(&["eval", path, "--q", "0.3,0.4"]);
+    let rnea = json(&["eval", "--rnea", path, "--q", "0.3,0.4"]);
+    let generated = json(&["eval", path, "--q", "0.3,0.4", "--functions", "mass_matrix"]);
+    let reference = numbers(&rnea["D"]);
+    assert_eq!(reference.len(), 4);
+    for d in [numbers(&closed["D"]), numbers(&generated["mass_matrix"])] {
+        assert_eq!(d.len(), 4);
+        for (x, y) in d.iter().zip(&reference) {
+            assert!((x - y).abs() <= 1e-9 * y.abs(), "{x} vs {y}");
+        }
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -380,6 +380,52 @@ fn expression_with_a_huge_exponent() {
 }
 
 #[test]
+fn expression_whose_monomials_pass_the_degree_bound() {
+    // Eight nested 16th powers: m1^(2^32), which wrapped the algebra's i32 exponents to 0.
+    let overflow = "((((((((m1)^16)^16)^16)^16)^16)^16)^16)^16";
+    let yaml = base_with("mass: m1", &format!("mass: \"{overflow}\"")).replacen(
+        "m1: 1.0",
+        "m1: 1.0000000001",
+        1,
+    );
+    for symbolic in [false, true] {
+        let Err(Error::Invalid(d)) = robot::yaml::parse_with(&yaml, "bad.yaml", symbolic) else {
+            panic!("accepted m1^(2^32)")
+        };
+        check(
+            &d,
+            (11, 11),
+            &[
+                "link `link1` mass has monomials of degree 4294967296",
+                "the most a field may have is 64",
+            ],
+            Some(&["a parameter of its own"]),
+        );
+    }
+    // Degrees of factors add; a reciprocal of a sum, π and a sine count as factors.
+    for (mass, degree) in [
+        ("m1^16 * m1^16 * m1^16 * m1^16 * a1", 65),
+        ("(pi * a1)^16 / (m1 + a1)^16 * sin(m1)^16 * a1^16 * m1", 81),
+        ("((m1)^16)^16 / ((m1)^16)^16", 512),
+    ] {
+        let d = expect_error(&base_with("mass: m1", &format!("mass: \"{mass}\"")));
+        check(
+            &d,
+            (11, 11),
+            &[&format!("mass has monomials of degree {degree}")],
+            Some(&["smaller exponent"]),
+        );
+    }
+    // At the bound: loads, and the core API derives it.
+    let yaml = base_with("mass: m1", "mass: \"(m1^16)^4\"");
+    let robot = robot::yaml::parse_with(&yaml, "ok.yaml", true).unwrap();
+    let mut pool = dynsym_core::expr::Pool::new();
+    let dynamics = dynsym_core::lagrange::derive(&mut pool, &robot, Default::default()).unwrap();
+    assert!(pool.to_text(dynamics.mass_matrix[0][0]).contains("m1^64"));
+    assert_eq!(robot::MAX_FIELD_DEGREE, 64);
+}
+
+#[test]
 fn expression_with_an_unclosed_parenthesis() {
     let d = expect_error(&base_with("mass: m1", "mass: \"(a1\""));
     check(

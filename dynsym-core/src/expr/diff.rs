@@ -37,7 +37,7 @@ impl Pool {
                         continue;
                     }
                     let mut rest = fs.to_vec();
-                    rest[i].1 -= 1;
+                    rest[i].1 = super::exponent_sum(power, -1);
                     let rest = self.make_monomial(rest);
                     let p = self.int(power as i64);
                     let term = self.mul_all(&[p, rest, db]);

@@ -74,6 +74,31 @@ pub enum Node {
     Sign(ExprId),
 }
 
+/// The largest power of a monomial that [`Pool::expand`] multiplies out factor by factor.
+const FACTOR_BY_FACTOR: i32 = 64;
+
+/// `a + b` for two exponents of one base. Exponents never wrap: past `i32` this panics, naming
+/// the bound that keeps every description far inside it (the loaders refuse a field whose
+/// monomials' total degree passes `robot::MAX_FIELD_DEGREE`).
+pub(crate) fn exponent_sum(a: i32, b: i32) -> i32 {
+    a.checked_add(b)
+        .unwrap_or_else(|| exponent_overflow(i64::from(a) + i64::from(b)))
+}
+
+/// `e · n` for an exponent `e` raised to the power `n`; past `i32` it panics as [`exponent_sum`].
+pub(crate) fn exponent_product(e: i32, n: i32) -> i32 {
+    e.checked_mul(n)
+        .unwrap_or_else(|| exponent_overflow(i64::from(e) * i64::from(n)))
+}
+
+#[cold]
+fn exponent_overflow(exact: i64) -> ! {
+    panic!(
+        "an exponent of {exact} does not fit an i32: the expression pool never wraps one \
+         (descriptions are refused at the field whose degree passes robot::MAX_FIELD_DEGREE)"
+    )
+}
+
 /// `sgn x` as [`Node::Sign`] means it and the generated code computes it: 1 for `x > 0`, −1
 /// for `x < 0`, 0 at ±0 and for NaN.
 pub fn sign(x: f64) -> f64 {
@@ -485,7 +510,7 @@ impl Pool {
                     j += 1;
                 }
                 std::cmp::Ordering::Equal => {
-                    let e = a[i].1 + b[j].1;
+                    let e = exponent_sum(a[i].1, b[j].1);
                     if e != 0 {
                         out.push((a[i].0, e));
                     }
@@ -538,7 +563,10 @@ impl Pool {
         if c.is_zero() {
             return if n == 0 { self.one } else { self.zero };
         }
-        let fs = fs.into_iter().map(|(b, e)| (b, e * n)).collect();
+        let fs = fs
+            .into_iter()
+            .map(|(b, e)| (b, exponent_product(e, n)))
+            .collect();
         let mono = self.make_monomial(fs);
         self.coef_times(c.powi(n), mono)
     }
@@ -851,14 +879,7 @@ impl Pool {
                 let mut result = self.one;
                 for &(b, e) in fs.iter() {
                     let eb = self.expand(b);
-                    if e > 0 {
-                        for _ in 0..e {
-                            result = self.mul_expanded(result, eb);
-                        }
-                    } else {
-                        let p = self.pow(eb, e);
-                        result = self.mul_expanded(result, p);
-                    }
+                    result = self.times_power(result, eb, e);
                 }
                 result
             }
@@ -869,6 +890,31 @@ impl Pool {
         if !self.over_budget() {
             self.expand_memo.insert(id, result);
             self.expand_memo.insert(result, result);
+        }
+        result
+    }
+
+    /// `result · x ^ n` for expanded `result` and `x`, expanded. A negative power is
+    /// [`Pool::pow`] (of a sum: an opaque factor), as is a monomial's (one term, or a number)
+    /// beyond the [`FACTOR_BY_FACTOR`]th: one exponent product. Otherwise `x` is multiplied into
+    /// `result` once per factor (building the partial products, whose ids order the printed
+    /// terms), the budget consulted before each product: once it is passed, the rest of the
+    /// power stays unexpanded (`result · x^k`, equal in value).
+    fn times_power(&mut self, mut result: ExprId, x: ExprId, n: i32) -> ExprId {
+        let one_term = match self.node(x) {
+            Node::Add(k, ts) => k.is_zero() && ts.len() == 1,
+            _ => true,
+        };
+        if n < 0 || (one_term && n > FACTOR_BY_FACTOR) {
+            let p = self.pow(x, n);
+            return self.mul_expanded(result, p);
+        }
+        for done in 0..n {
+            if self.over_budget() {
+                let rest = self.pow(x, n - done);
+                return self.mul(result, rest);
+            }
+            result = self.mul_expanded(result, x);
         }
         result
     }

@@ -248,11 +248,18 @@ impl Number {
         }
     }
 
-    /// `self ^ n`.
+    /// `self ^ n`: by repeated multiplication up to the 16th power, by squaring beyond (so a
+    /// large `n` takes `O(log n)` products).
     pub fn powi(self, n: i32) -> Number {
         let base = if n < 0 { self.recip() } else { self };
+        let k = n.unsigned_abs();
+        if k > 16 {
+            let half = base.powi(i32::try_from(k / 2).expect("half of an i32 fits"));
+            let square = half * half;
+            return if k % 2 == 1 { square * base } else { square };
+        }
         let mut result = Number::ONE;
-        for _ in 0..n.unsigned_abs() {
+        for _ in 0..k {
             result = result * base;
         }
         result

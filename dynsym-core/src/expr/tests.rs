@@ -270,3 +270,95 @@ fn angle_sums_fold_back() {
     let s = p.simplify(e);
     assert_eq!(p.terms(s).len(), 2);
 }
+
+#[test]
+fn exponents_never_wrap() {
+    // 16^8 = 2^32 does not fit an i32: it wrapped to 0 and `m1` dropped out of the product.
+    let outcome = std::panic::catch_unwind(|| {
+        let mut p = Pool::new();
+        let mut x = p.var("m1");
+        for _ in 0..8 {
+            x = p.pow(x, 16);
+        }
+        x
+    });
+    let message = outcome.expect_err("2^32 is no i32 exponent");
+    let message = message
+        .downcast_ref::<String>()
+        .map(String::as_str)
+        .unwrap_or_default();
+    assert!(
+        message.contains("an exponent of 4294967296 does not fit an i32"),
+        "{message}"
+    );
+    // Products merge exponents checked too.
+    let outcome = std::panic::catch_unwind(|| {
+        let mut p = Pool::new();
+        let x = p.var("x");
+        let big = p.pow(x, i32::MAX);
+        p.mul(big, x)
+    });
+    assert!(outcome.is_err());
+    // Within i32, exact: (x^16)^7 = x^(2^28).
+    let mut p = Pool::new();
+    let x = p.var("x");
+    let mut y = x;
+    for _ in 0..7 {
+        y = p.pow(y, 16);
+    }
+    assert_eq!(p.node(y), &Node::Mul(vec![(x, 1 << 28)].into_boxed_slice()));
+}
+
+#[test]
+fn a_large_power_expands_in_one_step_or_stops_at_the_budget() {
+    // x^(2^28) is one monomial: raising it is one exponent product, not 2^28 products (which
+    // built one node per factor: 2^28 nodes, gigabytes).
+    let mut p = Pool::new();
+    let x = p.var("x");
+    let c = p.int(3);
+    let cx = p.mul(c, x);
+    let big = p.pow(x, 1 << 28);
+    let before = p.len();
+    let budget = Budget {
+        max_terms: 1000,
+        max_work: 1_000_000,
+    };
+    assert_eq!(p.expand_within(big, budget), Some(big));
+    assert!(p.len() - before < 10, "{} nodes", p.len() - before);
+    // A coefficient is raised by squaring: 3^40 exactly, in a few products.
+    let cx40 = p.pow(cx, 40);
+    let e = p.expand_within(cx40, budget).unwrap();
+    assert_eq!(
+        p.terms(e)[0].1,
+        Number::int(3_i64.pow(20)) * Number::int(3_i64.pow(20))
+    );
+    // A sum raised to a large power stops at the budget within the loop: the rest stays one
+    // unexpanded power instead of one new node per remaining factor.
+    let y = p.var("y");
+    let s = p.add(x, y);
+    let huge = p.pow(s, 100_000);
+    let before = p.len();
+    let budget = Budget {
+        max_terms: 1000,
+        max_work: 100_000,
+    };
+    let (e, exceeded) = p.with_budget(budget, |p| p.expand(huge));
+    assert!(exceeded.is_some());
+    // Each node built counts as work: a few hundred steps fit the budget, not 10^5.
+    assert!(p.len() - before < 50_000, "{} nodes", p.len() - before);
+    // Equal in value: (x + y)^d expanded (d + 1 terms) times (x + y)^k unexpanded, d + k = 10^5.
+    let Node::Mul(fs) = p.node(e).clone() else {
+        panic!("{}", p.to_text(e))
+    };
+    let [(a, ea), (b, eb)] = fs[..] else {
+        panic!("{fs:?}")
+    };
+    let ((expanded, 1), k) = (
+        if a == s { (b, eb) } else { (a, ea) },
+        if a == s { ea } else { eb },
+    ) else {
+        panic!("{fs:?}")
+    };
+    let d = p.terms(expanded).len() as i32 - 1;
+    assert!(d > 0 && d + k == 100_000, "{d} + {k}");
+}

@@ -10,7 +10,7 @@ pub mod yaml_write;
 
 pub use error::{Diagnostic, Error};
 pub use model::*;
-pub use quantity::MAX_FIELD_TERMS;
+pub use quantity::{MAX_FIELD_DEGREE, MAX_FIELD_TERMS};
 pub use snap::{SNAP_TOLERANCE, Snap};
 
 use std::path::Path;

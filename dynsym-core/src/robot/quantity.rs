@@ -21,6 +21,13 @@ use super::model::Quantity;
 /// The largest exponent magnitude a field may use: powers are expanded symbolically.
 pub(crate) const MAX_EXPONENT: u32 = 16;
 
+/// The largest total degree a monomial of a field may have: the sum of the magnitudes of its
+/// exponents over parameters, `pi`, sines, cosines and reciprocals of sums (`m1^3/a1` has
+/// degree 4; `((m1)^16)^16` has 256, refused). Powers of powers multiply their exponents, and the
+/// algebra keeps every exponent exact: this bound keeps them, and the closed forms' products of
+/// fields, far inside `i32`, and the expansions within reach.
+pub const MAX_FIELD_DEGREE: u64 = 4 * MAX_EXPONENT as u64;
+
 /// The deepest nesting, and the deepest expression tree, a numeric field may have.
 pub(crate) const MAX_DEPTH: usize = 200;
 
@@ -454,6 +461,23 @@ pub(crate) fn out_of_range(
     walk(q, values, max, max_angle).err()
 }
 
+/// A bound on the total degree of every monomial of `q`'s expanded form ([`MAX_FIELD_DEGREE`]),
+/// counting parameters, `pi`, each sine or cosine and each reciprocal of a sum as factors of
+/// degree 1 (and a sine's argument, or a reciprocal's sum, as high as its own degree); numbers
+/// have degree 0. It never cancels (`a^16 / a^16` counts 32), so it also bounds every
+/// intermediate exponent the algebra forms. Saturates rather than overflow.
+pub(crate) fn degree(q: &Quantity) -> u64 {
+    match q {
+        Quantity::Number(_) => 0,
+        Quantity::Param(_) | Quantity::Pi => 1,
+        Quantity::Neg(x) => degree(x),
+        Quantity::Add(x, y) | Quantity::Sub(x, y) => degree(x).max(degree(y)),
+        Quantity::Mul(x, y) | Quantity::Div(x, y) => degree(x).saturating_add(degree(y)),
+        Quantity::Pow(x, n) => degree(x).saturating_mul(u64::from(n.unsigned_abs())),
+        Quantity::Sin(x) | Quantity::Cos(x) => degree(x).max(1),
+    }
+}
+
 /// How many times more rounding error `q` gathers expanded into monomials of its parameters
 /// than evaluated as written, at the parameters' `values` (first-order bounds, in units of the
 /// rounding unit); 1 where the expanded form is no worse.
@@ -662,7 +686,7 @@ impl<'q> Counter<'q> {
                         m.push(mb[j]);
                         j += 1;
                     } else {
-                        let p = ma[i].1 + mb[j].1;
+                        let p = ma[i].1.checked_add(mb[j].1).ok_or(TooLarge)?;
                         if p != 0 {
                             m.push((ma[i].0, p));
                         }
@@ -686,7 +710,11 @@ impl<'q> Counter<'q> {
             return self.opaque(x, n);
         }
         let (m, c) = px.into_iter().next().expect("one term");
-        let m: Mono = m.into_iter().map(|(a, p)| (a, p * n)).collect();
+        let m = m
+            .into_iter()
+            .map(|(a, p)| Some((a, p.checked_mul(n)?)))
+            .collect::<Option<Mono>>()
+            .ok_or(TooLarge)?;
         Ok(std::iter::once((m, c.powi(n))).collect())
     }
 

@@ -725,6 +725,17 @@ impl Validator<'_> {
                 })?
             }
         };
+        let degree = quantity::degree(&q);
+        if degree > super::MAX_FIELD_DEGREE {
+            return Err(self.at(
+                loc,
+                format!(
+                    "{what} has monomials of degree {degree} in its parameters (the exponents of nested powers multiply, the degrees of factors add); the most a field may have is {}",
+                    super::MAX_FIELD_DEGREE
+                ),
+                Some("write the power with a smaller exponent, or declare its value as a parameter of its own (`m1_power: 1.54` under `parameters:`) and use that".into()),
+            ));
+        }
         let v = q.eval(&scope.values);
         if !v.is_finite() {
             return Err(self.at(
