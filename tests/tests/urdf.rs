@@ -1784,3 +1784,128 @@ fn joint_friction_is_read_only_when_asked() {
         (0.2, 0.1)
     );
 }
+
+/// A link with a unit inertial, named `name`.
+fn unit_link(name: &str) -> String {
+    format!(
+        "<link name=\"{name}\"><inertial><mass value=\"1\"/><inertia ixx=\"0.01\" ixy=\"0\" ixz=\"0\" iyy=\"0.01\" iyz=\"0\" izz=\"0.01\"/></inertial></link>\n"
+    )
+}
+
+/// A joint of `kind` from `parent` to `child`.
+fn joint(name: &str, kind: &str, parent: &str, child: &str) -> String {
+    format!(
+        "<joint name=\"{name}\" type=\"{kind}\"><parent link=\"{parent}\"/><child link=\"{child}\"/><axis xyz=\"0 0 1\"/></joint>\n"
+    )
+}
+
+#[test]
+fn a_branching_tree_suggests_only_tips_past_a_movable_joint() {
+    // ANYmal's shape: the base carries an inertia link by a fixed joint and two legs; the
+    // error suggested `--tip base_inertia`, which then failed (no movable joint on the way).
+    let text = format!(
+        "<robot name=\"legs\">\n{}{}{}{}{}{}{}{}{}{}</robot>\n",
+        unit_link("base"),
+        unit_link("base_inertia"),
+        joint("fix", "fixed", "base", "base_inertia"),
+        unit_link("thigh_l"),
+        joint("hip_l", "revolute", "base", "thigh_l"),
+        unit_link("foot_l"),
+        joint("ankle_l", "fixed", "thigh_l", "foot_l"),
+        unit_link("thigh_r"),
+        joint("hip_r", "revolute", "base", "thigh_r"),
+        unit_link("foot_r") + &joint("ankle_r", "fixed", "thigh_r", "foot_r"),
+    );
+    let e = err(&text, &none());
+    assert!(
+        e.contains("branches at link `base`")
+            && e.contains("its leaves past a movable joint are `foot_l`, `foot_r`\n"),
+        "{e}"
+    );
+    assert!(e.contains("--tip foot_l"), "{e}");
+    assert!(!e.contains("base_inertia"), "{e}");
+    // What the error suggests works; what it leaves out does not.
+    assert_eq!(ok(&text, &options(Some("foot_l"), &[])).dof(), 1);
+    let e = err(&text, &options(Some("base_inertia"), &[]));
+    assert!(e.contains("no movable joint between the root"), "{e}");
+    // An unknown tip lists the same leaves, and none with every movable joint locked.
+    let e = err(&text, &options(Some("toe"), &[]));
+    assert!(
+        e.contains("the leaf links past a movable joint are `foot_l`, `foot_r`"),
+        "{e}"
+    );
+    let e = err(
+        &text,
+        &options(Some("toe"), &[("hip_l", 0.0), ("hip_r", 0.0)]),
+    );
+    assert!(
+        e.contains("no leaf link is past a movable joint that is not locked"),
+        "{e}"
+    );
+    // A leaf fixed past a branch point that is itself past a movable joint is a fine tip (the
+    // Panda's `panda_hand_tcp`): it stays listed.
+    let text = format!(
+        "<robot name=\"hand\">\n{}{}{}{}{}{}{}{}</robot>\n",
+        unit_link("base"),
+        unit_link("hand"),
+        joint("wrist", "revolute", "base", "hand"),
+        unit_link("tcp"),
+        joint("tcp_joint", "fixed", "hand", "tcp"),
+        unit_link("finger_l") + &joint("slide_l", "prismatic", "hand", "finger_l"),
+        unit_link("finger_r"),
+        joint("slide_r", "prismatic", "hand", "finger_r"),
+    );
+    let e = err(&text, &none());
+    assert!(
+        e.contains("its leaves past a movable joint are `tcp`, `finger_l`, `finger_r`"),
+        "{e}"
+    );
+}
+
+/// A URDF of a base and `n` links, each on a revolute joint of its own off the base.
+fn star(n: usize) -> String {
+    let mut text = String::from("<robot name=\"star\">\n<link name=\"base\"/>\n");
+    for i in 0..n {
+        text.push_str(&unit_link(&format!("l{i}")));
+        text.push_str(&joint(
+            &format!("j{i}"),
+            "revolute",
+            "base",
+            &format!("l{i}"),
+        ));
+    }
+    text + "</robot>\n"
+}
+
+#[test]
+fn a_large_urdf_loads_and_its_errors_list_a_bounded_number_of_names() {
+    // 10^5 links: positions were computed for every element, each counting from the start of
+    // the file (minutes); now only for what an error names.
+    let n = 100_000;
+    let text = star(n);
+    let robot = ok(&text, &options(Some("l99999"), &[]));
+    assert_eq!(robot.dof(), 1);
+    assert_eq!(robot.frames.len(), n);
+    // Without a tip: the branching error lists 12 leaves and says how many more.
+    let e = err(&text, &none());
+    assert!(
+        e.contains("`l0`, `l1`,") && e.contains("`l11`, and 99988 more\n"),
+        "{e}"
+    );
+    assert!(e.len() < 1000, "{} bytes", e.len());
+    // 10^5 root links, each with a long name: the list, and each name, are cut.
+    let long = "x".repeat(70);
+    let mut roots = String::from("<robot name=\"roots\">\n");
+    for i in 0..n {
+        roots.push_str(&format!("<link name=\"{long}{i}\"/>\n"));
+    }
+    roots.push_str("</robot>\n");
+    let e = err(&roots, &none());
+    assert!(
+        e.contains("several root links") && e.contains("and 99988 more"),
+        "{e}"
+    );
+    assert!(e.len() < 2000, "{} bytes", e.len());
+    // The error's place: the second root, on line 3.
+    assert!(e.starts_with("test.urdf:3:1: "), "{e}");
+}

@@ -581,13 +581,7 @@ pub struct UnknownFrame {
 
 impl std::fmt::Display for UnknownFrame {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        let list = |names: &[String]| {
-            names
-                .iter()
-                .map(|l| format!("`{l}`"))
-                .collect::<Vec<_>>()
-                .join(", ")
-        };
+        let list = crate::robot::name_list::<String>;
         if self.base {
             write!(
                 f,

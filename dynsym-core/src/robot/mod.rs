@@ -8,7 +8,7 @@ pub mod urdf;
 pub mod yaml;
 pub mod yaml_write;
 
-pub use error::{Diagnostic, Error};
+pub use error::{Diagnostic, Error, MAX_LISTED, name_list};
 pub use model::*;
 pub use quantity::{MAX_FIELD_DEGREE, MAX_FIELD_TERMS};
 pub use snap::{SNAP_TOLERANCE, Snap};

@@ -397,10 +397,10 @@ impl Robot {
         let mut chosen = vec![false; self.links.len()];
         for name in links {
             let Some(i) = self.links.iter().position(|l| l.name == *name) else {
-                let all: Vec<String> = self.links.iter().map(|l| format!("`{}`", l.name)).collect();
+                let all: Vec<&str> = self.links.iter().map(|l| l.name.as_str()).collect();
                 return Err(format!(
                     "no link `{name}` in the chain to make symbolic; its links are {}",
-                    all.join(", ")
+                    super::error::name_list(&all)
                 ));
             };
             chosen[i] = true;

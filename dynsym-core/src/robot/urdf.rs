@@ -57,7 +57,7 @@
 //! on the chain are not supported yet (an error).
 
 use super::LoadOptions;
-use super::error::{Diagnostic, Error};
+use super::error::{Diagnostic, Error, TextIndex};
 use super::model::{
     FixedFrame, Inertia, Joint, JointFrame, JointKind, Link, MAX_ANGLE, MAX_LENGTH, MAX_MAGNITUDE,
     MIN_MAGNITUDE, Quantity, Robot,
@@ -147,10 +147,15 @@ pub fn parse(text: &str, file: &str, options: &LoadOptions) -> Result<Robot, Err
 
 /// Parses a URDF into the serial chain that `options` select, with a record of the conversion.
 pub fn import(text: &str, file: &str, options: &LoadOptions) -> Result<Import, Error> {
-    precheck(text, file)?;
-    let scan = Scan::new(text, file, options.joint_friction)?;
-    let mut import = Builder {
+    let src = Source {
         file,
+        text,
+        index: std::cell::OnceCell::new(),
+    };
+    precheck(&src)?;
+    let scan = Scan::new(&src, options.joint_friction)?;
+    let mut import = Builder {
+        src: &src,
         scan: &scan,
         options,
     }
@@ -161,40 +166,56 @@ pub fn import(text: &str, file: &str, options: &LoadOptions) -> Result<Import, E
     Ok(import)
 }
 
-fn invalid(file: &str, pos: Pos, message: String, help: Option<String>) -> Error {
-    Error::Invalid(Box::new(diagnostic(file, pos, message, help)))
+/// The text being loaded and its name. Places are kept as byte offsets ([`Pos`]) and turned
+/// into lines and columns only for a diagnostic, through one [`TextIndex`] built on first use:
+/// a load that reports nothing computes no position, and one that reports many (warnings)
+/// costs time linear in the file.
+struct Source<'t> {
+    file: &'t str,
+    text: &'t str,
+    index: std::cell::OnceCell<TextIndex>,
 }
 
-fn diagnostic(file: &str, pos: Pos, message: String, help: Option<String>) -> Diagnostic {
-    Diagnostic {
-        file: file.to_owned(),
-        line: pos.line,
-        column: pos.column,
-        message,
-        help,
+impl Source<'_> {
+    /// The 1-based line and column of `pos`; (0, 0) for [`Pos::NONE`].
+    fn line_column(&self, pos: Pos) -> (u64, u64) {
+        match pos {
+            Pos::At(at) => self
+                .index
+                .get_or_init(|| TextIndex::new(self.text))
+                .line_column(self.text, at),
+            Pos::Known(line, column) => (line, column),
+            Pos::None => (0, 0),
+        }
+    }
+
+    /// The 1-based line of `pos`.
+    fn line(&self, pos: Pos) -> u64 {
+        self.line_column(pos).0
+    }
+
+    fn invalid(&self, pos: Pos, message: String, help: Option<String>) -> Error {
+        Error::Invalid(Box::new(self.diagnostic(pos, message, help)))
+    }
+
+    fn diagnostic(&self, pos: Pos, message: String, help: Option<String>) -> Diagnostic {
+        let (line, column) = self.line_column(pos);
+        Diagnostic {
+            file: self.file.to_owned(),
+            line,
+            column,
+            message,
+            help,
+        }
     }
 }
 
 // ----- the byte scan: the XML declaration and the nesting depth -----
 
-/// The 1-based line and column (in characters) of byte `at`.
-fn text_pos(text: &str, at: usize) -> Pos {
-    let before = &text.as_bytes()[..at.min(text.len())];
-    let line_start = before
-        .iter()
-        .rposition(|&b| b == b'\n')
-        .map_or(0, |i| i + 1);
-    let line = before.iter().filter(|&&b| b == b'\n').count() as u64 + 1;
-    let column = String::from_utf8_lossy(&before[line_start..])
-        .chars()
-        .count() as u64
-        + 1;
-    Pos { line, column }
-}
-
 /// Checks, without parsing, the XML declaration's version and that elements nest at most
 /// [`MAX_DEPTH`] levels. Malformed constructs are left to the parser, which locates them.
-fn precheck(text: &str, file: &str) -> Result<(), Error> {
+fn precheck(src: &Source<'_>) -> Result<(), Error> {
+    let text = src.text;
     let bytes = text.as_bytes();
     let body = text.strip_prefix('\u{feff}').unwrap_or(text);
     let offset = text.len() - body.len();
@@ -213,9 +234,8 @@ fn precheck(text: &str, file: &str) -> Result<(), Error> {
                     let value = &rest[1..1 + close];
                     if value != "1.0" && value != "1.1" {
                         let at = offset + "<?xml".len() + (decl.len() - rest.len()) + 1;
-                        return Err(invalid(
-                            file,
-                            text_pos(text, at),
+                        return Err(src.invalid(
+                            Pos::At(at),
                             format!(
                                 "the XML declaration's version is `{value}`; XML has versions 1.0 and 1.1"
                             ),
@@ -287,9 +307,8 @@ fn precheck(text: &str, file: &str) -> Result<(), Error> {
                 } else if bytes[e - 2] != b'/' {
                     depth += 1;
                     if depth > MAX_DEPTH {
-                        return Err(invalid(
-                            file,
-                            text_pos(text, lt),
+                        return Err(src.invalid(
+                            Pos::At(lt),
                             format!("elements nest more than {MAX_DEPTH} levels deep"),
                             Some("a URDF nests a few levels (<robot><link><inertial><mass/>); remove the extra nesting".into()),
                         ));
@@ -308,15 +327,20 @@ fn precheck(text: &str, file: &str) -> Result<(), Error> {
 
 // ----- the XML pass: every value the dynamics read, checked, with its position -----
 
-/// A 1-based line and column; 0 when unknown.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-struct Pos {
-    line: u64,
-    column: u64,
+/// A place in the text: a byte offset, located by [`Source::line_column`] only when a
+/// diagnostic names it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Pos {
+    /// A byte offset.
+    At(usize),
+    /// A line and column found already (by the XML parser, for its error).
+    Known(u64, u64),
+    /// No place (a command-line option).
+    None,
 }
 
 impl Pos {
-    const NONE: Pos = Pos { line: 0, column: 0 };
+    const NONE: Pos = Pos::None;
 }
 
 /// An `<origin>`: translation and roll, pitch, yaw.
@@ -386,8 +410,9 @@ struct Scan {
 const INERTIA_KEYS: [&str; 6] = ["ixx", "ixy", "ixz", "iyy", "iyz", "izz"];
 
 struct Scanner<'a, 'input> {
-    file: &'a str,
-    doc: &'a roxmltree::Document<'input>,
+    src: &'a Source<'a>,
+    /// The document's nodes live as long as `'input`.
+    input: std::marker::PhantomData<&'input str>,
     /// Whether `quat_xyzw` is read (`<robot version>` 1.1 or later).
     quaternions: bool,
     /// Whether `<dynamics damping friction>` is read ([`LoadOptions::joint_friction`]).
@@ -396,11 +421,7 @@ struct Scanner<'a, 'input> {
 
 impl<'a, 'input> Scanner<'a, 'input> {
     fn pos(&self, at: usize) -> Pos {
-        let p = self.doc.text_pos_at(at);
-        Pos {
-            line: u64::from(p.row),
-            column: u64::from(p.col),
-        }
+        Pos::At(at)
     }
 
     fn node_pos(&self, node: roxmltree::Node<'_, '_>) -> Pos {
@@ -408,7 +429,7 @@ impl<'a, 'input> Scanner<'a, 'input> {
     }
 
     fn err(&self, pos: Pos, message: String, help: Option<String>) -> Error {
-        invalid(self.file, pos, message, help)
+        self.src.invalid(pos, message, help)
     }
 
     /// The element children of `node` named `name`, refusing more than one.
@@ -759,28 +780,24 @@ fn reads_quaternions(robot: roxmltree::Node<'_, '_>) -> bool {
 }
 
 impl Scan {
-    fn new(text: &str, file: &str, friction: bool) -> Result<Scan, Error> {
-        let doc = roxmltree::Document::parse(text).map_err(|e| {
+    fn new(src: &Source<'_>, friction: bool) -> Result<Scan, Error> {
+        let doc = roxmltree::Document::parse(src.text).map_err(|e| {
             let p = e.pos();
             let message = e.to_string();
             let message = match message.rfind(" at ") {
                 Some(i) => message[..i].to_owned(),
                 None => message,
             };
-            invalid(
-                file,
-                Pos {
-                    line: u64::from(p.row),
-                    column: u64::from(p.col),
-                },
+            src.invalid(
+                Pos::Known(u64::from(p.row), u64::from(p.col)),
                 format!("not well-formed XML: {message}"),
                 Some("a URDF is an XML document with one <robot> element".into()),
             )
         })?;
         let robot = doc.root_element();
         let s = Scanner {
-            file,
-            doc: &doc,
+            src,
+            input: std::marker::PhantomData,
             quaternions: reads_quaternions(robot),
             friction,
         };
@@ -802,39 +819,42 @@ impl Scan {
             locks: Vec::new(),
             robot: s.node_pos(robot),
         };
-        let mut link_lines: HashMap<String, u64> = HashMap::new();
-        let mut joint_lines: HashMap<String, u64> = HashMap::new();
+        let mut link_places: HashMap<String, Pos> = HashMap::new();
+        let mut joint_places: HashMap<String, Pos> = HashMap::new();
+        let mut lock_places: HashMap<String, Pos> = HashMap::new();
         let mut dynsym_seen = false;
         for node in robot.children().filter(|n| n.is_element()) {
             match node.tag_name().name() {
                 "link" => {
                     let link = s.link(node)?;
-                    if let Some(prev) = link_lines.get(&link.name) {
+                    if let Some(&prev) = link_places.get(&link.name) {
                         return Err(s.err(
                             link.pos,
                             format!(
-                                "a second link named `{}` (the first is at line {prev})",
-                                link.name
+                                "a second link named `{}` (the first is at line {})",
+                                link.name,
+                                src.line(prev)
                             ),
                             Some("give every link a unique name".into()),
                         ));
                     }
-                    link_lines.insert(link.name.clone(), link.pos.line);
+                    link_places.insert(link.name.clone(), link.pos);
                     scan.links.push(link);
                 }
                 "joint" => {
                     let joint = s.joint(node)?;
-                    if let Some(prev) = joint_lines.get(&joint.name) {
+                    if let Some(&prev) = joint_places.get(&joint.name) {
                         return Err(s.err(
                             joint.pos,
                             format!(
-                                "a second joint named `{}` (the first is at line {prev})",
-                                joint.name
+                                "a second joint named `{}` (the first is at line {})",
+                                joint.name,
+                                src.line(prev)
                             ),
                             Some("give every joint a unique name".into()),
                         ));
                     }
-                    joint_lines.insert(joint.name.clone(), joint.pos.line);
+                    joint_places.insert(joint.name.clone(), joint.pos);
                     scan.joints.push(joint);
                 }
                 "dynsym" => {
@@ -871,16 +891,17 @@ impl Scan {
                             )?
                             .unwrap_or_default();
                         let pos = s.node_pos(lock);
-                        if let Some((_, _, first)) = scan.locks.iter().find(|l| l.0 == joint) {
+                        if let Some(&first) = lock_places.get(&joint) {
                             return Err(s.err(
                                 pos,
                                 format!(
                                     "<dynsym> locks joint `{joint}` twice (the first at line {})",
-                                    first.line
+                                    src.line(first)
                                 ),
                                 Some("keep one <lock> per joint".into()),
                             ));
                         }
+                        lock_places.insert(joint.clone(), pos);
                         scan.locks.push((joint, value, pos));
                     }
                 }
@@ -1086,7 +1107,7 @@ struct JointData<'r> {
 }
 
 struct Builder<'a> {
-    file: &'a str,
+    src: &'a Source<'a>,
     scan: &'a Scan,
     options: &'a LoadOptions,
 }
@@ -1105,11 +1126,7 @@ fn vector(v: [f64; 3]) -> [Quantity; 3] {
 }
 
 fn list(names: &[&str]) -> String {
-    names
-        .iter()
-        .map(|n| format!("`{n}`"))
-        .collect::<Vec<_>>()
-        .join(", ")
+    super::error::name_list(names)
 }
 
 /// How a tensor breaks physical consistency beyond [`INERTIA_TOLERANCE`].
@@ -1149,7 +1166,7 @@ fn flaw(tensor: &Matrix3<f64>, mass: f64) -> Option<Flaw> {
 
 impl Builder<'_> {
     fn err(&self, pos: Pos, message: String, help: Option<String>) -> Error {
-        invalid(self.file, pos, message, help)
+        self.src.invalid(pos, message, help)
     }
 
     fn build(&self) -> Result<Import, Error> {
@@ -1450,10 +1467,17 @@ impl Builder<'_> {
                     return Err(self.err(
                         pos,
                         format!("the tip `{t}` ({source}) is not a link of `{name}`"),
-                        Some(format!(
-                            "the tip is a link name; the leaf links are {}",
-                            list(&leaves(root, &children, &joints, &link_names))
-                        )),
+                        Some(
+                            match leaves(root, &parent_joint, &children, &joints, &free, &link_names)
+                                .as_slice()
+                            {
+                                [] => "the tip is a link name; no leaf link is past a movable joint that is not locked".to_owned(),
+                                tips => format!(
+                                    "the tip is a link name; the leaf links past a movable joint are {}",
+                                    list(tips)
+                                ),
+                            },
+                        ),
                     ));
                 }
             },
@@ -1469,11 +1493,12 @@ impl Builder<'_> {
                         0 => break l,
                         1 => l = joints[next[0]].child,
                         _ => {
-                            let leaves = leaves(l, &children, &joints, &link_names);
+                            let leaves =
+                                leaves(l, &parent_joint, &children, &joints, &free, &link_names);
                             return Err(self.err(
                                 link_pos(l),
                                 format!(
-                                    "the robot's tree branches at link `{}` into several chains of movable joints; its leaves are {}",
+                                    "the robot's tree branches at link `{}` into several chains of movable joints; its leaves past a movable joint are {}",
                                     link_names[l],
                                     list(&leaves)
                                 ),
@@ -1535,8 +1560,7 @@ impl Builder<'_> {
                     let Some(&master) = joint_index.get(m.joint.as_str()) else {
                         // Off the chain, where it only places rigidly attached links: as
                         // Pinocchio does by default, the mimic is ignored.
-                        warnings.push(diagnostic(
-                            self.file,
+                        warnings.push(self.src.diagnostic(
                             pos,
                             format!(
                                 "joint `{}` mimics joint `{}`, which is not defined: the mimic is ignored, and the joint is locked at 0",
@@ -1663,8 +1687,7 @@ impl Builder<'_> {
                     format!("link `{}`: {}", link_names[culprit], f.what)
                 };
                 if self.options.lenient_inertia {
-                    warnings.push(diagnostic(
-                        self.file,
+                    warnings.push(self.src.diagnostic(
                         at,
                         message,
                         Some("loaded anyway, as --lenient-inertia asks: no rigid body has this inertia, so the dynamics are not those of a real one".into()),
@@ -1757,20 +1780,32 @@ impl Builder<'_> {
     }
 }
 
+/// The leaf links below `from` whose path from the root passes at least one free joint
+/// (movable and not locked), in file order: the tips a chain can end at. A leaf fixed to the
+/// root (a base's inertia link, a sensor frame) would give a chain without a coordinate.
 fn leaves<'n>(
     from: usize,
+    parent_joint: &[Option<usize>],
     children: &[Vec<usize>],
     joints: &[JointData<'_>],
+    free: &[bool],
     names: &[&'n str],
 ) -> Vec<&'n str> {
     let mut out = Vec::new();
-    let mut stack = vec![from];
-    while let Some(l) = stack.pop() {
-        if children[l].is_empty() {
+    // Whether the path from the root to `from` already passes a free joint.
+    let mut moved = false;
+    let mut l = from;
+    while let Some(j) = parent_joint[l] {
+        moved |= free[j];
+        l = joints[j].parent;
+    }
+    let mut stack = vec![(from, moved)];
+    while let Some((l, moved)) = stack.pop() {
+        if children[l].is_empty() && moved {
             out.push(names[l]);
         }
         for &j in children[l].iter().rev() {
-            stack.push(joints[j].child);
+            stack.push((joints[j].child, moved || free[j]));
         }
     }
     out
@@ -1854,5 +1889,52 @@ mod tests {
         assert!(looks_like_urdf("<robot>"));
         assert!(!looks_like_urdf("<robots>"));
         assert!(!looks_like_urdf("name: x\n"));
+    }
+
+    #[test]
+    fn locating_is_linear_in_the_file() {
+        // A chain of 10^4 moving bodies, each breaking the triangle inequality, loaded
+        // leniently: 10^4 located warnings. Each position counted from the start of the file
+        // made this quadratic (10^4 places · 1 MB on average); one index makes it the file once
+        // plus at most a block per place.
+        let n = 10_000;
+        let mut text = String::from("<robot name=\"chain\">\n<link name=\"l0\"/>\n");
+        for i in 1..=n {
+            text.push_str(&format!(
+                "<link name=\"l{i}\">\n  <inertial><mass value=\"1\"/><inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"0.01\" iyz=\"0\" izz=\"0.01\"/></inertial>\n</link>\n<joint name=\"j{i}\" type=\"revolute\"><parent link=\"l{}\"/><child link=\"l{i}\"/></joint>\n",
+                i - 1
+            ));
+        }
+        text.push_str("</robot>\n");
+        let scanned = || crate::robot::error::SCANNED.with(|s| s.get());
+        // A load that reports nothing locates nothing.
+        let fine = text.replace("ixx=\"1\"", "ixx=\"0.01\"");
+        let before = scanned();
+        assert_eq!(
+            import(&fine, "chain.urdf", &LoadOptions::default())
+                .unwrap()
+                .robot
+                .dof(),
+            n
+        );
+        assert_eq!(scanned(), before);
+        let lenient = LoadOptions {
+            lenient_inertia: true,
+            ..LoadOptions::default()
+        };
+        let before = scanned();
+        let import = import(&text, "chain.urdf", &lenient).unwrap();
+        let spent = scanned() - before;
+        assert_eq!(import.warnings.len(), n);
+        // Each warning at its link's <inertial>: line 4 + 4 (i - 1), column 3.
+        for (i, w) in import.warnings.iter().enumerate() {
+            assert_eq!((w.line, w.column), (4 + 4 * i as u64, 3), "{w}");
+        }
+        let bound = text.len() + crate::robot::error::BLOCK * n;
+        assert!(
+            spent <= bound as u64,
+            "{spent} bytes looked at for a file of {} bytes",
+            text.len()
+        );
     }
 }

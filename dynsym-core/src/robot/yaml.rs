@@ -321,6 +321,12 @@ fn is_identifier(name: &str) -> bool {
         && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
 }
 
+/// Whether `a` is at most two edits from `b` (a near miss worth suggesting): lengths that
+/// differ by more rule it out before the quadratic distance is computed.
+fn within_two_edits(a: &str, b: &str) -> bool {
+    a.chars().count().abs_diff(b.chars().count()) <= 2 && edit_distance(a, b) <= 2
+}
+
 fn edit_distance(a: &str, b: &str) -> usize {
     let b: Vec<char> = b.chars().collect();
     let mut row: Vec<usize> = (0..=b.len()).collect();
@@ -352,6 +358,8 @@ struct Validator<'a> {
 struct Scope {
     names: Vec<String>,
     values: Vec<f64>,
+    /// Each name's index in `names`.
+    index: rustc_hash::FxHashMap<String, usize>,
 }
 
 impl Validator<'_> {
@@ -426,16 +434,18 @@ impl Validator<'_> {
         }
         let mut links: Vec<Link> = Vec::new();
         let mut link_lines: Vec<u64> = Vec::new();
+        let mut link_index: rustc_hash::FxHashMap<String, usize> = Default::default();
         let mut total_mass = 0.0;
         for raw_link in raw.links.value {
             link_lines.push(raw_link.name.referenced.line());
-            if let Some(prev) = links.iter().find(|l| l.name == raw_link.name.value) {
+            if let Some(&prev) = link_index.get(&raw_link.name.value) {
                 return Err(self.at(
                     &raw_link.name.referenced,
-                    format!("a second link named `{}`", prev.name),
+                    format!("a second link named `{}`", links[prev].name),
                     Some("give every link a unique name".into()),
                 ));
             }
+            link_index.insert(raw_link.name.value.clone(), links.len());
             let link = self.link(raw_link, &scope)?;
             total_mass += link.mass.eval(&scope.values);
             links.push(link);
@@ -448,7 +458,7 @@ impl Validator<'_> {
             ));
         }
         let frames = match raw.frames {
-            Some(raw) => self.frames(raw.value, &links, &link_lines, &scope)?,
+            Some(raw) => self.frames(raw.value, &links, &link_index, &link_lines, &scope)?,
             None => Vec::new(),
         };
         let parameters = scope
@@ -472,10 +482,12 @@ impl Validator<'_> {
         &self,
         raw: Vec<RawFrame>,
         links: &[Link],
+        link_index: &rustc_hash::FxHashMap<String, usize>,
         link_lines: &[u64],
         scope: &Scope,
     ) -> Result<Vec<FixedFrame>, Error> {
         let mut frames: Vec<(FixedFrame, u64)> = Vec::new();
+        let mut frame_lines: rustc_hash::FxHashMap<String, u64> = Default::default();
         for f in raw {
             let name = f.name.value.clone();
             let loc = &f.name.referenced;
@@ -486,7 +498,7 @@ impl Validator<'_> {
                     Some("name the frame, for example `name: tool0`".into()),
                 ));
             }
-            if let Some(i) = links.iter().position(|l| l.name == name) {
+            if let Some(&i) = link_index.get(&name) {
                 return Err(self.at(
                     loc,
                     format!(
@@ -496,7 +508,7 @@ impl Validator<'_> {
                     Some("rename the frame; a frame at the link's origin needs no entry".into()),
                 ));
             }
-            if let Some((_, line)) = frames.iter().find(|(g, _)| g.name == name) {
+            if let Some(line) = frame_lines.get(&name) {
                 return Err(self.at(
                     loc,
                     format!("a second frame named `{name}` (the first at line {line})"),
@@ -505,14 +517,14 @@ impl Validator<'_> {
             }
             let link = match f.link.value.as_deref() {
                 None => None,
-                Some(l) => match links.iter().position(|k| k.name == l) {
+                Some(l) => match link_index.get(l).copied() {
                     Some(i) => Some(i),
                     None if l == "base" => None,
                     None => {
                         let near = links
                             .iter()
                             .map(|k| k.name.as_str())
-                            .filter(|k| edit_distance(k, l) <= 2)
+                            .filter(|k| within_two_edits(k, l))
                             .min_by_key(|k| edit_distance(k, l));
                         let help = match near {
                             Some(k) => format!(
@@ -540,6 +552,7 @@ impl Validator<'_> {
             };
             let xyz = constants.frame_vector(&f.xyz, &name, "xyz", scope, MAX_LENGTH)?;
             let rpy = constants.frame_vector(&f.rpy, &name, "rpy", scope, MAX_ANGLE)?;
+            frame_lines.insert(name.clone(), loc.line());
             frames.push((
                 FixedFrame {
                     name,
@@ -594,6 +607,7 @@ impl Validator<'_> {
         let mut scope = Scope {
             names: Vec::new(),
             values: Vec::new(),
+            index: rustc_hash::FxHashMap::default(),
         };
         let Some(raw) = raw else { return Ok(scope) };
         for (key, value) in raw.value.0 {
@@ -622,7 +636,7 @@ impl Validator<'_> {
                     Some(format!("rename it, for example to `{name}_value` or `{name}1`, here and where the fields use it")),
                 ));
             }
-            if scope.names.iter().any(|n| n == name) {
+            if scope.index.contains_key(name) {
                 return Err(self.at(
                     &key.referenced,
                     format!("parameter `{name}` is declared twice"),
@@ -653,6 +667,7 @@ impl Validator<'_> {
                     Some(too_large_help()),
                 ));
             }
+            scope.index.insert(name.to_owned(), scope.names.len());
             scope.names.push(name.to_owned());
             scope.values.push(v);
         }
@@ -673,7 +688,7 @@ impl Validator<'_> {
             RawScalar::Text(text) => {
                 let resolve = |name: &str| -> Result<usize, (String, Option<String>)> {
                     if self.constants {
-                        let what = if scope.names.iter().any(|n| n == name) {
+                        let what = if scope.index.contains_key(name) {
                             format!("{what} uses parameter `{name}`")
                         } else {
                             format!("`{name}` in {what} is not a number")
@@ -683,7 +698,7 @@ impl Validator<'_> {
                             Some("write numbers, `pi` and arithmetic of them (`0.2/2`, `pi/2`); parameters are not allowed in `frames`".into()),
                         ));
                     }
-                    if let Some(i) = scope.names.iter().position(|n| n == name) {
+                    if let Some(&i) = scope.index.get(name) {
                         return Ok(i);
                     }
                     if name == "q" {
@@ -701,7 +716,7 @@ impl Validator<'_> {
                     let near = scope
                         .names
                         .iter()
-                        .filter(|n| edit_distance(n, name) <= 2)
+                        .filter(|n| within_two_edits(n, name))
                         .min_by_key(|n| edit_distance(n, name));
                     let help = match near {
                         Some(n) => format!(
