@@ -4,6 +4,7 @@ mod common;
 
 use assert_cmd::Command;
 use serde_json::Value;
+use std::path::Path;
 
 fn robot(name: &str) -> String {
     format!("{}/../robots/{name}.yaml", env!("CARGO_MANIFEST_DIR"))
@@ -1508,5 +1509,55 @@ fn a_field_whose_powers_overflow_an_exponent_is_refused_at_its_place() {
             assert!((x - y).abs() <= 1e-9 * y.abs(), "{x} vs {y}");
         }
     }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn a_description_is_read_from_a_regular_file_of_bounded_size() {
+    // `eval /dev/zero` read until memory ran out; a pipe without a writer waited forever.
+    let dir = std::env::temp_dir().join(format!("dynsym-cli-read-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let fifo = dir.join("pipe.urdf");
+    let made = std::process::Command::new("mkfifo")
+        .arg(&fifo)
+        .status()
+        .unwrap();
+    assert!(made.success());
+    // 1 byte past the limit, sparse: no disk space used.
+    let big = dir.join("big.urdf");
+    std::fs::File::create(&big)
+        .unwrap()
+        .set_len(dynsym_core::robot::MAX_FILE_BYTES + 1)
+        .unwrap();
+    let cases = [
+        ("/dev/zero".to_owned(), "the path is not a regular file"),
+        (fifo.display().to_string(), "the path is not a regular file"),
+        (dir.display().to_string(), "the path is a directory"),
+        (
+            big.display().to_string(),
+            "the file is 268435457 bytes long: a description may have at most 256 MiB (268435456 bytes)",
+        ),
+    ];
+    let converted = dir.join("out.yaml");
+    let converted = converted.to_str().unwrap();
+    for (path, message) in &cases {
+        for command in ["eval", "derive", "convert"] {
+            let mut args = vec![command, path.as_str()];
+            match command {
+                "eval" => args.extend(["--q", "0"]),
+                "convert" => args.extend(["-o", converted]),
+                _ => {}
+            }
+            let out = dynsym().args(&args).output().unwrap();
+            assert!(!out.status.success(), "{args:?}");
+            assert!(out.stdout.is_empty(), "{args:?}");
+            let err = String::from_utf8_lossy(&out.stderr);
+            assert!(
+                err.starts_with(&format!("error: {path}: {message}")) && err.contains("help: "),
+                "{args:?}: {err}"
+            );
+        }
+    }
+    assert!(!Path::new(converted).exists());
     std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -152,13 +152,65 @@ pub fn import_urdf(path: &Path, options: &LoadOptions) -> Result<urdf::Import, E
     urdf::import(&text, &path.display().to_string(), options)
 }
 
-/// Reads a description's text: an [`Error::Io`] if the file cannot be read, an
-/// [`Error::Invalid`] at the line, column and byte offset of the first byte that is not UTF-8.
+/// The largest description the loaders read, in bytes (256 MiB): a URDF of 10⁵ links is
+/// about 35 MB. What is larger, or endless (`/dev/zero`), is an error naming this limit rather
+/// than a read until memory runs out.
+pub const MAX_FILE_BYTES: u64 = 256 << 20;
+
+/// Reads a description's text: an [`Error::Io`] if the file cannot be read; an
+/// [`Error::Invalid`] for what is not a regular file (a directory, a device, a pipe), for a file
+/// of more than [`MAX_FILE_BYTES`], and at the line, column and byte offset of the first byte
+/// that is not UTF-8.
 pub fn read(path: &Path) -> Result<String, Error> {
-    let bytes = std::fs::read(path).map_err(|source| Error::Io {
+    use std::io::Read;
+    let io = |source| Error::Io {
         path: path.to_owned(),
         source,
-    })?;
+    };
+    let refuse = |message: String, help: &str| {
+        Error::Invalid(Box::new(Diagnostic {
+            file: path.display().to_string(),
+            line: 0,
+            column: 0,
+            message,
+            help: Some(help.into()),
+        }))
+    };
+    let too_large = |size: String| {
+        refuse(
+            format!(
+                "the file is {size}: a description may have at most {} MiB ({MAX_FILE_BYTES} bytes)",
+                MAX_FILE_BYTES >> 20
+            ),
+            "a description is a text file of links and joints (a URDF of 10^5 links is about 35 MB): check that this is the file meant",
+        )
+    };
+    // The type first, without opening: opening a pipe without a writer would wait forever.
+    let kind = std::fs::metadata(path).map_err(io)?.file_type();
+    if !kind.is_file() {
+        let what = if kind.is_dir() {
+            "a directory"
+        } else {
+            "not a regular file (a device, a pipe or a socket)"
+        };
+        return Err(refuse(
+            format!("the path is {what}; a description is read from a regular file"),
+            "give the path of a .yaml or .urdf file (save generated text, such as xacro's, to a file first)",
+        ));
+    }
+    let file = std::fs::File::open(path).map_err(io)?;
+    let len = file.metadata().map_err(io)?.len();
+    if len > MAX_FILE_BYTES {
+        return Err(too_large(format!("{len} bytes long")));
+    }
+    // The file may grow while it is read: never more than the limit and one byte.
+    let mut bytes = Vec::with_capacity(usize::try_from(len).unwrap_or(0));
+    file.take(MAX_FILE_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .map_err(io)?;
+    if bytes.len() as u64 > MAX_FILE_BYTES {
+        return Err(too_large("larger still (it grew while it was read)".into()));
+    }
     String::from_utf8(bytes).map_err(|e| {
         let bytes = e.as_bytes();
         let at = e.utf8_error().valid_up_to();
