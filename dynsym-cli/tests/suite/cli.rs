@@ -4,6 +4,7 @@ use crate::common;
 
 use assert_cmd::Command;
 use serde_json::Value;
+use std::path::Path;
 
 fn robot(name: &str) -> String {
     format!("{}/../robots/{name}.yaml", env!("CARGO_MANIFEST_DIR"))
@@ -1796,5 +1797,114 @@ fn o_takes_any_name_of_up_to_255_bytes_and_says_the_limit_past_it() {
         assert!(err.contains("help: choose a shorter name for -o"), "{err}");
     }
     assert_eq!(entries(&dir), [long.clone(), format!("{long}.rs")]);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn a_field_whose_powers_overflow_an_exponent_is_refused_at_its_place() {
+    // (((m1^16)^16)…)^16, eight levels: m1^(2^32), |value| 1.54. Exponents were i32 and wrapped
+    // to 0, so `derive`, `rust` and the derive dropped m1 from d11; seven levels ran `rust` for
+    // minutes and gigabytes, multiplying the power out one factor at a time.
+    let dir = common::scratch("cli-degree");
+    let planar = std::fs::read_to_string(robot("planar_rr")).unwrap();
+    let with_mass = |mass: &str| {
+        planar
+            .replacen("  m1: 1.0\n", "  m1: 1.0000000001\n", 1)
+            .replacen("    mass: m1\n", &format!("    mass: \"{mass}\"\n"), 1)
+    };
+    let line = with_mass("X")
+        .lines()
+        .position(|l| l.contains("mass: \"X\""))
+        .unwrap()
+        + 1;
+    for (levels, degree) in [(8, "4294967296"), (7, "268435456")] {
+        let mass = format!("{}m1{}", "(".repeat(levels), ")^16".repeat(levels));
+        let file = dir.join(format!("overflow{levels}.yaml"));
+        std::fs::write(&file, with_mass(&mass)).unwrap();
+        let path = file.to_str().unwrap();
+        for args in [
+            vec!["derive", path],
+            vec!["rust", path],
+            vec!["rust", "--functions", "gravity", path],
+            vec!["eval", path, "--q", "0.3,0.4"],
+            vec!["eval", "--rnea", path, "--q", "0.3,0.4"],
+        ] {
+            let out = dynsym().args(&args).output().unwrap();
+            assert!(!out.status.success(), "{args:?}");
+            assert!(out.stdout.is_empty(), "{args:?}: no partial output");
+            let err = String::from_utf8_lossy(&out.stderr);
+            assert!(
+                err.contains(&format!(
+                    "overflow{levels}.yaml:{line}:11: link `link1` mass has monomials of degree {degree} in its parameters"
+                )) && err.contains("the most a field may have is 64")
+                    && err.contains("as a parameter of its own"),
+                "{args:?}: {err}"
+            );
+        }
+    }
+    // At the bound, every path agrees with the numeric Newton–Euler.
+    let file = dir.join("degree64.yaml");
+    std::fs::write(&file, with_mass("(m1^16)^4")).unwrap();
+    let path = file.to_str().unwrap();
+    let closed = json(&["eval", path, "--q", "0.3,0.4"]);
+    let rnea = json(&["eval", "--rnea", path, "--q", "0.3,0.4"]);
+    let generated = json(&["eval", path, "--q", "0.3,0.4", "--functions", "mass_matrix"]);
+    let reference = numbers(&rnea["D"]);
+    assert_eq!(reference.len(), 4);
+    for d in [numbers(&closed["D"]), numbers(&generated["mass_matrix"])] {
+        assert_eq!(d.len(), 4);
+        for (x, y) in d.iter().zip(&reference) {
+            assert!((x - y).abs() <= 1e-9 * y.abs(), "{x} vs {y}");
+        }
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn a_description_is_read_from_a_regular_file_of_bounded_size() {
+    // `eval /dev/zero` read until memory ran out; a pipe without a writer waited forever.
+    let dir = common::scratch("cli-read");
+    let fifo = dir.join("pipe.urdf");
+    let made = std::process::Command::new("mkfifo")
+        .arg(&fifo)
+        .status()
+        .unwrap();
+    assert!(made.success());
+    // 1 byte past the limit, sparse: no disk space used.
+    let big = dir.join("big.urdf");
+    std::fs::File::create(&big)
+        .unwrap()
+        .set_len(dynsym_core::robot::MAX_FILE_BYTES + 1)
+        .unwrap();
+    let cases = [
+        ("/dev/zero".to_owned(), "the path is not a regular file"),
+        (fifo.display().to_string(), "the path is not a regular file"),
+        (dir.display().to_string(), "the path is a directory"),
+        (
+            big.display().to_string(),
+            "the file is 268435457 bytes long: a description may have at most 256 MiB (268435456 bytes)",
+        ),
+    ];
+    let converted = dir.join("out.yaml");
+    let converted = converted.to_str().unwrap();
+    for (path, message) in &cases {
+        for command in ["eval", "derive", "convert"] {
+            let mut args = vec![command, path.as_str()];
+            match command {
+                "eval" => args.extend(["--q", "0"]),
+                "convert" => args.extend(["-o", converted]),
+                _ => {}
+            }
+            let out = dynsym().args(&args).output().unwrap();
+            assert!(!out.status.success(), "{args:?}");
+            assert!(out.stdout.is_empty(), "{args:?}");
+            let err = String::from_utf8_lossy(&out.stderr);
+            assert!(
+                err.starts_with(&format!("error: {path}: {message}")) && err.contains("help: "),
+                "{args:?}: {err}"
+            );
+        }
+    }
+    assert!(!Path::new(converted).exists());
     std::fs::remove_dir_all(&dir).unwrap();
 }

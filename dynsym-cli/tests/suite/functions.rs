@@ -289,9 +289,7 @@ fn every_catalogue_function_alone_runs_through_program_rust_eval_and_crate() {
     for (a, b) in base.iter().zip(&tau) {
         assert!((a - b).abs() <= 1e-9 * (1.0 + b.abs()), "{base:?} {tau:?}");
     }
-    let dir = std::env::temp_dir().join(format!("dynsym-functions-alone-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = common::scratch("functions-alone");
     let krate = dir.join("base");
     let (ok, _, err) = run(&[
         "crate",
@@ -343,9 +341,7 @@ fn parameters_named_as_the_generated_inputs_do_not_replace_them() {
         assert!(words.contains(&word), "{word}: {text}");
     }
     // The crate's recorded checks (values of the numeric Newton–Euler) pass.
-    let dir = std::env::temp_dir().join(format!("dynsym-functions-names-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = common::scratch("functions-names");
     let krate = dir.join("names");
     let (ok, _, err) = run(&[
         "crate",

@@ -161,10 +161,7 @@ fn batched_trigonometry_calls_no_platform_function() {
 /// `#![no_std]` and depends on nothing (it added an unused `libm` dependency).
 #[test]
 fn crate_libm_depends_on_libm_only_where_its_code_calls_it() {
-    let dir =
-        std::env::temp_dir().join(format!("dynsym-crate-libm-batched-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = common::scratch("crate-libm-batched");
     let krate = dir.join("planar-rr");
     dynsym(&[
         "crate",
