@@ -23,46 +23,27 @@ pub(crate) struct Args {
     /// URDF: the value of a joint off the chain (rad or m); repeatable. Others are locked at 0.
     #[arg(long, value_name = "JOINT=VALUE", value_parser = crate::parse_lock)]
     lock: Vec<(String, f64)>,
-    /// Write every angle within TOL rad (default 1e-5) of a multiple of π/2 as that multiple,
-    /// with a comment each. Without it the file's angles are written as they are (but for
-    /// decimals of π/2 within 1e-9 rad, written as exact), with a comment on each angle that it
-    /// would snap.
-    #[arg(
-        long,
-        value_name = "TOL",
-        num_args = 0..=1,
-        require_equals = true,
-        default_missing_value = "1e-5",
-        value_parser = crate::parse_snap_tolerance
-    )]
-    snap_angles: Option<f64>,
-    /// Write every angle bit for bit as in the file, even the decimals of π/2 within 1e-9 rad
-    /// that are otherwise written as exact (`1.57079632679`).
-    #[arg(long, conflicts_with = "snap_angles")]
-    exact_angles: bool,
+    #[command(flatten)]
+    angles: crate::AngleArgs,
     /// URDF: read each chain joint's <dynamics damping friction> as its viscous and Coulomb
     /// friction (default: a rigid-body model, as Pinocchio's; many URDFs carry simulator-tuning
     /// values there).
     #[arg(long)]
     urdf_friction: bool,
-    /// Print no notes or warnings on standard error (errors still are).
-    #[arg(short, long, conflicts_with = "verbose")]
-    quiet: bool,
-    /// Print every note and warning on a line of its own.
-    #[arg(short, long)]
-    verbose: bool,
+    #[command(flatten)]
+    notes: crate::NoteArgs,
 }
 
 pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
     let options = LoadOptions {
         tip: args.tip.clone(),
         lock: args.lock.clone(),
-        snap_angles: args.snap_angles,
-        exact_angles: args.exact_angles,
+        snap_angles: args.angles.snap_angles,
+        exact_angles: args.angles.exact_angles,
         joint_friction: args.urdf_friction,
         ..LoadOptions::default()
     };
-    crate::notes::set_level(args.quiet, args.verbose);
+    crate::notes::set_level(args.notes.quiet, args.notes.verbose);
     let (text, loaded) = yaml_text(&args.file, &options)?;
     crate::output::write_file(&args.output, text.as_bytes())?;
     crate::notes::loaded(&args.file, &loaded, dynsym_core::kinematics::Mode::Numeric);

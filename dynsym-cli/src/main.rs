@@ -82,6 +82,20 @@ struct Input {
     /// flaw), with a warning each, instead of refusing the file.
     #[arg(long)]
     lenient_inertia: bool,
+    #[command(flatten)]
+    angles: AngleArgs,
+    #[command(flatten)]
+    notes: NoteArgs,
+    /// URDF: read each chain joint's <dynamics damping friction> as its viscous and Coulomb
+    /// friction (default: a rigid-body model, as Pinocchio's RNEA; many URDFs carry
+    /// simulator-tuning values there).
+    #[arg(long)]
+    urdf_friction: bool,
+}
+
+/// How the loader reads angles near multiples of π/2 (every command that loads a file).
+#[derive(Debug, clap::Args)]
+pub(crate) struct AngleArgs {
     /// Take every angle within TOL rad (default 1e-5) of a multiple of π/2 (`1.5708`,
     /// `3.1416`) as that multiple: a model that differs from the file, with smaller code. Without
     /// it the file's angles are the model, but for decimals of π/2 within 1e-9 rad
@@ -94,23 +108,23 @@ struct Input {
         default_missing_value = "1e-5",
         value_parser = parse_snap_tolerance
     )]
-    snap_angles: Option<f64>,
+    pub(crate) snap_angles: Option<f64>,
     /// Keep every angle bit for bit as written, even the decimals of π/2 within 1e-9 rad that
     /// the default takes as exact (`1.57079632679`).
     #[arg(long, conflicts_with = "snap_angles")]
-    exact_angles: bool,
+    pub(crate) exact_angles: bool,
+}
+
+/// What a command notes on standard error besides its result.
+#[derive(Debug, clap::Args)]
+pub(crate) struct NoteArgs {
     /// Print no notes or warnings on standard error (errors still are).
     #[arg(short, long, conflicts_with = "verbose")]
-    quiet: bool,
+    pub(crate) quiet: bool,
     /// Print every note and warning on a line of its own: each angle near a multiple of π/2
     /// (also the decimals of π/2 taken as exact), each warning.
     #[arg(short, long)]
-    verbose: bool,
-    /// URDF: read each chain joint's <dynamics damping friction> as its viscous and Coulomb
-    /// friction (default: a rigid-body model, as Pinocchio's RNEA; many URDFs carry
-    /// simulator-tuning values there).
-    #[arg(long)]
-    urdf_friction: bool,
+    pub(crate) verbose: bool,
 }
 
 impl Input {
@@ -157,7 +171,7 @@ impl Input {
         let loaded = dynsym_core::robot::load_reporting(&self.file, &options, symbolic)?;
         static WARNED: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
         if !WARNED.swap(true, std::sync::atomic::Ordering::Relaxed) {
-            notes::set_level(self.quiet, self.verbose);
+            notes::set_level(self.notes.quiet, self.notes.verbose);
             notes::loaded(&self.file, &loaded, self.mode());
         }
         Ok(match self.symbolic_inertia.as_deref() {
@@ -192,8 +206,8 @@ impl Input {
             tip: self.tip.clone(),
             lock: self.lock.clone(),
             lenient_inertia: self.lenient_inertia,
-            snap_angles: self.snap_angles,
-            exact_angles: self.exact_angles,
+            snap_angles: self.angles.snap_angles,
+            exact_angles: self.angles.exact_angles,
             joint_friction: self.urdf_friction,
         }
     }
