@@ -637,10 +637,24 @@ fn o_writes_through_symlinks_and_into_fifos_and_devices() {
     run(&["crate", &rr, "-o", real.to_str().unwrap()]);
     let crate_link = dir.join("crate-link");
     std::os::unix::fs::symlink("real-crate", &crate_link).unwrap();
-    std::fs::write(real.join("stale.txt"), "").unwrap();
+    let lib = std::fs::read_to_string(real.join("src/lib.rs")).unwrap();
+    std::fs::write(real.join("src/lib.rs"), format!("{lib}// edited\n")).unwrap();
     run(&["crate", &rr, "-o", crate_link.to_str().unwrap(), "--force"]);
     assert!(is_link(&crate_link));
-    assert!(real.join("Cargo.toml").is_file() && !real.join("stale.txt").exists());
+    assert_eq!(
+        std::fs::read_to_string(real.join("src/lib.rs")).unwrap(),
+        lib
+    );
+    // A file the generator does not write is not deleted through the link either.
+    std::fs::write(real.join("stale.txt"), "").unwrap();
+    let out = dynsym()
+        .args(["crate", &rr, "-o", crate_link.to_str().unwrap(), "--force"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("which --force would delete: stale.txt"));
+    assert!(is_link(&crate_link) && real.join("stale.txt").is_file());
+    std::fs::remove_file(real.join("stale.txt")).unwrap();
     // -o onto a folder is an error.
     let out = dynsym()
         .args(["rust", &rr, "-o", dir.to_str().unwrap()])
@@ -694,7 +708,16 @@ fn read_errors_say_the_os_error_once_and_invalid_utf8_its_place() {
         .output()
         .unwrap();
     let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(err.matches("os error").count(), 1, "{err}");
+    assert_eq!(out.status.code(), Some(1));
+    assert_eq!(
+        err.lines().filter(|l| l.starts_with("error: ")).count(),
+        1,
+        "{err}"
+    );
+    assert!(
+        err.contains("the path is a directory; a description is read from a regular file"),
+        "{err}"
+    );
     // Invalid UTF-8: line 3, after `# é` (column 4 in characters; byte offset 27).
     for (name, text) in [
         (
