@@ -462,19 +462,88 @@ pub(crate) fn out_of_range(
 }
 
 /// A bound on the total degree of every monomial of `q`'s expanded form ([`MAX_FIELD_DEGREE`]),
-/// counting parameters, `pi`, each sine or cosine and each reciprocal of a sum as factors of
-/// degree 1 (and a sine's argument, or a reciprocal's sum, as high as its own degree); numbers
-/// have degree 0. It never cancels (`a^16 / a^16` counts 32), so it also bounds every
-/// intermediate exponent the algebra forms. Saturates rather than overflow.
+/// and of every intermediate monomial the algebra forms on the way, counting parameters, `pi`,
+/// each sine or cosine and each reciprocal of a sum as factors of degree 1 (and a sine's
+/// argument, or a reciprocal's sum, as high as its own degree); numbers have degree 0. Products
+/// and quotients of monomials cancel exactly as the algebra does (`a * b / b` has degree 2 at
+/// its peak, then 1), so a flat product of many factors is as high as its highest partial
+/// product; anything else never cancels (`(a + b)^16 / (a + b)^16` counts 32). Saturates rather
+/// than overflow.
 pub(crate) fn degree(q: &Quantity) -> u64 {
+    degree_of(q).1
+}
+
+/// A monomial's exponents by factor (a parameter's index, or `usize::MAX` for `pi`).
+type Monomial = std::collections::BTreeMap<usize, i64>;
+
+fn monomial_degree(m: &Monomial) -> u64 {
+    m.values()
+        .fold(0u64, |d, e| d.saturating_add(e.unsigned_abs()))
+}
+
+/// `x · y^sign` of two monomials, the smaller merged into the larger.
+fn merge(x: Monomial, y: Monomial, sign: i64) -> Monomial {
+    let (mut big, small, small_sign) = if x.len() >= y.len() {
+        (x, y, sign)
+    } else {
+        let mut y = y;
+        if sign == -1 {
+            y.values_mut().for_each(|e| *e = -*e);
+        }
+        (y, x, 1)
+    };
+    for (k, e) in small {
+        let slot = big.entry(k).or_insert(0);
+        *slot = slot.saturating_add(small_sign * e);
+        if *slot == 0 {
+            big.remove(&k);
+        }
+    }
+    big
+}
+
+/// `q` as an exact monomial if it is one, and the bound of [`degree`].
+fn degree_of(q: &Quantity) -> (Option<Monomial>, u64) {
     match q {
-        Quantity::Number(_) => 0,
-        Quantity::Param(_) | Quantity::Pi => 1,
-        Quantity::Neg(x) => degree(x),
-        Quantity::Add(x, y) | Quantity::Sub(x, y) => degree(x).max(degree(y)),
-        Quantity::Mul(x, y) | Quantity::Div(x, y) => degree(x).saturating_add(degree(y)),
-        Quantity::Pow(x, n) => degree(x).saturating_mul(u64::from(n.unsigned_abs())),
-        Quantity::Sin(x) | Quantity::Cos(x) => degree(x).max(1),
+        Quantity::Number(_) => (Some(Monomial::new()), 0),
+        Quantity::Param(i) => (Some(Monomial::from([(*i, 1)])), 1),
+        Quantity::Pi => (Some(Monomial::from([(usize::MAX, 1)])), 1),
+        Quantity::Neg(x) => degree_of(x),
+        Quantity::Add(x, y) | Quantity::Sub(x, y) => (None, degree(x).max(degree(y))),
+        Quantity::Mul(..) | Quantity::Div(..) => {
+            // A flat product is a deep left spine: walked in a loop, not recursively.
+            let mut spine = Vec::new();
+            let mut left = q;
+            while let Quantity::Mul(x, y) | Quantity::Div(x, y) = left {
+                spine.push((matches!(left, Quantity::Div(..)), &**y));
+                left = x;
+            }
+            let (mut acc, mut bound) = degree_of(left);
+            for (divide, y) in spine.into_iter().rev() {
+                let (my, by) = degree_of(y);
+                (acc, bound) = match (acc, my) {
+                    (Some(mx), Some(my)) => {
+                        let m = merge(mx, my, if divide { -1 } else { 1 });
+                        let d = monomial_degree(&m);
+                        (Some(m), bound.max(by).max(d))
+                    }
+                    _ => (None, bound.saturating_add(by)),
+                };
+            }
+            (acc, bound)
+        }
+        Quantity::Pow(x, n) => {
+            let n = i64::from(*n);
+            match degree_of(x) {
+                (Some(mut m), b) => {
+                    m.values_mut().for_each(|e| *e = e.saturating_mul(n));
+                    let d = monomial_degree(&m);
+                    (Some(m), b.max(d))
+                }
+                (None, b) => (None, b.saturating_mul(n.unsigned_abs())),
+            }
+        }
+        Quantity::Sin(x) | Quantity::Cos(x) => (None, degree(x).max(1)),
     }
 }
 
@@ -777,6 +846,35 @@ mod tests {
                 .ok_or_else(|| (format!("unknown parameter `{n}`"), None))
         };
         parse(text, &resolve).unwrap().eval(&values)
+    }
+
+    /// The degree bound of a field over `a1` and `g`.
+    fn degree_of_text(text: &str) -> u64 {
+        let names = ["a1", "g"];
+        let resolve = |n: &str| {
+            names
+                .iter()
+                .position(|k| *k == n)
+                .ok_or_else(|| (format!("unknown parameter `{n}`"), None))
+        };
+        degree(&parse(text, &resolve).unwrap())
+    }
+
+    #[test]
+    fn the_degree_bound_cancels_monomials_and_keeps_their_peak() {
+        // A flat product of many factors that cancel is as high as its highest partial product.
+        let flat = format!("a1{}", " * g / g".repeat(5_000));
+        assert_eq!(degree_of_text(&flat), 2);
+        assert_eq!(degree_of_text("a1^16 / a1^16"), 16, "the peak, a1^16");
+        assert_eq!(degree_of_text("a1^3 / g"), 4);
+        // Powers of powers multiply; sums and sines never cancel.
+        assert_eq!(degree_of_text("(a1^16)^16"), 256);
+        assert_eq!(degree_of_text("(a1 + g)^16 / (a1 + g)^16"), 32);
+        assert_eq!(degree_of_text("sin(a1) * a1^2"), 3);
+        assert_eq!(
+            degree_of_text("((((((((a1)^16)^16)^16)^16)^16)^16)^16)^16"),
+            1 << 32
+        );
     }
 
     #[test]

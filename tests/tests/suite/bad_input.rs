@@ -402,11 +402,13 @@ fn expression_whose_monomials_pass_the_degree_bound() {
             Some(&["a parameter of its own"]),
         );
     }
-    // Degrees of factors add; a reciprocal of a sum, π and a sine count as factors.
+    // Degrees of factors add (monomials cancel exactly, as the algebra does, at their highest
+    // partial product); a reciprocal of a sum, π and a sine count as factors.
     for (mass, degree) in [
         ("m1^16 * m1^16 * m1^16 * m1^16 * a1", 65),
         ("(pi * a1)^16 / (m1 + a1)^16 * sin(m1)^16 * a1^16 * m1", 81),
-        ("((m1)^16)^16 / ((m1)^16)^16", 512),
+        // Monomials cancel, but m1^256 is formed on the way.
+        ("((m1)^16)^16 / ((m1)^16)^16", 256),
     ] {
         let d = expect_error(&base_with("mass: m1", &format!("mass: \"{mass}\"")));
         check(
