@@ -51,10 +51,10 @@ pub(crate) fn flush() {
 /// `--snap-angles`, or those kept as written that it would snap, with what that would save
 /// (each, and the decimals of π/2 taken as exact, with `--verbose`).
 pub(crate) fn loaded(file: &Path, loaded: &Loaded, mode: Mode) {
-    let verbose = level() == VERBOSE;
     if level() == QUIET {
         return;
     }
+    let verbose = level() == VERBOSE;
     let file = file.display();
     match loaded.warnings.as_slice() {
         [] => {}
@@ -83,18 +83,10 @@ pub(crate) fn loaded(file: &Path, loaded: &Loaded, mode: Mode) {
             ));
         }
     }
-    if let Some(farthest) = angles
-        .snapped
-        .iter()
-        .max_by(|a, b| a.off().total_cmp(&b.off()))
+    if let Some(note) =
+        dynsym_core::codegen::angles::snapped_angles_note(&angles.snapped, "--snap-angles")
     {
-        let count = match angles.snapped.len() {
-            1 => "1 angle".to_owned(),
-            n => format!("{n} angles"),
-        };
-        defer(format!(
-            "note: {file}: {count} taken as exact multiples of π/2 (--snap-angles; the farthest: {farthest}): a model that differs from the file"
-        ));
+        defer(format!("note: {file}: {note}"));
     } else if let Some(note) = dynsym_core::codegen::angles::kept_angles_note(
         &loaded.robot,
         &angles.kept,

@@ -28,11 +28,8 @@ pub fn mass_matrix_muls(robot: &Robot, mode: Mode) -> Option<usize> {
 /// [`MAX_NOTE_DOF`] joints, the generated mass matrix's multiplications both ways in `mode`.
 /// `None` when nothing is near.
 pub fn kept_angles_note(robot: &Robot, kept: &[Snap], mode: Mode, option: &str) -> Option<String> {
-    let largest = kept.iter().max_by(|a, b| a.off().total_cmp(&b.off()))?;
-    let count = match kept.len() {
-        1 => "1 angle".to_owned(),
-        n => format!("{n} angles"),
-    };
+    let largest = farthest(kept)?;
+    let count = count(kept);
     let mut line = format!(
         "{count} within {SNAP_TOLERANCE:.0e} rad of a multiple of π/2 kept as written (the farthest: {}); {option} takes them as exact",
         largest.describe_kept()
@@ -52,4 +49,27 @@ pub fn kept_angles_note(robot: &Robot, kept: &[Snap], mode: Mode, option: &str) 
     }
     line.push_str(", a model that differs from the file");
     Some(line)
+}
+
+/// One line saying that `snapped` (the angles `option` took as exact multiples of π/2) differ
+/// from the file, and which is the farthest. `None` when none was snapped.
+pub fn snapped_angles_note(snapped: &[Snap], option: &str) -> Option<String> {
+    let farthest = farthest(snapped)?;
+    Some(format!(
+        "{} taken as exact multiples of π/2 ({option}; the farthest: {farthest}): a model that differs from the file",
+        count(snapped)
+    ))
+}
+
+/// The angle farthest from its multiple of π/2.
+fn farthest(snaps: &[Snap]) -> Option<&Snap> {
+    snaps.iter().max_by(|a, b| a.off().total_cmp(&b.off()))
+}
+
+/// `1 angle`, `7 angles`.
+fn count(snaps: &[Snap]) -> String {
+    match snaps.len() {
+        1 => "1 angle".to_owned(),
+        n => format!("{n} angles"),
+    }
 }
