@@ -271,9 +271,9 @@ pub(crate) fn check_finite(
         .into_iter()
         .find_map(|id| {
             match pool.node(id) {
-                Node::Num(c) => Some(c.to_f64()),
-                Node::Add(c, terms) => std::iter::once(c.to_f64())
-                    .chain(terms.iter().map(|(_, k)| k.to_f64()))
+                Node::Num(c) => Some(pool.number(*c).to_f64()),
+                Node::Add(c, terms) => std::iter::once(pool.number(*c).to_f64())
+                    .chain(terms.iter().map(|(_, k)| pool.number(*k).to_f64()))
                     .find(|x| !x.is_finite()),
                 _ => None,
             }

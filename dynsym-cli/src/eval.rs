@@ -25,7 +25,7 @@
 use crate::Input;
 use anyhow::{Context, bail};
 use dynsym_core::codegen::{Arg, Frame, Functions, Selection, Shape, Sizes};
-use dynsym_core::expr::{Pool, Tape};
+use dynsym_core::expr::Pool;
 use dynsym_core::kinematics::Mode;
 use dynsym_core::rnea::Rnea;
 use serde::Serialize;
@@ -444,13 +444,15 @@ fn evaluate(
             (Arg::Beta, &beta),
         ],
     );
+    // Every node once, in one pass (8 bytes a node: a tape per function would copy the pool).
+    let all = pool.values(&values);
     Ok(functions
         .functions
         .iter()
         .map(|f| {
             (
                 f.name,
-                Tape::new(&pool, &f.roots).eval(&values),
+                f.roots.iter().map(|r| all[r.index()]).collect(),
                 f.shape,
                 functions.sizes(),
             )

@@ -842,7 +842,7 @@ mod tests {
         let fresh = pool.mul(two, y);
         let kept = add_kept(&mut pool, fresh, old);
         match pool.node(kept) {
-            Node::Add(k, ts) => assert!(k.is_zero() && ts.len() == 2, "{ts:?}"),
+            Node::Add(k, ts) => assert!(pool.number(*k).is_zero() && ts.len() == 2, "{ts:?}"),
             other => panic!("{other:?}"),
         }
         let values: Vec<f64> = (0..pool.symbol_count()).map(|i| i as f64 + 1.0).collect();

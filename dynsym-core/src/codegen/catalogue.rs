@@ -1548,8 +1548,9 @@ mod tests {
             let per = sizes[k] / (n * n);
             assert!(per < 20_000, "{n} links: {} bytes, {per} per n²", sizes[k]);
         }
-        // 6.6 KB per n² at 80 links (with the joint frames' D, about 10 KB).
-        assert!(sizes[2] / (80 * 80) < 8_000, "{sizes:?}");
+        // 2.2 KB per n² at 80 links, with each distinct constant stored once (terms of 8
+        // bytes; 6.6 KB when every term held its 48-byte number).
+        assert!(sizes[2] / (80 * 80) < 3_000, "{sizes:?}");
         for k in 1..3 {
             let ratio = sizes[k] as f64 / sizes[k - 1] as f64;
             assert!(ratio <= 4.0, "x{ratio:.2} from {sizes:?}");

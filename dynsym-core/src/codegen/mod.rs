@@ -138,7 +138,7 @@ impl std::fmt::Display for Error {
 }
 
 /// The most bytes of expressions ([`crate::expr::Pool::bytes`]) that [`Functions::with`] builds
-/// by default ([`Options::pool_limit`]): a 1,000-link spatial chain's `dynsym eval` fits (3.6 GB
+/// by default ([`Options::pool_limit`]): a 1,000-link spatial chain's `dynsym eval` fits (1.4 GB
 /// peak), its default functions for `dynsym rust` pass it while building
 /// `link_origin_jacobians`; past it the build stops at once with [`Error::TooLarge`] rather than
 /// exhausting memory.
@@ -992,7 +992,8 @@ pub fn cost_with(pool: &Pool, roots: &[ExprId], inputs: Option<&FxHashSet<Symbol
                 }
             }
             Node::Add(k, ts) => {
-                let hoisted = !k.is_zero() || ts.iter().any(|t| fixed(&t.0));
+                let ts = &pool.sum_terms(ts);
+                let hoisted = !pool.number(*k).is_zero() || ts.iter().any(|t| fixed(&t.0));
                 let live: Vec<_> = ts.iter().filter(|t| !fixed(&t.0)).collect();
                 (live.len() + usize::from(hoisted)).saturating_sub(1)
                     + live

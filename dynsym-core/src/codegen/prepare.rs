@@ -94,6 +94,8 @@ impl Hoisted {
                     }
                 }
                 Node::Add(k0, ts) => {
+                    let k0 = &pool.number(*k0);
+                    let ts = pool.sum_terms(ts);
                     let (fixed, mut rest): (Vec<_>, Vec<_>) =
                         ts.iter().copied().partition(|(t, _)| !varying[t]);
                     // Terms `c·P·V` with the same varying part `V` and parameter-only `P` are

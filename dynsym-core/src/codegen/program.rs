@@ -198,7 +198,7 @@ impl Program {
                 continue;
             }
             let op = match node {
-                Node::Num(n) => Operand::Const(n.to_f64()),
+                Node::Num(n) => Operand::Const(pool.number(*n).to_f64()),
                 Node::Pi => Operand::Var(Var::Pi),
                 Node::Sym(s) => match vars.get(s) {
                     Some(v) => Operand::Var(*v),
@@ -245,6 +245,8 @@ impl Program {
                     Operand::Temp(t)
                 }
                 Node::Add(k, ts) => {
+                    let k = &pool.number(*k);
+                    let ts = &pool.sum_terms(ts);
                     // A sum proportional to an earlier one, up to its constant, reads it:
                     // `k + r·(s − k')` costs one multiplication and one addition at most.
                     let lead = ts[0].1;

@@ -25,7 +25,7 @@ impl Pool {
                 let mut acc = LinComb::new();
                 for (t, c) in ts.iter() {
                     let dt = self.diff(*t, s);
-                    self.accumulate(&mut acc, dt, *c);
+                    self.accumulate(&mut acc, dt, self.number(*c));
                 }
                 self.finish(acc)
             }

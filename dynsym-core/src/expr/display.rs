@@ -29,7 +29,7 @@ impl fmt::Display for Display<'_> {
 
 fn write_expr(pool: &Pool, id: ExprId, f: &mut fmt::Formatter<'_>) -> fmt::Result {
     match pool.node(id) {
-        Node::Num(n) => write!(f, "{n}"),
+        Node::Num(n) => write!(f, "{}", pool.number(*n)),
         Node::Sym(s) => f.write_str(pool.symbol_name(*s)),
         Node::Pi => f.write_str("pi"),
         Node::Sin(x) => {
@@ -61,11 +61,12 @@ fn write_expr(pool: &Pool, id: ExprId, f: &mut fmt::Formatter<'_>) -> fmt::Resul
         }
         Node::Add(k, ts) => {
             for (i, &(t, c)) in ts.iter().enumerate() {
-                write_term(pool, t, c, i == 0, f)?;
+                write_term(pool, t, pool.number(c), i == 0, f)?;
             }
+            let k = pool.number(*k);
             if !k.is_zero() {
-                write_sign(*k, false, f)?;
-                write!(f, "{}", abs(*k))?;
+                write_sign(k, false, f)?;
+                write!(f, "{}", abs(k))?;
             }
             Ok(())
         }
@@ -107,7 +108,7 @@ fn write_factor(pool: &Pool, id: ExprId, f: &mut fmt::Formatter<'_>) -> fmt::Res
             write_expr(pool, id, f)?;
             f.write_str(")")
         }
-        Node::Num(n) if n.is_negative() => write!(f, "({n})"),
+        Node::Num(n) if pool.number(*n).is_negative() => write!(f, "({})", pool.number(*n)),
         _ => write_expr(pool, id, f),
     }
 }

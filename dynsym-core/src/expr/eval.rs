@@ -33,12 +33,14 @@ impl Tape {
         let ops = order
             .iter()
             .map(|&id| match pool.node(id) {
-                Node::Num(n) => Op::Const(n.to_f64()),
+                Node::Num(n) => Op::Const(pool.number(*n).to_f64()),
                 Node::Pi => Op::Const(std::f64::consts::PI),
                 Node::Sym(sym) => Op::Sym(sym.index()),
                 Node::Add(k, ts) => Op::Add(
-                    k.to_f64(),
-                    ts.iter().map(|(t, c)| (s(t), c.to_f64())).collect(),
+                    pool.number(*k).to_f64(),
+                    ts.iter()
+                        .map(|(t, c)| (s(t), pool.number(*c).to_f64()))
+                        .collect(),
                 ),
                 Node::Mul(fs) => Op::Mul(fs.iter().map(|(b, e)| (s(b), *e)).collect()),
                 Node::Sin(x) => Op::Sin(s(x)),
@@ -71,5 +73,36 @@ impl Tape {
             v.push(x);
         }
         self.roots.iter().map(|r| v[*r as usize]).collect()
+    }
+}
+
+impl Pool {
+    /// The value of every node of the pool, indexed by id, with `symbols[i]` the value of the
+    /// symbol of index `i` (a symbol beyond the slice is NaN): one pass in id order, the same
+    /// arithmetic as a [`Tape`] of any roots (so the same values), and 8 bytes per node. For
+    /// one evaluation of expressions that cover most of the pool (`dynsym eval`), cheaper than
+    /// compiling a tape.
+    pub fn values(&self, symbols: &[f64]) -> Vec<f64> {
+        let constants: Vec<f64> = self.numbers.iter().map(|n| n.to_f64()).collect();
+        let c = |k: &super::NumId| constants[k.0 as usize];
+        let mut v: Vec<f64> = Vec::with_capacity(self.nodes.len());
+        for node in &self.nodes {
+            let x = match node {
+                Node::Num(n) => c(n),
+                Node::Pi => std::f64::consts::PI,
+                Node::Sym(sym) => symbols.get(sym.index()).copied().unwrap_or(f64::NAN),
+                Node::Add(k, ts) => ts
+                    .iter()
+                    .fold(c(k), |acc, (t, k)| acc + c(k) * v[t.index()]),
+                Node::Mul(fs) => fs
+                    .iter()
+                    .fold(1.0, |acc, (b, e)| acc * f64::powi(v[b.index()], *e)),
+                Node::Sin(x) => v[x.index()].sin(),
+                Node::Cos(x) => v[x.index()].cos(),
+                Node::Sign(x) => super::sign(v[x.index()]),
+            };
+            v.push(x);
+        }
+        v
     }
 }

@@ -52,17 +52,24 @@ impl Symbol {
     }
 }
 
+/// A constant of a [`Pool`]: nodes hold these ids, the pool each distinct [`Number`] once
+/// ([`Pool::number`]). Equal ids are equal numbers, so hash-consing compares ids; a real chain
+/// has a few thousand distinct constants over millions of terms, and a term takes 8 bytes
+/// instead of 64.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct NumId(u32);
+
 /// One node of the DAG. See the module docs for the canonical-form invariants.
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
 pub enum Node {
     /// A constant.
-    Num(Number),
+    Num(NumId),
     /// A symbol.
     Sym(Symbol),
     /// The constant π.
     Pi,
     /// `constant + Σ coefficient · term`.
-    Add(Number, Box<[(ExprId, Number)]>),
+    Add(NumId, Box<[(ExprId, NumId)]>),
     /// `Π base ^ power`.
     Mul(Box<[(ExprId, i32)]>),
     /// `sin(x)`.
@@ -171,6 +178,9 @@ struct Meter {
 /// in the hash table (an id and a control byte, at most 7/8 full).
 pub const NODE_BYTES: usize = std::mem::size_of::<Node>() + 8 + 6;
 
+/// What [`Pool::bytes`] counts per distinct constant: the number in the table and in its map.
+pub const NUMBER_BYTES: usize = 3 * std::mem::size_of::<Number>();
+
 /// A pool reached the size limit of [`Pool::within_size_limit`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct PoolFull {
@@ -186,6 +196,10 @@ pub struct PoolFull {
 #[derive(Debug)]
 pub struct Pool {
     nodes: Vec<Node>,
+    /// The distinct constants, indexed by [`NumId`] (0 and 1 first).
+    numbers: Vec<Number>,
+    /// The ids of `numbers`.
+    number_ids: FxHashMap<Number, NumId>,
     /// The ids of `nodes`, found by their node's hash (each node is stored once, in `nodes`).
     memo: hashbrown::HashTable<ExprId>,
     /// The hash of each node of `nodes`, so that growing `memo` hashes no node again.
@@ -247,6 +261,8 @@ impl Pool {
     pub fn new() -> Self {
         let mut pool = Pool {
             nodes: Vec::new(),
+            numbers: Vec::new(),
+            number_ids: FxHashMap::default(),
             memo: hashbrown::HashTable::new(),
             hashes: Vec::new(),
             bytes: 0,
@@ -263,9 +279,31 @@ impl Pool {
             one: ExprId(0),
             fallbacks_at: number::fallbacks(),
         };
-        pool.zero = pool.intern(Node::Num(Number::ZERO));
-        pool.one = pool.intern(Node::Num(Number::ONE));
+        pool.zero = pool.num(Number::ZERO);
+        pool.one = pool.num(Number::ONE);
         pool
+    }
+
+    /// The constant of an id.
+    pub fn number(&self, id: NumId) -> Number {
+        self.numbers[id.0 as usize]
+    }
+
+    /// A sum's terms with their constants (`ts` of a [`Node::Add`]).
+    pub fn sum_terms(&self, ts: &[(ExprId, NumId)]) -> Vec<(ExprId, Number)> {
+        ts.iter().map(|&(t, c)| (t, self.number(c))).collect()
+    }
+
+    /// The id of a constant, interned on first use (its bytes counted in [`Pool::bytes`]).
+    pub fn number_id(&mut self, n: Number) -> NumId {
+        if let Some(&id) = self.number_ids.get(&n) {
+            return id;
+        }
+        let id = NumId(u32::try_from(self.numbers.len()).expect("constant table overflow"));
+        self.bytes += NUMBER_BYTES;
+        self.numbers.push(n);
+        self.number_ids.insert(n, id);
+        id
     }
 
     /// How many operations on exact rationals overflowed `i128` and fell back to `f64` on this
@@ -309,7 +347,7 @@ impl Pool {
     /// [`Pool::within_size_limit`] (the node not added).
     fn grow(&mut self, node: &Node) {
         let operands = match node {
-            Node::Add(_, ts) => std::mem::size_of_val::<[(ExprId, Number)]>(ts),
+            Node::Add(_, ts) => std::mem::size_of_val::<[(ExprId, NumId)]>(ts),
             Node::Mul(fs) => std::mem::size_of_val::<[(ExprId, i32)]>(fs),
             _ => 0,
         };
@@ -405,6 +443,7 @@ impl Pool {
 
     /// A constant.
     pub fn num(&mut self, n: Number) -> ExprId {
+        let n = self.number_id(n);
         self.intern(Node::Num(n))
     }
 
@@ -468,14 +507,14 @@ impl Pool {
     /// The constant value of an expression, if it is a number.
     pub fn as_number(&self, id: ExprId) -> Option<Number> {
         match self.node(id) {
-            Node::Num(n) => Some(*n),
+            Node::Num(n) => Some(self.number(*n)),
             _ => None,
         }
     }
 
     /// Whether an expression is the constant zero.
     pub fn is_zero(&self, id: ExprId) -> bool {
-        id == self.zero || matches!(self.node(id), Node::Num(n) if n.is_zero())
+        id == self.zero || matches!(self.node(id), Node::Num(n) if self.number(*n).is_zero())
     }
 
     // ----- sums -----
@@ -486,13 +525,14 @@ impl Pool {
             return;
         }
         match self.node(id) {
-            Node::Num(n) => acc.add_constant(*n * c),
+            Node::Num(n) => acc.add_constant(self.number(*n) * c),
             Node::Add(k, ts) => {
+                let k = self.number(*k);
                 if !k.is_zero() {
-                    acc.add_constant(*k * c);
+                    acc.add_constant(k * c);
                 }
                 for &(t, tc) in ts.iter() {
-                    acc.add_term(t, tc * c);
+                    acc.add_term(t, self.number(tc) * c);
                 }
             }
             _ => acc.add_term(id, c),
@@ -515,7 +555,14 @@ impl Pool {
         match terms.len() {
             0 => self.num(constant),
             1 if constant.is_zero() && terms[0].1.is_one() => terms[0].0,
-            _ => self.intern(Node::Add(constant, terms.into_boxed_slice())),
+            _ => {
+                let constant = self.number_id(constant);
+                let terms = terms
+                    .into_iter()
+                    .map(|(t, c)| (t, self.number_id(c)))
+                    .collect();
+                self.intern(Node::Add(constant, terms))
+            }
         }
     }
 
@@ -568,11 +615,11 @@ impl Pool {
     /// `c · Π bᵢ^eᵢ`. A sum of several terms is one factor.
     fn factors_of(&self, id: ExprId) -> (Number, Vec<(ExprId, i32)>) {
         match self.node(id) {
-            Node::Num(n) => (*n, Vec::new()),
-            Node::Add(k, ts) if k.is_zero() && ts.len() == 1 => {
+            Node::Num(n) => (self.number(*n), Vec::new()),
+            Node::Add(k, ts) if self.number(*k).is_zero() && ts.len() == 1 => {
                 let (t, c) = ts[0];
                 let (c2, fs) = self.factors_of(t);
-                (c * c2, fs)
+                (self.number(c) * c2, fs)
             }
             Node::Mul(fs) => (Number::ONE, fs.to_vec()),
             _ => (Number::ONE, vec![(id, 1)]),
@@ -675,8 +722,10 @@ impl Pool {
         if let Node::Add(k, ts) = self.node(x)
             && let Some(pos) = ts.iter().position(|t| t.0 == pi)
         {
-            let coef = ts[pos].1;
-            let (k, mut rest) = (*k, ts.to_vec());
+            let coef = self.number(ts[pos].1);
+            let k = self.number(*k);
+            let mut rest: Vec<(ExprId, Number)> =
+                ts.iter().map(|&(t, c)| (t, self.number(c))).collect();
             rest.remove(pos);
             let rest = self.make_sum(k, rest);
             return (rest, coef);
@@ -688,8 +737,10 @@ impl Pool {
     /// constant when it has none, is negative).
     pub fn reads_negative(&self, x: ExprId) -> bool {
         match self.node(x) {
-            Node::Num(n) => n.is_negative(),
-            Node::Add(k, ts) => ts.first().map_or(k.is_negative(), |t| t.1.is_negative()),
+            Node::Num(n) => self.number(*n).is_negative(),
+            Node::Add(k, ts) => ts.first().map_or(self.number(*k).is_negative(), |t| {
+                self.number(t.1).is_negative()
+            }),
             _ => false,
         }
     }
@@ -858,18 +909,20 @@ impl Pool {
     pub fn terms(&self, id: ExprId) -> Vec<(ExprId, Number)> {
         match self.node(id) {
             Node::Num(n) => {
+                let n = self.number(*n);
                 if n.is_zero() {
                     Vec::new()
                 } else {
-                    vec![(self.one, *n)]
+                    vec![(self.one, n)]
                 }
             }
             Node::Add(k, ts) => {
                 let mut out = Vec::with_capacity(ts.len() + 1);
+                let k = self.number(*k);
                 if !k.is_zero() {
-                    out.push((self.one, *k));
+                    out.push((self.one, k));
                 }
-                out.extend_from_slice(ts);
+                out.extend(ts.iter().map(|&(t, c)| (t, self.number(c))));
                 out
             }
             _ => vec![(id, Number::ONE)],
@@ -959,10 +1012,10 @@ impl Pool {
             }
             Node::Add(k, ts) => {
                 let mut acc = LinComb::new();
-                acc.add_constant(k);
+                acc.add_constant(self.number(k));
                 for (t, c) in ts.iter() {
                     let e = self.expand(*t);
-                    self.accumulate(&mut acc, e, *c);
+                    self.accumulate(&mut acc, e, self.number(*c));
                 }
                 let sum = self.finish(acc);
                 self.spend_sum(sum);
@@ -995,7 +1048,7 @@ impl Pool {
     /// power stays unexpanded (`result · x^k`, equal in value).
     fn times_power(&mut self, mut result: ExprId, x: ExprId, n: i32) -> ExprId {
         let one_term = match self.node(x) {
-            Node::Add(k, ts) => k.is_zero() && ts.len() == 1,
+            Node::Add(k, ts) => self.number(*k).is_zero() && ts.len() == 1,
             _ => true,
         };
         if n < 0 || (one_term && n > FACTOR_BY_FACTOR) {
@@ -1062,10 +1115,10 @@ impl Pool {
             }
             Node::Add(k, ts) => {
                 let mut acc = LinComb::new();
-                acc.add_constant(k);
+                acc.add_constant(self.number(k));
                 for (t, c) in ts.iter() {
                     let e = self.substitute_memo(*t, map, memo);
-                    self.accumulate(&mut acc, e, *c);
+                    self.accumulate(&mut acc, e, self.number(*c));
                 }
                 self.finish(acc)
             }
@@ -1113,8 +1166,10 @@ impl Pool {
         for i in 0..self.nodes.len() {
             let node = &self.nodes[i];
             bad[i] = match node {
-                Node::Num(k) => !k.is_finite(),
-                Node::Add(k, ts) => !k.is_finite() || ts.iter().any(|t| !t.1.is_finite()),
+                Node::Num(k) => !self.number(*k).is_finite(),
+                Node::Add(k, ts) => {
+                    !self.number(*k).is_finite() || ts.iter().any(|t| !self.number(t.1).is_finite())
+                }
                 _ => false,
             } || self.children(node).iter().any(|c| bad[c.index()]);
         }

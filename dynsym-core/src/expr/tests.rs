@@ -162,6 +162,47 @@ fn tape_evaluates() {
     let vals = tape.eval(&[0.3, 2.0]);
     assert!((vals[0] - (0.3f64.sin() * 2.0 + 4.0 + 0.5)).abs() < 1e-15);
     assert!((vals[1] - 0.3f64.sin() * 2.0).abs() < 1e-15);
+    // Every node's value in one pass is the tape's, bit for bit.
+    let all = p.values(&[0.3, 2.0]);
+    assert_eq!(all[e.index()].to_bits(), vals[0].to_bits());
+    assert_eq!(all[prod.index()].to_bits(), vals[1].to_bits());
+}
+
+#[test]
+fn constants_are_stored_once_and_compared_by_id() {
+    // A term's coefficient is an id into the pool's table of distinct numbers: many sums over
+    // the same few constants add no constant, and equal sums still share one node.
+    let mut p = Pool::new();
+    let xs: Vec<ExprId> = (0..50).map(|i| sym(&mut p, &format!("x{i}"))).collect();
+    let before = p.bytes();
+    let k = Number::from_decimal(0.0375);
+    let first = p.scale(xs[0], k);
+    let with_constant = p.bytes() - before;
+    let mut sums = Vec::new();
+    for w in xs.windows(2) {
+        let a = p.scale(w[0], k);
+        let b = p.scale(w[1], -k);
+        sums.push(p.add(a, b));
+    }
+    let again = {
+        let a = p.scale(xs[0], k);
+        let b = p.scale(xs[1], -k);
+        p.add(a, b)
+    };
+    assert_eq!(again, sums[0]);
+    assert_eq!(p.scale(xs[0], k), first);
+    // 97 one-term sums (48 of k, 49 of -k) and 49 two-term ones, of 8-byte terms; one more
+    // constant (-k).
+    assert_eq!(
+        p.bytes() - before - with_constant,
+        (97 + 49) * super::NODE_BYTES + (97 + 2 * 49) * 8 + super::NUMBER_BYTES
+    );
+    let Node::Add(_, ts) = p.node(sums[0]) else {
+        panic!("a sum")
+    };
+    assert_eq!(std::mem::size_of_val(&ts[0]), 8);
+    assert_eq!(p.number(ts[0].1), k);
+    assert_eq!(p.number(ts[1].1), -k);
 }
 
 #[test]

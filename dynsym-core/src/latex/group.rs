@@ -234,9 +234,15 @@ impl<'a> Context<'a> {
         };
         let mut ix = match self.pool.node(x) {
             Node::Sym(_) => vec![single(x)?],
-            Node::Add(k, ts) if k.is_zero() => ts
+            Node::Add(k, ts) if self.pool.number(*k).is_zero() => ts
                 .iter()
-                .map(|&(t, c)| if c.is_one() { single(t) } else { None })
+                .map(|&(t, c)| {
+                    if self.pool.number(c).is_one() {
+                        single(t)
+                    } else {
+                        None
+                    }
+                })
                 .collect::<Option<Vec<usize>>>()?,
             _ => return None,
         };

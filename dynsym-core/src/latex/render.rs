@@ -198,6 +198,7 @@ impl Writer<'_> {
                 },
                 Node::Pi => (if t { r"\pi" } else { "pi" }).to_owned(),
                 Node::Num(n) => {
+                    let n = &self.ctx.pool.number(*n);
                     let s = self.number(if n.is_negative() { -*n } else { *n });
                     if n.is_negative() {
                         format!("(-{s})")

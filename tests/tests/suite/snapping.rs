@@ -79,7 +79,8 @@ fn floats(pool: &Pool, dy: &lagrange::Dynamics) -> usize {
         .chain(&dy.gravity)
         .copied()
         .collect();
-    let float = |n: &Number| usize::from(matches!(n, Number::Float(_)));
+    let float =
+        |n: &dynsym_core::expr::NumId| usize::from(matches!(pool.number(*n), Number::Float(_)));
     pool.reachable(&roots)
         .into_iter()
         .map(|id| match pool.node(id) {
