@@ -258,6 +258,11 @@ pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
     let q = vector(Some(&args.q), n, "q")?;
     let qd = vector(args.qd.as_deref(), n, "qd")?;
     let qdd = vector(args.qdd.as_deref(), n, "qdd")?;
+    if args.with.as_ref().is_some_and(|g| g.regressor) {
+        // Before any derivation: the group's count of base parameters is a rank analysis.
+        dynsym_core::regressor::check_rank_size(&robot)
+            .map_err(|e| anyhow::anyhow!("{}: {e}", args.input.file.display()))?;
+    }
     let kinematics = args.with.as_ref().is_some_and(|g| g.kinematics);
     args.frame
         .check_used(&match (&args.functions, kinematics) {

@@ -16,7 +16,8 @@ use std::path::Path;
 pub(crate) struct Args {
     #[command(flatten)]
     input: Input,
-    /// Random states the regressor is stacked over (its rank counts the base parameters).
+    /// Random states the regressor is stacked over (its rank counts the base parameters); past
+    /// 2,400 rows (states × joints), only as many as give four rows per regrouped parameter.
     #[arg(long, default_value_t = 200, value_parser = clap::value_parser!(u32).range(10..=100_000))]
     states: u32,
     /// Measured samples, CSV with a header naming the columns `q1`…`qN`, `qd1`…, `qdd1`…,
@@ -225,6 +226,8 @@ pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
         check_target(target, data)?;
     }
     let robot = args.input.load()?;
+    regressor::check_rank_size(&robot)
+        .map_err(|e| anyhow::anyhow!("{}: {e}", args.input.file.display()))?;
     let base = regressor::base_parameters(&robot, args.states as usize);
     let values = base.values(&regressor::standard_numbers(&robot));
     let n = robot.dof();
@@ -243,7 +246,7 @@ pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
     out.push_str(&format!(
         "base parameters ({}, the rank of the regressor stacked over {} random states; each over the standard parameters, by the closed-form regrouping rules and the rank analysis):\n",
         base.kept.len(),
-        args.states
+        base.states
     ));
     for k in 0..base.len() {
         out.push_str(&line(k, &base, &values));

@@ -216,6 +216,8 @@ pub struct BaseParameters {
     pub absent: Vec<usize>,
     /// The names of all standard parameters ([`standard_names`]).
     pub names: Vec<String>,
+    /// The random states the regressor was stacked over ([`stacked_states`]).
+    pub states: usize,
 }
 
 impl BaseParameters {
@@ -348,8 +350,90 @@ impl NumericRegressor {
     }
 }
 
+/// The fewest rows of the stacked regressor [`stacked_states`] keeps, whatever the chain.
+pub const MIN_STACKED_ROWS: usize = 2_400;
+
+/// The rows per regrouped parameter (column) that [`stacked_states`] keeps past
+/// [`MIN_STACKED_ROWS`]: the rank needs only more rows than columns, four times as many is the
+/// margin.
+pub const STACKED_ROWS_PER_PARAMETER: usize = 4;
+
+/// The random states [`base_parameters`] stacks the regressor of a `dof`-joint chain with
+/// `parameters` regrouped parameters over, of the `states` asked for: all of them while their
+/// `states × dof` rows are at most [`MIN_STACKED_ROWS`] or [`STACKED_ROWS_PER_PARAMETER`] per
+/// parameter (every chain of up to 12 joints at 200 states), else as many as give that many
+/// rows. The rows must only exceed the columns; past that, each state adds `dof × parameters`
+/// numbers and the Gram–Schmidt's work grows with the rows.
+pub fn stacked_states(states: usize, dof: usize, parameters: usize) -> usize {
+    let rows = (STACKED_ROWS_PER_PARAMETER * parameters).max(MIN_STACKED_ROWS);
+    states.min(rows.div_ceil(dof.max(1)))
+}
+
+/// The largest rank analysis [`base_parameters`] takes on, in joints × standard parameters
+/// ([`rank_size`]): its work grows as the cube of the joints (the symbolic regressor's
+/// derivatives, `joints × parameters` of them, each over expressions that grow with the
+/// joints; the Gram–Schmidt of a matrix of `4 × parameters` rows). 150 spatial links
+/// (225,000) take about a minute and 0.9 GB (a 100-link chain 25 s and 270 MB); past it
+/// [`check_rank_size`] refuses at once.
+pub const MAX_RANK_SIZE: usize = 225_000;
+
+/// The size of `robot`'s rank analysis that [`MAX_RANK_SIZE`] bounds: its joints × its
+/// standard parameters (ten per link and its joint terms), known before anything is derived.
+pub fn rank_size(robot: &crate::robot::Robot) -> usize {
+    let n = robot.dof();
+    n.saturating_mul(10 * n + robot.joint_terms().len())
+}
+
+/// A rank analysis past [`MAX_RANK_SIZE`] ([`check_rank_size`]).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct RankTooLarge {
+    /// The robot's joints.
+    pub dof: usize,
+    /// Its standard parameters.
+    pub parameters: usize,
+    /// [`rank_size`].
+    pub size: usize,
+    /// The limit passed.
+    pub limit: usize,
+}
+
+impl std::fmt::Display for RankTooLarge {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "the base parameters of this {}-joint chain are out of reach: their rank analysis (the regressor over {} standard parameters, stacked over random states) is {} joints × {} parameters = {}, more than the {} it takes on\n  help: find the base parameters of a chain of at most {} links (from a URDF, an earlier `--tip`); `dynsym eval --rnea` (the numeric Newton–Euler) works at any length",
+            self.dof,
+            self.parameters,
+            self.dof,
+            self.parameters,
+            self.size,
+            self.limit,
+            (self.limit as f64 / 10.0).sqrt().floor()
+        )
+    }
+}
+
+impl std::error::Error for RankTooLarge {}
+
+/// [`RankTooLarge`] where `robot`'s [`rank_size`] passes [`MAX_RANK_SIZE`]: the check
+/// [`base_parameters`]' callers make before it.
+pub fn check_rank_size(robot: &crate::robot::Robot) -> Result<(), RankTooLarge> {
+    let size = rank_size(robot);
+    if size <= MAX_RANK_SIZE {
+        return Ok(());
+    }
+    let n = robot.dof();
+    Err(RankTooLarge {
+        dof: n,
+        parameters: 10 * n + robot.joint_terms().len(),
+        size,
+        limit: MAX_RANK_SIZE,
+    })
+}
+
 /// The base parameters of `robot` ([`BaseParameters`]): the closed-form regrouping, then the
-/// rank of the regrouped regressor stacked over `states` pseudo-random states (`q` in ±π, `qd`
+/// rank of the regrouped regressor stacked over `states` pseudo-random states ([`stacked_states`]
+/// of them) (`q` in ±π, `qd`
 /// in ±2, `qdd` in ±3; a fixed seed, so the result is deterministic): a column is kept when what
 /// Gram–Schmidt leaves of it against the kept ones (link by link from the base, each link's mass
 /// last, the joint terms after) exceeds `1e-8` of its norm; the coefficients of the others by
@@ -368,6 +452,7 @@ pub fn base_parameters(robot: &crate::robot::Robot, states: usize) -> BaseParame
     let y = NumericRegressor::of(&mut pool, &low, &model, &qd, &qdd);
     let n = y.dof;
     let p = y.parameters;
+    let states = stacked_states(states, n, p);
     let mut seed = 0x9e37_79b9_7f4a_7c15u64;
     let mut uniform = |scale: f64| {
         seed ^= seed << 13;
@@ -375,14 +460,18 @@ pub fn base_parameters(robot: &crate::robot::Robot, states: usize) -> BaseParame
         seed ^= seed << 17;
         (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 * scale - scale
     };
-    let mut rows: Vec<f64> = Vec::with_capacity(states * n * p);
-    for _ in 0..states {
+    // Filled in place (column-major), one state's rows at a time.
+    let mut a = nalgebra::DMatrix::<f64>::zeros(states * n, p);
+    for k in 0..states {
         let q: Vec<f64> = (0..n).map(|_| uniform(std::f64::consts::PI)).collect();
         let qd: Vec<f64> = (0..n).map(|_| uniform(2.0)).collect();
         let qdd: Vec<f64> = (0..n).map(|_| uniform(3.0)).collect();
-        rows.extend(y.at(&q, &qd, &qdd));
+        for (i, row) in y.at(&q, &qd, &qdd).chunks(p).enumerate() {
+            for (j, x) in row.iter().enumerate() {
+                a[(k * n + i, j)] = *x;
+            }
+        }
     }
-    let a = nalgebra::DMatrix::from_row_slice(states * n, p, &rows);
     let norms: Vec<f64> = (0..p).map(|j| a.column(j).norm()).collect();
     let top = norms.iter().fold(0.0f64, |m, x| m.max(*x));
     // The regrouped parameters' (link, component): link by link from the base, each link's
@@ -487,6 +576,7 @@ pub fn base_parameters(robot: &crate::robot::Robot, states: usize) -> BaseParame
         exact,
         absent,
         names,
+        states,
     }
 }
 

@@ -1014,6 +1014,55 @@ fn on_a_terminal_a_large_text_is_summarised_and_the_spinner_cleared() {
 }
 
 #[test]
+fn base_parameters_past_the_rank_limit_are_refused_up_front() {
+    // Issue 22, row 6: the rank analysis of a 1,000-link chain (1,000 joints × 10,000 standard
+    // parameters) is past `MAX_RANK_SIZE`; every command that would run it refuses before
+    // deriving anything, naming the file, the joints, the size and the limit, and what works.
+    let dir = scratch("rank1000");
+    let file = dir.join("s1000.yaml");
+    std::fs::write(&file, spatial_chain(1000)).unwrap();
+    let path = file.to_str().unwrap();
+    let q = vec!["0"; 1000].join(",");
+    for args in [
+        vec!["identify", path],
+        vec!["eval", path, "--q", &q, "--with", "regressor"],
+        vec!["eval", path, "--q", &q, "--functions", "base_parameters"],
+        vec!["rust", path, "--functions", "base_regressor"],
+        vec!["rust", path, "--functions", "base_inverse_dynamics"],
+    ] {
+        let out = dynsym().args(&args).output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{args:?}: {err}");
+        assert!(out.stdout.is_empty(), "{args:?}");
+        for part in [
+            &format!(
+                "error: {path}: the base parameters of this 1000-joint chain are out of reach"
+            ),
+            "1000 joints × 10000 parameters = 10000000, more than the 225000 it takes on",
+            "help: find the base parameters of a chain of at most 150 links",
+        ] {
+            assert!(err.contains(part), "{args:?}: missing `{part}` in {err}");
+        }
+    }
+    // A 30-link chain is within it, its regressor stacked over fewer states than asked for.
+    let small = dir.join("s30.yaml");
+    std::fs::write(&small, spatial_chain(30)).unwrap();
+    let out = dynsym()
+        .args(["identify", small.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    // 30 joints: 80 states make the 2,400 rows, more than four per regrouped parameter.
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(text.contains("stacked over 80 random states"), "{text}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
 fn identify_prints_the_base_parameters() {
     let out = dynsym()
         .args(["identify", &robot("planar_rr")])

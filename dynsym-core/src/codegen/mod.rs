@@ -66,6 +66,9 @@ pub enum Error {
         /// The function.
         function: String,
     },
+    /// A `base_*` function was asked for, and the robot's base parameters are past the rank
+    /// analysis' limit ([`crate::regressor::check_rank_size`]).
+    RankTooLarge(crate::regressor::RankTooLarge),
     /// `friction` was asked for by name, and the robot gives no joint friction.
     NoFriction {
         /// The robot's name.
@@ -100,6 +103,7 @@ impl std::fmt::Display for Error {
                     joint + 1
                 )
             }
+            Error::RankTooLarge(e) => write!(f, "{e}"),
             Error::ParameterName { name } => write!(
                 f,
                 "parameter `{name}` cannot name a field of the generated `Params` (a Rust keyword, or not an identifier)\n  help: rename the parameter"
@@ -786,6 +790,13 @@ impl Functions {
             return Err(Error::NoFriction {
                 robot: robot.name.clone(),
             });
+        }
+        if options
+            .selection
+            .specs()
+            .any(|s| s.name.starts_with("base_"))
+        {
+            crate::regressor::check_rank_size(robot).map_err(Error::RankTooLarge)?;
         }
         if options
             .selection

@@ -229,6 +229,63 @@ fn the_base_parameters_reproduce_the_torques() {
     assert_eq!(base_parameters(&ur5, 200).kept.len(), 36);
 }
 
+/// Issue 22, row 6: past 2,400 rows the regressor is stacked over only as many states as give
+/// four rows per regrouped parameter, and the count of base parameters is still the rank of the
+/// standard regressor over all the states asked for; up to 12 joints nothing changes.
+#[test]
+fn long_chains_are_stacked_over_fewer_states_and_keep_their_rank() {
+    use dynsym_core::regressor::{MIN_STACKED_ROWS, base_parameters, stacked_states};
+    for (n, seed) in [(14, 1401), (20, 2001)] {
+        let robot =
+            dynsym_core::robot::yaml::parse(&dynsym_tests::random_chain(n, seed), "r").unwrap();
+        let base = base_parameters(&robot, 200);
+        let regrouped = base
+            .removed
+            .iter()
+            .map(|r| r.iter().filter(|gone| !**gone).count())
+            .sum::<usize>()
+            + robot.joint_terms().len();
+        assert_eq!(base.states, stacked_states(200, n, regrouped), "{n}");
+        assert!(base.states < 200, "{n}: {} states", base.states);
+        assert!(
+            base.states * n >= MIN_STACKED_ROWS.max(4 * regrouped),
+            "{n}"
+        );
+        assert_eq!(base.len(), rank(&robot, 200), "{n} joints");
+    }
+    for n in 1..=12 {
+        assert_eq!(stacked_states(200, n, 13 * n), 200, "{n}");
+    }
+    // Four rows per parameter, once they pass the minimum; never more states than asked for.
+    assert_eq!(stacked_states(200, 100, 700), 28);
+    assert_eq!(stacked_states(20, 100, 700), 20);
+}
+
+/// Issue 22, row 6: the rank analysis is bounded in joints × standard parameters, checked
+/// before anything is derived: a 150-link chain is within it, 151 links are not.
+#[test]
+fn the_rank_analysis_is_refused_past_its_size() {
+    use dynsym_core::regressor::{MAX_RANK_SIZE, RankTooLarge, check_rank_size, rank_size};
+    let parse = |n| dynsym_core::robot::yaml::parse(&dynsym_tests::planar_chain(n), "p").unwrap();
+    let within = parse(150);
+    assert_eq!(rank_size(&within), 150 * 1500);
+    assert_eq!(check_rank_size(&within), Ok(()));
+    let past = parse(151);
+    assert_eq!(
+        check_rank_size(&past),
+        Err(RankTooLarge {
+            dof: 151,
+            parameters: 1510,
+            size: 151 * 1510,
+            limit: MAX_RANK_SIZE,
+        })
+    );
+    let text = check_rank_size(&parse(1000)).unwrap_err().to_string();
+    assert!(text.contains("1000-joint chain"), "{text}");
+    assert!(text.contains("= 10000000, more than the 225000"), "{text}");
+    assert!(text.contains("\n  help: "), "{text}");
+}
+
 /// `count` samples of an exciting trajectory, a finite Fourier series per joint (Swevers et
 /// al.): `q_i(t) = q0_i + Σ_l (a_il sin(lωt) − b_il cos(lωt)) / (lω)`, five harmonics of
 /// 0.1 Hz over one period, with the Newton–Euler's torques plus Gaussian noise of deviation
