@@ -1013,6 +1013,18 @@ fn on_a_terminal_a_large_text_is_summarised_and_the_spinner_cleared() {
     assert!(text.starts_with("error: "), "{shown:?}");
 }
 
+/// [`spatial_chain`] with `ixx` cycling over ten values (physical at any length).
+fn long_spatial_chain(n: usize) -> String {
+    let mut s = spatial_chain(n);
+    for i in (10..=n).rev() {
+        s = s.replace(
+            &format!("ixx: {}, iyy", 0.02 + 0.001 * i as f64),
+            &format!("ixx: {}, iyy", 0.02 + 0.001 * (i % 10) as f64),
+        );
+    }
+    s
+}
+
 #[test]
 fn base_parameters_past_the_rank_limit_are_refused_up_front() {
     // Issue 22, row 6: the rank analysis of a 1,000-link chain (1,000 joints × 10,000 standard
@@ -1020,7 +1032,7 @@ fn base_parameters_past_the_rank_limit_are_refused_up_front() {
     // deriving anything, naming the file, the joints, the size and the limit, and what works.
     let dir = scratch("rank1000");
     let file = dir.join("s1000.yaml");
-    std::fs::write(&file, spatial_chain(1000)).unwrap();
+    std::fs::write(&file, long_spatial_chain(1000)).unwrap();
     let path = file.to_str().unwrap();
     let q = vec!["0"; 1000].join(",");
     for args in [
@@ -1046,7 +1058,7 @@ fn base_parameters_past_the_rank_limit_are_refused_up_front() {
     }
     // A 30-link chain is within it, its regressor stacked over fewer states than asked for.
     let small = dir.join("s30.yaml");
-    std::fs::write(&small, spatial_chain(30)).unwrap();
+    std::fs::write(&small, long_spatial_chain(30)).unwrap();
     let out = dynsym()
         .args(["identify", small.to_str().unwrap()])
         .output()
