@@ -143,6 +143,16 @@ pub enum Exceeded {
         /// The budget's [`Budget::max_work`].
         limit: u64,
     },
+    /// After `spent` units of work, the derivation predicted it would need `predicted`, more
+    /// than `limit` ([`Budget::max_work`]), and stopped there ([`Pool::predict_work`]).
+    Predicted {
+        /// The work predicted in all.
+        predicted: u64,
+        /// The work spent when it was predicted.
+        spent: u64,
+        /// The budget's [`Budget::max_work`].
+        limit: u64,
+    },
 }
 
 impl fmt::Display for Exceeded {
@@ -154,6 +164,15 @@ impl fmt::Display for Exceeded {
             Exceeded::Work { limit } => write!(
                 f,
                 "more than {limit} units of work (term products, terms and nodes built)"
+            ),
+            Exceeded::Predicted {
+                predicted,
+                spent,
+                limit,
+            } => write!(
+                f,
+                "more than {limit} units of work (term products, terms and nodes built), \
+                 predicted after {spent}: at least about {predicted}"
             ),
         }
     }
@@ -831,6 +850,23 @@ impl Pool {
             });
         }
         m.exceeded.is_none()
+    }
+
+    /// Stops the work under the budget in force as if it had been passed, if `predicted` (the
+    /// caller's estimate of the work the whole computation needs) is more than its
+    /// [`Budget::max_work`]; `false` once the budget is passed (predicted or spent).
+    pub(crate) fn predict_work(&mut self, predicted: u64) -> bool {
+        if let Some(m) = &mut self.meter
+            && m.exceeded.is_none()
+            && predicted > m.budget.max_work
+        {
+            m.exceeded = Some(Exceeded::Predicted {
+                predicted,
+                spent: m.work,
+                limit: m.budget.max_work,
+            });
+        }
+        !self.over_budget()
     }
 
     /// Counts an expanded sum against the budget in force; `false` once it is passed.
