@@ -476,12 +476,23 @@ fn composites_compact(
 /// `O(n²)` terms each), as long as that transform is one rotation about one axis; the first
 /// joint frame past that takes the composite already built there (as in the recursion, which
 /// is smaller where consecutive axes are not parallel).
+///
+/// After each composite but the base's, the work the derivation will need is predicted
+/// ([`predicted_work`]) and, if that is past the budget, the derivation stops there
+/// ([`Pool::predict_work`]).
 fn composites_expanded(pool: &mut Pool, low: &Lowered, own: &[Composite]) -> Vec<Composite> {
     let alg = Algebra::Expanded;
     let n = own.len();
     let zero = pool.zero();
     let mut composite: Vec<Option<Composite>> = (0..n).map(|_| None).collect();
+    let mut before = pool.work_spent();
     for j in (0..n).rev() {
+        if j + 1 < n {
+            // Composite j + 1 is built: predict from what it cost.
+            let spent = pool.work_spent();
+            pool.predict_work(predicted_work(spent, spent - before, j + 1));
+            before = spent;
+        }
         if pool.over_budget() {
             // The caller discards the result: stop instead of moving the rest.
             return (0..n)
@@ -550,6 +561,33 @@ fn composites_expanded(pool: &mut Pool, low: &Lowered, own: &[Composite]) -> Vec
         .into_iter()
         .map(|c| c.expect("every composite is built"))
         .collect()
+}
+
+/// How many times the work up to the composites' end the whole derivation is predicted to
+/// need, at least ([`predicted_work`]).
+const PREDICTION_FACTOR: u64 = 2;
+
+/// The work the expanded derivation is predicted to need once `spent` units have gone into the
+/// composites from the tip back to the one just built, which cost `last`, with `remaining`
+/// composites left to build: `PREDICTION_FACTOR · (spent + remaining · last)`.
+///
+/// An estimate, not a bound (the trigonometric rules can cancel what a product multiplies
+/// out), made low on purpose, from two regularities of every chain measured: each composite
+/// costs at least the one after it (on spatial chains a composite costs 1–5 times the one
+/// before; on planar chains, where the composites grow polynomially, slightly more); and the
+/// rest of the derivation, the joint frames' entries of `D`, the potential energy and the
+/// Christoffel symbols, costs at least as much as the composites (1.4–3 times as much: Gen3
+/// 3.5 M units in composites of 9.5 M in all, a spatial 11-joint chain 1.4 M of 5.9 M, a
+/// symbolic planar 30-link chain 2.0 M of 4.9 M). For every description that derives within
+/// [`DERIVE_BUDGET`] that was measured the prediction stays well below the budget (the Gen3
+/// at most 2.5 M, a spatial 11-joint chain 1.6 M, a symbolic planar 30-link chain 4.0 M; a
+/// numeric planar 40-link chain of the sweep, which does not fit, reaches 12.1 M), so nothing
+/// that fits is refused; a 14-joint spatial chain is predicted at 13.5 M after 2.3 M (before
+/// the composites of its first three joint frames, which cost 8.6 M), and refused in about a
+/// quarter of the time it took to run out of the budget.
+fn predicted_work(spent: u64, last: u64, remaining: usize) -> u64 {
+    let rest = last.saturating_mul(remaining as u64);
+    spent.saturating_add(rest).saturating_mul(PREDICTION_FACTOR)
 }
 
 /// A composite given in frame `b` expressed in frame `a`, where `x_a = R x_b + t`.

@@ -230,6 +230,81 @@ fn a_40_link_chain_ends_in_an_error_and_the_generator_falls_back() {
     check_functions(&robot, Mode::Symbolic, 3);
 }
 
+/// The CLI tests' `n`-joint spatial chain (`dynsym-cli/tests/suite/cli.rs`): axes alternating
+/// by ±90° and 0, every fifth joint from the third prismatic.
+fn spatial_chain(n: usize) -> String {
+    let mut s = format!("name: spatial{n}\ngravity: [0, 0, -9.81]\nlinks:\n");
+    for i in 1..=n {
+        let alpha = ["1.5707963267948966", "-1.5707963267948966", "0"][i % 3];
+        let prismatic = i % 5 == 3;
+        s.push_str(&format!(
+            "  - name: link{i}\n    joint: {}\n    dh: {{ a: {}, alpha: {alpha}, {}: {} }}\n    \
+             mass: {}\n    com: [{}, {}, 0.03]\n    inertia: {{ ixx: {}, iyy: 0.025, izz: 0.03, \
+             ixy: 0.001, ixz: 0, iyz: 0.0005 }}\n",
+            if prismatic { "prismatic" } else { "revolute" },
+            0.1 * (i % 4) as f64,
+            if prismatic { "theta" } else { "d" },
+            0.05 * (i % 3) as f64,
+            1.0 + 0.1 * i as f64,
+            0.01 * i as f64,
+            -0.02 * (i % 2) as f64,
+            0.02 + 0.001 * i as f64,
+        ));
+    }
+    s
+}
+
+#[test]
+fn a_14_joint_spatial_chain_is_refused_as_predicted_within_a_quarter_of_the_budget() {
+    // Issue 22, row 6: it used to pass D (12 M units of work) and run out in the Christoffel
+    // symbols; the composites' growth predicts that long before.
+    let robot = parse(&spatial_chain(14));
+    for mode in [Mode::Numeric, Mode::Symbolic] {
+        let mut pool = Pool::new();
+        let (e, work) = derive_counting(&mut pool, &robot, Options { mode });
+        let e = e.unwrap_err();
+        let most = lagrange::DERIVE_BUDGET.max_work;
+        assert!(work < most / 4, "{mode:?}: {work} units of work");
+        let Error::Output {
+            output: "the mass matrix D",
+            exceeded:
+                dynsym_core::expr::Exceeded::Predicted {
+                    predicted,
+                    spent,
+                    limit,
+                },
+            ..
+        } = e
+        else {
+            panic!("{e:?}")
+        };
+        assert_eq!(limit, most);
+        assert!(predicted > most && spent <= work, "{e:?}");
+        let text = e.to_string();
+        assert!(
+            text.contains("units of work") && text.contains(&format!("predicted after {spent}")),
+            "{text}"
+        );
+    }
+}
+
+#[test]
+fn a_spatial_chain_that_fits_is_not_refused_by_the_prediction() {
+    // A 9-joint chain of the series (11 is the longest that derives, in seconds): its
+    // prediction stays below the budget, so it is derived in full.
+    let robot = parse(&spatial_chain(9));
+    let mut pool = Pool::new();
+    let (result, work) = derive_counting(
+        &mut pool,
+        &robot,
+        Options {
+            mode: Mode::Numeric,
+        },
+    );
+    assert!(result.is_ok(), "{:?}", result.err());
+    assert!(work < lagrange::DERIVE_BUDGET.max_work, "{work}");
+}
+
 #[test]
 fn a_smaller_budget_stops_a_derivation_that_fits_the_default() {
     let robot = dynsym_tests::load("puma560");
