@@ -431,6 +431,7 @@ fn evaluate(
         selection: selection.clone(),
         closed_forms: dynsym_core::codegen::ClosedForms::Never,
         frame: Some(frame.clone()),
+        emitted: false,
         ..dynsym_core::codegen::Options::new(Mode::Numeric)
     };
     let functions = Functions::with(&mut pool, robot, &options)

@@ -26,7 +26,7 @@ pub(crate) struct Args {
 
 pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
     let robot = args.input.load()?;
-    let (pool, functions, source) = crate::rust::functions(&args.input, &args.functions)?;
+    let (pool, functions, source) = crate::rust::functions(&args.input, &args.functions, true)?;
     let stage = crate::progress::stage("writing the crate");
     let files = krate::files_with(&pool, &functions, &robot, &source, args.libm.math())?;
     drop(stage);

@@ -165,16 +165,19 @@ pub(crate) struct ProgramArgs {
     counts: bool,
 }
 
-/// The robot's generated functions, in the mode the flags ask for.
+/// The robot's generated functions, in the mode the flags ask for; `emitted`: for code (a
+/// selection whose results alone are past what is emitted is refused before it is built).
 pub(crate) fn functions(
     input: &Input,
     wanted: &FunctionsArg,
+    emitted: bool,
 ) -> anyhow::Result<(Pool, Functions, String)> {
     wanted.frame.check_used(&wanted.selection())?;
     let robot = input.load()?;
     let options = dynsym_core::codegen::Options {
         selection: wanted.selection(),
         frame: wanted.frame.resolve(&input.file, &robot)?,
+        emitted,
         ..dynsym_core::codegen::Options::new(input.mode())
     };
     let mut pool = Pool::new();
@@ -194,7 +197,7 @@ pub(crate) fn functions(
 }
 
 pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
-    let (pool, functions, source) = functions(&args.input, &args.functions)?;
+    let (pool, functions, source) = functions(&args.input, &args.functions, true)?;
     let stage = crate::progress::stage("writing the Rust module");
     let text = rust::module_source_with(
         &pool,
@@ -213,7 +216,7 @@ pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
 }
 
 pub(crate) fn run_program(args: &ProgramArgs) -> anyhow::Result<()> {
-    let (pool, functions, _) = functions(&args.input, &args.functions)?;
+    let (pool, functions, _) = functions(&args.input, &args.functions, !args.counts)?;
     let mut out = String::new();
     // In symbolic mode, first what `Params::new` computes once from the parameters (the
     // functions read it as k0, k1, …).

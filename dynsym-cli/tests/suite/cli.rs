@@ -1075,6 +1075,48 @@ fn base_parameters_past_the_rank_limit_are_refused_up_front() {
 }
 
 #[test]
+fn code_whose_results_alone_pass_the_emitted_size_is_refused_before_it_is_built() {
+    // Issue 22, row 6: `rust`, `program` and `crate` on a 1,000-link chain built for minutes
+    // and gigabytes before the statement limit refused them. Its default functions return
+    // 6,028,024 numbers, each an assignment of the emitted code: refused at once, nothing
+    // built. `program --counts` emits nothing, so it is not refused by that count.
+    let dir = scratch("results1000");
+    let file = dir.join("s1000.yaml");
+    std::fs::write(&file, long_spatial_chain(1000)).unwrap();
+    let path = file.to_str().unwrap();
+    let out_dir = dir.join("crate");
+    for args in [
+        vec!["rust", path],
+        vec!["program", path],
+        vec!["crate", path, "-o", out_dir.to_str().unwrap()],
+        vec!["rust", path, "--functions", "mass_matrix"],
+    ] {
+        let out = dynsym().args(&args).output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{args:?}: {err}");
+        assert!(out.stdout.is_empty(), "{args:?}");
+        for part in [
+            &format!(
+                "error: {path}: the generated code of this 1000-joint chain is too large: its functions return "
+            ),
+            "more than the 800000 statements that are emitted; nothing was built",
+            "help: ask for fewer functions",
+            "dynsym eval",
+        ] {
+            assert!(err.contains(part), "{args:?}: missing `{part}` in {err}");
+        }
+    }
+    assert!(!out_dir.exists(), "crate wrote {}", out_dir.display());
+    // The mass matrix alone returns 10⁶ numbers; the Newton–Euler torques 1,000.
+    let out = dynsym()
+        .args(["rust", path, "--functions", "mass_matrix"])
+        .output()
+        .unwrap();
+    assert!(String::from_utf8_lossy(&out.stderr).contains("return 1000000 numbers"));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
 fn identify_prints_the_base_parameters() {
     let out = dynsym()
         .args(["identify", &robot("planar_rr")])

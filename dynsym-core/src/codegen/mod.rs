@@ -74,6 +74,16 @@ pub enum Error {
         /// The robot's name.
         robot: String,
     },
+    /// The selected functions return more numbers than code is emitted for (each is at least
+    /// one assignment; [`MAX_STATEMENTS_EMITTED`]), known before anything is built.
+    TooManyResults {
+        /// The robot's joints.
+        dof: usize,
+        /// The numbers the functions return (at least).
+        results: usize,
+        /// The limit passed.
+        limit: usize,
+    },
     /// The generated functions outgrow a limit: their expressions while `function` is built
     /// ([`Options::pool_limit`], in bytes), or the straight-line statements of the functions
     /// while they are emitted ([`MAX_STATEMENTS_EMITTED`]).
@@ -128,6 +138,14 @@ impl std::fmt::Display for Error {
                 size / 1_000_000,
                 limit / 1_000_000
             ),
+            Error::TooManyResults {
+                dof,
+                results,
+                limit,
+            } => write!(
+                f,
+                "the generated code of this {dof}-joint chain is too large: its functions return {results} numbers (an assignment each), more than the {limit} statements that are emitted; nothing was built\n  help: ask for fewer functions (`--functions gravity,inverse_dynamics`: the Newton–Euler ones return N numbers, the matrices N²), or use `dynsym eval` (the same expressions, evaluated without code) or `dynsym eval --rnea`"
+            ),
             Error::TooLarge {
                 dof,
                 function: None,
@@ -170,6 +188,32 @@ pub fn check_emitted_size_within(
             dof,
             function: None,
             size,
+            limit,
+        });
+    }
+    Ok(())
+}
+
+/// [`Error::TooManyResults`] if the selected functions return more than `limit` numbers: each
+/// is an assignment of the emitted code, as costly as a statement, so past the limit the code
+/// could never be emitted, and nothing is built. The count is a lower bound known from the
+/// joints alone (the rigid-body parameters, `10 N`, and no base parameters).
+pub fn check_results_emittable(
+    robot: &Robot,
+    selection: &Selection,
+    limit: usize,
+) -> Result<(), Error> {
+    let dof = robot.dof();
+    let friction = robot.has_friction();
+    let results: usize = selection
+        .specs()
+        .filter(|s| s.name != "friction" || friction)
+        .map(|s| s.shape.len(Sizes::from(dof)))
+        .sum();
+    if results > limit {
+        return Err(Error::TooManyResults {
+            dof,
+            results,
             limit,
         });
     }
@@ -744,6 +788,10 @@ pub struct Options {
     pub frame: Option<Frame>,
     /// The most bytes of expressions the functions may take ([`POOL_LIMIT`] by default).
     pub pool_limit: usize,
+    /// Whether the functions are for emitting as code (`dynsym rust`, `program`, `crate`, the
+    /// derive): then a selection whose results alone pass [`MAX_STATEMENTS_EMITTED`] is refused
+    /// before anything is built ([`Error::TooManyResults`]); `false` for evaluation.
+    pub emitted: bool,
 }
 
 impl Options {
@@ -755,6 +803,7 @@ impl Options {
             closed_forms: ClosedForms::WithinBudget,
             frame: None,
             pool_limit: POOL_LIMIT,
+            emitted: true,
         }
     }
 }
@@ -797,6 +846,9 @@ impl Functions {
             .any(|s| s.name.starts_with("base_"))
         {
             crate::regressor::check_rank_size(robot).map_err(Error::RankTooLarge)?;
+        }
+        if options.emitted {
+            check_results_emittable(robot, &options.selection, MAX_STATEMENTS_EMITTED)?;
         }
         if options
             .selection
