@@ -3,12 +3,13 @@
 //! joint torques determine — by the closed-form regrouping rules, then a numerical rank analysis
 //! of the regressor over what they leave (`dynsym_core::regressor::base_parameters`); with
 //! measured samples, their least-squares estimates with standard deviations, accumulated as the
-//! file streams (`dynsym_core::regressor::LeastSquares`); with `--write`, the closest physically
-//! consistent description that reproduces them (`dynsym_core::regressor::consistent_standard`).
+//! file streams (`dynsym_core::identification::LeastSquares`); with `--write`, the closest physically
+//! consistent description that reproduces them (`dynsym_core::identification::consistent_standard`).
 
 use crate::Input;
 use anyhow::{Context, bail};
-use dynsym_core::regressor::{self, BaseParameters, Sample};
+use dynsym_core::identification::{self, Sample};
+use dynsym_core::regressor::{self, BaseParameters};
 use std::path::Path;
 
 /// Arguments of `dynsym identify`.
@@ -47,12 +48,12 @@ fn quoted(text: &str) -> String {
 }
 
 /// The least-squares estimate from the samples of a CSV file for `n` joints, read as it
-/// streams: one record at a time into the accumulator ([`regressor::LeastSquares`]).
+/// streams: one record at a time into the accumulator ([`identification::LeastSquares`]).
 fn estimate_from(
     path: &Path,
     y: &regressor::NumericRegressor,
     base: &BaseParameters,
-) -> anyhow::Result<regressor::Estimate> {
+) -> anyhow::Result<identification::Estimate> {
     let n = y.dof;
     let file = path.display();
     let mut reader = csv::ReaderBuilder::new()
@@ -88,7 +89,7 @@ fn estimate_from(
             columns.push(c);
         }
     }
-    let mut ls = regressor::LeastSquares::new(base, n);
+    let mut ls = identification::LeastSquares::new(base, n);
     let mut record = csv::StringRecord::new();
     let mut sample = Sample {
         q: vec![0.0; n],
@@ -131,7 +132,7 @@ fn estimate_from(
 }
 
 /// An identification error with the file, and the line where it is about one.
-fn located(path: &Path, e: &regressor::IdentifyError) -> anyhow::Error {
+fn located(path: &Path, e: &identification::IdentifyError) -> anyhow::Error {
     match e.line() {
         Some(line) => anyhow::anyhow!("{}:{line}: {e}", path.display()),
         None => anyhow::anyhow!("{}: {e}", path.display()),
@@ -179,7 +180,7 @@ fn identified_yaml(
 fn inconsistent(
     target: &Path,
     base: &BaseParameters,
-    e: &regressor::Inconsistent,
+    e: &identification::Inconsistent,
 ) -> anyhow::Error {
     anyhow::anyhow!(
         "{}: not written: {e}; b{} = {}\n  help: no rigid bodies with positive masses, inertias within the triangle inequalities and non-negative joint terms give these torques: the estimates are printed without --write; check the samples' signs and units, or excite the trajectory more",
@@ -266,7 +267,7 @@ pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
             absent.join(", ")
         }
     ));
-    let counts = regressor::model_counts(&robot, &base);
+    let counts = dynsym_core::codegen::model_counts(&robot, &base);
     out.push_str(&format!(
         "inverse dynamics with the inertial parameters symbolic, per call: standard {} ({} with the parameter products prepared); regrouped over the base parameters {} ({})\n",
         counts.standard_raw, counts.standard_prepared, counts.base_raw, counts.base_prepared
@@ -284,7 +285,7 @@ pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
         ));
         if let Some(target) = &args.write {
             let standard = regressor::standard_numbers(&robot);
-            let pi = regressor::consistent_standard(&base, &estimate.values, &standard)
+            let pi = identification::consistent_standard(&base, &estimate.values, &standard)
                 .map_err(|e| inconsistent(target, &base, &e))?;
             let text = identified_yaml(&robot, &pi, path, target, estimate.samples)?;
             crate::output::write_file(target, text.as_bytes())?;
@@ -344,7 +345,7 @@ fn with_deviation(e: f64, s: f64) -> (String, String) {
 
 /// The estimates' table: per base parameter its description value, estimate and standard
 /// deviation, in right-aligned columns.
-fn table(values: &[f64], estimate: &regressor::Estimate) -> String {
+fn table(values: &[f64], estimate: &identification::Estimate) -> String {
     let mut rows = vec![[
         "base".to_owned(),
         "description".to_owned(),

@@ -13,3 +13,4 @@ pub mod regressor;
 pub mod rnea;
 pub mod robot;
 mod spatial;
+pub mod text;

@@ -248,17 +248,17 @@ impl BaseParameters {
 
 /// A robot lowered with its numbers folded, its chain, and that chain over symbolic standard
 /// parameters.
-struct Folded {
-    pool: Pool,
-    low: Lowered,
-    chain: Chain,
-    standard: Standard,
-    qd: Vec<ExprId>,
-    qdd: Vec<ExprId>,
+pub(crate) struct Folded {
+    pub(crate) pool: Pool,
+    pub(crate) low: Lowered,
+    pub(crate) chain: Chain,
+    pub(crate) standard: Standard,
+    pub(crate) qd: Vec<ExprId>,
+    pub(crate) qdd: Vec<ExprId>,
 }
 
 impl Folded {
-    fn new(robot: &crate::robot::Robot) -> Folded {
+    pub(crate) fn new(robot: &crate::robot::Robot) -> Folded {
         let mut pool = Pool::new();
         let low = Lowered::new(&mut pool, robot, crate::kinematics::Mode::Numeric);
         let chain = Chain::new(&mut pool, &low);
@@ -673,105 +673,6 @@ pub fn number_text(x: f64) -> String {
     let text = format!("{x:.11e}");
     let value: f64 = text.parse().unwrap_or(x);
     format!("{value}")
-}
-
-pub use crate::identification::{
-    Estimate, IdentifyError, Inconsistent, LeastSquares, Sample, consistent_standard, identify,
-};
-
-/// Operation counts per call of the inverse dynamics with the inertial parameters symbolic:
-/// over the ten standard parameters of every link (`standard`), and over the base parameters
-/// alone (`base`: the regrouped model, every other standard parameter zero), each as emitted —
-/// with what depends on the parameters alone prepared once (`prepared`) — and without that
-/// (`raw`, every parameter product computed on every call, as a model with parameters as
-/// plain symbols would).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct ModelCounts {
-    /// Standard parameters, raw.
-    pub standard_raw: crate::codegen::OpCounts,
-    /// Standard parameters, prepared.
-    pub standard_prepared: crate::codegen::OpCounts,
-    /// Base parameters, raw.
-    pub base_raw: crate::codegen::OpCounts,
-    /// Base parameters, prepared.
-    pub base_prepared: crate::codegen::OpCounts,
-}
-
-/// [`ModelCounts`] of `robot`'s inverse dynamics (its geometry folded).
-pub fn model_counts(robot: &crate::robot::Robot, base: &BaseParameters) -> ModelCounts {
-    use crate::codegen::prepare::Hoisted;
-    use crate::codegen::{Arg, Frame, Function, Functions, Param, Program, Shape};
-    let Folded {
-        mut pool,
-        low,
-        chain,
-        standard,
-        qd,
-        qdd,
-    } = Folded::new(robot);
-    let tau = standard.inverse_dynamics(&mut pool, &qd, &qdd, &low.gravity);
-    let regrouped = regrouped_model(
-        &mut pool,
-        &chain,
-        &low.joint_terms,
-        &base.removed,
-        Some(&base.kept),
-    );
-    let tau_base = regrouped.inverse_dynamics(&mut pool, &qd, &qdd, &low.gravity);
-    let symbols: Vec<Symbol> = standard
-        .symbols
-        .iter()
-        .chain(&regrouped.symbols)
-        .copied()
-        .collect();
-    let args = vec![
-        (Arg::Q, low.q.clone()),
-        (Arg::Qd, low.qd.clone()),
-        (Arg::Qdd, low.qdd.clone()),
-    ];
-    let inputs: rustc_hash::FxHashSet<Symbol> =
-        args.iter().flat_map(|(_, s)| s.iter().copied()).collect();
-    let mut counts = |roots: &[ExprId], prepared: bool| {
-        let hoisted = if prepared {
-            Hoisted::new(&mut pool, roots, &inputs)
-        } else {
-            Hoisted::none()
-        };
-        let functions = Functions {
-            robot: robot.name.clone(),
-            dof: low.dof,
-            params: symbols
-                .iter()
-                .enumerate()
-                .map(|(i, s)| Param {
-                    name: format!("p{i}"),
-                    value: 0.0,
-                    symbol: *s,
-                })
-                .collect(),
-            symbols: args.clone(),
-            functions: vec![Function {
-                name: "inverse_dynamics",
-                doc: String::new(),
-                args: vec![Arg::Q, Arg::Qd, Arg::Qdd],
-                shape: Shape::VECTOR,
-                trait_name: "",
-                form: "",
-                roots: roots.to_vec(),
-            }],
-            frame: Frame::tip(robot),
-            hoisted,
-            base: None,
-            standard: symbols.len(),
-        };
-        Program::new(&pool, &functions, &functions.functions[0]).counts()
-    };
-    ModelCounts {
-        standard_raw: counts(&tau, false),
-        standard_prepared: counts(&tau, true),
-        base_raw: counts(&tau_base, false),
-        base_prepared: counts(&tau_base, true),
-    }
 }
 
 /// `robot` with every link's mass, centre of mass and inertia, and every joint term it gives,

@@ -653,6 +653,56 @@ fn matches_the_recorded_newton_euler_values() {{
     ))
 }
 
+/// Relative size under which a pivot of the `LDLᵀ` factorisation of `D` counts as zero (its
+/// joint's motion then adds no inertia): `e_j ≤ SINGULAR_TOLERANCE · D_jj`, with `D_jj` no
+/// smaller than `1e-14 · max D_kk`.
+pub const SINGULAR_TOLERANCE: f64 = 1e-9;
+
+/// The first joint where the numeric `D` (columns of [`crate::rnea`]'s inverse dynamics, at the
+/// parameters' defaults) is not positive definite at one of the
+/// configurations a crate records ([`states`]), or `Ok`.
+pub fn check_mass_matrix(robot: &Robot) -> Result<(), super::Error> {
+    let rnea = crate::rnea::Rnea::new(robot, &robot.parameter_values());
+    let n = robot.dof();
+    for state in states(n) {
+        // Columns of the inverse dynamics, not the CRBA: the CRBA's inertias about the base
+        // origin lose digits to a body far from it (a DH offset of a kilometre).
+        let d = rnea.mass_matrix(&state.q);
+        if d.iter().flatten().any(|x| !x.is_finite()) {
+            return Err(super::Error::NonFinite {
+                function: "mass_matrix".into(),
+            });
+        }
+        if let Some(j) = singular_pivot(&d) {
+            return Err(super::Error::SingularMassMatrix {
+                joint: j,
+                link: robot.links[j].name.clone(),
+                q: state.q,
+            });
+        }
+    }
+    Ok(())
+}
+
+/// The first `j` whose `LDLᵀ` pivot of `d` is zero by [`SINGULAR_TOLERANCE`] (or not a number).
+fn singular_pivot(d: &[Vec<f64>]) -> Option<usize> {
+    let n = d.len();
+    let max_diag = (0..n).map(|k| d[k][k].abs()).fold(0.0, f64::max);
+    let mut l = vec![vec![0.0; n]; n];
+    let mut e = vec![0.0; n];
+    for j in 0..n {
+        e[j] = d[j][j] - (0..j).map(|k| l[j][k] * l[j][k] * e[k]).sum::<f64>();
+        let scale = d[j][j].max(1e-14 * max_diag);
+        if e[j].is_nan() || e[j] <= SINGULAR_TOLERANCE * scale {
+            return Some(j);
+        }
+        for i in j + 1..n {
+            l[i][j] = (d[i][j] - (0..j).map(|k| l[i][k] * l[j][k] * e[k]).sum::<f64>()) / e[j];
+        }
+    }
+    None
+}
+
 #[cfg(test)]
 mod tests {
     #[test]

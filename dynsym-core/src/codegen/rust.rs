@@ -93,18 +93,7 @@ pub fn header(functions: &Functions, options: &Options) -> String {
     }
 }
 
-/// Text on one line: every control character (newlines included) becomes a space.
-pub fn one_line(text: &str) -> String {
-    text.chars()
-        .map(|c| {
-            if c.is_control() || matches!(c, '\u{2028}' | '\u{2029}') {
-                ' '
-            } else {
-                c
-            }
-        })
-        .collect()
-}
+pub use crate::text::one_line;
 
 /// `text` as one Markdown code span (CommonMark): on one line, fenced by one backtick more than
 /// its longest run of backticks, padded with a space where it starts or ends with one. Inside a

@@ -573,7 +573,7 @@ pub fn latex(
     let mut out = String::new();
     let heading = format!(
         "{}: {} joints, {}",
-        crate::codegen::rust::one_line(robot),
+        crate::text::one_line(robot),
         dy.dof,
         describe(pool, dy, options)
     );
@@ -684,7 +684,7 @@ pub fn text(
     }
     let mut out = format!(
         "robot {}: {} joints, {}\n",
-        crate::codegen::rust::one_line(robot),
+        crate::text::one_line(robot),
         dy.dof,
         describe(pool, dy, options)
     );

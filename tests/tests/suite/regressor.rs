@@ -324,7 +324,8 @@ fn fourier_samples(robot: &Robot, count: usize, noise: f64, seed: u64) -> Vec<Sa
         .collect()
 }
 
-use dynsym_core::regressor::{NumericRegressor, Sample, base_parameters, identify};
+use dynsym_core::identification::{Sample, identify};
+use dynsym_core::regressor::{NumericRegressor, base_parameters};
 
 /// Identification end to end: torques of an exciting trajectory, with noise, give back the
 /// description's base parameters within the noise (each within 5 of its standard deviations),
@@ -448,7 +449,7 @@ fn close(a: f64, b: f64, tol: f64) -> bool {
 /// regressor.
 #[test]
 fn streamed_least_squares_hold_a_fixed_size_and_match_the_stacked_svd() {
-    use dynsym_core::regressor::LeastSquares;
+    use dynsym_core::identification::LeastSquares;
     let robot = dynsym_tests::load("puma560_drives");
     let base = base_parameters(&robot, 100);
     let y = NumericRegressor::regrouped(&robot);
@@ -509,7 +510,7 @@ fn streamed_least_squares_hold_a_fixed_size_and_match_the_stacked_svd() {
 /// named rather than reported as a trajectory that does not excite.
 #[test]
 fn out_of_range_and_outlier_samples_are_named() {
-    use dynsym_core::regressor::IdentifyError;
+    use dynsym_core::identification::IdentifyError;
     let robot = dynsym_tests::load("planar_rr");
     let base = base_parameters(&robot, 50);
     let y = NumericRegressor::regrouped(&robot);
@@ -557,7 +558,8 @@ fn written(robot: &Robot, pi: &[f64]) -> (Robot, String) {
 /// no consistent body has are refused, naming the base parameter.
 #[test]
 fn the_write_back_is_the_closest_consistent_description() {
-    use dynsym_core::regressor::{consistent_standard, standard_numbers};
+    use dynsym_core::identification::consistent_standard;
+    use dynsym_core::regressor::standard_numbers;
     let check = |robot: &Robot, truth: &Robot| {
         let base = base_parameters(robot, 100);
         let beta = base.values(&standard_numbers(truth));
@@ -637,7 +639,7 @@ fn the_regrouped_model_costs_less() {
     for name in ["puma560.yaml", "panda.yaml", "ur5.urdf"] {
         let robot = dynsym_core::robot::load(&dynsym_tests::robots_dir().join(name)).unwrap();
         let base = base_parameters(&robot, 100);
-        let c = dynsym_core::regressor::model_counts(&robot, &base);
+        let c = dynsym_core::codegen::model_counts(&robot, &base);
         println!(
             "{name}: standard {} ({} prepared), base {} ({} prepared)",
             c.standard_raw, c.standard_prepared, c.base_raw, c.base_prepared
