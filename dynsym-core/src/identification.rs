@@ -737,7 +737,7 @@ fn project(
 /// consistent — per link a positive mass and a positive-definite inertia about the centre of
 /// mass within the triangle inequalities (the pseudo-inertia `J ≻ 0`, Wensing et al. 2017),
 /// every joint term non-negative — the closest such to `prior` (the description's) in the
-/// Frobenius norm of the links' scaled pseudo-inertias ([`Coordinates`]).
+/// Frobenius norm of the links' scaled pseudo-inertias (`Coordinates`).
 ///
 /// Then the standard parameters that enter no base parameter ([`BaseParameters::absent`]) are
 /// set back to the description's centre-of-mass coordinate and inertia about the centre of mass

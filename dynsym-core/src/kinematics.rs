@@ -104,7 +104,7 @@ pub struct Lowered {
 }
 
 /// The budget of one field's expansion: [`MAX_FIELD_TERMS`] terms (what the YAML loader allows
-/// a symbolic field, [`crate::robot::yaml::parse_symbolic`]), and work to match.
+/// a symbolic field, [`crate::robot::yaml::parse_with`]), and work to match.
 pub const FIELD_BUDGET: Budget = Budget {
     max_terms: MAX_FIELD_TERMS,
     max_work: 64 * (MAX_FIELD_TERMS as u64) * (MAX_FIELD_TERMS as u64),

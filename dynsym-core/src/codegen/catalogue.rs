@@ -1402,7 +1402,7 @@ impl<'a> Builder<'a> {
             .collect()
     }
 
-    /// `d⁻¹` row-major by [`ldlt_solve`] of the unit vectors (one factorisation: its nodes are
+    /// `d⁻¹` row-major by `ldlt_solve` of the unit vectors (one factorisation: its nodes are
     /// shared across the columns).
     pub fn inverse(&mut self, d: &[Vec<ExprId>]) -> Vec<ExprId> {
         let n = d.len();
@@ -1424,7 +1424,7 @@ impl<'a> Builder<'a> {
         out
     }
 
-    /// `D x = tau − h`, by [`ldlt_solve`].
+    /// `D x = tau − h`, by `ldlt_solve`.
     pub fn solve(&mut self, d: &[Vec<ExprId>], h: &[ExprId]) -> Vec<ExprId> {
         let tau = self.vars(Tau);
         let rhs: Vec<ExprId> = (0..self.n).map(|i| self.pool.sub(tau[i], h[i])).collect();

@@ -969,7 +969,7 @@ impl Functions {
 const TRIG_COST: usize = 30;
 
 /// The cost of computing `roots` as straight-line code: arithmetic operations plus
-/// [`TRIG_COST`] per angle (sine and cosine of one angle are one call).
+/// `TRIG_COST` per angle (sine and cosine of one angle are one call).
 pub fn cost(pool: &Pool, roots: &[ExprId]) -> usize {
     cost_with(pool, roots, None)
 }

@@ -151,7 +151,7 @@ pub enum Exceeded {
         limit: u64,
     },
     /// After `spent` units of work, the derivation predicted it would need `predicted`, more
-    /// than `limit` ([`Budget::max_work`]), and stopped there ([`Pool::predict_work`]).
+    /// than `limit` ([`Budget::max_work`]), and stopped there (`Pool::predict_work`).
     Predicted {
         /// The work predicted in all.
         predicted: u64,
