@@ -232,10 +232,15 @@ pub(crate) fn run_program(args: &ProgramArgs) -> anyhow::Result<()> {
     for p in prepare.into_iter().chain(programs) {
         if args.counts {
             out.push_str(&format!(
-                "{:18} {:6} statements  {}\n",
+                "{:18} {:6} statements  {}{}\n",
                 p.name,
                 p.stmts.len(),
-                p.counts()
+                p.counts(),
+                if p.form.is_empty() {
+                    String::new()
+                } else {
+                    format!("  form: {}", p.form)
+                }
             ));
         } else {
             out.push_str(&p.to_string());

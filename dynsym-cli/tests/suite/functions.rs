@@ -77,6 +77,43 @@ fn rust_and_program_emit_only_the_functions_asked_for() {
 }
 
 #[test]
+fn program_and_the_generated_docs_name_the_form_each_function_was_built_in() {
+    // Issue 23: the chosen form was stored and read nowhere, and every module said
+    // `forward_dynamics` was "an unrolled LDLᵀ solve" even where another form was chosen.
+    // `program --counts` ends each line with the form, one of that entry's, and the generated
+    // function's doc says the same.
+    for file in ["ur5", "planar_rr", "puma560_drives"] {
+        let (ok, counts, err) = run(&["program", &robot(file), "--functions", "all", "--counts"]);
+        assert!(ok, "{err}");
+        let (ok, source, err) = run(&["rust", &robot(file), "--functions", "all"]);
+        assert!(ok, "{err}");
+        // After `Params::new` (symbolic mode: what the parameters alone give), the functions.
+        for line in counts.lines().filter(|l| !l.starts_with("Params::new")) {
+            let name = line.split_whitespace().next().unwrap();
+            let (_, form) = line
+                .split_once("  form: ")
+                .unwrap_or_else(|| panic!("{line}"));
+            let spec = dynsym_core::codegen::catalogue::spec(name).unwrap();
+            assert!(
+                spec.forms.iter().any(|f| f.name == form),
+                "{file} {name}: `{form}` is not one of its forms"
+            );
+            let doc = format!(" Form: {form}.\n");
+            let at = source
+                .find(&format!("pub fn {name}("))
+                .unwrap_or_else(|| panic!("{file}: no {name}"));
+            let before = &source[..at];
+            let last_doc = before.rfind(" Form: ").unwrap();
+            assert!(before[last_doc..].starts_with(&doc), "{file} {name}");
+        }
+    }
+    // A 20-link chain has no LDLᵀ form of `forward_dynamics`: neither its doc nor the
+    // entry's claims one.
+    let fd = dynsym_core::codegen::catalogue::spec("forward_dynamics").unwrap();
+    assert!(!fd.doc.contains("LDL"), "{}", fd.doc);
+}
+
+#[test]
 fn an_unknown_function_is_an_error_listing_the_valid_ones() {
     for command in ["rust", "program", "crate", "eval"] {
         let mut args = vec![command, "x.yaml", "--functions", "gravity,inertia"];

@@ -271,7 +271,7 @@ pub const CATALOGUE: &[Spec] = &[
     Spec {
         name: "forward_dynamics",
         trait_name: "ForwardDynamics",
-        doc: "Forward dynamics: `qdd = D(q)⁻¹ (tau − C(q, qd) qd − g(q))`, by an unrolled `LDLᵀ` solve.",
+        doc: "Forward dynamics: `qdd = D(q)⁻¹ (tau − C(q, qd) qd − g(q))`.",
         args: &[Q, Qd, Tau],
         shape: Shape::VECTOR,
         forms: &[
@@ -876,11 +876,10 @@ pub enum ClosedForms {
     Never,
 }
 
-/// The budget of the expanded closed forms during code generation, about 30 ms of expansion
-/// (release build). The bundled robots whose closed forms win a function fit with room to spare
-/// (the PUMA 560 needs 15 k units of work, the UR5 26 k, the Stanford arm 7 k); the 7-joint
-/// arms do not (the Panda needs 0.4 M, the Gen3 8.3 M: seconds), and their compact forms are the
-/// cheaper for every function anyway.
+/// The budget of the expanded closed forms during code generation: a small part of a
+/// generation's time. The bundled 6-joint robots whose closed forms win a function fit with
+/// room to spare; the 7-joint arms do not (their expansions take seconds), and their compact
+/// forms are the cheaper for every function anyway.
 pub const CLOSED_FORM_BUDGET: crate::expr::Budget = crate::expr::Budget {
     max_terms: 20_000,
     max_work: 100_000,

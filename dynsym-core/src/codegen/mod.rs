@@ -3,15 +3,9 @@
 //! [`CATALOGUE`] lists every generated function (name, documentation, arguments, result shape,
 //! the forms its expressions may take); [`Functions::with`] derives the ones a [`Selection`]
 //! names, each in the cheapest of its affordable forms, over compact expressions (products of
-//! sums kept, every shared subexpression one node), which grow polynomially with the joints:
-//!
-//! | function | compact form | other forms |
-//! | --- | --- | --- |
-//! | `mass_matrix` | the composite-inertia recursion of [`crate::lagrange`] | closed form |
-//! | `coriolis_matrix` | `½ (Ḋ + ∂p/∂q − (∂p/∂q)ᵀ)`, `p = D qd` | closed form |
-//! | `coriolis_torque`, `gravity`, `nonlinear_effects`, `inverse_dynamics` | symbolic Newton–Euler ([`crate::newton_euler`]) | closed forms, sums of the others |
-//! | `forward_dynamics` | `D qdd = tau − C qd − g`, by an unrolled `LDLᵀ` solve | |
-//! | `kinetic_energy`, `potential_energy` | `½ qdᵀ D qd`, `−Σ m g⃗ · r_c` | closed form |
+//! sums kept, every shared subexpression one node), which grow polynomially with the joints.
+//! Each entry's forms are listed once, in its [`catalogue::Spec`]; `dynsym program` prints the
+//! one chosen for a robot.
 //!
 //! The expanded closed forms are tried only for at most [`catalogue::CLOSED_FORM_MAX_DOF`]
 //! joints and within [`catalogue::CLOSED_FORM_BUDGET`] (tens of milliseconds).
@@ -843,6 +837,7 @@ impl Functions {
                         list.join(", ")
                     ));
                 }
+                doc.push_str(&format!(" Form: {form}."));
                 functions.push(Function {
                     name: spec.name,
                     trait_name: spec.trait_name,

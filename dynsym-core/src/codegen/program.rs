@@ -105,6 +105,9 @@ pub struct Program {
     pub name: &'static str,
     /// Its documentation line.
     pub doc: String,
+    /// The form its expressions were built in ([`Function::form`]; empty for a program that is
+    /// not a catalogue function's).
+    pub form: &'static str,
     /// Its array arguments.
     pub args: Vec<Arg>,
     /// Its result shape.
@@ -298,6 +301,7 @@ impl Program {
         Program {
             name: f.name,
             doc: f.doc.clone(),
+            form: f.form,
             args: f.args.clone(),
             shape: f.shape,
             dof: functions.dof,
@@ -643,13 +647,18 @@ impl fmt::Display for Operand {
 impl fmt::Display for Program {
     /// The text form: one statement a line (`t3 = sin(q1)`), then the outputs.
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        writeln!(
+        write!(
             f,
-            "fn {} ({}; {} statements)",
+            "fn {} ({}; {} statements",
             self.name,
             self.counts(),
             self.stmts.len()
         )?;
+        if self.form.is_empty() {
+            writeln!(f, ")")?;
+        } else {
+            writeln!(f, "; form: {})", self.form)?;
+        }
         // A parameter by its name, or as `p.NAME` where the name reads as one of the text's own
         // (`tau1`, `beta2`, `t3`, `k0`): the text stays unambiguous.
         let param = |op: &Operand| match op {

@@ -23,12 +23,10 @@ pub const MAX_STATEMENTS: usize = 1500;
 
 /// The most `let`s a body over [`MAX_STATEMENTS`] statements may have to be emitted a second
 /// time whole, for the builds without `debug_assertions` (release): the split's shared array
-/// costs a store and a load per crossing value (the Panda's `forward_dynamics_derivatives`,
-/// 1,784 `let`s: 1.97 µs split, 1.13 µs whole). Above it the body is split in every build:
-/// each `let` opens a lexical scope inside the previous one, and with debug information (any
-/// profile with `debug` set, release too) LLVM's DWARF writer recurses once per scope and
-/// overflows rustc's stack at about 3,000 (measured: 3,255 `let`s crash a release build with
-/// `debug = true`, 1,796 build in every profile).
+/// costs a store and a load per crossing value, so a whole body is the faster. Above it the
+/// body is split in every build: each `let` opens a lexical scope inside the previous one, and
+/// with debug information (any profile with `debug` set, release too) LLVM's DWARF writer
+/// recurses once per scope and overflows rustc's stack at about 3,000 `let`s.
 pub const MAX_WHOLE_LETS: usize = 2_000;
 
 /// Where the generated code's `sin` and `cos` come from: the only calls into the platform.
@@ -778,9 +776,8 @@ fn function_body(
         (Some(w), None) => return whole(w),
         (None, Some(s)) => {
             // Split in every build: release inlines the parts back into one body (the array
-            // then lives in registers; a 10-joint chain's FD derivatives, 3,255 `let`s: 4.25 µs
-            // with the parts kept apart, 3.25 µs inlined, 3.21 µs as one body), and each
-            // part keeps its own debug-information scopes, so the nesting stays bounded.
+            // then lives in registers, about as fast as one body), and each part keeps its own
+            // debug-information scopes, so the nesting stays bounded.
             let inline = quote! {
                 #[cfg_attr(debug_assertions, inline(never))]
                 #[cfg_attr(not(debug_assertions), inline(always))]
