@@ -236,29 +236,3 @@ fn node_counts_and_costs_grow_as_n_squared_and_n() {
     assert!(counts[2][3] < 30_000, "{counts:?}");
     assert!(counts[2][4] < 8_000, "{counts:?}");
 }
-
-/// Prints the node counts and costs (`cargo test … -- --nocapture measure`).
-#[test]
-fn measure() {
-    let mut robots: Vec<Robot> = [10, 20, 40, 100].iter().map(|&n| planar(n)).collect();
-    for name in ["panda", "ur5", "gen3", "puma560"] {
-        robots.push(dynsym_tests::load(name));
-    }
-    for robot in &robots {
-        let b = build(robot, Mode::Numeric);
-        let p = &b.pool;
-        println!(
-            "{:>10}: coriolis_matrix {} nodes / cost {}; forward_dynamics {} / {}; kinetic_energy {} / {}; \
-             inverse_dynamics cost {} (kept sums {})",
-            robot.name,
-            p.count_nodes(&b.coriolis),
-            cost(p, &b.coriolis),
-            p.count_nodes(&b.forward),
-            cost(p, &b.forward),
-            p.count_nodes(&[b.kinetic]),
-            cost(p, &[b.kinetic]),
-            cost(p, &b.inverse[0]),
-            cost(p, &b.inverse[1]),
-        );
-    }
-}
