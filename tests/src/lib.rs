@@ -420,3 +420,30 @@ pub fn scratch(name: &str) -> Scratch {
             .expect("a temporary folder"),
     )
 }
+
+/// FNV-1a, 64 bits: a digest that is the same on every machine and in every process.
+pub fn digest(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, b| {
+        (h ^ u64::from(*b)).wrapping_mul(0x0100_0000_01b3)
+    })
+}
+
+/// `lines` against the committed `tests/tests/suite/digests/NAME`: output is deterministic
+/// across processes and machines (an iteration order that varied would change it), and a
+/// change of it is a decision. With `DYNSYM_UPDATE_DIGESTS` set the file is rewritten first
+/// (then review its diff).
+pub fn check_digests(name: &str, lines: &[String]) {
+    let file = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/suite/digests")
+        .join(name);
+    let text = lines.join("\n") + "\n";
+    if std::env::var_os("DYNSYM_UPDATE_DIGESTS").is_some() {
+        std::fs::write(&file, &text).unwrap();
+    }
+    let committed = std::fs::read_to_string(&file).unwrap_or_default();
+    assert!(
+        committed == text,
+        "the outputs differ from {}:\n{text}\nif the change is intended, rerun with DYNSYM_UPDATE_DIGESTS=1 and commit the file",
+        file.display()
+    );
+}

@@ -46,13 +46,6 @@ fn planar_rr_module() {
     insta::assert_snapshot!(source);
 }
 
-/// FNV-1a, 64 bits: a digest that is the same on every machine and in every process.
-fn digest(bytes: &[u8]) -> u64 {
-    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, b| {
-        (h ^ u64::from(*b)).wrapping_mul(0x0100_0000_01b3)
-    })
-}
-
 /// The emitted module of every bundled robot, in both modes, against digests committed in
 /// `tests/tests/suite/digests/modules.txt`: output is deterministic across processes and
 /// machines (an iteration order that varied would change it), and a change to the generated
@@ -60,8 +53,6 @@ fn digest(bytes: &[u8]) -> u64 {
 /// suite codegen::emission` rewrites the file; review its diff).
 #[test]
 fn emission_matches_the_committed_digests() {
-    let file =
-        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/suite/digests/modules.txt");
     let mut lines = Vec::new();
     for path in bundled() {
         let robot = dynsym_core::robot::load(&path).unwrap();
@@ -69,20 +60,11 @@ fn emission_matches_the_committed_digests() {
             let name = path.file_name().unwrap().to_string_lossy();
             lines.push(format!(
                 "{name} {mode:?} {:016x}",
-                digest(module(&robot, mode).as_bytes())
+                dynsym_tests::digest(module(&robot, mode).as_bytes())
             ));
         }
     }
-    let text = lines.join("\n") + "\n";
-    if std::env::var_os("DYNSYM_UPDATE_DIGESTS").is_some() {
-        std::fs::write(&file, &text).unwrap();
-    }
-    let committed = std::fs::read_to_string(&file).unwrap_or_default();
-    assert!(
-        committed == text,
-        "the generated modules differ from {}:\n{text}\nif the change is intended, rerun with DYNSYM_UPDATE_DIGESTS=1 and commit the file",
-        file.display()
-    );
+    dynsym_tests::check_digests("modules.txt", &lines);
 }
 
 /// The bodies of the emitted functions: name and lines, from `fn name(` to the closing `}`.

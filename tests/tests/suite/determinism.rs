@@ -1,11 +1,12 @@
-//! The same description gives the same expressions: two derivations in fresh pools print
-//! identically, node for node.
+//! The same description gives the same expressions, in every process: the derivations of the
+//! bundled robots against committed digests of their text.
 
 use dynsym_core::kinematics::Mode;
 use dynsym_tests::{bundled, derive};
 
 #[test]
-fn two_derivations_are_identical() {
+fn derivations_match_the_committed_digests() {
+    let mut lines = Vec::new();
     for path in bundled() {
         let robot = dynsym_core::robot::load(&path).unwrap();
         for mode in [Mode::Symbolic, Mode::Numeric] {
@@ -13,18 +14,18 @@ fn two_derivations_are_identical() {
                 // No parameter to fold (a URDF): the same derivation as the symbolic one.
                 continue;
             }
-            let a = derive(&robot, mode);
-            let b = derive(&robot, mode);
-            assert_eq!(
-                a.pool.len(),
-                b.pool.len(),
-                "{path:?} {mode:?}: pool sizes differ"
-            );
-            let (ra, rb) = (a.dynamics.roots(), b.dynamics.roots());
-            assert_eq!(ra, rb, "{path:?} {mode:?}: root ids differ");
-            for (x, y) in ra.iter().zip(&rb) {
-                assert_eq!(a.pool.to_text(*x), b.pool.to_text(*y), "{path:?} {mode:?}");
+            let d = derive(&robot, mode);
+            let mut text = format!("{} nodes\n", d.pool.len());
+            for root in d.dynamics.roots() {
+                text.push_str(&d.pool.to_text(root));
+                text.push('\n');
             }
+            let name = path.file_name().unwrap().to_string_lossy();
+            lines.push(format!(
+                "{name} {mode:?} {:016x}",
+                dynsym_tests::digest(text.as_bytes())
+            ));
         }
     }
+    dynsym_tests::check_digests("derivations.txt", &lines);
 }
