@@ -3,19 +3,22 @@
 //! `#[derive(Dynamics)]` reads a robot description at compile time and generates its equations
 //! of motion as flattened, branch-free, allocation-free functions:
 //!
-//! ```ignore
+//! ```
 //! use dynsym::Dynamics;
 //!
 //! #[derive(Dynamics)]
-//! #[dynsym(path = "robots/planar_rr.yaml")]
+//! #[dynsym(path = "../robots/planar_rr.yaml")] // here, from dynsym's own folder
 //! struct PlanarRr;
 //!
 //! let p = PlanarRrParams::default();          // the description's parameters
 //! let d = PlanarRr::mass_matrix(&[0.1, 0.2], &p);
+//! assert_eq!(d[0][1], d[1][0]);
 //! ```
 //!
-//! The path is resolved against the crate's `CARGO_MANIFEST_DIR` and the file is included, so
-//! Cargo rebuilds when it changes. Options of the attribute: `path = "…"` (required),
+//! The path is resolved against the crate's `CARGO_MANIFEST_DIR` (in your crate, as
+//! `"robots/planar_rr.yaml"` for a `robots/` beside its `Cargo.toml`; this example runs in the
+//! `dynsym` repository's `dynsym/` folder) and the file is included, so Cargo rebuilds when it
+//! changes. The guide is `docs/derive.md` of the repository. Options of the attribute: `path = "…"` (required),
 //! `numeric` (fold the description's parameters into the code; `Params` is then empty),
 //! `functions = "gravity, mass_matrix"` (generate only these; default all), `frame = "LINK"` and
 //! `frame_point = "X, Y, Z"` (the frame of [`FramePose`], [`Jacobian`] and [`JacobianDotQd`]:

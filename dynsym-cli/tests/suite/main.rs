@@ -4,6 +4,7 @@
 mod budget;
 mod cli;
 mod common;
+mod docs;
 mod eval_kinematics;
 mod functions;
 mod nostd;

@@ -2,6 +2,7 @@
 //! `cargo test -p dynsym --test suite MODULE::`, e.g. `cargo test -p dynsym --test suite no_std::`.
 
 mod compile_fail;
+mod docs;
 mod nalgebra;
 mod no_std;
 mod robot_value;

@@ -11,7 +11,7 @@
 //! Every case runs on a worker thread under a time limit (a hang fails), panics caught with
 //! their location. `cargo test` runs a fixed number of cases per target (seconds);
 //! `DYNSYM_FUZZ_SECONDS=600` runs each target that long and prints executions and distinct
-//! failures (README, "Fuzzing"). Failures are shrunk, their inputs saved under
+//! failures (docs/fuzzing.md). Failures are shrunk, their inputs saved under
 //! `target/fuzz-findings/TARGET/`; proptest's seeds persist in `tests/fuzz/proptest-regressions/`;
 //! minimal inputs of past failures live in `tests/fuzz/regressions/TARGET/` and are replayed,
 //! each in its own process, by `regressions`.
