@@ -3,6 +3,7 @@
 //! `cargo test -p dynsym-tests --test suite bad_input::`.
 
 mod bad_input;
+mod architecture;
 mod budget;
 mod closed_forms;
 mod codegen;

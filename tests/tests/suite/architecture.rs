@@ -1,0 +1,154 @@
+//! The module edges of `dynsym-core` as ARCHITECTURE.md states them: every `crate::` path in
+//! a module's code names only a module its row allows, and the table has no cycle
+//! (rust-analyzer's "architecture invariant" practice: the rule and its check in one place).
+
+use std::collections::{BTreeMap, BTreeSet};
+use std::path::{Path, PathBuf};
+
+fn workspace() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
+}
+
+/// The table between the `module-edges` markers of ARCHITECTURE.md: each module and the
+/// modules it may use.
+fn allowed() -> BTreeMap<String, BTreeSet<String>> {
+    let text = std::fs::read_to_string(workspace().join("ARCHITECTURE.md")).unwrap();
+    let start = text
+        .find("<!-- module-edges -->")
+        .expect("ARCHITECTURE.md has the module-edges table");
+    let end = text[start..].find("<!-- /module-edges -->").unwrap() + start;
+    let names = |cell: &str| -> BTreeSet<String> {
+        cell.split(',')
+            .map(|s| s.trim().trim_matches('`').to_owned())
+            .filter(|s| !s.is_empty() && s != "—")
+            .collect()
+    };
+    text[start..end]
+        .lines()
+        .filter(|l| l.starts_with("| `"))
+        .map(|l| {
+            let cells: Vec<&str> = l.trim_matches('|').split('|').collect();
+            let module = cells[0].trim().trim_matches('`').to_owned();
+            (module, names(cells[1]))
+        })
+        .collect()
+}
+
+/// Every `.rs` file under `dir`.
+fn sources(dir: &Path, out: &mut Vec<PathBuf>) {
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.is_dir() {
+            sources(&path, out);
+        } else if path.extension().is_some_and(|e| e == "rs") {
+            out.push(path);
+        }
+    }
+}
+
+/// The top-level modules of `dynsym-core`, and for each the modules its code names through
+/// `crate::` paths (comments and doc comments aside), with one place each.
+fn used() -> BTreeMap<String, BTreeMap<String, String>> {
+    let src = workspace().join("dynsym-core/src");
+    let mut files = Vec::new();
+    sources(&src, &mut files);
+    files.sort();
+    let module_of = |p: &Path| -> Option<String> {
+        let rel = p.strip_prefix(&src).unwrap();
+        let first = rel.components().next()?.as_os_str().to_string_lossy().into_owned();
+        let name = first.trim_end_matches(".rs").to_owned();
+        (name != "lib").then_some(name)
+    };
+    let modules: BTreeSet<String> = files.iter().filter_map(|p| module_of(p)).collect();
+    let mut edges: BTreeMap<String, BTreeMap<String, String>> = BTreeMap::new();
+    for file in &files {
+        let Some(module) = module_of(file) else {
+            continue;
+        };
+        let entry = edges.entry(module.clone()).or_default();
+        let text = std::fs::read_to_string(file).unwrap();
+        for (i, line) in text.lines().enumerate() {
+            let code = line.split("//").next().unwrap_or("");
+            let mut rest = code;
+            while let Some(at) = rest.find("crate::") {
+                rest = &rest[at + "crate::".len()..];
+                let name: String = rest
+                    .chars()
+                    .take_while(|c| c.is_alphanumeric() || *c == '_')
+                    .collect();
+                if name != module && modules.contains(&name) {
+                    let rel = file.strip_prefix(workspace().join("dynsym-core")).unwrap();
+                    entry
+                        .entry(name)
+                        .or_insert_with(|| format!("{}:{}", rel.display(), i + 1));
+                }
+            }
+        }
+    }
+    edges
+}
+
+#[test]
+fn module_edges_are_the_ones_architecture_md_allows() {
+    let allowed = allowed();
+    let used = used();
+    let mut wrong = Vec::new();
+    for (module, uses) in &used {
+        let Some(may) = allowed.get(module) else {
+            wrong.push(format!(
+                "`{module}` has no row in ARCHITECTURE.md's module-edges table"
+            ));
+            continue;
+        };
+        for (target, place) in uses {
+            if !may.contains(target) {
+                wrong.push(format!("{place}: `{module}` uses `{target}`, which its row does not allow"));
+            }
+        }
+    }
+    for module in allowed.keys() {
+        if !used.contains_key(module) {
+            wrong.push(format!("the table's `{module}` is no module of dynsym-core"));
+        }
+    }
+    assert!(wrong.is_empty(), "{}", wrong.join("\n"));
+}
+
+#[test]
+fn the_allowed_module_edges_have_no_cycle() {
+    let allowed = allowed();
+    // Depth-first, three colours: a grey module reached again closes a cycle.
+    fn visit(
+        m: &str,
+        allowed: &BTreeMap<String, BTreeSet<String>>,
+        state: &mut BTreeMap<String, u8>,
+        path: &mut Vec<String>,
+    ) -> Option<Vec<String>> {
+        match state.get(m) {
+            Some(2) => return None,
+            Some(1) => {
+                let at = path.iter().position(|p| p == m).unwrap();
+                let mut cycle = path[at..].to_vec();
+                cycle.push(m.to_owned());
+                return Some(cycle);
+            }
+            _ => {}
+        }
+        state.insert(m.to_owned(), 1);
+        path.push(m.to_owned());
+        for next in allowed.get(m).into_iter().flatten() {
+            if let Some(c) = visit(next, allowed, state, path) {
+                return Some(c);
+            }
+        }
+        path.pop();
+        state.insert(m.to_owned(), 2);
+        None
+    }
+    let mut state = BTreeMap::new();
+    for m in allowed.keys() {
+        if let Some(cycle) = visit(m, &allowed, &mut state, &mut Vec::new()) {
+            panic!("the module-edges table has a cycle: {}", cycle.join(" → "));
+        }
+    }
+}
