@@ -24,9 +24,9 @@
 //! Every entry is an expanded sum simplified by [`Pool::simplify_trig`].
 
 use crate::expr::{Budget, Exceeded, ExprId, Number, Pool, Symbol};
-use crate::kinematics::{
-    Algebra, Composer, Lowered, M3, Mode, V3, compose, cross, dot, mat_mul, mat_t_vec, mat_vec,
-    transpose, vadd, vscale,
+use crate::kinematics::{Composer, Lowered, Mode, compose};
+use crate::linalg::{
+    Algebra, M3, V3, cross, dot, mat_mul, mat_t_vec, mat_vec, transpose, vadd, vscale,
 };
 use crate::robot::{JointKind, Robot};
 

@@ -15,9 +15,10 @@
 //! ([`crate::robot::JointDynamics`]), joint by joint in the order armature, viscous, Coulomb
 //! (`ia{i}`, `fv{i}`, `fc{i}`): their columns are `qdd_i`, `qd_i` and `sgn(qd_i)` in row `i`.
 
+use crate::chain::Chain;
 use crate::expr::{ExprId, Pool, Symbol};
-use crate::kinematics::{Algebra, Lowered, M3, V3, dot, mat_mul, mat_vec, transpose, vadd};
-use crate::newton_euler::Chain;
+use crate::kinematics::Lowered;
+use crate::linalg::{Algebra, M3, V3, dot, mat_mul, mat_vec, transpose, vadd};
 
 /// The names of a link's standard parameters, in order (suffixed with the 1-based link index
 /// in the generated documentation: `m1`, `mx1`, …).
@@ -41,7 +42,7 @@ pub fn standard_values(pool: &mut Pool, low: &Lowered) -> Vec<ExprId> {
         let m = low.mass[j];
         let c = low.com[j];
         let h: V3 = std::array::from_fn(|r| pool.mul_expanded(m, c[r]));
-        let k = crate::newton_euler::about_origin(pool, m, &c, &low.inertia[j]);
+        let k = crate::chain::about_origin(pool, m, &c, &low.inertia[j]);
         out.extend(ordered(m, &h, &k));
     }
     out.extend(low.joint_terms.iter().flatten().flatten());

@@ -9,10 +9,11 @@
 //! when that entry was not asked for.
 
 use super::{Arg, Shape, cost_with};
+use crate::chain::Chain;
 use crate::expr::{ExprId, Number, Pool, Symbol};
-use crate::kinematics::{Algebra, Lowered, Mode};
+use crate::kinematics::{Lowered, Mode};
 use crate::lagrange::{self, Dynamics};
-use crate::newton_euler::Chain;
+use crate::linalg::Algebra;
 use crate::robot::Robot;
 use rustc_hash::FxHashMap;
 
@@ -996,15 +997,15 @@ impl<'a> Builder<'a> {
     }
 
     /// The link of the functions of one frame and its point, as expressions.
-    pub fn frame_point(&mut self) -> (usize, crate::kinematics::V3) {
-        let point = crate::forward_kinematics::point_expr(self.pool, &self.frame.point);
+    pub fn frame_point(&mut self) -> (usize, crate::linalg::V3) {
+        let point = crate::chain::point_expr(self.pool, &self.frame.point);
         (self.frame.link, point)
     }
 
     /// The axes of the frame of the functions of one frame in its link's frame, as numbers.
     pub fn frame_rotation(&mut self) -> crate::kinematics::M3 {
         let r = self.frame.rotation;
-        std::array::from_fn(|i| crate::forward_kinematics::point_expr(self.pool, &r[i]))
+        std::array::from_fn(|i| crate::chain::point_expr(self.pool, &r[i]))
     }
 
     /// The chosen expressions of a catalogue entry, built (and memoised) on first use, with the

@@ -9,7 +9,7 @@
 //! | --- | --- | --- |
 //! | `mass_matrix` | the composite-inertia recursion of [`crate::lagrange`] | closed form |
 //! | `coriolis_matrix` | `½ (Ḋ + ∂p/∂q − (∂p/∂q)ᵀ)`, `p = D qd` | closed form |
-//! | `coriolis_torque`, `gravity`, `nonlinear_effects`, `inverse_dynamics` | symbolic Newton–Euler ([`crate::newton_euler`]) | closed forms, sums of the others |
+//! | `coriolis_torque`, `gravity`, `nonlinear_effects`, `inverse_dynamics` | symbolic Newton–Euler ([`crate::chain::rnea`]) | closed forms, sums of the others |
 //! | `forward_dynamics` | `D qdd = tau − C qd − g`, by an unrolled `LDLᵀ` solve | |
 //! | `kinetic_energy`, `potential_energy` | `½ qdᵀ D qd`, `−Σ m g⃗ · r_c` | closed form |
 //!

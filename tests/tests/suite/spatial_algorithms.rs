@@ -1,12 +1,12 @@
-//! The spatial-vector algorithms of `newton_euler::Chain` (issue 9): the Coriolis matrix of the
+//! The spatial-vector algorithms of `chain::Chain` (issue 9): the Coriolis matrix of the
 //! Christoffel symbols, the articulated-body forward dynamics and the kinetic energy, evaluated
 //! at random states and compared with the numeric Newton–Euler on every bundled robot and on
 //! random chains; their node counts grow as `n²`, `n` and `n`.
 
+use dynsym_core::chain::Chain;
 use dynsym_core::codegen::cost;
 use dynsym_core::expr::{ExprId, Pool, Tape};
 use dynsym_core::kinematics::{Lowered, Mode};
-use dynsym_core::newton_euler::Chain;
 use dynsym_core::rnea::Rnea;
 use dynsym_core::robot::{self, Robot, yaml};
 use dynsym_tests::{Rng, bundled, planar_chain, random_chain, rel_err};

@@ -1,13 +1,6 @@
-//! Forward kinematics on compact expressions, as methods of [`Chain`]: the poses of the link
-//! frames, the position Jacobians of their origins, and the geometric Jacobian of one frame and
-//! its acceleration bias `J̇ q̇`. What code generation emits beside the dynamics; checked against
-//! the numeric [`crate::rnea`], which shares none of this.
-//!
-//! Joint frame `j` has rotation `E_j` and origin `o_j` in the base frame
-//! (`E_j = E_{j−1} R_j`, `o_j = o_{j−1} + E_{j−1} t_j` for the chain's `X_j = (R_j, t_j)`); its
-//! axis `u_j = E_j a_j` passes through `o_j`; link frame `j` is joint frame `j` moved by the
-//! constant `(R'_j, t'_j)` of [`Chain::links`]. For a point `P` moving with link `k`, the
-//! geometric Jacobian (linear velocity of `P`, angular velocity, base axes — Pinocchio's
+//! Jacobians on compact expressions, as methods of [`Chain`]: the position Jacobians of the link
+//! frames' origins, and the geometric Jacobian of one frame and its acceleration bias `J̇ q̇`.
+//! In the notation of [`super::kinematics`]: for a point `P` moving with link `k`, the
 //! `LOCAL_WORLD_ALIGNED`) has, for `j ≤ k`, the columns
 //!
 //! ```text
@@ -27,77 +20,17 @@
 //! or, in the joint frames (the form of the Newton–Euler's forward pass, cheaper where the axes
 //! are coordinate axes), rotated into base axes at the end.
 
-use crate::expr::{ExprId, Number, Pool};
-use crate::kinematics::{
-    Algebra, M3, V3, cross, identity, mat_mul, mat_t_vec, mat_vec, vadd, vscale,
+use super::Chain;
+use super::kinematics::World;
+use crate::expr::{ExprId, Pool};
+use crate::linalg::{
+    Algebra, V3, cross, identity, mat_mul, mat_t_vec, mat_vec, vadd, vadd_kept, vscale, zero3,
 };
-use crate::newton_euler::Chain;
 use crate::robot::JointKind;
-use crate::spatial::vadd_kept;
 
 const C: Algebra = Algebra::Compact;
 
-/// The joint frames in the base frame.
-struct World {
-    /// `E_j`.
-    rotation: Vec<M3>,
-    /// `o_j`.
-    origin: Vec<V3>,
-    /// `r_j = o_j − o_{j−1} = E_{j−1} t_j`.
-    step: Vec<V3>,
-    /// `u_j = E_j a_j`.
-    axis: Vec<V3>,
-}
-
-fn zero3(pool: &Pool) -> V3 {
-    let z = pool.zero();
-    [z, z, z]
-}
-
-/// A point's coordinates as pool numbers (read exactly, as the loaders read decimals).
-pub fn point_expr(pool: &mut Pool, point: &[f64; 3]) -> V3 {
-    point.map(|x| pool.num(Number::from_decimal(x)))
-}
-
 impl Chain {
-    /// The first `count` joint frames in the base frame, positions' running sums kept.
-    fn world(&self, pool: &mut Pool, count: usize) -> World {
-        let mut e = identity(pool);
-        let mut o = zero3(pool);
-        let mut w = World {
-            rotation: Vec::new(),
-            origin: Vec::new(),
-            step: Vec::new(),
-            axis: Vec::new(),
-        };
-        for (j, (r, t)) in self.transforms.iter().enumerate().take(count) {
-            let step = mat_vec(pool, C, &e, t);
-            o = vadd_kept(pool, &step, &o);
-            e = mat_mul(pool, C, &e, r);
-            w.axis.push(mat_vec(pool, C, &e, &self.axes[j]));
-            w.rotation.push(e);
-            w.origin.push(o);
-            w.step.push(step);
-        }
-        w
-    }
-
-    /// Link frame `j`'s rotation in the base frame and the vector from `o_j` to its origin.
-    fn link_frame(&self, pool: &mut Pool, w: &World, j: usize) -> (M3, V3) {
-        let (rp, tp) = &self.links[j];
-        let rot = mat_mul(pool, C, &w.rotation[j], rp);
-        let offset = mat_vec(pool, C, &w.rotation[j], tp);
-        (rot, offset)
-    }
-
-    /// `P − o_k` for the point `point` of link frame `k`, in base axes, and the link frame's
-    /// rotation.
-    fn point_offset(&self, pool: &mut Pool, w: &World, k: usize, point: &V3) -> (M3, V3) {
-        let (rot, offset) = self.link_frame(pool, w, k);
-        let rp = mat_vec(pool, C, &rot, point);
-        (rot, vadd(pool, &offset, &rp))
-    }
-
     /// The columns `0..=k` of the Jacobian of a point `P` of link `k`, given `d = P − o_k`:
     /// `(linear, angular)` per column.
     fn columns(&self, pool: &mut Pool, w: &World, k: usize, d: &V3) -> Vec<(V3, V3)> {
@@ -116,32 +49,6 @@ impl Chain {
         }
         cols.reverse();
         cols
-    }
-
-    /// The pose of every link frame in the base frame, homogeneous and row-major: `16 n`
-    /// expressions, link by link.
-    pub fn link_poses(&self, pool: &mut Pool) -> Vec<ExprId> {
-        let n = self.axes.len();
-        let w = self.world(pool, n);
-        let mut out = Vec::with_capacity(16 * n);
-        for j in 0..n {
-            let (rot, offset) = self.link_frame(pool, &w, j);
-            let p = vadd_kept(pool, &offset, &w.origin[j]);
-            push_pose(pool, &mut out, &rot, &p);
-        }
-        out
-    }
-
-    /// The pose of the frame at `point` of link `k`'s frame with axes `axes` there (rows),
-    /// homogeneous and row-major: 16 expressions.
-    pub fn frame_pose(&self, pool: &mut Pool, k: usize, point: &V3, axes: &M3) -> Vec<ExprId> {
-        let w = self.world(pool, k + 1);
-        let (rot, d) = self.point_offset(pool, &w, k, point);
-        let rot = mat_mul(pool, C, &rot, axes);
-        let p = vadd_kept(pool, &d, &w.origin[k]);
-        let mut out = Vec::with_capacity(16);
-        push_pose(pool, &mut out, &rot, &p);
-        out
     }
 
     /// The geometric Jacobian of the point `point` of link `k`'s frame, `6 × n` row-major:
@@ -269,14 +176,4 @@ fn bias_step(pool: &mut Pool, a: &V3, alpha: &V3, omega: &V3, r: &V3) -> V3 {
     let wwr = cross(pool, C, omega, &wr);
     let fresh = vadd(pool, &ar, &wwr);
     vadd_kept(pool, &fresh, a)
-}
-
-/// The rows of `[R p; 0 0 0 1]`.
-fn push_pose(pool: &mut Pool, out: &mut Vec<ExprId>, rot: &M3, p: &V3) {
-    for r in 0..3 {
-        out.extend_from_slice(&rot[r]);
-        out.push(p[r]);
-    }
-    let (z, one) = (pool.zero(), pool.int(1));
-    out.extend_from_slice(&[z, z, z, one]);
 }

@@ -1,0 +1,149 @@
+//! The joints' spatial axes and the links' inertias in the base frame at the base origin
+//! ([`Chain::world_link`]), and the base-frame quantities that the Coriolis matrix and the
+//! derivatives of the inverse dynamics share ([`Chain::base_dynamics`]: velocities, inertias,
+//! their rates and momenta and their suffix sums).
+
+use super::Chain;
+use crate::expr::{ExprId, Number, Pool};
+use crate::linalg::spatial::{Rigid, S6, fcross, mcross, sadd_kept, smul};
+use crate::linalg::{
+    Algebra, M3, V3, congruence, cross, dot, identity, mat_mul, mat_vec, skew_mul, symmetric,
+    times, vadd, vadd_kept, vmul, zero3,
+};
+use crate::robot::JointKind;
+
+const C: Algebra = Algebra::Compact;
+
+/// What [`Chain::base_dynamics`] computes, per joint.
+#[derive(Default)]
+pub(super) struct BaseDynamics {
+    pub(super) axes: Vec<S6>,
+    pub(super) rates: Vec<S6>,
+    pub(super) vel: Vec<S6>,
+    pub(super) links: Vec<Rigid>,
+    pub(super) mu: Vec<S6>,
+    pub(super) ic: Vec<Rigid>,
+    pub(super) rc: Vec<Rigid>,
+    pub(super) muc: Vec<S6>,
+    pub(super) y: Vec<S6>,
+    pub(super) rs: Vec<S6>,
+    pub(super) sm: Vec<S6>,
+}
+
+impl Chain {
+    /// Joint `j`'s spatial axis and link `j`'s inertia in the base frame at the base origin,
+    /// advancing the rotation `e` and origin `o` of joint frame `j − 1` to those of frame `j`.
+    pub(super) fn world_link(
+        &self,
+        pool: &mut Pool,
+        j: usize,
+        e: &mut M3,
+        o: &mut V3,
+    ) -> (S6, Rigid) {
+        let (r, t) = &self.transforms[j];
+        let et = mat_vec(pool, C, e, t);
+        *o = vadd_kept(pool, &et, o);
+        *e = mat_mul(pool, C, e, r);
+        let u = mat_vec(pool, C, e, &self.axes[j]);
+        let s: S6 = match self.kinds[j] {
+            JointKind::Revolute => {
+                let ou = cross(pool, C, o, &u);
+                (u, ou)
+            }
+            JointKind::Prismatic => (zero3(pool), u),
+        };
+        // The link's inertia about the base origin: h' = E h, K' = E K Eᵀ about o, then
+        // h_O = h' + m o, K_O = K' + (o·(h_O + h')) 1 − o h_Oᵀ − h' oᵀ.
+        let o = *o;
+        let m = self.mass[j];
+        let hp = mat_vec(pool, C, e, &self.moment[j]);
+        let kp = congruence(pool, e, &self.inertia[j]);
+        let mo = vmul(pool, m, &o);
+        let h = vadd(pool, &hp, &mo);
+        let hh = vadd(pool, &h, &hp);
+        let ohh = dot(pool, C, &o, &hh);
+        let k = symmetric(pool, |pool, a, b| {
+            let x = pool.mul(o[a], h[b]);
+            let y = pool.mul(hp[a], o[b]);
+            let mut s = pool.sub(kp[a][b], x);
+            s = pool.sub(s, y);
+            if a == b {
+                s = pool.add(s, ohh);
+            }
+            s
+        });
+        (s, Rigid { m, h, k })
+    }
+
+    /// The base-frame quantities that the Coriolis matrix and the derivatives of the inverse
+    /// dynamics share (see the module documentation): per joint its axis `s_k`, `ṡ_k`, the
+    /// link's velocity `v_k`, inertia `I_k` and momentum `μ_k`, the suffix sums `I^C_k`, `İ^C_k`,
+    /// `μ^C_k`, and `I^C_k s_k`, `İ^C_k s_k`, `s_k ×* μ^C_k`.
+    pub(super) fn base_dynamics(&self, pool: &mut Pool, qd: &[ExprId]) -> BaseDynamics {
+        let n = self.axes.len();
+        assert_eq!(qd.len(), n, "one velocity per joint");
+        let z = pool.zero();
+        let mut e = identity(pool);
+        let mut o = zero3(pool);
+        let mut vel: S6 = (zero3(pool), zero3(pool));
+        let mut w = BaseDynamics::default();
+        let mut inertia_rates = Vec::with_capacity(n);
+        for (j, &rate) in qd.iter().enumerate() {
+            let (s, inertia) = self.world_link(pool, j, &mut e, &mut o);
+            let k = inertia.k;
+            let h = inertia.h;
+            w.rates.push(mcross(pool, &vel, &s));
+            let sq = smul(pool, rate, &s);
+            vel = sadd_kept(pool, &sq, &vel);
+            w.axes.push(s);
+            w.vel.push(vel);
+            // The momentum I v, and İ = v ×* I − I v×: mass 0, first moment the linear
+            // momentum, K̇ = 2 (h·v) 1 − v hᵀ − h vᵀ + Ω K + (Ω K)ᵀ.
+            let mu = inertia.apply(pool, &vel);
+            let (om, v) = vel;
+            let wk = skew_mul(pool, &om, &k);
+            let hv = dot(pool, C, &h, &v);
+            let hv2 = times(pool, Number::int(2), hv);
+            let kd = symmetric(pool, |pool, a, b| {
+                let x = pool.mul(v[a], h[b]);
+                let y = pool.mul(h[a], v[b]);
+                let mut s = pool.add(wk[a][b], wk[b][a]);
+                s = pool.sub(s, x);
+                s = pool.sub(s, y);
+                if a == b {
+                    s = pool.add(s, hv2);
+                }
+                s
+            });
+            inertia_rates.push(Rigid {
+                m: z,
+                h: mu.1,
+                k: kd,
+            });
+            w.links.push(inertia);
+            w.mu.push(mu);
+        }
+        let zero = (zero3(pool), zero3(pool));
+        w.ic = vec![w.links[0]; n];
+        w.rc = inertia_rates.clone();
+        w.muc = vec![zero; n];
+        w.y = vec![zero; n];
+        w.rs = vec![zero; n];
+        w.sm = vec![zero; n];
+        for k in (0..n).rev() {
+            if k + 1 < n {
+                w.ic[k] = w.ic[k + 1].add_to(pool, &w.links[k]);
+                w.rc[k] = w.rc[k + 1].add_to(pool, &inertia_rates[k]);
+                w.muc[k] = sadd_kept(pool, &w.mu[k], &w.muc[k + 1]);
+            } else {
+                w.ic[k] = w.links[k];
+                w.muc[k] = w.mu[k];
+            }
+            let s = &w.axes[k];
+            w.y[k] = w.ic[k].apply(pool, s);
+            w.rs[k] = w.rc[k].apply(pool, s);
+            w.sm[k] = fcross(pool, s, &w.muc[k]);
+        }
+        w
+    }
+}
