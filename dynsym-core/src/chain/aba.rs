@@ -29,26 +29,24 @@ impl Chain {
         assert_eq!(tau.len(), n, "one torque per joint");
         let zero: S6 = (zero3(pool), zero3(pool));
         // Velocities, bias accelerations c = v × s qd, articulated inertias and bias forces.
-        let mut vel = zero;
         let mut bias_acc = Vec::with_capacity(n);
         let mut inertia = Vec::with_capacity(n);
         let mut bias = Vec::with_capacity(n);
-        for (j, &rate) in qd.iter().enumerate() {
-            let (r, t) = &self.transforms[j];
-            let v = motion_to_child(pool, r, t, &vel);
-            let s = self.local_axis(pool, j);
-            let sq = smul(pool, rate, &s);
-            bias_acc.push(mcross(pool, &v, &sq));
-            vel = sadd_kept(pool, &sq, &v);
-            let rigid = self.local_inertia(j);
-            let iv = rigid.apply(pool, &vel);
-            bias.push(fcross(pool, &vel, &iv));
-            inertia.push(Sym6::of_rigid(pool, &rigid));
-        }
+        self.velocities(
+            pool,
+            qd,
+            |pool, _, v, sq| bias_acc.push(mcross(pool, v, sq)),
+            |pool, j, vel| {
+                let rigid = self.local_inertia(j);
+                let iv = rigid.apply(pool, vel);
+                bias.push(fcross(pool, vel, &iv));
+                inertia.push(Sym6::of_rigid(pool, &rigid));
+            },
+        );
         let mut us = vec![zero; n];
         let mut inv_d = vec![pool.zero(); n];
         let mut u = vec![pool.zero(); n];
-        for j in (0..n).rev() {
+        for j in self.backward() {
             let s = self.local_axis(pool, j);
             let uj = inertia[j].apply(pool, &s);
             let mut d = sdot(pool, &s, &uj);
@@ -59,7 +57,7 @@ impl Chain {
             u[j] = pool.sub(tau[j], sp);
             inv_d[j] = pool.pow(d, -1);
             us[j] = uj;
-            if j > 0 {
+            if let Some(p) = self.parent[j] {
                 let w = smul(pool, inv_d[j], &uj);
                 let ia = inertia[j].minus_outer(pool, &uj, &w);
                 let ic = ia.apply(pool, &bias_acc[j]);
@@ -68,23 +66,25 @@ impl Chain {
                 let pa = sadd(pool, &pa, &uu);
                 let (r, t) = &self.transforms[j];
                 let ip = ia.in_parent(pool, r, t);
-                inertia[j - 1] = inertia[j - 1].add_kept(pool, &ip);
+                inertia[p] = inertia[p].add_kept(pool, &ip);
                 let pp = force_to_parent(pool, r, t, &pa);
-                bias[j - 1] = sadd_kept(pool, &bias[j - 1], &pp);
+                bias[p] = sadd_kept(pool, &bias[p], &pp);
             }
         }
-        let mut acc: S6 = (zero3(pool), vneg(pool, gravity));
+        let base: S6 = (zero3(pool), vneg(pool, gravity));
+        let mut acc: Vec<S6> = Vec::with_capacity(n);
         let mut qdd = Vec::with_capacity(n);
-        for j in 0..n {
+        for j in self.forward() {
             let (r, t) = &self.transforms[j];
-            let a = motion_to_child(pool, r, t, &acc);
+            let from = self.parent[j].map_or(base, |p| acc[p]);
+            let a = motion_to_child(pool, r, t, &from);
             let a = sadd_kept(pool, &bias_acc[j], &a);
             let ua = sdot(pool, &us[j], &a);
             let x = pool.sub(u[j], ua);
             let x = pool.mul(x, inv_d[j]);
             let s = self.local_axis(pool, j);
             let sx = smul(pool, x, &s);
-            acc = sadd_kept(pool, &sx, &a);
+            acc.push(sadd_kept(pool, &sx, &a));
             qdd.push(x);
         }
         qdd

@@ -3,7 +3,7 @@
 
 use super::Chain;
 use crate::expr::{ExprId, Pool};
-use crate::linalg::spatial::{Rigid, sdot};
+use crate::linalg::spatial::sdot;
 use crate::linalg::{identity, zero3};
 
 impl Chain {
@@ -23,19 +23,19 @@ impl Chain {
         }
         let z = pool.zero();
         let mut d = vec![z; n * n];
-        let mut acc: Option<Rigid> = None;
-        for k in (0..n).rev() {
-            let sum = match &acc {
-                None => links[k],
-                Some(a) => a.add_to(pool, &links[k]),
-            };
-            let y = sum.apply(pool, &axes[k]);
-            for j in 0..=k {
+        // Coming back, each body's composite inertia is complete when it is reached (its
+        // children's added); it then adds it to its parent's.
+        let mut composite = links;
+        for k in self.backward() {
+            let y = composite[k].apply(pool, &axes[k]);
+            for j in self.ancestors(k) {
                 let x = sdot(pool, &axes[j], &y);
                 d[j * n + k] = x;
                 d[k * n + j] = x;
             }
-            acc = Some(sum);
+            if let Some(p) = self.parent[k] {
+                composite[p] = composite[k].add_to(pool, &composite[p]);
+            }
         }
         for (k, ia) in self.armature.iter().enumerate() {
             if let Some(ia) = ia {

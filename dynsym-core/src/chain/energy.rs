@@ -3,7 +3,6 @@
 
 use super::Chain;
 use crate::expr::{ExprId, Number, Pool};
-use crate::linalg::spatial::{S6, motion_to_child, sadd_kept, smul};
 use crate::linalg::{Algebra, V3, cross, dot, identity, mat_vec, vadd_kept, zero3};
 
 const C: Algebra = Algebra::Compact;
@@ -33,30 +32,29 @@ impl Chain {
     pub fn kinetic_energy(&self, pool: &mut Pool, qd: &[ExprId]) -> ExprId {
         let n = self.axes.len();
         assert_eq!(qd.len(), n, "one velocity per joint");
-        let mut vel: S6 = (zero3(pool), zero3(pool));
         let mut terms = Vec::with_capacity(3 * n);
-        for (j, &rate) in qd.iter().enumerate() {
-            let (r, t) = &self.transforms[j];
-            let v = motion_to_child(pool, r, t, &vel);
-            let s = self.local_axis(pool, j);
-            let sq = smul(pool, rate, &s);
-            vel = sadd_kept(pool, &sq, &v);
-            let (w, v) = vel;
-            // ½ (m v·v + ω·K ω) + v·(ω × h)
-            let vv = dot(pool, C, &v, &v);
-            let mvv = pool.mul(self.mass[j], vv);
-            let kw = mat_vec(pool, C, &self.inertia[j], &w);
-            let wkw = dot(pool, C, &w, &kw);
-            let quad = pool.add(mvv, wkw);
-            terms.push(pool.scale(quad, Number::rational(1, 2)));
-            let wh = cross(pool, C, &w, &self.moment[j]);
-            terms.push(dot(pool, C, &v, &wh));
-            if let Some(ia) = self.armature[j] {
-                // The rotor's ½ Ia qd².
-                let t = pool.mul_all(&[ia, rate, rate]);
-                terms.push(pool.scale(t, Number::rational(1, 2)));
-            }
-        }
+        self.velocities(
+            pool,
+            qd,
+            |_, _, _, _| {},
+            |pool, j, vel| {
+                let (w, v) = *vel;
+                // ½ (m v·v + ω·K ω) + v·(ω × h)
+                let vv = dot(pool, C, &v, &v);
+                let mvv = pool.mul(self.mass[j], vv);
+                let kw = mat_vec(pool, C, &self.inertia[j], &w);
+                let wkw = dot(pool, C, &w, &kw);
+                let quad = pool.add(mvv, wkw);
+                terms.push(pool.scale(quad, Number::rational(1, 2)));
+                let wh = cross(pool, C, &w, &self.moment[j]);
+                terms.push(dot(pool, C, &v, &wh));
+                if let Some(ia) = self.armature[j] {
+                    // The rotor's ½ Ia qd².
+                    let t = pool.mul_all(&[ia, qd[j], qd[j]]);
+                    terms.push(pool.scale(t, Number::rational(1, 2)));
+                }
+            },
+        );
         pool.add_all(&terms)
     }
 }

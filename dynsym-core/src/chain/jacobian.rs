@@ -31,19 +31,19 @@ use crate::robot::JointKind;
 const C: Algebra = Algebra::Compact;
 
 impl Chain {
-    /// The columns `0..=k` of the Jacobian of a point `P` of link `k`, given `d = P − o_k`:
-    /// `(linear, angular)` per column.
-    fn columns(&self, pool: &mut Pool, w: &World, k: usize, d: &V3) -> Vec<(V3, V3)> {
+    /// The nonzero columns of the Jacobian of a point `P` of link `k`, given `d = P − o_k`:
+    /// `(joint, linear, angular)` for `k` and its ancestors, from the base out.
+    fn columns(&self, pool: &mut Pool, w: &World, k: usize, d: &V3) -> Vec<(usize, V3, V3)> {
         let mut cols = Vec::with_capacity(k + 1);
         let mut d = *d;
-        for j in (0..=k).rev() {
+        for j in self.ancestors(k).into_iter().rev() {
             let u = w.axis[j];
             cols.push(match self.kinds[j] {
-                JointKind::Revolute => (cross(pool, C, &u, &d), u),
-                JointKind::Prismatic => (u, zero3(pool)),
+                JointKind::Revolute => (j, cross(pool, C, &u, &d), u),
+                JointKind::Prismatic => (j, u, zero3(pool)),
             });
-            if j > 0 {
-                // P − o_{j−1} = (P − o_j) + r_j.
+            if self.parent[j].is_some() {
+                // P − o_λ(j) = (P − o_j) + r_j.
                 d = vadd_kept(pool, &w.step[j], &d);
             }
         }
@@ -60,7 +60,7 @@ impl Chain {
         let cols = self.columns(pool, &w, k, &d);
         let z = pool.zero();
         let mut out = vec![z; 6 * n];
-        for (j, (lin, ang)) in cols.iter().enumerate() {
+        for (j, lin, ang) in &cols {
             for r in 0..3 {
                 out[r * n + j] = lin[r];
                 out[(r + 3) * n + j] = ang[r];
@@ -79,7 +79,7 @@ impl Chain {
         for i in 0..n {
             let (_, d) = self.link_frame(pool, &w, i);
             let cols = self.columns(pool, &w, i, &d);
-            for (j, (lin, _)) in cols.iter().enumerate() {
+            for (j, lin, _) in &cols {
                 for r in 0..3 {
                     out[(i * 3 + r) * n + j] = lin[r];
                 }

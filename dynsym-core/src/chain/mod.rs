@@ -21,6 +21,7 @@ pub mod crba;
 pub mod energy;
 pub mod jacobian;
 pub mod kinematics;
+mod passes;
 pub mod rnea;
 pub mod rnea_derivatives;
 
@@ -28,10 +29,20 @@ pub use kinematics::point_expr;
 
 const C: Algebra = Algebra::Compact;
 
-/// The constant data of the recursion: joint transforms and inertial data in joint frames.
+/// The model of the symbolic algorithms: per body `j` (0-based) its parent, joint transform,
+/// joint axis and kind, link frame and inertial data, in joint frames, and the armatures.
+///
+/// Each body knows its parent `λ(j)` ([`Chain::parent`], Featherstone's λ); the algorithms are
+/// passes over the bodies in index order, a parent before its children going out
+/// ([`Chain::forward`]) and a child before its parent coming back ([`Chain::backward`]), so that
+/// they read `λ(j)`, never `j − 1`. [`Chain::new`] builds a serial chain, `λ(j) = j − 1`, the
+/// only shape the loaders produce; the invariant `λ(j) < j` is what a tree must keep.
 #[derive(Clone, Debug)]
 pub struct Chain {
-    /// `X_j = (R_j, t_j)`, joint frame `j−1` (the base for `j = 0`) to joint frame `j`.
+    /// Per body its parent `λ(j)`: `None` for a body on the base, else `Some(i)` with `i < j`.
+    pub parent: Vec<Option<usize>>,
+    /// `X_j = (R_j, t_j)`, joint frame `λ(j)` (the base for a body on the base) to joint frame
+    /// `j`.
     pub transforms: Vec<(M3, V3)>,
     /// The joint axes in their joint frames.
     pub axes: Vec<V3>,
@@ -96,6 +107,7 @@ impl Chain {
             inertia.push(k);
         }
         Chain {
+            parent: (0..n).map(|j| j.checked_sub(1)).collect(),
             transforms,
             axes: low.joints.iter().map(|j| j.axis).collect(),
             links,

@@ -92,14 +92,14 @@ impl Chain {
         let n = self.axes.len();
         let z = pool.zero();
         let zero3 = [z, z, z];
-        let mut omega = zero3;
-        let mut alpha = zero3;
-        let mut accel = gravity.map(|g| pool.neg(g));
+        // The base's (ω, ω̇, a): at rest, accelerating at −g⃗.
+        let base = (zero3, zero3, gravity.map(|g| pool.neg(g)));
         let mut p = Passes::default();
         let mut wrenches = Vec::with_capacity(n);
-        for j in 0..n {
+        for j in self.forward() {
             let (r, t) = &self.transforms[j];
             let a = self.axes[j];
+            let (mut omega, mut alpha, mut accel) = self.parent[j].map_or(base, |i| p.motion[i]);
             p.prev.push((omega, alpha));
             // Acceleration of J_j's origin, from the previous frame's motion.
             let wt = cross(pool, C, &omega, t);
@@ -134,18 +134,15 @@ impl Chain {
             p.m.push(zero3);
             wrenches.push(self.body_wrench(pool, &omega, &alpha, &accel, j));
         }
+        // Coming back, each body's force and moment are complete (its children's added) when
+        // it is reached; it then adds them, moved into its parent's frame, to the parent's.
         p.tau = vec![z; n];
-        for j in (0..n).rev() {
-            let (mut f, mut m) = wrenches[j];
-            if j + 1 < n {
-                let (r, t) = &self.transforms[j + 1];
-                let rf = mat_vec(pool, C, r, &p.f[j + 1]);
-                let rn = mat_vec(pool, C, r, &p.m[j + 1]);
-                let trf = cross(pool, C, t, &rf);
-                f = join(pool, &rf, &f, None);
-                m = join(pool, &rn, &m, None);
-                m = vadd(pool, &m, &trf);
-            }
+        for (j, (f, m)) in wrenches.into_iter().enumerate() {
+            p.f[j] = f;
+            p.m[j] = m;
+        }
+        for j in self.backward() {
+            let (f, m) = (p.f[j], p.m[j]);
             p.tau[j] = match self.kinds[j] {
                 JointKind::Revolute => dot(pool, C, &m, &self.axes[j]),
                 JointKind::Prismatic => dot(pool, C, &f, &self.axes[j]),
@@ -154,8 +151,15 @@ impl Chain {
                 let rotor = pool.mul(ia, qdd[j]);
                 p.tau[j] = pool.add(p.tau[j], rotor);
             }
-            p.f[j] = f;
-            p.m[j] = m;
+            if let Some(i) = self.parent[j] {
+                let (r, t) = &self.transforms[j];
+                let rf = mat_vec(pool, C, r, &f);
+                let rn = mat_vec(pool, C, r, &m);
+                let trf = cross(pool, C, t, &rf);
+                p.f[i] = join(pool, &rf, &p.f[i], None);
+                let mi = join(pool, &rn, &p.m[i], None);
+                p.m[i] = vadd(pool, &mi, &trf);
+            }
         }
         p
     }
