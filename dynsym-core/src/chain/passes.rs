@@ -2,6 +2,12 @@
 //! [`Chain::backward`]), a body's path to the base ([`Chain::ancestors`]), and the velocity pass
 //! in the joint frames ([`Chain::velocities`]) that forward dynamics and the kinetic energy run.
 //!
+//! Still written for a serial chain (reading `j − 1`, `j + 1` or a running predecessor), to be
+//! moved onto `λ` by the tree issue: the base-frame passes (`base_frame.rs`'s running `E`, `o`,
+//! velocity and suffix sums; `kinematics.rs`'s `world`), `rnea_derivatives.rs` (the tangents'
+//! columns `col..n` and `j + 1`; the base-frame formulas' rows `0..j` and `v_{j−1}`),
+//! `aba_derivatives.rs`'s running accelerations and `jacobian.rs`'s `jacobian_dot_qd(_local)`.
+//!
 //! Each pass calls its caller back at fixed points of every body, so that the nodes come into the
 //! pool in the order the caller's own loop would have created them (the pool's ids, and so the
 //! generated code, depend on that order).
