@@ -2,7 +2,7 @@
 //! transform, joint axis and inertial data as compact expressions, and one file per algorithm
 //! over it (the layout of Pinocchio's `algorithm/`): [`rnea`] (inverse dynamics),
 //! [`rnea_derivatives`], [`crba`] (the mass matrix), [`coriolis`], [`aba`] (forward dynamics),
-//! [`aba_derivatives`], [`energy`], [`kinematics`] and [`jacobian`], with [`base_frame`] the
+//! [`aba_derivatives`], [`energy`], [`kinematics`] and [`jacobian`], with `base_frame` the
 //! base-frame quantities that several share. Every vector of body `j` is in joint frame `J_j`
 //! (see [`crate::kinematics`]) unless said otherwise. Used only by code generation, and checked,
 //! like everything else, against the numeric [`crate::rnea`].

@@ -1,7 +1,7 @@
 //! Linear algebra over pool expressions: 3-vectors ([`V3`]) and 3×3 matrices ([`M3`]) in
 //! the expanded or the compact [`Algebra`], and, for the recursions on compact expressions, the
-//! sums that keep a running sum as one term ([`add_kept`]) and the symmetric-matrix helpers.
-//! [`spatial`] builds spatial vectors and inertias on them. Nothing here knows a robot.
+//! sums that keep a running sum as one term (`add_kept`) and the symmetric-matrix helpers.
+//! `spatial` builds spatial vectors and inertias on them. Nothing here knows a robot.
 
 use crate::expr::{ExprId, Number, Pool};
 

@@ -15,8 +15,9 @@ use serde_saphyr::{Location, MessageFormatter, Spanned, UserMessageFormatter};
 use std::fmt;
 
 /// Relative tolerance of the inertia checks (positive semi-definite, triangle inequality): the
-/// URDF loader's, so that what `dynsym convert` writes from a published file reads back.
-pub const INERTIA_TOLERANCE: f64 = 1e-6;
+/// URDF loader's, one constant, so that what `dynsym convert` writes from a published file
+/// reads back.
+pub use super::urdf::INERTIA_TOLERANCE;
 /// Tolerance on the length of a joint axis: `| |axis| − 1 | ≤` this.
 pub const AXIS_TOLERANCE: f64 = 1e-9;
 

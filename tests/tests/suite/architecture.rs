@@ -9,18 +9,24 @@ fn workspace() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
 }
 
+/// One allowed edge: the module, and the one file that may use it (`None`: any of the module's).
+type Allowed = BTreeMap<String, BTreeMap<String, Option<String>>>;
+
 /// The table between the `module-edges` markers of ARCHITECTURE.md: each module and the
-/// modules it may use.
-fn allowed() -> BTreeMap<String, BTreeSet<String>> {
+/// modules it may use (`` `rnea` in `codegen/krate.rs` ``: from that file only).
+fn allowed() -> Allowed {
     let text = std::fs::read_to_string(workspace().join("ARCHITECTURE.md")).unwrap();
     let start = text
         .find("<!-- module-edges -->")
         .expect("ARCHITECTURE.md has the module-edges table");
     let end = text[start..].find("<!-- /module-edges -->").unwrap() + start;
-    let names = |cell: &str| -> BTreeSet<String> {
+    let entries = |cell: &str| -> BTreeMap<String, Option<String>> {
         cell.split(',')
-            .map(|s| s.trim().trim_matches('`').to_owned())
-            .filter(|s| !s.is_empty() && s != "—")
+            .filter_map(|item| {
+                let ticked: Vec<&str> = item.split('`').skip(1).step_by(2).collect();
+                let module = ticked.first()?;
+                Some(((*module).to_owned(), ticked.get(1).map(|f| (*f).to_owned())))
+            })
             .collect()
     };
     text[start..end]
@@ -29,7 +35,7 @@ fn allowed() -> BTreeMap<String, BTreeSet<String>> {
         .map(|l| {
             let cells: Vec<&str> = l.trim_matches('|').split('|').collect();
             let module = cells[0].trim().trim_matches('`').to_owned();
-            (module, names(cells[1]))
+            (module, entries(cells[1]))
         })
         .collect()
 }
@@ -48,19 +54,24 @@ fn sources(dir: &Path, out: &mut Vec<PathBuf>) {
 
 /// The top-level modules of `dynsym-core`, and for each the modules its code names through
 /// `crate::` paths (comments and doc comments aside), with one place each.
-fn used() -> BTreeMap<String, BTreeMap<String, String>> {
+fn used() -> BTreeMap<String, BTreeMap<String, Vec<String>>> {
     let src = workspace().join("dynsym-core/src");
     let mut files = Vec::new();
     sources(&src, &mut files);
     files.sort();
     let module_of = |p: &Path| -> Option<String> {
         let rel = p.strip_prefix(&src).unwrap();
-        let first = rel.components().next()?.as_os_str().to_string_lossy().into_owned();
+        let first = rel
+            .components()
+            .next()?
+            .as_os_str()
+            .to_string_lossy()
+            .into_owned();
         let name = first.trim_end_matches(".rs").to_owned();
         (name != "lib").then_some(name)
     };
     let modules: BTreeSet<String> = files.iter().filter_map(|p| module_of(p)).collect();
-    let mut edges: BTreeMap<String, BTreeMap<String, String>> = BTreeMap::new();
+    let mut edges: BTreeMap<String, BTreeMap<String, Vec<String>>> = BTreeMap::new();
     for file in &files {
         let Some(module) = module_of(file) else {
             continue;
@@ -80,7 +91,8 @@ fn used() -> BTreeMap<String, BTreeMap<String, String>> {
                     let rel = file.strip_prefix(workspace().join("dynsym-core")).unwrap();
                     entry
                         .entry(name)
-                        .or_insert_with(|| format!("{}:{}", rel.display(), i + 1));
+                        .or_default()
+                        .push(format!("{}:{}", rel.display(), i + 1));
                 }
             }
         }
@@ -100,15 +112,27 @@ fn module_edges_are_the_ones_architecture_md_allows() {
             ));
             continue;
         };
-        for (target, place) in uses {
-            if !may.contains(target) {
-                wrong.push(format!("{place}: `{module}` uses `{target}`, which its row does not allow"));
+        for (target, places) in uses {
+            for place in places {
+                let file = place.trim_start_matches("src/").split(':').next().unwrap();
+                match may.get(target) {
+                    Some(None) => {}
+                    Some(Some(only)) if only == file => {}
+                    Some(Some(only)) => wrong.push(format!(
+                        "{place}: `{module}` uses `{target}`, which only `{only}` may"
+                    )),
+                    None => wrong.push(format!(
+                        "{place}: `{module}` uses `{target}`, which its row does not allow"
+                    )),
+                }
             }
         }
     }
     for module in allowed.keys() {
         if !used.contains_key(module) {
-            wrong.push(format!("the table's `{module}` is no module of dynsym-core"));
+            wrong.push(format!(
+                "the table's `{module}` is no module of dynsym-core"
+            ));
         }
     }
     assert!(wrong.is_empty(), "{}", wrong.join("\n"));
@@ -120,7 +144,7 @@ fn the_allowed_module_edges_have_no_cycle() {
     // Depth-first, three colours: a grey module reached again closes a cycle.
     fn visit(
         m: &str,
-        allowed: &BTreeMap<String, BTreeSet<String>>,
+        allowed: &Allowed,
         state: &mut BTreeMap<String, u8>,
         path: &mut Vec<String>,
     ) -> Option<Vec<String>> {
@@ -136,7 +160,7 @@ fn the_allowed_module_edges_have_no_cycle() {
         }
         state.insert(m.to_owned(), 1);
         path.push(m.to_owned());
-        for next in allowed.get(m).into_iter().flatten() {
+        for next in allowed.get(m).into_iter().flat_map(|row| row.keys()) {
             if let Some(c) = visit(next, allowed, state, path) {
                 return Some(c);
             }

@@ -2,8 +2,8 @@
 //! module per subject. Run one with `cargo test -p dynsym-tests --test suite MODULE::`, e.g.
 //! `cargo test -p dynsym-tests --test suite bad_input::`.
 
-mod bad_input;
 mod architecture;
+mod bad_input;
 mod budget;
 mod closed_forms;
 mod codegen;

@@ -16,7 +16,7 @@
 //!    this pass has checked every value the dynamics read, it would add nothing but failures
 //!    over elements dynsym ignores.)
 //! 3. The tree becomes the chain, in steps that each hand the next their result: the
-//!    kinematic tree of links and joints by index (`tree.rs`: [`tree::Tree`]); the locks, the
+//!    kinematic tree of links and joints by index (`tree.rs`: `tree::Tree`); the locks, the
 //!    cut to the chain root → tip, the values of the joints off it, the merge into the chain's
 //!    bodies and their combined inertias (`reduce.rs`); the [`Robot`] and the [`Import`]
 //!    report (`emit.rs`). Rigid transforms are in `pose.rs`.
