@@ -21,15 +21,7 @@ pub use crate::linalg::{
     Algebra, M3, V3, cross, dot, identity, mat_mul, mat_t_vec, mat_vec, transpose, vadd, vscale,
 };
 
-/// Whether parameters stay symbols or are replaced by their values before deriving.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
-pub enum Mode {
-    /// Named parameters stay symbols (`m1`, `a1`); literal numbers are folded.
-    #[default]
-    Symbolic,
-    /// Every parameter is replaced by its value: far smaller expressions.
-    Numeric,
-}
+pub use crate::robot::Mode;
 
 /// Angles within this distance of a multiple of π/2 are taken as that exact multiple, so that
 /// `1.5707963267948966` in a file gives `cos = 0` rather than `6.1e-17`.

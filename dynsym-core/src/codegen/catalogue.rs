@@ -198,35 +198,14 @@ pub const CATALOGUE: &[Spec] = &[
         doc: "The mass matrix and the bias torques at one state in one call, `(D(q), C(q, qd) qd + g(q))`, with `tau = D qdd + h`: what a computed-torque or operational-space controller needs each cycle, their sines, cosines and kinematics computed once. `D` row-major, as `mass_matrix`.",
         args: &[Q, Qd],
         shape: Shape::MATRIX_VECTOR,
-        forms: &[
-            Form {
-                name: "mass_matrix and nonlinear_effects, shared subexpressions once",
-                build: |b| {
-                    let mut roots = b.function("mass_matrix");
-                    roots.extend(b.function("nonlinear_effects"));
-                    Some(roots)
-                },
+        forms: &[Form {
+            name: "mass_matrix and nonlinear_effects, shared subexpressions once",
+            build: |b| {
+                let mut roots = b.function("mass_matrix");
+                roots.extend(b.function("nonlinear_effects"));
+                Some(roots)
             },
-            Form {
-                name: "composite rigid bodies and Newton–Euler on one chain",
-                build: |b| {
-                    let mut roots = b.with_chain(|chain, pool| chain.mass_matrix(pool));
-                    roots.extend(b.bias(false));
-                    Some(roots)
-                },
-            },
-            Form {
-                name: "composite inertia and Newton–Euler",
-                build: |b| {
-                    if !b.cubic_affordable() {
-                        return None;
-                    }
-                    let mut roots = flat(&b.compact_mass_matrix());
-                    roots.extend(b.bias(false));
-                    Some(roots)
-                },
-            },
-        ],
+        }],
         needs_regular_mass_matrix: false,
         of_frame: false,
     },
@@ -255,13 +234,6 @@ pub const CATALOGUE: &[Spec] = &[
                 name: "mass_matrix · qdd + nonlinear_effects",
                 build: |b| {
                     let h = b.function("nonlinear_effects");
-                    Some(b.inertial_plus(&h))
-                },
-            },
-            Form {
-                name: "mass_matrix · qdd + coriolis_torque + gravity",
-                build: |b| {
-                    let h = b.separate_bias();
                     Some(b.inertial_plus(&h))
                 },
             },
@@ -308,18 +280,6 @@ pub const CATALOGUE: &[Spec] = &[
                     let d = b.function("mass_matrix");
                     let d: Vec<Vec<ExprId>> = d.chunks(b.n).map(<[ExprId]>::to_vec).collect();
                     let h = b.function("nonlinear_effects");
-                    Some(b.solve(&d, &h))
-                },
-            },
-            Form {
-                name: "LDLᵀ of mass_matrix, coriolis_torque + gravity",
-                build: |b| {
-                    if !b.cubic_affordable() {
-                        return None;
-                    }
-                    let d = b.function("mass_matrix");
-                    let d: Vec<Vec<ExprId>> = d.chunks(b.n).map(<[ExprId]>::to_vec).collect();
-                    let h = b.separate_bias();
                     Some(b.solve(&d, &h))
                 },
             },
@@ -375,16 +335,6 @@ pub const CATALOGUE: &[Spec] = &[
                     Some(vec![b.with_chain(|chain, pool| {
                         chain.potential_energy(pool, &gravity)
                     })])
-                },
-            },
-            Form {
-                name: "−Σ m g⃗ · r_c, compact",
-                build: |b| {
-                    Some(vec![lagrange::potential_energy(
-                        b.pool,
-                        Algebra::Compact,
-                        &b.low,
-                    )])
                 },
             },
             Form {
@@ -520,22 +470,6 @@ pub const CATALOGUE: &[Spec] = &[
                 },
             },
             Form {
-                name: "∂ of the Newton–Euler, running sums kept",
-                build: |b| {
-                    let tau = b.newton_euler(true, true, true, true);
-                    let tau = b.with_friction(tau);
-                    Some(b.derivatives(&tau, &[Q, Qd]))
-                },
-            },
-            Form {
-                name: "∂ of mass_matrix · qdd + nonlinear_effects",
-                build: |b| {
-                    let h = b.function("nonlinear_effects");
-                    let tau = b.inertial_plus(&h);
-                    Some(b.derivatives(&tau, &[Q, Qd]))
-                },
-            },
-            Form {
                 name: "base-frame analytical derivatives (shared with coriolis_matrix) + Fv",
                 build: |b| {
                     let qd = b.vars(Qd);
@@ -556,16 +490,6 @@ pub const CATALOGUE: &[Spec] = &[
                     Some(out)
                 },
             },
-            Form {
-                // (C qd)_k = Σ_ij c_ijk qd_i qd_j with c symmetric in i, j, so ∂(C qd)/∂qd = 2 C.
-                name: "∂ of inverse_dynamics by q; 2 coriolis_matrix + Fv by qd",
-                build: |b| {
-                    let tau = b.function("inverse_dynamics");
-                    let mut out = b.derivatives(&tau, &[Q]);
-                    out.extend(b.twice_coriolis_plus_viscous());
-                    Some(out)
-                },
-            },
         ],
         needs_regular_mass_matrix: false,
         of_frame: false,
@@ -576,26 +500,14 @@ pub const CATALOGUE: &[Spec] = &[
         doc: "`D(q)⁻¹`, row-major, symmetric, by the unrolled `LDLᵀ` of `D` solved for the unit vectors.",
         args: &[Q],
         shape: Shape::MATRIX,
-        forms: &[
-            Form {
-                name: "LDLᵀ of mass_matrix, unit columns",
-                build: |b| {
-                    let d = b.function("mass_matrix");
-                    let d: Vec<Vec<ExprId>> = d.chunks(b.n).map(<[ExprId]>::to_vec).collect();
-                    Some(b.inverse(&d))
-                },
+        forms: &[Form {
+            name: "LDLᵀ of mass_matrix, unit columns",
+            build: |b| {
+                let d = b.function("mass_matrix");
+                let d: Vec<Vec<ExprId>> = d.chunks(b.n).map(<[ExprId]>::to_vec).collect();
+                Some(b.inverse(&d))
             },
-            Form {
-                name: "LDLᵀ of the composite-inertia D, unit columns",
-                build: |b| {
-                    if !b.cubic_affordable() {
-                        return None;
-                    }
-                    let d = b.compact_mass_matrix();
-                    Some(b.inverse(&d))
-                },
-            },
-        ],
+        }],
         needs_regular_mass_matrix: true,
         of_frame: false,
     },
@@ -615,22 +527,6 @@ pub const CATALOGUE: &[Spec] = &[
                         b.symbols(Qdd).iter().copied().zip(qdd).collect();
                     let dtau = b.pool.substitute_all(&dtau, &map);
                     Some(b.forward_derivatives(&dtau))
-                },
-            },
-            Form {
-                name: "−D⁻¹ ∂tau/∂x, base-frame derivatives at qdd = forward_dynamics",
-                build: |b| {
-                    let qd = b.vars(Qd);
-                    let qdd = b.function("forward_dynamics");
-                    let dtau = b.analytical_derivatives(&qd, &qdd);
-                    Some(b.forward_derivatives(&dtau))
-                },
-            },
-            Form {
-                name: "−D⁻¹ ∂tau/∂x, base-frame derivatives at qdd = D⁻¹ (tau − nonlinear_effects)",
-                build: |b| {
-                    let minv = b.function("inverse_mass_matrix");
-                    Some(b.forward_derivatives_by(minv))
                 },
             },
             Form {

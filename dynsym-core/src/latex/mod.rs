@@ -21,8 +21,8 @@ pub mod names;
 mod render;
 
 use crate::expr::{ExprId, Number, Pool};
-use crate::kinematics::Mode;
 use crate::lagrange::Dynamics;
+use crate::robot::Mode;
 use group::{Context, Factor, Item, Sum, Term};
 use render::{Chunk, Writer};
 

@@ -467,3 +467,14 @@ impl Robot {
         self.frames.iter().find(|f| f.name == name)
     }
 }
+
+/// Whether a description's parameters stay symbols or are replaced by their values before
+/// deriving (every derivation takes one; `kinematics` re-exports it).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum Mode {
+    /// Named parameters stay symbols (`m1`, `a1`); literal numbers are folded.
+    #[default]
+    Symbolic,
+    /// Every parameter is replaced by its value: far smaller expressions.
+    Numeric,
+}

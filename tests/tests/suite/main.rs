@@ -5,6 +5,7 @@
 mod architecture;
 mod bad_input;
 mod budget;
+mod census;
 mod closed_forms;
 mod codegen;
 mod derivatives;
