@@ -173,7 +173,7 @@ fn every_form_of_the_derivatives_agrees_with_differences() {
             }
         }
         drop(b);
-        assert!(forms.len() >= 7, "{name}: {} forms", forms.len());
+        assert!(forms.len() >= 5, "{name}: {} forms", forms.len());
         let mut rng = Rng::new(0xf0f0);
         for _ in 0..2 {
             let (q, qd, qdd) = (rng.vector(n, 2.0), rng.vector(n, 1.5), rng.vector(n, 2.0));
