@@ -1188,20 +1188,6 @@ impl<'a> Builder<'a> {
         out
     }
 
-    /// [`Builder::forward_derivatives_with`] with `qdd = minv (tau − h)`, `h` the chosen
-    /// `nonlinear_effects`, and the base-frame derivatives
-    /// ([`Builder::analytical_derivatives`]).
-    pub fn forward_derivatives_by(&mut self, minv: Vec<ExprId>) -> Vec<ExprId> {
-        let qd = self.vars(Qd);
-        let tau = self.vars(Tau);
-        let h = self.function("nonlinear_effects");
-        let n = self.n;
-        let rhs: Vec<ExprId> = (0..n).map(|i| self.pool.sub(tau[i], h[i])).collect();
-        let qdd = times_vector(self.pool, &minv, &rhs);
-        let dtau = self.analytical_derivatives(&qd, &qdd);
-        self.forward_derivatives_with(&dtau, minv)
-    }
-
     /// `(∂qdd/∂q, ∂qdd/∂qd, D⁻¹)` row-major with the chosen `inverse_mass_matrix`
     /// ([`Builder::forward_derivatives_with`]).
     pub fn forward_derivatives(&mut self, dtau: &[ExprId]) -> Vec<ExprId> {
