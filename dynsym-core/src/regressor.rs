@@ -373,8 +373,8 @@ pub fn stacked_states(states: usize, dof: usize, parameters: usize) -> usize {
 /// The largest rank analysis [`base_parameters`] takes on, in joints × standard parameters
 /// ([`rank_size`]): its work grows as the cube of the joints (the symbolic regressor's
 /// derivatives, `joints × parameters` of them, each over expressions that grow with the
-/// joints; the Gram–Schmidt of a matrix of `4 × parameters` rows). 150 spatial links
-/// (225,000) take about a minute and 0.9 GB (a 100-link chain 25 s and 270 MB); past it
+/// joints; the Gram–Schmidt of a matrix of `4 × parameters` rows). The bound is 150 spatial
+/// links (225,000), where the analysis still finishes within a minute and a gigabyte; past it
 /// [`check_rank_size`] refuses at once.
 pub const MAX_RANK_SIZE: usize = 225_000;
 
