@@ -11,6 +11,7 @@ mod codegen;
 mod derivatives;
 mod determinism;
 mod fixed_frames;
+mod forms;
 mod fuzz;
 mod generated;
 mod kinematics_generated;
