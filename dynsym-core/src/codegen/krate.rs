@@ -252,7 +252,7 @@ fn recorded_check(name: &str) -> Option<&'static str> {
             r#"let (a, b, m) = forward_dynamics_derivatives(&c.q, &c.qd, &c.tau, &p); check(i, "forward_dynamics_derivatives: ∂qdd/∂q (per entry)", entry_err(&flat(&a), &c.derivatives[2 * N * N..3 * N * N]), 1e-7); check(i, "forward_dynamics_derivatives: ∂qdd/∂qd (per entry)", entry_err(&flat(&b), &c.derivatives[3 * N * N..4 * N * N]), 1e-7); check(i, "forward_dynamics_derivatives: ∂qdd/∂tau (per entry)", entry_err(&flat(&m), &c.derivatives[4 * N * N..]), 1e-9);"#
         }
         "base_parameters" => {
-            r#"check(i, "base_parameters", rel_err(&base_parameters(&p), &BASE, 0.0), 1e-12);"#
+            r#"check(i, "base_parameters", rel_err(&base_parameters(&p), &BASE, 0.0), 1e-9);"#
         }
         "standard_parameters" => {
             r#"check(i, "standard_parameters", rel_err(&standard_parameters(&p), &STANDARD, 0.0), 1e-12);"#
@@ -408,6 +408,57 @@ fn forward_tolerance(d: &[Vec<f64>], tau: &[f64], bias: &[f64], qdd: &[f64]) -> 
     (FUNCTION_ACCURACY * cond * amplification).max(1e-9)
 }
 
+/// The largest residual of the base parameters' fit, relative to the torques: the fit is exact
+/// in exact arithmetic, so more means the base regressor cannot produce the torques.
+const FIT_ACCURACY: f64 = 1e-9;
+
+/// The base parameters `β` that fit the numeric Newton–Euler's torques: the least-squares
+/// solution of `Y_b(s) β = tau(s)` stacked over random states `s`, with `Y_b` the regressor's
+/// columns the base parameters kept ([`crate::regressor::NumericRegressor::regrouped`]). They
+/// are the regrouping's values exactly when the regrouping is right; the fit's residual is
+/// refused above [`FIT_ACCURACY`] of the torques.
+fn fitted_base_parameters(
+    robot: &Robot,
+    base: &crate::regressor::BaseParameters,
+    rnea: &Rnea,
+) -> Result<Vec<f64>, super::Error> {
+    let y = crate::regressor::NumericRegressor::regrouped(robot);
+    let (n, p, b) = (y.dof, y.parameters, base.kept.len());
+    // Twice as many rows as unknowns, and at least the recorded states.
+    let states = (2 * b).div_ceil(n.max(1)).max(RECORDED_STATES);
+    let mut seed = 0xba5e_0000 + n as u64;
+    let mut a = nalgebra::DMatrix::<f64>::zeros(states * n, b);
+    let mut tau = nalgebra::DVector::<f64>::zeros(states * n);
+    for k in 0..states {
+        let q: Vec<f64> = (0..n)
+            .map(|_| std::f64::consts::PI * next(&mut seed))
+            .collect();
+        let qd: Vec<f64> = (0..n).map(|_| 2.0 * next(&mut seed)).collect();
+        let qdd: Vec<f64> = (0..n).map(|_| 3.0 * next(&mut seed)).collect();
+        let row = y.at(&q, &qd, &qdd);
+        for i in 0..n {
+            for (c, j) in base.kept.iter().enumerate() {
+                a[(k * n + i, c)] = row[i * p + j];
+            }
+        }
+        for (i, t) in rnea.torques(&q, &qd, &qdd).into_iter().enumerate() {
+            tau[k * n + i] = t;
+        }
+    }
+    let scale = tau.amax().max(1e-300);
+    let beta = a
+        .clone()
+        .svd(true, true)
+        .solve(&tau, 0.0)
+        .unwrap_or_else(|_| nalgebra::DVector::from_element(b, f64::NAN));
+    let residual = (&a * &beta - &tau).amax() / scale;
+    // NaN compares false: a non-finite fit is refused too.
+    if !(residual <= FIT_ACCURACY) || !beta.iter().all(|x| x.is_finite()) {
+        return Err(super::Error::BaseFit { residual });
+    }
+    Ok(beta.iter().copied().collect())
+}
+
 /// `tests/reference.rs`; fails rather than write a non-finite recorded value (which would not
 /// compile).
 fn reference_tests(
@@ -534,11 +585,12 @@ fn reference_tests(
     let standard_values = standard_parameters(robot);
     let standard = array(&standard_values);
     let standard_len = standard_values.len();
-    // The regrouping the generated `base_parameters` was built from, on the recorded π.
-    let base_values = functions
-        .base
-        .as_ref()
-        .map_or_else(Vec::new, |b| b.values(&standard_values));
+    // The base parameters fitted to the Newton–Euler's torques, not the regrouping the
+    // generated `base_parameters` was built from: the test then compares the two.
+    let base_values = match &functions.base {
+        Some(base) => fitted_base_parameters(robot, base, &rnea)?,
+        None => Vec::new(),
+    };
     let base_len = base_values.len();
     let base_values = array(&base_values);
     let checks: String = functions
@@ -598,7 +650,8 @@ const CASES: [Case; {RECORDED_STATES}] = [
 #[rustfmt::skip]
 const STANDARD: [f64; {standard_len}] = {standard};
 
-/// The base parameters from those (where generated).
+/// The base parameters (where generated), fitted by least squares to the Newton–Euler's
+/// torques at random states: `base_parameters` must agree with them.
 #[allow(dead_code)]
 #[rustfmt::skip]
 const BASE: [f64; {base_len}] = {base_values};
@@ -713,6 +766,31 @@ mod tests {
                 check.is_some_and(|c| c.contains(&format!("{}(", spec.name))),
                 "{}",
                 spec.name
+            );
+        }
+    }
+
+    /// The recorded base parameters come from the Newton–Euler's torques: they equal the
+    /// regrouping's values where that is right, and a base regressor that lacks a column is
+    /// refused rather than recorded.
+    #[test]
+    fn the_recorded_base_parameters_are_fitted_to_the_newton_euler() {
+        for name in ["puma560_drives", "stanford", "panda"] {
+            let path = format!("{}/../robots/{name}.yaml", env!("CARGO_MANIFEST_DIR"));
+            let robot = crate::robot::load(path.as_ref()).unwrap();
+            let rnea = super::Rnea::new(&robot, &robot.parameter_values());
+            let mut base = crate::regressor::base_parameters(&robot, 200);
+            let fitted = super::fitted_base_parameters(&robot, &base, &rnea).unwrap();
+            let want = base.values(&super::standard_parameters(&robot));
+            let scale = want.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+            for (k, (a, b)) in fitted.iter().zip(&want).enumerate() {
+                assert!((a - b).abs() <= 1e-12 * scale, "{name}: β{k} {a} ≠ {b}");
+            }
+            base.kept.pop();
+            let err = super::fitted_base_parameters(&robot, &base, &rnea).unwrap_err();
+            assert!(
+                matches!(err, super::super::Error::BaseFit { residual } if residual > 1e-6),
+                "{name}: {err}"
             );
         }
     }

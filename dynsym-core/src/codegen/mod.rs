@@ -63,6 +63,13 @@ pub enum Error {
         /// The function.
         function: String,
     },
+    /// The base parameters fitted to the numeric Newton–Euler's torques (for a generated
+    /// crate's recorded values) leave a residual: the base regressor does not reproduce the
+    /// dynamics, which no description should cause.
+    BaseFit {
+        /// The largest residual, relative to the largest torque.
+        residual: f64,
+    },
     /// A `base_*` function was asked for, and the robot's base parameters are past the rank
     /// analysis' limit ([`crate::regressor::check_rank_size`]).
     RankTooLarge(crate::regressor::RankTooLarge),
@@ -111,6 +118,10 @@ impl std::fmt::Display for Error {
                 )
             }
             Error::RankTooLarge(e) => write!(f, "{e}"),
+            Error::BaseFit { residual } => write!(
+                f,
+                "the base regressor does not reproduce the Newton–Euler's torques: the base parameters' least-squares fit leaves {residual:.1e} of the torques, so the generated crate's recorded base parameters would be wrong\n  help: this is a defect of dynsym, not of the description; generate the crate without the `base_*` functions (`--functions` without them) and report the description"
+            ),
             Error::ParameterName { name } => write!(
                 f,
                 "parameter `{name}` cannot name a field of the generated `Params` (a Rust keyword, or not an identifier)\n  help: rename the parameter"
