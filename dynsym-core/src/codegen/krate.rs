@@ -452,8 +452,7 @@ fn fitted_base_parameters(
         .solve(&tau, 0.0)
         .unwrap_or_else(|_| nalgebra::DVector::from_element(b, f64::NAN));
     let residual = (&a * &beta - &tau).amax() / scale;
-    // NaN compares false: a non-finite fit is refused too.
-    if !(residual <= FIT_ACCURACY) || !beta.iter().all(|x| x.is_finite()) {
+    if !residual.is_finite() || residual > FIT_ACCURACY || !beta.iter().all(|x| x.is_finite()) {
         return Err(super::Error::BaseFit { residual });
     }
     Ok(beta.iter().copied().collect())
