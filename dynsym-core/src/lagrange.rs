@@ -76,13 +76,13 @@ pub struct Options {
     pub mode: Mode,
 }
 
-/// The budget of one derivation's expansion, about 1 GB of pool at most (measured: a planar
-/// 60 stopped at it after 4.6 s and 0.96 GB). Every bundled robot fits (the Gen3 uses three
-/// quarters of it: 7 s, 0.62 GB), as do planar chains of 30 links with symbolic parameters and
-/// 40 in numeric mode (closed forms `O(n²)` nodes in `D`; 6.3 s); spatial chains grow
-/// exponentially and stop at about 12 joints; a 40-link symbolic or 60-link numeric planar
-/// chain, a 16-joint spatial one, or a centre of mass such as `(a + b + c + d + e)^16`, ends in
-/// [`Error`] within seconds.
+/// The budget of one derivation's expansion, in terms and units of work, never time: it bounds
+/// the pool to about a gigabyte. Every bundled robot fits, as do long planar chains (their
+/// closed forms have `O(n²)` nodes in `D`); spatial chains grow exponentially and stop at about
+/// a dozen joints, and what does not fit (a long chain, or a centre of mass such as
+/// `(a + b + c + d + e)^16`) ends in [`Error`] before the memory runs out. The tests of
+/// `tests/tests/suite/budget.rs` hold which robots fit; `tests/benches/scale.rs` measures the
+/// time and memory.
 pub const DERIVE_BUDGET: Budget = Budget {
     max_terms: 200_000,
     max_work: 13_000_000,

@@ -39,8 +39,8 @@ impl Chain {
     /// accelerations, forces and moments) kept as one term of the next rather than flattened.
     /// The pool flattens sums, so where a row of a joint rotation is a unit vector (every
     /// planar chain) a running sum grows by a term per joint and the plain form costs `O(n²)`
-    /// operations; this one stays `O(n)` (planar 100: 43.5 k → 4.1 k). On short spatial chains
-    /// either may be the cheaper by a few percent: build both, keep the cheaper.
+    /// operations; this one stays `O(n)`. On short spatial chains either may be the cheaper:
+    /// build both, keep the cheaper.
     pub fn inverse_dynamics_kept_sums(
         &self,
         pool: &mut Pool,

@@ -168,15 +168,15 @@ impl std::fmt::Display for Error {
 }
 
 /// The most bytes of expressions ([`crate::expr::Pool::bytes`]) that [`Functions::with`] builds
-/// by default ([`Options::pool_limit`]): a 1,000-link spatial chain's `dynsym eval` fits (1.4 GB
-/// peak), its default functions for `dynsym rust` pass it while building
+/// by default ([`Options::pool_limit`]): a 1,000-link spatial chain's `dynsym eval` fits, its
+/// default functions for `dynsym rust` pass it while building
 /// `link_origin_jacobians`; past it the build stops at once with [`Error::TooLarge`] rather than
 /// exhausting memory.
 pub const POOL_LIMIT: usize = 4_000_000_000;
 
 /// The most straight-line statements (over every function) that the module emitters turn into
 /// Rust ([`rust::module_tokens`]; `dynsym program` prints as many): tokens and formatting take
-/// about 4.7 KB per statement (a 100-link spatial chain's module: 347 k statements, 1.6 GB).
+/// a few kilobytes per statement, so this keeps an emission's memory to a few gigabytes.
 pub const MAX_STATEMENTS_EMITTED: usize = 800_000;
 
 /// [`Error::TooLarge`] if the programs have more than [`MAX_STATEMENTS_EMITTED`] statements.
@@ -970,8 +970,8 @@ impl Functions {
 }
 
 /// The weight of one trigonometric call against one arithmetic operation, when choosing forms:
-/// one `f64::sin_cos` takes about 11 ns here (six cost 63–69 ns), some 30 multiplications and
-/// additions of straight-line code.
+/// one `f64::sin_cos` costs about as much as 30 multiplications and additions of straight-line
+/// code (the ratio `cargo bench -p dynsym-tests --bench trig` measures).
 const TRIG_COST: usize = 30;
 
 /// The cost of computing `roots` as straight-line code: arithmetic operations plus

@@ -13,10 +13,9 @@
 //! for tiny and subnormal x; NaN, ±∞ and every |x| > 2²⁰ give (NaN, NaN) in both results, never
 //! a finite value outside [−1, 1].
 //!
-//! Speed (`cargo bench -p dynsym-tests --bench trig`, 6 or 7 angles, ns per angle against
-//! `f64::sin_cos`): about 5 against 7 with the default x86-64 target (SSE2, two lanes), about 3
-//! against 7 with `-C target-cpu=native` on an AVX-512 machine (four lanes; eight, and about
-//! 2.3 ns, with `-C target-feature=-prefer-256-bit` as well).
+//! Why it exists is speed: over the six or seven angles of an arm the lanes beat one
+//! `f64::sin_cos` call per angle, more so with wider vectors (`-C target-cpu=native`).
+//! `cargo bench -p dynsym-tests --bench trig` measures it against `f64::sin_cos` in the same run.
 
 /// The kernel's source: one `pub fn sin_cos<const K: usize>`, using nothing outside `core`.
 pub const KERNEL: &str = include_str!("trig_kernel.rs");

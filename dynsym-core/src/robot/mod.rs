@@ -187,8 +187,8 @@ pub fn import_urdf(path: &Path, options: &LoadOptions) -> Result<urdf::Import, E
     urdf::import(&text, &path.display().to_string(), options)
 }
 
-/// The largest description the loaders read, in bytes (256 MiB): a URDF of 10⁵ links is
-/// about 35 MB. What is larger, or endless (`/dev/zero`), is an error naming this limit rather
+/// The largest description the loaders read, in bytes (256 MiB): several times a URDF of 10⁵
+/// links. What is larger, or endless (`/dev/zero`), is an error naming this limit rather
 /// than a read until memory runs out.
 pub const MAX_FILE_BYTES: u64 = 256 << 20;
 
