@@ -1,6 +1,11 @@
 //! Running cases: each on a worker thread with the CLI's stack size, panics caught (message,
-//! location and the innermost dynsym frame recorded), a time limit (a hang is a failure), and
-//! the proptest loop that generates, shrinks and records failures.
+//! location and the innermost dynsym frame recorded), a limit on the case's CPU time (a hang is
+//! a failure), and the proptest loop that generates, shrinks and records failures.
+//!
+//! The limit is the worker thread's own CPU time, not the clock: a loaded machine slows a case
+//! without making it use more CPU, so it cannot turn a slow case into a hang. A case that uses no
+//! CPU and never answers (a deadlock) is stopped after [`STALL_FACTOR`] times the limit of
+//! waiting.
 
 use super::check::Outcome;
 use proptest::strategy::Strategy;
@@ -28,7 +33,7 @@ pub(crate) enum Failure {
         location: String,
         frame: String,
     },
-    /// No answer within the time limit.
+    /// No answer within the CPU-time limit (or, using none, within [`STALL_FACTOR`] times it).
     Hang(Duration),
     /// A property did not hold.
     Property(String),
@@ -80,7 +85,7 @@ impl fmt::Display for Failure {
                 location,
                 frame,
             } => write!(f, "panic at {location} (in {frame}): {message}"),
-            Failure::Hang(d) => write!(f, "hang: no answer in {d:?}"),
+            Failure::Hang(d) => write!(f, "hang: no answer within {d:?} of CPU time"),
             Failure::Property(m) => write!(f, "{m}"),
         }
     }
@@ -154,6 +159,57 @@ type Answer = Result<Outcome, Failure>;
 struct Worker {
     jobs: Sender<Job>,
     answers: Receiver<Answer>,
+    /// Its CPU-time clock.
+    clock: CpuClock,
+}
+
+/// How many times the CPU-time limit a case may wait without an answer while using no CPU.
+pub(crate) const STALL_FACTOR: u32 = 30;
+
+/// How often a waiting case's CPU time is read.
+const POLL: Duration = Duration::from_millis(20);
+
+/// A thread's CPU time (Linux: `pthread_getcpuclockid`; elsewhere the time since the case
+/// started, the clock as before).
+#[derive(Clone, Copy)]
+struct CpuClock(#[cfg(target_os = "linux")] libc::clockid_t);
+
+impl CpuClock {
+    #[cfg(target_os = "linux")]
+    fn of<T>(thread: &std::thread::JoinHandle<T>) -> CpuClock {
+        use std::os::unix::thread::JoinHandleExt;
+        let mut clock: libc::clockid_t = 0;
+        // SAFETY: the thread is alive (its handle is held until the clock is read), and
+        // `clock` is a valid place for the result.
+        let rc = unsafe { libc::pthread_getcpuclockid(thread.as_pthread_t(), &mut clock) };
+        assert_eq!(rc, 0, "the fuzz worker's CPU clock");
+        CpuClock(clock)
+    }
+
+    #[cfg(not(target_os = "linux"))]
+    fn of<T>(_: &std::thread::JoinHandle<T>) -> CpuClock {
+        CpuClock()
+    }
+
+    /// The thread's CPU time so far (elsewhere than Linux: `since.elapsed()`).
+    #[cfg(target_os = "linux")]
+    fn time(self, _since: Instant) -> Duration {
+        let mut t = libc::timespec {
+            tv_sec: 0,
+            tv_nsec: 0,
+        };
+        // SAFETY: `t` is a valid place; a clock of an exited thread gives an error, read as 0
+        // (the case has answered by then).
+        if unsafe { libc::clock_gettime(self.0, &mut t) } != 0 {
+            return Duration::ZERO;
+        }
+        Duration::new(t.tv_sec as u64, t.tv_nsec as u32)
+    }
+
+    #[cfg(not(target_os = "linux"))]
+    fn time(self, since: Instant) -> Duration {
+        since.elapsed()
+    }
 }
 
 impl Worker {
@@ -161,7 +217,7 @@ impl Worker {
         install_hook();
         let (jobs, job_rx) = mpsc::channel::<Job>();
         let (answer_tx, answers) = mpsc::channel::<Answer>();
-        std::thread::Builder::new()
+        let thread = std::thread::Builder::new()
             .name("fuzz-case".into())
             .stack_size(8 << 20)
             .spawn(move || {
@@ -185,7 +241,14 @@ impl Worker {
                 }
             })
             .expect("spawn the fuzz worker");
-        Worker { jobs, answers }
+        let clock = CpuClock::of(&thread);
+        // Detached: a hung worker is abandoned, never joined.
+        drop(thread);
+        Worker {
+            jobs,
+            answers,
+            clock,
+        }
     }
 }
 
@@ -198,7 +261,7 @@ pub(crate) struct Cases {
 }
 
 impl Cases {
-    /// A runner with a per-case time limit.
+    /// A runner with a per-case CPU-time limit.
     pub(crate) fn new(timeout: Duration) -> Cases {
         Cases {
             worker: None,
@@ -214,15 +277,23 @@ impl Cases {
             .jobs
             .send((check, text.to_string()))
             .expect("the worker is alive");
-        match worker.answers.recv_timeout(self.timeout) {
-            Ok(a) => a,
-            Err(RecvTimeoutError::Timeout) => {
-                // The thread cannot be stopped: leave it, start another for later cases.
-                self.worker = None;
-                self.hung = true;
-                Err(Failure::Hang(self.timeout))
+        let start = Instant::now();
+        let used = worker.clock.time(start);
+        loop {
+            match worker.answers.recv_timeout(POLL) {
+                Ok(a) => return a,
+                Err(RecvTimeoutError::Timeout) => {
+                    let cpu = worker.clock.time(start).saturating_sub(used);
+                    if cpu > self.timeout || start.elapsed() > self.timeout * STALL_FACTOR {
+                        // The thread cannot be stopped: leave it, start another for later
+                        // cases.
+                        self.worker = None;
+                        self.hung = true;
+                        return Err(Failure::Hang(self.timeout));
+                    }
+                }
+                Err(RecvTimeoutError::Disconnected) => panic!("the fuzz worker died"),
             }
-            Err(RecvTimeoutError::Disconnected) => panic!("the fuzz worker died"),
         }
     }
 }
@@ -414,4 +485,38 @@ where
     }
     report.elapsed = start.elapsed();
     report
+}
+
+/// Set to let [`spin`] return.
+static STOP_SPINNING: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// A case that computes until told to stop: a hang.
+fn spin(_: &str) -> Result<Outcome, String> {
+    let mut x = 0u64;
+    while !STOP_SPINNING.load(std::sync::atomic::Ordering::Relaxed) {
+        x = std::hint::black_box(x.wrapping_add(1));
+    }
+    Ok(Outcome::Refused)
+}
+
+/// A case that waits without computing longer than the CPU-time limit, as a case does on a
+/// loaded machine, then answers.
+fn wait(_: &str) -> Result<Outcome, String> {
+    std::thread::sleep(Duration::from_millis(600));
+    Ok(Outcome::Loaded)
+}
+
+#[test]
+fn a_case_is_a_hang_by_its_cpu_time_not_by_the_clock() {
+    let mut cases = Cases::new(Duration::from_millis(150));
+    assert_eq!(cases.run(wait, "").ok(), Some(Outcome::Loaded));
+    assert!(!cases.hung);
+    let answer = cases.run(spin, "");
+    STOP_SPINNING.store(true, std::sync::atomic::Ordering::Relaxed);
+    assert!(
+        matches!(answer, Err(Failure::Hang(_))),
+        "{:?}",
+        answer.map(|_| ())
+    );
+    assert!(cases.hung);
 }

@@ -8,7 +8,8 @@
 //! | `field_arithmetic` | generated expressions (and token soup) in one field of `planar_rr.yaml` | as `pipeline` |
 //! | `pipeline` | the small bundled YAML robots with numbers rewritten in place | load → `lagrange::derive` and `codegen::Functions` in both modes → Rust emission, LaTeX and text: every number finite, D, C·qd, g and tau equal to `rnea::Rnea` (1e-9 relative), forward dynamics inverting inverse dynamics |
 //!
-//! Every case runs on a worker thread under a time limit (a hang fails), panics caught with
+//! Every case runs on a worker thread under a limit of its CPU time (a hang fails; a loaded
+//! machine does not make one), panics caught with
 //! their location. `cargo test` runs a fixed number of cases per target (seconds);
 //! `DYNSYM_FUZZ_SECONDS=600` runs each target that long and prints executions and distinct
 //! failures (docs/fuzzing.md). Failures are shrunk, their inputs saved under
@@ -189,7 +190,9 @@ fn regressions() {
     }
     files.sort();
     assert!(!files.is_empty(), "no regression inputs found");
-    let limit = harness::case_timeout() * 3 + Duration::from_secs(30);
+    // The child holds its case to the CPU-time limit itself; this only stops a child that
+    // never answers (a deadlock, or a hung start-up).
+    let limit = harness::case_timeout() * harness::STALL_FACTOR + Duration::from_secs(30);
     let mut failed = Vec::new();
     for file in &files {
         let mut child = Command::new(std::env::current_exe().expect("the test binary"))
