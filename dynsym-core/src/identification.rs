@@ -44,7 +44,7 @@ pub struct Estimate {
 }
 
 /// A sample's value out of scale with the other samples of its column: more than
-/// [`OUTLIER_RATIO`] times their root-mean-square.
+/// `OUTLIER_RATIO` times their root-mean-square.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Outlier {
     /// The sample's label (the CLI: its line in the file).
@@ -74,18 +74,18 @@ impl std::fmt::Display for Outlier {
 
 /// A value more than this many times the root-mean-square of its column's other samples is
 /// reported as an [`Outlier`].
-pub const OUTLIER_RATIO: f64 = 1e3;
+pub(crate) const OUTLIER_RATIO: f64 = 1e3;
 
 /// The largest joint position a sample may give (rad or m): a description's largest angle and
 /// length ([`crate::robot::MAX_ANGLE`], [`crate::robot::MAX_LENGTH`]).
-pub const MAX_POSITION: f64 = crate::robot::MAX_ANGLE;
+pub(crate) const MAX_POSITION: f64 = crate::robot::MAX_ANGLE;
 
 /// The largest velocity, acceleration or torque a sample may give (SI units): a description's
 /// largest value ([`crate::robot::MAX_MAGNITUDE`]). The regressor is at most quadratic in the
 /// velocities and linear in the accelerations, over lengths and gravity within the loaders'
 /// bounds, so every entry stays below about 1e45 and the sums of squares of any number of rows
 /// far below f64's largest value (1.8e308): the factorisation stays finite.
-pub const MAX_SAMPLE: f64 = crate::robot::MAX_MAGNITUDE;
+pub(crate) const MAX_SAMPLE: f64 = crate::robot::MAX_MAGNITUDE;
 
 /// Why an identification cannot be solved.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -124,7 +124,7 @@ pub enum IdentifyError {
         /// The condition number, as text.
         condition: String,
     },
-    /// A value beyond [`MAX_POSITION`] or [`MAX_SAMPLE`].
+    /// A value beyond `MAX_POSITION` or `MAX_SAMPLE`.
     #[error(
         "`{column}` = {value:e} is beyond ±{bound:e}: samples are in SI units (rad or m, rad/s, N·m), positions within ±{MAX_POSITION:e} and every other value within ±{MAX_SAMPLE:e}, so that the least squares stay finite: check the units or a misplaced exponent"
     )]
@@ -160,7 +160,7 @@ impl IdentifyError {
 }
 
 /// The name of a sample's column `c` of `4 n`: `q1`…`qN`, `qd1`…, `qdd1`…, `tau1`….
-pub fn column_name(c: usize, n: usize) -> String {
+pub(crate) fn column_name(c: usize, n: usize) -> String {
     format!("{}{}", ["q", "qd", "qdd", "tau"][c / n], c % n + 1)
 }
 
@@ -213,7 +213,7 @@ impl LeastSquares {
 
     /// Adds one sample (`line` labels it in errors) through the regrouped regressor `y`
     /// ([`NumericRegressor::regrouped`]). A value that is not finite or beyond its bound
-    /// ([`MAX_POSITION`], [`MAX_SAMPLE`]) is an error and adds nothing.
+    /// (`MAX_POSITION`, `MAX_SAMPLE`) is an error and adds nothing.
     pub fn add(
         &mut self,
         y: &NumericRegressor,
@@ -401,7 +401,7 @@ pub struct Inconsistent {
 
 /// The write-back's limit on Newton steps (a feasible problem takes a few hundred at most on
 /// the bundled robots).
-pub const MAX_PROJECTIONS: usize = 5_000;
+pub(crate) const MAX_PROJECTIONS: usize = 5_000;
 
 /// The smallest eigenvalue a written link's scaled pseudo-inertia keeps: strictly positive
 /// mass and inertia, far below anything measurable.

@@ -17,15 +17,14 @@
 use crate::expr::{Budget, ExprId, Number, Pool, Symbol};
 use crate::robot::{JointFrame, JointKind, MAX_FIELD_TERMS, Quantity, Robot};
 
-pub use crate::linalg::{
-    Algebra, M3, V3, cross, dot, identity, mat_mul, mat_t_vec, mat_vec, transpose, vadd, vscale,
-};
+pub(crate) use crate::linalg::{Algebra, M3, V3, identity, mat_vec};
+use crate::linalg::{mat_mul, vadd};
 
 pub use crate::robot::Mode;
 
 /// Angles within this distance of a multiple of π/2 are taken as that exact multiple, so that
 /// `1.5707963267948966` in a file gives `cos = 0` rather than `6.1e-17`.
-pub const RIGHT_ANGLE_SNAP: f64 = 1e-12;
+pub(crate) const RIGHT_ANGLE_SNAP: f64 = 1e-12;
 
 /// An axis of rotation or translation.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -88,7 +87,7 @@ pub struct Lowered {
     /// Per joint its armature, viscous and Coulomb friction, where the description gives them
     /// ([`crate::robot::JointDynamics`]).
     pub joint_terms: Vec<[Option<ExprId>; 3]>,
-    /// The first field (as ``link `l1` mass``) whose expansion passed [`FIELD_BUDGET`]: it is
+    /// The first field (as ``link `l1` mass``) whose expansion passed `FIELD_BUDGET`: it is
     /// lowered unexpanded, which the compact algebra takes as it is and the expanded
     /// derivation refuses.
     pub oversized: Option<String>,
@@ -96,17 +95,10 @@ pub struct Lowered {
 
 /// The budget of one field's expansion: [`MAX_FIELD_TERMS`] terms (what the YAML loader allows
 /// a symbolic field, [`crate::robot::yaml::parse_with`]), and work to match.
-pub const FIELD_BUDGET: Budget = Budget {
+pub(crate) const FIELD_BUDGET: Budget = Budget {
     max_terms: MAX_FIELD_TERMS,
     max_work: 64 * (MAX_FIELD_TERMS as u64) * (MAX_FIELD_TERMS as u64),
 };
-
-/// Lowers a field: parameters become symbols (symbolic mode) or exact decimals (numeric),
-/// expanded; `None` if the expansion passes [`FIELD_BUDGET`].
-pub fn lower_quantity(pool: &mut Pool, robot: &Robot, mode: Mode, q: &Quantity) -> Option<ExprId> {
-    let e = lower_raw(pool, robot, mode, q);
-    pool.expand_within(e, FIELD_BUDGET)
-}
 
 /// Lowers the fields of one robot, remembering the first that passed [`FIELD_BUDGET`].
 struct Fields<'a> {
@@ -324,27 +316,17 @@ impl Lowered {
 
 impl Lowered {
     /// Whether any joint has an armature.
-    pub fn has_armature(&self) -> bool {
+    pub(crate) fn has_armature(&self) -> bool {
         self.joint_terms.iter().any(|t| t[0].is_some())
     }
 
     /// Adds each joint's armature to `D`'s diagonal.
-    pub fn add_armature(&self, pool: &mut Pool, d: &mut [Vec<ExprId>]) {
+    pub(crate) fn add_armature(&self, pool: &mut Pool, d: &mut [Vec<ExprId>]) {
         for (i, t) in self.joint_terms.iter().enumerate() {
             if let Some(ia) = t[0] {
                 d[i][i] = pool.add(d[i][i], ia);
             }
         }
-    }
-
-    /// `Ia_i qdd_i` per joint (zero without an armature).
-    pub fn armature_torque(&self, pool: &mut Pool, qdd: &[ExprId]) -> Vec<ExprId> {
-        (0..self.dof)
-            .map(|i| match self.joint_terms[i][0] {
-                Some(ia) => pool.mul(ia, qdd[i]),
-                None => pool.zero(),
-            })
-            .collect()
     }
 
     /// The friction torques `Fv_i qd_i + Fc_i sgn(qd_i)`, or `None` if no joint has friction.
@@ -375,7 +357,7 @@ impl Lowered {
 
     /// `X_j = (R, t)`: joint frame `j − 1` (the base for `j = 0`) to joint frame `j`, that is
     /// `post_{j−1} · pre_j · motion_j`, with `x_{j−1} = R x_j + t`.
-    pub fn joint_transform(&self, pool: &mut Pool, alg: Algebra, j: usize) -> (M3, V3) {
+    pub(crate) fn joint_transform(&self, pool: &mut Pool, alg: Algebra, j: usize) -> (M3, V3) {
         let mut elems = Vec::new();
         if j > 0 {
             elems.extend(self.joints[j - 1].post.iter().copied());
@@ -420,7 +402,7 @@ fn negated_coordinate_axis(pool: &Pool, v: V3) -> Option<Axis> {
 }
 
 /// The rotation matrix of an elementary rotation (Rodrigues for a general axis).
-pub fn rotation(pool: &mut Pool, alg: Algebra, axis: Axis, angle: ExprId) -> M3 {
+pub(crate) fn rotation(pool: &mut Pool, alg: Algebra, axis: Axis, angle: ExprId) -> M3 {
     let (z, o) = (pool.zero(), pool.one());
     let c = pool.cos(angle);
     let s = pool.sin(angle);
@@ -465,7 +447,7 @@ fn is_identity(pool: &Pool, e: &Elem) -> bool {
 /// A rigid transform being composed, with the last rotation kept pending so that rotations
 /// about the same axis merge into one by the summed angle.
 #[derive(Clone, Debug)]
-pub struct Composer {
+pub(crate) struct Composer {
     alg: Algebra,
     settled: M3,
     pending: Option<(Axis, ExprId)>,
@@ -475,7 +457,7 @@ pub struct Composer {
 
 impl Composer {
     /// The identity transform.
-    pub fn new(pool: &mut Pool, alg: Algebra) -> Composer {
+    pub(crate) fn new(pool: &mut Pool, alg: Algebra) -> Composer {
         let z = pool.zero();
         Composer {
             alg,
@@ -486,7 +468,7 @@ impl Composer {
     }
 
     /// Appends an elementary transform on the right.
-    pub fn apply(&mut self, pool: &mut Pool, e: &Elem) {
+    pub(crate) fn apply(&mut self, pool: &mut Pool, e: &Elem) {
         let alg = self.alg;
         if is_identity(pool, e) {
             return;
@@ -522,12 +504,12 @@ impl Composer {
 
     /// Whether the rotation so far is one rotation about one axis (or none): every rotation
     /// applied has merged into the pending one.
-    pub fn is_single_rotation(&self, pool: &Pool) -> bool {
+    pub(crate) fn is_single_rotation(&self, pool: &Pool) -> bool {
         self.settled == identity(pool)
     }
 
     /// The rotation of the current frame in the starting frame.
-    pub fn rotation(&self, pool: &mut Pool) -> M3 {
+    pub(crate) fn rotation(&self, pool: &mut Pool) -> M3 {
         let alg = self.alg;
         match self.pending {
             None => self.settled,
@@ -540,7 +522,7 @@ impl Composer {
     }
 
     /// Maps a point of the current frame into the starting frame.
-    pub fn point(&self, pool: &mut Pool, p: &V3) -> V3 {
+    pub(crate) fn point(&self, pool: &mut Pool, p: &V3) -> V3 {
         let alg = self.alg;
         let r = self.rotation(pool);
         let d = mat_vec(pool, alg, &r, p);
@@ -549,7 +531,7 @@ impl Composer {
 }
 
 /// The rotation and translation of a sequence of elementary transforms.
-pub fn compose(pool: &mut Pool, alg: Algebra, elems: &[Elem]) -> (M3, V3) {
+pub(crate) fn compose(pool: &mut Pool, alg: Algebra, elems: &[Elem]) -> (M3, V3) {
     let mut c = Composer::new(pool, alg);
     for e in elems {
         c.apply(pool, e);

@@ -21,7 +21,7 @@
 //! **Coriolis.** `c_ijk = ½ (∂d_kj/∂q_i + ∂d_ki/∂q_j − ∂d_ij/∂q_k)`, `C_kj = Σ_i c_ijk qd_i`,
 //! `(C qd)_k = Σ_ij c_ijk qd_i qd_j`.
 //!
-//! Every entry is an expanded sum simplified by [`Pool::simplify_trig`].
+//! Every entry is an expanded sum simplified by `Pool::simplify_trig`.
 
 use crate::expr::{Budget, Exceeded, ExprId, Number, Pool, Symbol};
 use crate::kinematics::{Composer, Lowered, Mode, compose};
@@ -91,7 +91,7 @@ pub const DERIVE_BUDGET: Budget = Budget {
 /// Why a derivation stopped: the expanded closed forms would not fit the budget.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum Error {
-    /// A field of the description expands to more terms than [`crate::robot::MAX_FIELD_TERMS`].
+    /// A field of the description expands to more terms than `crate::robot::MAX_FIELD_TERMS`.
     Field {
         /// The field, as `link `link1` mass`.
         field: String,
@@ -161,7 +161,7 @@ pub fn derive(pool: &mut Pool, robot: &Robot, options: Options) -> Result<Dynami
 }
 
 /// Derives the equations of motion of a robot; an error, quickly, if the expansion would pass
-/// `budget` or a field passes [`crate::kinematics::FIELD_BUDGET`]. After an error the pool holds
+/// `budget` or a field passes `crate::kinematics::FIELD_BUDGET`. After an error the pool holds
 /// nodes no result refers to, and is otherwise as good as before.
 pub fn derive_within(
     pool: &mut Pool,

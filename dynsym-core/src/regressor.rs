@@ -9,7 +9,7 @@
 //! link frame's axes (`Ixy` the tensor's entry, `−∫xy dm`). The regressor `Y` is `∂tau/∂π` of
 //! the symbolic Newton–Euler ([`Chain::inverse_dynamics`]) run with the standard parameters as
 //! symbols, moved into the joint frames linearly (so `tau` stays linear in them and each
-//! derivative is free of them); [`standard_values`] gives the description's `π`.
+//! derivative is free of them); `standard_values` gives the description's `π`.
 //!
 //! After the links' `10N` come the joint terms the description gives
 //! ([`crate::robot::JointDynamics`]), joint by joint in the order armature, viscous, Coulomb
@@ -22,7 +22,7 @@ use crate::linalg::{Algebra, M3, V3, dot, mat_mul, mat_vec, transpose, vadd};
 
 /// The names of a link's standard parameters, in order (suffixed with the 1-based link index
 /// in the generated documentation: `m1`, `mx1`, …).
-pub const STANDARD_NAMES: [&str; 10] = [
+pub(crate) const STANDARD_NAMES: [&str; 10] = [
     "m", "mx", "my", "mz", "ixx", "ixy", "iyy", "ixz", "iyz", "izz",
 ];
 
@@ -36,7 +36,7 @@ fn ordered(m: ExprId, h: &V3, k: &M3) -> [ExprId; 10] {
 
 /// The description's standard parameters, link by link ([`STANDARD_NAMES`]' order): `m`,
 /// `m c` and `I_c + m (|c|² 1 − c cᵀ)` in the link frame; then the joint terms it gives.
-pub fn standard_values(pool: &mut Pool, low: &Lowered) -> Vec<ExprId> {
+pub(crate) fn standard_values(pool: &mut Pool, low: &Lowered) -> Vec<ExprId> {
     let mut out = Vec::with_capacity(10 * low.dof);
     for j in 0..low.dof {
         let m = low.mass[j];
@@ -51,7 +51,7 @@ pub fn standard_values(pool: &mut Pool, low: &Lowered) -> Vec<ExprId> {
 
 /// The names of a robot's standard parameters, in order: `m1`, `mx1`, … `izz{N}`, then the
 /// joint terms it gives (`ia{i}`, `fv{i}`, `fc{i}`).
-pub fn standard_names(robot: &crate::robot::Robot) -> Vec<String> {
+pub(crate) fn standard_names(robot: &crate::robot::Robot) -> Vec<String> {
     let n = robot.dof();
     let mut names: Vec<String> = (0..10 * n)
         .map(|i| format!("{}{}", STANDARD_NAMES[i % 10], i / 10 + 1))
@@ -63,7 +63,7 @@ pub fn standard_names(robot: &crate::robot::Robot) -> Vec<String> {
 }
 
 /// The inverse dynamics over symbolic standard parameters: a chain whose inertial data are
-/// the links' standard parameters ([`standard_chain`]) and the joint terms as symbols.
+/// the links' standard parameters (`standard_chain`) and the joint terms as symbols.
 #[derive(Clone, Debug)]
 pub struct Standard {
     /// The chain, its armatures removed (they are joint terms here).
@@ -100,7 +100,7 @@ impl Standard {
 
 /// [`Standard`] of `chain` with the joint terms `joint_terms` (per joint, armature, viscous,
 /// Coulomb, where given: [`Lowered::joint_terms`]).
-pub fn standard_model(
+pub(crate) fn standard_model(
     pool: &mut Pool,
     chain: &Chain,
     joint_terms: &[[Option<ExprId>; 3]],
@@ -125,7 +125,7 @@ pub fn standard_model(
     }
 }
 
-/// [`standard_values`] of `robot` as numbers, its parameters at their defaults.
+/// `standard_values` of `robot` as numbers, its parameters at their defaults.
 pub fn standard_numbers(robot: &crate::robot::Robot) -> Vec<f64> {
     let mut pool = Pool::new();
     let low = Lowered::new(&mut pool, robot, crate::kinematics::Mode::Numeric);
@@ -144,7 +144,7 @@ pub fn standard_numbers(robot: &crate::robot::Robot) -> Vec<f64> {
 /// ```
 ///
 /// (the inertia about the joint frame's origin, `∫ (|r|² 1 − r rᵀ) dm` with `r = t + r'`).
-pub fn standard_chain(pool: &mut Pool, chain: &Chain) -> (Chain, Vec<Symbol>) {
+pub(crate) fn standard_chain(pool: &mut Pool, chain: &Chain) -> (Chain, Vec<Symbol>) {
     let mut out = chain.clone();
     let mut symbols = Vec::with_capacity(10 * chain.mass.len());
     for j in 0..chain.mass.len() {
@@ -166,7 +166,7 @@ pub fn standard_chain(pool: &mut Pool, chain: &Chain) -> (Chain, Vec<Symbol>) {
 }
 
 /// `Y = ∂tau/∂π`, `n × P` row-major, of the Newton–Euler at `qd`, `qdd` and gravity `g`
-/// over the standard parameters ([`standard_model`]).
+/// over the standard parameters (`standard_model`).
 pub fn regressor(
     pool: &mut Pool,
     model: &Standard,
@@ -186,7 +186,7 @@ pub fn regressor(
 
 /// The base parameters: the closed-form regrouping of Gautier and Khalil (each link's part that
 /// its joint's motion cannot move, moved into the previous link from the tip to the base,
-/// [`regrouped_model`]), then a numerical rank analysis of the regressor over the regrouped
+/// `regrouped_model`), then a numerical rank analysis of the regressor over the regrouped
 /// parameters, which drops those that never enter the dynamics and regroups what the rules do
 /// not cover (parallel axes). Each base parameter is a combination of the standard parameters
 /// (`β = K π`), and `Y π = Y_b β` with `Y_b` the kept columns of the regrouped regressor.
@@ -195,7 +195,7 @@ pub struct BaseParameters {
     /// Degrees of freedom.
     pub dof: usize,
     /// Per link, the joint-frame components the closed-form rules moved into the previous link
-    /// ([`STANDARD_NAMES`]' order): the regrouped parameters are the others, then the joint
+    /// (`STANDARD_NAMES`' order): the regrouped parameters are the others, then the joint
     /// terms.
     pub removed: Vec<[bool; 10]>,
     /// Indices of the regrouped parameters kept, ascending (the base regressor's columns).
@@ -215,7 +215,7 @@ pub struct BaseParameters {
     pub exact: bool,
     /// Standard parameters that enter no base parameter (they do not act on the torques).
     pub absent: Vec<usize>,
-    /// The names of all standard parameters ([`standard_names`]).
+    /// The names of all standard parameters (`standard_names`).
     pub names: Vec<String>,
     /// The random states the regressor was stacked over ([`stacked_states`]).
     pub states: usize,
@@ -304,7 +304,7 @@ impl NumericRegressor {
         NumericRegressor::of(&mut pool, &low, &standard, &qd, &qdd)
     }
 
-    /// The regressor over the regrouped parameters ([`regrouped_model`]) of `robot`: its kept
+    /// The regressor over the regrouped parameters (`regrouped_model`) of `robot`: its kept
     /// columns ([`BaseParameters::kept`]) are the base regressor.
     pub fn regrouped(robot: &crate::robot::Robot) -> NumericRegressor {
         let Folded {
@@ -357,11 +357,11 @@ pub const MIN_STACKED_ROWS: usize = 2_400;
 /// The rows per regrouped parameter (column) that [`stacked_states`] keeps past
 /// [`MIN_STACKED_ROWS`]: the rank needs only more rows than columns, four times as many is the
 /// margin.
-pub const STACKED_ROWS_PER_PARAMETER: usize = 4;
+pub(crate) const STACKED_ROWS_PER_PARAMETER: usize = 4;
 
 /// The random states [`base_parameters`] stacks the regressor of a `dof`-joint chain with
 /// `parameters` regrouped parameters over, of the `states` asked for: all of them while their
-/// `states × dof` rows are at most [`MIN_STACKED_ROWS`] or [`STACKED_ROWS_PER_PARAMETER`] per
+/// `states × dof` rows are at most [`MIN_STACKED_ROWS`] or `STACKED_ROWS_PER_PARAMETER` per
 /// parameter (every chain of up to 12 joints at 200 states), else as many as give that many
 /// rows. The rows must only exceed the columns; past that, each state adds `dof × parameters`
 /// numbers and the Gram–Schmidt's work grows with the rows.
@@ -677,7 +677,7 @@ pub fn number_text(x: f64) -> String {
 }
 
 /// `robot` with every link's mass, centre of mass and inertia, and every joint term it gives,
-/// set from standard parameter values `pi` ([`standard_names`]' order) as numbers: `m`,
+/// set from standard parameter values `pi` (`standard_names`' order) as numbers: `m`,
 /// `c = (m c) / m`, `I_c = I_o − m (|c|² 1 − c cᵀ)`. Fails, naming the link, where a mass is
 /// negative, or zero with a non-zero first moment (no centre of mass), or a joint term is
 /// negative.
@@ -911,7 +911,7 @@ fn removed_of(pool: &Pool, chain: &Chain) -> Vec<[bool; 10]> {
 /// The regrouped parameters of a chain as expressions of its own inertial data, then its joint
 /// terms: the values the base parameters are combinations of (in the order of
 /// [`regrouped_model`]'s symbols).
-pub fn regrouped_values(
+pub(crate) fn regrouped_values(
     pool: &mut Pool,
     chain: &Chain,
     q: &[Symbol],
@@ -935,7 +935,7 @@ pub fn regrouped_values(
 /// The inverse dynamics over the regrouped parameters as symbols (`rho{j}_{name}`, joint-frame
 /// components, the removed ones absent), then the joint terms ([`Standard`]); only those of
 /// indices `keep` as symbols, the others zero, with `Some`.
-pub fn regrouped_model(
+pub(crate) fn regrouped_model(
     pool: &mut Pool,
     chain: &Chain,
     joint_terms: &[[Option<ExprId>; 3]],
@@ -954,7 +954,7 @@ pub fn regrouped_model(
 /// [`regrouped_model`] with the kept regrouped parameters `kept` taking the values `beta` (the
 /// base parameters as the arguments of a generated function), the others zero: the regrouped
 /// model `tau = Y_b beta`.
-pub fn regrouped_model_over(
+pub(crate) fn regrouped_model_over(
     pool: &mut Pool,
     chain: &Chain,
     joint_terms: &[[Option<ExprId>; 3]],

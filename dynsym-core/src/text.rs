@@ -2,7 +2,7 @@
 //! rest of the crate).
 
 /// Text on one line: every control character (newlines included) becomes a space.
-pub fn one_line(text: &str) -> String {
+pub(crate) fn one_line(text: &str) -> String {
     text.chars()
         .map(|c| {
             if c.is_control() || matches!(c, '\u{2028}' | '\u{2029}') {

@@ -1,5 +1,5 @@
 //! The derivatives of the inverse dynamics at the forward dynamics' accelerations, as a method
-//! of [`Chain`] ([`Chain::forward_dynamics_and_derivatives`]): the bias torques, a caller's solve
+//! of [`Chain`] (`Chain::forward_dynamics_and_derivatives`): the bias torques, a caller's solve
 //! for `qdd`, then [`Chain::inverse_dynamics_derivatives`]'s formulas, on one set of base-frame
 //! quantities.
 
@@ -14,7 +14,7 @@ impl Chain {
     /// `s_m · f⁰^C_m` with `f⁰` the links' forces at `qdd = 0`, then `qdd = solve(h)`, then the
     /// forces `f = f⁰ + I_k Σ_{i≤k} s_i qdd_i` and [`Chain::inverse_dynamics_derivatives`]'s
     /// formulas at that `qdd`: `(∂tau/∂q, ∂tau/∂qd)`, each row-major `n × n`.
-    pub fn forward_dynamics_and_derivatives(
+    pub(crate) fn forward_dynamics_and_derivatives(
         &self,
         pool: &mut Pool,
         qd: &[ExprId],

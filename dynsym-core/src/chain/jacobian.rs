@@ -124,7 +124,7 @@ impl Chain {
 
     /// [`Chain::jacobian_dot_qd`] by the recursion in the joint frames (the Newton–Euler's
     /// forward pass at `q̈ = 0` without gravity), the result rotated into base axes by `E_k`.
-    pub fn jacobian_dot_qd_local(
+    pub(crate) fn jacobian_dot_qd_local(
         &self,
         pool: &mut Pool,
         qd: &[ExprId],

@@ -27,7 +27,7 @@ pub(super) struct World {
 }
 
 /// A point's coordinates as pool numbers (read exactly, as the loaders read decimals).
-pub fn point_expr(pool: &mut Pool, point: &[f64; 3]) -> V3 {
+pub(crate) fn point_expr(pool: &mut Pool, point: &[f64; 3]) -> V3 {
     point.map(|x| pool.num(Number::from_decimal(x)))
 }
 

@@ -25,7 +25,7 @@ mod passes;
 pub mod rnea;
 pub mod rnea_derivatives;
 
-pub use kinematics::point_expr;
+pub(crate) use kinematics::point_expr;
 
 const C: Algebra = Algebra::Compact;
 

@@ -39,7 +39,7 @@ impl Chain {
     }
 
     /// Body `j` and its ancestors, from the base out to `j`.
-    pub fn ancestors(&self, j: usize) -> Vec<usize> {
+    pub(crate) fn ancestors(&self, j: usize) -> Vec<usize> {
         let mut path = vec![j];
         while let Some(p) = self.parent[*path.last().expect("non-empty")] {
             path.push(p);

@@ -1,6 +1,6 @@
 //! The derivatives of the inverse dynamics `(∂tau/∂q, ∂tau/∂qd)` on compact expressions, as
 //! methods of [`Chain`]: `∂tau/∂q` by forward-mode tangents of the Newton–Euler recursion
-//! ([`Chain::inverse_dynamics_dq`]), and both in `O(n²)` nodes from the base-frame quantities
+//! (`Chain::inverse_dynamics_dq`), and both in `O(n²)` nodes from the base-frame quantities
 //! ([`Chain::inverse_dynamics_derivatives`]).
 //!
 //! **Derivatives of the inverse dynamics** (the same suffix sums; derived in `MATH.md`). With
@@ -39,7 +39,7 @@ impl Chain {
     /// R_j (u × v)` (revolute), and `dt_j/dq_j = R_j u` (prismatic). The tangents of the links
     /// before `j` are zero and fold away, so column `j` costs the links from `j` on going out
     /// and every link coming back.
-    pub fn inverse_dynamics_dq(
+    pub(crate) fn inverse_dynamics_dq(
         &self,
         pool: &mut Pool,
         qd: &[ExprId],

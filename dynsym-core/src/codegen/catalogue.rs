@@ -938,7 +938,7 @@ impl<'a> Builder<'a> {
     }
 
     /// The torques of the regrouped model on the Newton–Euler chain
-    /// ([`crate::regressor::regrouped_model`]), with the model's symbols: the kept regrouped
+    /// (`crate::regressor::regrouped_model`), with the model's symbols: the kept regrouped
     /// parameters as symbols (`None`: differentiated, the base regressor) or as `beta` (the
     /// regrouped model over given base parameters), the others zero.
     pub fn regrouped_torques(&mut self, beta: Option<Vec<ExprId>>) -> (Vec<ExprId>, Vec<Symbol>) {
@@ -1238,7 +1238,7 @@ impl<'a> Builder<'a> {
 
     /// `(∂qdd/∂q, ∂qdd/∂qd, D⁻¹)` row-major with `qdd = D⁻¹ (tau − h − friction)`, `D⁻¹` the
     /// chosen `inverse_mass_matrix`, and `h` and the derivatives from one set of base-frame
-    /// quantities ([`Chain::forward_dynamics_and_derivatives`]).
+    /// quantities (`Chain::forward_dynamics_and_derivatives`).
     pub fn forward_derivatives_shared(&mut self) -> Vec<ExprId> {
         let n = self.n;
         let minv = self.function("inverse_mass_matrix");

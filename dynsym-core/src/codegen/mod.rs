@@ -288,7 +288,7 @@ pub enum Dim {
     /// A fixed length (4 for a homogeneous transform, 6 for a twist, 3 for a point).
     Fixed(usize),
     /// The number of standard parameters `P`: ten per link and the joint terms the description
-    /// gives ([`crate::regressor::standard_names`]).
+    /// gives (`crate::regressor::standard_names`).
     Standard,
     /// The number of base parameters `B` ([`crate::regressor::base_parameters`]).
     Base,

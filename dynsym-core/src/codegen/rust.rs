@@ -91,7 +91,7 @@ pub fn header(functions: &Functions, options: &Options) -> String {
     }
 }
 
-pub use crate::text::one_line;
+pub(crate) use crate::text::one_line;
 
 /// `text` as one Markdown code span (CommonMark): on one line, fenced by one backtick more than
 /// its longest run of backticks, padded with a space where it starts or ends with one. Inside a
@@ -425,7 +425,7 @@ pub fn format_tokens(tokens: TokenStream) -> String {
 }
 
 /// The field of `Params` for a parameter: its name, unchanged. The loaders refuse names that are
-/// not identifiers or are keywords in some edition ([`crate::robot::yaml::is_rust_keyword`]),
+/// not identifiers or are keywords in some edition (`crate::robot::yaml::is_rust_keyword`),
 /// and [`Functions::new`] checks again, so two parameters never share a field.
 pub fn field_ident(name: &str) -> Ident {
     Ident::new(name, Span::call_site())

@@ -9,7 +9,7 @@
 //!   one-term sum over the product `x·y`).
 //! - The pool is passed explicitly; there is no global state.
 //!
-//! [`Pool::mul`] does not distribute; [`Pool::expand`] and [`Pool::mul_expanded`] give the
+//! [`Pool::mul`] does not distribute; [`Pool::expand`] and `Pool::mul_expanded` give the
 //! expanded sum of monomials that the derivation works in, where like terms collect exactly.
 
 mod diff;
@@ -19,7 +19,7 @@ mod number;
 mod trig;
 
 pub use eval::Tape;
-pub use number::{FLOAT_MATCH_TOLERANCE, Number};
+pub use number::Number;
 
 use rustc_hash::FxHashMap;
 use std::fmt;
@@ -121,7 +121,7 @@ pub struct Stats {
     pub shared: usize,
 }
 
-/// Limits on expansion ([`Pool::expand`], [`Pool::mul_expanded`]) while a budget is in force
+/// Limits on expansion ([`Pool::expand`], `Pool::mul_expanded`) while a budget is in force
 /// ([`Pool::with_budget`]): the expanded algebra can grow combinatorially (`(a + b + c + d + e)^16`
 /// has 4845 terms, a long spatial chain's Christoffel symbols millions), and a budget turns that
 /// into an error instead of hours and gigabytes.
@@ -195,14 +195,14 @@ struct Meter {
 
 /// What [`Pool::bytes`] counts per node besides its operands: the node, its hash and its entry
 /// in the hash table (an id and a control byte, at most 7/8 full).
-pub const NODE_BYTES: usize = std::mem::size_of::<Node>() + 8 + 6;
+pub(crate) const NODE_BYTES: usize = std::mem::size_of::<Node>() + 8 + 6;
 
 /// What [`Pool::bytes`] counts per distinct constant: the number in the table and in its map.
-pub const NUMBER_BYTES: usize = 3 * std::mem::size_of::<Number>();
+pub(crate) const NUMBER_BYTES: usize = 3 * std::mem::size_of::<Number>();
 
 /// A pool reached the size limit of [`Pool::within_size_limit`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct PoolFull {
+pub(crate) struct PoolFull {
     /// The nodes it held.
     pub nodes: usize,
     /// The bytes it would have held with the next node ([`Pool::bytes`]).
@@ -309,12 +309,12 @@ impl Pool {
     }
 
     /// A sum's terms with their constants (`ts` of a [`Node::Add`]).
-    pub fn sum_terms(&self, ts: &[(ExprId, NumId)]) -> Vec<(ExprId, Number)> {
+    pub(crate) fn sum_terms(&self, ts: &[(ExprId, NumId)]) -> Vec<(ExprId, Number)> {
         ts.iter().map(|&(t, c)| (t, self.number(c))).collect()
     }
 
     /// The id of a constant, interned on first use (its bytes counted in [`Pool::bytes`]).
-    pub fn number_id(&mut self, n: Number) -> NumId {
+    pub(crate) fn number_id(&mut self, n: Number) -> NumId {
         if let Some(&id) = self.number_ids.get(&n) {
             return id;
         }
@@ -392,7 +392,7 @@ impl Pool {
     /// and the result is [`PoolFull`]; the pool stays valid (every node complete), but what `f`
     /// was building is lost. Other panics pass through. Requires unwinding (`panic = "abort"`
     /// turns the stop into an abort).
-    pub fn within_size_limit<T>(
+    pub(crate) fn within_size_limit<T>(
         &mut self,
         limit: usize,
         f: impl FnOnce(&mut Pool) -> T,
@@ -467,7 +467,7 @@ impl Pool {
     }
 
     /// An integer constant.
-    pub fn int(&mut self, n: i64) -> ExprId {
+    pub(crate) fn int(&mut self, n: i64) -> ExprId {
         self.num(Number::int(n))
     }
 
@@ -491,7 +491,7 @@ impl Pool {
     /// what [`Pool::symbol`] or [`Pool::find_symbol`] return for that name, so the inputs a
     /// program makes for itself (the torques `tau1`, the base parameters `beta1`) cannot
     /// collide with a description's parameter of the same name.
-    pub fn fresh_symbol(&mut self, name: &str) -> Symbol {
+    pub(crate) fn fresh_symbol(&mut self, name: &str) -> Symbol {
         let s = Symbol(self.symbols.len() as u32);
         self.symbols.push(name.to_owned());
         s
@@ -524,7 +524,7 @@ impl Pool {
     }
 
     /// The constant value of an expression, if it is a number.
-    pub fn as_number(&self, id: ExprId) -> Option<Number> {
+    pub(crate) fn as_number(&self, id: ExprId) -> Option<Number> {
         match self.node(id) {
             Node::Num(n) => Some(self.number(*n)),
             _ => None,
@@ -696,7 +696,7 @@ impl Pool {
     }
 
     /// `Π items`, without distributing over sums.
-    pub fn mul_all(&mut self, items: &[ExprId]) -> ExprId {
+    pub(crate) fn mul_all(&mut self, items: &[ExprId]) -> ExprId {
         let mut coef = Number::ONE;
         let mut factors: Vec<(ExprId, i32)> = Vec::new();
         for &x in items {
@@ -754,7 +754,7 @@ impl Pool {
 
     /// Whether the canonical form of an angle reads as negative (its first term, or its
     /// constant when it has none, is negative).
-    pub fn reads_negative(&self, x: ExprId) -> bool {
+    pub(crate) fn reads_negative(&self, x: ExprId) -> bool {
         match self.node(x) {
             Node::Num(n) => self.number(*n).is_negative(),
             Node::Add(k, ts) => ts.first().map_or(self.number(*k).is_negative(), |t| {
@@ -844,7 +844,7 @@ impl Pool {
 
     /// Runs `f` with `budget` in force over the expansions it does, and reports the first limit
     /// they ran into. Once a limit is passed, [`Pool::expand`] returns its argument unexpanded
-    /// and [`Pool::mul_expanded`] the unexpanded product, so `f` finishes quickly with results
+    /// and `Pool::mul_expanded` the unexpanded product, so `f` finishes quickly with results
     /// that are equal in value but not expanded (nor memoised as expanded); a caller that sees
     /// `Some` discards them. Budgets nest: the inner one's work counts towards the outer one.
     pub fn with_budget<T>(
@@ -872,12 +872,12 @@ impl Pool {
     }
 
     /// The first limit of the budget in force that an expansion ran into.
-    pub fn budget_exceeded(&self) -> Option<Exceeded> {
+    pub(crate) fn budget_exceeded(&self) -> Option<Exceeded> {
         self.meter.and_then(|m| m.exceeded)
     }
 
     /// `expand(id)` within `budget`; `None` if the expansion would pass it.
-    pub fn expand_within(&mut self, id: ExprId, budget: Budget) -> Option<ExprId> {
+    pub(crate) fn expand_within(&mut self, id: ExprId, budget: Budget) -> Option<ExprId> {
         match self.with_budget(budget, |pool| pool.expand(id)) {
             (e, None) => Some(e),
             (_, Some(_)) => None,
@@ -966,7 +966,7 @@ impl Pool {
     }
 
     /// The product of two monomials (memoised).
-    pub fn monomial_mul(&mut self, a: ExprId, b: ExprId) -> ExprId {
+    pub(crate) fn monomial_mul(&mut self, a: ExprId, b: ExprId) -> ExprId {
         if a == self.one {
             return b;
         }
@@ -986,7 +986,7 @@ impl Pool {
     }
 
     /// `a · b` for expanded `a` and `b`, expanded.
-    pub fn mul_expanded(&mut self, a: ExprId, b: ExprId) -> ExprId {
+    pub(crate) fn mul_expanded(&mut self, a: ExprId, b: ExprId) -> ExprId {
         if self.is_zero(a) || self.is_zero(b) {
             return self.zero;
         }
@@ -1101,7 +1101,7 @@ impl Pool {
         result
     }
 
-    /// Expands, then simplifies trigonometric pairs ([`Pool::simplify_trig`]).
+    /// Expands, then simplifies trigonometric pairs (`Pool::simplify_trig`).
     pub fn simplify(&mut self, id: ExprId) -> ExprId {
         let e = self.expand(id);
         self.simplify_trig(e)
@@ -1114,7 +1114,7 @@ impl Pool {
     }
 
     /// [`Pool::substitute`] over several expressions, their shared nodes replaced once.
-    pub fn substitute_all(
+    pub(crate) fn substitute_all(
         &mut self,
         ids: &[ExprId],
         map: &FxHashMap<Symbol, ExprId>,
@@ -1215,13 +1215,6 @@ impl Pool {
     /// The number of distinct nodes reachable from the roots.
     pub fn count_nodes(&self, roots: &[ExprId]) -> usize {
         self.reachable(roots).len()
-    }
-
-    /// Whether an expression mentions a symbol.
-    pub fn depends_on(&self, id: ExprId, s: Symbol) -> bool {
-        self.reachable(&[id])
-            .into_iter()
-            .any(|n| matches!(self.node(n), Node::Sym(t) if *t == s))
     }
 }
 

@@ -104,18 +104,18 @@ binary_gcd!(binary_gcd_u64, u64);
 binary_gcd!(binary_gcd_u128, u128);
 
 /// Relative tolerance under which two float coefficients count as equal when simplifying.
-pub const FLOAT_MATCH_TOLERANCE: f64 = 1e-13;
+pub(crate) const FLOAT_MATCH_TOLERANCE: f64 = 1e-13;
 
 impl Number {
     /// Zero.
     pub const ZERO: Number = Number::Rat(0, 1);
     /// One.
-    pub const ONE: Number = Number::Rat(1, 1);
+    pub(crate) const ONE: Number = Number::Rat(1, 1);
     /// Minus one.
-    pub const MINUS_ONE: Number = Number::Rat(-1, 1);
+    pub(crate) const MINUS_ONE: Number = Number::Rat(-1, 1);
 
     /// An integer.
-    pub fn int(n: i64) -> Number {
+    pub(crate) fn int(n: i64) -> Number {
         Number::Rat(n as i128, 1)
     }
 
@@ -212,7 +212,7 @@ impl Number {
     }
 
     /// Whether this is exactly one.
-    pub fn is_one(self) -> bool {
+    pub(crate) fn is_one(self) -> bool {
         match self {
             Number::Rat(n, d) => n == 1 && d == 1,
             Number::Float(x) => x == 1.0,
@@ -220,7 +220,7 @@ impl Number {
     }
 
     /// Whether this is negative.
-    pub fn is_negative(self) -> bool {
+    pub(crate) fn is_negative(self) -> bool {
         match self {
             Number::Rat(n, _) => n < 0,
             Number::Float(x) => x < 0.0,
@@ -228,7 +228,7 @@ impl Number {
     }
 
     /// Whether this is an exact integer, and which.
-    pub fn as_integer(self) -> Option<i128> {
+    pub(crate) fn as_integer(self) -> Option<i128> {
         match self {
             Number::Rat(n, 1) => Some(n),
             _ => None,
@@ -236,7 +236,7 @@ impl Number {
     }
 
     /// `1 / self`; `self` must not be zero.
-    pub fn recip(self) -> Number {
+    pub(crate) fn recip(self) -> Number {
         match self {
             Number::Rat(n, d) => Self::make(d, n).unwrap_or_else(|| {
                 if n != 0 {
@@ -265,7 +265,7 @@ impl Number {
         result
     }
 
-    /// Equality for simplification: exact for rationals, within [`FLOAT_MATCH_TOLERANCE`]
+    /// Equality for simplification: exact for rationals, within `FLOAT_MATCH_TOLERANCE`
     /// (relative) when either side is a float.
     pub fn matches(self, other: Number) -> bool {
         match (self, other) {

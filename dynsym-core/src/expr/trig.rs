@@ -86,7 +86,7 @@ struct TrigFactor {
 
 impl Pool {
     /// Applies the pair rules to an expanded sum until none applies. Memoised.
-    pub fn simplify_trig(&mut self, id: ExprId) -> ExprId {
+    pub(crate) fn simplify_trig(&mut self, id: ExprId) -> ExprId {
         if let Some(&r) = self.trig_memo.get(&id) {
             return r;
         }

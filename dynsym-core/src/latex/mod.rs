@@ -46,9 +46,9 @@ impl Default for Options {
 }
 
 /// Width of a printed line, in characters, before an entry breaks (TeX's estimated width).
-pub const TEX_LINE_WIDTH: usize = 60;
+pub(crate) const TEX_LINE_WIDTH: usize = 60;
 /// Width of a plain-text line before an entry breaks.
-pub const TEXT_LINE_WIDTH: usize = 100;
+pub(crate) const TEXT_LINE_WIDTH: usize = 100;
 
 /// The most rows one `align*` environment holds; longer blocks continue in the next one.
 /// KaTeX stops after 1000 macro expansions per formula by default, and every row break and

@@ -24,13 +24,13 @@ const GREEK: [&str; 34] = [
 ];
 
 /// Splits `ac2` into `("ac", "2")`: the name and its trailing digits.
-pub fn split_index(name: &str) -> (&str, &str) {
+pub(crate) fn split_index(name: &str) -> (&str, &str) {
     let stem = name.trim_end_matches(|c: char| c.is_ascii_digit());
     (stem, &name[stem.len()..])
 }
 
 /// The trailing number of a name (`ac12` → 12), for ordering `m2` before `m10`.
-pub fn index_of(name: &str) -> Option<u64> {
+pub(crate) fn index_of(name: &str) -> Option<u64> {
     split_index(name).1.parse().ok()
 }
 
@@ -90,7 +90,7 @@ pub fn parameter(name: &str) -> String {
 }
 
 /// A list of 1-based indices as one subscript: `12`, or `1,10` when an index has two digits.
-pub fn indices(ix: &[usize]) -> String {
+pub(crate) fn indices(ix: &[usize]) -> String {
     let sep = if ix.iter().any(|&i| i >= 10) { "," } else { "" };
     ix.iter()
         .map(|i| i.to_string())
@@ -99,7 +99,7 @@ pub fn indices(ix: &[usize]) -> String {
 }
 
 /// An indexed quantity: `d_{12}`, `g_1`, `\tau_1` in TeX; `d12`, `g1`, `tau1` in text.
-pub fn indexed(base: &str, ix: &[usize], tex: bool) -> String {
+pub(crate) fn indexed(base: &str, ix: &[usize], tex: bool) -> String {
     let sub = indices(ix);
     if tex {
         subscript(base, &sub)
@@ -141,7 +141,7 @@ pub fn joint(order: usize, index: usize, tex: bool) -> String {
 }
 
 /// Whether a parameter name would read as one of the abbreviations `c1`, `s12`.
-pub fn clashes_with_abbreviation(name: &str) -> bool {
+pub(crate) fn clashes_with_abbreviation(name: &str) -> bool {
     let (stem, digits) = split_index(name);
     matches!(stem, "c" | "s" | "c_" | "s_") && !digits.is_empty()
 }

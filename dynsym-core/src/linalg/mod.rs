@@ -10,15 +10,15 @@ pub(crate) mod spatial;
 const C: Algebra = Algebra::Compact;
 
 /// A 3-vector of expressions.
-pub type V3 = [ExprId; 3];
+pub(crate) type V3 = [ExprId; 3];
 /// A 3×3 matrix of expressions, row-major.
-pub type M3 = [[ExprId; 3]; 3];
+pub(crate) type M3 = [[ExprId; 3]; 3];
 
 /// How products are formed: expanded into sums of monomials (canonical, for the closed forms)
 /// or kept as products of sums (compact, for emitted code, where every shared subexpression is
 /// computed once).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
-pub enum Algebra {
+pub(crate) enum Algebra {
     /// Products distribute; sums are simplified with the trigonometric pair rules.
     #[default]
     Expanded,
@@ -28,7 +28,7 @@ pub enum Algebra {
 
 impl Algebra {
     /// `a · b` in this algebra.
-    pub fn mul(self, pool: &mut Pool, a: ExprId, b: ExprId) -> ExprId {
+    pub(crate) fn mul(self, pool: &mut Pool, a: ExprId, b: ExprId) -> ExprId {
         match self {
             Algebra::Expanded => pool.mul_expanded(a, b),
             Algebra::Compact => pool.mul(a, b),
@@ -36,7 +36,7 @@ impl Algebra {
     }
 
     /// The tidy form of a sum: trigonometric pairs simplified (expanded algebra) or as is.
-    pub fn tidy(self, pool: &mut Pool, x: ExprId) -> ExprId {
+    pub(crate) fn tidy(self, pool: &mut Pool, x: ExprId) -> ExprId {
         match self {
             Algebra::Expanded => pool.simplify_trig(x),
             Algebra::Compact => x,
@@ -45,13 +45,13 @@ impl Algebra {
 }
 
 /// `a · b`.
-pub fn dot(pool: &mut Pool, alg: Algebra, a: &V3, b: &V3) -> ExprId {
+pub(crate) fn dot(pool: &mut Pool, alg: Algebra, a: &V3, b: &V3) -> ExprId {
     let terms: Vec<ExprId> = (0..3).map(|i| alg.mul(pool, a[i], b[i])).collect();
     pool.add_all(&terms)
 }
 
 /// `a × b`.
-pub fn cross(pool: &mut Pool, alg: Algebra, a: &V3, b: &V3) -> V3 {
+pub(crate) fn cross(pool: &mut Pool, alg: Algebra, a: &V3, b: &V3) -> V3 {
     let mut c = |i: usize, j: usize| {
         let x = alg.mul(pool, a[i], b[j]);
         let y = alg.mul(pool, a[j], b[i]);
@@ -61,39 +61,39 @@ pub fn cross(pool: &mut Pool, alg: Algebra, a: &V3, b: &V3) -> V3 {
 }
 
 /// `a + b`.
-pub fn vadd(pool: &mut Pool, a: &V3, b: &V3) -> V3 {
+pub(crate) fn vadd(pool: &mut Pool, a: &V3, b: &V3) -> V3 {
     std::array::from_fn(|i| pool.add(a[i], b[i]))
 }
 
 /// `s · a` for an expression `s`.
-pub fn vscale(pool: &mut Pool, alg: Algebra, s: ExprId, a: &V3) -> V3 {
+pub(crate) fn vscale(pool: &mut Pool, alg: Algebra, s: ExprId, a: &V3) -> V3 {
     std::array::from_fn(|i| alg.mul(pool, s, a[i]))
 }
 
 /// `M v`.
-pub fn mat_vec(pool: &mut Pool, alg: Algebra, m: &M3, v: &V3) -> V3 {
+pub(crate) fn mat_vec(pool: &mut Pool, alg: Algebra, m: &M3, v: &V3) -> V3 {
     std::array::from_fn(|i| dot(pool, alg, &m[i], v))
 }
 
 /// `Mᵀ v`.
-pub fn mat_t_vec(pool: &mut Pool, alg: Algebra, m: &M3, v: &V3) -> V3 {
+pub(crate) fn mat_t_vec(pool: &mut Pool, alg: Algebra, m: &M3, v: &V3) -> V3 {
     let mt = transpose(m);
     mat_vec(pool, alg, &mt, v)
 }
 
 /// `Mᵀ`.
-pub fn transpose(m: &M3) -> M3 {
+pub(crate) fn transpose(m: &M3) -> M3 {
     std::array::from_fn(|i| std::array::from_fn(|j| m[j][i]))
 }
 
 /// `A B`.
-pub fn mat_mul(pool: &mut Pool, alg: Algebra, a: &M3, b: &M3) -> M3 {
+pub(crate) fn mat_mul(pool: &mut Pool, alg: Algebra, a: &M3, b: &M3) -> M3 {
     let bt = transpose(b);
     std::array::from_fn(|i| std::array::from_fn(|j| dot(pool, alg, &a[i], &bt[j])))
 }
 
 /// The identity matrix.
-pub fn identity(pool: &Pool) -> M3 {
+pub(crate) fn identity(pool: &Pool) -> M3 {
     let (z, o) = (pool.zero(), pool.one());
     [[o, z, z], [z, o, z], [z, z, o]]
 }

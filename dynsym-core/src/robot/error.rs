@@ -72,7 +72,7 @@ impl Error {
 }
 
 /// The most names an error lists before "and N more".
-pub const MAX_LISTED: usize = 12;
+pub(crate) const MAX_LISTED: usize = 12;
 
 /// The longest name (in characters) an error lists whole; a longer one is cut with `…`.
 const MAX_LISTED_NAME: usize = 60;
@@ -80,7 +80,7 @@ const MAX_LISTED_NAME: usize = 60;
 /// `names` as an error lists them: each in backticks, comma-separated, at most [`MAX_LISTED`]
 /// of them and then "and N more", each cut to 60 characters (a file of 10⁵ root links made a
 /// 1 MB message).
-pub fn name_list<S: AsRef<str>>(names: &[S]) -> String {
+pub(crate) fn name_list<S: AsRef<str>>(names: &[S]) -> String {
     let mut out: Vec<String> = names
         .iter()
         .take(MAX_LISTED)

@@ -8,9 +8,11 @@ pub mod urdf;
 pub mod yaml;
 pub mod yaml_write;
 
-pub use error::{Diagnostic, Error, MAX_LISTED, name_list};
+pub(crate) use error::name_list;
+pub use error::{Diagnostic, Error};
 pub use model::*;
-pub use quantity::{MAX_FIELD_DEGREE, MAX_FIELD_TERMS};
+pub use quantity::MAX_FIELD_DEGREE;
+pub(crate) use quantity::MAX_FIELD_TERMS;
 pub use snap::{Angles, MAX_SNAP_TOLERANCE, ROUNDING_TOLERANCE, SNAP_TOLERANCE, Snap};
 
 use std::path::Path;
@@ -26,7 +28,7 @@ pub struct LoadOptions {
     /// at 0 (or, for a mimic joint, as it mimics).
     pub lock: Vec<(String, f64)>,
     /// Load a URDF whose moving bodies' inertia is not physically consistent (beyond
-    /// [`urdf::INERTIA_TOLERANCE`]), with a warning for each, instead of refusing it.
+    /// `urdf::INERTIA_TOLERANCE`), with a warning for each, instead of refusing it.
     pub lenient_inertia: bool,
     /// `None` (the default): every angle as written, but for the decimals of π/2 within
     /// [`ROUNDING_TOLERANCE`] (`1.57079632679`), taken as exact. `Some(tol)`: constant angle
@@ -94,18 +96,10 @@ pub fn load_with_warnings(
     load_reporting(path, options, false).map(|l| (l.robot, l.warnings))
 }
 
-/// [`load_with_warnings`], for a derivation that keeps parameters symbolic and expands every
-/// field: a YAML field whose expanded form has more than [`MAX_FIELD_TERMS`] terms is an error
-/// at its line and column, suggesting `--numeric`.
-pub fn load_symbolic(
-    path: &Path,
-    options: &LoadOptions,
-) -> Result<(Robot, Vec<Diagnostic>), Error> {
-    load_reporting(path, options, true).map(|l| (l.robot, l.warnings))
-}
-
-/// Reads and validates a robot description (for a symbolic derivation: as [`load_symbolic`]),
-/// with its warnings and the angles snapped.
+/// Reads and validates a robot description, with its warnings and the angles snapped. With
+/// `symbolic` (a derivation that keeps parameters symbolic and expands every field), a YAML
+/// field whose expanded form has more than `MAX_FIELD_TERMS` terms is an error at its line and
+/// column, suggesting `--numeric`.
 pub fn load_reporting(path: &Path, options: &LoadOptions, symbolic: bool) -> Result<Loaded, Error> {
     let text = read(path)?;
     let file = path.display().to_string();

@@ -26,7 +26,7 @@ pub const MAX_ANGLE: f64 = 1e3;
 /// The smallest magnitude a non-zero number of a description, or an intermediate result of a
 /// field, may have: the algebra divides by coefficients (reciprocal pivots, common factors), and
 /// the reciprocal of a subnormal number such as `1e-320` overflows f64.
-pub const MIN_MAGNITUDE: f64 = 1e-100;
+pub(crate) const MIN_MAGNITUDE: f64 = 1e-100;
 
 /// A serial manipulator: links in chain order from the base, each carried by its joint.
 #[derive(Clone, Debug, PartialEq)]
@@ -116,7 +116,7 @@ pub fn rotation_rpy(r: &[[f64; 3]; 3]) -> [f64; 3] {
 
 /// Roll, pitch, yaw of a rotation matrix for a given yaw: the pitch read off the matrix, the
 /// roll from `Rx(roll) = Ry(pitch)ᵀ Rz(yaw)ᵀ R` (see [`rotation_rpy`]).
-pub fn rpy_with_yaw(r: &[[f64; 3]; 3], yaw: f64) -> [f64; 3] {
+pub(crate) fn rpy_with_yaw(r: &[[f64; 3]; 3], yaw: f64) -> [f64; 3] {
     let pitch = (-r[2][0]).atan2(r[0][0].hypot(r[1][0]));
     let (sy, cy) = yaw.sin_cos();
     let (sp, cp) = pitch.sin_cos();
@@ -189,17 +189,17 @@ pub struct JointDynamics {
 
 /// The names of the joint terms, in the order of the regressor's columns after the links'
 /// ([`JointDynamics`]): the description's keys and the standard parameters' names.
-pub const JOINT_TERMS: [(&str, &str); 3] =
+pub(crate) const JOINT_TERMS: [(&str, &str); 3] =
     [("armature", "ia"), ("viscous", "fv"), ("coulomb", "fc")];
 
 impl JointDynamics {
-    /// The three fields in [`JOINT_TERMS`]' order.
+    /// The three fields in `JOINT_TERMS`' order.
     pub fn fields(&self) -> [&Option<Quantity>; 3] {
         [&self.armature, &self.viscous, &self.coulomb]
     }
 
     /// The three fields in [`JOINT_TERMS`]' order, mutable.
-    pub fn fields_mut(&mut self) -> [&mut Option<Quantity>; 3] {
+    pub(crate) fn fields_mut(&mut self) -> [&mut Option<Quantity>; 3] {
         [&mut self.armature, &mut self.viscous, &mut self.coulomb]
     }
 
@@ -366,7 +366,7 @@ impl Robot {
     }
 
     /// The joint terms the description gives, in the order of the regressor's columns: per
-    /// joint (0-based) the index into [`JOINT_TERMS`] of each field present.
+    /// joint (0-based) the index into `JOINT_TERMS` of each field present.
     pub fn joint_terms(&self) -> Vec<(usize, usize)> {
         let mut out = Vec::new();
         for (i, l) in self.links.iter().enumerate() {

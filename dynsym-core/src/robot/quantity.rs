@@ -35,7 +35,7 @@ pub(crate) const MAX_DEPTH: usize = 200;
 /// derivation expands every field, and a field such as `(a + b + c + d + e)^16` (4845 terms)
 /// makes the closed forms explode. Numeric derivations fold fields into numbers and are not
 /// limited.
-pub const MAX_FIELD_TERMS: usize = 1000;
+pub(crate) const MAX_FIELD_TERMS: usize = 1000;
 
 /// What to do about a field over [`MAX_FIELD_TERMS`].
 pub(crate) const EXPANSION_HELP: &str = "derive with --numeric (the parameters' values are \

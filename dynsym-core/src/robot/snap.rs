@@ -153,7 +153,7 @@ pub fn snap_angles(robot: &mut Robot, tolerance: f64) -> Vec<Snap> {
 
 /// The constant angle fields of `robot` within `tolerance` of a multiple of π/2 but not equal
 /// to its `f64`, unchanged.
-pub fn near_right_angles(robot: &Robot, tolerance: f64) -> Vec<Snap> {
+pub(crate) fn near_right_angles(robot: &Robot, tolerance: f64) -> Vec<Snap> {
     let mut robot = robot.clone();
     let mut found = Vec::new();
     visit_angles(&mut robot, |q, link, field| {

@@ -17,9 +17,9 @@ use std::fmt;
 /// Relative tolerance of the inertia checks (positive semi-definite, triangle inequality): the
 /// URDF loader's, one constant, so that what `dynsym convert` writes from a published file
 /// reads back.
-pub use super::urdf::INERTIA_TOLERANCE;
+pub(crate) use super::urdf::INERTIA_TOLERANCE;
 /// Tolerance on the length of a joint axis: `| |axis| − 1 | ≤` this.
-pub const AXIS_TOLERANCE: f64 = 1e-9;
+pub(crate) const AXIS_TOLERANCE: f64 = 1e-9;
 
 /// Parses and validates a YAML description; `file` names it in errors.
 pub fn parse(text: &str, file: &str) -> Result<Robot, Error> {
@@ -27,7 +27,7 @@ pub fn parse(text: &str, file: &str) -> Result<Robot, Error> {
 }
 
 /// [`parse`], for a derivation that keeps parameters symbolic (`symbolic`): then a field whose
-/// expanded form has more than [`super::MAX_FIELD_TERMS`] terms is an error at its place.
+/// expanded form has more than `super::MAX_FIELD_TERMS` terms is an error at its place.
 pub fn parse_with(text: &str, file: &str, symbolic: bool) -> Result<Robot, Error> {
     // Non-finite numbers (`.nan`, `.inf`, `1e999`) reach the validator, which names the field.
     let options = serde_saphyr::options! {
@@ -303,7 +303,7 @@ fn reserved(name: &str) -> bool {
 /// Weak keywords (`union`, `raw`, `safe`, `macro_rules`) are ordinary identifiers where a field
 /// name stands, so they are allowed. Parameter names become the fields of the generated
 /// `Params` unchanged, so no two can collide.
-pub fn is_rust_keyword(name: &str) -> bool {
+pub(crate) fn is_rust_keyword(name: &str) -> bool {
     const KEYWORDS: [&str; 53] = [
         "_", "abstract", "as", "async", "await", "become", "box", "break", "const", "continue",
         "crate", "do", "dyn", "else", "enum", "extern", "false", "final", "fn", "for", "gen", "if",

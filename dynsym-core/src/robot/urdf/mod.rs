@@ -3,7 +3,7 @@
 //! Three passes, none of them recursive, so no input can overflow the stack:
 //!
 //! 1. A byte scan (`scan.rs`) checks the XML declaration's version (1.0 or 1.1) and that elements nest at
-//!    most [`MAX_DEPTH`] levels, before any XML parser sees the text.
+//!    most `MAX_DEPTH` levels, before any XML parser sees the text.
 //! 2. `roxmltree` parses the document, and our pass over it (`read.rs`) reads what the dynamics depend on —
 //!    the robot's name; each link's `<inertial>` (origin, mass, inertia); each joint's type,
 //!    parent, child, origin, axis and mimic (and `<dynamics>` with
@@ -47,7 +47,7 @@
 //!   composed transform its inertia is merged by (locked joints at their values). Frames are
 //!   not snapped: only the chain's own angles are.
 //! - Physical consistency (a positive semi-definite tensor obeying the triangle inequality, to
-//!   within [`INERTIA_TOLERANCE`] of the largest principal moment, or of `mass · (1 mm)²` for a
+//!   within `INERTIA_TOLERANCE` of the largest principal moment, or of `mass · (1 mm)²` for a
 //!   point mass whose tensor is rounding noise) is checked on these merged
 //!   bodies, the ones that move; the base's links play no part in the dynamics and are not
 //!   checked. A moving body that breaks it is an error, or with
@@ -72,20 +72,20 @@ use super::error::{Diagnostic, Error, TextIndex};
 use super::model::Robot;
 
 /// Standard gravity, along −z of the root link's frame.
-pub const GRAVITY: f64 = 9.81;
+pub(crate) const GRAVITY: f64 = 9.81;
 
 /// How deep XML elements may nest in a URDF (a URDF needs 4 or 5 levels; `<gazebo>` plugin
 /// blocks a few more).
-pub const MAX_DEPTH: usize = 64;
+pub(crate) const MAX_DEPTH: usize = 64;
 
 /// The largest magnitude of a locked joint's value (rad or m): beyond it an angle has lost all
 /// precision.
-pub const MAX_LOCK_VALUE: f64 = 1e6;
+pub(crate) const MAX_LOCK_VALUE: f64 = 1e6;
 
 /// How far a moving body's inertia may break physical consistency, relative to its largest
 /// principal moment: published URDFs round their values to a few digits, and a tensor that is
 /// consistent before rounding may miss by about this much after it.
-pub const INERTIA_TOLERANCE: f64 = 1e-6;
+pub(crate) const INERTIA_TOLERANCE: f64 = 1e-6;
 
 /// A URDF turned into a [`Robot`], with what the conversion did.
 #[derive(Clone, Debug, PartialEq)]
@@ -120,7 +120,7 @@ pub struct Import {
 }
 
 /// Whether `text` looks like a URDF document: its first element is `<robot`.
-pub fn looks_like_urdf(text: &str) -> bool {
+pub(crate) fn looks_like_urdf(text: &str) -> bool {
     let mut rest = text.trim_start_matches('\u{feff}').trim_start();
     loop {
         if let Some(r) = rest.strip_prefix("<?") {
