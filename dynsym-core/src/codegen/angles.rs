@@ -8,7 +8,7 @@ use crate::robot::{Robot, SNAP_TOLERANCE, Snap, snap};
 
 /// Robots up to this many joints get the saving measured (two derivations of the mass matrix,
 /// a fraction of a second); larger ones get the note without it.
-pub const MAX_NOTE_DOF: usize = 12;
+pub(crate) const MAX_NOTE_DOF: usize = 12;
 
 /// The multiplications of the generated `mass_matrix` of `robot` in `mode`, if it derives.
 pub fn mass_matrix_muls(robot: &Robot, mode: Mode) -> Option<usize> {
@@ -25,7 +25,7 @@ pub fn mass_matrix_muls(robot: &Robot, mode: Mode) -> Option<usize> {
 /// One line saying that `kept` (the angles of `robot`, loaded as written, within
 /// [`SNAP_TOLERANCE`] of a multiple of π/2) are kept as written, which is the largest, what
 /// `option` (`--snap-angles`, `snap_angles`) would do, and, for robots of at most
-/// [`MAX_NOTE_DOF`] joints, the generated mass matrix's multiplications both ways in `mode`.
+/// `MAX_NOTE_DOF` joints, the generated mass matrix's multiplications both ways in `mode`.
 /// `None` when nothing is near.
 pub fn kept_angles_note(robot: &Robot, kept: &[Snap], mode: Mode, option: &str) -> Option<String> {
     let largest = farthest(kept)?;

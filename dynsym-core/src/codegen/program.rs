@@ -383,7 +383,7 @@ impl Program {
     }
 
     /// Whether every constant the program uses is finite (what the Rust emitter requires).
-    pub fn constants_finite(&self) -> bool {
+    pub(crate) fn constants_finite(&self) -> bool {
         let op = |o: &Operand| !matches!(o, Operand::Const(x) if !x.is_finite());
         self.outputs.iter().all(op)
             && self.stmts.iter().all(|s| match s {
@@ -395,21 +395,6 @@ impl Program {
                     k.is_finite() && ts.iter().all(|t| t.0.is_finite() && op(&t.1))
                 }
             })
-    }
-
-    /// The number of temporaries.
-    pub fn temps(&self) -> usize {
-        self.stmts
-            .iter()
-            .map(|s| match s {
-                Stmt::Let(..) => 1,
-                Stmt::SinCos(..) => 2,
-                Stmt::SinCosAll(angles) => angles
-                    .iter()
-                    .map(|a| usize::from(a.0.is_some()) + usize::from(a.1.is_some()))
-                    .sum(),
-            })
-            .sum()
     }
 
     /// Puts the sines and cosines of every angle into one [`Stmt::SinCosAll`], after the

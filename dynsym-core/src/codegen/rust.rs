@@ -120,7 +120,7 @@ pub fn md_code(text: &str) -> String {
 /// joint's `|q|` and every parameter also within `M`, a position is below `2nM`, a coefficient
 /// such as `m·r²` below `4n²M³`, and a torque (`Σ m r² qd²` over `n` links and `n` joints) below
 /// `4n⁴M⁵ = 4n⁴·1e60`: finite for any realistic `n`, since `f64::MAX ≈ 1.8e308`.
-pub fn finiteness_doc(functions: &Functions, trig: Trig) -> Vec<String> {
+pub(crate) fn finiteness_doc(functions: &Functions, trig: Trig) -> Vec<String> {
     let max = crate::robot::MAX_MAGNITUDE;
     let angles = match trig {
         Trig::Batched => {
@@ -168,7 +168,7 @@ pub fn module_tokens(pool: &Pool, functions: &Functions) -> Result<TokenStream, 
 }
 
 /// [`module_tokens`], with `sin` and `cos` as `emit` says ([`Math`] or [`Emit`]).
-pub fn module_tokens_with(
+pub(crate) fn module_tokens_with(
     pool: &Pool,
     functions: &Functions,
     emit: impl Into<Emit>,
@@ -419,7 +419,7 @@ pub fn module_source_with(
 }
 
 /// Formats items with prettyplease.
-pub fn format_tokens(tokens: TokenStream) -> String {
+pub(crate) fn format_tokens(tokens: TokenStream) -> String {
     let file: syn::File = syn::parse2(tokens).expect("emitted code parses");
     prettyplease::unparse(&file)
 }
@@ -427,7 +427,7 @@ pub fn format_tokens(tokens: TokenStream) -> String {
 /// The field of `Params` for a parameter: its name, unchanged. The loaders refuse names that are
 /// not identifiers or are keywords in some edition (`crate::robot::yaml::is_rust_keyword`),
 /// and [`Functions::new`] checks again, so two parameters never share a field.
-pub fn field_ident(name: &str) -> Ident {
+pub(crate) fn field_ident(name: &str) -> Ident {
     Ident::new(name, Span::call_site())
 }
 

@@ -1,6 +1,6 @@
 //! The vectorised trigonometry of the generated code: one branch-free, dependency-free
 //! `sin_cos` over the array of a function's angles, emitted verbatim into every generated
-//! module (its source is [`KERNEL`], the file `trig_kernel.rs`).
+//! module (its source is `KERNEL`, the file `trig_kernel.rs`).
 //!
 //! `sin_cos<const K: usize>(x: &[f64; K]) -> ([f64; K], [f64; K])` reduces each angle by π/2
 //! (Cody–Waite, π/2 in three exact parts and a tail, error-free sums) and evaluates fdlibm's
@@ -18,9 +18,9 @@
 //! `cargo bench -p dynsym-tests --bench trig` measures it against `f64::sin_cos` in the same run.
 
 /// The kernel's source: one `pub fn sin_cos<const K: usize>`, using nothing outside `core`.
-pub const KERNEL: &str = include_str!("trig_kernel.rs");
+pub(crate) const KERNEL: &str = include_str!("trig_kernel.rs");
 
-/// The kernel as a generated module holds it: a private `mod trig` of [`KERNEL`]'s items, so
+/// The kernel as a generated module holds it: a private `mod trig` of `KERNEL`'s items, so
 /// that the module's functions call `trig::sin_cos(&[…])`.
 pub fn module_tokens() -> proc_macro2::TokenStream {
     let file: syn::File = syn::parse_str(KERNEL).expect("the trigonometry kernel parses");
