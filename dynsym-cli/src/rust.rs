@@ -79,9 +79,12 @@ pub(crate) struct FunctionsArg {
 
 /// `--functions`' help, from the catalogue.
 fn functions_help() -> String {
-    use dynsym_core::codegen::catalogue::{OPT_IN, names};
-    let (opt_in, default): (Vec<&str>, Vec<&str>) =
-        names().into_iter().partition(|n| OPT_IN.contains(n));
+    use dynsym_core::codegen::catalogue::{names, opt_in_names};
+    let opt_in = opt_in_names();
+    let default: Vec<&str> = names()
+        .into_iter()
+        .filter(|n| !opt_in.contains(n))
+        .collect();
     format!(
         "Generate only these functions, comma-separated, or `all` (default: all but the opt-in ones): {}; opt-in: {}. `friction` is generated only for a robot with joint friction (named for one without, it is an error; `all` skips it)",
         default.join(", "),

@@ -3,7 +3,7 @@
 //!
 //! `cargo run --release -p dynsym-core --example forms -- [--symbolic] [--all] FILE...`
 
-use dynsym_core::codegen::catalogue::{Builder, CATALOGUE, OPT_IN};
+use dynsym_core::codegen::catalogue::{Builder, CATALOGUE};
 use dynsym_core::codegen::{ClosedForms, Frame, cost};
 use dynsym_core::expr::{Node, Pool};
 use dynsym_core::kinematics::Mode;
@@ -45,7 +45,7 @@ fn run(path: &str, mode: Mode, all: bool) {
         start.elapsed().as_secs_f64()
     );
     for spec in CATALOGUE {
-        if !all && OPT_IN.contains(&spec.name) {
+        if !all && spec.opt_in {
             continue;
         }
         for form in spec.forms {

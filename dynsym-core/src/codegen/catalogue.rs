@@ -13,7 +13,7 @@ use crate::chain::Chain;
 use crate::expr::{ExprId, Number, Pool, Symbol};
 use crate::kinematics::{Lowered, Mode};
 use crate::lagrange::{self, Dynamics};
-use crate::linalg::Algebra;
+use crate::linalg::{self, Algebra};
 use crate::robot::Robot;
 use rustc_hash::FxHashMap;
 
@@ -33,12 +33,20 @@ impl Form {
     }
 }
 
-/// One generated function.
+/// One generated function: every fact about it that the emitters, the derive, `dynsym crate`
+/// and the CLI need, so that adding a function is adding an entry (and its row in the `dynsym`
+/// crate's table of traits, which a test compares with this one).
 pub struct Spec {
+    /// Its key: `CATALOGUE[id as usize]` is this entry.
+    pub id: FunctionId,
     /// The Rust name.
     pub name: &'static str,
     /// Its trait in the `dynsym` crate, which the derive implements.
     pub trait_name: &'static str,
+    /// What kind of function it is (the CLI's lists, the titles, the umbrella traits).
+    pub group: Group,
+    /// Whether it is generated only when named (or with `all`).
+    pub opt_in: bool,
     /// One line of documentation.
     pub doc: &'static str,
     /// The array arguments (all `&[f64; N]`), before `p: &Params`.
@@ -52,6 +60,131 @@ pub struct Spec {
     pub needs_regular_mass_matrix: bool,
     /// Whether it is of the one chosen frame ([`super::Frame`]).
     pub of_frame: bool,
+    /// Whether it needs the base parameters, so the rank analysis must be affordable
+    /// ([`crate::regressor::check_rank_size`]).
+    pub needs_base_parameters: bool,
+    /// For which robots it is generated at all.
+    pub only_if: OnlyIf,
+    /// What its documentation adds for a robot with joint terms.
+    pub joint_terms_doc: JointTermsDoc,
+    /// The statement of a generated crate's `tests/reference.rs` that checks it at recorded
+    /// case `c` (with `i` its index, `s` its torque scale, `p` the parameters).
+    pub recorded_check: &'static str,
+}
+
+impl Spec {
+    /// Whether it is generated for this robot at all ([`OnlyIf`]).
+    pub fn applies_to(&self, robot: &Robot) -> bool {
+        match self.only_if {
+            OnlyIf::Always => true,
+            OnlyIf::RobotHasFriction => robot.has_friction(),
+        }
+    }
+
+    /// What its documentation adds for a robot with armatures and/or friction: one sentence,
+    /// the armature's where the entry has one, else the friction's (nothing for a rigid-body
+    /// model, whose code stays as it was).
+    pub fn joint_terms_doc(&self, armature: bool, friction: bool) -> &'static str {
+        let JointTermsDoc {
+            armature: a,
+            friction: f,
+        } = self.joint_terms_doc;
+        if armature && !a.is_empty() {
+            a
+        } else if friction {
+            f
+        } else {
+            ""
+        }
+    }
+}
+
+/// The key of a catalogue entry: `Builder::function(FunctionId::MassMatrix)` cannot name an
+/// entry that does not exist, as a string could.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+#[allow(missing_docs)]
+pub enum FunctionId {
+    MassMatrix,
+    CoriolisMatrix,
+    CoriolisTorque,
+    Gravity,
+    Friction,
+    NonlinearEffects,
+    DynamicsTerms,
+    InverseDynamics,
+    ForwardDynamics,
+    KineticEnergy,
+    PotentialEnergy,
+    Regressor,
+    StandardParameters,
+    BaseRegressor,
+    BaseParameters,
+    BaseInverseDynamics,
+    InverseDynamicsDerivatives,
+    InverseMassMatrix,
+    ForwardDynamicsDerivatives,
+    LinkPoses,
+    LinkOriginJacobians,
+    FramePose,
+    Jacobian,
+    JacobianDotQd,
+}
+
+impl FunctionId {
+    /// Its entry.
+    pub fn spec(self) -> &'static Spec {
+        &CATALOGUE[self as usize]
+    }
+
+    /// Its Rust name.
+    pub fn name(self) -> &'static str {
+        self.spec().name
+    }
+}
+
+// Every entry sits at its id's index, so `FunctionId::spec` is a lookup, not a search.
+const _: () = {
+    let mut i = 0;
+    while i < CATALOGUE.len() {
+        assert!(
+            CATALOGUE[i].id as usize == i,
+            "a catalogue entry out of its id's place"
+        );
+        i += 1;
+    }
+};
+
+/// What kind of function an entry is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Group {
+    /// The equations of motion and their parts.
+    Dynamics,
+    /// The regressors and parameters of identification.
+    Identification,
+    /// The derivatives of the dynamics.
+    Derivatives,
+    /// The poses and Jacobians.
+    Kinematics,
+}
+
+/// For which robots an entry is generated: named for a robot it does not apply to, it is an
+/// error ([`super::Error::NoFriction`]); `all` skips it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum OnlyIf {
+    /// Every robot.
+    Always,
+    /// A robot whose joints give friction (its friction torques would be zero otherwise).
+    RobotHasFriction,
+}
+
+/// What an entry's documentation adds for a robot with joint terms
+/// ([`crate::robot::JointDynamics`]), each sentence empty where it adds nothing.
+#[derive(Clone, Copy, Debug)]
+pub struct JointTermsDoc {
+    /// For a robot with armatures.
+    pub armature: &'static str,
+    /// For a robot with friction.
+    pub friction: &'static str,
 }
 
 use Arg::{Beta, Q, Qd, Qdd, Tau};
@@ -59,8 +192,11 @@ use Arg::{Beta, Q, Qd, Qdd, Tau};
 /// Every function dynsym generates, in emission order.
 pub const CATALOGUE: &[Spec] = &[
     Spec {
+        id: FunctionId::MassMatrix,
         name: "mass_matrix",
         trait_name: "MassMatrix",
+        group: Group::Dynamics,
+        opt_in: false,
         doc: "The mass matrix `D(q)`, symmetric positive definite. Row-major: `m[i][j]` is `D_ij` (row `i`, column `j`).",
         args: &[Q],
         shape: Shape::MATRIX,
@@ -80,10 +216,20 @@ pub const CATALOGUE: &[Spec] = &[
         ],
         needs_regular_mass_matrix: false,
         of_frame: false,
+        needs_base_parameters: false,
+        only_if: OnlyIf::Always,
+        joint_terms_doc: JointTermsDoc {
+            armature: "The joints' armatures (rotor inertias) are on `D`'s diagonal.",
+            friction: "",
+        },
+        recorded_check: r#"check(i, "mass_matrix (per entry)", entry_err(&flat(&mass_matrix(&c.q, &p)), &flat(&c.mass_matrix)), 1e-9);"#,
     },
     Spec {
+        id: FunctionId::CoriolisMatrix,
         name: "coriolis_matrix",
         trait_name: "CoriolisMatrix",
+        group: Group::Dynamics,
+        opt_in: false,
         doc: "The Coriolis/centrifugal matrix `C(q, qd)` of the Christoffel symbols: `C_kj = Σ_i c_ijk qd_i`. Row-major: `m[k][j]` is `C_kj` (row `k`, column `j`; `C` is not symmetric).",
         args: &[Q, Qd],
         shape: Shape::MATRIX,
@@ -106,21 +252,31 @@ pub const CATALOGUE: &[Spec] = &[
         ],
         needs_regular_mass_matrix: false,
         of_frame: false,
+        needs_base_parameters: false,
+        only_if: OnlyIf::Always,
+        joint_terms_doc: JointTermsDoc {
+            armature: "",
+            friction: "",
+        },
+        recorded_check: r#"check(i, "coriolis_matrix (per entry)", entry_err(&flat(&coriolis_matrix(&c.q, &c.qd, &p)), &flat(&c.coriolis_matrix)), 1e-8); check(i, "coriolis_matrix · qd", rel_err(&mat_vec(&coriolis_matrix(&c.q, &c.qd, &p), &c.qd), &c.coriolis_torque, s), 1e-9);"#,
     },
     Spec {
+        id: FunctionId::CoriolisTorque,
         name: "coriolis_torque",
         trait_name: "CoriolisTorque",
+        group: Group::Dynamics,
+        opt_in: false,
         doc: "The Coriolis and centrifugal torques `C(q, qd) qd`.",
         args: &[Q, Qd],
         shape: Shape::VECTOR,
         forms: &[
             Form {
                 name: "Newton–Euler",
-                build: |b| Some(b.newton_euler(true, false, false, false)),
+                build: |b| Some(b.newton_euler(Terms::VELOCITY, Sums::Flattened)),
             },
             Form {
                 name: "Newton–Euler, running sums kept",
-                build: |b| Some(b.newton_euler(true, false, false, true)),
+                build: |b| Some(b.newton_euler(Terms::VELOCITY, Sums::Kept)),
             },
             Form {
                 name: "closed form",
@@ -129,21 +285,31 @@ pub const CATALOGUE: &[Spec] = &[
         ],
         needs_regular_mass_matrix: false,
         of_frame: false,
+        needs_base_parameters: false,
+        only_if: OnlyIf::Always,
+        joint_terms_doc: JointTermsDoc {
+            armature: "",
+            friction: "",
+        },
+        recorded_check: r#"check(i, "coriolis_torque", rel_err(&coriolis_torque(&c.q, &c.qd, &p), &c.coriolis_torque, s), 1e-9);"#,
     },
     Spec {
+        id: FunctionId::Gravity,
         name: "gravity",
         trait_name: "Gravity",
+        group: Group::Dynamics,
+        opt_in: false,
         doc: "The gravity torques `g(q)`.",
         args: &[Q],
         shape: Shape::VECTOR,
         forms: &[
             Form {
                 name: "Newton–Euler",
-                build: |b| Some(b.newton_euler(false, false, true, false)),
+                build: |b| Some(b.newton_euler(Terms::GRAVITY, Sums::Flattened)),
             },
             Form {
                 name: "Newton–Euler, running sums kept",
-                build: |b| Some(b.newton_euler(false, false, true, true)),
+                build: |b| Some(b.newton_euler(Terms::GRAVITY, Sums::Kept)),
             },
             Form {
                 name: "closed form",
@@ -152,10 +318,20 @@ pub const CATALOGUE: &[Spec] = &[
         ],
         needs_regular_mass_matrix: false,
         of_frame: false,
+        needs_base_parameters: false,
+        only_if: OnlyIf::Always,
+        joint_terms_doc: JointTermsDoc {
+            armature: "",
+            friction: "",
+        },
+        recorded_check: r#"check(i, "gravity", rel_err(&gravity(&c.q, &p), &c.gravity, s), 1e-9);"#,
     },
     Spec {
+        id: FunctionId::Friction,
         name: "friction",
         trait_name: "Friction",
+        group: Group::Dynamics,
+        opt_in: false,
         doc: "The joints' friction torques `Fv qd + Fc sgn(qd)` (viscous and Coulomb, per joint), with `sgn(0) = 0`: part of `nonlinear_effects`, `inverse_dynamics` and `forward_dynamics`. Generated only for a description that gives some.",
         args: &[Qd],
         shape: Shape::VECTOR,
@@ -168,21 +344,31 @@ pub const CATALOGUE: &[Spec] = &[
         }],
         needs_regular_mass_matrix: false,
         of_frame: false,
+        needs_base_parameters: false,
+        only_if: OnlyIf::RobotHasFriction,
+        joint_terms_doc: JointTermsDoc {
+            armature: "",
+            friction: "",
+        },
+        recorded_check: r#"check(i, "friction", rel_err(&friction(&c.qd, &p), &c.friction, s), 1e-9);"#,
     },
     Spec {
+        id: FunctionId::NonlinearEffects,
         name: "nonlinear_effects",
         trait_name: "NonlinearEffects",
+        group: Group::Dynamics,
+        opt_in: false,
         doc: "The bias torques `C(q, qd) qd + g(q)` in one call (the nonlinear effects).",
         args: &[Q, Qd],
         shape: Shape::VECTOR,
         forms: &[
             Form {
                 name: "Newton–Euler",
-                build: |b| Some(b.bias(false)),
+                build: |b| Some(b.bias(Sums::Flattened)),
             },
             Form {
                 name: "Newton–Euler, running sums kept",
-                build: |b| Some(b.bias(true)),
+                build: |b| Some(b.bias(Sums::Kept)),
             },
             Form {
                 name: "coriolis_torque + gravity",
@@ -191,27 +377,47 @@ pub const CATALOGUE: &[Spec] = &[
         ],
         needs_regular_mass_matrix: false,
         of_frame: false,
+        needs_base_parameters: false,
+        only_if: OnlyIf::Always,
+        joint_terms_doc: JointTermsDoc {
+            armature: "",
+            friction: "It includes the joints' friction `Fv qd + Fc sgn(qd)` (`friction`).",
+        },
+        recorded_check: r#"check(i, "nonlinear_effects", rel_err(&nonlinear_effects(&c.q, &c.qd, &p), &add(&c.coriolis_torque, &c.gravity, &c.friction), s), 1e-9);"#,
     },
     Spec {
+        id: FunctionId::DynamicsTerms,
         name: "dynamics_terms",
         trait_name: "DynamicsTerms",
+        group: Group::Dynamics,
+        opt_in: false,
         doc: "The mass matrix and the bias torques at one state in one call, `(D(q), C(q, qd) qd + g(q))`, with `tau = D qdd + h`: what a computed-torque or operational-space controller needs each cycle, their sines, cosines and kinematics computed once. `D` row-major, as `mass_matrix`.",
         args: &[Q, Qd],
         shape: Shape::MATRIX_VECTOR,
         forms: &[Form {
             name: "mass_matrix and nonlinear_effects, shared subexpressions once",
             build: |b| {
-                let mut roots = b.function("mass_matrix");
-                roots.extend(b.function("nonlinear_effects"));
+                let mut roots = b.function(FunctionId::MassMatrix);
+                roots.extend(b.function(FunctionId::NonlinearEffects));
                 Some(roots)
             },
         }],
         needs_regular_mass_matrix: false,
         of_frame: false,
+        needs_base_parameters: false,
+        only_if: OnlyIf::Always,
+        joint_terms_doc: JointTermsDoc {
+            armature: "The joints' armatures (rotor inertias) are on `D`'s diagonal.",
+            friction: "It includes the joints' friction `Fv qd + Fc sgn(qd)` (`friction`).",
+        },
+        recorded_check: r#"let (d, h) = dynamics_terms(&c.q, &c.qd, &p); check(i, "dynamics_terms: D (per entry)", entry_err(&flat(&d), &flat(&c.mass_matrix)), 1e-9); check(i, "dynamics_terms: h", rel_err(&h, &add(&c.coriolis_torque, &c.gravity, &c.friction), s), 1e-9);"#,
     },
     Spec {
+        id: FunctionId::InverseDynamics,
         name: "inverse_dynamics",
         trait_name: "InverseDynamics",
+        group: Group::Dynamics,
+        opt_in: false,
         doc: "Inverse dynamics: `tau = D(q) qdd + C(q, qd) qd + g(q)`.",
         args: &[Q, Qd, Qdd],
         shape: Shape::VECTOR,
@@ -219,31 +425,41 @@ pub const CATALOGUE: &[Spec] = &[
             Form {
                 name: "Newton–Euler",
                 build: |b| {
-                    let tau = b.newton_euler(true, true, true, false);
+                    let tau = b.newton_euler(Terms::ALL, Sums::Flattened);
                     Some(b.with_friction(tau))
                 },
             },
             Form {
                 name: "Newton–Euler, running sums kept",
                 build: |b| {
-                    let tau = b.newton_euler(true, true, true, true);
+                    let tau = b.newton_euler(Terms::ALL, Sums::Kept);
                     Some(b.with_friction(tau))
                 },
             },
             Form {
                 name: "mass_matrix · qdd + nonlinear_effects",
                 build: |b| {
-                    let h = b.function("nonlinear_effects");
+                    let h = b.function(FunctionId::NonlinearEffects);
                     Some(b.inertial_plus(&h))
                 },
             },
         ],
         needs_regular_mass_matrix: false,
         of_frame: false,
+        needs_base_parameters: false,
+        only_if: OnlyIf::Always,
+        joint_terms_doc: JointTermsDoc {
+            armature: "",
+            friction: "It includes the joints' friction `Fv qd + Fc sgn(qd)` (`friction`).",
+        },
+        recorded_check: r#"check(i, "inverse_dynamics", rel_err(&inverse_dynamics(&c.q, &c.qd, &c.qdd, &p), &c.tau, s), 1e-9);"#,
     },
     Spec {
+        id: FunctionId::ForwardDynamics,
         name: "forward_dynamics",
         trait_name: "ForwardDynamics",
+        group: Group::Dynamics,
+        opt_in: false,
         doc: "Forward dynamics: `qdd = D(q)⁻¹ (tau − C(q, qd) qd − g(q))`.",
         args: &[Q, Qd, Tau],
         shape: Shape::VECTOR,
@@ -267,7 +483,7 @@ pub const CATALOGUE: &[Spec] = &[
                         return None;
                     }
                     let d = b.compact_mass_matrix();
-                    let h = b.bias(false);
+                    let h = b.bias(Sums::Flattened);
                     Some(b.solve(&d, &h))
                 },
             },
@@ -277,19 +493,29 @@ pub const CATALOGUE: &[Spec] = &[
                     if !b.cubic_affordable() {
                         return None;
                     }
-                    let d = b.function("mass_matrix");
+                    let d = b.function(FunctionId::MassMatrix);
                     let d: Vec<Vec<ExprId>> = d.chunks(b.n).map(<[ExprId]>::to_vec).collect();
-                    let h = b.function("nonlinear_effects");
+                    let h = b.function(FunctionId::NonlinearEffects);
                     Some(b.solve(&d, &h))
                 },
             },
         ],
         needs_regular_mass_matrix: true,
         of_frame: false,
+        needs_base_parameters: false,
+        only_if: OnlyIf::Always,
+        joint_terms_doc: JointTermsDoc {
+            armature: "",
+            friction: "The torques are reduced by the joints' friction `Fv qd + Fc sgn(qd)` (`friction`) first.",
+        },
+        recorded_check: r#"check(i, "forward_dynamics", rel_err(&forward_dynamics(&c.q, &c.qd, &c.tau, &p), &c.qdd, 0.0), c.forward_tolerance);"#,
     },
     Spec {
+        id: FunctionId::KineticEnergy,
         name: "kinetic_energy",
         trait_name: "KineticEnergy",
+        group: Group::Dynamics,
+        opt_in: false,
         doc: "The kinetic energy `½ qdᵀ D(q) qd`.",
         args: &[Q, Qd],
         shape: Shape::SCALAR,
@@ -320,10 +546,20 @@ pub const CATALOGUE: &[Spec] = &[
         ],
         needs_regular_mass_matrix: false,
         of_frame: false,
+        needs_base_parameters: false,
+        only_if: OnlyIf::Always,
+        joint_terms_doc: JointTermsDoc {
+            armature: "The joints' armatures (rotor inertias) are on `D`'s diagonal.",
+            friction: "",
+        },
+        recorded_check: r#"check(i, "kinetic_energy", rel_err(&[kinetic_energy(&c.q, &c.qd, &p)], &[quadratic_form(&c.mass_matrix, &c.qd) / 2.0], 0.0), 1e-9);"#,
     },
     Spec {
+        id: FunctionId::PotentialEnergy,
         name: "potential_energy",
         trait_name: "PotentialEnergy",
+        group: Group::Dynamics,
+        opt_in: false,
         doc: "The potential energy `−Σ m_i g⃗ · r_c,i` (zero with every centre of mass at the base origin).",
         args: &[Q],
         shape: Shape::SCALAR,
@@ -344,10 +580,20 @@ pub const CATALOGUE: &[Spec] = &[
         ],
         needs_regular_mass_matrix: false,
         of_frame: false,
+        needs_base_parameters: false,
+        only_if: OnlyIf::Always,
+        joint_terms_doc: JointTermsDoc {
+            armature: "",
+            friction: "",
+        },
+        recorded_check: r#"check(i, "potential_energy", (potential_energy(&c.q, &p) - c.potential_energy).abs() / c.potential_scale.max(1e-300), 1e-9);"#,
     },
     Spec {
+        id: FunctionId::Regressor,
         name: "regressor",
-        trait_name: "",
+        trait_name: "Regressor",
+        group: Group::Identification,
+        opt_in: true,
         doc: "The joint-torque regressor `Y(q, qd, qdd)`, `N × P` row-major: `inverse_dynamics = Y π` with `π` the standard parameters (`standard_parameters`: per link `m, m·cx, m·cy, m·cz, Ixx, Ixy, Iyy, Ixz, Iyz, Izz`, about the link frame's origin, link axes; then the joint terms the description gives, `Ia, Fv, Fc` per joint, whose columns are `qdd_i`, `qd_i`, `sgn(qd_i)`), for identification.",
         args: &[Q, Qd, Qdd],
         shape: Shape::REGRESSOR,
@@ -366,10 +612,20 @@ pub const CATALOGUE: &[Spec] = &[
         }],
         needs_regular_mass_matrix: false,
         of_frame: false,
+        needs_base_parameters: false,
+        only_if: OnlyIf::Always,
+        joint_terms_doc: JointTermsDoc {
+            armature: "",
+            friction: "",
+        },
+        recorded_check: r#"let y = regressor(&c.q, &c.qd, &c.qdd, &p); let y_pi: Vec<f64> = y.iter().map(|row| row.iter().zip(&STANDARD).map(|(a, b)| a * b).sum()).collect(); check(i, "regressor · standard parameters", rel_err(&y_pi, &c.tau, s), 1e-9);"#,
     },
     Spec {
+        id: FunctionId::StandardParameters,
         name: "standard_parameters",
-        trait_name: "",
+        trait_name: "StandardParameters",
+        group: Group::Identification,
+        opt_in: true,
         doc: "The description's standard parameters `π`, the columns of `regressor`: per link `m, m·cx, m·cy, m·cz, Ixx, Ixy, Iyy, Ixz, Iyz, Izz` (mass, first moment, inertia about the link frame's origin, link axes), then the joint terms it gives (armature, viscous, Coulomb friction, joint by joint).",
         args: &[],
         shape: Shape::STANDARD,
@@ -379,10 +635,20 @@ pub const CATALOGUE: &[Spec] = &[
         }],
         needs_regular_mass_matrix: false,
         of_frame: false,
+        needs_base_parameters: false,
+        only_if: OnlyIf::Always,
+        joint_terms_doc: JointTermsDoc {
+            armature: "",
+            friction: "",
+        },
+        recorded_check: r#"check(i, "standard_parameters", rel_err(&standard_parameters(&p), &STANDARD, 0.0), 1e-12);"#,
     },
     Spec {
+        id: FunctionId::BaseRegressor,
         name: "base_regressor",
-        trait_name: "",
+        trait_name: "BaseRegressor",
+        group: Group::Identification,
+        opt_in: true,
         doc: "The base regressor `Y_b(q, qd, qdd)`, `N × B` row-major, with `inverse_dynamics = Y_b β` (`β = base_parameters`): the regressor over the parameters regrouped by the closed-form rules (each link's part its joint cannot move, carried into the previous link), the columns the rank analysis keeps (`dynsym identify` prints each base parameter over the standard ones).",
         args: &[Q, Qd, Qdd],
         shape: Shape::BASE_REGRESSOR,
@@ -401,10 +667,20 @@ pub const CATALOGUE: &[Spec] = &[
         }],
         needs_regular_mass_matrix: false,
         of_frame: false,
+        needs_base_parameters: true,
+        only_if: OnlyIf::Always,
+        joint_terms_doc: JointTermsDoc {
+            armature: "",
+            friction: "",
+        },
+        recorded_check: r#"let y = base_regressor(&c.q, &c.qd, &c.qdd, &p); let y_b: Vec<f64> = y.iter().map(|row| row.iter().zip(&BASE).map(|(a, b)| a * b).sum()).collect(); check(i, "base_regressor · base parameters", rel_err(&y_b, &c.tau, s), 1e-9);"#,
     },
     Spec {
+        id: FunctionId::BaseParameters,
         name: "base_parameters",
-        trait_name: "",
+        trait_name: "BaseParameters",
+        group: Group::Identification,
+        opt_in: true,
         doc: "The description's base parameters `β`, the columns of `base_regressor`: combinations of the standard parameters, exact in the description's parameters where the closed-form rules cover them (`dynsym identify` prints them).",
         args: &[],
         shape: Shape::BASE,
@@ -438,10 +714,20 @@ pub const CATALOGUE: &[Spec] = &[
         }],
         needs_regular_mass_matrix: false,
         of_frame: false,
+        needs_base_parameters: true,
+        only_if: OnlyIf::Always,
+        joint_terms_doc: JointTermsDoc {
+            armature: "",
+            friction: "",
+        },
+        recorded_check: r#"check(i, "base_parameters", rel_err(&base_parameters(&p), &BASE, 0.0), 1e-12);"#,
     },
     Spec {
+        id: FunctionId::BaseInverseDynamics,
         name: "base_inverse_dynamics",
-        trait_name: "",
+        trait_name: "BaseInverseDynamics",
+        group: Group::Identification,
+        opt_in: true,
         doc: "The regrouped model: inverse dynamics over the base parameters `beta` alone (`base_parameters` for the description's, or estimates from `dynsym identify`), `tau = Y_b(q, qd, qdd) beta` as one Newton–Euler over the regrouped parameters, the others zero: what an identified robot's controller calls.",
         args: &[Q, Qd, Qdd, Beta],
         shape: Shape::VECTOR,
@@ -454,10 +740,20 @@ pub const CATALOGUE: &[Spec] = &[
         }],
         needs_regular_mass_matrix: false,
         of_frame: false,
+        needs_base_parameters: true,
+        only_if: OnlyIf::Always,
+        joint_terms_doc: JointTermsDoc {
+            armature: "",
+            friction: "",
+        },
+        recorded_check: r#"check(i, "base_inverse_dynamics at the base parameters", rel_err(&base_inverse_dynamics(&c.q, &c.qd, &c.qdd, &BASE, &p), &c.tau, s), 1e-9);"#,
     },
     Spec {
+        id: FunctionId::InverseDynamicsDerivatives,
         name: "inverse_dynamics_derivatives",
         trait_name: "InverseDynamicsDerivatives",
+        group: Group::Derivatives,
+        opt_in: true,
         doc: "The derivatives of `inverse_dynamics` at `(q, qd, qdd)`: `(∂tau/∂q, ∂tau/∂qd)`, each row-major, row `i` the torque `tau_i`, column `j` the input (`∂tau/∂qdd` is `mass_matrix`). Coulomb friction's `sgn` counts as constant (its derivative is 0 but at rest). For linearising the dynamics (MPC, DDP, direct collocation).",
         args: &[Q, Qd, Qdd],
         shape: Shape::MATRIX_PAIR,
@@ -465,7 +761,7 @@ pub const CATALOGUE: &[Spec] = &[
             Form {
                 name: "∂ of inverse_dynamics",
                 build: |b| {
-                    let tau = b.function("inverse_dynamics");
+                    let tau = b.function(FunctionId::InverseDynamics);
                     Some(b.derivatives(&tau, &[Q, Qd]))
                 },
             },
@@ -493,27 +789,47 @@ pub const CATALOGUE: &[Spec] = &[
         ],
         needs_regular_mass_matrix: false,
         of_frame: false,
+        needs_base_parameters: false,
+        only_if: OnlyIf::Always,
+        joint_terms_doc: JointTermsDoc {
+            armature: "",
+            friction: "",
+        },
+        recorded_check: r#"let (a, b) = inverse_dynamics_derivatives(&c.q, &c.qd, &c.qdd, &p); check(i, "inverse_dynamics_derivatives: ∂tau/∂q (per entry)", entry_err(&flat(&a), &c.derivatives[..N * N]), 1e-7); check(i, "inverse_dynamics_derivatives: ∂tau/∂qd (per entry)", entry_err(&flat(&b), &c.derivatives[N * N..2 * N * N]), 1e-7);"#,
     },
     Spec {
+        id: FunctionId::InverseMassMatrix,
         name: "inverse_mass_matrix",
         trait_name: "InverseMassMatrix",
+        group: Group::Derivatives,
+        opt_in: true,
         doc: "`D(q)⁻¹`, row-major, symmetric, by the unrolled `LDLᵀ` of `D` solved for the unit vectors.",
         args: &[Q],
         shape: Shape::MATRIX,
         forms: &[Form {
             name: "LDLᵀ of mass_matrix, unit columns",
             build: |b| {
-                let d = b.function("mass_matrix");
+                let d = b.function(FunctionId::MassMatrix);
                 let d: Vec<Vec<ExprId>> = d.chunks(b.n).map(<[ExprId]>::to_vec).collect();
-                Some(b.inverse(&d))
+                Some(linalg::symmetric_inverse(b.pool, &d))
             },
         }],
         needs_regular_mass_matrix: true,
         of_frame: false,
+        needs_base_parameters: false,
+        only_if: OnlyIf::Always,
+        joint_terms_doc: JointTermsDoc {
+            armature: "",
+            friction: "",
+        },
+        recorded_check: r#"check(i, "inverse_mass_matrix (per entry)", entry_err(&flat(&inverse_mass_matrix(&c.q, &p)), &c.derivatives[4 * N * N..]), 1e-9);"#,
     },
     Spec {
+        id: FunctionId::ForwardDynamicsDerivatives,
         name: "forward_dynamics_derivatives",
         trait_name: "ForwardDynamicsDerivatives",
+        group: Group::Derivatives,
+        opt_in: true,
         doc: "The derivatives of `forward_dynamics` at `(q, qd, tau)`: `(∂qdd/∂q, ∂qdd/∂qd, ∂qdd/∂tau)`, each row-major, row `i` the acceleration `qdd_i`, column `j` the input; `∂qdd/∂x = −D⁻¹ ∂tau/∂x` at `qdd = forward_dynamics(q, qd, tau)`, and `∂qdd/∂tau = D⁻¹`.",
         args: &[Q, Qd, Tau],
         shape: Shape::MATRIX_TRIPLE,
@@ -521,8 +837,8 @@ pub const CATALOGUE: &[Spec] = &[
             Form {
                 name: "−D⁻¹ ∂tau/∂x, the chosen derivatives at qdd = forward_dynamics",
                 build: |b| {
-                    let qdd = b.function("forward_dynamics");
-                    let dtau = b.function("inverse_dynamics_derivatives");
+                    let qdd = b.function(FunctionId::ForwardDynamics);
+                    let dtau = b.function(FunctionId::InverseDynamicsDerivatives);
                     let map: FxHashMap<Symbol, ExprId> =
                         b.symbols(Qdd).iter().copied().zip(qdd).collect();
                     let dtau = b.pool.substitute_all(&dtau, &map);
@@ -536,10 +852,20 @@ pub const CATALOGUE: &[Spec] = &[
         ],
         needs_regular_mass_matrix: true,
         of_frame: false,
+        needs_base_parameters: false,
+        only_if: OnlyIf::Always,
+        joint_terms_doc: JointTermsDoc {
+            armature: "",
+            friction: "",
+        },
+        recorded_check: r#"let (a, b, m) = forward_dynamics_derivatives(&c.q, &c.qd, &c.tau, &p); check(i, "forward_dynamics_derivatives: ∂qdd/∂q (per entry)", entry_err(&flat(&a), &c.derivatives[2 * N * N..3 * N * N]), 1e-7); check(i, "forward_dynamics_derivatives: ∂qdd/∂qd (per entry)", entry_err(&flat(&b), &c.derivatives[3 * N * N..4 * N * N]), 1e-7); check(i, "forward_dynamics_derivatives: ∂qdd/∂tau (per entry)", entry_err(&flat(&m), &c.derivatives[4 * N * N..]), 1e-9);"#,
     },
     Spec {
+        id: FunctionId::LinkPoses,
         name: "link_poses",
         trait_name: "LinkPoses",
+        group: Group::Kinematics,
+        opt_in: false,
         doc: "The pose of every link frame in the base frame, homogeneous: `t[i]` is link `i`'s `[[R, p], [0, 1]]`, row-major (`t[i][r][3]` the origin's coordinate `r`).",
         args: &[Q],
         shape: Shape::POSES,
@@ -549,10 +875,20 @@ pub const CATALOGUE: &[Spec] = &[
         }],
         needs_regular_mass_matrix: false,
         of_frame: false,
+        needs_base_parameters: false,
+        only_if: OnlyIf::Always,
+        joint_terms_doc: JointTermsDoc {
+            armature: "",
+            friction: "",
+        },
+        recorded_check: r#"check(i, "link_poses", rel_err(&link_poses(&c.q, &p).iter().flatten().flatten().copied().collect::<Vec<_>>(), &c.link_poses, 0.0), 1e-9);"#,
     },
     Spec {
+        id: FunctionId::LinkOriginJacobians,
         name: "link_origin_jacobians",
         trait_name: "LinkOriginJacobians",
+        group: Group::Kinematics,
+        opt_in: false,
         doc: "The position Jacobian of every link frame's origin, base axes: `j[i]` is link `i`'s `3 × N` matrix (`ṗ_i = j[i] qd`; columns of the joints after link `i` are zero), what maps a force on the origin to joint torques (`tau = j[i]ᵀ f`).",
         args: &[Q],
         shape: Shape::POSITION_JACOBIANS,
@@ -562,10 +898,20 @@ pub const CATALOGUE: &[Spec] = &[
         }],
         needs_regular_mass_matrix: false,
         of_frame: false,
+        needs_base_parameters: false,
+        only_if: OnlyIf::Always,
+        joint_terms_doc: JointTermsDoc {
+            armature: "",
+            friction: "",
+        },
+        recorded_check: r#"check(i, "link_origin_jacobians", rel_err(&link_origin_jacobians(&c.q, &p).iter().flatten().flatten().copied().collect::<Vec<_>>(), &c.link_origin_jacobians, 0.0), 1e-9);"#,
     },
     Spec {
+        id: FunctionId::FramePose,
         name: "frame_pose",
         trait_name: "FramePose",
+        group: Group::Kinematics,
+        opt_in: false,
         doc: "The pose of the frame in the base frame, homogeneous, row-major: `[[R, p], [0, 1]]`.",
         args: &[Q],
         shape: Shape::POSE,
@@ -579,10 +925,20 @@ pub const CATALOGUE: &[Spec] = &[
         }],
         needs_regular_mass_matrix: false,
         of_frame: true,
+        needs_base_parameters: false,
+        only_if: OnlyIf::Always,
+        joint_terms_doc: JointTermsDoc {
+            armature: "",
+            friction: "",
+        },
+        recorded_check: r#"check(i, "frame_pose", rel_err(&frame_pose(&c.q, &p).iter().flatten().copied().collect::<Vec<_>>(), &c.frame_pose, 0.0), 1e-9);"#,
     },
     Spec {
+        id: FunctionId::Jacobian,
         name: "jacobian",
         trait_name: "Jacobian",
+        group: Group::Kinematics,
+        opt_in: false,
         doc: "The geometric Jacobian of the frame, `6 × N` row-major: rows 0–2 the linear velocity of its point, rows 3–5 the angular velocity, both in base axes (`LOCAL_WORLD_ALIGNED`).",
         args: &[Q],
         shape: Shape::JACOBIAN,
@@ -595,10 +951,20 @@ pub const CATALOGUE: &[Spec] = &[
         }],
         needs_regular_mass_matrix: false,
         of_frame: true,
+        needs_base_parameters: false,
+        only_if: OnlyIf::Always,
+        joint_terms_doc: JointTermsDoc {
+            armature: "",
+            friction: "",
+        },
+        recorded_check: r#"check(i, "jacobian", rel_err(&jacobian(&c.q, &p).iter().flatten().copied().collect::<Vec<_>>(), &c.jacobian, 0.0), 1e-9);"#,
     },
     Spec {
+        id: FunctionId::JacobianDotQd,
         name: "jacobian_dot_qd",
         trait_name: "JacobianDotQd",
+        group: Group::Kinematics,
+        opt_in: false,
         doc: "`J̇(q, qd) qd` of the frame: the acceleration of its point (entries 0–2) and the angular acceleration (3–5) at `qdd = 0`, base axes, what operational-space control subtracts (`ẍ = J qdd + J̇ qd`).",
         args: &[Q, Qd],
         shape: Shape::SIX,
@@ -624,21 +990,39 @@ pub const CATALOGUE: &[Spec] = &[
         ],
         needs_regular_mass_matrix: false,
         of_frame: true,
+        needs_base_parameters: false,
+        only_if: OnlyIf::Always,
+        joint_terms_doc: JointTermsDoc {
+            armature: "",
+            friction: "",
+        },
+        recorded_check: r#"check(i, "jacobian_dot_qd", rel_err(&jacobian_dot_qd(&c.q, &c.qd, &p), &c.jacobian_dot_qd, 0.0), 1e-9);"#,
     },
-];
-
-/// The kinematics functions of [`CATALOGUE`] (the rest are dynamics).
-pub const KINEMATICS: &[&str] = &[
-    "link_poses",
-    "link_origin_jacobians",
-    "frame_pose",
-    "jacobian",
-    "jacobian_dot_qd",
 ];
 
 /// The names of every function, in emission order.
 pub fn names() -> Vec<&'static str> {
     CATALOGUE.iter().map(|s| s.name).collect()
+}
+
+/// The names of the functions of a group, in emission order.
+pub fn names_in(group: Group) -> Vec<&'static str> {
+    CATALOGUE
+        .iter()
+        .filter(|s| s.group == group)
+        .map(|s| s.name)
+        .collect()
+}
+
+/// The names of the functions generated only when named (or with `all`): the identification
+/// functions, whose results grow with `10N` columns and whose code is several times
+/// `inverse_dynamics`', and the derivatives.
+pub fn opt_in_names() -> Vec<&'static str> {
+    CATALOGUE
+        .iter()
+        .filter(|s| s.opt_in)
+        .map(|s| s.name)
+        .collect()
 }
 
 /// The entry of this name.
@@ -736,30 +1120,14 @@ impl Selection {
 }
 
 impl Default for Selection {
-    /// Every function but those of [`OPT_IN`].
+    /// Every function but the opt-in ones ([`Spec::opt_in`]).
     fn default() -> Selection {
         Selection(
-            CATALOGUE
-                .iter()
-                .map(|s| !OPT_IN.contains(&s.name))
-                .collect(),
+            CATALOGUE.iter().map(|s| !s.opt_in).collect(),
             vec![false; CATALOGUE.len()],
         )
     }
 }
-
-/// The functions generated only when named (or with `all`): the identification functions,
-/// whose results grow with `10N` columns and whose code is several times `inverse_dynamics`'.
-pub const OPT_IN: &[&str] = &[
-    "regressor",
-    "standard_parameters",
-    "base_regressor",
-    "base_parameters",
-    "base_inverse_dynamics",
-    "inverse_dynamics_derivatives",
-    "inverse_mass_matrix",
-    "forward_dynamics_derivatives",
-];
 
 /// The random states the base parameters' rank analysis stacks the regressor over.
 pub const BASE_STATES: usize = 200;
@@ -801,6 +1169,54 @@ pub fn closed_forms_affordable(robot: &Robot) -> bool {
 /// 65 k pool nodes against the base frame's 53 k and 23 k).
 pub const CUBIC_FORM_MAX_DOF: usize = 12;
 
+/// The terms of the torques a Newton–Euler pass includes ([`Builder::newton_euler`]): those
+/// left out are zero, so that their terms fold away.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct Terms {
+    /// The velocity terms (Coriolis and centrifugal).
+    pub velocity: bool,
+    /// The acceleration terms (inertial).
+    pub acceleration: bool,
+    /// The gravity terms.
+    pub gravity: bool,
+}
+
+impl Terms {
+    /// The Coriolis and centrifugal torques `C qd`.
+    pub const VELOCITY: Terms = Terms {
+        velocity: true,
+        acceleration: false,
+        gravity: false,
+    };
+    /// The gravity torques `g`.
+    pub const GRAVITY: Terms = Terms {
+        velocity: false,
+        acceleration: false,
+        gravity: true,
+    };
+    /// The whole inverse dynamics `D qdd + C qd + g`.
+    pub const ALL: Terms = Terms {
+        velocity: true,
+        acceleration: true,
+        gravity: true,
+    };
+    /// The bias torques `C qd + g`.
+    pub const BIAS: Terms = Terms {
+        velocity: true,
+        acceleration: false,
+        gravity: true,
+    };
+}
+
+/// How a Newton–Euler pass adds its running sums.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Sums {
+    /// Into flat sums (the pool flattens sums).
+    Flattened,
+    /// Each running sum kept as one term of the next ([`Chain::inverse_dynamics_kept_sums`]).
+    Kept,
+}
+
 /// The shared pieces the forms are built from, each built once on first use.
 pub struct Builder<'a> {
     /// The pool every expression lives in.
@@ -818,9 +1234,12 @@ pub struct Builder<'a> {
     beta: Vec<Symbol>,
     mass_matrix: Option<Vec<Vec<ExprId>>>,
     chain: Option<Chain>,
-    newton_euler: FxHashMap<(bool, bool, bool, bool), Vec<ExprId>>,
+    newton_euler: FxHashMap<(Terms, Sums), Vec<ExprId>>,
     closed: Option<Option<Dynamics>>,
-    chosen: FxHashMap<&'static str, (Vec<ExprId>, &'static str)>,
+    chosen: FxHashMap<FunctionId, (Vec<ExprId>, &'static str)>,
+    /// The entries being built, outermost first: a form that asks for one of them would
+    /// recurse without end ([`Builder::build`] names the cycle instead).
+    visiting: Vec<FunctionId>,
     base: Option<crate::regressor::BaseParameters>,
     /// In symbolic mode with parameters, the argument arrays' symbols: what depends on the
     /// parameters alone costs nothing ([`super::cost_with`]).
@@ -865,6 +1284,7 @@ impl<'a> Builder<'a> {
             newton_euler: FxHashMap::default(),
             closed: None,
             chosen: FxHashMap::default(),
+            visiting: Vec::new(),
             base: None,
             inputs,
         }
@@ -905,13 +1325,19 @@ impl<'a> Builder<'a> {
 
     /// The chosen expressions of a catalogue entry, built (and memoised) on first use, with the
     /// name of the form chosen.
+    ///
+    /// # Panics
+    ///
+    /// If a form of the entry asks, directly or through other entries, for the entry itself (a
+    /// cycle between forms, which would otherwise recurse until the stack overflows): the
+    /// message names the cycle.
     pub fn build(&mut self, spec: &'static Spec) -> (Vec<ExprId>, &'static str) {
-        if let Some(done) = self.chosen.get(spec.name) {
+        if let Some(done) = self.chosen.get(&spec.id) {
             return done.clone();
         }
         let mut best: Option<(Vec<ExprId>, &'static str, usize)> = None;
         for form in spec.forms {
-            let Some(roots) = (form.build)(self) else {
+            let Some(roots) = self.build_form(spec, form) else {
                 continue;
             };
             let c = cost_with(self.pool, &roots, self.inputs.as_ref());
@@ -920,8 +1346,33 @@ impl<'a> Builder<'a> {
             }
         }
         let (roots, form, _) = best.expect("one form of every entry is always available");
-        self.chosen.insert(spec.name, (roots.clone(), form));
+        self.chosen.insert(spec.id, (roots.clone(), form));
         (roots, form)
+    }
+
+    /// One form of an entry's expressions (`None` where not affordable), with the entry marked
+    /// as being built, so that the form's asking for it again is caught as a cycle.
+    ///
+    /// # Panics
+    ///
+    /// On a cycle between forms, as [`Builder::build`].
+    pub fn build_form(&mut self, spec: &'static Spec, form: &Form) -> Option<Vec<ExprId>> {
+        if let Some(at) = self.visiting.iter().position(|id| *id == spec.id) {
+            let cycle: Vec<&str> = self.visiting[at..]
+                .iter()
+                .chain([&spec.id])
+                .map(|id| id.name())
+                .collect();
+            panic!(
+                "a cycle between the catalogue's forms: {} (form \"{}\")",
+                cycle.join(" → "),
+                form.name
+            );
+        }
+        self.visiting.push(spec.id);
+        let roots = (form.build)(self);
+        self.visiting.pop();
+        roots
     }
 
     /// The base parameters of the robot, by the rank analysis of its regressor at the
@@ -975,10 +1426,9 @@ impl<'a> Builder<'a> {
         self.base.take()
     }
 
-    /// The chosen expressions of the catalogue entry of this name.
-    pub fn function(&mut self, name: &str) -> Vec<ExprId> {
-        let spec = spec(name).expect("a catalogue entry");
-        self.build(spec).0
+    /// The chosen expressions of this catalogue entry.
+    pub fn function(&mut self, id: FunctionId) -> Vec<ExprId> {
+        self.build(id.spec()).0
     }
 
     /// `D` by the composite-inertia recursion, compact.
@@ -1008,17 +1458,10 @@ impl<'a> Builder<'a> {
         self.n <= CUBIC_FORM_MAX_DOF
     }
 
-    /// The symbolic Newton–Euler with the velocity, acceleration and gravity terms asked for
-    /// (zeros otherwise, so their terms fold away); `kept`: with running sums kept as one term
-    /// ([`Chain::inverse_dynamics_kept_sums`]).
-    pub fn newton_euler(
-        &mut self,
-        velocity: bool,
-        acceleration: bool,
-        gravity: bool,
-        kept: bool,
-    ) -> Vec<ExprId> {
-        let key = (velocity, acceleration, gravity, kept);
+    /// The symbolic Newton–Euler with the terms asked for (zeros for the others, so that their
+    /// terms fold away), its running sums as [`Sums`] says.
+    pub fn newton_euler(&mut self, terms: Terms, sums: Sums) -> Vec<ExprId> {
+        let key = (terms, sums);
         if let Some(done) = self.newton_euler.get(&key) {
             return done.clone();
         }
@@ -1026,19 +1469,26 @@ impl<'a> Builder<'a> {
             self.chain = Some(Chain::new(self.pool, &self.low));
         }
         let zeros = vec![self.pool.zero(); self.n];
-        let qd = if velocity {
+        let qd = if terms.velocity {
             self.vars(Qd)
         } else {
             zeros.clone()
         };
-        let qdd = if acceleration { self.vars(Qdd) } else { zeros };
-        let z = self.pool.zero();
-        let g = if gravity { self.low.gravity } else { [z, z, z] };
-        let chain = self.chain.as_ref().expect("just built");
-        let tau = if kept {
-            chain.inverse_dynamics_kept_sums(self.pool, &qd, &qdd, &g)
+        let qdd = if terms.acceleration {
+            self.vars(Qdd)
         } else {
-            chain.inverse_dynamics(self.pool, &qd, &qdd, &g)
+            zeros
+        };
+        let z = self.pool.zero();
+        let g = if terms.gravity {
+            self.low.gravity
+        } else {
+            [z, z, z]
+        };
+        let chain = self.chain.as_ref().expect("just built");
+        let tau = match sums {
+            Sums::Kept => chain.inverse_dynamics_kept_sums(self.pool, &qd, &qdd, &g),
+            Sums::Flattened => chain.inverse_dynamics(self.pool, &qd, &qdd, &g),
         };
         self.newton_euler.insert(key, tau.clone());
         tau
@@ -1121,16 +1571,16 @@ impl<'a> Builder<'a> {
 
     /// The chosen `coriolis_torque` plus the chosen `gravity` (plus the friction, if any).
     pub fn separate_bias(&mut self) -> Vec<ExprId> {
-        let c = self.function("coriolis_torque");
-        let g = self.function("gravity");
+        let c = self.function(FunctionId::CoriolisTorque);
+        let g = self.function(FunctionId::Gravity);
         let h = (0..self.n).map(|k| self.pool.add(c[k], g[k])).collect();
         self.with_friction(h)
     }
 
     /// The bias torques `C qd + g` by the Newton–Euler ([`Builder::newton_euler`]), plus the
     /// friction, if any.
-    pub fn bias(&mut self, kept: bool) -> Vec<ExprId> {
-        let h = self.newton_euler(true, false, true, kept);
+    pub fn bias(&mut self, sums: Sums) -> Vec<ExprId> {
+        let h = self.newton_euler(Terms::BIAS, sums);
         self.with_friction(h)
     }
 
@@ -1158,7 +1608,7 @@ impl<'a> Builder<'a> {
 
     /// The chosen `mass_matrix` times `qdd`, plus `h`.
     pub fn inertial_plus(&mut self, h: &[ExprId]) -> Vec<ExprId> {
-        let d = self.function("mass_matrix");
+        let d = self.function(FunctionId::MassMatrix);
         let qdd = self.vars(Qdd);
         let n = self.n;
         (0..n)
@@ -1191,7 +1641,7 @@ impl<'a> Builder<'a> {
     /// `(∂qdd/∂q, ∂qdd/∂qd, D⁻¹)` row-major with the chosen `inverse_mass_matrix`
     /// ([`Builder::forward_derivatives_with`]).
     pub fn forward_derivatives(&mut self, dtau: &[ExprId]) -> Vec<ExprId> {
-        let minv = self.function("inverse_mass_matrix");
+        let minv = self.function(FunctionId::InverseMassMatrix);
         self.forward_derivatives_with(dtau, minv)
     }
 
@@ -1241,7 +1691,7 @@ impl<'a> Builder<'a> {
     /// quantities ([`Chain::forward_dynamics_and_derivatives`]).
     pub fn forward_derivatives_shared(&mut self) -> Vec<ExprId> {
         let n = self.n;
-        let minv = self.function("inverse_mass_matrix");
+        let minv = self.function(FunctionId::InverseMassMatrix);
         let qd = self.vars(Qd);
         let tau = self.vars(Tau);
         let friction = self.friction();
@@ -1258,7 +1708,7 @@ impl<'a> Builder<'a> {
                         }
                     })
                     .collect();
-                times_vector(pool, &m, &rhs)
+                linalg::times_vector(pool, &m, &rhs)
             })
         });
         self.add_viscous(&mut dtau);
@@ -1268,7 +1718,7 @@ impl<'a> Builder<'a> {
     /// `∂(C qd + friction)/∂qd = 2 C + diag(Fv)`, row-major (the Christoffel symbols are
     /// symmetric in their first two indices).
     pub fn twice_coriolis_plus_viscous(&mut self) -> Vec<ExprId> {
-        let c = self.function("coriolis_matrix");
+        let c = self.function(FunctionId::CoriolisMatrix);
         let two = Number::int(2);
         let n = self.n;
         let viscous: Vec<Option<ExprId>> = self.low.joint_terms.iter().map(|t| t[1]).collect();
@@ -1284,45 +1734,12 @@ impl<'a> Builder<'a> {
             .collect()
     }
 
-    /// `d⁻¹` row-major by `ldlt_solve` of the unit vectors (one factorisation: its nodes are
-    /// shared across the columns).
-    pub fn inverse(&mut self, d: &[Vec<ExprId>]) -> Vec<ExprId> {
-        let n = d.len();
-        let (zero, one) = (self.pool.zero(), self.pool.one());
-        let columns: Vec<Vec<ExprId>> = (0..n)
-            .map(|j| {
-                let e: Vec<ExprId> = (0..n).map(|i| if i == j { one } else { zero }).collect();
-                ldlt_solve(self.pool, d, &e)
-            })
-            .collect();
-        // Symmetric: the upper triangle from the columns, mirrored.
-        let mut out = vec![zero; n * n];
-        for i in 0..n {
-            for j in i..n {
-                out[i * n + j] = columns[j][i];
-                out[j * n + i] = columns[j][i];
-            }
-        }
-        out
-    }
-
-    /// `D x = tau − h`, by `ldlt_solve`.
+    /// `D x = tau − h`, by [`linalg::ldlt_solve`].
     pub fn solve(&mut self, d: &[Vec<ExprId>], h: &[ExprId]) -> Vec<ExprId> {
         let tau = self.vars(Tau);
         let rhs: Vec<ExprId> = (0..self.n).map(|i| self.pool.sub(tau[i], h[i])).collect();
-        ldlt_solve(self.pool, d, &rhs)
+        linalg::ldlt_solve(self.pool, d, &rhs)
     }
-}
-
-/// `m v` for `m` row-major `n × n`, `n` the length of `v`.
-fn times_vector(pool: &mut Pool, m: &[ExprId], v: &[ExprId]) -> Vec<ExprId> {
-    let n = v.len();
-    (0..n)
-        .map(|i| {
-            let terms: Vec<ExprId> = (0..n).map(|k| pool.mul(m[i * n + k], v[k])).collect();
-            pool.add_all(&terms)
-        })
-        .collect()
 }
 
 /// `m`'s entries, row-major.
@@ -1330,65 +1747,114 @@ fn flat(m: &[Vec<ExprId>]) -> Vec<ExprId> {
     m.iter().flatten().copied().collect()
 }
 
-/// Solves `D x = b` for symmetric positive definite `D` by `D = L diag(e) Lᵀ`, unrolled.
-fn ldlt_solve(pool: &mut Pool, d: &[Vec<ExprId>], b: &[ExprId]) -> Vec<ExprId> {
-    let n = d.len();
-    let z = pool.zero();
-    let mut l = vec![vec![z; n]; n];
-    let mut e = vec![z; n];
-    let mut inv_e = vec![z; n];
-    for j in 0..n {
-        let mut terms = vec![d[j][j]];
-        for k in 0..j {
-            let t = pool.mul_all(&[l[j][k], l[j][k], e[k]]);
-            terms.push(pool.neg(t));
-        }
-        e[j] = pool.add_all(&terms);
-        inv_e[j] = pool.pow(e[j], -1);
-        for i in j + 1..n {
-            let mut terms = vec![d[i][j]];
-            for k in 0..j {
-                let t = pool.mul_all(&[l[i][k], l[j][k], e[k]]);
-                terms.push(pool.neg(t));
-            }
-            let s = pool.add_all(&terms);
-            l[i][j] = pool.mul(s, inv_e[j]);
-        }
-    }
-    // L y = b, then diag(e) Lᵀ x = y.
-    let mut y = vec![z; n];
-    for i in 0..n {
-        let mut terms = vec![b[i]];
-        for k in 0..i {
-            let t = pool.mul(l[i][k], y[k]);
-            terms.push(pool.neg(t));
-        }
-        y[i] = pool.add_all(&terms);
-    }
-    let mut x = vec![z; n];
-    for i in (0..n).rev() {
-        let mut terms = vec![pool.mul(y[i], inv_e[i])];
-        for k in i + 1..n {
-            let t = pool.mul(l[k][i], x[k]);
-            terms.push(pool.neg(t));
-        }
-        x[i] = pool.add_all(&terms);
-    }
-    x
-}
-
 #[cfg(test)]
 mod tests {
-    use super::{CATALOGUE, KINEMATICS, spec};
+    use super::{Builder, CATALOGUE, ClosedForms, FunctionId, Group, names_in, spec};
 
+    /// The groups are contiguous, in the order the CLI and the docs list them, so that the
+    /// kinematics come after the dynamics.
     #[test]
-    fn the_kinematics_are_catalogue_entries_after_the_dynamics() {
-        for name in KINEMATICS {
-            assert!(spec(name).is_some(), "{name}");
+    fn the_groups_are_contiguous_with_the_kinematics_last() {
+        let order = [
+            Group::Dynamics,
+            Group::Identification,
+            Group::Derivatives,
+            Group::Kinematics,
+        ];
+        let ranks: Vec<usize> = CATALOGUE
+            .iter()
+            .map(|s| order.iter().position(|g| *g == s.group).unwrap())
+            .collect();
+        assert!(ranks.windows(2).all(|w| w[0] <= w[1]), "{ranks:?}");
+        let kinematics = names_in(Group::Kinematics);
+        let tail: Vec<&str> = CATALOGUE[CATALOGUE.len() - kinematics.len()..]
+            .iter()
+            .map(|s| s.name)
+            .collect();
+        assert_eq!(tail, kinematics);
+    }
+
+    /// Each entry's id, name and trait agree, and the opt-in ones are the identification and
+    /// derivative functions.
+    #[test]
+    fn every_entry_is_at_its_id_and_named_after_it() {
+        for s in CATALOGUE {
+            assert_eq!(s.id.spec().name, s.name);
+            assert_eq!(spec(s.name).map(|e| e.id), Some(s.id));
+            let camel: String = s
+                .name
+                .split('_')
+                .map(|w| w[..1].to_uppercase() + &w[1..])
+                .collect();
+            assert_eq!(s.trait_name, camel, "{}", s.name);
+            assert_eq!(format!("{:?}", s.id), camel);
+            assert_eq!(
+                s.opt_in,
+                matches!(s.group, Group::Identification | Group::Derivatives),
+                "{}",
+                s.name
+            );
+            assert!(
+                s.recorded_check.contains(&format!("{}(", s.name)),
+                "{}",
+                s.name
+            );
         }
-        let first = CATALOGUE.len() - KINEMATICS.len();
-        let tail: Vec<&str> = CATALOGUE[first..].iter().map(|s| s.name).collect();
-        assert_eq!(tail, KINEMATICS);
+    }
+
+    /// Every form of every entry, each in a fresh builder (so that what it asks for is built
+    /// through the forms of other entries, not found memoised), on robots with and without joint
+    /// terms and parameters: none asks for an entry that is being built. A cycle would panic
+    /// naming it ([`Builder::build_form`]) rather than loop.
+    #[test]
+    fn no_form_asks_for_an_entry_being_built() {
+        let load = |name: &str| {
+            let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join("../robots")
+                .join(name);
+            crate::robot::load(&path).unwrap_or_else(|e| panic!("{e}"))
+        };
+        for robot in [
+            load("planar_rr.yaml"),
+            load("puma560.yaml"),
+            spatial_chain(3),
+        ] {
+            for mode in [
+                crate::kinematics::Mode::Numeric,
+                crate::kinematics::Mode::Symbolic,
+            ] {
+                for s in CATALOGUE {
+                    for form in s.forms {
+                        let mut pool = crate::expr::Pool::new();
+                        let frame = crate::codegen::Frame::tip(&robot);
+                        let mut b =
+                            Builder::new(&mut pool, &robot, mode, ClosedForms::Never, frame);
+                        b.build_form(s, form);
+                    }
+                }
+            }
+        }
+    }
+
+    /// A form that asks for its own entry is reported as a cycle, named.
+    #[test]
+    #[should_panic(expected = "a cycle between the catalogue's forms: mass_matrix → mass_matrix")]
+    fn a_form_asking_for_its_own_entry_is_a_named_cycle() {
+        static CYCLIC: super::Form = super::Form {
+            name: "cyclic",
+            build: |b| Some(b.function(FunctionId::MassMatrix)),
+        };
+        let robot = spatial_chain(2);
+        let mut pool = crate::expr::Pool::new();
+        let frame = crate::codegen::Frame::tip(&robot);
+        let mut b = Builder::new(
+            &mut pool,
+            &robot,
+            crate::kinematics::Mode::Numeric,
+            ClosedForms::Never,
+            frame,
+        );
+        b.build_form(FunctionId::MassMatrix.spec(), &CYCLIC);
     }
 
     /// An `n`-link spatial chain (general origins and axes), numbers only.

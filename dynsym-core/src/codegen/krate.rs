@@ -210,82 +210,9 @@ pub fn files_with(
 }
 
 /// The statement of `tests/reference.rs` that checks one generated function at recorded case `c`
-/// (with `i` its index, `s` its torque scale, `p` the parameters), or `None` for a name the
-/// catalogue does not have.
+/// ([`super::catalogue::Spec::recorded_check`]), or `None` for a name the catalogue does not have.
 fn recorded_check(name: &str) -> Option<&'static str> {
-    Some(match name {
-        "mass_matrix" => {
-            r#"check(i, "mass_matrix (per entry)", entry_err(&flat(&mass_matrix(&c.q, &p)), &flat(&c.mass_matrix)), 1e-9);"#
-        }
-        "coriolis_matrix" => {
-            r#"check(i, "coriolis_matrix (per entry)", entry_err(&flat(&coriolis_matrix(&c.q, &c.qd, &p)), &flat(&c.coriolis_matrix)), 1e-8); check(i, "coriolis_matrix · qd", rel_err(&mat_vec(&coriolis_matrix(&c.q, &c.qd, &p), &c.qd), &c.coriolis_torque, s), 1e-9);"#
-        }
-        "coriolis_torque" => {
-            r#"check(i, "coriolis_torque", rel_err(&coriolis_torque(&c.q, &c.qd, &p), &c.coriolis_torque, s), 1e-9);"#
-        }
-        "gravity" => r#"check(i, "gravity", rel_err(&gravity(&c.q, &p), &c.gravity, s), 1e-9);"#,
-        "nonlinear_effects" => {
-            r#"check(i, "nonlinear_effects", rel_err(&nonlinear_effects(&c.q, &c.qd, &p), &add(&c.coriolis_torque, &c.gravity, &c.friction), s), 1e-9);"#
-        }
-        "friction" => {
-            r#"check(i, "friction", rel_err(&friction(&c.qd, &p), &c.friction, s), 1e-9);"#
-        }
-        "dynamics_terms" => {
-            r#"let (d, h) = dynamics_terms(&c.q, &c.qd, &p); check(i, "dynamics_terms: D (per entry)", entry_err(&flat(&d), &flat(&c.mass_matrix)), 1e-9); check(i, "dynamics_terms: h", rel_err(&h, &add(&c.coriolis_torque, &c.gravity, &c.friction), s), 1e-9);"#
-        }
-        "regressor" => {
-            r#"let y = regressor(&c.q, &c.qd, &c.qdd, &p); let y_pi: Vec<f64> = y.iter().map(|row| row.iter().zip(&STANDARD).map(|(a, b)| a * b).sum()).collect(); check(i, "regressor · standard parameters", rel_err(&y_pi, &c.tau, s), 1e-9);"#
-        }
-        "base_regressor" => {
-            r#"let y = base_regressor(&c.q, &c.qd, &c.qdd, &p); let y_b: Vec<f64> = y.iter().map(|row| row.iter().zip(&BASE).map(|(a, b)| a * b).sum()).collect(); check(i, "base_regressor · base parameters", rel_err(&y_b, &c.tau, s), 1e-9);"#
-        }
-        "base_inverse_dynamics" => {
-            r#"check(i, "base_inverse_dynamics at the base parameters", rel_err(&base_inverse_dynamics(&c.q, &c.qd, &c.qdd, &BASE, &p), &c.tau, s), 1e-9);"#
-        }
-        "inverse_dynamics_derivatives" => {
-            r#"let (a, b) = inverse_dynamics_derivatives(&c.q, &c.qd, &c.qdd, &p); check(i, "inverse_dynamics_derivatives: ∂tau/∂q (per entry)", entry_err(&flat(&a), &c.derivatives[..N * N]), 1e-7); check(i, "inverse_dynamics_derivatives: ∂tau/∂qd (per entry)", entry_err(&flat(&b), &c.derivatives[N * N..2 * N * N]), 1e-7);"#
-        }
-        "inverse_mass_matrix" => {
-            r#"check(i, "inverse_mass_matrix (per entry)", entry_err(&flat(&inverse_mass_matrix(&c.q, &p)), &c.derivatives[4 * N * N..]), 1e-9);"#
-        }
-        "forward_dynamics_derivatives" => {
-            r#"let (a, b, m) = forward_dynamics_derivatives(&c.q, &c.qd, &c.tau, &p); check(i, "forward_dynamics_derivatives: ∂qdd/∂q (per entry)", entry_err(&flat(&a), &c.derivatives[2 * N * N..3 * N * N]), 1e-7); check(i, "forward_dynamics_derivatives: ∂qdd/∂qd (per entry)", entry_err(&flat(&b), &c.derivatives[3 * N * N..4 * N * N]), 1e-7); check(i, "forward_dynamics_derivatives: ∂qdd/∂tau (per entry)", entry_err(&flat(&m), &c.derivatives[4 * N * N..]), 1e-9);"#
-        }
-        "base_parameters" => {
-            r#"check(i, "base_parameters", rel_err(&base_parameters(&p), &BASE, 0.0), 1e-12);"#
-        }
-        "standard_parameters" => {
-            r#"check(i, "standard_parameters", rel_err(&standard_parameters(&p), &STANDARD, 0.0), 1e-12);"#
-        }
-        "inverse_dynamics" => {
-            r#"check(i, "inverse_dynamics", rel_err(&inverse_dynamics(&c.q, &c.qd, &c.qdd, &p), &c.tau, s), 1e-9);"#
-        }
-        "forward_dynamics" => {
-            r#"check(i, "forward_dynamics", rel_err(&forward_dynamics(&c.q, &c.qd, &c.tau, &p), &c.qdd, 0.0), c.forward_tolerance);"#
-        }
-        "kinetic_energy" => {
-            r#"check(i, "kinetic_energy", rel_err(&[kinetic_energy(&c.q, &c.qd, &p)], &[quadratic_form(&c.mass_matrix, &c.qd) / 2.0], 0.0), 1e-9);"#
-        }
-        "potential_energy" => {
-            r#"check(i, "potential_energy", (potential_energy(&c.q, &p) - c.potential_energy).abs() / c.potential_scale.max(1e-300), 1e-9);"#
-        }
-        "link_poses" => {
-            r#"check(i, "link_poses", rel_err(&link_poses(&c.q, &p).iter().flatten().flatten().copied().collect::<Vec<_>>(), &c.link_poses, 0.0), 1e-9);"#
-        }
-        "link_origin_jacobians" => {
-            r#"check(i, "link_origin_jacobians", rel_err(&link_origin_jacobians(&c.q, &p).iter().flatten().flatten().copied().collect::<Vec<_>>(), &c.link_origin_jacobians, 0.0), 1e-9);"#
-        }
-        "frame_pose" => {
-            r#"check(i, "frame_pose", rel_err(&frame_pose(&c.q, &p).iter().flatten().copied().collect::<Vec<_>>(), &c.frame_pose, 0.0), 1e-9);"#
-        }
-        "jacobian" => {
-            r#"check(i, "jacobian", rel_err(&jacobian(&c.q, &p).iter().flatten().copied().collect::<Vec<_>>(), &c.jacobian, 0.0), 1e-9);"#
-        }
-        "jacobian_dot_qd" => {
-            r#"check(i, "jacobian_dot_qd", rel_err(&jacobian_dot_qd(&c.q, &c.qd, &p), &c.jacobian_dot_qd, 0.0), 1e-9);"#
-        }
-        _ => return None,
-    })
+    super::catalogue::spec(name).map(|s| s.recorded_check)
 }
 
 /// The standard parameters of `robot` at its parameters' defaults, from the description's

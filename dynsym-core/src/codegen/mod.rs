@@ -201,10 +201,9 @@ pub fn check_results_emittable(
     limit: usize,
 ) -> Result<(), Error> {
     let dof = robot.dof();
-    let friction = robot.has_friction();
     let results: usize = selection
         .specs()
-        .filter(|s| s.name != "friction" || friction)
+        .filter(|s| s.applies_to(robot))
         .map(|s| s.shape.len(Sizes::from(dof)))
         .sum();
     if results > limit {
@@ -705,23 +704,6 @@ pub fn parse_point(text: &str) -> Result<[f64; 3], String> {
     Ok(point)
 }
 
-/// What a function's documentation adds for a robot with joint terms
-/// ([`crate::robot::JointDynamics`]); nothing for a rigid-body model, whose code stays as it was.
-fn joint_terms_doc(name: &str, armature: bool, friction: bool) -> &'static str {
-    match name {
-        "mass_matrix" | "dynamics_terms" | "kinetic_energy" if armature => {
-            " The joints' armatures (rotor inertias) are on `D`'s diagonal."
-        }
-        "nonlinear_effects" | "dynamics_terms" | "inverse_dynamics" if friction => {
-            " It includes the joints' friction `Fv qd + Fc sgn(qd)` (`friction`)."
-        }
-        "forward_dynamics" if friction => {
-            " The torques are reduced by the joints' friction `Fv qd + Fc sgn(qd)` (`friction`) first."
-        }
-        _ => "",
-    }
-}
-
 /// What [`Functions::with`] generates.
 #[derive(Clone, Debug)]
 pub struct Options {
@@ -742,7 +724,7 @@ pub struct Options {
 }
 
 impl Options {
-    /// Every function but the opt-in ones ([`catalogue::OPT_IN`]), in this mode.
+    /// Every function but the opt-in ones ([`catalogue::Spec::opt_in`]), in this mode.
     pub fn new(mode: Mode) -> Options {
         Options {
             mode,
@@ -782,16 +764,19 @@ impl Functions {
                 name: p.name.clone(),
             });
         }
-        if options.selection.names("friction") && !robot.has_friction() {
-            return Err(Error::NoFriction {
-                robot: robot.name.clone(),
-            });
-        }
-        if options
+        if let Some(spec) = options
             .selection
             .specs()
-            .any(|s| s.name.starts_with("base_"))
+            .find(|s| options.selection.names(s.name) && !s.applies_to(robot))
         {
+            return Err(match spec.only_if {
+                catalogue::OnlyIf::Always => unreachable!("every robot"),
+                catalogue::OnlyIf::RobotHasFriction => Error::NoFriction {
+                    robot: robot.name.clone(),
+                },
+            });
+        }
+        if options.selection.specs().any(|s| s.needs_base_parameters) {
             crate::regressor::check_rank_size(robot).map_err(Error::RankTooLarge)?;
         }
         if options.emitted {
@@ -813,7 +798,7 @@ impl Functions {
             let friction = robot.has_friction();
             let armature = b.low.has_armature();
             for spec in options.selection.specs() {
-                if spec.name == "friction" && !friction {
+                if !spec.applies_to(robot) {
                     continue;
                 }
                 *building = spec.name;
@@ -823,7 +808,11 @@ impl Functions {
                 } else {
                     spec.doc.to_owned()
                 };
-                doc.push_str(joint_terms_doc(spec.name, armature, friction));
+                let joint_terms = spec.joint_terms_doc(armature, friction);
+                if !joint_terms.is_empty() {
+                    doc.push(' ');
+                    doc.push_str(joint_terms);
+                }
                 if spec.name == "base_parameters" {
                     let base = b.base();
                     let list: Vec<String> = base
@@ -907,13 +896,12 @@ impl Functions {
     }
 
     /// What the functions are, for titles: "Equations of motion" unless every one is of the
-    /// kinematics ([`catalogue::KINEMATICS`]), then "Kinematics".
+    /// kinematics ([`catalogue::Group::Kinematics`]), then "Kinematics".
     pub fn title(&self) -> &'static str {
         if !self.functions.is_empty()
-            && self
-                .functions
-                .iter()
-                .all(|f| catalogue::KINEMATICS.contains(&f.name))
+            && self.functions.iter().all(|f| {
+                catalogue::spec(f.name).is_some_and(|s| s.group == catalogue::Group::Kinematics)
+            })
         {
             "Kinematics"
         } else {

@@ -1,11 +1,15 @@
 //! Linear algebra over pool expressions: 3-vectors ([`V3`]) and 3×3 matrices ([`M3`]) in
 //! the expanded or the compact [`Algebra`], and, for the recursions on compact expressions, the
 //! sums that keep a running sum as one term (`add_kept`) and the symmetric-matrix helpers.
-//! `spatial` builds spatial vectors and inertias on them. Nothing here knows a robot.
+//! `spatial` builds spatial vectors and inertias on them; `solve` the unrolled `LDLᵀ` solve and
+//! inverse of symbolic matrices. Nothing here knows a robot.
 
 use crate::expr::{ExprId, Number, Pool};
 
+mod solve;
 pub(crate) mod spatial;
+
+pub use solve::{ldlt_solve, symmetric_inverse, times_vector};
 
 const C: Algebra = Algebra::Compact;
 
