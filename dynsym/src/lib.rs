@@ -51,7 +51,7 @@
 //! - `libm`: they are the `libm` crate's, so the derive works in a `#![no_std]` crate
 //!   (`default-features = false, features = ["libm"]`). With both, `libm` is used.
 //! - `nalgebra`: the module `dynsym::nalgebra`, conversions of the results to `SVector` and
-//!   `SMatrix` and the extension trait `DynamicsNalgebra`.
+//!   `SMatrix` and an extension trait per function (`GravityNalgebra::gravity_na`, …).
 //!
 //! Without features the crate has no dependencies at run time.
 #![no_std]
@@ -136,9 +136,6 @@ pub mod math {
     }
 }
 
-#[cfg(feature = "nalgebra")]
-pub mod nalgebra;
-
 /// A robot with `N` degrees of freedom and its parameters. Implemented by
 /// `#[derive(Dynamics)]`; each generated function has a trait of its own, so that code generic
 /// over robots asks for just what it calls (`R: Gravity<N>` for gravity compensation).
@@ -147,107 +144,6 @@ pub trait Model<const N: usize> {
     type Params: Default + Copy;
     /// Degrees of freedom.
     const DOF: usize = N;
-}
-
-/// The mass matrix.
-pub trait MassMatrix<const N: usize>: Model<N> {
-    /// The mass matrix `D(q)`, symmetric positive definite; row-major: `m[i][j]` is row `i`,
-    /// column `j`.
-    fn mass_matrix(q: &[f64; N], p: &Self::Params) -> [[f64; N]; N];
-}
-
-/// The Coriolis/centrifugal matrix.
-pub trait CoriolisMatrix<const N: usize>: Model<N> {
-    /// The Christoffel Coriolis/centrifugal matrix `C(q, qd)`, not symmetric; row-major:
-    /// `m[i][j]` is row `i`, column `j`, so `(C qd)[i] = Σ_j m[i][j] qd[j]`.
-    fn coriolis_matrix(q: &[f64; N], qd: &[f64; N], p: &Self::Params) -> [[f64; N]; N];
-}
-
-/// The Coriolis and centrifugal torques.
-pub trait CoriolisTorque<const N: usize>: Model<N> {
-    /// `C(q, qd) qd`, computed directly.
-    fn coriolis_torque(q: &[f64; N], qd: &[f64; N], p: &Self::Params) -> [f64; N];
-}
-
-/// The gravity torques.
-pub trait Gravity<const N: usize>: Model<N> {
-    /// The gravity torques `g(q)`.
-    fn gravity(q: &[f64; N], p: &Self::Params) -> [f64; N];
-}
-
-/// The derivatives of the inverse dynamics.
-pub trait InverseDynamicsDerivatives<const N: usize>: Model<N> {
-    /// `(∂tau/∂q, ∂tau/∂qd)` at `(q, qd, qdd)`, row `i` the torque, column `j` the input.
-    #[allow(clippy::type_complexity)]
-    fn inverse_dynamics_derivatives(
-        q: &[f64; N],
-        qd: &[f64; N],
-        qdd: &[f64; N],
-        p: &Self::Params,
-    ) -> ([[f64; N]; N], [[f64; N]; N]);
-}
-
-/// The inverse of the mass matrix.
-pub trait InverseMassMatrix<const N: usize>: Model<N> {
-    /// `D(q)⁻¹`.
-    fn inverse_mass_matrix(q: &[f64; N], p: &Self::Params) -> [[f64; N]; N];
-}
-
-/// The derivatives of the forward dynamics.
-pub trait ForwardDynamicsDerivatives<const N: usize>: Model<N> {
-    /// `(∂qdd/∂q, ∂qdd/∂qd, ∂qdd/∂tau)` at `(q, qd, tau)`; the last is `D⁻¹`.
-    #[allow(clippy::type_complexity)]
-    fn forward_dynamics_derivatives(
-        q: &[f64; N],
-        qd: &[f64; N],
-        tau: &[f64; N],
-        p: &Self::Params,
-    ) -> ([[f64; N]; N], [[f64; N]; N], [[f64; N]; N]);
-}
-
-/// The joints' friction, for a description that gives `viscous` or `coulomb` terms (not part of
-/// [`Dynamics`]: a rigid-body model has none).
-pub trait Friction<const N: usize>: Model<N> {
-    /// `Fv qd + Fc sgn(qd)` per joint, `sgn(0) = 0`.
-    fn friction(qd: &[f64; N], p: &Self::Params) -> [f64; N];
-}
-
-/// The bias torques of a computed-torque loop.
-pub trait NonlinearEffects<const N: usize>: Model<N> {
-    /// `C(q, qd) qd + g(q)` in one call.
-    fn nonlinear_effects(q: &[f64; N], qd: &[f64; N], p: &Self::Params) -> [f64; N];
-}
-
-/// The mass matrix and the bias torques in one call.
-pub trait DynamicsTerms<const N: usize>: Model<N> {
-    /// `(D(q), C(q, qd) qd + g(q))`, so that `tau = D qdd + h`: the sines, cosines and
-    /// kinematics they share computed once.
-    #[allow(clippy::type_complexity)]
-    fn dynamics_terms(q: &[f64; N], qd: &[f64; N], p: &Self::Params) -> ([[f64; N]; N], [f64; N]);
-}
-
-/// Inverse dynamics.
-pub trait InverseDynamics<const N: usize>: Model<N> {
-    /// `tau = D qdd + C qd + g`.
-    fn inverse_dynamics(q: &[f64; N], qd: &[f64; N], qdd: &[f64; N], p: &Self::Params) -> [f64; N];
-}
-
-/// Forward dynamics.
-pub trait ForwardDynamics<const N: usize>: Model<N> {
-    /// `qdd = D⁻¹ (tau − C qd − g)`.
-    fn forward_dynamics(q: &[f64; N], qd: &[f64; N], tau: &[f64; N], p: &Self::Params) -> [f64; N];
-}
-
-/// The kinetic energy.
-pub trait KineticEnergy<const N: usize>: Model<N> {
-    /// `½ qdᵀ D qd`.
-    fn kinetic_energy(q: &[f64; N], qd: &[f64; N], p: &Self::Params) -> f64;
-}
-
-/// The potential energy.
-pub trait PotentialEnergy<const N: usize>: Model<N> {
-    /// `−Σ m g⃗ · r_c`.
-    fn potential_energy(q: &[f64; N], p: &Self::Params) -> f64;
 }
 
 /// A robot's equations of motion, `tau = D(q) qdd + C(q, qd) qd + g(q)`: every generated
@@ -279,40 +175,6 @@ impl<T, const N: usize> Dynamics<N> for T where
         + KineticEnergy<N>
         + PotentialEnergy<N>
 {
-}
-
-/// The poses of the link frames.
-pub trait LinkPoses<const N: usize>: Model<N> {
-    /// The pose of every link frame in the base frame, homogeneous and row-major: `t[i]` is
-    /// link `i`'s `[[R, p], [0, 1]]`, `t[i][r][3]` the origin's coordinate `r`.
-    fn link_poses(q: &[f64; N], p: &Self::Params) -> [[[f64; 4]; 4]; N];
-}
-
-/// The position Jacobians of the link frames' origins.
-pub trait LinkOriginJacobians<const N: usize>: Model<N> {
-    /// `j[i]`, `3 × N` row-major, maps `qd` to the velocity of link `i`'s origin in base axes
-    /// (and a force `f` on that origin to the joint torques `j[i]ᵀ f`).
-    fn link_origin_jacobians(q: &[f64; N], p: &Self::Params) -> [[[f64; N]; 3]; N];
-}
-
-/// The pose of the derive's frame (`frame = "LINK"`, `frame_point`; default the last link).
-pub trait FramePose<const N: usize>: Model<N> {
-    /// The frame's pose in the base frame, homogeneous and row-major.
-    fn frame_pose(q: &[f64; N], p: &Self::Params) -> [[f64; 4]; 4];
-}
-
-/// The geometric Jacobian of the derive's frame.
-pub trait Jacobian<const N: usize>: Model<N> {
-    /// `6 × N` row-major: rows 0–2 the linear velocity of the frame's point, rows 3–5 the
-    /// angular velocity, both in base axes (Pinocchio's `LOCAL_WORLD_ALIGNED`).
-    fn jacobian(q: &[f64; N], p: &Self::Params) -> [[f64; N]; 6];
-}
-
-/// The acceleration bias of the derive's frame.
-pub trait JacobianDotQd<const N: usize>: Model<N> {
-    /// `J̇(q, qd) qd`: the frame point's acceleration (0–2) and the angular acceleration (3–5)
-    /// at `qdd = 0`, base axes.
-    fn jacobian_dot_qd(q: &[f64; N], qd: &[f64; N], p: &Self::Params) -> [f64; 6];
 }
 
 /// A robot's kinematics: every generated kinematics function. Implemented for every type that
@@ -384,131 +246,266 @@ where
     }
 }
 
-impl<R: MassMatrix<N>, const N: usize> Robot<R, N> {
-    /// [`MassMatrix::mass_matrix`] with [`Robot::params`].
-    #[must_use]
-    pub fn mass_matrix(&self, q: &[f64; N]) -> [[f64; N]; N] {
-        R::mass_matrix(q, &self.params)
-    }
+/// The table of generated functions, one row each in the catalogue's order: the group, the
+/// trait (with its docs and, for an identification function, its associated items), for a
+/// result sized by `N` alone its nalgebra extension trait with the result's type and
+/// conversion, and the function's signature without `p: &Self::Params` (`Output` and `Beta`
+/// name the associated types). It hands the rows to the macro it is given, so that the traits, the
+/// [`Robot`] methods and the nalgebra traits are written from one list; a test compares the
+/// list with the code generator's catalogue.
+macro_rules! with_functions {
+    ($then:ident) => {
+        $then! {
+            /// The mass matrix.
+            Dynamics MassMatrix {}
+            nalgebra MassMatrixNalgebra::mass_matrix_na -> SMatrix<f64, N, N> = matrix;
+            /// The mass matrix `D(q)`, symmetric positive definite; row-major: `m[i][j]` is row
+            /// `i`, column `j`.
+            fn mass_matrix(q: [f64; N]) -> [[f64; N]; N];
+
+            /// The Coriolis/centrifugal matrix.
+            Dynamics CoriolisMatrix {}
+            nalgebra CoriolisMatrixNalgebra::coriolis_matrix_na -> SMatrix<f64, N, N> = matrix;
+            /// The Christoffel Coriolis/centrifugal matrix `C(q, qd)`, not symmetric; row-major:
+            /// `m[i][j]` is row `i`, column `j`, so `(C qd)[i] = Σ_j m[i][j] qd[j]`.
+            fn coriolis_matrix(q: [f64; N], qd: [f64; N]) -> [[f64; N]; N];
+
+            /// The Coriolis and centrifugal torques.
+            Dynamics CoriolisTorque {}
+            nalgebra CoriolisTorqueNalgebra::coriolis_torque_na -> SVector<f64, N> = vector;
+            /// `C(q, qd) qd`, computed directly.
+            fn coriolis_torque(q: [f64; N], qd: [f64; N]) -> [f64; N];
+
+            /// The gravity torques.
+            Dynamics Gravity {}
+            nalgebra GravityNalgebra::gravity_na -> SVector<f64, N> = vector;
+            /// The gravity torques `g(q)`.
+            fn gravity(q: [f64; N]) -> [f64; N];
+
+            /// The joints' friction, for a description that gives `viscous` or `coulomb` terms
+            /// (not part of [`Dynamics`]: a rigid-body model has none).
+            Dynamics Friction {}
+            nalgebra FrictionNalgebra::friction_na -> SVector<f64, N> = vector;
+            /// `Fv qd + Fc sgn(qd)` per joint, `sgn(0) = 0`.
+            fn friction(qd: [f64; N]) -> [f64; N];
+
+            /// The bias torques of a computed-torque loop.
+            Dynamics NonlinearEffects {}
+            nalgebra NonlinearEffectsNalgebra::nonlinear_effects_na -> SVector<f64, N> = vector;
+            /// `C(q, qd) qd + g(q)` in one call.
+            fn nonlinear_effects(q: [f64; N], qd: [f64; N]) -> [f64; N];
+
+            /// The mass matrix and the bias torques in one call.
+            Dynamics DynamicsTerms {}
+            nalgebra DynamicsTermsNalgebra::dynamics_terms_na
+                -> (SMatrix<f64, N, N>, SVector<f64, N>) = matrix_vector;
+            /// `(D(q), C(q, qd) qd + g(q))`, so that `tau = D qdd + h`: the sines, cosines and
+            /// kinematics they share computed once.
+            fn dynamics_terms(q: [f64; N], qd: [f64; N]) -> ([[f64; N]; N], [f64; N]);
+
+            /// Inverse dynamics.
+            Dynamics InverseDynamics {}
+            nalgebra InverseDynamicsNalgebra::inverse_dynamics_na -> SVector<f64, N> = vector;
+            /// `tau = D qdd + C qd + g`.
+            fn inverse_dynamics(q: [f64; N], qd: [f64; N], qdd: [f64; N]) -> [f64; N];
+
+            /// Forward dynamics.
+            Dynamics ForwardDynamics {}
+            nalgebra ForwardDynamicsNalgebra::forward_dynamics_na -> SVector<f64, N> = vector;
+            /// `qdd = D⁻¹ (tau − C qd − g)`.
+            fn forward_dynamics(q: [f64; N], qd: [f64; N], tau: [f64; N]) -> [f64; N];
+
+            /// The kinetic energy.
+            Dynamics KineticEnergy {}
+            nalgebra KineticEnergyNalgebra::kinetic_energy_na -> f64 = scalar;
+            /// `½ qdᵀ D qd`.
+            fn kinetic_energy(q: [f64; N], qd: [f64; N]) -> f64;
+
+            /// The potential energy.
+            Dynamics PotentialEnergy {}
+            nalgebra PotentialEnergyNalgebra::potential_energy_na -> f64 = scalar;
+            /// `−Σ m g⃗ · r_c`.
+            fn potential_energy(q: [f64; N]) -> f64;
+
+            /// The joint-torque regressor, for identification (opt-in).
+            Identification Regressor {
+                /// `P`, the number of standard parameters: the regressor's columns.
+                const PARAMETERS: usize;
+                /// The result, `[[f64; P]; N]`.
+                type Output: Copy;
+            }
+            /// `Y(q, qd, qdd)`, `N × P` row-major: `inverse_dynamics = Y π` with `π` the standard
+            /// parameters ([`StandardParameters`]).
+            fn regressor(q: [f64; N], qd: [f64; N], qdd: [f64; N]) -> Output;
+
+            /// The description's standard parameters, for identification (opt-in).
+            Identification StandardParameters {
+                /// `P`, the number of standard parameters.
+                const PARAMETERS: usize;
+                /// The result, `[f64; P]`.
+                type Output: Copy;
+            }
+            /// `π`, the columns of [`Regressor`]: per link `m, m·cx, m·cy, m·cz, Ixx, Ixy, Iyy,
+            /// Ixz, Iyz, Izz`, then the joint terms the description gives.
+            fn standard_parameters() -> Output;
+
+            /// The base regressor, for identification (opt-in).
+            Identification BaseRegressor {
+                /// `B`, the number of base parameters: the base regressor's columns.
+                const PARAMETERS: usize;
+                /// The result, `[[f64; B]; N]`.
+                type Output: Copy;
+            }
+            /// `Y_b(q, qd, qdd)`, `N × B` row-major: `inverse_dynamics = Y_b β` with `β` the base
+            /// parameters ([`BaseParameters`]).
+            fn base_regressor(q: [f64; N], qd: [f64; N], qdd: [f64; N]) -> Output;
+
+            /// The description's base parameters, for identification (opt-in).
+            Identification BaseParameters {
+                /// `B`, the number of base parameters.
+                const PARAMETERS: usize;
+                /// The result, `[f64; B]`.
+                type Output: Copy;
+            }
+            /// `β`, the columns of [`BaseRegressor`]: combinations of the standard parameters.
+            fn base_parameters() -> Output;
+
+            /// Inverse dynamics over the base parameters alone, for an identified robot
+            /// (opt-in).
+            Identification BaseInverseDynamics {
+                /// `B`, the number of base parameters.
+                const PARAMETERS: usize;
+                /// The base parameters' array, `[f64; B]`.
+                type Beta: Copy;
+            }
+            /// `tau = Y_b(q, qd, qdd) beta`, for `beta` the description's base parameters
+            /// ([`BaseParameters`]) or estimates of them.
+            fn base_inverse_dynamics(q: [f64; N], qd: [f64; N], qdd: [f64; N], beta: Beta)
+                -> [f64; N];
+
+            /// The derivatives of the inverse dynamics.
+            Derivatives InverseDynamicsDerivatives {}
+            nalgebra InverseDynamicsDerivativesNalgebra::inverse_dynamics_derivatives_na
+                -> (SMatrix<f64, N, N>, SMatrix<f64, N, N>) = matrix_pair;
+            /// `(∂tau/∂q, ∂tau/∂qd)` at `(q, qd, qdd)`, row `i` the torque, column `j` the input.
+            fn inverse_dynamics_derivatives(q: [f64; N], qd: [f64; N], qdd: [f64; N])
+                -> ([[f64; N]; N], [[f64; N]; N]);
+
+            /// The inverse of the mass matrix.
+            Derivatives InverseMassMatrix {}
+            nalgebra InverseMassMatrixNalgebra::inverse_mass_matrix_na
+                -> SMatrix<f64, N, N> = matrix;
+            /// `D(q)⁻¹`.
+            fn inverse_mass_matrix(q: [f64; N]) -> [[f64; N]; N];
+
+            /// The derivatives of the forward dynamics.
+            Derivatives ForwardDynamicsDerivatives {}
+            nalgebra ForwardDynamicsDerivativesNalgebra::forward_dynamics_derivatives_na
+                -> (SMatrix<f64, N, N>, SMatrix<f64, N, N>, SMatrix<f64, N, N>) = matrix_triple;
+            /// `(∂qdd/∂q, ∂qdd/∂qd, ∂qdd/∂tau)` at `(q, qd, tau)`; the last is `D⁻¹`.
+            fn forward_dynamics_derivatives(q: [f64; N], qd: [f64; N], tau: [f64; N])
+                -> ([[f64; N]; N], [[f64; N]; N], [[f64; N]; N]);
+
+            /// The poses of the link frames.
+            Kinematics LinkPoses {}
+            nalgebra LinkPosesNalgebra::link_poses_na -> [SMatrix<f64, 4, 4>; N] = each_rows;
+            /// The pose of every link frame in the base frame, homogeneous and row-major:
+            /// `t[i]` is link `i`'s `[[R, p], [0, 1]]`, `t[i][r][3]` the origin's coordinate `r`.
+            fn link_poses(q: [f64; N]) -> [[[f64; 4]; 4]; N];
+
+            /// The position Jacobians of the link frames' origins.
+            Kinematics LinkOriginJacobians {}
+            nalgebra LinkOriginJacobiansNalgebra::link_origin_jacobians_na
+                -> [SMatrix<f64, 3, N>; N] = each_rows;
+            /// `j[i]`, `3 × N` row-major, maps `qd` to the velocity of link `i`'s origin in base
+            /// axes (and a force `f` on that origin to the joint torques `j[i]ᵀ f`).
+            fn link_origin_jacobians(q: [f64; N]) -> [[[f64; N]; 3]; N];
+
+            /// The pose of the derive's frame (`frame = "LINK"`, `frame_point`; default the last
+            /// link).
+            Kinematics FramePose {}
+            nalgebra FramePoseNalgebra::frame_pose_na -> SMatrix<f64, 4, 4> = rows;
+            /// The frame's pose in the base frame, homogeneous and row-major.
+            fn frame_pose(q: [f64; N]) -> [[f64; 4]; 4];
+
+            /// The geometric Jacobian of the derive's frame.
+            Kinematics Jacobian {}
+            nalgebra JacobianNalgebra::jacobian_na -> SMatrix<f64, 6, N> = rows;
+            /// `6 × N` row-major: rows 0–2 the linear velocity of the frame's point, rows 3–5
+            /// the angular velocity, both in base axes (Pinocchio's `LOCAL_WORLD_ALIGNED`).
+            fn jacobian(q: [f64; N]) -> [[f64; N]; 6];
+
+            /// The acceleration bias of the derive's frame.
+            Kinematics JacobianDotQd {}
+            nalgebra JacobianDotQdNalgebra::jacobian_dot_qd_na -> SVector<f64, 6> = vector;
+            /// `J̇(q, qd) qd`: the frame point's acceleration (0–2) and the angular acceleration
+            /// (3–5) at `qdd = 0`, base axes.
+            fn jacobian_dot_qd(q: [f64; N], qd: [f64; N]) -> [f64; 6];
+        }
+    };
 }
 
-impl<R: CoriolisMatrix<N>, const N: usize> Robot<R, N> {
-    /// [`CoriolisMatrix::coriolis_matrix`] with [`Robot::params`].
-    #[must_use]
-    pub fn coriolis_matrix(&self, q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; N] {
-        R::coriolis_matrix(q, qd, &self.params)
-    }
+/// A type of [`with_functions`]' rows in a trait (`Self`) or a [`Robot`] method (`R`): `Output`
+/// and `Beta` are the trait's associated types, anything else is written as is.
+macro_rules! function_type {
+    ($robot:ty, $trait_name:ident, Output) => {
+        <$robot as $trait_name<N>>::Output
+    };
+    ($robot:ty, $trait_name:ident, Beta) => {
+        <$robot as $trait_name<N>>::Beta
+    };
+    ($robot:ty, $trait_name:ident, $t:ty) => {
+        $t
+    };
 }
 
-impl<R: CoriolisTorque<N>, const N: usize> Robot<R, N> {
-    /// [`CoriolisTorque::coriolis_torque`] with [`Robot::params`].
-    #[must_use]
-    pub fn coriolis_torque(&self, q: &[f64; N], qd: &[f64; N]) -> [f64; N] {
-        R::coriolis_torque(q, qd, &self.params)
-    }
+/// The traits, the [`Robot`] methods and [`FUNCTIONS`] of [`with_functions`]' rows.
+macro_rules! define_functions {
+    ($(
+        $(#[doc = $trait_doc:literal])*
+        $group:ident $trait_name:ident { $($associated:tt)* }
+        $(nalgebra $na_trait:ident::$f_na:ident -> $na_ret:ty = $convert:ident;)?
+        $(#[doc = $doc:literal])*
+        fn $f:ident($($arg:ident: $arg_type:tt),*) -> $ret:tt;
+    )*) => {
+        $(
+            $(#[doc = $trait_doc])*
+            pub trait $trait_name<const N: usize>: Model<N> {
+                $($associated)*
+                $(#[doc = $doc])*
+                #[allow(clippy::type_complexity)]
+                fn $f(
+                    $($arg: &function_type!(Self, $trait_name, $arg_type),)*
+                    p: &Self::Params,
+                ) -> function_type!(Self, $trait_name, $ret);
+            }
+
+            impl<R: $trait_name<N>, const N: usize> Robot<R, N> {
+                #[doc = concat!(
+                    "[`", stringify!($trait_name), "::", stringify!($f),
+                    "`] with [`Robot::params`]."
+                )]
+                #[must_use]
+                #[allow(clippy::type_complexity)]
+                pub fn $f(
+                    &self,
+                    $($arg: &function_type!(R, $trait_name, $arg_type)),*
+                ) -> function_type!(R, $trait_name, $ret) {
+                    R::$f($($arg,)* &self.params)
+                }
+            }
+        )*
+
+        /// Every generated function as `(name, trait, group)`, in the code generator's order:
+        /// what a test compares with the catalogue of `dynsym-core`.
+        #[doc(hidden)]
+        pub const FUNCTIONS: &[(&str, &str, &str)] = &[
+            $((stringify!($f), stringify!($trait_name), stringify!($group)),)*
+        ];
+    };
 }
 
-impl<R: Gravity<N>, const N: usize> Robot<R, N> {
-    /// [`Gravity::gravity`] with [`Robot::params`].
-    #[must_use]
-    pub fn gravity(&self, q: &[f64; N]) -> [f64; N] {
-        R::gravity(q, &self.params)
-    }
-}
+with_functions!(define_functions);
 
-impl<R: Friction<N>, const N: usize> Robot<R, N> {
-    /// [`Friction::friction`] with [`Robot::params`].
-    #[must_use]
-    pub fn friction(&self, qd: &[f64; N]) -> [f64; N] {
-        R::friction(qd, &self.params)
-    }
-}
-
-impl<R: NonlinearEffects<N>, const N: usize> Robot<R, N> {
-    /// [`NonlinearEffects::nonlinear_effects`] with [`Robot::params`].
-    #[must_use]
-    pub fn nonlinear_effects(&self, q: &[f64; N], qd: &[f64; N]) -> [f64; N] {
-        R::nonlinear_effects(q, qd, &self.params)
-    }
-}
-
-impl<R: DynamicsTerms<N>, const N: usize> Robot<R, N> {
-    /// [`DynamicsTerms::dynamics_terms`] with [`Robot::params`].
-    #[must_use]
-    #[allow(clippy::type_complexity)]
-    pub fn dynamics_terms(&self, q: &[f64; N], qd: &[f64; N]) -> ([[f64; N]; N], [f64; N]) {
-        R::dynamics_terms(q, qd, &self.params)
-    }
-}
-
-impl<R: InverseDynamics<N>, const N: usize> Robot<R, N> {
-    /// [`InverseDynamics::inverse_dynamics`] with [`Robot::params`].
-    #[must_use]
-    pub fn inverse_dynamics(&self, q: &[f64; N], qd: &[f64; N], qdd: &[f64; N]) -> [f64; N] {
-        R::inverse_dynamics(q, qd, qdd, &self.params)
-    }
-}
-
-impl<R: ForwardDynamics<N>, const N: usize> Robot<R, N> {
-    /// [`ForwardDynamics::forward_dynamics`] with [`Robot::params`].
-    #[must_use]
-    pub fn forward_dynamics(&self, q: &[f64; N], qd: &[f64; N], tau: &[f64; N]) -> [f64; N] {
-        R::forward_dynamics(q, qd, tau, &self.params)
-    }
-}
-
-impl<R: KineticEnergy<N>, const N: usize> Robot<R, N> {
-    /// [`KineticEnergy::kinetic_energy`] with [`Robot::params`].
-    #[must_use]
-    pub fn kinetic_energy(&self, q: &[f64; N], qd: &[f64; N]) -> f64 {
-        R::kinetic_energy(q, qd, &self.params)
-    }
-}
-
-impl<R: PotentialEnergy<N>, const N: usize> Robot<R, N> {
-    /// [`PotentialEnergy::potential_energy`] with [`Robot::params`].
-    #[must_use]
-    pub fn potential_energy(&self, q: &[f64; N]) -> f64 {
-        R::potential_energy(q, &self.params)
-    }
-}
-
-impl<R: LinkPoses<N>, const N: usize> Robot<R, N> {
-    /// [`LinkPoses::link_poses`] with [`Robot::params`].
-    #[must_use]
-    pub fn link_poses(&self, q: &[f64; N]) -> [[[f64; 4]; 4]; N] {
-        R::link_poses(q, &self.params)
-    }
-}
-
-impl<R: LinkOriginJacobians<N>, const N: usize> Robot<R, N> {
-    /// [`LinkOriginJacobians::link_origin_jacobians`] with [`Robot::params`].
-    #[must_use]
-    pub fn link_origin_jacobians(&self, q: &[f64; N]) -> [[[f64; N]; 3]; N] {
-        R::link_origin_jacobians(q, &self.params)
-    }
-}
-
-impl<R: FramePose<N>, const N: usize> Robot<R, N> {
-    /// [`FramePose::frame_pose`] with [`Robot::params`].
-    #[must_use]
-    pub fn frame_pose(&self, q: &[f64; N]) -> [[f64; 4]; 4] {
-        R::frame_pose(q, &self.params)
-    }
-}
-
-impl<R: Jacobian<N>, const N: usize> Robot<R, N> {
-    /// [`Jacobian::jacobian`] with [`Robot::params`].
-    #[must_use]
-    pub fn jacobian(&self, q: &[f64; N]) -> [[f64; N]; 6] {
-        R::jacobian(q, &self.params)
-    }
-}
-
-impl<R: JacobianDotQd<N>, const N: usize> Robot<R, N> {
-    /// [`JacobianDotQd::jacobian_dot_qd`] with [`Robot::params`].
-    #[must_use]
-    pub fn jacobian_dot_qd(&self, q: &[f64; N], qd: &[f64; N]) -> [f64; 6] {
-        R::jacobian_dot_qd(q, qd, &self.params)
-    }
-}
+#[cfg(feature = "nalgebra")]
+pub mod nalgebra;

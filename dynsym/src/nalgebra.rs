@@ -6,7 +6,7 @@
 //! `C`). [`matrix`] keeps rows as rows.
 //!
 //! ```
-//! use dynsym::nalgebra::{DynamicsNalgebra, matrix, vector};
+//! use dynsym::nalgebra::{MassMatrixNalgebra, matrix, vector};
 //!
 //! #[derive(dynsym::Dynamics)]
 //! #[dynsym(path = "../robots/puma560.yaml", numeric)]
@@ -51,214 +51,115 @@ pub fn array<const N: usize>(v: &SVector<f64, N>) -> [f64; N] {
     core::array::from_fn(|i| v[i])
 }
 
-/// Every generated function with nalgebra arguments and results, for every robot that
-/// implements [`Dynamics`] (a derive of every function): `R::mass_matrix_na(&q, &p)`.
-pub trait DynamicsNalgebra<const N: usize>: Dynamics<N> {
-    /// [`crate::MassMatrix::mass_matrix`].
-    #[must_use]
-    fn mass_matrix_na(q: &SVector<f64, N>, p: &<Self as Model<N>>::Params) -> SMatrix<f64, N, N> {
-        matrix(Self::mass_matrix(&array(q), p))
-    }
+/// The results of `N`-sized functions as nalgebra types, one conversion per result shape of
+/// the table of functions.
+fn scalar(x: f64) -> f64 {
+    x
+}
 
-    /// [`crate::CoriolisMatrix::coriolis_matrix`].
-    #[must_use]
-    fn coriolis_matrix_na(
-        q: &SVector<f64, N>,
-        qd: &SVector<f64, N>,
-        p: &<Self as Model<N>>::Params,
-    ) -> SMatrix<f64, N, N> {
-        matrix(Self::coriolis_matrix(&array(q), &array(qd), p))
-    }
+#[allow(clippy::type_complexity)]
+fn matrix_vector<const N: usize>(
+    (d, h): ([[f64; N]; N], [f64; N]),
+) -> (SMatrix<f64, N, N>, SVector<f64, N>) {
+    (matrix(d), vector(h))
+}
 
-    /// [`crate::CoriolisTorque::coriolis_torque`].
-    #[must_use]
-    fn coriolis_torque_na(
-        q: &SVector<f64, N>,
-        qd: &SVector<f64, N>,
-        p: &<Self as Model<N>>::Params,
-    ) -> SVector<f64, N> {
-        vector(Self::coriolis_torque(&array(q), &array(qd), p))
-    }
+#[allow(clippy::type_complexity)]
+fn matrix_pair<const N: usize>(
+    (a, b): ([[f64; N]; N], [[f64; N]; N]),
+) -> (SMatrix<f64, N, N>, SMatrix<f64, N, N>) {
+    (matrix(a), matrix(b))
+}
 
-    /// [`crate::Gravity::gravity`].
-    #[must_use]
-    fn gravity_na(q: &SVector<f64, N>, p: &<Self as Model<N>>::Params) -> SVector<f64, N> {
-        vector(Self::gravity(&array(q), p))
-    }
+#[allow(clippy::type_complexity)]
+fn matrix_triple<const N: usize>(
+    (a, b, c): ([[f64; N]; N], [[f64; N]; N], [[f64; N]; N]),
+) -> (SMatrix<f64, N, N>, SMatrix<f64, N, N>, SMatrix<f64, N, N>) {
+    (matrix(a), matrix(b), matrix(c))
+}
 
-    /// [`crate::NonlinearEffects::nonlinear_effects`].
-    #[must_use]
-    fn nonlinear_effects_na(
-        q: &SVector<f64, N>,
-        qd: &SVector<f64, N>,
-        p: &<Self as Model<N>>::Params,
-    ) -> SVector<f64, N> {
-        vector(Self::nonlinear_effects(&array(q), &array(qd), p))
-    }
+fn each_rows<const K: usize, const R: usize, const C: usize>(
+    m: [[[f64; C]; R]; K],
+) -> [SMatrix<f64, R, C>; K] {
+    m.map(rows)
+}
 
-    /// [`crate::DynamicsTerms::dynamics_terms`]: `(D, h)`.
-    #[must_use]
-    fn dynamics_terms_na(
-        q: &SVector<f64, N>,
-        qd: &SVector<f64, N>,
-        p: &<Self as Model<N>>::Params,
-    ) -> (SMatrix<f64, N, N>, SVector<f64, N>) {
-        let (d, h) = Self::dynamics_terms(&array(q), &array(qd), p);
-        (matrix(d), vector(h))
-    }
+/// One extension trait per function of the table whose result `N` sizes (`R::gravity_na(&q, &p)`
+/// for `R: Gravity<N>`, so that a derive of some functions has theirs), each implemented for
+/// every robot with the function's trait; the rows without a `nalgebra` clause (the
+/// identification functions, sized by their parameters) are skipped.
+macro_rules! define_nalgebra {
+    () => {};
+    (
+        $(#[doc = $trait_doc:literal])*
+        $group:ident $trait_name:ident { $($associated:tt)* }
+        nalgebra $na_trait:ident::$f_na:ident -> $na_ret:ty = $convert:ident;
+        $(#[doc = $doc:literal])*
+        fn $f:ident($($arg:ident: $arg_type:tt),*) -> $ret:tt;
+        $($rest:tt)*
+    ) => {
+        #[doc = concat!(
+            "[`crate::", stringify!($trait_name), "`] with nalgebra arguments and results."
+        )]
+        pub trait $na_trait<const N: usize>: crate::$trait_name<N> {
+            #[doc = concat!(
+                "[`crate::", stringify!($trait_name), "::", stringify!($f),
+                "`] of column vectors, rows kept as rows."
+            )]
+            #[must_use]
+            #[allow(clippy::type_complexity)]
+            fn $f_na($($arg: &SVector<f64, N>,)* p: &<Self as Model<N>>::Params) -> $na_ret {
+                $convert(Self::$f($(&array($arg),)* p))
+            }
+        }
 
-    /// [`crate::InverseDynamics::inverse_dynamics`].
-    #[must_use]
-    fn inverse_dynamics_na(
-        q: &SVector<f64, N>,
-        qd: &SVector<f64, N>,
-        qdd: &SVector<f64, N>,
-        p: &<Self as Model<N>>::Params,
-    ) -> SVector<f64, N> {
-        vector(Self::inverse_dynamics(
-            &array(q),
-            &array(qd),
-            &array(qdd),
-            p,
-        ))
-    }
+        impl<T: crate::$trait_name<N>, const N: usize> $na_trait<N> for T {}
 
-    /// [`crate::ForwardDynamics::forward_dynamics`].
-    #[must_use]
-    fn forward_dynamics_na(
-        q: &SVector<f64, N>,
-        qd: &SVector<f64, N>,
-        tau: &SVector<f64, N>,
-        p: &<Self as Model<N>>::Params,
-    ) -> SVector<f64, N> {
-        vector(Self::forward_dynamics(
-            &array(q),
-            &array(qd),
-            &array(tau),
-            p,
-        ))
-    }
+        define_nalgebra! { $($rest)* }
+    };
+    (
+        $(#[doc = $trait_doc:literal])*
+        $group:ident $trait_name:ident { $($associated:tt)* }
+        $(#[doc = $doc:literal])*
+        fn $f:ident($($arg:ident: $arg_type:tt),*) -> $ret:tt;
+        $($rest:tt)*
+    ) => {
+        define_nalgebra! { $($rest)* }
+    };
+}
 
-    /// [`crate::KineticEnergy::kinetic_energy`].
-    #[must_use]
-    fn kinetic_energy_na(
-        q: &SVector<f64, N>,
-        qd: &SVector<f64, N>,
-        p: &<Self as Model<N>>::Params,
-    ) -> f64 {
-        Self::kinetic_energy(&array(q), &array(qd), p)
-    }
+with_functions!(define_nalgebra);
 
-    /// [`crate::PotentialEnergy::potential_energy`].
-    #[must_use]
-    fn potential_energy_na(q: &SVector<f64, N>, p: &<Self as Model<N>>::Params) -> f64 {
-        Self::potential_energy(&array(q), p)
-    }
+/// Every dynamics function's extension trait ([`Dynamics`]'s): a bound for code that calls
+/// several (`R: DynamicsNalgebra<N>`). Calling them on a robot type needs the functions' own
+/// traits in scope (`use dynsym::nalgebra::*`).
+pub trait DynamicsNalgebra<const N: usize>:
+    Dynamics<N>
+    + MassMatrixNalgebra<N>
+    + CoriolisMatrixNalgebra<N>
+    + CoriolisTorqueNalgebra<N>
+    + GravityNalgebra<N>
+    + NonlinearEffectsNalgebra<N>
+    + DynamicsTermsNalgebra<N>
+    + InverseDynamicsNalgebra<N>
+    + ForwardDynamicsNalgebra<N>
+    + KineticEnergyNalgebra<N>
+    + PotentialEnergyNalgebra<N>
+{
 }
 
 impl<T: Dynamics<N>, const N: usize> DynamicsNalgebra<N> for T {}
 
-/// Every generated kinematics function with nalgebra arguments and results, for every robot
-/// that implements [`Kinematics`]: `R::jacobian_na(&q, &p) * qd` is the frame's twist.
-pub trait KinematicsNalgebra<const N: usize>: Kinematics<N> {
-    /// [`crate::LinkPoses::link_poses`], each pose a 4×4 homogeneous matrix.
-    #[must_use]
-    fn link_poses_na(
-        q: &SVector<f64, N>,
-        p: &<Self as Model<N>>::Params,
-    ) -> [SMatrix<f64, 4, 4>; N] {
-        Self::link_poses(&array(q), p).map(rows)
-    }
-
-    /// [`crate::LinkOriginJacobians::link_origin_jacobians`], each `3 × N`.
-    #[must_use]
-    fn link_origin_jacobians_na(
-        q: &SVector<f64, N>,
-        p: &<Self as Model<N>>::Params,
-    ) -> [SMatrix<f64, 3, N>; N] {
-        Self::link_origin_jacobians(&array(q), p).map(rows)
-    }
-
-    /// [`crate::FramePose::frame_pose`], a 4×4 homogeneous matrix.
-    #[must_use]
-    fn frame_pose_na(q: &SVector<f64, N>, p: &<Self as Model<N>>::Params) -> SMatrix<f64, 4, 4> {
-        rows(Self::frame_pose(&array(q), p))
-    }
-
-    /// [`crate::Jacobian::jacobian`], `6 × N`.
-    #[must_use]
-    fn jacobian_na(q: &SVector<f64, N>, p: &<Self as Model<N>>::Params) -> SMatrix<f64, 6, N> {
-        rows(Self::jacobian(&array(q), p))
-    }
-
-    /// [`crate::JacobianDotQd::jacobian_dot_qd`].
-    #[must_use]
-    fn jacobian_dot_qd_na(
-        q: &SVector<f64, N>,
-        qd: &SVector<f64, N>,
-        p: &<Self as Model<N>>::Params,
-    ) -> SVector<f64, 6> {
-        vector(Self::jacobian_dot_qd(&array(q), &array(qd), p))
-    }
+/// Every kinematics function's extension trait ([`Kinematics`]'s), as [`DynamicsNalgebra`]:
+/// `R::jacobian_na(&q, &p) * qd` is the frame's twist.
+pub trait KinematicsNalgebra<const N: usize>:
+    Kinematics<N>
+    + LinkPosesNalgebra<N>
+    + LinkOriginJacobiansNalgebra<N>
+    + FramePoseNalgebra<N>
+    + JacobianNalgebra<N>
+    + JacobianDotQdNalgebra<N>
+{
 }
 
 impl<T: Kinematics<N>, const N: usize> KinematicsNalgebra<N> for T {}
-
-/// [`crate::InverseDynamicsDerivatives`] with nalgebra arguments and results.
-pub trait InverseDynamicsDerivativesNalgebra<const N: usize>:
-    crate::InverseDynamicsDerivatives<N>
-{
-    /// `(∂tau/∂q, ∂tau/∂qd)`, rows the torques.
-    #[must_use]
-    fn inverse_dynamics_derivatives_na(
-        q: &SVector<f64, N>,
-        qd: &SVector<f64, N>,
-        qdd: &SVector<f64, N>,
-        p: &<Self as Model<N>>::Params,
-    ) -> (SMatrix<f64, N, N>, SMatrix<f64, N, N>) {
-        let (dq, dqd) = Self::inverse_dynamics_derivatives(&array(q), &array(qd), &array(qdd), p);
-        (matrix(dq), matrix(dqd))
-    }
-}
-
-impl<T: crate::InverseDynamicsDerivatives<N>, const N: usize> InverseDynamicsDerivativesNalgebra<N>
-    for T
-{
-}
-
-/// [`crate::InverseMassMatrix`] with nalgebra arguments and results.
-pub trait InverseMassMatrixNalgebra<const N: usize>: crate::InverseMassMatrix<N> {
-    /// `D(q)⁻¹`.
-    #[must_use]
-    fn inverse_mass_matrix_na(
-        q: &SVector<f64, N>,
-        p: &<Self as Model<N>>::Params,
-    ) -> SMatrix<f64, N, N> {
-        matrix(Self::inverse_mass_matrix(&array(q), p))
-    }
-}
-
-impl<T: crate::InverseMassMatrix<N>, const N: usize> InverseMassMatrixNalgebra<N> for T {}
-
-/// [`crate::ForwardDynamicsDerivatives`] with nalgebra arguments and results.
-pub trait ForwardDynamicsDerivativesNalgebra<const N: usize>:
-    crate::ForwardDynamicsDerivatives<N>
-{
-    /// `(∂qdd/∂q, ∂qdd/∂qd, ∂qdd/∂tau = D⁻¹)`, rows the accelerations.
-    #[must_use]
-    fn forward_dynamics_derivatives_na(
-        q: &SVector<f64, N>,
-        qd: &SVector<f64, N>,
-        tau: &SVector<f64, N>,
-        p: &<Self as Model<N>>::Params,
-    ) -> (SMatrix<f64, N, N>, SMatrix<f64, N, N>, SMatrix<f64, N, N>) {
-        let (dq, dqd, dtau) =
-            Self::forward_dynamics_derivatives(&array(q), &array(qd), &array(tau), p);
-        (matrix(dq), matrix(dqd), matrix(dtau))
-    }
-}
-
-impl<T: crate::ForwardDynamicsDerivatives<N>, const N: usize> ForwardDynamicsDerivativesNalgebra<N>
-    for T
-{
-}

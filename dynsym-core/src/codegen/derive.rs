@@ -356,14 +356,12 @@ fn try_expand(input: TokenStream, manifest_dir: &Path) -> syn::Result<TokenStrea
                 #module::#fname(#(#args,)* p)
             }
         });
-        if f.trait_name.is_empty() {
-            // Its result's size is not a function of N alone (no trait can name it yet).
-            continue;
-        }
         let trait_name = format_ident!("{}", f.trait_name);
+        let associated = identification_items(f, functions.sizes());
         trait_impls.push(quote! {
             impl ::dynsym::#trait_name<#n> for #name {
-                fn #fname(#(#args: &[f64; #n],)* p: &#params) -> #ret {
+                #associated
+                fn #fname(#(#args: &[f64; #lens],)* p: &#params) -> #ret {
                     #module::#fname(#(#args,)* p)
                 }
             }
@@ -391,4 +389,36 @@ fn try_expand(input: TokenStream, manifest_dir: &Path) -> syn::Result<TokenStrea
         }
         #(#trait_impls)*
     })
+}
+
+/// The associated items of an identification function's trait, whose sizes `N` alone cannot
+/// give: `PARAMETERS`, the count of the standard (`P`) or base (`B`) parameters its result or
+/// `beta` is over, and the type that count sizes (`Output`, the result; `Beta`, the argument).
+/// Nothing for the other functions.
+fn identification_items(f: &super::Function, sizes: super::Sizes) -> proc_macro2::TokenStream {
+    use super::{Arg, Dim, Shape};
+    let dims: Vec<Dim> = match f.shape {
+        Shape::Array(dims) => dims.to_vec(),
+        Shape::Tuple(parts) => parts.iter().flat_map(|p| p.iter().copied()).collect(),
+    };
+    let count = if dims.contains(&Dim::Standard) {
+        sizes.standard
+    } else if dims.contains(&Dim::Base) || f.args.contains(&Arg::Beta) {
+        sizes.base
+    } else {
+        return proc_macro2::TokenStream::new();
+    };
+    let count = proc_macro2::Literal::usize_unsuffixed(count);
+    if f.args.contains(&Arg::Beta) {
+        quote! {
+            const PARAMETERS: usize = #count;
+            type Beta = [f64; #count];
+        }
+    } else {
+        let ret = f.shape.rust_type(sizes);
+        quote! {
+            const PARAMETERS: usize = #count;
+            type Output = #ret;
+        }
+    }
 }

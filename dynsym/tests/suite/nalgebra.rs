@@ -1,8 +1,9 @@
 //! `dynsym::nalgebra`: row-major arrays become matrices with rows kept as rows (not the
 //! transpose that `SMatrix::from` gives), on the PUMA 560, whose `C` is not symmetric.
 
-use dynsym::nalgebra::{DynamicsNalgebra, SMatrix, array, matrix, vector};
-use dynsym::{CoriolisMatrix, CoriolisTorque, Dynamics};
+// The glob brings each function's extension trait (`MassMatrixNalgebra`, …) into scope.
+use dynsym::nalgebra::*;
+use dynsym::{CoriolisMatrix, CoriolisTorque};
 
 #[derive(dynsym::Dynamics)]
 #[dynsym(path = "../robots/puma560.yaml")]
@@ -59,7 +60,7 @@ fn coriolis_matrix_times_qd_is_coriolis_torque() {
 
 #[test]
 fn extension_trait_matches_the_arrays() {
-    fn check<R: Dynamics<6>>(p: &R::Params) {
+    fn check<R: DynamicsNalgebra<6>>(p: &R::Params) {
         let (q, qd, qdd) = (
             vector(Q),
             vector(QD),
@@ -110,7 +111,6 @@ fn extension_trait_matches_the_arrays() {
 /// Jacobian is `6 × N`, not its transpose), `J qd` is the twist, poses compose.
 #[test]
 fn kinematics_keep_rows_as_rows() {
-    use dynsym::nalgebra::{KinematicsNalgebra, rows};
     let p = PumaParams::default();
     let (q, qd) = (vector(Q), vector(QD));
     let j = Puma::jacobian(&Q, &p);
@@ -152,10 +152,6 @@ struct PumaDerivatives;
 /// `∂qdd/∂x = −D⁻¹ ∂tau/∂x` at the same state with nalgebra's products.
 #[test]
 fn derivatives_keep_rows_as_rows() {
-    use dynsym::nalgebra::{
-        ForwardDynamicsDerivativesNalgebra, InverseDynamicsDerivativesNalgebra,
-        InverseMassMatrixNalgebra,
-    };
     let p = PumaDerivativesParams::default();
     let qdd = [0.5, -0.2, 0.9, -1.4, 0.3, 0.7];
     let (q, qd) = (vector(Q), vector(QD));
@@ -176,4 +172,20 @@ fn derivatives_keep_rows_as_rows() {
     let scale = |m: &SMatrix<f64, 6, 6>| 1.0 + m.abs().max();
     assert!((fq + minv * ndq).abs().max() < 1e-9 * scale(&fq));
     assert!((fqd + minv * ndqd).abs().max() < 1e-9 * scale(&fqd));
+}
+
+#[derive(dynsym::Dynamics)]
+#[dynsym(path = "../robots/planar_rr.yaml", functions = "gravity, jacobian")]
+struct GravityAndJacobian;
+
+/// A derive of some functions has the extension methods of those (each function has its own
+/// extension trait), though not [`DynamicsNalgebra`] or [`KinematicsNalgebra`].
+#[test]
+fn a_derive_of_some_functions_has_their_extension_methods() {
+    let p = GravityAndJacobianParams::default();
+    let q = [0.3, -0.7];
+    let g = GravityAndJacobian::gravity_na(&vector(q), &p);
+    assert_eq!(g, vector(GravityAndJacobian::gravity(&q, &p)));
+    let j = GravityAndJacobian::jacobian_na(&vector(q), &p);
+    assert_eq!(j, rows(GravityAndJacobian::jacobian(&q, &p)));
 }

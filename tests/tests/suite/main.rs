@@ -10,6 +10,7 @@ mod closed_forms;
 mod codegen;
 mod derivatives;
 mod determinism;
+mod facade;
 mod fixed_frames;
 mod fuzz;
 mod generated;
