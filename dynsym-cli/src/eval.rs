@@ -122,9 +122,15 @@ fn functions_help() -> String {
         .filter(|s| s.args.contains(&Arg::Tau))
         .map(|s| s.name)
         .collect();
+    let friction: Vec<String> = dynsym_core::codegen::CATALOGUE
+        .iter()
+        .filter(|s| s.only_if == dynsym_core::codegen::catalogue::OnlyIf::RobotHasFriction)
+        .map(|s| format!("`{}`", s.name))
+        .collect();
     format!(
-        "Print these generated functions instead, comma-separated, by name, or `all`: {} (`friction` only for a robot with joint friction; --tau gives the torques of {})",
+        "Print these generated functions instead, comma-separated, by name, or `all`: {} ({} only for a robot with joint friction; --tau gives the torques of {})",
         names.join(", "),
+        friction.join(", "),
         tau.join(" and ")
     )
 }

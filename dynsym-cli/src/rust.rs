@@ -79,16 +79,53 @@ pub(crate) struct FunctionsArg {
 
 /// `--functions`' help, from the catalogue.
 fn functions_help() -> String {
-    use dynsym_core::codegen::catalogue::{names, opt_in_names};
-    let opt_in = opt_in_names();
-    let default: Vec<&str> = names()
-        .into_iter()
-        .filter(|n| !opt_in.contains(n))
-        .collect();
+    use dynsym_core::codegen::catalogue::{CATALOGUE, OnlyIf};
+    let names = |keep: &dyn Fn(&dynsym_core::codegen::Spec) -> bool| {
+        let chosen: Vec<&str> = CATALOGUE
+            .iter()
+            .filter(|s| keep(s))
+            .map(|s| s.name)
+            .collect();
+        chosen.join(", ")
+    };
     format!(
-        "Generate only these functions, comma-separated, or `all` (default: all but the opt-in ones): {}; opt-in: {}. `friction` is generated only for a robot with joint friction (named for one without, it is an error; `all` skips it)",
-        default.join(", "),
-        opt_in.join(", ")
+        "Generate only these functions, comma-separated, or `all` (default: all but the opt-in ones): {}; opt-in: {}. {} generated only for a robot with joint friction (named for one without, it is an error; `all` skips it)",
+        names(&|s| !s.opt_in),
+        names(&|s| s.opt_in),
+        ticked(&names(&|s| s.only_if == OnlyIf::RobotHasFriction)),
+    )
+}
+
+/// The functions of the frame (`frame_pose`, …), from the catalogue: `a, b and c`.
+fn frame_functions() -> String {
+    frame_functions_as(|name| name.to_owned())
+}
+
+/// [`frame_functions`], each name as `show` writes it.
+fn frame_functions_as(show: impl Fn(&str) -> String) -> String {
+    let names: Vec<String> = dynsym_core::codegen::CATALOGUE
+        .iter()
+        .filter(|s| s.of_frame)
+        .map(|s| show(s.name))
+        .collect();
+    match names.split_last() {
+        Some((last, rest)) if !rest.is_empty() => format!("{} and {last}", rest.join(", ")),
+        _ => names.join(""),
+    }
+}
+
+/// A comma-separated list of names, each in backticks, with `is` or `are` after it.
+fn ticked(list: &str) -> String {
+    let names: Vec<String> = list.split(", ").map(|n| format!("`{n}`")).collect();
+    let verb = if names.len() == 1 { "is" } else { "are" };
+    format!("{} {verb}", names.join(", "))
+}
+
+/// `--frame`'s help, from the catalogue.
+fn frame_help() -> String {
+    format!(
+        "The link whose frame {} are of (default: the chain's last link; for a URDF, the child link of the last moving joint)",
+        frame_functions_as(|name| format!("`{name}`"))
     )
 }
 
@@ -99,12 +136,13 @@ impl FunctionsArg {
     }
 }
 
-/// `--frame` and `--frame-point`: the frame of `frame_pose`, `jacobian` and `jacobian_dot_qd`.
+/// `--frame` and `--frame-point`: the frame of the functions of one frame ([`Spec::of_frame`]).
+///
+/// [`Spec::of_frame`]: dynsym_core::codegen::Spec::of_frame
 #[derive(Debug, clap::Args)]
 pub(crate) struct FrameArg {
-    /// The link whose frame `frame_pose`, `jacobian` and `jacobian_dot_qd` are of (default: the
-    /// chain's last link; for a URDF, the child link of the last moving joint).
-    #[arg(long, value_name = "LINK")]
+    // The link (help: `frame_help`).
+    #[arg(long, value_name = "LINK", help = frame_help())]
     frame: Option<String>,
     /// A point of that frame instead of its origin, in its coordinates (metres).
     #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true, value_parser = parse_point)]
@@ -113,14 +151,15 @@ pub(crate) struct FrameArg {
 
 impl FrameArg {
     /// An error unless `--frame` and `--frame-point` are absent or some function of `selection`
-    /// is of the frame (`frame_pose`, `jacobian`, `jacobian_dot_qd`): a flag that would change
+    /// is of the frame ([`frame_functions`]): a flag that would change
     /// nothing is refused rather than ignored.
     pub(crate) fn check_used(&self, selection: &Selection) -> anyhow::Result<()> {
         if (self.frame.is_some() || self.frame_point.is_some())
             && !selection.specs().any(|s| s.of_frame)
         {
             anyhow::bail!(
-                "--frame and --frame-point choose the frame of frame_pose, jacobian and jacobian_dot_qd, and none of them is asked for\n  help: add them to --functions (or, for eval, pass --with kinematics), or drop the flag"
+                "--frame and --frame-point choose the frame of {}, and none of them is asked for\n  help: add them to --functions (or, for eval, pass --with kinematics), or drop the flag",
+                frame_functions()
             );
         }
         Ok(())
