@@ -24,6 +24,7 @@
 
 use crate::Input;
 use anyhow::{Context, bail};
+use dynsym_core::codegen::catalogue::FunctionId;
 use dynsym_core::codegen::{Arg, Frame, Functions, Selection, Shape, Sizes};
 use dynsym_core::expr::Pool;
 use dynsym_core::kinematics::Mode;
@@ -274,7 +275,7 @@ pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
         .check_used(&match (&args.functions, kinematics) {
             (Some(selection), _) => selection.clone(),
             (None, true) => Selection::default(),
-            (None, false) => dynsym_core::codegen::select("mass_matrix").expect("a catalogue name"),
+            (None, false) => dynsym_core::codegen::Selection::of(&[FunctionId::MassMatrix]),
         })?;
     let frame = args
         .frame

@@ -1,6 +1,7 @@
 //! The note on angles a description keeps as written although they lie near multiples of π/2:
 //! one line per robot, with what taking them as exact would save in the generated mass matrix.
 
+use super::catalogue::FunctionId;
 use super::{Functions, Options, Program};
 use crate::expr::Pool;
 use crate::kinematics::Mode;
@@ -14,11 +15,11 @@ pub const MAX_NOTE_DOF: usize = 12;
 pub fn mass_matrix_muls(robot: &Robot, mode: Mode) -> Option<usize> {
     let mut pool = Pool::new();
     let options = Options {
-        selection: super::select("mass_matrix").ok()?,
+        selection: super::Selection::of(&[FunctionId::MassMatrix]),
         ..Options::new(mode)
     };
     let functions = Functions::with(&mut pool, robot, &options).ok()?;
-    let f = functions.get("mass_matrix")?;
+    let f = functions.of(FunctionId::MassMatrix)?;
     Some(Program::new(&pool, &functions, f).counts().mul)
 }
 

@@ -1082,6 +1082,12 @@ pub fn select(list: &str) -> Result<Selection, UnknownFunction> {
 pub struct Selection(Vec<bool>, Vec<bool>);
 
 impl Selection {
+    /// These functions, as named in a list.
+    pub fn of(ids: &[FunctionId]) -> Selection {
+        let chosen: Vec<bool> = CATALOGUE.iter().map(|s| ids.contains(&s.id)).collect();
+        Selection(chosen.clone(), chosen)
+    }
+
     /// Every function.
     pub fn all() -> Selection {
         Selection(vec![true; CATALOGUE.len()], vec![false; CATALOGUE.len()])

@@ -813,7 +813,7 @@ impl Functions {
                     doc.push(' ');
                     doc.push_str(joint_terms);
                 }
-                if spec.name == "base_parameters" {
+                if spec.id == catalogue::FunctionId::BaseParameters {
                     let base = b.base();
                     let list: Vec<String> = base
                         .text
@@ -912,6 +912,11 @@ impl Functions {
     /// The function of this name.
     pub fn get(&self, name: &str) -> Option<&Function> {
         self.functions.iter().find(|f| f.name == name)
+    }
+
+    /// The function of this catalogue entry, if generated.
+    pub fn of(&self, id: catalogue::FunctionId) -> Option<&Function> {
+        self.get(id.name())
     }
 
     /// The straight-line program that computes [`Functions::hoisted`]'s slots from the

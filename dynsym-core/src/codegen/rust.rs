@@ -153,7 +153,10 @@ pub fn finiteness_doc(functions: &Functions, trig: Trig) -> Vec<String> {
             " Every function returns finite numbers {angles} when a prismatic joint's {magnitudes}{params} are at most {max:e}: the description's values are at most {max:e} (SI units), so a coefficient such as `m·r²` stays below `4n²·1e36` and a torque below `4n⁴·1e60` for `n` joints, far from `f64::MAX ≈ 1.8e308`."
         ),
     ];
-    if functions.get("forward_dynamics").is_some() {
+    if functions
+        .of(super::catalogue::FunctionId::ForwardDynamics)
+        .is_some()
+    {
         lines.push(String::new());
         lines.push(" `forward_dynamics` divides by the pivots of `D(q)` (in its factorisation), so it is finite where `D(q)` is positive definite. dynsym checked that at the defaults at 8 configurations (no joint moves no mass or inertia); where other parameters or configurations make `D` singular it returns infinities or NaN, and near there it loses accuracy as `D`'s condition number grows.".to_owned());
     }
