@@ -38,8 +38,11 @@
 //! parameters on every call, and changed with `update`), each generated function as an
 //! inherent associated function, and impls of [`Model`]
 //! and of each function's trait ([`MassMatrix`], [`Gravity`], [`Jacobian`], …) for writing code
-//! generic over robots. A robot with every function implements [`Dynamics`], the union of the
-//! dynamics functions, and [`Kinematics`], that of the kinematics ones.
+//! generic over robots; the identification functions' traits ([`Regressor`],
+//! [`StandardParameters`], [`BaseRegressor`], [`BaseParameters`], [`BaseInverseDynamics`]) also
+//! give the number of parameters their results are over, `PARAMETERS`, and the array type it
+//! sizes. A robot with every function implements [`Dynamics`], the union of the dynamics
+//! functions, and [`Kinematics`], that of the kinematics ones.
 //!
 //! Matrices are returned row-major as `[[f64; N]; N]`: `m[i][j]` is row `i`, column `j`. (Beware
 //! `nalgebra::SMatrix::from(m)`, which reads the array column-major and so gives the transpose:
