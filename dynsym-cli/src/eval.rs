@@ -24,6 +24,7 @@
 
 use crate::Input;
 use anyhow::{Context, bail};
+use dynsym_core::codegen::catalogue::FunctionId;
 use dynsym_core::codegen::{Arg, Frame, Functions, Selection, Shape, Sizes};
 use dynsym_core::expr::Pool;
 use dynsym_core::kinematics::Mode;
@@ -122,9 +123,15 @@ fn functions_help() -> String {
         .filter(|s| s.args.contains(&Arg::Tau))
         .map(|s| s.name)
         .collect();
+    let friction: Vec<String> = dynsym_core::codegen::CATALOGUE
+        .iter()
+        .filter(|s| s.only_if == dynsym_core::codegen::catalogue::OnlyIf::RobotHasFriction)
+        .map(|s| format!("`{}`", s.name))
+        .collect();
     format!(
-        "Print these generated functions instead, comma-separated, by name, or `all`: {} (`friction` only for a robot with joint friction; --tau gives the torques of {})",
+        "Print these generated functions instead, comma-separated, by name, or `all`: {} ({} only for a robot with joint friction; --tau gives the torques of {})",
         names.join(", "),
+        friction.join(", "),
         tau.join(" and ")
     )
 }
@@ -268,7 +275,7 @@ pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
         .check_used(&match (&args.functions, kinematics) {
             (Some(selection), _) => selection.clone(),
             (None, true) => Selection::default(),
-            (None, false) => dynsym_core::codegen::select("mass_matrix").expect("a catalogue name"),
+            (None, false) => dynsym_core::codegen::Selection::of(&[FunctionId::MassMatrix]),
         })?;
     let frame = args
         .frame
