@@ -4,8 +4,8 @@
 //!
 //! Each entry lists the forms its expressions may take. One, polynomial in the joints, is
 //! always built; every other one is built where it is affordable (`O(n³)` forms up to
-//! [`CUBIC_FORM_MAX_DOF`] joints, the expanded closed forms of [`crate::lagrange`] only within
-//! [`CLOSED_FORM_BUDGET`]); the one of lowest [`super::cost`] is kept. A form may use the chosen expressions of an earlier entry ([`Builder::function`]), even
+//! `CUBIC_FORM_MAX_DOF` joints, the expanded closed forms of [`crate::lagrange`] only within
+//! `CLOSED_FORM_BUDGET`); the one of lowest [`super::cost`] is kept. A form may use the chosen expressions of an earlier entry ([`Builder::function`]), even
 //! when that entry was not asked for.
 
 use super::{Arg, Shape, cost_with};
@@ -56,7 +56,7 @@ pub struct Spec {
     /// The forms it may take; at least one is always available.
     pub forms: &'static [Form],
     /// Whether it divides by `D`'s pivots, so that `D` must be regular
-    /// ([`super::check_mass_matrix`]).
+    /// (`super::check_mass_matrix`).
     pub needs_regular_mass_matrix: bool,
     /// Whether it is of the one chosen frame ([`super::Frame`]).
     pub of_frame: bool,
@@ -74,7 +74,7 @@ pub struct Spec {
 
 impl Spec {
     /// Whether it is generated for this robot at all ([`OnlyIf`]).
-    pub fn applies_to(&self, robot: &Robot) -> bool {
+    pub(crate) fn applies_to(&self, robot: &Robot) -> bool {
         match self.only_if {
             OnlyIf::Always => true,
             OnlyIf::RobotHasFriction => robot.has_friction(),
@@ -84,7 +84,7 @@ impl Spec {
     /// What its documentation adds for a robot with armatures and/or friction: one sentence,
     /// the armature's where the entry has one, else the friction's (nothing for a rigid-body
     /// model, whose code stays as it was).
-    pub fn joint_terms_doc(&self, armature: bool, friction: bool) -> &'static str {
+    pub(crate) fn joint_terms_doc(&self, armature: bool, friction: bool) -> &'static str {
         let JointTermsDoc {
             armature: a,
             friction: f,
@@ -1005,26 +1005,6 @@ pub fn names() -> Vec<&'static str> {
     CATALOGUE.iter().map(|s| s.name).collect()
 }
 
-/// The names of the functions of a group, in emission order.
-pub fn names_in(group: Group) -> Vec<&'static str> {
-    CATALOGUE
-        .iter()
-        .filter(|s| s.group == group)
-        .map(|s| s.name)
-        .collect()
-}
-
-/// The names of the functions generated only when named (or with `all`): the identification
-/// functions, whose results grow with `10N` columns and whose code is several times
-/// `inverse_dynamics`', and the derivatives.
-pub fn opt_in_names() -> Vec<&'static str> {
-    CATALOGUE
-        .iter()
-        .filter(|s| s.opt_in)
-        .map(|s| s.name)
-        .collect()
-}
-
 /// The entry of this name.
 pub fn spec(name: &str) -> Option<&'static Spec> {
     CATALOGUE.iter().find(|s| s.name == name)
@@ -1102,11 +1082,6 @@ impl Selection {
             .is_some_and(|i| self.1[i])
     }
 
-    /// Whether every function is in it.
-    pub fn is_all(&self) -> bool {
-        self.0.iter().all(|c| *c)
-    }
-
     /// Whether the function of this name is in it.
     pub fn contains(&self, name: &str) -> bool {
         CATALOGUE
@@ -1136,12 +1111,12 @@ impl Default for Selection {
 }
 
 /// The random states the base parameters' rank analysis stacks the regressor over.
-pub const BASE_STATES: usize = 200;
+pub(crate) const BASE_STATES: usize = 200;
 
 /// Whether the expanded closed forms are worth trying, and within what.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ClosedForms {
-    /// Only where [`closed_forms_affordable`] says so, within [`CLOSED_FORM_BUDGET`].
+    /// Only where `closed_forms_affordable` says so, within `CLOSED_FORM_BUDGET`.
     WithinBudget,
     /// Never (the compact forms alone).
     Never,
@@ -1151,7 +1126,7 @@ pub enum ClosedForms {
 /// generation's time. The bundled 6-joint robots whose closed forms win a function fit with
 /// room to spare; the 7-joint arms do not (their expansions take seconds), and their compact
 /// forms are the cheaper for every function anyway.
-pub const CLOSED_FORM_BUDGET: crate::expr::Budget = crate::expr::Budget {
+pub(crate) const CLOSED_FORM_BUDGET: crate::expr::Budget = crate::expr::Budget {
     max_terms: 20_000,
     max_work: 100_000,
 };
@@ -1159,11 +1134,11 @@ pub const CLOSED_FORM_BUDGET: crate::expr::Budget = crate::expr::Budget {
 /// The most joints whose closed forms code generation tries to expand. The expanded algebra
 /// grows exponentially with the joints (a planar chain of 10 needs 6.7 M units of work), so
 /// beyond this the attempt would only spend [`CLOSED_FORM_BUDGET`] to fail.
-pub const CLOSED_FORM_MAX_DOF: usize = 8;
+pub(crate) const CLOSED_FORM_MAX_DOF: usize = 8;
 
 /// Whether the closed forms are worth expanding for this robot, estimated before anything is
 /// built: at most [`CLOSED_FORM_MAX_DOF`] joints. The budget then bounds the attempt.
-pub fn closed_forms_affordable(robot: &Robot) -> bool {
+pub(crate) fn closed_forms_affordable(robot: &Robot) -> bool {
     robot.dof() <= CLOSED_FORM_MAX_DOF
 }
 
@@ -1173,9 +1148,9 @@ pub fn closed_forms_affordable(robot: &Robot) -> bool {
 /// cheapest, on long chains the `O(n²)` and `O(n)` spatial algorithms always are (planar 40:
 /// Coriolis matrix cost 870 k against 13 k; planar 100: the joint frames' `D` cost 401 k and
 /// 65 k pool nodes against the base frame's 53 k and 23 k).
-pub const CUBIC_FORM_MAX_DOF: usize = 12;
+pub(crate) const CUBIC_FORM_MAX_DOF: usize = 12;
 
-/// The terms of the torques a Newton–Euler pass includes ([`Builder::newton_euler`]): those
+/// The terms of the torques a Newton–Euler pass includes (`Builder::newton_euler`): those
 /// left out are zero, so that their terms fold away.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct Terms {
@@ -1189,13 +1164,13 @@ pub struct Terms {
 
 impl Terms {
     /// The Coriolis and centrifugal torques `C qd`.
-    pub const VELOCITY: Terms = Terms {
+    pub(crate) const VELOCITY: Terms = Terms {
         velocity: true,
         acceleration: false,
         gravity: false,
     };
     /// The gravity torques `g`.
-    pub const GRAVITY: Terms = Terms {
+    pub(crate) const GRAVITY: Terms = Terms {
         velocity: false,
         acceleration: false,
         gravity: true,
@@ -1207,7 +1182,7 @@ impl Terms {
         gravity: true,
     };
     /// The bias torques `C qd + g`.
-    pub const BIAS: Terms = Terms {
+    pub(crate) const BIAS: Terms = Terms {
         velocity: true,
         acceleration: false,
         gravity: true,
@@ -1216,7 +1191,7 @@ impl Terms {
 
 /// How a Newton–Euler pass adds its running sums.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum Sums {
+pub(crate) enum Sums {
     /// Into flat sums (the pool flattens sums).
     Flattened,
     /// Each running sum kept as one term of the next ([`Chain::inverse_dynamics_kept_sums`]).
@@ -1309,7 +1284,7 @@ impl<'a> Builder<'a> {
 
     /// The variables of an argument array, as expressions (for [`Arg::Beta`], the base
     /// parameters are found first: their number is the array's length).
-    pub fn vars(&mut self, arg: Arg) -> Vec<ExprId> {
+    pub(crate) fn vars(&mut self, arg: Arg) -> Vec<ExprId> {
         if arg == Beta {
             self.base();
         }
@@ -1324,7 +1299,7 @@ impl<'a> Builder<'a> {
     }
 
     /// The axes of the frame of the functions of one frame in its link's frame, as numbers.
-    pub fn frame_rotation(&mut self) -> crate::kinematics::M3 {
+    pub(crate) fn frame_rotation(&mut self) -> crate::kinematics::M3 {
         let r = self.frame.rotation;
         std::array::from_fn(|i| crate::chain::point_expr(self.pool, &r[i]))
     }
@@ -1362,7 +1337,7 @@ impl<'a> Builder<'a> {
     /// # Panics
     ///
     /// On a cycle between forms, as [`Builder::build`].
-    pub fn build_form(&mut self, spec: &'static Spec, form: &Form) -> Option<Vec<ExprId>> {
+    pub(crate) fn build_form(&mut self, spec: &'static Spec, form: &Form) -> Option<Vec<ExprId>> {
         if let Some(at) = self.visiting.iter().position(|id| *id == spec.id) {
             let cycle: Vec<&str> = self.visiting[at..]
                 .iter()
@@ -1398,7 +1373,10 @@ impl<'a> Builder<'a> {
     /// (`crate::regressor::regrouped_model`), with the model's symbols: the kept regrouped
     /// parameters as symbols (`None`: differentiated, the base regressor) or as `beta` (the
     /// regrouped model over given base parameters), the others zero.
-    pub fn regrouped_torques(&mut self, beta: Option<Vec<ExprId>>) -> (Vec<ExprId>, Vec<Symbol>) {
+    pub(crate) fn regrouped_torques(
+        &mut self,
+        beta: Option<Vec<ExprId>>,
+    ) -> (Vec<ExprId>, Vec<Symbol>) {
         let qd = self.vars(Qd);
         let qdd = self.vars(Qdd);
         let gravity = self.low.gravity;
@@ -1428,7 +1406,7 @@ impl<'a> Builder<'a> {
     }
 
     /// The base parameters, if a function asked for them.
-    pub fn take_base(&mut self) -> Option<crate::regressor::BaseParameters> {
+    pub(crate) fn take_base(&mut self) -> Option<crate::regressor::BaseParameters> {
         self.base.take()
     }
 
@@ -1438,7 +1416,7 @@ impl<'a> Builder<'a> {
     }
 
     /// `D` by the composite-inertia recursion, compact.
-    pub fn compact_mass_matrix(&mut self) -> Vec<Vec<ExprId>> {
+    pub(crate) fn compact_mass_matrix(&mut self) -> Vec<Vec<ExprId>> {
         if self.mass_matrix.is_none() {
             self.mass_matrix = Some(lagrange::mass_matrix(
                 self.pool,
@@ -1451,7 +1429,7 @@ impl<'a> Builder<'a> {
 
     /// `f` of the Newton–Euler chain (transforms and inertial data as compact expressions,
     /// built once) and the pool.
-    pub fn with_chain<T>(&mut self, f: impl FnOnce(&Chain, &mut Pool) -> T) -> T {
+    pub(crate) fn with_chain<T>(&mut self, f: impl FnOnce(&Chain, &mut Pool) -> T) -> T {
         if self.chain.is_none() {
             self.chain = Some(Chain::new(self.pool, &self.low));
         }
@@ -1460,13 +1438,13 @@ impl<'a> Builder<'a> {
 
     /// Whether forms with `O(n³)` nodes (differentiating `D`, an unrolled `LDLᵀ`) are worth
     /// building: at most [`CUBIC_FORM_MAX_DOF`] joints.
-    pub fn cubic_affordable(&self) -> bool {
+    pub(crate) fn cubic_affordable(&self) -> bool {
         self.n <= CUBIC_FORM_MAX_DOF
     }
 
     /// The symbolic Newton–Euler with the terms asked for (zeros for the others, so that their
     /// terms fold away), its running sums as [`Sums`] says.
-    pub fn newton_euler(&mut self, terms: Terms, sums: Sums) -> Vec<ExprId> {
+    pub(crate) fn newton_euler(&mut self, terms: Terms, sums: Sums) -> Vec<ExprId> {
         let key = (terms, sums);
         if let Some(done) = self.newton_euler.get(&key) {
             return done.clone();
@@ -1501,7 +1479,7 @@ impl<'a> Builder<'a> {
     }
 
     /// The expanded closed forms of [`crate::lagrange`], if affordable: `None` where
-    /// [`closed_forms_affordable`] says no or the expansion passes [`CLOSED_FORM_BUDGET`].
+    /// `closed_forms_affordable` says no or the expansion passes `CLOSED_FORM_BUDGET`.
     pub fn closed(&mut self) -> Option<&Dynamics> {
         if self.closed.is_none() {
             let affordable = self.closed_forms == ClosedForms::WithinBudget
@@ -1558,7 +1536,7 @@ impl<'a> Builder<'a> {
     }
 
     /// `½ qdᵀ D qd` over the upper triangle of `d`.
-    pub fn quadratic_form(&mut self, d: &[Vec<ExprId>]) -> ExprId {
+    pub(crate) fn quadratic_form(&mut self, d: &[Vec<ExprId>]) -> ExprId {
         let qd = self.vars(Qd);
         let n = self.n;
         let mut terms = Vec::new();
@@ -1576,7 +1554,7 @@ impl<'a> Builder<'a> {
     }
 
     /// The chosen `coriolis_torque` plus the chosen `gravity` (plus the friction, if any).
-    pub fn separate_bias(&mut self) -> Vec<ExprId> {
+    pub(crate) fn separate_bias(&mut self) -> Vec<ExprId> {
         let c = self.function(FunctionId::CoriolisTorque);
         let g = self.function(FunctionId::Gravity);
         let h = (0..self.n).map(|k| self.pool.add(c[k], g[k])).collect();
@@ -1585,7 +1563,7 @@ impl<'a> Builder<'a> {
 
     /// The bias torques `C qd + g` by the Newton–Euler ([`Builder::newton_euler`]), plus the
     /// friction, if any.
-    pub fn bias(&mut self, sums: Sums) -> Vec<ExprId> {
+    pub(crate) fn bias(&mut self, sums: Sums) -> Vec<ExprId> {
         let h = self.newton_euler(Terms::BIAS, sums);
         self.with_friction(h)
     }
@@ -1597,7 +1575,7 @@ impl<'a> Builder<'a> {
     }
 
     /// `tau` plus the friction, if any.
-    pub fn with_friction(&mut self, tau: Vec<ExprId>) -> Vec<ExprId> {
+    pub(crate) fn with_friction(&mut self, tau: Vec<ExprId>) -> Vec<ExprId> {
         match self.friction() {
             Some(f) => (0..self.n).map(|k| self.pool.add(tau[k], f[k])).collect(),
             None => tau,
@@ -1605,7 +1583,7 @@ impl<'a> Builder<'a> {
     }
 
     /// `tau` minus the friction, if any (what accelerates the rigid bodies).
-    pub fn minus_friction(&mut self, tau: Vec<ExprId>) -> Vec<ExprId> {
+    pub(crate) fn minus_friction(&mut self, tau: Vec<ExprId>) -> Vec<ExprId> {
         match self.friction() {
             Some(f) => (0..self.n).map(|k| self.pool.sub(tau[k], f[k])).collect(),
             None => tau,
@@ -1613,7 +1591,7 @@ impl<'a> Builder<'a> {
     }
 
     /// The chosen `mass_matrix` times `qdd`, plus `h`.
-    pub fn inertial_plus(&mut self, h: &[ExprId]) -> Vec<ExprId> {
+    pub(crate) fn inertial_plus(&mut self, h: &[ExprId]) -> Vec<ExprId> {
         let d = self.function(FunctionId::MassMatrix);
         let qdd = self.vars(Qdd);
         let n = self.n;
@@ -1646,14 +1624,18 @@ impl<'a> Builder<'a> {
 
     /// `(∂qdd/∂q, ∂qdd/∂qd, D⁻¹)` row-major with the chosen `inverse_mass_matrix`
     /// ([`Builder::forward_derivatives_with`]).
-    pub fn forward_derivatives(&mut self, dtau: &[ExprId]) -> Vec<ExprId> {
+    pub(crate) fn forward_derivatives(&mut self, dtau: &[ExprId]) -> Vec<ExprId> {
         let minv = self.function(FunctionId::InverseMassMatrix);
         self.forward_derivatives_with(dtau, minv)
     }
 
     /// `(∂qdd/∂q, ∂qdd/∂qd, D⁻¹)` row-major: `−D⁻¹ ∂tau/∂x` for `dtau` the derivatives
     /// `(∂tau/∂q, ∂tau/∂qd)` taken at the forward dynamics' `qdd`, and `minv` = `D⁻¹`.
-    pub fn forward_derivatives_with(&mut self, dtau: &[ExprId], minv: Vec<ExprId>) -> Vec<ExprId> {
+    pub(crate) fn forward_derivatives_with(
+        &mut self,
+        dtau: &[ExprId],
+        minv: Vec<ExprId>,
+    ) -> Vec<ExprId> {
         let n = self.n;
         let mut out = Vec::with_capacity(3 * n * n);
         for part in dtau.chunks(n * n) {
@@ -1673,7 +1655,7 @@ impl<'a> Builder<'a> {
 
     /// `(∂tau/∂q, ∂tau/∂qd)` row-major at `(qd, qdd)` by [`Chain::inverse_dynamics_derivatives`],
     /// the viscous friction on `∂tau/∂qd`'s diagonal. `qdd` may be expressions.
-    pub fn analytical_derivatives(&mut self, qd: &[ExprId], qdd: &[ExprId]) -> Vec<ExprId> {
+    pub(crate) fn analytical_derivatives(&mut self, qd: &[ExprId], qdd: &[ExprId]) -> Vec<ExprId> {
         let gravity = self.low.gravity;
         let mut out = self
             .with_chain(|chain, pool| chain.inverse_dynamics_derivatives(pool, qd, qdd, &gravity));
@@ -1695,7 +1677,7 @@ impl<'a> Builder<'a> {
     /// `(∂qdd/∂q, ∂qdd/∂qd, D⁻¹)` row-major with `qdd = D⁻¹ (tau − h − friction)`, `D⁻¹` the
     /// chosen `inverse_mass_matrix`, and `h` and the derivatives from one set of base-frame
     /// quantities (`Chain::forward_dynamics_and_derivatives`).
-    pub fn forward_derivatives_shared(&mut self) -> Vec<ExprId> {
+    pub(crate) fn forward_derivatives_shared(&mut self) -> Vec<ExprId> {
         let n = self.n;
         let minv = self.function(FunctionId::InverseMassMatrix);
         let qd = self.vars(Qd);
@@ -1723,7 +1705,7 @@ impl<'a> Builder<'a> {
 
     /// `∂(C qd + friction)/∂qd = 2 C + diag(Fv)`, row-major (the Christoffel symbols are
     /// symmetric in their first two indices).
-    pub fn twice_coriolis_plus_viscous(&mut self) -> Vec<ExprId> {
+    pub(crate) fn twice_coriolis_plus_viscous(&mut self) -> Vec<ExprId> {
         let c = self.function(FunctionId::CoriolisMatrix);
         let two = Number::int(2);
         let n = self.n;
@@ -1755,7 +1737,7 @@ fn flat(m: &[Vec<ExprId>]) -> Vec<ExprId> {
 
 #[cfg(test)]
 mod tests {
-    use super::{Builder, CATALOGUE, ClosedForms, FunctionId, Group, names_in, spec};
+    use super::{Builder, CATALOGUE, ClosedForms, FunctionId, Group, spec};
 
     /// The groups are contiguous, in the order the CLI and the docs list them, so that the
     /// kinematics come after the dynamics.
@@ -1772,7 +1754,11 @@ mod tests {
             .map(|s| order.iter().position(|g| *g == s.group).unwrap())
             .collect();
         assert!(ranks.windows(2).all(|w| w[0] <= w[1]), "{ranks:?}");
-        let kinematics = names_in(Group::Kinematics);
+        let kinematics: Vec<&str> = CATALOGUE
+            .iter()
+            .filter(|s| s.group == Group::Kinematics)
+            .map(|s| s.name)
+            .collect();
         let tail: Vec<&str> = CATALOGUE[CATALOGUE.len() - kinematics.len()..]
             .iter()
             .map(|s| s.name)

@@ -46,7 +46,7 @@ pub fn package_name(robot: &str) -> String {
 
 /// `text` as a TOML basic string, quotes included: `"` and `\\` escaped, control characters as
 /// `\\uXXXX` (newlines too, so the value stays on its line).
-pub fn toml_string(text: &str) -> String {
+pub(crate) fn toml_string(text: &str) -> String {
     let mut out = String::from("\"");
     for c in text.chars() {
         match c {
@@ -74,7 +74,7 @@ pub struct State {
 }
 
 /// The [`RECORDED_STATES`] states of an `n`-joint robot that the crate's tests check (and at
-/// which [`super::check_mass_matrix`] checks `D`): deterministic, from SplitMix64.
+/// which `super::check_mass_matrix` checks `D`): deterministic, from SplitMix64.
 pub fn states(n: usize) -> Vec<State> {
     let mut seed = 0x5eed_0000 + n as u64;
     (0..RECORDED_STATES)
@@ -635,12 +635,12 @@ fn matches_the_recorded_newton_euler_values() {{
 /// Relative size under which a pivot of the `LDLᵀ` factorisation of `D` counts as zero (its
 /// joint's motion then adds no inertia): `e_j ≤ SINGULAR_TOLERANCE · D_jj`, with `D_jj` no
 /// smaller than `1e-14 · max D_kk`.
-pub const SINGULAR_TOLERANCE: f64 = 1e-9;
+pub(crate) const SINGULAR_TOLERANCE: f64 = 1e-9;
 
 /// The first joint where the numeric `D` (columns of [`crate::rnea`]'s inverse dynamics, at the
 /// parameters' defaults) is not positive definite at one of the
 /// configurations a crate records ([`states`]), or `Ok`.
-pub fn check_mass_matrix(robot: &Robot) -> Result<(), super::Error> {
+pub(crate) fn check_mass_matrix(robot: &Robot) -> Result<(), super::Error> {
     let rnea = crate::rnea::Rnea::new(robot, &robot.parameter_values());
     let n = robot.dof();
     for state in states(n) {

@@ -7,8 +7,8 @@
 //! Each entry's forms are listed once, in its [`catalogue::Spec`]; `dynsym program` prints the
 //! one chosen for a robot.
 //!
-//! The expanded closed forms are tried only for at most [`catalogue::CLOSED_FORM_MAX_DOF`]
-//! joints and within [`catalogue::CLOSED_FORM_BUDGET`] (tens of milliseconds).
+//! The expanded closed forms are tried only for at most `catalogue::CLOSED_FORM_MAX_DOF`
+//! joints and within `catalogue::CLOSED_FORM_BUDGET` (tens of milliseconds).
 //!
 //! [`Program::new`] schedules the expressions of one function as straight-line code (every node
 //! once, sines and cosines of one angle together, in id order) and counts its operations;
@@ -22,7 +22,7 @@ pub mod krate;
 pub mod prepare;
 mod program;
 pub use counts::{ModelCounts, model_counts};
-pub use krate::{SINGULAR_TOLERANCE, check_mass_matrix};
+pub(crate) use krate::check_mass_matrix;
 pub mod rust;
 pub mod trig;
 
@@ -79,7 +79,7 @@ pub enum Error {
         robot: String,
     },
     /// The selected functions return more numbers than code is emitted for (each is at least
-    /// one assignment; [`MAX_STATEMENTS_EMITTED`]), known before anything is built.
+    /// one assignment; `MAX_STATEMENTS_EMITTED`), known before anything is built.
     TooManyResults {
         /// The robot's joints.
         dof: usize,
@@ -90,7 +90,7 @@ pub enum Error {
     },
     /// The generated functions outgrow a limit: their expressions while `function` is built
     /// ([`Options::pool_limit`], in bytes), or the straight-line statements of the functions
-    /// while they are emitted ([`MAX_STATEMENTS_EMITTED`]).
+    /// while they are emitted (`MAX_STATEMENTS_EMITTED`).
     TooLarge {
         /// The robot's joints.
         dof: usize,
@@ -172,20 +172,20 @@ impl std::fmt::Display for Error {
 /// default functions for `dynsym rust` pass it while building
 /// `link_origin_jacobians`; past it the build stops at once with [`Error::TooLarge`] rather than
 /// exhausting memory.
-pub const POOL_LIMIT: usize = 4_000_000_000;
+pub(crate) const POOL_LIMIT: usize = 4_000_000_000;
 
 /// The most straight-line statements (over every function) that the module emitters turn into
 /// Rust ([`rust::module_tokens`]; `dynsym program` prints as many): tokens and formatting take
 /// a few kilobytes per statement, so this keeps an emission's memory to a few gigabytes.
-pub const MAX_STATEMENTS_EMITTED: usize = 800_000;
+pub(crate) const MAX_STATEMENTS_EMITTED: usize = 800_000;
 
-/// [`Error::TooLarge`] if the programs have more than [`MAX_STATEMENTS_EMITTED`] statements.
+/// [`Error::TooLarge`] if the programs have more than `MAX_STATEMENTS_EMITTED` statements.
 pub fn check_emitted_size(dof: usize, programs: &[Program]) -> Result<(), Error> {
     check_emitted_size_within(dof, programs, MAX_STATEMENTS_EMITTED)
 }
 
 /// [`Error::TooLarge`] if the programs have more than `limit` statements.
-pub fn check_emitted_size_within(
+pub(crate) fn check_emitted_size_within(
     dof: usize,
     programs: &[Program],
     limit: usize,
@@ -206,7 +206,7 @@ pub fn check_emitted_size_within(
 /// is an assignment of the emitted code, as costly as a statement, so past the limit the code
 /// could never be emitted, and nothing is built. The count is a lower bound known from the
 /// joints alone (the rigid-body parameters, `10 N`, and no base parameters).
-pub fn check_results_emittable(
+pub(crate) fn check_results_emittable(
     robot: &Robot,
     selection: &Selection,
     limit: usize,
@@ -330,33 +330,33 @@ use Dim::{Dof, Fixed};
 
 impl Shape {
     /// One number.
-    pub const SCALAR: Shape = Shape::Array(&[]);
+    pub(crate) const SCALAR: Shape = Shape::Array(&[]);
     /// `[f64; N]`.
-    pub const VECTOR: Shape = Shape::Array(&[Dof]);
+    pub(crate) const VECTOR: Shape = Shape::Array(&[Dof]);
     /// `[[f64; N]; N]`, row-major.
-    pub const MATRIX: Shape = Shape::Array(&[Dof, Dof]);
+    pub(crate) const MATRIX: Shape = Shape::Array(&[Dof, Dof]);
     /// `[[f64; 4]; 4]`: a homogeneous transform, row-major.
-    pub const POSE: Shape = Shape::Array(&[Fixed(4), Fixed(4)]);
+    pub(crate) const POSE: Shape = Shape::Array(&[Fixed(4), Fixed(4)]);
     /// `[[[f64; 4]; 4]; N]`: one homogeneous transform per link.
-    pub const POSES: Shape = Shape::Array(&[Dof, Fixed(4), Fixed(4)]);
+    pub(crate) const POSES: Shape = Shape::Array(&[Dof, Fixed(4), Fixed(4)]);
     /// `[[f64; N]; 6]`: a geometric Jacobian, rows linear then angular.
-    pub const JACOBIAN: Shape = Shape::Array(&[Fixed(6), Dof]);
+    pub(crate) const JACOBIAN: Shape = Shape::Array(&[Fixed(6), Dof]);
     /// `[f64; 6]`: linear then angular.
-    pub const SIX: Shape = Shape::Array(&[Fixed(6)]);
+    pub(crate) const SIX: Shape = Shape::Array(&[Fixed(6)]);
     /// `[[[f64; N]; 3]; N]`: one `3 × N` position Jacobian per link.
-    pub const POSITION_JACOBIANS: Shape = Shape::Array(&[Dof, Fixed(3), Dof]);
+    pub(crate) const POSITION_JACOBIANS: Shape = Shape::Array(&[Dof, Fixed(3), Dof]);
     /// `([[f64; N]; N], [f64; N])`: a matrix and a vector.
-    pub const MATRIX_VECTOR: Shape = Shape::Tuple(&[&[Dof, Dof], &[Dof]]);
+    pub(crate) const MATRIX_VECTOR: Shape = Shape::Tuple(&[&[Dof, Dof], &[Dof]]);
     /// `([[f64; N]; N], [[f64; N]; N])`: two matrices (derivatives by `q` and `qd`).
-    pub const MATRIX_PAIR: Shape = Shape::Tuple(&[&[Dof, Dof], &[Dof, Dof]]);
+    pub(crate) const MATRIX_PAIR: Shape = Shape::Tuple(&[&[Dof, Dof], &[Dof, Dof]]);
     /// Three matrices (derivatives by `q`, `qd` and `tau`).
-    pub const MATRIX_TRIPLE: Shape = Shape::Tuple(&[&[Dof, Dof], &[Dof, Dof], &[Dof, Dof]]);
+    pub(crate) const MATRIX_TRIPLE: Shape = Shape::Tuple(&[&[Dof, Dof], &[Dof, Dof], &[Dof, Dof]]);
     /// `[[f64; P]; N]`: the regressor, one row per joint, one column per standard parameter.
-    pub const REGRESSOR: Shape = Shape::Array(&[Dof, Dim::Standard]);
+    pub(crate) const REGRESSOR: Shape = Shape::Array(&[Dof, Dim::Standard]);
     /// `[f64; P]`: the standard parameters.
-    pub const STANDARD: Shape = Shape::Array(&[Dim::Standard]);
+    pub(crate) const STANDARD: Shape = Shape::Array(&[Dim::Standard]);
     /// `[[f64; B]; N]`: the base regressor.
-    pub const BASE_REGRESSOR: Shape = Shape::Array(&[Dof, Dim::Base]);
+    pub(crate) const BASE_REGRESSOR: Shape = Shape::Array(&[Dof, Dim::Base]);
     /// `[f64; B]`: the base parameters.
     pub const BASE: Shape = Shape::Array(&[Dim::Base]);
 
@@ -372,7 +372,7 @@ impl Shape {
     }
 
     /// The Rust type, `f64`, nested arrays or a tuple of them, for `n` degrees of freedom.
-    pub fn rust_type(self, n: impl Into<Sizes> + Copy) -> proc_macro2::TokenStream {
+    pub(crate) fn rust_type(self, n: impl Into<Sizes> + Copy) -> proc_macro2::TokenStream {
         match self {
             Shape::Array(dims) => array_type(dims, n),
             Shape::Tuple(parts) => {
@@ -401,7 +401,7 @@ impl Shape {
     }
 
     /// [`Shape::nest`] with a tuple made by `tuple` rather than `group`.
-    pub fn nest_with<T: Clone>(
+    pub(crate) fn nest_with<T: Clone>(
         self,
         n: impl Into<Sizes> + Copy,
         values: &[T],
@@ -621,7 +621,7 @@ impl Frame {
     }
 
     /// Its description for the generated documentation.
-    pub fn describe(&self, robot: &Robot) -> String {
+    pub(crate) fn describe(&self, robot: &Robot) -> String {
         let link = robot.links.get(self.link).map_or("", |l| l.name.as_str());
         let [x, y, z] = self.point;
         let at = if self.point == [0.0; 3] {
@@ -726,10 +726,10 @@ pub struct Options {
     pub closed_forms: ClosedForms,
     /// The frame of `frame_pose`, `jacobian` and `jacobian_dot_qd`; `None`: [`Frame::tip`].
     pub frame: Option<Frame>,
-    /// The most bytes of expressions the functions may take ([`POOL_LIMIT`] by default).
+    /// The most bytes of expressions the functions may take (`POOL_LIMIT` by default).
     pub pool_limit: usize,
     /// Whether the functions are for emitting as code (`dynsym rust`, `program`, `crate`, the
-    /// derive): then a selection whose results alone pass [`MAX_STATEMENTS_EMITTED`] is refused
+    /// derive): then a selection whose results alone pass `MAX_STATEMENTS_EMITTED` is refused
     /// before anything is built ([`Error::TooManyResults`]); `false` for evaluation.
     pub emitted: bool,
 }
@@ -752,7 +752,7 @@ impl Functions {
     /// Derives every generated function of a robot. In [`Mode::Symbolic`] the description's
     /// parameters stay symbols (fields of `Params`); in [`Mode::Numeric`] they are folded.
     ///
-    /// Fails when `forward_dynamics` would be undefined ([`check_mass_matrix`]) or a constant
+    /// Fails when `forward_dynamics` would be undefined (`check_mass_matrix`) or a constant
     /// overflows `f64`.
     pub fn new(pool: &mut Pool, robot: &Robot, mode: Mode) -> Result<Functions, Error> {
         Functions::with(pool, robot, &Options::new(mode))
@@ -761,7 +761,7 @@ impl Functions {
     /// Derives the functions of [`CATALOGUE`] that `options` selects, each in the cheapest of
     /// its affordable forms.
     ///
-    /// Fails when a selected function divides by a singular `D` ([`check_mass_matrix`]) or a
+    /// Fails when a selected function divides by a singular `D` (`check_mass_matrix`) or a
     /// constant overflows `f64`.
     pub fn with(pool: &mut Pool, robot: &Robot, options: &Options) -> Result<Functions, Error> {
         let mode = options.mode;
@@ -976,7 +976,11 @@ pub fn cost(pool: &Pool, roots: &[ExprId]) -> usize {
 /// [`cost`], where with `inputs` (the argument arrays' symbols, symbolic mode) what depends on
 /// the parameters alone is free: `Params::new` computes it once ([`prepare::Hoisted`]), so a
 /// product or a sum costs only its varying factors or terms, and one more for its hoisted part.
-pub fn cost_with(pool: &Pool, roots: &[ExprId], inputs: Option<&FxHashSet<Symbol>>) -> usize {
+pub(crate) fn cost_with(
+    pool: &Pool,
+    roots: &[ExprId],
+    inputs: Option<&FxHashSet<Symbol>>,
+) -> usize {
     use crate::expr::Node;
     let mut total = 0;
     let mut angles = rustc_hash::FxHashSet::default();

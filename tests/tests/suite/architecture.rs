@@ -176,3 +176,128 @@ fn the_allowed_module_edges_have_no_cycle() {
         }
     }
 }
+
+/// `pub` items of `dynsym-core` that no other crate names, each with why it is `pub`: the type
+/// of a public field or of a public function's argument or result, which the lint
+/// `private_interfaces` asks to be as visible as that field or function.
+const PUB_FOR_AN_INTERFACE: &[(&str, &str)] = &[
+    (
+        "Outlier",
+        "`identification::Estimate::outlier`, `IdentifyError::Outlier`",
+    ),
+    ("Axis", "`kinematics::rotation`'s argument"),
+    ("Elem", "`kinematics::compose`'s argument"),
+    ("JointParts", "`kinematics::Lowered::joints`"),
+    ("Term", "`latex::group::Sum`'s terms"),
+    ("Sum", "`latex::Equations`' entries"),
+    ("Entry", "`latex::Equations::mass_matrix`"),
+    ("ChristoffelGroup", "`latex::Equations::christoffel`"),
+    ("Kind", "`latex::names::kind`'s result"),
+    ("Parameter", "`robot::Robot::parameters`"),
+    ("JointDynamics", "`robot::Joint::dynamics`"),
+    ("DhParams", "`robot::JointFrame::Dh`"),
+    ("Inertia", "`robot::Link::inertia`"),
+    ("Stats", "`expr::Pool::stats`' result"),
+    ("LinComb", "`expr::Pool::accumulate`, `finish`"),
+    ("Operand", "`codegen::Program`'s statements"),
+    ("Var", "`codegen::Program`'s statements"),
+    ("Rhs", "`codegen::Program`'s statements"),
+    ("Stmt", "`codegen::Program::stmts`"),
+    ("ModelCounts", "`codegen::model_counts`' result"),
+    ("Hoisted", "`codegen::Functions::prepare`'s result"),
+    (
+        "ParamValues",
+        "the symbolic module's emitted struct, named in `codegen::rust`",
+    ),
+    ("UnknownFunction", "`codegen::select`'s error"),
+    ("JointTermsDoc", "`codegen::Spec::joint_terms_doc`"),
+    ("Dim", "`codegen::Shape`'s dimensions"),
+    ("Function", "`codegen::Functions::functions`"),
+    ("UnknownFrame", "`codegen::Frame::named`'s error"),
+];
+
+/// The core is the implementation crate of the CLI, the derive and the tests: an item is `pub`
+/// only where one of them names it (else `pub(crate)`), so that `unreachable_pub` and dead-code
+/// warnings see what is really used. Names are matched as words anywhere in the other crates'
+/// sources (a conservative test: a name that also means something else there passes).
+#[test]
+fn every_pub_item_of_the_core_is_named_by_another_crate() {
+    let root = workspace();
+    let mut outside = Vec::new();
+    for dir in [
+        "dynsym-cli",
+        "dynsym-macro",
+        "dynsym",
+        "tests",
+        "dynsym-core/examples",
+        "dynsym-core/benches",
+    ] {
+        let dir = root.join(dir);
+        if dir.is_dir() {
+            sources(&dir, &mut outside);
+        }
+    }
+    let mut words = BTreeSet::new();
+    for file in &outside {
+        // This file names the listed items itself.
+        if file.components().any(|c| c.as_os_str() == "target") || file.ends_with(file!()) {
+            continue;
+        }
+        let text = std::fs::read_to_string(file).unwrap();
+        for w in text.split(|c: char| !(c.is_alphanumeric() || c == '_')) {
+            words.insert(w.to_owned());
+        }
+    }
+    let mut core = Vec::new();
+    sources(&root.join("dynsym-core/src"), &mut core);
+    core.sort();
+    let kinds = ["fn", "struct", "enum", "const", "static", "type", "trait"];
+    let mut unnamed = Vec::new();
+    let mut count = 0;
+    for file in &core {
+        let text = std::fs::read_to_string(file).unwrap();
+        for (i, line) in text.lines().enumerate() {
+            let Some(rest) = line.trim_start().strip_prefix("pub ") else {
+                continue;
+            };
+            let rest = rest
+                .strip_prefix("const fn ")
+                .or_else(|| rest.strip_prefix("unsafe fn "))
+                .map_or(rest, |r| r);
+            let mut parts = rest.splitn(2, ' ');
+            let (kind, tail) = (parts.next().unwrap(), parts.next().unwrap_or(""));
+            let kind_ok = kinds.contains(&kind) || rest.len() < line.trim_start().len() - 4;
+            if !kind_ok {
+                continue;
+            }
+            let tail = if kinds.contains(&kind) { tail } else { rest };
+            let name: String = tail
+                .chars()
+                .take_while(|c| c.is_alphanumeric() || *c == '_')
+                .collect();
+            if name.is_empty() {
+                continue;
+            }
+            count += 1;
+            if !words.contains(&name) && !PUB_FOR_AN_INTERFACE.iter().any(|(n, _)| *n == name) {
+                let at = file.strip_prefix(&root).unwrap().display();
+                unnamed.push(format!("{at}:{} `{name}`", i + 1));
+            }
+        }
+    }
+    println!("{count} pub items in dynsym-core");
+    assert!(count > 100, "the scan found {count} items");
+    assert!(
+        unnamed.is_empty(),
+        "pub items of dynsym-core that no other crate names (make them pub(crate), or list the \
+         interface that needs them in PUB_FOR_AN_INTERFACE):\n{}",
+        unnamed.join("\n")
+    );
+    // The list names no item that is gone or no longer needs it.
+    for (name, why) in PUB_FOR_AN_INTERFACE {
+        assert!(
+            !words.contains(*name),
+            "`{name}` ({why}) is named outside the core now: remove it from the list"
+        );
+    }
+}
