@@ -1145,9 +1145,9 @@ pub(crate) fn closed_forms_affordable(robot: &Robot) -> bool {
 /// The most joints for which forms with `O(n³)` nodes or operations are built (the Coriolis
 /// matrix by differentiating `D`, forward dynamics by an unrolled `LDLᵀ`, the composite-inertia
 /// `D` of the joint frames and what reads it): on the 6–7-joint arms they are often the
-/// cheapest, on long chains the `O(n²)` and `O(n)` spatial algorithms always are (planar 40:
-/// Coriolis matrix cost 870 k against 13 k; planar 100: the joint frames' `D` cost 401 k and
-/// 65 k pool nodes against the base frame's 53 k and 23 k).
+/// cheapest, on long chains the `O(n²)` and `O(n)` spatial algorithms always are, by a margin
+/// that grows with the joints (the census, `tests/tests/suite/census.rs`, shows which wins
+/// where; `dynsym-core/examples/forms.rs` prints every form's cost).
 pub(crate) const CUBIC_FORM_MAX_DOF: usize = 12;
 
 /// The terms of the torques a Newton–Euler pass includes (`Builder::newton_euler`): those
@@ -1888,8 +1888,8 @@ mod tests {
             let per = sizes[k] / (n * n);
             assert!(per < 20_000, "{n} links: {} bytes, {per} per n²", sizes[k]);
         }
-        // 2.2 KB per n² at 80 links, with each distinct constant stored once (terms of 8
-        // bytes; 6.6 KB when every term held its 48-byte number).
+        // With each distinct constant stored once (8-byte terms) the bound holds with room;
+        // it failed when every term held its 48-byte number.
         assert!(sizes[2] / (80 * 80) < 3_000, "{sizes:?}");
         for k in 1..3 {
             let ratio = sizes[k] as f64 / sizes[k - 1] as f64;

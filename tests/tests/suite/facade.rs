@@ -112,3 +112,35 @@ fn the_identification_traits_carry_their_parameter_counts() {
     let arm = dynsym::Robot::<Every, 2>::default();
     assert_eq!(arm.standard_parameters(), Every::standard_parameters(&p));
 }
+
+/// The supertraits of `pub trait NAME<const N: usize>:` in the `dynsym` crate's source.
+fn supertraits(name: &str) -> Vec<String> {
+    let src = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../dynsym/src/lib.rs"))
+        .unwrap();
+    let head = format!("pub trait {name}<const N: usize>:");
+    let start = src
+        .find(&head)
+        .unwrap_or_else(|| panic!("`{head}` in dynsym/src/lib.rs"))
+        + head.len();
+    let end = start + src[start..].find('{').unwrap();
+    src[start..end]
+        .split('+')
+        .map(|t| t.trim().trim_end_matches("<N>").to_owned())
+        .collect()
+}
+
+/// The umbrella traits `Dynamics` and `Kinematics`, written by hand, have exactly the members
+/// the catalogue's groups give them: the dynamics functions every robot has, and the
+/// kinematics, in catalogue order.
+#[test]
+fn the_umbrella_traits_are_the_catalogues_groups() {
+    let group = |g: Group| -> Vec<String> {
+        CATALOGUE
+            .iter()
+            .filter(|s| s.group == g && s.only_if == OnlyIf::Always)
+            .map(|s| s.trait_name.to_owned())
+            .collect()
+    };
+    assert_eq!(supertraits("Dynamics"), group(Group::Dynamics));
+    assert_eq!(supertraits("Kinematics"), group(Group::Kinematics));
+}
