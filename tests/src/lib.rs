@@ -50,6 +50,32 @@ pub fn load(name: &str) -> Robot {
     robot::load(&path).unwrap_or_else(|e| panic!("{e}"))
 }
 
+/// The bundled robots and the synthetic hard cases (prismatic joints on oblique axes, modified
+/// DH, offsets, gravity off the z axis, a locked joint, drives with friction), each in numeric
+/// mode and, where the description has parameters, in symbolic mode.
+pub fn hard_cases() -> Vec<(Robot, Mode)> {
+    let locked = robot::LoadOptions {
+        lock: vec![("side_joint".into(), 0.7)],
+        ..Default::default()
+    };
+    let synthetic = ["hard.yaml", "hard.urdf", "planar_rr_drives.yaml"]
+        .map(|f| data_dir().join("synthetic").join(f));
+    let mut cases = Vec::new();
+    for path in bundled().into_iter().chain(synthetic) {
+        let robot = if path.ends_with("hard.urdf") {
+            robot::load_with(&path, &locked)
+        } else {
+            robot::load(&path)
+        }
+        .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        if !robot.parameters.is_empty() {
+            cases.push((robot.clone(), Mode::Symbolic));
+        }
+        cases.push((robot, Mode::Numeric));
+    }
+    cases
+}
+
 /// A robot derived in one mode, with its pool and an evaluator.
 pub struct Derived {
     /// The pool holding every expression.

@@ -125,27 +125,7 @@ fn every_bundled_robot_agrees_with_differences_of_the_newton_euler() {
 fn every_form_of_the_derivatives_agrees_with_differences() {
     use dynsym_core::codegen::catalogue::{Builder, spec};
     use dynsym_core::codegen::{ClosedForms, Frame};
-    let mut cases = Vec::new();
-    // The bundled robots and the synthetic ones: prismatic joints on oblique axes, modified
-    // DH, offsets, gravity off the z axis, drives with friction.
-    let locked = dynsym_core::robot::LoadOptions {
-        lock: vec![("side_joint".into(), 0.7)],
-        ..Default::default()
-    };
-    let synthetic = ["hard.yaml", "hard.urdf", "planar_rr_drives.yaml"]
-        .map(|f| dynsym_tests::data_dir().join("synthetic").join(f));
-    for path in bundled().into_iter().chain(synthetic) {
-        let robot = if path.ends_with("hard.urdf") {
-            dynsym_core::robot::load_with(&path, &locked)
-        } else {
-            dynsym_core::robot::load(&path)
-        }
-        .unwrap();
-        if !robot.parameters.is_empty() {
-            cases.push((robot.clone(), Mode::Symbolic));
-        }
-        cases.push((robot, Mode::Numeric));
-    }
+    let cases = dynsym_tests::hard_cases();
     for (robot, mode) in &cases {
         let name = &robot.name;
         let n = robot.dof();

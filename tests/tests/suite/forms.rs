@@ -15,7 +15,7 @@ use dynsym_core::expr::{ExprId, Pool, Tape};
 use dynsym_core::kinematics::Mode;
 use dynsym_core::rnea::Rnea;
 use dynsym_core::robot::Robot;
-use dynsym_tests::{Rng, bundled, entry_err};
+use dynsym_tests::{Rng, entry_err};
 use std::collections::BTreeSet;
 
 /// The entries whose forms another test holds to the oracle (finite differences).
@@ -28,64 +28,9 @@ const COVERED_ELSEWHERE: &[&str] = &[
 /// generated code's own checks.
 const TOLERANCE: f64 = 1e-9;
 
-/// The description's standard parameters at its defaults, from its fields alone (`m`, `m c`,
-/// `I_c + m (|c|² 1 − c cᵀ)` per link, then the joint terms), as `regressor` orders them.
-fn standard_parameters(robot: &Robot) -> Vec<f64> {
-    let mut out = Vec::new();
-    for link in &robot.links {
-        let m = robot.value(&link.mass);
-        let c = link.com.each_ref().map(|x| robot.value(x));
-        let i = &link.inertia;
-        let ic = [
-            [&i.ixx, &i.ixy, &i.ixz],
-            [&i.ixy, &i.iyy, &i.iyz],
-            [&i.ixz, &i.iyz, &i.izz],
-        ]
-        .map(|row| row.map(|x| robot.value(x)));
-        let cc: f64 = c.iter().map(|x| x * x).sum();
-        let k = |a: usize, b: usize| ic[a][b] + m * (if a == b { cc } else { 0.0 } - c[a] * c[b]);
-        out.extend([
-            m,
-            m * c[0],
-            m * c[1],
-            m * c[2],
-            k(0, 0),
-            k(0, 1),
-            k(1, 1),
-            k(0, 2),
-            k(1, 2),
-            k(2, 2),
-        ]);
-    }
-    for link in &robot.links {
-        for x in link.joint.dynamics.fields().into_iter().flatten() {
-            out.push(robot.value(x));
-        }
-    }
-    out
-}
-
 /// The robots and modes of the census of forms.
 fn cases() -> Vec<(Robot, Mode)> {
-    let mut cases = Vec::new();
-    let locked = dynsym_core::robot::LoadOptions {
-        lock: vec![("side_joint".into(), 0.7)],
-        ..Default::default()
-    };
-    let synthetic = ["hard.yaml", "hard.urdf", "planar_rr_drives.yaml"]
-        .map(|f| dynsym_tests::data_dir().join("synthetic").join(f));
-    for path in bundled().into_iter().chain(synthetic) {
-        let robot = if path.ends_with("hard.urdf") {
-            dynsym_core::robot::load_with(&path, &locked)
-        } else {
-            dynsym_core::robot::load(&path)
-        }
-        .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-        if !robot.parameters.is_empty() {
-            cases.push((robot.clone(), Mode::Symbolic));
-        }
-        cases.push((robot, Mode::Numeric));
-    }
+    let mut cases = dynsym_tests::hard_cases();
     cases.push((
         dynsym_tests::load("scara").with_symbolic_inertia(),
         Mode::Symbolic,
@@ -239,7 +184,7 @@ fn every_form_of_every_entry_agrees_with_the_newton_euler() {
         let name = format!("{} ({mode:?})", robot.name);
         let n = robot.dof();
         let rnea = Rnea::new(&robot, &robot.parameter_values());
-        let standard = standard_parameters(&robot);
+        let standard = dynsym_core::codegen::krate::standard_parameters(&robot);
         let frame = Frame::tip(&robot);
         let mut pool = Pool::new();
         let closed = if n <= 6 {
