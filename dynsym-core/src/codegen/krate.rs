@@ -385,6 +385,129 @@ fn fitted_base_parameters(
     Ok(beta.iter().copied().collect())
 }
 
+/// One recorded `Case` of `tests/reference.rs`, appended to `cases`: the Newton–Euler's values
+/// at `state`; fails rather than record a non-finite value (which would not compile).
+fn recorded_case(
+    cases: &mut String,
+    functions: &Functions,
+    rnea: &Rnea,
+    State { q, qd, qdd }: State,
+) -> Result<(), super::Error> {
+    let n = functions.dof;
+    let d = rnea.mass_matrix(&q);
+    let rows: Vec<String> = d.iter().map(|r| array(r)).collect();
+    let coriolis = rnea.coriolis_torque(&q, &qd);
+    let gravity = rnea.gravity_torque(&q);
+    let tau = rnea.torques(&q, &qd, &qdd);
+    let friction = rnea.friction(&qd);
+    let bias: Vec<f64> = (0..n)
+        .map(|k| coriolis[k] + gravity[k] + friction[k])
+        .collect();
+    // The size of the torques at this state: errors are measured against it, so that a
+    // term that is zero in closed form (gravity across a planar arm) and rounding noise
+    // in the recursion compare equal.
+    let torque_scale = [
+        norm(&tau),
+        norm(&coriolis),
+        norm(&gravity),
+        matrix_norm(&d) * norm(&qdd),
+    ]
+    .into_iter()
+    .fold(0.0, f64::max);
+    let forward = forward_tolerance(&d, &tau, &bias, &qdd);
+    // The whole C by its definition over differences of the Newton–Euler's D (only when
+    // generated: 4n² inverse dynamics per state), and P by forward kinematics, with the
+    // sum of its terms' magnitudes as its scale.
+    let christoffel = if functions.get("coriolis_matrix").is_some() {
+        rnea.christoffel_matrix(&q, &qd)
+    } else {
+        vec![vec![0.0; n]; n]
+    };
+    let poses = rnea.link_poses(&q);
+    let link_poses: Vec<f64> = poses.iter().flatten().flatten().copied().collect();
+    let origin_jacobians: Vec<f64> = rnea
+        .link_origin_jacobians(&q)
+        .iter()
+        .flatten()
+        .flatten()
+        .copied()
+        .collect();
+    let frame = &functions.frame;
+    let frame_pose = frame.pose_from_link(&poses[frame.link]);
+    let frame_pose: Vec<f64> = frame_pose.iter().flatten().copied().collect();
+    let jacobian: Vec<f64> = rnea
+        .jacobian(&q, frame.link, &frame.point)
+        .into_iter()
+        .flatten()
+        .collect();
+    let jacobian_dot_qd = rnea.jacobian_dot_qd(&q, &qd, frame.link, &frame.point);
+    let derivatives = if [
+        "inverse_dynamics_derivatives",
+        "inverse_mass_matrix",
+        "forward_dynamics_derivatives",
+    ]
+    .iter()
+    .any(|f| functions.get(f).is_some())
+    {
+        recorded_derivatives(rnea, &q, &qd, &qdd, &tau)
+    } else {
+        vec![0.0; 5 * n * n]
+    };
+    let terms = rnea.potential_energy_terms(&q);
+    let potential: f64 = terms.iter().sum();
+    let potential_scale: f64 = terms.iter().map(|t| t.abs()).sum();
+    let recorded = d
+        .iter()
+        .flatten()
+        .chain(christoffel.iter().flatten())
+        .chain(&coriolis)
+        .chain(&gravity)
+        .chain(&friction)
+        .chain(&tau)
+        .chain(&link_poses)
+        .chain(&origin_jacobians)
+        .chain(&frame_pose)
+        .chain(&jacobian)
+        .chain(&jacobian_dot_qd)
+        .chain(&derivatives);
+    if !recorded
+        .chain([&torque_scale, &forward, &potential, &potential_scale])
+        .all(|x| x.is_finite())
+    {
+        return Err(super::Error::NonFinite {
+            function: "tests/reference.rs".into(),
+        });
+    }
+    let _ = writeln!(
+        cases,
+        "    Case {{\n        q: {},\n        qd: {},\n        qdd: {},\n        mass_matrix: [{}],\n        coriolis_matrix: [{}],\n        coriolis_torque: {},\n        gravity: {},\n        friction: {},\n        tau: {},\n        torque_scale: {:?},\n        forward_tolerance: {:?},\n        potential_energy: {:?},\n        potential_scale: {:?},\n        link_poses: {},\n        link_origin_jacobians: {},\n        frame_pose: {},\n        jacobian: {},\n        jacobian_dot_qd: {},\n        derivatives: {},\n    }},",
+        array(&q),
+        array(&qd),
+        array(&qdd),
+        rows.join(", "),
+        christoffel
+            .iter()
+            .map(|r| array(r))
+            .collect::<Vec<_>>()
+            .join(", "),
+        array(&coriolis),
+        array(&gravity),
+        array(&friction),
+        array(&tau),
+        torque_scale,
+        forward,
+        potential,
+        potential_scale,
+        array(&link_poses),
+        array(&origin_jacobians),
+        array(&frame_pose),
+        array(&jacobian),
+        array(&jacobian_dot_qd),
+        array(&derivatives),
+    );
+    Ok(())
+}
+
 /// `tests/reference.rs`; fails rather than write a non-finite recorded value (which would not
 /// compile).
 fn reference_tests(
@@ -395,118 +518,8 @@ fn reference_tests(
     let n = functions.dof;
     let rnea = Rnea::new(robot, &robot.parameter_values());
     let mut cases = String::new();
-    for State { q, qd, qdd } in states(n) {
-        let d = rnea.mass_matrix(&q);
-        let rows: Vec<String> = d.iter().map(|r| array(r)).collect();
-        let coriolis = rnea.coriolis_torque(&q, &qd);
-        let gravity = rnea.gravity_torque(&q);
-        let tau = rnea.torques(&q, &qd, &qdd);
-        let friction = rnea.friction(&qd);
-        let bias: Vec<f64> = (0..n)
-            .map(|k| coriolis[k] + gravity[k] + friction[k])
-            .collect();
-        // The size of the torques at this state: errors are measured against it, so that a
-        // term that is zero in closed form (gravity across a planar arm) and rounding noise
-        // in the recursion compare equal.
-        let torque_scale = [
-            norm(&tau),
-            norm(&coriolis),
-            norm(&gravity),
-            matrix_norm(&d) * norm(&qdd),
-        ]
-        .into_iter()
-        .fold(0.0, f64::max);
-        let forward = forward_tolerance(&d, &tau, &bias, &qdd);
-        // The whole C by its definition over differences of the Newton–Euler's D (only when
-        // generated: 4n² inverse dynamics per state), and P by forward kinematics, with the
-        // sum of its terms' magnitudes as its scale.
-        let christoffel = if functions.get("coriolis_matrix").is_some() {
-            rnea.christoffel_matrix(&q, &qd)
-        } else {
-            vec![vec![0.0; n]; n]
-        };
-        let poses = rnea.link_poses(&q);
-        let link_poses: Vec<f64> = poses.iter().flatten().flatten().copied().collect();
-        let origin_jacobians: Vec<f64> = rnea
-            .link_origin_jacobians(&q)
-            .iter()
-            .flatten()
-            .flatten()
-            .copied()
-            .collect();
-        let frame = &functions.frame;
-        let frame_pose = frame.pose_from_link(&poses[frame.link]);
-        let frame_pose: Vec<f64> = frame_pose.iter().flatten().copied().collect();
-        let jacobian: Vec<f64> = rnea
-            .jacobian(&q, frame.link, &frame.point)
-            .into_iter()
-            .flatten()
-            .collect();
-        let jacobian_dot_qd = rnea.jacobian_dot_qd(&q, &qd, frame.link, &frame.point);
-        let derivatives = if [
-            "inverse_dynamics_derivatives",
-            "inverse_mass_matrix",
-            "forward_dynamics_derivatives",
-        ]
-        .iter()
-        .any(|f| functions.get(f).is_some())
-        {
-            recorded_derivatives(&rnea, &q, &qd, &qdd, &tau)
-        } else {
-            vec![0.0; 5 * n * n]
-        };
-        let terms = rnea.potential_energy_terms(&q);
-        let potential: f64 = terms.iter().sum();
-        let potential_scale: f64 = terms.iter().map(|t| t.abs()).sum();
-        let recorded = d
-            .iter()
-            .flatten()
-            .chain(christoffel.iter().flatten())
-            .chain(&coriolis)
-            .chain(&gravity)
-            .chain(&friction)
-            .chain(&tau)
-            .chain(&link_poses)
-            .chain(&origin_jacobians)
-            .chain(&frame_pose)
-            .chain(&jacobian)
-            .chain(&jacobian_dot_qd)
-            .chain(&derivatives);
-        if !recorded
-            .chain([&torque_scale, &forward, &potential, &potential_scale])
-            .all(|x| x.is_finite())
-        {
-            return Err(super::Error::NonFinite {
-                function: "tests/reference.rs".into(),
-            });
-        }
-        let _ = writeln!(
-            cases,
-            "    Case {{\n        q: {},\n        qd: {},\n        qdd: {},\n        mass_matrix: [{}],\n        coriolis_matrix: [{}],\n        coriolis_torque: {},\n        gravity: {},\n        friction: {},\n        tau: {},\n        torque_scale: {:?},\n        forward_tolerance: {:?},\n        potential_energy: {:?},\n        potential_scale: {:?},\n        link_poses: {},\n        link_origin_jacobians: {},\n        frame_pose: {},\n        jacobian: {},\n        jacobian_dot_qd: {},\n        derivatives: {},\n    }},",
-            array(&q),
-            array(&qd),
-            array(&qdd),
-            rows.join(", "),
-            christoffel
-                .iter()
-                .map(|r| array(r))
-                .collect::<Vec<_>>()
-                .join(", "),
-            array(&coriolis),
-            array(&gravity),
-            array(&friction),
-            array(&tau),
-            torque_scale,
-            forward,
-            potential,
-            potential_scale,
-            array(&link_poses),
-            array(&origin_jacobians),
-            array(&frame_pose),
-            array(&jacobian),
-            array(&jacobian_dot_qd),
-            array(&derivatives),
-        );
+    for state in states(n) {
+        recorded_case(&mut cases, functions, &rnea, state)?;
     }
     let standard_values = standard_parameters(robot);
     let standard = array(&standard_values);
