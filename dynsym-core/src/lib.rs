@@ -4,9 +4,11 @@
 pub mod chain;
 pub mod codegen;
 pub mod expr;
+#[cfg(feature = "identification")]
 pub mod identification;
 pub mod kinematics;
 pub mod lagrange;
+#[cfg(feature = "latex")]
 pub mod latex;
 mod linalg;
 pub mod regressor;

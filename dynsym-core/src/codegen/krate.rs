@@ -2,12 +2,18 @@
 //! and `tests/reference.rs`, which compares every function with values recorded at generation
 //! time from the numeric Newton–Euler ([`crate::rnea`]). The crate depends on nothing (with `--libm` it is `#![no_std]`, and depends on `libm` only where its code calls it: `--trig std`).
 
+#[cfg(feature = "pretty")]
 use super::rust::{self, module_tokens_with};
+#[cfg(feature = "pretty")]
 use super::{Functions, OpCounts};
+#[cfg(feature = "pretty")]
 use crate::expr::Pool;
+#[cfg(feature = "pretty")]
 use crate::rnea::Rnea;
 use crate::robot::Robot;
+#[cfg(feature = "pretty")]
 use std::fmt::Write as _;
+#[cfg(feature = "pretty")]
 use std::path::PathBuf;
 
 /// How many recorded states the crate's tests check.
@@ -46,6 +52,7 @@ pub fn package_name(robot: &str) -> String {
 
 /// `text` as a TOML basic string, quotes included: `"` and `\\` escaped, control characters as
 /// `\\uXXXX` (newlines too, so the value stays on its line).
+#[cfg(feature = "pretty")]
 pub(crate) fn toml_string(text: &str) -> String {
     let mut out = String::from("\"");
     for c in text.chars() {
@@ -91,6 +98,7 @@ pub fn states(n: usize) -> Vec<State> {
 
 /// The files of the crate, as `(relative path, contents)`. `source` is Markdown (where the
 /// description came from, for example a code span of its file name).
+#[cfg(feature = "pretty")]
 pub fn files(
     pool: &Pool,
     functions: &Functions,
@@ -103,6 +111,7 @@ pub fn files(
 /// [`files`], with `sin` and `cos` from `math`: with [`rust::Math::Libm`] the library is
 /// `#![no_std]` (the tests still use std), and depends on `libm` where its code calls it (one
 /// call per angle, [`rust::Trig::Platform`]; the batched kernel is plain arithmetic).
+#[cfg(feature = "pretty")]
 pub fn files_with(
     pool: &Pool,
     functions: &Functions,
@@ -211,12 +220,15 @@ pub fn files_with(
 
 /// The statement of `tests/reference.rs` that checks one generated function at recorded case `c`
 /// ([`super::catalogue::Spec::recorded_check`]), or `None` for a name the catalogue does not have.
+#[cfg(feature = "pretty")]
 fn recorded_check(name: &str) -> Option<&'static str> {
     super::catalogue::spec(name).map(|s| s.recorded_check)
 }
 
 /// The standard parameters of `robot` at its parameters' defaults, from the description's
 /// fields alone: per link `m, m c, I_c + m (|c|² 1 − c cᵀ)` in `regressor`'s order.
+
+#[cfg(feature = "pretty")]
 pub fn standard_parameters(robot: &Robot) -> Vec<f64> {
     let mut out = Vec::with_capacity(10 * robot.dof());
     for link in &robot.links {
@@ -267,6 +279,7 @@ pub fn standard_parameters(robot: &Robot) -> Vec<f64> {
 /// The derivatives a crate records (see the `derivatives` of its `Case`): ∂tau/∂q and ∂tau/∂qd
 /// of the Newton–Euler at `qdd`, ∂qdd/∂q and ∂qdd/∂qd of its forward dynamics (an LU solve of
 /// its `D`) at `tau`, by fourth-order central differences with step 1e-3, and `D⁻¹`.
+#[cfg(feature = "pretty")]
 fn recorded_derivatives(rnea: &Rnea, q: &[f64], qd: &[f64], qdd: &[f64], tau: &[f64]) -> Vec<f64> {
     let n = q.len();
     let forward = |q: &[f64], qd: &[f64]| -> Vec<f64> {
@@ -297,17 +310,20 @@ fn next(state: &mut u64) -> f64 {
     (z >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
 }
 
+#[cfg(feature = "pretty")]
 fn array(v: &[f64]) -> String {
     let parts: Vec<String> = v.iter().map(|x| format!("{x:?}")).collect();
     format!("[{}]", parts.join(", "))
 }
 
 /// The ∞-norm of a vector.
+#[cfg(feature = "pretty")]
 fn norm(v: &[f64]) -> f64 {
     v.iter().fold(0.0, |m, x| m.max(x.abs()))
 }
 
 /// The ∞-norm of a matrix (largest row sum).
+#[cfg(feature = "pretty")]
 fn matrix_norm(m: &[Vec<f64>]) -> f64 {
     m.iter()
         .map(|r| r.iter().map(|x| x.abs()).sum())
@@ -316,11 +332,13 @@ fn matrix_norm(m: &[Vec<f64>]) -> f64 {
 
 /// The relative accuracy assumed of every generated function when bounding the error of
 /// `forward_dynamics` (about 4500 ulps; the bundled robots measure below 1e-14).
+#[cfg(feature = "pretty")]
 const FUNCTION_ACCURACY: f64 = 1e-12;
 
 /// The tolerance of `forward_dynamics` at one state: `x = D⁻¹ r` with `r = tau − C qd − g`
 /// computed to [`FUNCTION_ACCURACY`] of `‖tau‖ + ‖C qd + g‖` and `D` to that of `‖D‖` has
 /// `‖Δx‖/‖x‖ ≤ ε cond(D) (1 + (‖tau‖ + ‖C qd + g‖) / (‖D‖ ‖x‖))`, ∞-norms; at least 1e-9.
+#[cfg(feature = "pretty")]
 fn forward_tolerance(d: &[Vec<f64>], tau: &[f64], bias: &[f64], qdd: &[f64]) -> f64 {
     let n = d.len();
     let m = nalgebra::DMatrix::from_fn(n, n, |i, j| d[i][j]);
@@ -337,6 +355,7 @@ fn forward_tolerance(d: &[Vec<f64>], tau: &[f64], bias: &[f64], qdd: &[f64]) -> 
 
 /// The largest residual of the base parameters' fit, relative to the torques: the fit is exact
 /// in exact arithmetic, so more means the base regressor cannot produce the torques.
+#[cfg(feature = "pretty")]
 const FIT_ACCURACY: f64 = 1e-9;
 
 /// The base parameters `β` that fit the numeric Newton–Euler's torques: the least-squares
@@ -344,6 +363,7 @@ const FIT_ACCURACY: f64 = 1e-9;
 /// columns the base parameters kept ([`crate::regressor::NumericRegressor::regrouped`]). They
 /// are the regrouping's values exactly when the regrouping is right; the fit's residual is
 /// refused above [`FIT_ACCURACY`] of the torques.
+#[cfg(feature = "pretty")]
 fn fitted_base_parameters(
     robot: &Robot,
     base: &crate::regressor::BaseParameters,
@@ -387,6 +407,7 @@ fn fitted_base_parameters(
 
 /// One recorded `Case` of `tests/reference.rs`, appended to `cases`: the Newton–Euler's values
 /// at `state`; fails rather than record a non-finite value (which would not compile).
+#[cfg(feature = "pretty")]
 fn recorded_case(
     cases: &mut String,
     functions: &Functions,
@@ -510,6 +531,7 @@ fn recorded_case(
 
 /// `tests/reference.rs`; fails rather than write a non-finite recorded value (which would not
 /// compile).
+#[cfg(feature = "pretty")]
 fn reference_tests(
     functions: &Functions,
     robot: &Robot,
@@ -713,6 +735,7 @@ mod tests {
     /// regrouping's values where that is right, and a base regressor that lacks a column is
     /// refused rather than recorded.
     #[test]
+    #[cfg(feature = "pretty")]
     fn the_recorded_base_parameters_are_fitted_to_the_newton_euler() {
         for name in ["puma560_drives", "stanford", "panda"] {
             let path = format!("{}/../robots/{name}.yaml", env!("CARGO_MANIFEST_DIR"));

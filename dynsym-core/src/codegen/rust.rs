@@ -120,6 +120,7 @@ pub fn md_code(text: &str) -> String {
 /// joint's `|q|` and every parameter also within `M`, a position is below `2nM`, a coefficient
 /// such as `m·r²` below `4n²M³`, and a torque (`Σ m r² qd²` over `n` links and `n` joints) below
 /// `4n⁴M⁵ = 4n⁴·1e60`: finite for any realistic `n`, since `f64::MAX ≈ 1.8e308`.
+#[cfg(feature = "pretty")]
 pub(crate) fn finiteness_doc(functions: &Functions, trig: Trig) -> Vec<String> {
     let max = crate::robot::MAX_MAGNITUDE;
     let angles = match trig {
@@ -395,6 +396,7 @@ fn fma_tokens(math: Math) -> TokenStream {
 }
 
 /// The formatted source of one robot's module, as a file (`dynsym rust`).
+#[cfg(feature = "pretty")]
 pub fn module_source(
     pool: &Pool,
     functions: &Functions,
@@ -404,6 +406,7 @@ pub fn module_source(
 }
 
 /// [`module_source`], with `sin` and `cos` as `emit` says ([`Math`] or [`Emit`]).
+#[cfg(feature = "pretty")]
 pub fn module_source_with(
     pool: &Pool,
     functions: &Functions,
@@ -422,6 +425,7 @@ pub fn module_source_with(
 }
 
 /// Formats items with prettyplease.
+#[cfg(feature = "pretty")]
 pub(crate) fn format_tokens(tokens: TokenStream) -> String {
     let file: syn::File = syn::parse2(tokens).expect("emitted code parses");
     prettyplease::unparse(&file)
