@@ -1,0 +1,103 @@
+//! What the derive costs every crate that uses it to build: its proc macro, the core and their
+//! dependencies, compiled unoptimised in the user's build (no profile setting of this workspace
+//! reaches it). The command's and the tests' dependencies, the core's optional parts and a
+//! second syn must stay off that path; `cargo tree` (offline, from the lock file) resolves the
+//! features as `cargo build -p` would.
+
+use std::process::Command;
+
+/// `(name, version, features)` of every package that `cargo build -p package` builds as a
+/// normal dependency (proc macros included, build scripts' dependencies not).
+fn tree(package: &str) -> Vec<(String, String, String)> {
+    let out = Command::new(env!("CARGO"))
+        .args([
+            "tree",
+            "--offline",
+            "--locked",
+            "-p",
+            package,
+            "-e",
+            "normal",
+        ])
+        .args(["--prefix", "none", "--format", "{p} [{f}]"])
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "cargo tree: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8(out.stdout).unwrap();
+    let mut packages: Vec<(String, String, String)> = text
+        .lines()
+        .filter(|l| !l.trim().is_empty())
+        .map(|l| {
+            let mut words = l.split_whitespace();
+            let name = words.next().unwrap().to_owned();
+            let version = words.next().unwrap().to_owned();
+            let features = l[l.rfind('[').unwrap() + 1..l.rfind(']').unwrap()].to_owned();
+            (name, version, features)
+        })
+        .collect();
+    packages.sort();
+    packages.dedup();
+    packages
+}
+
+/// Packages the derive's path must not hold: the command's (`clap`, `serde_json`, …), the
+/// formatting of generated source (`prettyplease`), and what nalgebra's `std` and `macros`
+/// features bring (SIMD types through `wide`, `matrixmultiply`, `nalgebra-macros` with a
+/// second syn).
+const OFF_THE_PATH: [&str; 13] = [
+    "prettyplease",
+    "clap",
+    "clap_builder",
+    "anyhow",
+    "serde_json",
+    "csv",
+    "indicatif",
+    "criterion",
+    "wide",
+    "matrixmultiply",
+    "nalgebra-macros",
+    "trybuild",
+    "insta",
+];
+
+fn check(package: &str) {
+    let packages = tree(package);
+    assert!(
+        packages.iter().any(|(n, ..)| n == "dynsym-core"),
+        "{package}: no dynsym-core in {packages:?}"
+    );
+    for (name, version, _) in &packages {
+        assert!(
+            !OFF_THE_PATH.contains(&name.as_str()),
+            "{package} builds {name} {version}"
+        );
+    }
+    let syns: Vec<&String> = packages
+        .iter()
+        .filter(|(n, ..)| n == "syn")
+        .map(|(_, v, _)| v)
+        .collect();
+    assert_eq!(syns.len(), 1, "{package} builds syn {syns:?}");
+    for (name, features) in [("dynsym-core", ""), ("nalgebra", "alloc,libm")] {
+        for (n, _, f) in &packages {
+            if n == name {
+                assert_eq!(f, features, "{package} builds {name} with features [{f}]");
+            }
+        }
+    }
+}
+
+#[test]
+fn the_proc_macro_builds_only_what_the_derive_needs() {
+    check("dynsym-macro");
+}
+
+#[test]
+fn the_user_facing_crate_adds_nothing_to_it() {
+    check("dynsym");
+}
