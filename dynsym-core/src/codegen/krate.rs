@@ -227,7 +227,6 @@ fn recorded_check(name: &str) -> Option<&'static str> {
 
 /// The standard parameters of `robot` at its parameters' defaults, from the description's
 /// fields alone: per link `m, m c, I_c + m (|c|² 1 − c cᵀ)` in `regressor`'s order.
-
 #[cfg(feature = "pretty")]
 pub fn standard_parameters(robot: &Robot) -> Vec<f64> {
     let mut out = Vec::with_capacity(10 * robot.dof());
