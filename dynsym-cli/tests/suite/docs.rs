@@ -344,14 +344,19 @@ fn dynsym(dir: &Path, args: &[String], env: &[(String, String)]) -> std::process
 
 /// The arguments of `dynsym` in a command, or `None` for another program.
 fn dynsym_args(args: &[String]) -> Option<Vec<String>> {
-    let via_cargo = ["cargo", "run", "--release", "-p", "dynsym-cli", "--"];
     if args.first().is_some_and(|a| a == "dynsym") {
-        Some(args[1..].to_vec())
-    } else if args.len() > via_cargo.len() && args[..via_cargo.len()] == via_cargo {
-        Some(args[via_cargo.len()..].to_vec())
-    } else {
-        None
+        return Some(args[1..].to_vec());
     }
+    // `cargo run` in the dev profile (quick to build) or the release one (quick to run).
+    for via_cargo in [
+        &["cargo", "run", "-p", "dynsym-cli", "--"][..],
+        &["cargo", "run", "--release", "-p", "dynsym-cli", "--"][..],
+    ] {
+        if args.len() > via_cargo.len() && args[..via_cargo.len()] == *via_cargo {
+            return Some(args[via_cargo.len()..].to_vec());
+        }
+    }
+    None
 }
 
 #[test]
