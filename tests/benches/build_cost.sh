@@ -4,7 +4,7 @@
 #   derive: a new crate with one `#[derive(Dynamics)]` (the UR5, `numeric`) on this checkout's `dynsym`,
 #   serde:  a new crate with one `#[derive(serde::Deserialize)]`, the yardstick,
 # and with `--readme`, the README's first command on a fresh clone of this checkout's HEAD
-# (`cargo run --release -p dynsym-cli -- derive robots/planar_rr.yaml`, cold target).
+# (`cargo run -p dynsym-cli -- derive robots/planar_rr.yaml`, cold target).
 #
 # Usage: tests/benches/build_cost.sh [--readme] [ROUNDS]   (ROUNDS defaults to 2)
 # Prints one line per build (wall-clock and user CPU seconds, load average) and, per round, the
@@ -100,6 +100,6 @@ for round in $(seq 1 "$rounds"); do
         rm -rf "$scratch/clone"
         git clone -q "$repo" "$scratch/clone"
         time_build readme "$scratch/clone" \
-            cargo run --release -p dynsym-cli -- derive robots/planar_rr.yaml
+            cargo run -p dynsym-cli -- derive robots/planar_rr.yaml
     fi
 done
