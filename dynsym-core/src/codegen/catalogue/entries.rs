@@ -9,6 +9,30 @@ use crate::linalg::{self};
 use Arg::{Beta, Q, Qd, Qdd, Tau};
 use rustc_hash::FxHashMap;
 
+/// What most entries share; an entry states what differs (`..DEFAULTS`). Its name, trait,
+/// doc, arguments, forms and check are placeholders that every entry replaces (the tests of
+/// `mod.rs` check each entry's name against its id, and that each has a recorded check).
+const DEFAULTS: Spec = Spec {
+    id: FunctionId::MassMatrix,
+    name: "",
+    trait_name: "",
+    group: Group::Dynamics,
+    opt_in: false,
+    doc: "",
+    args: &[],
+    shape: Shape::VECTOR,
+    forms: &[],
+    needs_regular_mass_matrix: false,
+    of_frame: false,
+    needs_base_parameters: false,
+    only_if: OnlyIf::Always,
+    joint_terms_doc: JointTermsDoc {
+        armature: "",
+        friction: "",
+    },
+    recorded_check: "",
+};
+
 /// Every function dynsym generates, in emission order.
 pub const CATALOGUE: &[Spec] = &[
     Spec {
@@ -16,7 +40,6 @@ pub const CATALOGUE: &[Spec] = &[
         name: "mass_matrix",
         trait_name: "MassMatrix",
         group: Group::Dynamics,
-        opt_in: false,
         doc: "The mass matrix `D(q)`, symmetric positive definite. Row-major: `m[i][j]` is `D_ij` (row `i`, column `j`).",
         args: &[Q],
         shape: Shape::MATRIX,
@@ -34,22 +57,18 @@ pub const CATALOGUE: &[Spec] = &[
                 build: |b| b.closed().map(|c| flat(&c.mass_matrix)),
             },
         ],
-        needs_regular_mass_matrix: false,
-        of_frame: false,
-        needs_base_parameters: false,
-        only_if: OnlyIf::Always,
         joint_terms_doc: JointTermsDoc {
             armature: "The joints' armatures (rotor inertias) are on `D`'s diagonal.",
             friction: "",
         },
         recorded_check: r#"check(i, "mass_matrix (per entry)", entry_err(&flat(&mass_matrix(&c.q, &p)), &flat(&c.mass_matrix)), 1e-9);"#,
+        ..DEFAULTS
     },
     Spec {
         id: FunctionId::CoriolisMatrix,
         name: "coriolis_matrix",
         trait_name: "CoriolisMatrix",
         group: Group::Dynamics,
-        opt_in: false,
         doc: "The Coriolis/centrifugal matrix `C(q, qd)` of the Christoffel symbols: `C_kj = Σ_i c_ijk qd_i`. Row-major: `m[k][j]` is `C_kj` (row `k`, column `j`; `C` is not symmetric).",
         args: &[Q, Qd],
         shape: Shape::MATRIX,
@@ -70,22 +89,14 @@ pub const CATALOGUE: &[Spec] = &[
                 build: |b| b.closed().map(|c| flat(&c.coriolis)),
             },
         ],
-        needs_regular_mass_matrix: false,
-        of_frame: false,
-        needs_base_parameters: false,
-        only_if: OnlyIf::Always,
-        joint_terms_doc: JointTermsDoc {
-            armature: "",
-            friction: "",
-        },
         recorded_check: r#"check(i, "coriolis_matrix (per entry)", entry_err(&flat(&coriolis_matrix(&c.q, &c.qd, &p)), &flat(&c.coriolis_matrix)), 1e-8); check(i, "coriolis_matrix · qd", rel_err(&mat_vec(&coriolis_matrix(&c.q, &c.qd, &p), &c.qd), &c.coriolis_torque, s), 1e-9);"#,
+        ..DEFAULTS
     },
     Spec {
         id: FunctionId::CoriolisTorque,
         name: "coriolis_torque",
         trait_name: "CoriolisTorque",
         group: Group::Dynamics,
-        opt_in: false,
         doc: "The Coriolis and centrifugal torques `C(q, qd) qd`.",
         args: &[Q, Qd],
         shape: Shape::VECTOR,
@@ -103,22 +114,14 @@ pub const CATALOGUE: &[Spec] = &[
                 build: |b| b.closed().map(|c| c.coriolis_torque.clone()),
             },
         ],
-        needs_regular_mass_matrix: false,
-        of_frame: false,
-        needs_base_parameters: false,
-        only_if: OnlyIf::Always,
-        joint_terms_doc: JointTermsDoc {
-            armature: "",
-            friction: "",
-        },
         recorded_check: r#"check(i, "coriolis_torque", rel_err(&coriolis_torque(&c.q, &c.qd, &p), &c.coriolis_torque, s), 1e-9);"#,
+        ..DEFAULTS
     },
     Spec {
         id: FunctionId::Gravity,
         name: "gravity",
         trait_name: "Gravity",
         group: Group::Dynamics,
-        opt_in: false,
         doc: "The gravity torques `g(q)`.",
         args: &[Q],
         shape: Shape::VECTOR,
@@ -136,22 +139,14 @@ pub const CATALOGUE: &[Spec] = &[
                 build: |b| b.closed().map(|c| c.gravity.clone()),
             },
         ],
-        needs_regular_mass_matrix: false,
-        of_frame: false,
-        needs_base_parameters: false,
-        only_if: OnlyIf::Always,
-        joint_terms_doc: JointTermsDoc {
-            armature: "",
-            friction: "",
-        },
         recorded_check: r#"check(i, "gravity", rel_err(&gravity(&c.q, &p), &c.gravity, s), 1e-9);"#,
+        ..DEFAULTS
     },
     Spec {
         id: FunctionId::Friction,
         name: "friction",
         trait_name: "Friction",
         group: Group::Dynamics,
-        opt_in: false,
         doc: "The joints' friction torques `Fv qd + Fc sgn(qd)` (viscous and Coulomb, per joint), with `sgn(0) = 0`: part of `nonlinear_effects`, `inverse_dynamics` and `forward_dynamics`. Generated only for a description that gives some.",
         args: &[Qd],
         shape: Shape::VECTOR,
@@ -162,22 +157,15 @@ pub const CATALOGUE: &[Spec] = &[
                 Some(f.unwrap_or_else(|| vec![b.pool.zero(); b.n]))
             },
         }],
-        needs_regular_mass_matrix: false,
-        of_frame: false,
-        needs_base_parameters: false,
         only_if: OnlyIf::RobotHasFriction,
-        joint_terms_doc: JointTermsDoc {
-            armature: "",
-            friction: "",
-        },
         recorded_check: r#"check(i, "friction", rel_err(&friction(&c.qd, &p), &c.friction, s), 1e-9);"#,
+        ..DEFAULTS
     },
     Spec {
         id: FunctionId::NonlinearEffects,
         name: "nonlinear_effects",
         trait_name: "NonlinearEffects",
         group: Group::Dynamics,
-        opt_in: false,
         doc: "The bias torques `C(q, qd) qd + g(q)` in one call (the nonlinear effects).",
         args: &[Q, Qd],
         shape: Shape::VECTOR,
@@ -195,22 +183,18 @@ pub const CATALOGUE: &[Spec] = &[
                 build: |b| Some(b.separate_bias()),
             },
         ],
-        needs_regular_mass_matrix: false,
-        of_frame: false,
-        needs_base_parameters: false,
-        only_if: OnlyIf::Always,
         joint_terms_doc: JointTermsDoc {
             armature: "",
             friction: "It includes the joints' friction `Fv qd + Fc sgn(qd)` (`friction`).",
         },
         recorded_check: r#"check(i, "nonlinear_effects", rel_err(&nonlinear_effects(&c.q, &c.qd, &p), &add(&c.coriolis_torque, &c.gravity, &c.friction), s), 1e-9);"#,
+        ..DEFAULTS
     },
     Spec {
         id: FunctionId::DynamicsTerms,
         name: "dynamics_terms",
         trait_name: "DynamicsTerms",
         group: Group::Dynamics,
-        opt_in: false,
         doc: "The mass matrix and the bias torques at one state in one call, `(D(q), C(q, qd) qd + g(q))`, with `tau = D qdd + h`: what a computed-torque or operational-space controller needs each cycle, their sines, cosines and kinematics computed once. `D` row-major, as `mass_matrix`.",
         args: &[Q, Qd],
         shape: Shape::MATRIX_VECTOR,
@@ -222,22 +206,18 @@ pub const CATALOGUE: &[Spec] = &[
                 Some(roots)
             },
         }],
-        needs_regular_mass_matrix: false,
-        of_frame: false,
-        needs_base_parameters: false,
-        only_if: OnlyIf::Always,
         joint_terms_doc: JointTermsDoc {
             armature: "The joints' armatures (rotor inertias) are on `D`'s diagonal.",
             friction: "It includes the joints' friction `Fv qd + Fc sgn(qd)` (`friction`).",
         },
         recorded_check: r#"let (d, h) = dynamics_terms(&c.q, &c.qd, &p); check(i, "dynamics_terms: D (per entry)", entry_err(&flat(&d), &flat(&c.mass_matrix)), 1e-9); check(i, "dynamics_terms: h", rel_err(&h, &add(&c.coriolis_torque, &c.gravity, &c.friction), s), 1e-9);"#,
+        ..DEFAULTS
     },
     Spec {
         id: FunctionId::InverseDynamics,
         name: "inverse_dynamics",
         trait_name: "InverseDynamics",
         group: Group::Dynamics,
-        opt_in: false,
         doc: "Inverse dynamics: `tau = D(q) qdd + C(q, qd) qd + g(q)`.",
         args: &[Q, Qd, Qdd],
         shape: Shape::VECTOR,
@@ -264,22 +244,18 @@ pub const CATALOGUE: &[Spec] = &[
                 },
             },
         ],
-        needs_regular_mass_matrix: false,
-        of_frame: false,
-        needs_base_parameters: false,
-        only_if: OnlyIf::Always,
         joint_terms_doc: JointTermsDoc {
             armature: "",
             friction: "It includes the joints' friction `Fv qd + Fc sgn(qd)` (`friction`).",
         },
         recorded_check: r#"check(i, "inverse_dynamics", rel_err(&inverse_dynamics(&c.q, &c.qd, &c.qdd, &p), &c.tau, s), 1e-9);"#,
+        ..DEFAULTS
     },
     Spec {
         id: FunctionId::ForwardDynamics,
         name: "forward_dynamics",
         trait_name: "ForwardDynamics",
         group: Group::Dynamics,
-        opt_in: false,
         doc: "Forward dynamics: `qdd = D(q)⁻¹ (tau − C(q, qd) qd − g(q))`.",
         args: &[Q, Qd, Tau],
         shape: Shape::VECTOR,
@@ -321,21 +297,18 @@ pub const CATALOGUE: &[Spec] = &[
             },
         ],
         needs_regular_mass_matrix: true,
-        of_frame: false,
-        needs_base_parameters: false,
-        only_if: OnlyIf::Always,
         joint_terms_doc: JointTermsDoc {
             armature: "",
             friction: "The torques are reduced by the joints' friction `Fv qd + Fc sgn(qd)` (`friction`) first.",
         },
         recorded_check: r#"check(i, "forward_dynamics", rel_err(&forward_dynamics(&c.q, &c.qd, &c.tau, &p), &c.qdd, 0.0), c.forward_tolerance);"#,
+        ..DEFAULTS
     },
     Spec {
         id: FunctionId::KineticEnergy,
         name: "kinetic_energy",
         trait_name: "KineticEnergy",
         group: Group::Dynamics,
-        opt_in: false,
         doc: "The kinetic energy `½ qdᵀ D(q) qd`.",
         args: &[Q, Qd],
         shape: Shape::SCALAR,
@@ -364,22 +337,18 @@ pub const CATALOGUE: &[Spec] = &[
                 build: |b| b.closed().map(|c| vec![c.kinetic_energy]),
             },
         ],
-        needs_regular_mass_matrix: false,
-        of_frame: false,
-        needs_base_parameters: false,
-        only_if: OnlyIf::Always,
         joint_terms_doc: JointTermsDoc {
             armature: "The joints' armatures (rotor inertias) are on `D`'s diagonal.",
             friction: "",
         },
         recorded_check: r#"check(i, "kinetic_energy", rel_err(&[kinetic_energy(&c.q, &c.qd, &p)], &[quadratic_form(&c.mass_matrix, &c.qd) / 2.0], 0.0), 1e-9);"#,
+        ..DEFAULTS
     },
     Spec {
         id: FunctionId::PotentialEnergy,
         name: "potential_energy",
         trait_name: "PotentialEnergy",
         group: Group::Dynamics,
-        opt_in: false,
         doc: "The potential energy `−Σ m_i g⃗ · r_c,i` (zero with every centre of mass at the base origin).",
         args: &[Q],
         shape: Shape::SCALAR,
@@ -398,15 +367,8 @@ pub const CATALOGUE: &[Spec] = &[
                 build: |b| b.closed().map(|c| vec![c.potential_energy]),
             },
         ],
-        needs_regular_mass_matrix: false,
-        of_frame: false,
-        needs_base_parameters: false,
-        only_if: OnlyIf::Always,
-        joint_terms_doc: JointTermsDoc {
-            armature: "",
-            friction: "",
-        },
         recorded_check: r#"check(i, "potential_energy", (potential_energy(&c.q, &p) - c.potential_energy).abs() / c.potential_scale.max(1e-300), 1e-9);"#,
+        ..DEFAULTS
     },
     Spec {
         id: FunctionId::Regressor,
@@ -430,15 +392,8 @@ pub const CATALOGUE: &[Spec] = &[
                 }))
             },
         }],
-        needs_regular_mass_matrix: false,
-        of_frame: false,
-        needs_base_parameters: false,
-        only_if: OnlyIf::Always,
-        joint_terms_doc: JointTermsDoc {
-            armature: "",
-            friction: "",
-        },
         recorded_check: r#"let y = regressor(&c.q, &c.qd, &c.qdd, &p); let y_pi: Vec<f64> = y.iter().map(|row| row.iter().zip(&STANDARD).map(|(a, b)| a * b).sum()).collect(); check(i, "regressor · standard parameters", rel_err(&y_pi, &c.tau, s), 1e-9);"#,
+        ..DEFAULTS
     },
     Spec {
         id: FunctionId::StandardParameters,
@@ -453,15 +408,8 @@ pub const CATALOGUE: &[Spec] = &[
             name: "m, m c, I_c + m (|c|² 1 − c cᵀ)",
             build: |b| Some(crate::regressor::standard_values(b.pool, &b.low)),
         }],
-        needs_regular_mass_matrix: false,
-        of_frame: false,
-        needs_base_parameters: false,
-        only_if: OnlyIf::Always,
-        joint_terms_doc: JointTermsDoc {
-            armature: "",
-            friction: "",
-        },
         recorded_check: r#"check(i, "standard_parameters", rel_err(&standard_parameters(&p), &STANDARD, 0.0), 1e-12);"#,
+        ..DEFAULTS
     },
     Spec {
         id: FunctionId::BaseRegressor,
@@ -485,15 +433,9 @@ pub const CATALOGUE: &[Spec] = &[
                 )
             },
         }],
-        needs_regular_mass_matrix: false,
-        of_frame: false,
         needs_base_parameters: true,
-        only_if: OnlyIf::Always,
-        joint_terms_doc: JointTermsDoc {
-            armature: "",
-            friction: "",
-        },
         recorded_check: r#"let y = base_regressor(&c.q, &c.qd, &c.qdd, &p); let y_b: Vec<f64> = y.iter().map(|row| row.iter().zip(&BASE).map(|(a, b)| a * b).sum()).collect(); check(i, "base_regressor · base parameters", rel_err(&y_b, &c.tau, s), 1e-9);"#,
+        ..DEFAULTS
     },
     Spec {
         id: FunctionId::BaseParameters,
@@ -532,15 +474,9 @@ pub const CATALOGUE: &[Spec] = &[
                 }))
             },
         }],
-        needs_regular_mass_matrix: false,
-        of_frame: false,
         needs_base_parameters: true,
-        only_if: OnlyIf::Always,
-        joint_terms_doc: JointTermsDoc {
-            armature: "",
-            friction: "",
-        },
         recorded_check: r#"check(i, "base_parameters", rel_err(&base_parameters(&p), &BASE, 0.0), 1e-9);"#,
+        ..DEFAULTS
     },
     Spec {
         id: FunctionId::BaseInverseDynamics,
@@ -558,15 +494,9 @@ pub const CATALOGUE: &[Spec] = &[
                 Some(b.regrouped_torques(Some(beta)).0)
             },
         }],
-        needs_regular_mass_matrix: false,
-        of_frame: false,
         needs_base_parameters: true,
-        only_if: OnlyIf::Always,
-        joint_terms_doc: JointTermsDoc {
-            armature: "",
-            friction: "",
-        },
         recorded_check: r#"check(i, "base_inverse_dynamics at the base parameters", rel_err(&base_inverse_dynamics(&c.q, &c.qd, &c.qdd, &BASE, &p), &c.tau, s), 1e-9);"#,
+        ..DEFAULTS
     },
     Spec {
         id: FunctionId::InverseDynamicsDerivatives,
@@ -607,15 +537,8 @@ pub const CATALOGUE: &[Spec] = &[
                 },
             },
         ],
-        needs_regular_mass_matrix: false,
-        of_frame: false,
-        needs_base_parameters: false,
-        only_if: OnlyIf::Always,
-        joint_terms_doc: JointTermsDoc {
-            armature: "",
-            friction: "",
-        },
         recorded_check: r#"let (a, b) = inverse_dynamics_derivatives(&c.q, &c.qd, &c.qdd, &p); check(i, "inverse_dynamics_derivatives: ∂tau/∂q (per entry)", entry_err(&flat(&a), &c.derivatives[..N * N]), 1e-7); check(i, "inverse_dynamics_derivatives: ∂tau/∂qd (per entry)", entry_err(&flat(&b), &c.derivatives[N * N..2 * N * N]), 1e-7);"#,
+        ..DEFAULTS
     },
     Spec {
         id: FunctionId::InverseMassMatrix,
@@ -635,14 +558,8 @@ pub const CATALOGUE: &[Spec] = &[
             },
         }],
         needs_regular_mass_matrix: true,
-        of_frame: false,
-        needs_base_parameters: false,
-        only_if: OnlyIf::Always,
-        joint_terms_doc: JointTermsDoc {
-            armature: "",
-            friction: "",
-        },
         recorded_check: r#"check(i, "inverse_mass_matrix (per entry)", entry_err(&flat(&inverse_mass_matrix(&c.q, &p)), &c.derivatives[4 * N * N..]), 1e-9);"#,
+        ..DEFAULTS
     },
     Spec {
         id: FunctionId::ForwardDynamicsDerivatives,
@@ -671,21 +588,14 @@ pub const CATALOGUE: &[Spec] = &[
             },
         ],
         needs_regular_mass_matrix: true,
-        of_frame: false,
-        needs_base_parameters: false,
-        only_if: OnlyIf::Always,
-        joint_terms_doc: JointTermsDoc {
-            armature: "",
-            friction: "",
-        },
         recorded_check: r#"let (a, b, m) = forward_dynamics_derivatives(&c.q, &c.qd, &c.tau, &p); check(i, "forward_dynamics_derivatives: ∂qdd/∂q (per entry)", entry_err(&flat(&a), &c.derivatives[2 * N * N..3 * N * N]), 1e-7); check(i, "forward_dynamics_derivatives: ∂qdd/∂qd (per entry)", entry_err(&flat(&b), &c.derivatives[3 * N * N..4 * N * N]), 1e-7); check(i, "forward_dynamics_derivatives: ∂qdd/∂tau (per entry)", entry_err(&flat(&m), &c.derivatives[4 * N * N..]), 1e-9);"#,
+        ..DEFAULTS
     },
     Spec {
         id: FunctionId::LinkPoses,
         name: "link_poses",
         trait_name: "LinkPoses",
         group: Group::Kinematics,
-        opt_in: false,
         doc: "The pose of every link frame in the base frame, homogeneous: `t[i]` is link `i`'s `[[R, p], [0, 1]]`, row-major (`t[i][r][3]` the origin's coordinate `r`).",
         args: &[Q],
         shape: Shape::POSES,
@@ -693,22 +603,14 @@ pub const CATALOGUE: &[Spec] = &[
             name: "composed joint transforms",
             build: |b| Some(b.with_chain(|chain, pool| chain.link_poses(pool))),
         }],
-        needs_regular_mass_matrix: false,
-        of_frame: false,
-        needs_base_parameters: false,
-        only_if: OnlyIf::Always,
-        joint_terms_doc: JointTermsDoc {
-            armature: "",
-            friction: "",
-        },
         recorded_check: r#"check(i, "link_poses", rel_err(&link_poses(&c.q, &p).iter().flatten().flatten().copied().collect::<Vec<_>>(), &c.link_poses, 0.0), 1e-9);"#,
+        ..DEFAULTS
     },
     Spec {
         id: FunctionId::LinkOriginJacobians,
         name: "link_origin_jacobians",
         trait_name: "LinkOriginJacobians",
         group: Group::Kinematics,
-        opt_in: false,
         doc: "The position Jacobian of every link frame's origin, base axes: `j[i]` is link `i`'s `3 × N` matrix (`ṗ_i = j[i] qd`; columns of the joints after link `i` are zero), what maps a force on the origin to joint torques (`tau = j[i]ᵀ f`).",
         args: &[Q],
         shape: Shape::POSITION_JACOBIANS,
@@ -716,22 +618,14 @@ pub const CATALOGUE: &[Spec] = &[
             name: "u × (p − o) per joint",
             build: |b| Some(b.with_chain(|chain, pool| chain.link_origin_jacobians(pool))),
         }],
-        needs_regular_mass_matrix: false,
-        of_frame: false,
-        needs_base_parameters: false,
-        only_if: OnlyIf::Always,
-        joint_terms_doc: JointTermsDoc {
-            armature: "",
-            friction: "",
-        },
         recorded_check: r#"check(i, "link_origin_jacobians", rel_err(&link_origin_jacobians(&c.q, &p).iter().flatten().flatten().copied().collect::<Vec<_>>(), &c.link_origin_jacobians, 0.0), 1e-9);"#,
+        ..DEFAULTS
     },
     Spec {
         id: FunctionId::FramePose,
         name: "frame_pose",
         trait_name: "FramePose",
         group: Group::Kinematics,
-        opt_in: false,
         doc: "The pose of the frame in the base frame, homogeneous, row-major: `[[R, p], [0, 1]]`.",
         args: &[Q],
         shape: Shape::POSE,
@@ -743,22 +637,15 @@ pub const CATALOGUE: &[Spec] = &[
                 Some(b.with_chain(|chain, pool| chain.frame_pose(pool, k, &point, &rotation)))
             },
         }],
-        needs_regular_mass_matrix: false,
         of_frame: true,
-        needs_base_parameters: false,
-        only_if: OnlyIf::Always,
-        joint_terms_doc: JointTermsDoc {
-            armature: "",
-            friction: "",
-        },
         recorded_check: r#"check(i, "frame_pose", rel_err(&frame_pose(&c.q, &p).iter().flatten().copied().collect::<Vec<_>>(), &c.frame_pose, 0.0), 1e-9);"#,
+        ..DEFAULTS
     },
     Spec {
         id: FunctionId::Jacobian,
         name: "jacobian",
         trait_name: "Jacobian",
         group: Group::Kinematics,
-        opt_in: false,
         doc: "The geometric Jacobian of the frame, `6 × N` row-major: rows 0–2 the linear velocity of its point, rows 3–5 the angular velocity, both in base axes (`LOCAL_WORLD_ALIGNED`).",
         args: &[Q],
         shape: Shape::JACOBIAN,
@@ -769,22 +656,15 @@ pub const CATALOGUE: &[Spec] = &[
                 Some(b.with_chain(|chain, pool| chain.jacobian(pool, k, &point)))
             },
         }],
-        needs_regular_mass_matrix: false,
         of_frame: true,
-        needs_base_parameters: false,
-        only_if: OnlyIf::Always,
-        joint_terms_doc: JointTermsDoc {
-            armature: "",
-            friction: "",
-        },
         recorded_check: r#"check(i, "jacobian", rel_err(&jacobian(&c.q, &p).iter().flatten().copied().collect::<Vec<_>>(), &c.jacobian, 0.0), 1e-9);"#,
+        ..DEFAULTS
     },
     Spec {
         id: FunctionId::JacobianDotQd,
         name: "jacobian_dot_qd",
         trait_name: "JacobianDotQd",
         group: Group::Kinematics,
-        opt_in: false,
         doc: "`J̇(q, qd) qd` of the frame: the acceleration of its point (entries 0–2) and the angular acceleration (3–5) at `qdd = 0`, base axes, what operational-space control subtracts (`ẍ = J qdd + J̇ qd`).",
         args: &[Q, Qd],
         shape: Shape::SIX,
@@ -808,14 +688,8 @@ pub const CATALOGUE: &[Spec] = &[
                 },
             },
         ],
-        needs_regular_mass_matrix: false,
         of_frame: true,
-        needs_base_parameters: false,
-        only_if: OnlyIf::Always,
-        joint_terms_doc: JointTermsDoc {
-            armature: "",
-            friction: "",
-        },
         recorded_check: r#"check(i, "jacobian_dot_qd", rel_err(&jacobian_dot_qd(&c.q, &c.qd, &p), &c.jacobian_dot_qd, 0.0), 1e-9);"#,
+        ..DEFAULTS
     },
 ];

@@ -374,6 +374,22 @@ mod tests {
         assert_eq!(tail, kinematics);
     }
 
+    /// No entry keeps a placeholder of the table's `DEFAULTS`.
+    #[test]
+    fn every_entry_states_its_own_facts() {
+        for s in CATALOGUE {
+            assert!(
+                !s.name.is_empty()
+                    && !s.trait_name.is_empty()
+                    && !s.doc.is_empty()
+                    && !s.forms.is_empty()
+                    && s.recorded_check.contains(&format!("{}(", s.name)),
+                "{}",
+                s.name
+            );
+        }
+    }
+
     /// Each entry's id, name and trait agree, and the opt-in ones are the identification and
     /// derivative functions.
     #[test]
