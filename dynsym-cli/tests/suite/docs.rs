@@ -279,7 +279,7 @@ fn check_cargo(command: &str, env: &[(String, String)], args: &[String]) {
             }
             "--features" => i += 1,
             "--release" | "--workspace" | "--offline" | "--doc" | "--open" | "--all-targets"
-            | "--quiet" => {}
+            | "--quiet" | "--timings" => {}
             _ if a.starts_with('-') => panic!("{command}: an unchecked option `{a}`"),
             _ => filters.push(a.to_string()),
         }
