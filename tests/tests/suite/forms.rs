@@ -51,6 +51,8 @@ struct Want {
     tau: Vec<f64>,
     beta: Vec<f64>,
     d: Vec<f64>,
+    /// The Christoffel `C` by its definition over differences of `D` (good to about 1e-11).
+    christoffel: Vec<f64>,
     coriolis: Vec<f64>,
     gravity: Vec<f64>,
     friction: Vec<f64>,
@@ -85,15 +87,12 @@ fn error(entry: &str, got: &[f64], w: &Want, rnea: &Rnea, frame: &Frame, standar
     let s = w.scale;
     match entry {
         "mass_matrix" => entry_err(got, &w.d),
-        "coriolis_matrix" => {
-            let c: Vec<f64> = rnea
-                .christoffel_matrix(&w.q, &w.qd)
-                .into_iter()
-                .flatten()
-                .collect();
-            // The whole matrix by differences of D (good to about 1e-11), and its product.
-            (entry_err(got, &c) / 10.0).max(rel_err(&mat_vec(got, &w.qd), &w.coriolis, s))
-        }
+        // The whole matrix against the differences, and its product.
+        "coriolis_matrix" => (entry_err(got, &w.christoffel) / 10.0).max(rel_err(
+            &mat_vec(got, &w.qd),
+            &w.coriolis,
+            s,
+        )),
         "coriolis_torque" => rel_err(got, &w.coriolis, s),
         "gravity" => rel_err(got, &w.gravity, s),
         "friction" => rel_err(got, &w.friction, s),
@@ -222,8 +221,14 @@ fn every_form_of_every_entry_agrees_with_the_newton_euler() {
                 .max(norm(&coriolis))
                 .max(norm(&gravity))
                 .max(norm(&mat_vec(&d, &qdd)));
+            let christoffel = rnea
+                .christoffel_matrix(&q, &qd)
+                .into_iter()
+                .flatten()
+                .collect();
             let w = Want {
                 friction: rnea.friction(&qd),
+                christoffel,
                 q,
                 qd,
                 qdd,
