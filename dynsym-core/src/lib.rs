@@ -15,3 +15,4 @@ pub mod regressor;
 pub mod rnea;
 pub mod robot;
 mod text;
+mod vecmath;

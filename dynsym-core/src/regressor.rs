@@ -51,6 +51,7 @@ pub(crate) fn standard_values(pool: &mut Pool, low: &Lowered) -> Vec<ExprId> {
 
 /// The names of a robot's standard parameters, in order: `m1`, `mx1`, … `izz{N}`, then the
 /// joint terms it gives (`ia{i}`, `fv{i}`, `fc{i}`).
+#[cfg(feature = "base-parameters")]
 pub(crate) fn standard_names(robot: &crate::robot::Robot) -> Vec<String> {
     let n = robot.dof();
     let mut names: Vec<String> = (0..10 * n)
@@ -439,6 +440,7 @@ pub fn check_rank_size(robot: &crate::robot::Robot) -> Result<(), RankTooLarge> 
 /// Gram–Schmidt leaves of it against the kept ones (link by link from the base, each link's mass
 /// last, the joint terms after) exceeds `1e-8` of its norm; the coefficients of the others by
 /// least squares on the kept columns. The count is the regressor's rank.
+#[cfg(feature = "base-parameters")]
 pub fn base_parameters(robot: &crate::robot::Robot, states: usize) -> BaseParameters {
     let Folded {
         mut pool,
@@ -582,6 +584,7 @@ pub fn base_parameters(robot: &crate::robot::Robot, states: usize) -> BaseParame
 }
 
 /// A standard model's joint terms as [`Lowered::joint_terms`] would hold them: its symbols.
+#[cfg(feature = "base-parameters")]
 fn standard_joint_terms(pool: &Pool, standard: &Standard, n: usize) -> Vec<[Option<ExprId>; 3]> {
     let _ = pool;
     let mut out = vec![[None; 3]; n];
@@ -594,6 +597,7 @@ fn standard_joint_terms(pool: &Pool, standard: &Standard, n: usize) -> Vec<[Opti
 /// The base parameters as text over the standard parameters, derived with the description's
 /// parameters as symbols (so that the coefficients are exact expressions of its geometry) where
 /// it has some, folded otherwise.
+#[cfg(feature = "base-parameters")]
 fn base_texts(
     robot: &crate::robot::Robot,
     removed: &[[bool; 10]],

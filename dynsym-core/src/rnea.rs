@@ -40,35 +40,35 @@
 //! (`Rz(θ)` and `Tz(d)` commute.) The joint axis is invariant under `M`, so its direction `u_i`
 //! and, for a revolute joint, a point `c_i` on it are constants in link frame `i`.
 
-use nalgebra::{Matrix3, Vector3};
+use crate::vecmath::{Mat3, Vec3};
 
 use crate::robot::model::{Inertia, JointFrame, JointKind, Quantity, Robot};
 
 /// A rigid transform `x ↦ rot·x + pos` (child coordinates to parent coordinates).
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct Rigid {
-    rot: Matrix3<f64>,
-    pos: Vector3<f64>,
+    rot: Mat3,
+    pos: Vec3,
 }
 
 impl Rigid {
     fn identity() -> Self {
         Rigid {
-            rot: Matrix3::identity(),
-            pos: Vector3::zeros(),
+            rot: Mat3::identity(),
+            pos: Vec3::zeros(),
         }
     }
 
-    fn rotation(rot: Matrix3<f64>) -> Self {
+    fn rotation(rot: Mat3) -> Self {
         Rigid {
             rot,
-            pos: Vector3::zeros(),
+            pos: Vec3::zeros(),
         }
     }
 
-    fn translation(pos: Vector3<f64>) -> Self {
+    fn translation(pos: Vec3) -> Self {
         Rigid {
-            rot: Matrix3::identity(),
+            rot: Mat3::identity(),
             pos,
         }
     }
@@ -82,26 +82,26 @@ impl Rigid {
     }
 }
 
-fn rot_x(angle: f64) -> Matrix3<f64> {
+fn rot_x(angle: f64) -> Mat3 {
     let (s, c) = angle.sin_cos();
-    Matrix3::new(1.0, 0.0, 0.0, 0.0, c, -s, 0.0, s, c)
+    Mat3::new(1.0, 0.0, 0.0, 0.0, c, -s, 0.0, s, c)
 }
 
-fn rot_y(angle: f64) -> Matrix3<f64> {
+fn rot_y(angle: f64) -> Mat3 {
     let (s, c) = angle.sin_cos();
-    Matrix3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c)
+    Mat3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c)
 }
 
-fn rot_z(angle: f64) -> Matrix3<f64> {
+fn rot_z(angle: f64) -> Mat3 {
     let (s, c) = angle.sin_cos();
-    Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0)
+    Mat3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0)
 }
 
 /// Rotation by `angle` about the unit vector `u`: `cos θ·1 + sin θ·[u]× + (1 − cos θ)·u uᵀ`.
-fn rodrigues(u: &Vector3<f64>, angle: f64) -> Matrix3<f64> {
+fn rodrigues(u: &Vec3, angle: f64) -> Mat3 {
     let (s, c) = angle.sin_cos();
-    let k = Matrix3::new(0.0, -u.z, u.y, u.z, 0.0, -u.x, -u.y, u.x, 0.0);
-    Matrix3::identity() * c + k * s + (u * u.transpose()) * (1.0 - c)
+    let k = Mat3::new(0.0, -u.z, u.y, u.z, 0.0, -u.x, -u.y, u.x, 0.0);
+    Mat3::identity() * c + k * s + u.outer(u) * (1.0 - c)
 }
 
 /// The joint's motion as a rigid transform, for the joint value `v` (angle or displacement).
@@ -112,25 +112,25 @@ enum Motion {
     /// Translation along `z` (the DH variants).
     TransZ,
     /// Rotation about a unit axis (general origin).
-    Rot(Vector3<f64>),
+    Rot(Vec3),
     /// Translation along a unit axis (general origin).
-    Trans(Vector3<f64>),
+    Trans(Vec3),
 }
 
 impl Motion {
     fn at(&self, v: f64) -> Rigid {
         match self {
             Motion::RotZ => Rigid::rotation(rot_z(v)),
-            Motion::TransZ => Rigid::translation(Vector3::new(0.0, 0.0, v)),
+            Motion::TransZ => Rigid::translation(Vec3::new(0.0, 0.0, v)),
             Motion::Rot(u) => Rigid::rotation(rodrigues(u, v)),
             Motion::Trans(u) => Rigid::translation(u * v),
         }
     }
 
     /// The unit axis in the joint frame.
-    fn axis(&self) -> Vector3<f64> {
+    fn axis(&self) -> Vec3 {
         match self {
-            Motion::RotZ | Motion::TransZ => Vector3::z(),
+            Motion::RotZ | Motion::TransZ => Vec3::z(),
             Motion::Rot(u) | Motion::Trans(u) => *u,
         }
     }
@@ -149,12 +149,12 @@ struct JointData {
     /// The constant added to the coordinate: `theta + offset` or `d + offset`.
     bias: f64,
     /// Unit joint axis in the link frame.
-    axis: Vector3<f64>,
+    axis: Vec3,
     /// A point of the joint axis in the link frame (the moved joint frame's origin).
-    axis_point: Vector3<f64>,
+    axis_point: Vec3,
     mass: f64,
-    com: Vector3<f64>,
-    inertia: Matrix3<f64>,
+    com: Vec3,
+    inertia: Mat3,
     /// The link's inertia about its frame's origin (for the composite-rigid-body algorithm).
     body: BodyInertia,
     /// The joint's armature, viscous and Coulomb friction (0 where the description gives none).
@@ -176,16 +176,16 @@ impl JointData {
 struct BodyInertia {
     mass: f64,
     /// The first moment `m·c`, `c` the centre of mass.
-    moment: Vector3<f64>,
+    moment: Vec3,
     /// The rotational inertia about the origin, `Σ m (|r|² 1 − r rᵀ)`.
-    inertia: Matrix3<f64>,
+    inertia: Mat3,
 }
 
 impl BodyInertia {
     /// A body of mass `mass` with its centre of mass at `com` and inertia `inertia_com` about
     /// it (parallel-axis theorem).
-    fn new(mass: f64, com: Vector3<f64>, inertia_com: Matrix3<f64>) -> BodyInertia {
-        let shift = Matrix3::identity() * com.norm_squared() - com * com.transpose();
+    fn new(mass: f64, com: Vec3, inertia_com: Mat3) -> BodyInertia {
+        let shift = Mat3::identity() * com.norm_squared() - com.outer(&com);
         BodyInertia {
             mass,
             moment: com * mass,
@@ -202,11 +202,10 @@ impl BodyInertia {
         let rot_i = rot * self.inertia;
         let diagonal = m * p.norm_squared() + 2.0 * p.dot(&h);
         // Symmetric: one triangle.
-        let mut inertia = Matrix3::zeros();
+        let mut inertia = Mat3::zeros();
         for a in 0..3 {
             for b in a..3 {
-                let mut x =
-                    rot_i.row(a).dot(&rot.row(b)) - m * p[a] * p[b] - h[a] * p[b] - p[a] * h[b];
+                let mut x = rot_i.row_dot(a, rot, b) - m * p[a] * p[b] - h[a] * p[b] - p[a] * h[b];
                 if a == b {
                     x += diagonal;
                 }
@@ -229,7 +228,7 @@ impl BodyInertia {
 
     /// The momentum (linear, angular about the origin) of the body moving with angular velocity
     /// `omega` and velocity `v` of the origin: `(m v + ω × h, I ω + h × v)`.
-    fn momentum(&self, omega: &Vector3<f64>, v: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
+    fn momentum(&self, omega: &Vec3, v: &Vec3) -> (Vec3, Vec3) {
         (
             v * self.mass + omega.cross(&self.moment),
             self.inertia * omega + self.moment.cross(v),
@@ -243,20 +242,20 @@ struct LinkMotion {
     /// `A_i(q_i)`: frame `i` in frame `i − 1`.
     transform: Rigid,
     /// Angular velocity of link `i`.
-    omega: Vector3<f64>,
+    omega: Vec3,
     /// Angular acceleration of link `i`.
-    omega_dot: Vector3<f64>,
+    omega_dot: Vec3,
     /// Linear acceleration of frame `i`'s origin.
-    accel: Vector3<f64>,
+    accel: Vec3,
 }
 
-fn vector(v: &[Quantity; 3], params: &[f64]) -> Vector3<f64> {
-    Vector3::new(v[0].eval(params), v[1].eval(params), v[2].eval(params))
+fn vector(v: &[Quantity; 3], params: &[f64]) -> Vec3 {
+    Vec3::new(v[0].eval(params), v[1].eval(params), v[2].eval(params))
 }
 
-fn inertia_matrix(inertia: &Inertia, params: &[f64]) -> Matrix3<f64> {
+fn inertia_matrix(inertia: &Inertia, params: &[f64]) -> Mat3 {
     let m = inertia.matrix();
-    Matrix3::from_fn(|r, c| m[r][c].eval(params))
+    Mat3::from_fn(|r, c| m[r][c].eval(params))
 }
 
 /// Numeric model: constant per-joint data precomputed from a Robot at given parameter values.
@@ -290,10 +289,10 @@ impl Rnea {
                     JointFrame::Dh(dh) => {
                         let (a, alpha) = (dh.a.eval(params), dh.alpha.eval(params));
                         let (d, theta) = (dh.d.eval(params), dh.theta.eval(params));
-                        let tail = Rigid::translation(Vector3::new(a, 0.0, 0.0))
+                        let tail = Rigid::translation(Vec3::new(a, 0.0, 0.0))
                             .then(&Rigid::rotation(rot_x(alpha)));
                         if revolute {
-                            let after = Rigid::translation(Vector3::new(0.0, 0.0, d)).then(&tail);
+                            let after = Rigid::translation(Vec3::new(0.0, 0.0, d)).then(&tail);
                             (Rigid::identity(), Motion::RotZ, after, theta + offset)
                         } else {
                             let after = Rigid::rotation(rot_z(theta)).then(&tail);
@@ -304,9 +303,9 @@ impl Rnea {
                         let (a, alpha) = (dh.a.eval(params), dh.alpha.eval(params));
                         let (d, theta) = (dh.d.eval(params), dh.theta.eval(params));
                         let before = Rigid::rotation(rot_x(alpha))
-                            .then(&Rigid::translation(Vector3::new(a, 0.0, 0.0)));
+                            .then(&Rigid::translation(Vec3::new(a, 0.0, 0.0)));
                         if revolute {
-                            let after = Rigid::translation(Vector3::new(0.0, 0.0, d));
+                            let after = Rigid::translation(Vec3::new(0.0, 0.0, d));
                             (before, Motion::RotZ, after, theta + offset)
                         } else {
                             let after = Rigid::rotation(rot_z(theta));
@@ -393,7 +392,7 @@ impl Rnea {
         assert_eq!(qdd.len(), n, "qdd has {} entries, expected {n}", qdd.len());
 
         // Forward: the base accelerates at −g so that gravity is included.
-        let motions = self.forward(q, qd, qdd, -Vector3::from(gravity));
+        let motions = self.forward(q, qd, qdd, -Vec3::from(gravity));
         let mut forces = Vec::with_capacity(n);
         let mut moments = Vec::with_capacity(n);
         for (joint, m) in self.joints.iter().zip(&motions) {
@@ -407,8 +406,8 @@ impl Rnea {
         // Backward: f, n = force and moment (about o_i) that link i − 1 exerts on link i, in
         // frame i; nothing acts on the tip.
         let mut tau = vec![0.0; n];
-        let mut f = Vector3::zeros();
-        let mut m = Vector3::zeros();
+        let mut f = Vec3::zeros();
+        let mut m = Vec3::zeros();
         for i in (0..n).rev() {
             let joint = &self.joints[i];
             let (f_child, m_child) = match motions.get(i + 1) {
@@ -416,7 +415,7 @@ impl Rnea {
                     let fc = t.rot * f;
                     (fc, t.rot * m + t.pos.cross(&fc))
                 }
-                None => (Vector3::zeros(), Vector3::zeros()),
+                None => (Vec3::zeros(), Vec3::zeros()),
             };
             f = forces[i] + f_child;
             m = moments[i] + joint.com.cross(&forces[i]) + m_child;
@@ -455,15 +454,9 @@ impl Rnea {
     /// angular velocity, angular acceleration and linear acceleration of frame `i`'s origin, in
     /// frame `i`, the base origin accelerating at `base_accel` (base frame) and at rest.
     /// Lengths are the caller's to check.
-    fn forward(
-        &self,
-        q: &[f64],
-        qd: &[f64],
-        qdd: &[f64],
-        base_accel: Vector3<f64>,
-    ) -> Vec<LinkMotion> {
-        let mut omega = Vector3::zeros();
-        let mut omega_dot = Vector3::zeros();
+    fn forward(&self, q: &[f64], qd: &[f64], qdd: &[f64], base_accel: Vec3) -> Vec<LinkMotion> {
+        let mut omega = Vec3::zeros();
+        let mut omega_dot = Vec3::zeros();
         let mut accel = base_accel;
         let mut motions = Vec::with_capacity(self.dof());
         for (i, joint) in self.joints.iter().enumerate() {
@@ -529,9 +522,8 @@ impl Rnea {
         let n = self.dof();
         let d = self.mass_matrix(q);
         let h = self.torques(q, qd, &vec![0.0; n]);
-        let dm = nalgebra::DMatrix::from_fn(n, n, |i, j| d[i][j]);
-        let rhs = nalgebra::DVector::from_fn(n, |i, _| tau[i] - h[i]);
-        dm.lu().solve(&rhs).map(|x| x.iter().copied().collect())
+        let rhs = (0..n).map(|i| tau[i] - h[i]).collect();
+        crate::vecmath::lu_solve(d, rhs)
     }
 
     /// D(q), column j = ID(q, 0, e_j, 0); returned as rows (Vec of rows), symmetric up to roundoff.
@@ -581,7 +573,7 @@ impl Rnea {
                     let point = pose.rot * joint.axis_point + pose.pos;
                     (axis, point.cross(&axis))
                 }
-                JointKind::Prismatic => (Vector3::zeros(), axis),
+                JointKind::Prismatic => (Vec3::zeros(), axis),
             });
             composite.push(joint.body.transformed(&pose));
         }
@@ -635,7 +627,7 @@ impl Rnea {
     /// If `q` does not have [`Rnea::dof`] entries.
     pub fn potential_energy_terms(&self, q: &[f64]) -> Vec<f64> {
         assert_eq!(q.len(), self.dof(), "q has {} entries", q.len());
-        let g = Vector3::from(self.gravity);
+        let g = Vec3::from(self.gravity);
         let mut pose = Rigid::identity();
         self.joints
             .iter()
@@ -710,7 +702,7 @@ impl Rnea {
 
     /// Per link `i`: the pose of frame `i` in the base frame, and its joint's unit axis `u_i` and
     /// axis point `c_i` in base coordinates. Lengths are the caller's to check.
-    fn frames(&self, q: &[f64]) -> Vec<(Rigid, Vector3<f64>, Vector3<f64>)> {
+    fn frames(&self, q: &[f64]) -> Vec<(Rigid, Vec3, Vec3)> {
         let mut pose = Rigid::identity();
         self.joints
             .iter()
@@ -727,16 +719,11 @@ impl Rnea {
     /// Joint `j`'s column of a point's geometric Jacobian, the point at `p` (base coordinates)
     /// moving with a link at or after `j`: `(u × (p − c), u)` for a revolute joint, `(u, 0)` for
     /// a prismatic one (linear, angular).
-    fn column(
-        &self,
-        j: usize,
-        frame: &(Rigid, Vector3<f64>, Vector3<f64>),
-        p: &Vector3<f64>,
-    ) -> (Vector3<f64>, Vector3<f64>) {
+    fn column(&self, j: usize, frame: &(Rigid, Vec3, Vec3), p: &Vec3) -> (Vec3, Vec3) {
         let (_, u, c) = frame;
         match self.joints[j].kind {
             JointKind::Revolute => (u.cross(&(p - c)), *u),
-            JointKind::Prismatic => (*u, Vector3::zeros()),
+            JointKind::Prismatic => (*u, Vec3::zeros()),
         }
     }
 
@@ -788,7 +775,7 @@ impl Rnea {
         );
         let frames = self.frames(&q[..=link]);
         let pose = &frames[link].0;
-        let p = pose.rot * Vector3::from(*point) + pose.pos;
+        let p = pose.rot * Vec3::from(*point) + pose.pos;
         let mut rows = vec![vec![0.0; n]; 6];
         for (j, frame) in frames.iter().enumerate() {
             let (linear, angular) = self.column(j, frame, &p);
@@ -826,12 +813,12 @@ impl Rnea {
             "link {link} out of range: the robot has {n} links"
         );
         let zero = vec![0.0; n];
-        let motions = self.forward(q, qd, &zero, Vector3::zeros());
+        let motions = self.forward(q, qd, &zero, Vec3::zeros());
         let rot = motions[..=link]
             .iter()
-            .fold(Matrix3::identity(), |rot, m| rot * m.transform.rot);
+            .fold(Mat3::identity(), |rot, m| rot * m.transform.rot);
         let m = &motions[link];
-        let r = Vector3::from(*point);
+        let r = Vec3::from(*point);
         let a = rot * (m.accel + m.omega_dot.cross(&r) + m.omega.cross(&m.omega.cross(&r)));
         let wd = rot * m.omega_dot;
         [a.x, a.y, a.z, wd.x, wd.y, wd.z]

@@ -73,6 +73,13 @@ pub enum Error {
     /// A `base_*` function was asked for, and the robot's base parameters are past the rank
     /// analysis' limit ([`crate::regressor::check_rank_size`]).
     RankTooLarge(crate::regressor::RankTooLarge),
+    /// A `base_*` function was asked for, and this build of the core leaves out the rank
+    /// analysis that finds the base parameters (its `base-parameters` feature: the derive's
+    /// default).
+    NoBaseParameters {
+        /// The function asked for.
+        function: String,
+    },
     /// `friction` was asked for by name, and the robot gives no joint friction.
     NoFriction {
         /// The robot's name.
@@ -118,6 +125,10 @@ impl std::fmt::Display for Error {
                 )
             }
             Error::RankTooLarge(e) => write!(f, "{e}"),
+            Error::NoBaseParameters { function } => write!(
+                f,
+                "`{function}` needs the robot's base parameters, which the derive finds only with dynsym's `base-parameters` feature (it builds nalgebra into the derive)\n  help: in Cargo.toml, `dynsym = {{ version = \"…\", features = [\"base-parameters\"] }}` (or the path you use, with `features = [\"base-parameters\"]`); or leave `{function}` out of `functions = \"…\"` (`all` includes it)"
+            ),
             Error::BaseFit { residual } => write!(
                 f,
                 "the base regressor does not reproduce the Newton–Euler's torques: the base parameters' least-squares fit leaves {residual:.1e} of the torques, so the generated crate's recorded base parameters would be wrong\n  help: this is a defect of dynsym, not of the description; generate the crate without the `base_*` functions (`--functions` without them) and report the description"
@@ -787,7 +798,12 @@ impl Functions {
                 },
             });
         }
-        if options.selection.specs().any(|s| s.needs_base_parameters) {
+        if let Some(spec) = options.selection.specs().find(|s| s.needs_base_parameters) {
+            if cfg!(not(feature = "base-parameters")) {
+                return Err(Error::NoBaseParameters {
+                    function: spec.name.to_owned(),
+                });
+            }
             crate::regressor::check_rank_size(robot).map_err(Error::RankTooLarge)?;
         }
         if options.emitted {

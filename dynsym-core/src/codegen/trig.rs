@@ -23,8 +23,9 @@ pub(crate) const KERNEL: &str = include_str!("trig_kernel.rs");
 /// The kernel as a generated module holds it: a private `mod trig` of `KERNEL`'s items, so
 /// that the module's functions call `trig::sin_cos(&[…])`.
 pub fn module_tokens() -> proc_macro2::TokenStream {
-    let file: syn::File = syn::parse_str(KERNEL).expect("the trigonometry kernel parses");
-    let items = file.items;
+    // Tokens, not a parsed `syn::File`: the kernel has no inner attributes, and parsing items
+    // would need syn's `full` feature on the derive's path.
+    let items: proc_macro2::TokenStream = KERNEL.parse().expect("the trigonometry kernel lexes");
     quote::quote! {
         /// The sines and cosines of a function's angles, all at once: branch-free arithmetic
         /// that the compiler vectorises across the angles (within 1 ulp of std's for
@@ -43,7 +44,7 @@ pub fn module_tokens() -> proc_macro2::TokenStream {
             clippy::similar_names
         )]
         mod trig {
-            #(#items)*
+            #items
         }
     }
 }

@@ -2,6 +2,7 @@
 
 use super::*;
 use crate::robot::model::{DhParams, Joint, Link, Parameter};
+use nalgebra::{Matrix3, Vector3};
 use std::f64::consts::{FRAC_PI_2, PI};
 
 /// Deterministic splitmix64 generator for random states.
@@ -512,7 +513,7 @@ fn json3(v: &serde_json::Value) -> [f64; 3] {
 }
 
 /// `[roll, pitch, yaw]` with `rot = Rz(yaw) Ry(pitch) Rx(roll)`.
-fn rpy_of(rot: &Matrix3<f64>) -> [f64; 3] {
+fn rpy_of(rot: &Mat3) -> [f64; 3] {
     let cos_pitch = rot[(0, 0)].hypot(rot[(1, 0)]);
     let pitch = (-rot[(2, 0)]).atan2(cos_pitch);
     if cos_pitch > 1e-9 {
@@ -536,7 +537,7 @@ fn ur5() -> Robot {
             assert_eq!(j["type"], "revolute");
             let rows = json_mat(&j["placement"]["rotation"]);
             let rot = Matrix3::from_fn(|r, c| rows[r][c]);
-            let rpy = rpy_of(&rot);
+            let rpy = rpy_of(&Mat3::from_fn(|r, c| rows[r][c]));
             // Round trip through nalgebra's own roll–pitch–yaw (Rz(yaw) Ry(pitch) Rx(roll)).
             let back = nalgebra::Rotation3::from_euler_angles(rpy[0], rpy[1], rpy[2]);
             let err = (back.matrix() - rot).abs().max();
@@ -584,7 +585,7 @@ fn rpy_extraction_round_trips() {
         let rot = rot_z(yaw) * rot_y(pitch) * rot_x(roll);
         let [r, p, y] = rpy_of(&rot);
         let back = rot_z(y) * rot_y(p) * rot_x(r);
-        let err = (back - rot).abs().max();
+        let err = (back - rot).max_abs();
         assert!(err < 1e-14, "rpy {roll} {pitch} {yaw}: {err:e}");
     }
 }
@@ -913,17 +914,17 @@ fn jacobian_angular_rows_are_the_recursions_angular_velocity() {
         for _ in 0..50 {
             let q = rng.vector(n, -PI, PI);
             let qd = rng.vector(n, -2.0, 2.0);
-            let motions = rnea.forward(&q, &qd, &vec![0.0; n], Vector3::zeros());
+            let motions = rnea.forward(&q, &qd, &vec![0.0; n], Vec3::zeros());
             let poses = rnea.link_poses(&q);
             for (i, m) in motions.iter().enumerate() {
-                let rot = Matrix3::from_fn(|r, c| poses[i][r][c]);
-                let omega = rot * m.omega;
+                let rot = Mat3::from_fn(|r, c| poses[i][r][c]);
+                let omega = <[f64; 3]>::from(rot * m.omega);
                 let j = rnea.jacobian(&q, i, &[0.3, -0.2, 0.1]);
                 let jqd: Vec<f64> = (3..6)
                     .map(|r| (0..n).map(|c| j[r][c] * qd[c]).sum())
                     .collect();
-                let e = rel_err(&jqd, omega.as_slice());
-                assert!(e <= 1e-14, "link {i}: J qd {jqd:?}, recursion {omega}");
+                let e = rel_err(&jqd, &omega);
+                assert!(e <= 1e-14, "link {i}: J qd {jqd:?}, recursion {omega:?}");
                 worst = worst.max(e);
             }
         }

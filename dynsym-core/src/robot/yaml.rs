@@ -1104,9 +1104,8 @@ impl Validator<'_> {
         triangle: bool,
     ) -> Result<(), Error> {
         let m = inertia.matrix();
-        let matrix = nalgebra::Matrix3::from_fn(|i, j| m[i][j].eval(&scope.values));
-        let eig = nalgebra::SymmetricEigen::new(matrix).eigenvalues;
-        let mut p = [eig[0], eig[1], eig[2]];
+        let matrix = crate::vecmath::Mat3::from_fn(|i, j| m[i][j].eval(&scope.values));
+        let mut p = crate::vecmath::symmetric_eigenvalues(&matrix);
         p.sort_by(f64::total_cmp);
         let scale = p[2].abs().max(f64::MIN_POSITIVE);
         if p[0] < -INERTIA_TOLERANCE * scale {

@@ -192,9 +192,8 @@ fn frame_rpy(rotation: &[[f64; 3]; 3]) -> [f64; 3] {
 /// test (which a description then has to switch off to be read back).
 fn breaks_triangle_inequality(inertia: &Inertia, params: &[f64]) -> bool {
     let m = inertia.matrix();
-    let matrix = nalgebra::Matrix3::from_fn(|i, j| m[i][j].eval(params));
-    let eig = nalgebra::SymmetricEigen::new(matrix).eigenvalues;
-    let mut p = [eig[0], eig[1], eig[2]];
+    let matrix = crate::vecmath::Mat3::from_fn(|i, j| m[i][j].eval(params));
+    let mut p = crate::vecmath::symmetric_eigenvalues(&matrix);
     p.sort_by(f64::total_cmp);
     let tolerance = super::yaml::INERTIA_TOLERANCE;
     let scale = p[2].abs().max(f64::MIN_POSITIVE);

@@ -1,7 +1,8 @@
 //! The derive in a `#![no_std]` library crate, with `dynsym`'s `libm` feature and without std:
 //! the crate is written to a temporary folder and built with `cargo build --offline`. (The
 //! toolchain here has no target without std, so the crate is built for the host; `#![no_std]`
-//! still refuses the std-only `f64::sin_cos` that the derive used to call.)
+//! still refuses the std-only `f64::sin_cos` that the derive used to call.) The same builds check
+//! that the base functions without the `base-parameters` feature are a clear compile error.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -107,6 +108,21 @@ fn derive_builds_in_a_no_std_crate_with_libm() {
     assert!(!ok, "built without a source of sin and cos");
     assert!(
         log.contains("dynsym needs the feature `std` (default) or `libm`"),
+        "{log}"
+    );
+    // Without dynsym's `base-parameters` feature (the default), the derive's build holds no
+    // nalgebra, and asking for a `base_*` function is a compile error that names the feature.
+    // (In this test, not one of its own: the builds share a target folder and a package name.)
+    let (ok, log) = build(
+        &root.join("base"),
+        "planar_rr.yaml",
+        r#", functions = "gravity, base_regressor""#,
+        &["libm"],
+    );
+    assert!(!ok, "built a base regressor without the feature");
+    assert!(
+        log.contains("`base_regressor` needs the robot's base parameters")
+            && log.contains(r#"features = ["base-parameters"]"#),
         "{log}"
     );
     drop(tmp);

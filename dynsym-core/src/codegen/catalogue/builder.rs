@@ -3,7 +3,7 @@
 
 use super::super::{Arg, cost_with};
 use super::{
-    BASE_STATES, CLOSED_FORM_BUDGET, CUBIC_FORM_MAX_DOF, ClosedForms, Form, FunctionId, Spec,
+    CLOSED_FORM_BUDGET, CUBIC_FORM_MAX_DOF, ClosedForms, Form, FunctionId, Spec,
     closed_forms_affordable,
 };
 use crate::chain::Chain;
@@ -225,7 +225,7 @@ impl<'a> Builder<'a> {
     /// parameters' defaults ([`crate::regressor::base_parameters`]), found once.
     pub fn base(&mut self) -> &crate::regressor::BaseParameters {
         if self.base.is_none() {
-            let base = crate::regressor::base_parameters(self.robot, BASE_STATES);
+            let base = find_base_parameters(self.robot);
             self.beta = (0..base.len())
                 .map(|k| self.pool.fresh_symbol(&format!("beta{}", k + 1)))
                 .collect();
@@ -598,4 +598,17 @@ impl<'a> Builder<'a> {
 /// `m`'s entries, row-major.
 pub(super) fn flat(m: &[Vec<ExprId>]) -> Vec<ExprId> {
     m.iter().flatten().copied().collect()
+}
+
+/// [`crate::regressor::base_parameters`] over [`BASE_STATES`] states.
+#[cfg(feature = "base-parameters")]
+fn find_base_parameters(robot: &Robot) -> crate::regressor::BaseParameters {
+    crate::regressor::base_parameters(robot, super::BASE_STATES)
+}
+
+/// Never called: `generate` refuses the `base_*` functions without the feature
+/// ([`super::super::Error::NoBaseParameters`]).
+#[cfg(not(feature = "base-parameters"))]
+fn find_base_parameters(_: &Robot) -> crate::regressor::BaseParameters {
+    unreachable!("`generate` refuses the base functions without the `base-parameters` feature")
 }

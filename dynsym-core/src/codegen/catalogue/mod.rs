@@ -304,6 +304,7 @@ impl Default for Selection {
 }
 
 /// The random states the base parameters' rank analysis stacks the regressor over.
+#[cfg(feature = "base-parameters")]
 pub(crate) const BASE_STATES: usize = 200;
 
 /// Whether the expanded closed forms are worth trying, and within what.

@@ -1,31 +1,31 @@
 //! Rigid transforms: rotations from roll, pitch, yaw and axis–angle, and [`Pose`].
 
 use super::read::Origin;
-use nalgebra::{Matrix3, Vector3};
+use crate::vecmath::{Mat3, Vec3};
 
-fn rot_x(a: f64) -> Matrix3<f64> {
+fn rot_x(a: f64) -> Mat3 {
     let (s, c) = a.sin_cos();
-    Matrix3::new(1.0, 0.0, 0.0, 0.0, c, -s, 0.0, s, c)
+    Mat3::new(1.0, 0.0, 0.0, 0.0, c, -s, 0.0, s, c)
 }
 
-fn rot_y(a: f64) -> Matrix3<f64> {
+fn rot_y(a: f64) -> Mat3 {
     let (s, c) = a.sin_cos();
-    Matrix3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c)
+    Mat3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c)
 }
 
-fn rot_z(a: f64) -> Matrix3<f64> {
+fn rot_z(a: f64) -> Mat3 {
     let (s, c) = a.sin_cos();
-    Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0)
+    Mat3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0)
 }
 
 /// `R = Rz(yaw) Ry(pitch) Rx(roll)`.
-fn rpy_matrix(rpy: [f64; 3]) -> Matrix3<f64> {
+fn rpy_matrix(rpy: [f64; 3]) -> Mat3 {
     rot_z(rpy[2]) * rot_y(rpy[1]) * rot_x(rpy[0])
 }
 
 /// Roll, pitch, yaw of a rotation matrix (`R = Rz(yaw) Ry(pitch) Rx(roll)`); at pitch ±π/2,
 /// yaw is 0.
-fn matrix_rpy(r: &Matrix3<f64>) -> [f64; 3] {
+fn matrix_rpy(r: &Mat3) -> [f64; 3] {
     let cp = (r[(0, 0)] * r[(0, 0)] + r[(1, 0)] * r[(1, 0)]).sqrt();
     let pitch = (-r[(2, 0)]).atan2(cp);
     if cp > 1e-12 {
@@ -40,11 +40,11 @@ fn matrix_rpy(r: &Matrix3<f64>) -> [f64; 3] {
 }
 
 /// Rotation by `angle` about the unit vector `axis` (Rodrigues).
-pub(super) fn axis_angle(axis: [f64; 3], angle: f64) -> Matrix3<f64> {
-    let k = Vector3::from(axis);
+pub(super) fn axis_angle(axis: [f64; 3], angle: f64) -> Mat3 {
+    let k = Vec3::from(axis);
     let kx = k.cross_matrix();
     let (s, c) = angle.sin_cos();
-    Matrix3::identity() + kx * s + kx * kx * (1.0 - c)
+    Mat3::identity() + kx * s + kx * kx * (1.0 - c)
 }
 
 /// A rigid transform `x_parent = R x_child + p`. `rpy` is kept exactly as written where it is
@@ -53,7 +53,7 @@ pub(super) fn axis_angle(axis: [f64; 3], angle: f64) -> Matrix3<f64> {
 pub(super) struct Pose {
     pub(super) xyz: [f64; 3],
     pub(super) rpy: Option<[f64; 3]>,
-    pub(super) rot: Matrix3<f64>,
+    pub(super) rot: Mat3,
     /// Whether `rot` is exactly the identity.
     pub(super) no_rotation: bool,
 }
@@ -63,7 +63,7 @@ impl Pose {
         Pose {
             xyz: [0.0; 3],
             rpy: Some([0.0; 3]),
-            rot: Matrix3::identity(),
+            rot: Mat3::identity(),
             no_rotation: true,
         }
     }
@@ -75,7 +75,7 @@ impl Pose {
             xyz: o.xyz,
             rpy: Some(rpy),
             rot: if no_rotation {
-                Matrix3::identity()
+                Mat3::identity()
             } else {
                 rpy_matrix(rpy)
             },
@@ -83,7 +83,7 @@ impl Pose {
         }
     }
 
-    pub(super) fn rotation(rot: Matrix3<f64>) -> Pose {
+    pub(super) fn rotation(rot: Mat3) -> Pose {
         Pose {
             xyz: [0.0; 3],
             rpy: None,
@@ -107,7 +107,7 @@ impl Pose {
         let w = if self.no_rotation {
             v
         } else {
-            (self.rot * Vector3::from(v)).into()
+            (self.rot * Vec3::from(v)).into()
         };
         if self.xyz == [0.0; 3] {
             return w;
@@ -152,7 +152,7 @@ mod tests {
         ] {
             let r = rpy_matrix(rpy);
             let back = rpy_matrix(matrix_rpy(&r));
-            assert!((r - back).abs().max() < 1e-14, "{rpy:?}");
+            assert!((r - back).max_abs() < 1e-14, "{rpy:?}");
         }
     }
 }

@@ -10,7 +10,7 @@ use super::tree::{Inertial, Tree};
 use super::{INERTIA_TOLERANCE, MAX_LOCK_VALUE, Pos, Source, list};
 use crate::robot::LoadOptions;
 use crate::robot::error::{Diagnostic, Error};
-use nalgebra::{Matrix3, Vector3};
+use crate::vecmath::{Mat3, Vec3};
 use std::collections::HashMap;
 
 /// The locks: the file's `<dynsym><lock>`s, then the command line's (which override them).
@@ -244,7 +244,7 @@ pub(super) struct Part {
     pub(super) link: usize,
     pub(super) mass: f64,
     pub(super) com: [f64; 3],
-    pub(super) tensor: Matrix3<f64>,
+    pub(super) tensor: Mat3,
 }
 
 /// A link merged away, placed in its body's frame.
@@ -322,7 +322,7 @@ pub(super) struct Body {
     pub(super) mass: f64,
     pub(super) com: [f64; 3],
     /// About the centre of mass.
-    pub(super) tensor: Matrix3<f64>,
+    pub(super) tensor: Mat3,
 }
 
 /// The moving bodies' inertias, coordinate by coordinate.
@@ -442,9 +442,8 @@ struct Flaw {
 /// Whether a symmetric tensor of a body of mass `mass` is positive semi-definite and obeys the
 /// triangle inequality, to within [`INERTIA_TOLERANCE`] of its largest principal moment, or of
 /// `mass · (1 mm)²` for a (nearly) point mass, whose tensor is rounding noise (`-5.4e-20`).
-fn flaw(tensor: &Matrix3<f64>, mass: f64) -> Option<Flaw> {
-    let eig = nalgebra::SymmetricEigen::new(*tensor).eigenvalues;
-    let mut p = [eig[0], eig[1], eig[2]];
+fn flaw(tensor: &Mat3, mass: f64) -> Option<Flaw> {
+    let mut p = crate::vecmath::symmetric_eigenvalues(tensor);
     p.sort_by(f64::total_cmp);
     let scale = p[2].abs().max(mass.abs() * 1e-6).max(f64::MIN_POSITIVE);
     let moments = format!("{:.6e}, {:.6e}, {:.6e}", p[0], p[1], p[2]);
@@ -485,28 +484,28 @@ fn part(link: usize, pose: &Pose, inertial: &Inertial) -> Part {
 
 /// The combined mass, centre of mass and tensor about it (parallel-axis theorem). A single
 /// part is taken as it is, so an unmerged link keeps its numbers exactly.
-fn combine(parts: &[Part]) -> (f64, [f64; 3], Matrix3<f64>) {
+fn combine(parts: &[Part]) -> (f64, [f64; 3], Mat3) {
     let parts: Vec<&Part> = parts
         .iter()
-        .filter(|p| p.mass != 0.0 || p.tensor != Matrix3::zeros())
+        .filter(|p| p.mass != 0.0 || p.tensor != Mat3::zeros())
         .collect();
     match parts.as_slice() {
-        [] => (0.0, [0.0; 3], Matrix3::zeros()),
+        [] => (0.0, [0.0; 3], Mat3::zeros()),
         [p] => (p.mass, p.com, symmetric(p.tensor)),
         _ => {
             let mass: f64 = parts.iter().map(|p| p.mass).sum();
             let com = if mass > 0.0 {
                 let s = parts
                     .iter()
-                    .fold(Vector3::zeros(), |s, p| s + Vector3::from(p.com) * p.mass);
+                    .fold(Vec3::zeros(), |s, p| s + Vec3::from(p.com) * p.mass);
                 (s / mass).into()
             } else {
                 [0.0; 3]
             };
-            let c = Vector3::from(com);
-            let tensor = parts.iter().fold(Matrix3::zeros(), |s, p| {
-                let d = Vector3::from(p.com) - c;
-                s + p.tensor + (Matrix3::identity() * d.dot(&d) - d * d.transpose()) * p.mass
+            let c = Vec3::from(com);
+            let tensor = parts.iter().fold(Mat3::zeros(), |s, p| {
+                let d = Vec3::from(p.com) - c;
+                s + p.tensor + (Mat3::identity() * d.dot(&d) - d.outer(&d)) * p.mass
             });
             (mass, com, symmetric(tensor))
         }
@@ -514,6 +513,6 @@ fn combine(parts: &[Part]) -> (f64, [f64; 3], Matrix3<f64>) {
 }
 
 /// The tensor with its lower triangle taken from the upper one.
-fn symmetric(t: Matrix3<f64>) -> Matrix3<f64> {
-    Matrix3::from_fn(|r, c| if r <= c { t[(r, c)] } else { t[(c, r)] })
+fn symmetric(t: Mat3) -> Mat3 {
+    Mat3::from_fn(|r, c| if r <= c { t[(r, c)] } else { t[(c, r)] })
 }

@@ -8,7 +8,7 @@ use super::read::{Kind, Urdf, UrdfJoint};
 use super::{Pos, Source, list};
 use crate::robot::LoadOptions;
 use crate::robot::error::Error;
-use nalgebra::Matrix3;
+use crate::vecmath::Mat3;
 use std::collections::HashMap;
 
 /// One URDF link's inertial data, in the link frame.
@@ -20,7 +20,7 @@ pub(super) struct Inertial {
     /// The inertial origin's rotation (tensor axes to link axes).
     pub(super) frame: Pose,
     /// The tensor about the centre of mass, in the inertial frame.
-    pub(super) tensor: Matrix3<f64>,
+    pub(super) tensor: Mat3,
 }
 
 /// A joint of the tree: its ends as link indices, its origin as a pose, its axis of unit
@@ -315,7 +315,7 @@ fn inertials(urdf: &Urdf, notes: &mut Vec<String>) -> Vec<Option<Inertial>> {
                 xyz: [0.0; 3],
                 ..origin
             },
-            tensor: Matrix3::new(t[0], t[1], t[2], t[1], t[3], t[4], t[2], t[4], t[5]),
+            tensor: Mat3::new(t[0], t[1], t[2], t[1], t[3], t[4], t[2], t[4], t[5]),
         }));
     }
     inertials
