@@ -193,7 +193,17 @@ fn snap_angle(pool: &mut Pool, x: ExprId) -> ExprId {
 
 impl Lowered {
     /// Lowers a robot in a mode.
+    ///
+    /// # Panics
+    ///
+    /// If `robot` is not a serial chain ([`Robot::is_serial`]): the symbolic derivation takes
+    /// chains only yet, and the loaders make nothing else (a tree built by hand would otherwise
+    /// be derived as the chain of its links in index order, a wrong model).
     pub fn new(pool: &mut Pool, robot: &Robot, mode: Mode) -> Lowered {
+        assert!(
+            robot.is_serial(),
+            "the symbolic derivation takes serial chains only: each link's parent is the link before it"
+        );
         let n = robot.dof();
         let sym = |pool: &mut Pool, p: &str, i: usize| pool.symbol(&format!("{p}{}", i + 1));
         let q: Vec<Symbol> = (0..n).map(|i| sym(pool, "q", i)).collect();
@@ -538,4 +548,22 @@ pub(crate) fn compose(pool: &mut Pool, alg: Algebra, elems: &[Elem]) -> (M3, V3)
     }
     let r = c.rotation(pool);
     (r, c.position)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A tree (here: the planar arm's second link moved onto the base) is refused, rather than
+    /// derived as the chain of its links in index order.
+    #[test]
+    #[should_panic(expected = "serial chains only")]
+    fn lowering_refuses_a_tree() {
+        let text = include_str!("../../robots/planar_rr.yaml");
+        let mut robot = crate::robot::yaml::parse(text, "planar_rr.yaml").expect("loads");
+        assert!(robot.is_serial());
+        robot.links[1].parent = None;
+        let mut pool = Pool::new();
+        let _ = Lowered::new(&mut pool, &robot, Mode::Numeric);
+    }
 }

@@ -140,6 +140,8 @@ impl Motion {
 #[derive(Clone, Debug, PartialEq)]
 struct JointData {
     kind: JointKind,
+    /// The link this joint hangs from (`None`: the base); always an earlier one.
+    parent: Option<usize>,
     /// Previous link frame to the joint frame.
     before: Rigid,
     /// The joint's motion.
@@ -280,7 +282,13 @@ impl Rnea {
         let joints = robot
             .links
             .iter()
-            .map(|link| {
+            .enumerate()
+            .map(|(i, link)| {
+                assert!(
+                    link.parent.is_none_or(|p| p < i),
+                    "link {i}'s parent {:?} is not an earlier link",
+                    link.parent
+                );
                 let joint = &link.joint;
                 let kind = joint.kind;
                 let offset = joint.offset.eval(params);
@@ -335,6 +343,7 @@ impl Rnea {
                 let inertia = inertia_matrix(&link.inertia, params);
                 JointData {
                     kind,
+                    parent: link.parent,
                     before,
                     motion,
                     after,
@@ -372,7 +381,8 @@ impl Rnea {
     ///
     /// `gravity` is the gravity acceleration in the base frame (for example `[0, 0, −9.81]`).
     /// Entry `i` is the torque about joint `i`'s axis (revolute) or the force along it
-    /// (prismatic) that link `i − 1` exerts on link `i`, with no external force at the tip,
+    /// (prismatic) that its parent (link `i − 1` in a chain) exerts on link `i`, with no
+    /// external force at the leaves,
     /// plus the joint's rotor `Ia qdd` where the description gives an armature. No friction:
     /// that is [`Rnea::torques`]' (and [`Rnea::friction`]).
     ///
@@ -403,26 +413,29 @@ impl Rnea {
             moments.push(joint.inertia * omega_dot + omega.cross(&(joint.inertia * omega)));
         }
 
-        // Backward: f, n = force and moment (about o_i) that link i − 1 exerts on link i, in
-        // frame i; nothing acts on the tip.
+        // Backward, children before parents: f, n = force and moment (about o_i) that the
+        // parent exerts on link i, in frame i; each child's, moved into its parent's frame, is
+        // summed into the parent's `carried`; nothing acts on a leaf.
         let mut tau = vec![0.0; n];
-        let mut f = Vec3::zeros();
-        let mut m = Vec3::zeros();
+        let mut carried: Vec<Option<(Vec3, Vec3)>> = vec![None; n];
         for i in (0..n).rev() {
             let joint = &self.joints[i];
-            let (f_child, m_child) = match motions.get(i + 1) {
-                Some(LinkMotion { transform: t, .. }) => {
-                    let fc = t.rot * f;
-                    (fc, t.rot * m + t.pos.cross(&fc))
-                }
-                None => (Vec3::zeros(), Vec3::zeros()),
-            };
-            f = forces[i] + f_child;
-            m = moments[i] + joint.com.cross(&forces[i]) + m_child;
+            let (f_child, m_child) = carried[i].unwrap_or((Vec3::zeros(), Vec3::zeros()));
+            let f = forces[i] + f_child;
+            let m = moments[i] + joint.com.cross(&forces[i]) + m_child;
             tau[i] = match joint.kind {
                 JointKind::Revolute => (m - joint.axis_point.cross(&f)).dot(&joint.axis),
                 JointKind::Prismatic => f.dot(&joint.axis),
             } + joint.terms[0] * qdd[i];
+            if let Some(p) = joint.parent {
+                let t = &motions[i].transform;
+                let fc = t.rot * f;
+                let mc = t.rot * m + t.pos.cross(&fc);
+                carried[p] = Some(match carried[p] {
+                    Some((fp, mp)) => (fp + fc, mp + mc),
+                    None => (fc, mc),
+                });
+            }
         }
         tau
     }
@@ -450,46 +463,47 @@ impl Rnea {
             .collect()
     }
 
-    /// The forward recursion of [`Rnea::inverse_dynamics`]: per link `i`, `A_i(q_i)` and the
-    /// angular velocity, angular acceleration and linear acceleration of frame `i`'s origin, in
-    /// frame `i`, the base origin accelerating at `base_accel` (base frame) and at rest.
-    /// Lengths are the caller's to check.
+    /// The forward recursion of [`Rnea::inverse_dynamics`]: per link `i`, `A_i(q_i)` (frame `i`
+    /// in its parent's) and the angular velocity, angular acceleration and linear acceleration
+    /// of frame `i`'s origin, in frame `i`, each from its parent's, the base origin
+    /// accelerating at `base_accel` (base frame) and at rest. Lengths are the caller's to check.
     fn forward(&self, q: &[f64], qd: &[f64], qdd: &[f64], base_accel: Vec3) -> Vec<LinkMotion> {
-        let mut omega = Vec3::zeros();
-        let mut omega_dot = Vec3::zeros();
-        let mut accel = base_accel;
-        let mut motions = Vec::with_capacity(self.dof());
+        let mut motions: Vec<LinkMotion> = Vec::with_capacity(self.dof());
         for (i, joint) in self.joints.iter().enumerate() {
+            let (omega, omega_dot, accel) = match joint.parent {
+                Some(p) => (motions[p].omega, motions[p].omega_dot, motions[p].accel),
+                None => (Vec3::zeros(), Vec3::zeros(), base_accel),
+            };
             let t = joint.transform(q[i]);
             let rt = t.rot.transpose();
             let w = rt * omega;
             let wd = rt * omega_dot;
             let a = rt * accel;
-            // Origin of frame i seen from the origin of frame i − 1, in frame i.
+            // Origin of frame i seen from the origin of its parent's frame, in frame i.
             let r = rt * t.pos;
             let u = joint.axis;
-            match joint.kind {
+            let (omega, omega_dot, accel) = match joint.kind {
                 JointKind::Revolute => {
                     let c = joint.axis_point;
-                    omega = w + u * qd[i];
-                    omega_dot = wd + u * qdd[i] + w.cross(&(u * qd[i]));
+                    let omega = w + u * qd[i];
+                    let omega_dot = wd + u * qdd[i] + w.cross(&(u * qd[i]));
                     // The axis point c is fixed in both links: carry the acceleration from
-                    // o_{i−1} to c on link i − 1, then from c to o_i on link i.
+                    // the parent's origin to c on the parent, then from c to o_i on link i.
                     let to_c = r + c;
                     let a_c = a + wd.cross(&to_c) + w.cross(&w.cross(&to_c));
                     let from_c = -c;
-                    accel = a_c + omega_dot.cross(&from_c) + omega.cross(&omega.cross(&from_c));
+                    let accel = a_c + omega_dot.cross(&from_c) + omega.cross(&omega.cross(&from_c));
+                    (omega, omega_dot, accel)
                 }
-                JointKind::Prismatic => {
-                    omega = w;
-                    omega_dot = wd;
-                    accel = a
-                        + wd.cross(&r)
+                JointKind::Prismatic => (
+                    w,
+                    wd,
+                    a + wd.cross(&r)
                         + w.cross(&w.cross(&r))
                         + u * qdd[i]
-                        + w.cross(&(u * qd[i])) * 2.0;
-                }
-            }
+                        + w.cross(&(u * qd[i])) * 2.0,
+                ),
+            };
             motions.push(LinkMotion {
                 transform: t,
                 omega,
@@ -550,10 +564,10 @@ impl Rnea {
     /// base coordinates like Pinocchio's); returned as rows, like [`Rnea::mass_matrix`], and
     /// exactly symmetric.
     ///
-    /// Each link's inertia about the base origin, summed from the tip into the composite inertia
-    /// `I_i` of links `i..n`; joint `j`'s unit motion `S_j` (angular velocity, velocity of the
-    /// base origin); then `D_ji = S_jᵀ I_i S_i` for `j ≤ i`, the power of the momentum `I_i S_i`
-    /// on `S_j`. No force is carried from frame to frame: `O(n)` matrix work and `O(n²)` dot
+    /// Each link's inertia about the base origin, summed from the leaves into the composite
+    /// inertia `I_i` of link `i`'s subtree; joint `j`'s unit motion `S_j` (angular velocity,
+    /// velocity of the base origin); then `D_ji = S_jᵀ I_i S_i` for `j` on the path to `i`, the
+    /// power of the momentum `I_i S_i` on `S_j` (zero for `j` on another branch). No force is carried from frame to frame: `O(n)` matrix work and `O(n²)` dot
     /// products.
     ///
     /// # Panics
@@ -562,11 +576,10 @@ impl Rnea {
     pub fn mass_matrix_crba(&self, q: &[f64]) -> Vec<Vec<f64>> {
         let n = self.dof();
         assert_eq!(q.len(), n, "q has {} entries, expected {n}", q.len());
-        let mut pose = Rigid::identity();
+        let frames = self.frames(q);
         let mut composite = Vec::with_capacity(n);
         let mut motions = Vec::with_capacity(n);
-        for (joint, &qi) in self.joints.iter().zip(q) {
-            pose = pose.then(&joint.transform(qi));
+        for (joint, (pose, _, _)) in self.joints.iter().zip(&frames) {
             let axis = pose.rot * joint.axis;
             motions.push(match joint.kind {
                 JointKind::Revolute => {
@@ -575,11 +588,13 @@ impl Rnea {
                 }
                 JointKind::Prismatic => (Vec3::zeros(), axis),
             });
-            composite.push(joint.body.transformed(&pose));
+            composite.push(joint.body.transformed(pose));
         }
-        for i in (1..n).rev() {
-            let outer = composite[i];
-            composite[i - 1].add(&outer);
+        for i in (0..n).rev() {
+            if let Some(p) = self.joints[i].parent {
+                let outer = composite[i];
+                composite[p].add(&outer);
+            }
         }
         let mut rows = vec![vec![0.0; n]; n];
         for (i, row) in rows.iter_mut().enumerate() {
@@ -588,7 +603,8 @@ impl Rnea {
         for i in 0..n {
             let (omega, v) = &motions[i];
             let (f, m) = composite[i].momentum(omega, v);
-            for (j, (omega_j, v_j)) in motions[..=i].iter().enumerate() {
+            for j in self.path(i) {
+                let (omega_j, v_j) = &motions[j];
                 let d = omega_j.dot(&m) + v_j.dot(&f) + rows[i][j];
                 rows[i][j] = d;
                 rows[j][i] = d;
@@ -628,12 +644,10 @@ impl Rnea {
     pub fn potential_energy_terms(&self, q: &[f64]) -> Vec<f64> {
         assert_eq!(q.len(), self.dof(), "q has {} entries", q.len());
         let g = Vec3::from(self.gravity);
-        let mut pose = Rigid::identity();
         self.joints
             .iter()
-            .zip(q)
-            .map(|(joint, &qi)| {
-                pose = pose.then(&joint.transform(qi));
+            .zip(self.frames(q))
+            .map(|(joint, (pose, _, _))| {
                 let com = pose.rot * joint.com + pose.pos;
                 -joint.mass * g.dot(&com)
             })
@@ -703,17 +717,27 @@ impl Rnea {
     /// Per link `i`: the pose of frame `i` in the base frame, and its joint's unit axis `u_i` and
     /// axis point `c_i` in base coordinates. Lengths are the caller's to check.
     fn frames(&self, q: &[f64]) -> Vec<(Rigid, Vec3, Vec3)> {
-        let mut pose = Rigid::identity();
-        self.joints
-            .iter()
-            .zip(q)
-            .map(|(joint, &qi)| {
-                pose = pose.then(&joint.transform(qi));
-                let axis = pose.rot * joint.axis;
-                let point = pose.rot * joint.axis_point + pose.pos;
-                (pose, axis, point)
-            })
-            .collect()
+        let mut frames: Vec<(Rigid, Vec3, Vec3)> = Vec::with_capacity(q.len());
+        for (joint, &qi) in self.joints.iter().zip(q) {
+            let pose = match joint.parent {
+                Some(p) => frames[p].0.then(&joint.transform(qi)),
+                None => Rigid::identity().then(&joint.transform(qi)),
+            };
+            let axis = pose.rot * joint.axis;
+            let point = pose.rot * joint.axis_point + pose.pos;
+            frames.push((pose, axis, point));
+        }
+        frames
+    }
+
+    /// The links from the base to link `i` (its ancestors, then `i`), base first.
+    fn path(&self, i: usize) -> Vec<usize> {
+        let mut path = vec![i];
+        while let Some(p) = self.joints[*path.last().expect("not empty")].parent {
+            path.push(p);
+        }
+        path.reverse();
+        path
     }
 
     /// Joint `j`'s column of a point's geometric Jacobian, the point at `p` (base coordinates)
@@ -727,7 +751,8 @@ impl Rnea {
         }
     }
 
-    /// The pose of every link frame `i` in the base frame, `T_i = A_1(q_1) ⋯ A_i(q_i)`, as 4×4
+    /// The pose of every link frame `i` in the base frame, `T_i = T_λ(i) A_i(q_i)` (`A_1(q_1) ⋯
+    /// A_i(q_i)` in a chain), as 4×4
     /// homogeneous matrices, row-major (`T[r][c]`; rows 0–2 `[R | p]`, row 3 `[0 0 0 1]`).
     ///
     /// Frame `i` is the one link `i`'s inertia is given in: the distal frame `i` for standard DH,
@@ -759,9 +784,10 @@ impl Rnea {
     /// `[v; ω] = J q̇`, rows 0–2 the linear velocity of the point and rows 3–5 the angular
     /// velocity of the link, both in base-frame axes (Pinocchio's `LOCAL_WORLD_ALIGNED`).
     ///
-    /// Column `j ≤ link` is `[u_j × (p − c_j); u_j]` for a revolute joint and `[u_j; 0]` for a
-    /// prismatic one, with `u_j` the joint's unit axis, `c_j` a point of it and `p` the point,
-    /// all in base coordinates; the columns of joints after `link` are zero.
+    /// Column `j` of a joint on the path from the base to `link` is `[u_j × (p − c_j); u_j]` for
+    /// a revolute joint and `[u_j; 0]` for a prismatic one, with `u_j` the joint's unit axis,
+    /// `c_j` a point of it and `p` the point, all in base coordinates; the other columns (joints
+    /// after `link`, or on other branches) are zero.
     ///
     /// # Panics
     ///
@@ -777,8 +803,8 @@ impl Rnea {
         let pose = &frames[link].0;
         let p = pose.rot * Vec3::from(*point) + pose.pos;
         let mut rows = vec![vec![0.0; n]; 6];
-        for (j, frame) in frames.iter().enumerate() {
-            let (linear, angular) = self.column(j, frame, &p);
+        for j in self.path(link) {
+            let (linear, angular) = self.column(j, &frames[j], &p);
             for r in 0..3 {
                 rows[r][j] = linear[r];
                 rows[r + 3][j] = angular[r];
@@ -814,9 +840,10 @@ impl Rnea {
         );
         let zero = vec![0.0; n];
         let motions = self.forward(q, qd, &zero, Vec3::zeros());
-        let rot = motions[..=link]
+        let rot = self
+            .path(link)
             .iter()
-            .fold(Mat3::identity(), |rot, m| rot * m.transform.rot);
+            .fold(Mat3::identity(), |rot, &j| rot * motions[j].transform.rot);
         let m = &motions[link];
         let r = Vec3::from(*point);
         let a = rot * (m.accel + m.omega_dot.cross(&r) + m.omega.cross(&m.omega.cross(&r)));
@@ -840,8 +867,8 @@ impl Rnea {
             .enumerate()
             .map(|(i, (pose, _, _))| {
                 let mut rows = vec![vec![0.0; n]; 3];
-                for (j, frame) in frames[..=i].iter().enumerate() {
-                    let (linear, _) = self.column(j, frame, &pose.pos);
+                for j in self.path(i) {
+                    let (linear, _) = self.column(j, &frames[j], &pose.pos);
                     for (r, row) in rows.iter_mut().enumerate() {
                         row[j] = linear[r];
                     }

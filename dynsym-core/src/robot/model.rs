@@ -139,12 +139,16 @@ pub struct Parameter {
     pub value: f64,
 }
 
-/// One rigid link and the joint that moves it relative to the previous link.
+/// One rigid link and the joint that moves it relative to its parent link.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Link {
     /// The link's name.
     pub name: String,
-    /// The joint between the previous link (or the base) and this one.
+    /// The link its joint is attached to (Featherstone's λ): an earlier link's index, or `None`
+    /// for the immobile base. A serial chain has `parent == i.checked_sub(1)`; the loaders make
+    /// only chains today (trees are being built: the numeric Newton–Euler already takes them).
+    pub parent: Option<usize>,
+    /// The joint between the parent link (or the base) and this one.
     pub joint: Joint,
     /// Mass, positive or zero.
     pub mass: Quantity,
@@ -356,6 +360,15 @@ impl Robot {
     /// Degrees of freedom: one per link.
     pub fn dof(&self) -> usize {
         self.links.len()
+    }
+
+    /// Whether every link's parent is the link before it (the first's the base): a serial
+    /// chain, the only shape the symbolic derivation takes yet.
+    pub(crate) fn is_serial(&self) -> bool {
+        self.links
+            .iter()
+            .enumerate()
+            .all(|(i, l)| l.parent == i.checked_sub(1))
     }
 
     /// Whether any joint has friction (`viscous` or `coulomb`): then `friction` is generated.

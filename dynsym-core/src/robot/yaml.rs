@@ -447,7 +447,8 @@ impl Validator<'_> {
                 ));
             }
             link_index.insert(raw_link.name.value.clone(), links.len());
-            let link = self.link(raw_link, &scope)?;
+            let mut link = self.link(raw_link, &scope)?;
+            link.parent = links.len().checked_sub(1);
             total_mass += link.mass.eval(&scope.values);
             links.push(link);
         }
@@ -1083,6 +1084,8 @@ impl Validator<'_> {
         };
         Ok(Link {
             name,
+            // The caller's: the link before it.
+            parent: None,
             joint: Joint {
                 kind,
                 frame,

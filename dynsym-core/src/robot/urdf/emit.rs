@@ -26,7 +26,12 @@ pub(super) fn import(
         .iter()
         .zip(&bodies.pre)
         .zip(&inertias.bodies)
-        .map(|((&j, pre), body)| link(tree, j, pre, body, joint_friction))
+        .zip(&bodies.parent)
+        .map(|(((&j, pre), body), &parent)| {
+            let mut link = link(tree, j, pre, body, joint_friction);
+            link.parent = parent;
+            link
+        })
         .collect();
     let frames = frames(tree, &bodies.frames);
     let names = |links: &[usize]| -> Vec<String> {
@@ -81,6 +86,8 @@ fn link(tree: &Tree<'_>, j: usize, pre: &Pose, body: &Body, joint_friction: bool
     let t = |r: usize, c: usize| number(body.tensor[(r, c)]);
     Link {
         name: tree.link_names[data.child].to_owned(),
+        // The caller's.
+        parent: None,
         joint: Joint {
             kind,
             frame: JointFrame::Origin {

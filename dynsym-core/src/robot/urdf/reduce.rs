@@ -155,6 +155,58 @@ impl Chain {
     }
 }
 
+impl Chain {
+    /// The whole tree: every free joint a coordinate, in Pinocchio's order (depth first from
+    /// the root, a link's child joints by name, as urdfdom's map holds them), refusing a tree
+    /// without coordinates or with a free mimic joint. `tip` is the last coordinate's child
+    /// link (a tree has no one tip; only messages name it).
+    pub(super) fn whole(src: &Source<'_>, tree: &Tree<'_>, locks: &Locks) -> Result<Chain, Error> {
+        let joints = &tree.joints;
+        let mut order = Vec::new();
+        let mut stack = vec![tree.root];
+        while let Some(l) = stack.pop() {
+            let mut children = tree.children[l].clone();
+            children.sort_by(|&a, &b| joints[a].urdf.name.cmp(&joints[b].urdf.name));
+            for &j in children.iter().rev() {
+                stack.push(joints[j].child);
+            }
+            if let Some(j) = tree.parent_joint[l].filter(|&j| locks.free[j]) {
+                order.push(j);
+            }
+        }
+        let Some(&last) = order.last() else {
+            return Err(src.invalid(
+                tree.link_pos(tree.root),
+                format!(
+                    "`{}` has no movable joint that is not locked: the tree has no coordinates",
+                    tree.name
+                ),
+                Some("unlock a revolute, continuous or prismatic joint".into()),
+            ));
+        };
+        for &j in &order {
+            if let Some(of) = &joints[j].urdf.mimic {
+                return Err(src.invalid(
+                    joints[j].urdf.pos,
+                    format!(
+                        "joint `{}` mimics joint `{}`: mimic joints are not supported yet",
+                        joints[j].urdf.name, of.joint
+                    ),
+                    Some(
+                        "lock it with --lock, or make it an independent joint by removing <mimic>"
+                            .into(),
+                    ),
+                ));
+            }
+        }
+        Ok(Chain {
+            tip: joints[last].child,
+            coordinate: order.iter().enumerate().map(|(i, &j)| (j, i)).collect(),
+            joints: order,
+        })
+    }
+}
+
 /// The joints off the chain, held at their values.
 pub(super) struct Locked {
     /// Each movable joint off the chain's value, by joint.
@@ -264,6 +316,9 @@ pub(super) struct Bodies {
     /// Each coordinate's joint origin in the frame of the body before it: the fixed and locked
     /// joints on the chain composed into it.
     pub(super) pre: Vec<Pose>,
+    /// Each coordinate's parent: the coordinate whose body its joint hangs from, `None` for the
+    /// base.
+    pub(super) parent: Vec<Option<usize>>,
     /// Every link but the chain's own, in the order they were reached.
     pub(super) frames: Vec<Frame>,
 }
@@ -276,6 +331,7 @@ pub(super) fn merge(tree: &Tree<'_>, chain: &Chain, locked: &Locked) -> Bodies {
     let mut parts: Vec<Vec<Part>> = vec![Vec::new(); n + 1];
     let mut links: Vec<Vec<usize>> = vec![Vec::new(); n + 1];
     let mut pre: Vec<Pose> = vec![Pose::identity(); n];
+    let mut parent: Vec<Option<usize>> = vec![None; n];
     let mut frames = Vec::new();
     let chain_child = |body: usize| body.checked_sub(1).map(|i| joints[chain.joints[i]].child);
     let mut stack = vec![(tree.root, 0usize, Pose::identity())];
@@ -296,6 +352,7 @@ pub(super) fn merge(tree: &Tree<'_>, chain: &Chain, locked: &Locked) -> Bodies {
             let at = pose.then(&data.origin);
             if let Some(&i) = chain.coordinate.get(&j) {
                 pre[i] = at;
+                parent[i] = body.checked_sub(1);
                 stack.push((data.child, i + 1, Pose::identity()));
             } else {
                 let motion = match locked.value.get(&j) {
@@ -313,6 +370,7 @@ pub(super) fn merge(tree: &Tree<'_>, chain: &Chain, locked: &Locked) -> Bodies {
         parts,
         links,
         pre,
+        parent,
         frames,
     }
 }
