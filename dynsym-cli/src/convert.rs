@@ -133,6 +133,7 @@ fn yaml_text(file: &Path, options: &LoadOptions) -> anyhow::Result<(String, robo
     let text = yaml_write::to_yaml(&import.robot, &Comments { header, links });
     let loaded = robot::Loaded {
         robot: import.robot,
+        joints: import.joints,
         warnings: import.warnings,
         angles: import.angles,
     };

@@ -1,7 +1,8 @@
 //! `dynsym eval FILE --q … [--qd …] [--qdd …] [--rnea]`: one state in, one JSON object out.
 //!
-//! The keys are `dof`, `D` (rows), `C` (rows; not with `--rnea`), `Cqd`, `g` and `tau`
-//! (`D qdd + C qd + g`), with the file's gravity. Scripts depend on this shape: keep it stable.
+//! The keys are `dof`, `joints` (the coordinates' joint names, q order), `D` (rows), `C` (rows;
+//! not with `--rnea`), `Cqd`, `g` and `tau` (`D qdd + C qd + g`), with the file's gravity.
+//! `--rnea` takes a URDF's whole tree when no tip is given. Scripts depend on this shape: keep it stable.
 //! With `--with kinematics`, `T_tip` (the pose of `--frame`, default the chain's last link, 4×4
 //! rows), `J_tip` (its geometric Jacobian, 6 × N rows, base axes) and `Jdot_qd` (J̇ q̇) follow;
 //! with `--with regressor`, `Y` (N × P rows), `parameters` (P = 10N and the joint terms given,
@@ -169,6 +170,8 @@ fn parse_groups(text: &str) -> Result<Groups, String> {
 #[derive(Debug, Default, Serialize)]
 struct Output {
     dof: usize,
+    /// Each coordinate's joint name, in q order.
+    joints: Vec<String>,
     #[serde(rename = "D")]
     d: Vec<Vec<f64>>,
     #[serde(rename = "C", skip_serializing_if = "Option::is_none")]
@@ -260,7 +263,19 @@ fn check_tau_used(args: &Args) -> anyhow::Result<()> {
 
 pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
     check_tau_used(args)?;
-    let robot = args.input.load()?;
+    // The numeric Newton–Euler takes a URDF's whole tree; the generated functions chains only.
+    let (robot, joints) = args.input.load_named(false, args.rnea)?;
+    let symbolic_group = args.with.as_ref().and_then(|g| {
+        [(g.regressor, "regressor"), (g.derivatives, "derivatives")]
+            .into_iter()
+            .find(|x| x.0)
+    });
+    if let (false, Some((_, group))) = (robot.is_serial(), symbolic_group) {
+        bail!(
+            "{}: the whole tree loads for --rnea, but `--with {group}` comes from the generated expressions, which take a serial chain only yet\n  help: cut one chain with --tip LINK, or drop `{group}` from --with",
+            args.input.file.display(),
+        );
+    }
     let n = robot.dof();
     let q = vector(Some(&args.q), n, "q")?;
     let qd = vector(args.qd.as_deref(), n, "qd")?;
@@ -294,6 +309,7 @@ pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
         };
         Output {
             dof: n,
+            joints: joints.clone(),
             d: rnea.mass_matrix(&q),
             c: None,
             cqd: rnea.coriolis_torque(&q, &qd),
@@ -316,7 +332,7 @@ pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
             tau: &vector(args.tau.as_deref(), n, "tau")?,
         };
         if let Some(selection) = &args.functions {
-            return print_functions(args, &robot, selection, &state, &frame);
+            return print_functions(args, &robot, &joints, selection, &state, &frame);
         }
         let mut names =
             "mass_matrix, coriolis_matrix, coriolis_torque, gravity, inverse_dynamics".to_owned();
@@ -341,6 +357,7 @@ pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
         };
         Output {
             dof: n,
+            joints: joints.clone(),
             d: rows(d),
             c: Some(rows(c)),
             cqd,
@@ -477,6 +494,7 @@ fn evaluate(
 fn print_functions(
     args: &Args,
     robot: &dynsym_core::robot::Robot,
+    joints: &[String],
     selection: &Selection,
     state: &State<'_>,
     frame: &Frame,
@@ -484,6 +502,7 @@ fn print_functions(
     let n = robot.dof();
     let mut map = serde_json::Map::new();
     map.insert("dof".into(), n.into());
+    map.insert("joints".into(), joints.into());
     for (name, value, shape, sizes) in evaluate(args, robot, selection, state, frame)? {
         if let Some(k) = value.iter().position(|x| !x.is_finite()) {
             bail!(

@@ -167,14 +167,28 @@ impl Input {
         &self,
         symbolic: bool,
     ) -> Result<dynsym_core::robot::Robot, dynsym_core::robot::Error> {
-        let options = self.load_options();
+        self.load_named(symbolic, false).map(|(robot, _)| robot)
+    }
+
+    /// [`Input::load_as`], with each coordinate's joint name (q order); with `whole_tree`, a
+    /// URDF tree given no tip is loaded whole ([`dynsym_core::robot::LoadOptions::whole_tree`]).
+    fn load_named(
+        &self,
+        symbolic: bool,
+        whole_tree: bool,
+    ) -> Result<(dynsym_core::robot::Robot, Vec<String>), dynsym_core::robot::Error> {
+        let options = dynsym_core::robot::LoadOptions {
+            whole_tree,
+            ..self.load_options()
+        };
         let loaded = dynsym_core::robot::load_reporting(&self.file, &options, symbolic)?;
         static WARNED: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
         if !WARNED.swap(true, std::sync::atomic::Ordering::Relaxed) {
             notes::set_level(self.notes.quiet, self.notes.verbose);
             notes::loaded(&self.file, &loaded, self.mode());
         }
-        Ok(match self.symbolic_inertia.as_deref() {
+        let joints = loaded.joints;
+        let robot = match self.symbolic_inertia.as_deref() {
             None => loaded.robot,
             Some("") => loaded.robot.with_symbolic_inertia(),
             Some(list) => {
@@ -197,7 +211,8 @@ impl Input {
                         ))
                     })?
             }
-        })
+        };
+        Ok((robot, joints))
     }
 
     /// The tip and locks given.
@@ -209,6 +224,7 @@ impl Input {
             snap_angles: self.angles.snap_angles,
             exact_angles: self.angles.exact_angles,
             joint_friction: self.urdf_friction,
+            whole_tree: false,
         }
     }
 }

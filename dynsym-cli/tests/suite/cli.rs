@@ -89,7 +89,7 @@ fn eval_prints_the_documented_json_and_agrees_with_rnea() {
     let keys: Vec<&str> = el.as_object().unwrap().keys().map(String::as_str).collect();
     let mut sorted = keys.clone();
     sorted.sort_unstable();
-    assert_eq!(sorted, ["C", "Cqd", "D", "dof", "g", "tau"]);
+    assert_eq!(sorted, ["C", "Cqd", "D", "dof", "g", "joints", "tau"]);
     assert_eq!(el["dof"], 6);
     assert_eq!(el["D"].as_array().unwrap().len(), 6);
     assert_eq!(el["C"][0].as_array().unwrap().len(), 6);

@@ -139,9 +139,9 @@ fn with_kinematics_appends_three_keys_after_the_unchanged_ones() {
             let with = stdout(&args);
             let old = keys(&without);
             let want: &[&str] = if rnea {
-                &["dof", "D", "Cqd", "g", "tau"]
+                &["dof", "joints", "D", "Cqd", "g", "tau"]
             } else {
-                &["dof", "D", "C", "Cqd", "g", "tau"]
+                &["dof", "joints", "D", "C", "Cqd", "g", "tau"]
             };
             assert_eq!(old, want, "{file} rnea {rnea}");
             let mut all = old.clone();

@@ -159,7 +159,7 @@ fn eval_prints_named_functions_that_agree_with_the_default_keys() {
     assert!(ok, "{err}");
     let some: Value = serde_json::from_str(&text).unwrap();
     let keys: Vec<&String> = some.as_object().unwrap().keys().collect();
-    assert_eq!(keys.len(), 5, "{keys:?}");
+    assert_eq!(keys.len(), 6, "{keys:?}");
     assert_eq!(some["dof"], 6);
     assert_eq!(some["coriolis_matrix"], all["C"]);
     let v = |x: &Value| -> Vec<f64> {
@@ -305,7 +305,7 @@ fn every_catalogue_function_alone_runs_through_program_rust_eval_and_crate() {
         }
         let (ok, text, err) = run(&args);
         assert!(ok, "eval {name}: {err}");
-        let mut want = vec!["dof".to_owned(), name.to_owned()];
+        let mut want = vec!["dof".to_owned(), "joints".to_owned(), name.to_owned()];
         want.sort();
         assert_eq!(keys(&text), want, "eval {name}");
     }

@@ -6,6 +6,7 @@ mod cli;
 mod common;
 mod docs;
 mod eval_kinematics;
+mod eval_trees;
 mod functions;
 mod nostd;
 mod snapping;

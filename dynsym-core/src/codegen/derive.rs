@@ -243,6 +243,7 @@ fn try_expand(input: TokenStream, manifest_dir: &Path) -> syn::Result<TokenStrea
         snap_angles: attr.snap_angles,
         exact_angles: attr.exact_angles,
         joint_friction: attr.urdf_friction,
+        whole_tree: false,
     };
     let loaded = crate::robot::load_reporting(&file, &options, false).map_err(|e| {
         let message = match &e {

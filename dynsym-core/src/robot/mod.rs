@@ -43,6 +43,11 @@ pub struct LoadOptions {
     /// Coulomb friction ([`JointDynamics`]). Off by default: many URDFs carry simulator-tuning
     /// values there, and a rigid-body model (Pinocchio's RNEA, for one) ignores them.
     pub joint_friction: bool,
+    /// URDF: with no tip asked for (`tip`, `<dynsym tip>`), the whole kinematic tree, every
+    /// movable joint that is not locked a coordinate, in Pinocchio's order (depth first from the
+    /// root, a link's child joints by name). For the numeric Newton–Euler (`dynsym eval
+    /// --rnea`): the symbolic derivation takes serial chains only yet.
+    pub whole_tree: bool,
 }
 
 /// A loaded description with what loading noticed.
@@ -50,6 +55,9 @@ pub struct LoadOptions {
 pub struct Loaded {
     /// The robot, its angles as [`LoadOptions::snap_angles`] says.
     pub robot: Robot,
+    /// The name of each coordinate's joint, in q order: a URDF's joint names, a YAML
+    /// description's link names (its joints have none of their own).
+    pub joints: Vec<String>,
     /// What was accepted although it is suspect, each located in the file.
     pub warnings: Vec<Diagnostic>,
     /// The angles near multiples of π/2: taken as exact, or kept as written.
@@ -127,6 +135,7 @@ pub fn load_reporting(path: &Path, options: &LoadOptions, symbolic: bool) -> Res
             let mut robot = yaml::parse_with(&text, &file, symbolic)?;
             let angles = Angles::apply(&mut robot, options);
             Ok(Loaded {
+                joints: robot.links.iter().map(|l| l.name.clone()).collect(),
                 robot,
                 warnings: Vec::new(),
                 angles,
@@ -134,6 +143,7 @@ pub fn load_reporting(path: &Path, options: &LoadOptions, symbolic: bool) -> Res
         }
         Some(Format::Urdf) => urdf::import(&text, &file, options).map(|i| Loaded {
             robot: i.robot,
+            joints: i.joints,
             warnings: i.warnings,
             angles: i.angles,
         }),

@@ -364,7 +364,7 @@ impl Robot {
 
     /// Whether every link's parent is the link before it (the first's the base): a serial
     /// chain, the only shape the symbolic derivation takes yet.
-    pub(crate) fn is_serial(&self) -> bool {
+    pub fn is_serial(&self) -> bool {
         self.links
             .iter()
             .enumerate()

@@ -16,6 +16,7 @@ fn options(tip: Option<&str>, lock: &[(&str, f64)]) -> LoadOptions {
         snap_angles: None,
         exact_angles: false,
         joint_friction: false,
+        whole_tree: false,
     }
 }
 

@@ -178,6 +178,7 @@ fn load(text: &str, file: &str, options: &LoadOptions, whole: bool) -> Result<Im
     let urdf = read::read(&src, options.joint_friction)?;
     let tree = tree::Tree::new(&src, &urdf)?;
     let locks = reduce::Locks::new(&src, &tree, options)?;
+    let whole = whole || options.whole_tree && options.tip.is_none() && urdf.tip.is_none();
     let chain = if whole {
         reduce::Chain::whole(&src, &tree, &locks)?
     } else {

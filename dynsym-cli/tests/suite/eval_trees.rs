@@ -1,0 +1,151 @@
+//! `dynsym eval` on kinematic trees and the `joints` key: `--rnea` loads a URDF's whole tree
+//! (no `--tip`) and agrees with Pinocchio 4.1 on Solo12 (`tests/data/reference/`), `joints`
+//! names the coordinates in q order, and what takes chains only yet says so.
+
+use assert_cmd::Command;
+use serde_json::Value;
+
+fn data(file: &str) -> String {
+    format!("{}/../tests/data/{file}", env!("CARGO_MANIFEST_DIR"))
+}
+
+fn dynsym() -> Command {
+    Command::cargo_bin("dynsym").expect("the dynsym binary is built")
+}
+
+fn json(args: &[&str]) -> Value {
+    let out = dynsym().args(args).output().unwrap();
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("one JSON object")
+}
+
+fn failure(args: &[&str]) -> String {
+    let out = dynsym().args(args).output().unwrap();
+    assert_eq!(out.status.code(), Some(1), "{args:?}");
+    assert!(out.stdout.is_empty(), "{args:?}: output on failure");
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
+fn numbers(v: &Value) -> Vec<f64> {
+    match v {
+        Value::Array(a) => a.iter().flat_map(numbers).collect(),
+        x => vec![x.as_f64().expect("a number")],
+    }
+}
+
+fn list(v: &[f64]) -> String {
+    v.iter().map(f64::to_string).collect::<Vec<_>>().join(",")
+}
+
+/// Largest |a − b| over the largest |b|.
+fn rel_err(a: &[f64], b: &[f64]) -> f64 {
+    assert_eq!(a.len(), b.len());
+    let scale = b
+        .iter()
+        .fold(0.0f64, |m, x| m.max(x.abs()))
+        .max(f64::MIN_POSITIVE);
+    a.iter()
+        .zip(b)
+        .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()))
+        / scale
+}
+
+#[test]
+fn rnea_takes_the_whole_tree_and_agrees_with_pinocchio() {
+    let file = data("trees/solo12.urdf");
+    let text = std::fs::read_to_string(data("reference/solo12_pinocchio_trees.json")).unwrap();
+    let reference: Value = serde_json::from_str(&text).unwrap();
+    let fixed = &reference["fixed"];
+    for state in fixed["states"].as_array().unwrap() {
+        let (q, qd, qdd) = (
+            list(&numbers(&state["q"])),
+            list(&numbers(&state["qd"])),
+            list(&numbers(&state["qdd"])),
+        );
+        let out = json(&[
+            "eval", &file, "--rnea", "--q", &q, "--qd", &qd, "--qdd", &qdd,
+        ]);
+        assert_eq!(out["dof"], 12);
+        assert_eq!(out["joints"], fixed["joint_names"]);
+        let nle: Vec<f64> = numbers(&out["Cqd"])
+            .iter()
+            .zip(numbers(&out["g"]))
+            .map(|(c, g)| c + g)
+            .collect();
+        for (got, want) in [
+            (numbers(&out["D"]), numbers(&state["M"])),
+            (nle, numbers(&state["nle"])),
+            (numbers(&out["g"]), numbers(&state["g"])),
+            (numbers(&out["tau"]), numbers(&state["tau"])),
+        ] {
+            assert!(rel_err(&got, &want) < 1e-12, "{got:?}\n{want:?}");
+        }
+    }
+    // `--tip` still cuts one leg, which is the tree's first block with the rest welded at 0.
+    let zeros = list(&[0.0; 12]);
+    let tree = json(&["eval", &file, "--rnea", "--q", &zeros]);
+    let leg = json(&["eval", &file, "--rnea", "--tip", "FL_FOOT", "--q", "0,0,0"]);
+    assert_eq!(
+        leg["joints"],
+        serde_json::json!(["FL_HAA", "FL_HFE", "FL_KFE"])
+    );
+    let block: Vec<f64> = tree["D"].as_array().unwrap()[..3]
+        .iter()
+        .flat_map(|row| numbers(row)[..3].to_vec())
+        .collect();
+    assert!(rel_err(&block, &numbers(&leg["D"])) < 1e-14);
+}
+
+#[test]
+fn what_takes_chains_only_says_so() {
+    let file = data("trees/solo12.urdf");
+    let zeros = list(&[0.0; 12]);
+    let err = failure(&["eval", &file, "--q", &zeros]);
+    assert!(
+        err.contains("branches at link `base_link`")
+            && err.contains("--tip FL_FOOT")
+            && err.contains("`dynsym eval --rnea` takes the whole tree"),
+        "{err}"
+    );
+    for group in ["regressor", "derivatives"] {
+        let err = failure(&["eval", &file, "--rnea", "--with", group, "--q", &zeros]);
+        assert!(
+            err.contains(&format!(
+                "`--with {group}` comes from the generated expressions"
+            )) && err.contains("--tip"),
+            "{err}"
+        );
+    }
+}
+
+#[test]
+fn joints_name_the_coordinates_in_q_order() {
+    let robots = |f: &str| format!("{}/../robots/{f}", env!("CARGO_MANIFEST_DIR"));
+    let yaml = json(&["eval", &robots("planar_rr.yaml"), "--q", "0,0"]);
+    assert_eq!(yaml["joints"], serde_json::json!(["link1", "link2"]));
+    let urdf = json(&["eval", &robots("ur5.urdf"), "--rnea", "--q", "0,0,0,0,0,0"]);
+    assert_eq!(
+        urdf["joints"],
+        serde_json::json!([
+            "shoulder_pan_joint",
+            "shoulder_lift_joint",
+            "elbow_joint",
+            "wrist_1_joint",
+            "wrist_2_joint",
+            "wrist_3_joint"
+        ])
+    );
+    let functions = json(&[
+        "eval",
+        &robots("planar_rr.yaml"),
+        "--q",
+        "0,0",
+        "--functions",
+        "gravity",
+    ]);
+    assert_eq!(functions["joints"], yaml["joints"]);
+}
