@@ -230,7 +230,9 @@ pub(crate) fn derive_error(
         lagrange::Error::Output { .. } => {
             anyhow::anyhow!("{} ({} joints): {e}", file.display(), robot.dof())
         }
-        lagrange::Error::Field { .. } => anyhow::anyhow!("{}: {e}", file.display()),
+        lagrange::Error::Field { .. } | lagrange::Error::Tree { .. } => {
+            anyhow::anyhow!("{}: {e}", file.display())
+        }
     }
 }
 

@@ -74,6 +74,8 @@ pub struct Lowered {
     pub qd: Vec<Symbol>,
     /// Joint accelerations.
     pub qdd: Vec<Symbol>,
+    /// Each body's parent (`None`: the base), an earlier body ([`crate::robot::Link::parent`]).
+    pub parent: Vec<Option<usize>>,
     /// The joints.
     pub joints: Vec<JointParts>,
     /// Link masses.
@@ -193,17 +195,7 @@ fn snap_angle(pool: &mut Pool, x: ExprId) -> ExprId {
 
 impl Lowered {
     /// Lowers a robot in a mode.
-    ///
-    /// # Panics
-    ///
-    /// If `robot` is not a serial chain ([`Robot::is_serial`]): the symbolic derivation takes
-    /// chains only yet, and the loaders make nothing else (a tree built by hand would otherwise
-    /// be derived as the chain of its links in index order, a wrong model).
     pub fn new(pool: &mut Pool, robot: &Robot, mode: Mode) -> Lowered {
-        assert!(
-            robot.is_serial(),
-            "the symbolic derivation takes serial chains only: each link's parent is the link before it"
-        );
         let n = robot.dof();
         let sym = |pool: &mut Pool, p: &str, i: usize| pool.symbol(&format!("{p}{}", i + 1));
         let q: Vec<Symbol> = (0..n).map(|i| sym(pool, "q", i)).collect();
@@ -313,6 +305,7 @@ impl Lowered {
             q,
             qd,
             qdd,
+            parent: robot.links.iter().map(|l| l.parent).collect(),
             joints,
             mass,
             com,
@@ -365,12 +358,12 @@ impl Lowered {
         )
     }
 
-    /// `X_j = (R, t)`: joint frame `j − 1` (the base for `j = 0`) to joint frame `j`, that is
-    /// `post_{j−1} · pre_j · motion_j`, with `x_{j−1} = R x_j + t`.
+    /// `X_j = (R, t)`: joint frame `λ(j)` (the base for a body on it; `j − 1` in a chain) to
+    /// joint frame `j`, that is `post_λ(j) · pre_j · motion_j`, with `x_λ(j) = R x_j + t`.
     pub(crate) fn joint_transform(&self, pool: &mut Pool, alg: Algebra, j: usize) -> (M3, V3) {
         let mut elems = Vec::new();
-        if j > 0 {
-            elems.extend(self.joints[j - 1].post.iter().copied());
+        if let Some(p) = self.parent[j] {
+            elems.extend(self.joints[p].post.iter().copied());
         }
         elems.extend(self.joints[j].pre.iter().copied());
         elems.push(self.joints[j].motion);
@@ -548,22 +541,4 @@ pub(crate) fn compose(pool: &mut Pool, alg: Algebra, elems: &[Elem]) -> (M3, V3)
     }
     let r = c.rotation(pool);
     (r, c.position)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// A tree (here: the planar arm's second link moved onto the base) is refused, rather than
-    /// derived as the chain of its links in index order.
-    #[test]
-    #[should_panic(expected = "serial chains only")]
-    fn lowering_refuses_a_tree() {
-        let text = include_str!("../../robots/planar_rr.yaml");
-        let mut robot = crate::robot::yaml::parse(text, "planar_rr.yaml").expect("loads");
-        assert!(robot.is_serial());
-        robot.links[1].parent = None;
-        let mut pool = Pool::new();
-        let _ = Lowered::new(&mut pool, &robot, Mode::Numeric);
-    }
 }

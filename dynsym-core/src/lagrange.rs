@@ -107,6 +107,11 @@ pub enum Error {
         /// The mode of the derivation.
         mode: Mode,
     },
+    /// The robot is a kinematic tree: the closed forms take a serial chain only yet.
+    Tree {
+        /// The robot's name.
+        robot: String,
+    },
 }
 
 impl Error {
@@ -149,6 +154,10 @@ impl std::fmt::Display for Error {
                 "the expanded closed form of {output} grows too large: {exceeded}; {}",
                 Error::help(*mode)
             ),
+            Error::Tree { robot } => write!(
+                f,
+                "`{robot}` is a kinematic tree, and the closed forms take a serial chain only yet\n  help: cut one serial chain from it (a URDF's `--tip LINK`, the derive's `tip = \"LINK\"`); `dynsym eval --rnea` takes the whole tree"
+            ),
         }
     }
 }
@@ -170,6 +179,11 @@ pub fn derive_within(
     budget: Budget,
 ) -> Result<Dynamics, Error> {
     let mode = options.mode;
+    if !robot.is_serial() {
+        return Err(Error::Tree {
+            robot: robot.name.clone(),
+        });
+    }
     let (result, exceeded) = pool.with_budget(budget, |pool| derive_stages(pool, robot, options));
     match (result, exceeded) {
         (Ok(dynamics), None) => Ok(dynamics),

@@ -34,6 +34,25 @@ fn ordered(m: ExprId, h: &V3, k: &M3) -> [ExprId; 10] {
     ]
 }
 
+/// The robot lowered for the regressor's analyses.
+///
+/// # Panics
+///
+/// On a kinematic tree: the regrouping moves a link's part its joint cannot move into the link
+/// before it, which is the parent only in a chain (the tree work makes it the parent); the
+/// loaders give the derivation chains only.
+fn lowered_chain(
+    pool: &mut Pool,
+    robot: &crate::robot::Robot,
+    mode: crate::kinematics::Mode,
+) -> Lowered {
+    assert!(
+        robot.is_serial(),
+        "the regressor's analyses take serial chains only yet"
+    );
+    Lowered::new(pool, robot, mode)
+}
+
 /// The description's standard parameters, link by link ([`STANDARD_NAMES`]' order): `m`,
 /// `m c` and `I_c + m (|c|² 1 − c cᵀ)` in the link frame; then the joint terms it gives.
 pub(crate) fn standard_values(pool: &mut Pool, low: &Lowered) -> Vec<ExprId> {
@@ -129,7 +148,7 @@ pub(crate) fn standard_model(
 /// `standard_values` of `robot` as numbers, its parameters at their defaults.
 pub fn standard_numbers(robot: &crate::robot::Robot) -> Vec<f64> {
     let mut pool = Pool::new();
-    let low = Lowered::new(&mut pool, robot, crate::kinematics::Mode::Numeric);
+    let low = lowered_chain(&mut pool, robot, crate::kinematics::Mode::Numeric);
     standard_values(&mut pool, &low)
         .iter()
         .map(|e| pool.as_number(*e).map_or(f64::NAN, |x| x.to_f64()))
@@ -262,7 +281,7 @@ pub(crate) struct Folded {
 impl Folded {
     pub(crate) fn new(robot: &crate::robot::Robot) -> Folded {
         let mut pool = Pool::new();
-        let low = Lowered::new(&mut pool, robot, crate::kinematics::Mode::Numeric);
+        let low = lowered_chain(&mut pool, robot, crate::kinematics::Mode::Numeric);
         let chain = Chain::new(&mut pool, &low);
         let standard = standard_model(&mut pool, &chain, &low.joint_terms);
         let qd: Vec<ExprId> = low.qd.iter().map(|s| pool.sym(*s)).collect();
@@ -611,7 +630,7 @@ fn base_texts(
         crate::kinematics::Mode::Symbolic
     };
     let mut pool = Pool::new();
-    let low = Lowered::new(&mut pool, robot, mode);
+    let low = lowered_chain(&mut pool, robot, mode);
     let chain = Chain::new(&mut pool, &low);
     let standard = standard_model(&mut pool, &chain, &low.joint_terms);
     let terms = standard_joint_terms(&pool, &standard, low.dof);

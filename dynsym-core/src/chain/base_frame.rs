@@ -32,29 +32,35 @@ pub(super) struct BaseDynamics {
 
 impl Chain {
     /// Joint `j`'s spatial axis and link `j`'s inertia in the base frame at the base origin,
-    /// advancing the rotation `e` and origin `o` of joint frame `j − 1` to those of frame `j`.
+    /// from the rotation and origin of its parent's joint frame (`frames[λ(j)]`, the base's for
+    /// a body on it), whose own it appends to `frames` (called for the bodies in order).
     pub(super) fn world_link(
         &self,
         pool: &mut Pool,
         j: usize,
-        e: &mut M3,
-        o: &mut V3,
+        frames: &mut Vec<(M3, V3)>,
     ) -> (S6, Rigid) {
+        debug_assert_eq!(frames.len(), j, "the bodies in order");
+        let (e, o) = match self.parent[j] {
+            Some(p) => frames[p],
+            None => (identity(pool), zero3(pool)),
+        };
         let (r, t) = &self.transforms[j];
-        let et = mat_vec(pool, C, e, t);
-        *o = vadd_kept(pool, &et, o);
-        *e = mat_mul(pool, C, e, r);
+        let et = mat_vec(pool, C, &e, t);
+        let o = vadd_kept(pool, &et, &o);
+        let e = mat_mul(pool, C, &e, r);
+        frames.push((e, o));
+        let e = &e;
         let u = mat_vec(pool, C, e, &self.axes[j]);
         let s: S6 = match self.kinds[j] {
             JointKind::Revolute => {
-                let ou = cross(pool, C, o, &u);
+                let ou = cross(pool, C, &o, &u);
                 (u, ou)
             }
             JointKind::Prismatic => (zero3(pool), u),
         };
         // The link's inertia about the base origin: h' = E h, K' = E K Eᵀ about o, then
         // h_O = h' + m o, K_O = K' + (o·(h_O + h')) 1 − o h_Oᵀ − h' oᵀ.
-        let o = *o;
         let m = self.mass[j];
         let hp = mat_vec(pool, C, e, &self.moment[j]);
         let kp = congruence(pool, e, &self.inertia[j]);
@@ -76,25 +82,26 @@ impl Chain {
     }
 
     /// The base-frame quantities that the Coriolis matrix and the derivatives of the inverse
-    /// dynamics share (see the module documentation): per joint its axis `s_k`, `ṡ_k`, the
-    /// link's velocity `v_k`, inertia `I_k` and momentum `μ_k`, the suffix sums `I^C_k`, `İ^C_k`,
-    /// `μ^C_k`, and `I^C_k s_k`, `İ^C_k s_k`, `s_k ×* μ^C_k`.
+    /// dynamics share (see the module documentation): per joint its axis `s_k`, `ṡ_k = v_λ(k) ×
+    /// s_k`, the link's velocity `v_k`, inertia `I_k` and momentum `μ_k`, the sums over its
+    /// subtree `I^C_k`, `İ^C_k`, `μ^C_k`, and `I^C_k s_k`, `İ^C_k s_k`, `s_k ×* μ^C_k`.
     pub(super) fn base_dynamics(&self, pool: &mut Pool, qd: &[ExprId]) -> BaseDynamics {
         let n = self.axes.len();
         assert_eq!(qd.len(), n, "one velocity per joint");
         let z = pool.zero();
-        let mut e = identity(pool);
-        let mut o = zero3(pool);
-        let mut vel: S6 = (zero3(pool), zero3(pool));
+        let mut frames = Vec::with_capacity(n);
+        let rest: S6 = (zero3(pool), zero3(pool));
         let mut w = BaseDynamics::default();
         let mut inertia_rates = Vec::with_capacity(n);
         for (j, &rate) in qd.iter().enumerate() {
-            let (s, inertia) = self.world_link(pool, j, &mut e, &mut o);
+            let (s, inertia) = self.world_link(pool, j, &mut frames);
             let k = inertia.k;
             let h = inertia.h;
-            w.rates.push(mcross(pool, &vel, &s));
+            // The parent's velocity (the base's: at rest).
+            let parent = self.parent[j].map_or(rest, |p| w.vel[p]);
+            w.rates.push(mcross(pool, &parent, &s));
             let sq = smul(pool, rate, &s);
-            vel = sadd_kept(pool, &sq, &vel);
+            let vel = sadd_kept(pool, &sq, &parent);
             w.axes.push(s);
             w.vel.push(vel);
             // The momentum I v, and İ = v ×* I − I v×: mass 0, first moment the linear
@@ -130,14 +137,34 @@ impl Chain {
         w.y = vec![zero; n];
         w.rs = vec![zero; n];
         w.sm = vec![zero; n];
-        for k in (0..n).rev() {
-            if k + 1 < n {
-                w.ic[k] = w.ic[k + 1].add_to(pool, &w.links[k]);
-                w.rc[k] = w.rc[k + 1].add_to(pool, &inertia_rates[k]);
-                w.muc[k] = sadd_kept(pool, &w.mu[k], &w.muc[k + 1]);
-            } else {
-                w.ic[k] = w.links[k];
-                w.muc[k] = w.mu[k];
+        // The subtree sums, coming back: the children's (in index order; in a chain the one
+        // after), then the body's own.
+        for k in self.backward() {
+            let children = self.children(k);
+            let sum = |pool: &mut Pool, w: &BaseDynamics| -> Option<(Rigid, Rigid, S6)> {
+                let mut acc: Option<(Rigid, Rigid, S6)> = None;
+                for &c in &children {
+                    acc = Some(match acc {
+                        None => (w.ic[c], w.rc[c], w.muc[c]),
+                        Some((i, r, m)) => (
+                            i.add_to(pool, &w.ic[c]),
+                            r.add_to(pool, &w.rc[c]),
+                            sadd_kept(pool, &m, &w.muc[c]),
+                        ),
+                    });
+                }
+                acc
+            };
+            match sum(pool, &w) {
+                Some((i, r, m)) => {
+                    w.ic[k] = i.add_to(pool, &w.links[k]);
+                    w.rc[k] = r.add_to(pool, &inertia_rates[k]);
+                    w.muc[k] = sadd_kept(pool, &w.mu[k], &m);
+                }
+                None => {
+                    w.ic[k] = w.links[k];
+                    w.muc[k] = w.mu[k];
+                }
             }
             let s = &w.axes[k];
             w.y[k] = w.ic[k].apply(pool, s);

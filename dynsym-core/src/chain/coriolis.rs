@@ -4,15 +4,16 @@
 //! **Coriolis matrix** (Echeandia & Wensing 2021, the form of Pinocchio's
 //! `computeCoriolisMatrix`). In the base frame at the base origin `C = Σ_b J_bᵀ (I_b J̇_b +
 //! B_b J_b)` with `B(I, v) = ½ (v ×* I − I v× + (I v) ×̄*)`, `(f ×̄*) s = s ×* f`, is the matrix of
-//! the Christoffel symbols of `D`. With joint `k`'s axis `s_k`, `ṡ_k = v_{k−1} × s_k`, and the
-//! suffix sums over the links `b ≥ k` of the inertias `I^C_k`, their time derivatives
+//! the Christoffel symbols of `D`. With joint `k`'s axis `s_k`, `ṡ_k = v_λ(k) × s_k`, and the
+//! sums over the links `b` of `k`'s subtree of the inertias `I^C_k`, their time derivatives
 //! `İ^C_k = Σ (v_b ×* I_b − I_b v_b×)` (a rigid-inertia form with mass 0, first moment `ḣ` the
 //! linear momentum, inertia `K̇ = 2 (h·v) 1 − v hᵀ − h vᵀ + Ω K − K Ω`) and the momenta
 //! `μ_k = Σ I_b v_b`:
 //!
 //! ```text
-//! C_jk = s_j · F_k                  (j ≤ k),   F_k = I^C_k ṡ_k + ½ İ^C_k s_k + ½ s_k ×* μ_k
-//! C_jk = ṡ_k · (I^C_j s_j) + s_k · G_j   (j > k),   G_j = ½ İ^C_j s_j − ½ s_j ×* μ_j
+//! C_jk = s_j · F_k                  (j on k's path),   F_k = I^C_k ṡ_k + ½ İ^C_k s_k + ½ s_k ×* μ_k
+//! C_jk = ṡ_k · (I^C_j s_j) + s_k · G_j   (k on j's path, k ≠ j),   G_j = ½ İ^C_j s_j − ½ s_j ×* μ_j
+//! C_jk = 0                          (j and k on different branches)
 //! ```
 //!
 //! (`İ^C` is symmetric, and `s_j · (s_k ×* μ) = −s_k · (s_j ×* μ)`), so every entry is `O(1)`.
@@ -43,15 +44,20 @@ impl Chain {
             let minus = ssub(pool, &w.rs[k], &w.sm[k]);
             g.push(shalf(pool, &minus));
         }
+        let paths: Vec<Vec<usize>> = (0..n).map(|k| self.ancestors(k)).collect();
         let mut c = Vec::with_capacity(n * n);
         for (j, gj) in g.iter().enumerate() {
             for (k, fk) in f.iter().enumerate() {
-                c.push(if j <= k {
+                c.push(if j <= k && paths[k].contains(&j) {
                     sdot(pool, &w.axes[j], fk)
-                } else {
+                } else if j > k && paths[j].contains(&k) {
                     let a = sdot(pool, &w.rates[k], &w.y[j]);
                     let b = sdot(pool, &w.axes[k], gj);
                     pool.add(a, b)
+                } else {
+                    // Joints on different branches: `d_jk`, `d_ij` and `d_ik` do not depend on
+                    // each other's coordinates, so every Christoffel symbol of the pair is 0.
+                    pool.zero()
                 });
             }
         }

@@ -4,7 +4,6 @@
 use super::Chain;
 use crate::expr::{ExprId, Pool};
 use crate::linalg::spatial::sdot;
-use crate::linalg::{identity, zero3};
 
 impl Chain {
     /// The mass matrix by the composite-rigid-body algorithm in the base frame:
@@ -12,12 +11,11 @@ impl Chain {
     /// about the base origin (plain sums there), row-major `n × n`, `O(n²)` nodes.
     pub fn mass_matrix(&self, pool: &mut Pool) -> Vec<ExprId> {
         let n = self.axes.len();
-        let mut e = identity(pool);
-        let mut o = zero3(pool);
+        let mut frames = Vec::with_capacity(n);
         let mut axes = Vec::with_capacity(n);
         let mut links = Vec::with_capacity(n);
         for j in 0..n {
-            let (s, inertia) = self.world_link(pool, j, &mut e, &mut o);
+            let (s, inertia) = self.world_link(pool, j, &mut frames);
             axes.push(s);
             links.push(inertia);
         }

@@ -3,7 +3,7 @@
 
 use super::Chain;
 use crate::expr::{ExprId, Number, Pool};
-use crate::linalg::{Algebra, V3, cross, dot, identity, mat_vec, vadd_kept, zero3};
+use crate::linalg::{Algebra, V3, cross, dot, mat_vec, vadd_kept, zero3};
 
 const C: Algebra = Algebra::Compact;
 
@@ -12,11 +12,10 @@ impl Chain {
     /// with the positions' running sums kept: `O(n)` nodes.
     pub fn potential_energy(&self, pool: &mut Pool, gravity: &V3) -> ExprId {
         let n = self.axes.len();
-        let mut e = identity(pool);
-        let mut o = zero3(pool);
+        let mut frames = Vec::with_capacity(n);
         let mut moment = zero3(pool);
         for j in 0..n {
-            let (_, inertia) = self.world_link(pool, j, &mut e, &mut o);
+            let (_, inertia) = self.world_link(pool, j, &mut frames);
             moment = vadd_kept(pool, &inertia.h, &moment);
         }
         let gh = dot(pool, C, gravity, &moment);

@@ -35,8 +35,9 @@ const C: Algebra = Algebra::Compact;
 /// Each body knows its parent `λ(j)` ([`Chain::parent`], Featherstone's λ); the algorithms are
 /// passes over the bodies in index order, a parent before its children going out
 /// ([`Chain::forward`]) and a child before its parent coming back ([`Chain::backward`]), so that
-/// they read `λ(j)`, never `j − 1`. [`Chain::new`] builds a serial chain, `λ(j) = j − 1`, the
-/// only shape the loaders produce; the invariant `λ(j) < j` is what a tree must keep.
+/// they read `λ(j)`, never `j − 1`. [`Chain::new`] takes the lowered robot's parents (a serial
+/// chain, `λ(j) = j − 1`, is what the loaders produce for the derivation; a whole tree is what
+/// the tree work is making every algorithm take); `λ(j) < j` always.
 #[derive(Clone, Debug)]
 pub struct Chain {
     /// Per body its parent `λ(j)`: `None` for a body on the base, else `Some(i)` with `i < j`.
@@ -107,7 +108,7 @@ impl Chain {
             inertia.push(k);
         }
         Chain {
-            parent: (0..n).map(|j| j.checked_sub(1)).collect(),
+            parent: low.parent.clone(),
             transforms,
             axes: low.joints.iter().map(|j| j.axis).collect(),
             links,

@@ -38,6 +38,13 @@ impl Chain {
         self.forward().rev()
     }
 
+    /// Body `j`'s children, in index order.
+    pub(crate) fn children(&self, j: usize) -> Vec<usize> {
+        (j + 1..self.len())
+            .filter(|&c| self.parent[c] == Some(j))
+            .collect()
+    }
+
     /// Body `j` and its ancestors, from the base out to `j`.
     pub(crate) fn ancestors(&self, j: usize) -> Vec<usize> {
         let mut path = vec![j];

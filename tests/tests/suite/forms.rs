@@ -44,11 +44,11 @@ fn cases() -> Vec<(Robot, Mode)> {
 }
 
 /// One random state and what the Newton–Euler says there.
-struct Want {
-    q: Vec<f64>,
-    qd: Vec<f64>,
-    qdd: Vec<f64>,
-    tau: Vec<f64>,
+pub(crate) struct Want {
+    pub(crate) q: Vec<f64>,
+    pub(crate) qd: Vec<f64>,
+    pub(crate) qdd: Vec<f64>,
+    pub(crate) tau: Vec<f64>,
     beta: Vec<f64>,
     d: Vec<f64>,
     /// The Christoffel `C` by its definition over differences of `D` (good to about 1e-11).
@@ -58,6 +58,45 @@ struct Want {
     friction: Vec<f64>,
     /// The largest torque at this state (of tau, C qd, g and D qdd).
     scale: f64,
+}
+
+impl Want {
+    /// The Newton–Euler's values at `(q, qd, qdd)`, with the base parameters `beta`.
+    pub(crate) fn at(
+        rnea: &Rnea,
+        q: Vec<f64>,
+        qd: Vec<f64>,
+        qdd: Vec<f64>,
+        beta: Vec<f64>,
+    ) -> Want {
+        let d: Vec<f64> = rnea.mass_matrix(&q).into_iter().flatten().collect();
+        let tau = rnea.torques(&q, &qd, &qdd);
+        let coriolis = rnea.coriolis_torque(&q, &qd);
+        let gravity = rnea.gravity_torque(&q);
+        let norm = |v: &[f64]| v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        let scale = norm(&tau)
+            .max(norm(&coriolis))
+            .max(norm(&gravity))
+            .max(norm(&mat_vec(&d, &qdd)));
+        let christoffel = rnea
+            .christoffel_matrix(&q, &qd)
+            .into_iter()
+            .flatten()
+            .collect();
+        Want {
+            friction: rnea.friction(&qd),
+            christoffel,
+            q,
+            qd,
+            qdd,
+            tau,
+            beta,
+            d,
+            coriolis,
+            gravity,
+            scale,
+        }
+    }
 }
 
 /// `max |a − b| / max(max |b|, scale)`.
@@ -81,7 +120,14 @@ fn add(a: &[f64], b: &[f64]) -> Vec<f64> {
 }
 
 /// The error of one entry's values `got` at a state, against the Newton–Euler.
-fn error(entry: &str, got: &[f64], w: &Want, rnea: &Rnea, frame: &Frame, standard: &[f64]) -> f64 {
+pub(crate) fn error(
+    entry: &str,
+    got: &[f64],
+    w: &Want,
+    rnea: &Rnea,
+    frame: &Frame,
+    standard: &[f64],
+) -> f64 {
     let n = w.q.len();
     let bias = add(&add(&w.coriolis, &w.gravity), &w.friction);
     let s = w.scale;
@@ -212,33 +258,7 @@ fn every_form_of_every_entry_agrees_with_the_newton_euler() {
         let mut rng = Rng::new(0x5eed ^ n as u64);
         for _ in 0..2 {
             let (q, qd, qdd) = (rng.vector(n, 2.0), rng.vector(n, 1.5), rng.vector(n, 2.0));
-            let d: Vec<f64> = rnea.mass_matrix(&q).into_iter().flatten().collect();
-            let tau = rnea.torques(&q, &qd, &qdd);
-            let coriolis = rnea.coriolis_torque(&q, &qd);
-            let gravity = rnea.gravity_torque(&q);
-            let norm = |v: &[f64]| v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-            let scale = norm(&tau)
-                .max(norm(&coriolis))
-                .max(norm(&gravity))
-                .max(norm(&mat_vec(&d, &qdd)));
-            let christoffel = rnea
-                .christoffel_matrix(&q, &qd)
-                .into_iter()
-                .flatten()
-                .collect();
-            let w = Want {
-                friction: rnea.friction(&qd),
-                christoffel,
-                q,
-                qd,
-                qdd,
-                tau,
-                beta: beta.clone(),
-                d,
-                coriolis,
-                gravity,
-                scale,
-            };
+            let w = Want::at(&rnea, q, qd, qdd, beta.clone());
             let mut values = vec![0.0; pool.symbol_count()];
             for p in &robot.parameters {
                 if let Some(s) = pool.find_symbol(&p.name) {

@@ -25,6 +25,7 @@ mod rnea_agreement;
 mod scale;
 mod snapping;
 mod spatial_algorithms;
+mod trees;
 mod trig;
 mod urdf;
 

@@ -1,0 +1,183 @@
+//! Kinematic trees on the symbolic side. The numeric Newton–Euler takes whole trees (its own
+//! tests, against Pinocchio); the symbolic algorithms are being carried over, and until every
+//! generated function takes a tree, code generation and the closed forms refuse one with the fix
+//! (a tree loads only for `dynsym eval --rnea`). Meanwhile every form of every entry is built on
+//! whole trees and held to the Newton–Euler there: the ones in [`TREE_READY`] must agree, and
+//! the ledger of the others is printed.
+
+use super::forms::{Want, error};
+use dynsym_core::codegen::catalogue::{Builder, CATALOGUE};
+use dynsym_core::codegen::{Arg, ClosedForms, Frame, Functions};
+use dynsym_core::expr::{ExprId, Pool, Tape};
+use dynsym_core::kinematics::Mode;
+use dynsym_core::rnea::Rnea;
+use dynsym_core::robot::{LoadOptions, Robot};
+use dynsym_tests::Rng;
+use std::collections::{BTreeMap, BTreeSet};
+
+/// A whole tree of `tests/data/trees/`.
+fn tree(file: &str) -> Robot {
+    let path = format!("{}/../tests/data/trees/{file}", env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(&path).unwrap();
+    let options = LoadOptions {
+        whole_tree: true,
+        ..LoadOptions::default()
+    };
+    let robot = dynsym_core::robot::urdf::parse(&text, &path, &options).unwrap();
+    assert!(!robot.is_serial(), "{file}");
+    robot
+}
+
+/// The (entry, form) pairs that take a tree: each agrees with the Newton–Euler on every tree.
+const TREE_READY: &[(&str, &str)] = &[
+    (
+        "coriolis_matrix",
+        "Σ Jᵀ (I J̇ + B(I, v) J), spatial composites",
+    ),
+    ("coriolis_torque", "Newton–Euler"),
+    ("coriolis_torque", "Newton–Euler, running sums kept"),
+    (
+        "dynamics_terms",
+        "mass_matrix and nonlinear_effects, shared subexpressions once",
+    ),
+    ("forward_dynamics", "LDLᵀ of mass_matrix, nonlinear_effects"),
+    ("forward_dynamics", "articulated-body algorithm"),
+    ("gravity", "Newton–Euler"),
+    ("gravity", "Newton–Euler, running sums kept"),
+    ("inverse_dynamics", "Newton–Euler"),
+    ("inverse_dynamics", "Newton–Euler, running sums kept"),
+    ("inverse_dynamics", "mass_matrix · qdd + nonlinear_effects"),
+    ("inverse_mass_matrix", "LDLᵀ of mass_matrix, unit columns"),
+    (
+        "kinetic_energy",
+        "Σ ½ (m v·v + 2 v·(ω × h) + ω·K ω), velocity recursion",
+    ),
+    ("mass_matrix", "composite rigid bodies, base frame"),
+    ("nonlinear_effects", "Newton–Euler"),
+    ("nonlinear_effects", "Newton–Euler, running sums kept"),
+    ("nonlinear_effects", "coriolis_torque + gravity"),
+    ("potential_energy", "−g⃗ · Σ m c, base-frame running sums"),
+    (
+        "regressor",
+        "∂τ/∂π of the Newton–Euler over symbolic standard parameters",
+    ),
+    ("standard_parameters", "m, m c, I_c + m (|c|² 1 − c cᵀ)"),
+];
+
+/// Entries not tried here: the base parameters' rank analysis refuses a tree (its regrouping is
+/// still the chain's), and the derivative entries' oracle is differences (`derivatives.rs`).
+const NOT_TRIED: &[&str] = &[
+    "base_regressor",
+    "base_parameters",
+    "base_inverse_dynamics",
+    "inverse_dynamics_derivatives",
+    "forward_dynamics_derivatives",
+];
+
+#[test]
+fn generation_and_closed_forms_refuse_a_tree_with_the_fix() {
+    let robot = tree("solo12.urdf");
+    let mut pool = Pool::new();
+    let err = Functions::new(&mut pool, &robot, Mode::Numeric)
+        .err()
+        .expect("refused")
+        .to_string();
+    assert!(
+        err.contains("`solo` is a kinematic tree") && err.contains("--tip LINK"),
+        "{err}"
+    );
+    let options = dynsym_core::lagrange::Options {
+        mode: Mode::Numeric,
+    };
+    let err = dynsym_core::lagrange::derive(&mut pool, &robot, options)
+        .err()
+        .expect("refused")
+        .to_string();
+    assert!(
+        err.contains("`solo` is a kinematic tree") && err.contains("eval --rnea"),
+        "{err}"
+    );
+}
+
+#[test]
+fn forms_on_trees() {
+    // (entry, form) → worst error over the trees, or why it could not be built.
+    let mut ledger: BTreeMap<(&str, &str), Result<f64, String>> = BTreeMap::new();
+    for file in ["solo12.urdf", "random_tree.urdf"] {
+        let robot = tree(file);
+        let n = robot.dof();
+        let rnea = Rnea::new(&robot, &robot.parameter_values());
+        let standard = dynsym_core::codegen::krate::standard_parameters(&robot);
+        let frame = Frame::tip(&robot);
+        let mut pool = Pool::new();
+        let mut b = Builder::new(
+            &mut pool,
+            &robot,
+            Mode::Numeric,
+            ClosedForms::Never,
+            frame.clone(),
+        );
+        let mut forms: Vec<(&str, &str, Vec<ExprId>)> = Vec::new();
+        for spec in CATALOGUE {
+            if NOT_TRIED.contains(&spec.name) || spec.name == "friction" && !robot.has_friction() {
+                continue;
+            }
+            for form in spec.forms {
+                let built = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+                    form.build_with(&mut b)
+                }));
+                match built {
+                    Ok(Some(roots)) => forms.push((spec.name, form.name, roots)),
+                    Ok(None) => {}
+                    Err(_) => {
+                        ledger.insert((spec.name, form.name), Err(format!("panics on {file}")));
+                    }
+                }
+            }
+        }
+        let symbols: Vec<_> = [Arg::Q, Arg::Qd, Arg::Qdd, Arg::Tau]
+            .map(|a| b.symbols(a).to_vec())
+            .into();
+        drop(b);
+        let mut rng = Rng::new(0x7733 ^ n as u64);
+        for _ in 0..2 {
+            let (q, qd, qdd) = (rng.vector(n, 2.0), rng.vector(n, 1.5), rng.vector(n, 2.0));
+            let w = Want::at(&rnea, q, qd, qdd, Vec::new());
+            let mut values = vec![0.0; pool.symbol_count()];
+            for (syms, x) in symbols.iter().zip([&w.q, &w.qd, &w.qdd, &w.tau]) {
+                for (s, v) in syms.iter().zip(x.iter()) {
+                    values[s.index()] = *v;
+                }
+            }
+            for (entry, form, roots) in &forms {
+                let got = Tape::new(&pool, roots).eval(&values);
+                let e = if got.iter().all(|x| x.is_finite()) {
+                    error(entry, &got, &w, &rnea, &frame, &standard)
+                } else {
+                    f64::INFINITY
+                };
+                let slot = ledger.entry((entry, form)).or_insert(Ok(0.0));
+                if let Ok(worst) = slot {
+                    *worst = worst.max(e);
+                }
+            }
+        }
+    }
+    let mut ready = BTreeSet::new();
+    for ((entry, form), result) in &ledger {
+        let verdict = match result {
+            Ok(e) if *e <= 1e-9 => {
+                ready.insert((*entry, *form));
+                format!("agrees ({e:.1e})")
+            }
+            Ok(e) => format!("disagrees ({e:.1e})"),
+            Err(why) => why.clone(),
+        };
+        println!("{entry:>28} by {form:<40} {verdict}");
+    }
+    let missing: Vec<_> = TREE_READY.iter().filter(|k| !ready.contains(k)).collect();
+    assert!(
+        missing.is_empty(),
+        "forms listed as taking a tree that do not: {missing:?}"
+    );
+}
