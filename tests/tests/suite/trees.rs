@@ -78,10 +78,10 @@ const NOT_TRIED: &[&str] = &[
 fn generation_and_closed_forms_refuse_a_tree_with_the_fix() {
     let robot = tree("solo12.urdf");
     let mut pool = Pool::new();
-    let err = Functions::new(&mut pool, &robot, Mode::Numeric)
-        .err()
-        .expect("refused")
-        .to_string();
+    let Err(err) = Functions::new(&mut pool, &robot, Mode::Numeric) else {
+        panic!("generated functions of a tree");
+    };
+    let err = err.to_string();
     assert!(
         err.contains("`solo` is a kinematic tree") && err.contains("--tip LINK"),
         "{err}"
@@ -89,10 +89,10 @@ fn generation_and_closed_forms_refuse_a_tree_with_the_fix() {
     let options = dynsym_core::lagrange::Options {
         mode: Mode::Numeric,
     };
-    let err = dynsym_core::lagrange::derive(&mut pool, &robot, options)
-        .err()
-        .expect("refused")
-        .to_string();
+    let Err(err) = dynsym_core::lagrange::derive(&mut pool, &robot, options) else {
+        panic!("closed forms of a tree");
+    };
+    let err = err.to_string();
     assert!(
         err.contains("`solo` is a kinematic tree") && err.contains("eval --rnea"),
         "{err}"
