@@ -364,7 +364,7 @@ fn mat_scale(pool: &mut Pool, alg: Algebra, s: ExprId, m: &M3) -> M3 {
 pub(crate) fn mass_matrix(pool: &mut Pool, alg: Algebra, low: &Lowered) -> Vec<Vec<ExprId>> {
     let n = low.dof;
     let zero = pool.zero();
-    // X_j: joint frame j−1 (the base for j = 0) to joint frame j.
+    // X_j: joint frame λ(j) (the base for a body on it) to joint frame j.
     let mut xf: Vec<(M3, V3)> = Vec::with_capacity(n);
     for j in 0..n {
         let (r, t) = low.joint_transform(pool, alg, j);
@@ -393,7 +393,7 @@ pub(crate) fn mass_matrix(pool: &mut Pool, alg: Algebra, low: &Lowered) -> Vec<V
         .collect();
     let composite = match alg {
         Algebra::Expanded => composites_expanded(pool, low, &own),
-        Algebra::Compact => composites_compact(pool, alg, &xf, own),
+        Algebra::Compact => composites_compact(pool, alg, &xf, &low.parent, own),
     };
     // Joint motions (ω, v at the origin) carried into later joint frames.
     let own_motion = |j: usize| -> (V3, V3) {
@@ -404,14 +404,18 @@ pub(crate) fn mass_matrix(pool: &mut Pool, alg: Algebra, low: &Lowered) -> Vec<V
         }
     };
     let mut d = vec![vec![zero; n]; n];
-    let mut carried: Vec<(V3, V3)> = Vec::new();
+    // Per body j, the motions of the joints on its path (base first, its own last) in joint
+    // frame j: its parent's moved by X_j, then its own. Entries of joints on different
+    // branches stay zero.
+    let mut carried_at: Vec<Vec<(usize, (V3, V3))>> = Vec::with_capacity(n);
     for j in 0..n {
         if alg == Algebra::Expanded && pool.over_budget() {
             // The caller discards the result: stop instead of multiplying out the rest.
             break;
         }
         let (r, t) = xf[j];
-        for m in carried.iter_mut() {
+        let mut carried = low.parent[j].map_or_else(Vec::new, |p| carried_at[p].clone());
+        for (_, m) in carried.iter_mut() {
             let (w, v) = *m;
             let wt = cross(pool, alg, &w, &t);
             let v_at = vadd(pool, &v, &wt);
@@ -421,11 +425,10 @@ pub(crate) fn mass_matrix(pool: &mut Pool, alg: Algebra, low: &Lowered) -> Vec<V
             let v2 = simplify3(pool, alg, v2);
             *m = (w2, v2);
         }
-        carried.push(own_motion(j));
-        let (wj, vj) = carried[j];
+        carried.push((j, own_motion(j)));
+        let (wj, vj) = carried.last().expect("its own").1;
         let c = &composite[j];
-        for i in 0..=j {
-            let (wi, vi) = carried[i];
+        for &(i, (wi, vi)) in &carried {
             let vv = dot(pool, alg, &vi, &vj);
             let mut terms = vec![alg.mul(pool, c.mass, vv)];
             let wjh = cross(pool, alg, &wj, &c.moment);
@@ -439,46 +442,66 @@ pub(crate) fn mass_matrix(pool: &mut Pool, alg: Algebra, low: &Lowered) -> Vec<V
             d[i][j] = e;
             d[j][i] = e;
         }
+        carried_at.push(carried);
     }
     low.add_armature(pool, &mut d);
     d
 }
 
-/// The composites of links `j..n` about joint frame `j`, from the tip back: each the link's own
-/// plus the next composite moved by `X_{j+1}` (shared, linear in the links; for the compact
-/// algebra, where nothing is multiplied out).
+/// The composites of each link's subtree about its joint frame `j`, from the leaves back: each
+/// the link's own plus its children's composites moved by their `X_c` (in a chain the next
+/// one's; shared, linear in the links; for the compact algebra, where nothing is multiplied
+/// out).
 fn composites_compact(
     pool: &mut Pool,
     alg: Algebra,
     xf: &[(M3, V3)],
+    parent: &[Option<usize>],
     own: Vec<Composite>,
 ) -> Vec<Composite> {
     let n = own.len();
-    let mut composite: Vec<Composite> = Vec::with_capacity(n);
+    let mut composite: Vec<Option<Composite>> = (0..n).map(|_| None).collect();
     for j in (0..n).rev() {
-        let c = if j + 1 == n {
-            Composite {
+        // The children's composites moved into frame j (in a chain, the next link's), summed.
+        let mut moved: Option<Composite> = None;
+        for c in (j + 1..n).filter(|&c| parent[c] == Some(j)) {
+            let outer = composite[c]
+                .as_ref()
+                .expect("a child's composite comes first");
+            let (r, t) = &xf[c];
+            let m = transform_composite(pool, alg, outer, r, t);
+            moved = Some(match moved {
+                None => m,
+                Some(a) => Composite {
+                    mass: pool.add(a.mass, m.mass),
+                    moment: vadd(pool, &a.moment, &m.moment),
+                    inertia: mat_add(pool, &a.inertia, &m.inertia),
+                },
+            });
+        }
+        let c = match moved {
+            None => Composite {
                 mass: own[j].mass,
                 moment: own[j].moment,
                 inertia: own[j].inertia,
-            }
-        } else {
-            let outer = composite.last().expect("the tip's composite exists");
-            let (r, t) = &xf[j + 1];
-            let moved = transform_composite(pool, alg, outer, r, t);
-            let mass = pool.add(own[j].mass, moved.mass);
-            let moment = vadd(pool, &own[j].moment, &moved.moment);
-            let inertia = mat_add(pool, &own[j].inertia, &moved.inertia);
-            Composite {
-                mass,
-                moment: simplify3(pool, alg, moment),
-                inertia: simplify33(pool, alg, inertia),
+            },
+            Some(moved) => {
+                let mass = pool.add(own[j].mass, moved.mass);
+                let moment = vadd(pool, &own[j].moment, &moved.moment);
+                let inertia = mat_add(pool, &own[j].inertia, &moved.inertia);
+                Composite {
+                    mass,
+                    moment: simplify3(pool, alg, moment),
+                    inertia: simplify33(pool, alg, inertia),
+                }
             }
         };
-        composite.push(c);
+        composite[j] = Some(c);
     }
-    composite.reverse();
     composite
+        .into_iter()
+        .map(|c| c.expect("every composite"))
+        .collect()
 }
 
 /// The composites of links `j..n` about joint frame `j`, for the expanded algebra. Moving the

@@ -1,19 +1,21 @@
 //! Jacobians on compact expressions, as methods of [`Chain`]: the position Jacobians of the link
 //! frames' origins, and the geometric Jacobian of one frame and its acceleration bias `J̇ q̇`.
 //! In the notation of [`super::kinematics`]: for a point `P` moving with link `k`, the
-//! `LOCAL_WORLD_ALIGNED`) has, for `j ≤ k`, the columns
+//! `LOCAL_WORLD_ALIGNED`) has, for `j` on the path from the base to `k`, the columns
 //!
 //! ```text
 //! revolute:  (u_j × (P − o_j), u_j)          prismatic:  (u_j, 0)
 //! ```
 //!
-//! and zeros for `j > k`, with `P − o_j` accumulated from the tip (`P − o_j = (P − o_{j+1}) +
-//! E_j t_{j+1}`): no difference of two far positions. `J̇ q̇ = (P̈, ω̇)` at `q̈ = 0` follows from
-//! the velocity recursion (every vector in base axes, `r_j = E_{j−1} t_j`):
+//! and zeros for the other joints (after `k`, or on other branches), with `P − o_j` accumulated
+//! from the tip (`P − o_λ(c) = (P − o_c) + r_c` along the path): no difference of two far
+//! positions. `J̇ q̇ = (P̈, ω̇)` at `q̈ = 0` follows from
+//! the velocity recursion along the path from the base to `k` (every vector in base axes,
+//! `r_j = E_λ(j) t_j`, each body's state its parent's):
 //!
 //! ```text
-//! a_j = a_{j−1} + α_{j−1} × r_j + ω_{j−1} × (ω_{j−1} × r_j)   (+ 2 ω_{j−1} × u_j q̇_j, prismatic)
-//! ω_j = ω_{j−1} + u_j q̇_j,  α_j = α_{j−1} + ω_{j−1} × u_j q̇_j  (revolute; unchanged, prismatic)
+//! a_j = a_λ + α_λ × r_j + ω_λ × (ω_λ × r_j)   (+ 2 ω_λ × u_j q̇_j, prismatic)
+//! ω_j = ω_λ + u_j q̇_j,  α_j = α_λ + ω_λ × u_j q̇_j  (revolute; unchanged, prismatic)
 //! P̈ = a_k + α_k × d + ω_k × (ω_k × d),  d = P − o_k
 //! ```
 //!
@@ -101,7 +103,9 @@ impl Chain {
         let mut omega = zero3(pool);
         let mut alpha = zero3(pool);
         let mut accel = zero3(pool);
-        for (j, &qd) in qd.iter().enumerate().take(k + 1) {
+        // Along the path from the base to k: each body's state is its parent's.
+        for j in self.ancestors(k) {
+            let qd = qd[j];
             let r = w.step[j];
             accel = bias_step(pool, &accel, &alpha, &omega, &r);
             let uqd = vscale(pool, C, qd, &w.axis[j]);
@@ -135,7 +139,8 @@ impl Chain {
         let mut alpha = zero3(pool);
         let mut accel = zero3(pool);
         let mut e = identity(pool);
-        for (j, &qd) in qd.iter().enumerate().take(k + 1) {
+        for j in self.ancestors(k) {
+            let qd = qd[j];
             let (r, t) = &self.transforms[j];
             let a = bias_step(pool, &accel, &alpha, &omega, t);
             accel = mat_t_vec(pool, C, r, &a);

@@ -3,7 +3,7 @@
 //! checked against the numeric [`crate::rnea`], which shares none of this.
 //!
 //! Joint frame `j` has rotation `E_j` and origin `o_j` in the base frame
-//! (`E_j = E_{j−1} R_j`, `o_j = o_{j−1} + E_{j−1} t_j` for the chain's `X_j = (R_j, t_j)`); its
+//! (`E_j = E_λ(j) R_j`, `o_j = o_λ(j) + E_λ(j) t_j` for the chain's `X_j = (R_j, t_j)`); its
 //! axis `u_j = E_j a_j` passes through `o_j`; link frame `j` is joint frame `j` moved by the
 //! constant `(R'_j, t'_j)` of [`Chain::links`]. For a point `P` moving with link `k`, the
 //! constant `(R'_j, t'_j)` of [`Chain::links`].
@@ -20,7 +20,7 @@ pub(super) struct World {
     pub(super) rotation: Vec<M3>,
     /// `o_j`.
     pub(super) origin: Vec<V3>,
-    /// `r_j = o_j − o_{j−1} = E_{j−1} t_j`.
+    /// `r_j = o_j − o_λ(j) = E_λ(j) t_j`.
     pub(super) step: Vec<V3>,
     /// `u_j = E_j a_j`.
     pub(super) axis: Vec<V3>,
@@ -32,10 +32,9 @@ pub(crate) fn point_expr(pool: &mut Pool, point: &[f64; 3]) -> V3 {
 }
 
 impl Chain {
-    /// The first `count` joint frames in the base frame, positions' running sums kept.
+    /// The first `count` joint frames in the base frame, each from its parent's, positions'
+    /// running sums kept.
     pub(super) fn world(&self, pool: &mut Pool, count: usize) -> World {
-        let mut e = identity(pool);
-        let mut o = zero3(pool);
         let mut w = World {
             rotation: Vec::new(),
             origin: Vec::new(),
@@ -43,9 +42,13 @@ impl Chain {
             axis: Vec::new(),
         };
         for (j, (r, t)) in self.transforms.iter().enumerate().take(count) {
+            let (e, o) = match self.parent[j] {
+                Some(p) => (w.rotation[p], w.origin[p]),
+                None => (identity(pool), zero3(pool)),
+            };
             let step = mat_vec(pool, C, &e, t);
-            o = vadd_kept(pool, &step, &o);
-            e = mat_mul(pool, C, &e, r);
+            let o = vadd_kept(pool, &step, &o);
+            let e = mat_mul(pool, C, &e, r);
             w.axis.push(mat_vec(pool, C, &e, &self.axes[j]));
             w.rotation.push(e);
             w.origin.push(o);

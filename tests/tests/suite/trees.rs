@@ -2,8 +2,9 @@
 //! tests, against Pinocchio); the symbolic algorithms are being carried over, and until every
 //! generated function takes a tree, code generation and the closed forms refuse one with the fix
 //! (a tree loads only for `dynsym eval --rnea`). Meanwhile every form of every entry is built on
-//! whole trees and held to the Newton–Euler there: the ones in [`TREE_READY`] must agree, and
-//! the ledger of the others is printed.
+//! whole trees and held to the Newton–Euler there, and must agree: all but the closed forms
+//! (not tried: the expanded derivation still walks a chain), the base parameters' (the
+//! regrouping is still the chain's) and the derivatives' (held to differences elsewhere).
 
 use super::forms::{Want, error};
 use dynsym_core::codegen::catalogue::{Builder, CATALOGUE};
@@ -27,42 +28,6 @@ fn tree(file: &str) -> Robot {
     assert!(!robot.is_serial(), "{file}");
     robot
 }
-
-/// The (entry, form) pairs that take a tree: each agrees with the Newton–Euler on every tree.
-const TREE_READY: &[(&str, &str)] = &[
-    (
-        "coriolis_matrix",
-        "Σ Jᵀ (I J̇ + B(I, v) J), spatial composites",
-    ),
-    ("coriolis_torque", "Newton–Euler"),
-    ("coriolis_torque", "Newton–Euler, running sums kept"),
-    (
-        "dynamics_terms",
-        "mass_matrix and nonlinear_effects, shared subexpressions once",
-    ),
-    ("forward_dynamics", "LDLᵀ of mass_matrix, nonlinear_effects"),
-    ("forward_dynamics", "articulated-body algorithm"),
-    ("gravity", "Newton–Euler"),
-    ("gravity", "Newton–Euler, running sums kept"),
-    ("inverse_dynamics", "Newton–Euler"),
-    ("inverse_dynamics", "Newton–Euler, running sums kept"),
-    ("inverse_dynamics", "mass_matrix · qdd + nonlinear_effects"),
-    ("inverse_mass_matrix", "LDLᵀ of mass_matrix, unit columns"),
-    (
-        "kinetic_energy",
-        "Σ ½ (m v·v + 2 v·(ω × h) + ω·K ω), velocity recursion",
-    ),
-    ("mass_matrix", "composite rigid bodies, base frame"),
-    ("nonlinear_effects", "Newton–Euler"),
-    ("nonlinear_effects", "Newton–Euler, running sums kept"),
-    ("nonlinear_effects", "coriolis_torque + gravity"),
-    ("potential_energy", "−g⃗ · Σ m c, base-frame running sums"),
-    (
-        "regressor",
-        "∂τ/∂π of the Newton–Euler over symbolic standard parameters",
-    ),
-    ("standard_parameters", "m, m c, I_c + m (|c|² 1 − c cᵀ)"),
-];
 
 /// Entries not tried here: the base parameters' rank analysis refuses a tree (its regrouping is
 /// still the chain's), and the derivative entries' oracle is differences (`derivatives.rs`).
@@ -163,7 +128,7 @@ fn forms_on_trees() {
             }
         }
     }
-    let mut ready = BTreeSet::new();
+    let mut ready: BTreeSet<(&str, &str)> = BTreeSet::new();
     for ((entry, form), result) in &ledger {
         let verdict = match result {
             Ok(e) if *e <= 1e-9 => {
