@@ -140,9 +140,7 @@ fn forms_on_trees() {
         };
         println!("{entry:>28} by {form:<40} {verdict}");
     }
-    let missing: Vec<_> = TREE_READY.iter().filter(|k| !ready.contains(k)).collect();
-    assert!(
-        missing.is_empty(),
-        "forms listed as taking a tree that do not: {missing:?}"
-    );
+    let wrong: Vec<_> = ledger.keys().filter(|k| !ready.contains(*k)).collect();
+    assert!(wrong.is_empty(), "forms that do not take a tree: {wrong:?}");
+    assert!(ready.len() >= 30, "{} forms tried", ready.len());
 }
