@@ -2,11 +2,8 @@
 //! [`Chain::backward`]), a body's path to the base ([`Chain::ancestors`]), and the velocity pass
 //! in the joint frames ([`Chain::velocities`]) that forward dynamics and the kinetic energy run.
 //!
-//! Still written for a serial chain (reading `j − 1`, `j + 1` or a running predecessor), to be
-//! moved onto `λ` by the tree issue: the base-frame passes (`base_frame.rs`'s running `E`, `o`,
-//! velocity and suffix sums; `kinematics.rs`'s `world`), `rnea_derivatives.rs` (the tangents'
-//! columns `col..n` and `j + 1`; the base-frame formulas' rows `0..j` and `v_{j−1}`),
-//! `aba_derivatives.rs`'s running accelerations and `jacobian.rs`'s `jacobian_dot_qd(_local)`.
+//! Every pass reads `λ(j)` (a chain is `λ(j) = j − 1`); the sums over a body's subtree are
+//! [`Chain::subtree_sums`]'s (a chain's suffix sums).
 //!
 //! Each pass calls its caller back at fixed points of every body, so that the nodes come into the
 //! pool in the order the caller's own loop would have created them (the pool's ids, and so the
@@ -43,6 +40,22 @@ impl Chain {
         (j + 1..self.len())
             .filter(|&c| self.parent[c] == Some(j))
             .collect()
+    }
+
+    /// Each body's value plus its subtree's, coming back: `x_k + Σ_c X_c` over its children `c`
+    /// in index order (in a chain, `x_k + X_{k+1}`, the suffix sums), sums kept as one term.
+    pub(super) fn subtree_sums(&self, pool: &mut Pool, x: &mut [S6]) {
+        for k in self.backward() {
+            let mut children = self.children(k).into_iter();
+            let Some(first) = children.next() else {
+                continue;
+            };
+            let mut sum = x[first];
+            for c in children {
+                sum = sadd_kept(pool, &sum, &x[c]);
+            }
+            x[k] = sadd_kept(pool, &x[k], &sum);
+        }
     }
 
     /// Body `j` and its ancestors, from the base out to `j`.

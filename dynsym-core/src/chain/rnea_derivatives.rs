@@ -24,7 +24,7 @@ use super::Chain;
 use super::base_frame::BaseDynamics;
 use super::rnea::vadd3;
 use crate::expr::{ExprId, Number, Pool};
-use crate::linalg::spatial::{S6, fcross, mcross, sadd, sadd_kept, sdot, smul, ssub, suffix_sums};
+use crate::linalg::spatial::{S6, fcross, mcross, sadd, sadd_kept, sdot, smul, ssub};
 use crate::linalg::{
     Algebra, V3, cross, dot, mat_t_vec, mat_vec, times, vadd, vneg, vscale, zero3,
 };
@@ -52,10 +52,17 @@ impl Chain {
         let p = self.passes(pool, qd, qdd, gravity, false);
         let mut out = vec![z; n * n];
         for col in 0..n {
-            // Forward tangents.
-            let (mut d_om, mut d_al, mut d_ac) = (zero3, zero3, zero3);
+            // The bodies whose motion q_col moves (its subtree), and those whose wrench it
+            // changes (those and col's ancestors): the others' tangents are zero.
+            let moved: Vec<bool> = (0..n).map(|j| self.ancestors(j).contains(&col)).collect();
+            let on_path = self.ancestors(col);
+            // Forward tangents, each from its parent's (zero for col itself).
             let (mut t_om, mut t_al, mut t_ac) = (vec![zero3; n], vec![zero3; n], vec![zero3; n]);
-            for j in col..n {
+            for j in (col..n).filter(|&j| moved[j]) {
+                let (mut d_om, mut d_al, mut d_ac) = match self.parent[j] {
+                    Some(p) if j != col => (t_om[p], t_al[p], t_ac[p]),
+                    _ => (zero3, zero3, zero3),
+                };
                 let (r, t) = &self.transforms[j];
                 let a = self.axes[j];
                 let here = j == col;
@@ -107,10 +114,11 @@ impl Chain {
                 t_al[j] = d_al;
                 t_ac[j] = d_ac;
             }
-            // Backward tangents.
-            let (mut df_next, mut dn_next) = (zero3, zero3);
-            for j in (0..n).rev() {
-                let (df, dn) = if j >= col {
+            // Backward tangents: each body's own, plus its children's moved into its frame
+            // (in a chain, the next body's), over the bodies they are not zero on.
+            let mut wrench = vec![(zero3, zero3); n];
+            for j in (0..n).rev().filter(|&j| moved[j] || on_path.contains(&j)) {
+                let (df, dn) = if moved[j] {
                     self.body_wrench_tangent(
                         pool,
                         j,
@@ -122,26 +130,29 @@ impl Chain {
                     (zero3, zero3)
                 };
                 let (mut fs, mut ns) = (df, dn);
-                if j + 1 < n {
-                    let (r, t) = &self.transforms[j + 1];
+                for c in (j + 1..n)
+                    .filter(|&c| self.parent[c] == Some(j) && (moved[c] || on_path.contains(&c)))
+                {
+                    let (df_next, dn_next) = wrench[c];
+                    let (r, t) = &self.transforms[c];
                     let mut rdf = mat_vec(pool, C, r, &df_next);
                     let mut rdn = mat_vec(pool, C, r, &dn_next);
                     let mut dt = zero3;
-                    if j + 1 == col {
-                        let a = self.axes[j + 1];
-                        if self.kinds[j + 1] == JointKind::Revolute {
+                    if c == col {
+                        let a = self.axes[c];
+                        if self.kinds[c] == JointKind::Revolute {
                             // d(R v)/dq = R (u × v).
-                            let x = cross(pool, C, &a, &p.f[j + 1]);
+                            let x = cross(pool, C, &a, &p.f[c]);
                             let x = mat_vec(pool, C, r, &x);
                             rdf = vadd(pool, &rdf, &x);
-                            let x = cross(pool, C, &a, &p.m[j + 1]);
+                            let x = cross(pool, C, &a, &p.m[c]);
                             let x = mat_vec(pool, C, r, &x);
                             rdn = vadd(pool, &rdn, &x);
                         } else {
                             dt = mat_vec(pool, C, r, &a);
                         }
                     }
-                    let rf = mat_vec(pool, C, r, &p.f[j + 1]);
+                    let rf = mat_vec(pool, C, r, &p.f[c]);
                     let x = cross(pool, C, t, &rdf);
                     let y = cross(pool, C, &dt, &rf);
                     fs = vadd(pool, &fs, &rdf);
@@ -152,8 +163,7 @@ impl Chain {
                     JointKind::Revolute => dot(pool, C, &ns, &self.axes[j]),
                     JointKind::Prismatic => dot(pool, C, &fs, &self.axes[j]),
                 };
-                df_next = fs;
-                dn_next = ns;
+                wrench[j] = (fs, ns);
             }
         }
         out
@@ -210,20 +220,23 @@ impl Chain {
         let w = self.base_dynamics(pool, qd);
         // Accelerations a_k (gravity as the base's −g⃗), the links' forces f_k = I a + v ×* μ
         // and their suffix sums.
-        let mut acc: S6 = (zero3(pool), vneg(pool, gravity));
-        let mut before = Vec::with_capacity(n); // a_{k−1}
+        let base: S6 = (zero3(pool), vneg(pool, gravity));
+        let mut accel: Vec<S6> = Vec::with_capacity(n);
+        let mut before = Vec::with_capacity(n); // a_λ(k)
         let mut force = Vec::with_capacity(n);
         for k in 0..n {
-            before.push(acc);
+            let from = self.parent[k].map_or(base, |p| accel[p]);
+            before.push(from);
             let sdq = smul(pool, qd[k], &w.rates[k]);
-            let a = sadd_kept(pool, &sdq, &acc);
+            let a = sadd_kept(pool, &sdq, &from);
             let sq = smul(pool, qdd[k], &w.axes[k]);
-            acc = sadd_kept(pool, &a, &sq);
+            let acc = sadd_kept(pool, &a, &sq);
+            accel.push(acc);
             let ia = w.links[k].apply(pool, &acc);
             let vm = fcross(pool, &w.vel[k], &w.mu[k]);
             force.push(sadd(pool, &ia, &vm));
         }
-        suffix_sums(pool, &mut force);
+        self.subtree_sums(pool, &mut force);
         self.derivatives_from(pool, &w, &before, &force)
     }
 
@@ -243,9 +256,10 @@ impl Chain {
         let mut dqd = vec![z; n * n];
         // Per row m: İ^C s − s ×* μ^C, paired with ṡ_j (by q) and s_j (by qd).
         let g2: Vec<S6> = (0..n).map(|m| ssub(pool, &w.rs[m], &w.sm[m])).collect();
+        let paths: Vec<Vec<usize>> = (0..n).map(|m| self.ancestors(m)).collect();
         for j in 0..n {
             let (s, sd) = (w.axes[j], w.rates[j]);
-            let v_before = if j == 0 { zero } else { w.vel[j - 1] };
+            let v_before = self.parent[j].map_or(zero, |p| w.vel[p]);
             // β_j = s_j × a_{j−1} + ṡ_j × v_{j−1}.
             let sa = mcross(pool, &s, &before[j]);
             let sv = mcross(pool, &sd, &v_before);
@@ -254,7 +268,8 @@ impl Chain {
                 sd.0.map(|x| times(pool, Number::int(2), x)),
                 sd.1.map(|x| times(pool, Number::int(2), x)),
             );
-            for m in j..n {
+            // Rows of j's subtree (in a chain, m ≥ j); of its ancestors below; 0 elsewhere.
+            for m in (j..n).filter(|&m| paths[m].contains(&j)) {
                 // ∂tau_m/∂q_j = −y_m·β_j + (İ^C s − s ×* μ^C)_m·ṡ_j,
                 // ∂tau_m/∂qd_j = 2 ṡ_j·y_m + s_j·(İ^C s − s ×* μ^C)_m.
                 let a = sdot(pool, &w.y[m], &beta);
@@ -264,8 +279,8 @@ impl Chain {
                 let b = sdot(pool, &s, &g2[m]);
                 dqd[m * n + j] = pool.add(a, b);
             }
-            if j > 0 {
-                // Rows m < j: s_m·Φ_j with Φ_j = s_j ×* f^C_j − I^C_j β_j + İ^C_j ṡ_j
+            if self.parent[j].is_some() {
+                // Rows m < j on j's path: s_m·Φ_j with Φ_j = s_j ×* f^C_j − I^C_j β_j + İ^C_j ṡ_j
                 // + ṡ_j ×* μ^C_j, and s_m·(2 I^C_j ṡ_j + İ^C_j s_j + s_j ×* μ^C_j).
                 let sf = fcross(pool, &s, &force[j]);
                 let ib = w.ic[j].apply(pool, &beta);
@@ -277,7 +292,7 @@ impl Chain {
                 let isd = w.ic[j].apply(pool, &two_sd);
                 let psi = sadd(pool, &isd, &w.rs[j]);
                 let psi = sadd(pool, &psi, &w.sm[j]);
-                for m in 0..j {
+                for &m in &paths[j][..paths[j].len() - 1] {
                     dq[m * n + j] = sdot(pool, &w.axes[m], &phi);
                     dqd[m * n + j] = sdot(pool, &w.axes[m], &psi);
                 }

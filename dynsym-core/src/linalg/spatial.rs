@@ -30,13 +30,6 @@ pub(crate) fn sadd_kept(pool: &mut Pool, fresh: &S6, old: &S6) -> S6 {
     )
 }
 
-/// Suffix sums in place, each running sum kept ([`add_kept`]): `x_k ← x_k + x_{k+1} + …`.
-pub(crate) fn suffix_sums(pool: &mut Pool, x: &mut [S6]) {
-    for k in (0..x.len().saturating_sub(1)).rev() {
-        x[k] = sadd_kept(pool, &x[k], &x[k + 1]);
-    }
-}
-
 pub(crate) fn sadd(pool: &mut Pool, a: &S6, b: &S6) -> S6 {
     (vadd(pool, &a.0, &b.0), vadd(pool, &a.1, &b.1))
 }

@@ -123,10 +123,16 @@ fn every_bundled_robot_agrees_with_differences_of_the_newton_euler() {
 /// may win on another robot.
 #[test]
 fn every_form_of_the_derivatives_agrees_with_differences() {
+    every_derivative_form_agrees_with_differences(&dynsym_tests::hard_cases());
+}
+
+/// [`every_form_of_the_derivatives_agrees_with_differences`] on `cases` (also the trees').
+pub(crate) fn every_derivative_form_agrees_with_differences(
+    cases: &[(dynsym_core::robot::Robot, Mode)],
+) {
     use dynsym_core::codegen::catalogue::{Builder, spec};
     use dynsym_core::codegen::{ClosedForms, Frame};
-    let cases = dynsym_tests::hard_cases();
-    for (robot, mode) in &cases {
+    for (robot, mode) in cases {
         let name = &robot.name;
         let n = robot.dof();
         let rnea = Rnea::new(robot, &robot.parameter_values());

@@ -3,8 +3,8 @@
 //! generated function takes a tree, code generation and the closed forms refuse one with the fix
 //! (a tree loads only for `dynsym eval --rnea`). Meanwhile every form of every entry is built on
 //! whole trees and held to the Newton–Euler there, and must agree: all but the closed forms
-//! (not tried: the expanded derivation still walks a chain), the base parameters' (the
-//! regrouping is still the chain's) and the derivatives' (held to differences elsewhere).
+//! (not tried: the expanded derivation still walks a chain) and the base parameters' (the
+//! regrouping is still the chain's); the derivatives' forms against its differences.
 
 use super::forms::{Want, error};
 use dynsym_core::codegen::catalogue::{Builder, CATALOGUE};
@@ -143,4 +143,13 @@ fn forms_on_trees() {
     let wrong: Vec<_> = ledger.keys().filter(|k| !ready.contains(*k)).collect();
     assert!(wrong.is_empty(), "forms that do not take a tree: {wrong:?}");
     assert!(ready.len() >= 30, "{} forms tried", ready.len());
+}
+
+/// The derivative entries' every form on the trees, against differences of the Newton–Euler.
+#[test]
+fn derivative_forms_on_trees() {
+    let cases: Vec<(Robot, Mode)> = ["solo12.urdf", "random_tree.urdf"]
+        .map(|f| (tree(f), Mode::Numeric))
+        .into();
+    super::derivatives::every_derivative_form_agrees_with_differences(&cases);
 }
