@@ -34,25 +34,6 @@ fn ordered(m: ExprId, h: &V3, k: &M3) -> [ExprId; 10] {
     ]
 }
 
-/// The robot lowered for the regressor's analyses.
-///
-/// # Panics
-///
-/// On a kinematic tree: the regrouping moves a link's part its joint cannot move into the link
-/// before it, which is the parent only in a chain (the tree work makes it the parent); the
-/// loaders give the derivation chains only.
-fn lowered_chain(
-    pool: &mut Pool,
-    robot: &crate::robot::Robot,
-    mode: crate::kinematics::Mode,
-) -> Lowered {
-    assert!(
-        robot.is_serial(),
-        "the regressor's analyses take serial chains only yet"
-    );
-    Lowered::new(pool, robot, mode)
-}
-
 /// The description's standard parameters, link by link ([`STANDARD_NAMES`]' order): `m`,
 /// `m c` and `I_c + m (|c|² 1 − c cᵀ)` in the link frame; then the joint terms it gives.
 pub(crate) fn standard_values(pool: &mut Pool, low: &Lowered) -> Vec<ExprId> {
@@ -148,7 +129,7 @@ pub(crate) fn standard_model(
 /// `standard_values` of `robot` as numbers, its parameters at their defaults.
 pub fn standard_numbers(robot: &crate::robot::Robot) -> Vec<f64> {
     let mut pool = Pool::new();
-    let low = lowered_chain(&mut pool, robot, crate::kinematics::Mode::Numeric);
+    let low = Lowered::new(&mut pool, robot, crate::kinematics::Mode::Numeric);
     standard_values(&mut pool, &low)
         .iter()
         .map(|e| pool.as_number(*e).map_or(f64::NAN, |x| x.to_f64()))
@@ -205,7 +186,7 @@ pub fn regressor(
 }
 
 /// The base parameters: the closed-form regrouping of Gautier and Khalil (each link's part that
-/// its joint's motion cannot move, moved into the previous link from the tip to the base,
+/// its joint's motion cannot move, moved into its parent (the previous link in a chain) from the leaves to the base,
 /// `regrouped_model`), then a numerical rank analysis of the regressor over the regrouped
 /// parameters, which drops those that never enter the dynamics and regroups what the rules do
 /// not cover (parallel axes). Each base parameter is a combination of the standard parameters
@@ -214,7 +195,7 @@ pub fn regressor(
 pub struct BaseParameters {
     /// Degrees of freedom.
     pub dof: usize,
-    /// Per link, the joint-frame components the closed-form rules moved into the previous link
+    /// Per link, the joint-frame components the closed-form rules moved into its parent
     /// (`STANDARD_NAMES`' order): the regrouped parameters are the others, then the joint
     /// terms.
     pub removed: Vec<[bool; 10]>,
@@ -281,7 +262,7 @@ pub(crate) struct Folded {
 impl Folded {
     pub(crate) fn new(robot: &crate::robot::Robot) -> Folded {
         let mut pool = Pool::new();
-        let low = lowered_chain(&mut pool, robot, crate::kinematics::Mode::Numeric);
+        let low = Lowered::new(&mut pool, robot, crate::kinematics::Mode::Numeric);
         let chain = Chain::new(&mut pool, &low);
         let standard = standard_model(&mut pool, &chain, &low.joint_terms);
         let qd: Vec<ExprId> = low.qd.iter().map(|s| pool.sym(*s)).collect();
@@ -630,7 +611,7 @@ fn base_texts(
         crate::kinematics::Mode::Symbolic
     };
     let mut pool = Pool::new();
-    let low = lowered_chain(&mut pool, robot, mode);
+    let low = Lowered::new(&mut pool, robot, mode);
     let chain = Chain::new(&mut pool, &low);
     let standard = standard_model(&mut pool, &chain, &low.joint_terms);
     let terms = standard_joint_terms(&pool, &standard, low.dof);
@@ -858,13 +839,14 @@ fn transforms_at_zero(pool: &mut Pool, chain: &Chain, q: &[Symbol]) -> Vec<(M3, 
         .collect()
 }
 
-/// The links' inertial data (joint frames) after the closed-form regrouping, from the tip to the
-/// base: each link's [`removable`] part moved into the previous link (for the first, into the
-/// immobile base, where it plays no part). Per link its ten components in [`STANDARD_NAMES`]'
+/// The links' inertial data (joint frames) after the closed-form regrouping, from the leaves to
+/// the base: each link's [`removable`] part moved into its parent (the previous link in a chain;
+/// for a link on the base, into the immobile base, where it plays no part). Per link its ten components in [`STANDARD_NAMES`]'
 /// order, the removed ones zero.
 fn regroup(
     pool: &mut Pool,
     bodies: Vec<Body>,
+    parent: &[Option<usize>],
     at_zero: &[(M3, V3)],
     removed: &[[bool; 10]],
 ) -> Vec<[ExprId; 10]> {
@@ -901,14 +883,14 @@ fn regroup(
             }
         }
         out[j] = own;
-        if let (Some(p), true) = (piece, j > 0) {
+        if let (Some(p), Some(into)) = (piece, parent[j]) {
             let (pm, ph, pk) = move_body(pool, &p, &at_zero[j]);
-            let (m0, h0, k0) = bodies[j - 1];
+            let (m0, h0, k0) = bodies[into];
             let m1 = pool.add(m0, pm);
             let h1: V3 = std::array::from_fn(|i| pool.add(h0[i], ph[i]));
             let k1: M3 =
                 std::array::from_fn(|i| std::array::from_fn(|l| pool.add(k0[i][l], pk[i][l])));
-            bodies[j - 1] = (m1, h1, k1);
+            bodies[into] = (m1, h1, k1);
         }
     }
     out
@@ -942,7 +924,7 @@ pub(crate) fn regrouped_values(
     removed: &[[bool; 10]],
 ) -> Vec<ExprId> {
     let at_zero = transforms_at_zero(pool, chain, q);
-    let rho = regroup(pool, bodies_of(chain), &at_zero, removed);
+    let rho = regroup(pool, bodies_of(chain), &chain.parent, &at_zero, removed);
     let mut out = Vec::new();
     for (j, comps) in rho.iter().enumerate() {
         for (i, x) in comps.iter().enumerate() {

@@ -112,3 +112,25 @@ with open("tests/data/reference/random_tree_pinocchio.json", "w") as f:
     json.dump(out, f, indent=1)
     f.write("\n")
 print(out["joint_names"], out["parents"])
+
+# The number of base parameters of each tree (fixed base): the rank of Pinocchio's joint-torque
+# regressor stacked over 200 random states.
+ranks = {}
+for name in ["solo12.urdf", "random_tree.urdf"]:
+    m = pin.buildModelFromUrdf(f"tests/data/trees/{name}")
+    d = m.createData()
+    rows = []
+    for _ in range(200):
+        q = np.random.uniform(-math.pi, math.pi, m.nq)
+        v = np.random.uniform(-2, 2, m.nv)
+        a = np.random.uniform(-3, 3, m.nv)
+        rows.append(pin.computeJointTorqueRegressor(m, d, q, v, a).copy())
+    y = np.vstack(rows)
+    s = np.linalg.svd(y, compute_uv=False)
+    ranks[name] = int(np.sum(s > s[0] * 1e-10))
+with open("tests/data/reference/tree_base_parameters.json", "w") as f:
+    json.dump({"generator": "tests/survey/tree_reference.py", "pinocchio_version": pin.__version__,
+               "conventions": "the rank of computeJointTorqueRegressor stacked over 200 random states (singular values above 1e-10 of the largest), fixed base",
+               "base_parameters": ranks}, f, indent=1)
+    f.write("\n")
+print(ranks)

@@ -49,7 +49,7 @@ pub(crate) struct Want {
     pub(crate) qd: Vec<f64>,
     pub(crate) qdd: Vec<f64>,
     pub(crate) tau: Vec<f64>,
-    beta: Vec<f64>,
+    pub(crate) beta: Vec<f64>,
     d: Vec<f64>,
     /// The Christoffel `C` by its definition over differences of `D` (good to about 1e-11).
     christoffel: Vec<f64>,

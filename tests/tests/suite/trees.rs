@@ -3,8 +3,8 @@
 //! generated function takes a tree, code generation and the closed forms refuse one with the fix
 //! (a tree loads only for `dynsym eval --rnea`). Meanwhile every form of every entry is built on
 //! whole trees and held to the Newton–Euler there, and must agree: all but the closed forms
-//! (not tried: the expanded derivation still walks a chain) and the base parameters' (the
-//! regrouping is still the chain's); the derivatives' forms against its differences.
+//! (not tried: the expanded derivation still walks a chain); the derivatives' forms against its
+//! differences.
 
 use super::forms::{Want, error};
 use dynsym_core::codegen::catalogue::{Builder, CATALOGUE};
@@ -29,12 +29,8 @@ fn tree(file: &str) -> Robot {
     robot
 }
 
-/// Entries not tried here: the base parameters' rank analysis refuses a tree (its regrouping is
-/// still the chain's), and the derivative entries' oracle is differences (`derivatives.rs`).
+/// Entries not tried here: the derivative entries' oracle is differences (below).
 const NOT_TRIED: &[&str] = &[
-    "base_regressor",
-    "base_parameters",
-    "base_inverse_dynamics",
     "inverse_dynamics_derivatives",
     "forward_dynamics_derivatives",
 ];
@@ -100,16 +96,30 @@ fn forms_on_trees() {
                 }
             }
         }
-        let symbols: Vec<_> = [Arg::Q, Arg::Qd, Arg::Qdd, Arg::Tau]
+        let base = b.base().clone();
+        // As many base parameters as Pinocchio's regressor has rank.
+        let text = std::fs::read_to_string(format!(
+            "{}/../tests/data/reference/tree_base_parameters.json",
+            env!("CARGO_MANIFEST_DIR")
+        ))
+        .unwrap();
+        let counts: serde_json::Value = serde_json::from_str(&text).unwrap();
+        assert_eq!(
+            Some(base.kept.len() as u64),
+            counts["base_parameters"][file].as_u64(),
+            "{file}: base parameters"
+        );
+        let symbols: Vec<_> = [Arg::Q, Arg::Qd, Arg::Qdd, Arg::Tau, Arg::Beta]
             .map(|a| b.symbols(a).to_vec())
             .into();
         drop(b);
+        let beta = base.values(&standard);
         let mut rng = Rng::new(0x7733 ^ n as u64);
         for _ in 0..2 {
             let (q, qd, qdd) = (rng.vector(n, 2.0), rng.vector(n, 1.5), rng.vector(n, 2.0));
-            let w = Want::at(&rnea, q, qd, qdd, Vec::new());
+            let w = Want::at(&rnea, q, qd, qdd, beta.clone());
             let mut values = vec![0.0; pool.symbol_count()];
-            for (syms, x) in symbols.iter().zip([&w.q, &w.qd, &w.qdd, &w.tau]) {
+            for (syms, x) in symbols.iter().zip([&w.q, &w.qd, &w.qdd, &w.tau, &w.beta]) {
                 for (s, v) in syms.iter().zip(x.iter()) {
                     values[s.index()] = *v;
                 }
