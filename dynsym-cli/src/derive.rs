@@ -230,9 +230,7 @@ pub(crate) fn derive_error(
         lagrange::Error::Output { .. } => {
             anyhow::anyhow!("{} ({} joints): {e}", file.display(), robot.dof())
         }
-        lagrange::Error::Field { .. } | lagrange::Error::Tree { .. } => {
-            anyhow::anyhow!("{}: {e}", file.display())
-        }
+        lagrange::Error::Field { .. } => anyhow::anyhow!("{}: {e}", file.display()),
     }
 }
 

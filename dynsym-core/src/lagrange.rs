@@ -107,11 +107,6 @@ pub enum Error {
         /// The mode of the derivation.
         mode: Mode,
     },
-    /// The robot is a kinematic tree: the closed forms take a serial chain only yet.
-    Tree {
-        /// The robot's name.
-        robot: String,
-    },
 }
 
 impl Error {
@@ -154,10 +149,6 @@ impl std::fmt::Display for Error {
                 "the expanded closed form of {output} grows too large: {exceeded}; {}",
                 Error::help(*mode)
             ),
-            Error::Tree { robot } => write!(
-                f,
-                "`{robot}` is a kinematic tree, and the closed forms take a serial chain only yet\n  help: cut one serial chain from it (a URDF's `--tip LINK`, the derive's `tip = \"LINK\"`); `dynsym eval --rnea` takes the whole tree"
-            ),
         }
     }
 }
@@ -179,11 +170,6 @@ pub fn derive_within(
     budget: Budget,
 ) -> Result<Dynamics, Error> {
     let mode = options.mode;
-    if !robot.is_serial() {
-        return Err(Error::Tree {
-            robot: robot.name.clone(),
-        });
-    }
     let (result, exceeded) = pool.with_budget(budget, |pool| derive_stages(pool, robot, options));
     match (result, exceeded) {
         (Ok(dynamics), None) => Ok(dynamics),
@@ -504,8 +490,8 @@ fn composites_compact(
         .collect()
 }
 
-/// The composites of links `j..n` about joint frame `j`, for the expanded algebra. Moving the
-/// next composite by `X_{j+1}` multiplies out `R K Rᵀ` of a sum over every later link by the
+/// The composites of link `j`'s subtree (links `j..n` in a chain) about joint frame `j`, for the
+/// expanded algebra. Moving the next composite by `X_{j+1}` multiplies out `R K Rᵀ` of a sum over every later link by the
 /// sines and cosines of `q_{j+1}` alone, which the trigonometric rules cannot fold back into
 /// summed angles: a planar chain's composites then grow exponentially with the links. So the
 /// links are moved one by one, each by the transform composed from `J_j` to `J_k` with merged
@@ -540,15 +526,23 @@ fn composites_expanded(pool: &mut Pool, low: &Lowered, own: &[Composite]) -> Vec
                 })
                 .collect();
         }
-        let mut frame = Composer::new(pool, alg);
         let mut parts: Vec<Composite> = vec![Composite {
             mass: own[j].mass,
             moment: own[j].moment,
             inertia: own[j].inertia,
         }];
-        for k in j + 1..n {
+        // Depth first through j's subtree (children in index order; in a chain, j + 1, j + 2,
+        // …), each body's transform from J_j composed from its parent's; a branch stops at
+        // its first body past one rotation about one axis, taking that body's composite.
+        let mut stack: Vec<(usize, Composer)> = children_of(&low.parent, j)
+            .into_iter()
+            .rev()
+            .map(|c| (c, Composer::new(pool, alg)))
+            .collect();
+        while let Some((k, mut frame)) = stack.pop() {
             let joint = &low.joints[k];
-            for e in low.joints[k - 1]
+            let p = low.parent[k].expect("a body of j's subtree has a parent");
+            for e in low.joints[p]
                 .post
                 .iter()
                 .chain(&joint.pre)
@@ -562,7 +556,7 @@ fn composites_expanded(pool: &mut Pool, low: &Lowered, own: &[Composite]) -> Vec
             let source = if single {
                 &own[k]
             } else {
-                composite[k].as_ref().expect("built from the tip back")
+                composite[k].as_ref().expect("built from the leaves back")
             };
             let moved = transform_composite(pool, alg, source, &r, &t);
             parts.push(Composite {
@@ -570,8 +564,10 @@ fn composites_expanded(pool: &mut Pool, low: &Lowered, own: &[Composite]) -> Vec
                 moment: simplify3(pool, alg, moved.moment),
                 inertia: simplify33(pool, alg, moved.inertia),
             });
-            if !single {
-                break;
+            if single {
+                for c in children_of(&low.parent, k).into_iter().rev() {
+                    stack.push((c, frame.clone()));
+                }
             }
         }
         let masses: Vec<ExprId> = parts.iter().map(|p| p.mass).collect();
@@ -664,9 +660,14 @@ fn transform_composite(pool: &mut Pool, alg: Algebra, c: &Composite, r: &M3, t: 
 
 /// `P = −Σ m_k g⃗ · r_c,k` with world kinematics composed through merged rotations.
 pub(crate) fn potential_energy(pool: &mut Pool, alg: Algebra, low: &Lowered) -> ExprId {
-    let mut frame = Composer::new(pool, alg);
+    // Each link's frame composed from its parent's (in a chain, one running composition).
+    let mut frames: Vec<Composer> = Vec::with_capacity(low.dof);
     let mut terms = Vec::with_capacity(low.dof);
     for j in 0..low.dof {
+        let mut frame = match low.parent[j] {
+            Some(p) => frames[p].clone(),
+            None => Composer::new(pool, alg),
+        };
         let joint = &low.joints[j];
         for e in joint
             .pre
@@ -680,9 +681,17 @@ pub(crate) fn potential_energy(pool: &mut Pool, alg: Algebra, low: &Lowered) -> 
         let gr = dot(pool, alg, &low.gravity, &r);
         let mgr = alg.mul(pool, low.mass[j], gr);
         terms.push(pool.neg(mgr));
+        frames.push(frame);
     }
     let p = pool.add_all(&terms);
     alg.tidy(pool, p)
+}
+
+/// The children of body `j`, in index order.
+fn children_of(parent: &[Option<usize>], j: usize) -> Vec<usize> {
+    (j + 1..parent.len())
+        .filter(|&c| parent[c] == Some(j))
+        .collect()
 }
 
 /// `c_ijk = ½ (∂d_kj/∂q_i + ∂d_ki/∂q_j − ∂d_ij/∂q_k)`.
