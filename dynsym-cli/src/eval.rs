@@ -2,7 +2,7 @@
 //!
 //! The keys are `dof`, `joints` (the coordinates' joint names, q order), `D` (rows), `C` (rows;
 //! not with `--rnea`), `Cqd`, `g` and `tau` (`D qdd + C qd + g`), with the file's gravity.
-//! `--rnea` takes a URDF's whole tree when no tip is given. Scripts depend on this shape: keep it stable.
+//! A URDF tree given no tip is taken whole. Scripts depend on this shape: keep it stable.
 //! With `--with kinematics`, `T_tip` (the pose of `--frame`, default the chain's last link, 4×4
 //! rows), `J_tip` (its geometric Jacobian, 6 × N rows, base axes) and `Jdot_qd` (J̇ q̇) follow;
 //! with `--with regressor`, `Y` (N × P rows), `parameters` (P = 10N and the joint terms given,
@@ -263,19 +263,9 @@ fn check_tau_used(args: &Args) -> anyhow::Result<()> {
 
 pub(crate) fn run(args: &Args) -> anyhow::Result<()> {
     check_tau_used(args)?;
-    // The numeric Newton–Euler takes a URDF's whole tree; the generated functions chains only.
-    let (robot, joints) = args.input.load_named(false, args.rnea)?;
-    let symbolic_group = args.with.as_ref().and_then(|g| {
-        [(g.regressor, "regressor"), (g.derivatives, "derivatives")]
-            .into_iter()
-            .find(|x| x.0)
-    });
-    if let (false, Some((_, group))) = (robot.is_serial(), symbolic_group) {
-        bail!(
-            "{}: the whole tree loads for --rnea, but `--with {group}` comes from the generated expressions, which take a serial chain only yet\n  help: cut one chain with --tip LINK, or drop `{group}` from --with",
-            args.input.file.display(),
-        );
-    }
+    // A URDF's whole tree, by the generated expressions or the numeric Newton–Euler (the other
+    // commands load one chain of a URDF tree yet).
+    let (robot, joints) = args.input.load_named(false, true)?;
     let n = robot.dof();
     let q = vector(Some(&args.q), n, "q")?;
     let qd = vector(args.qd.as_deref(), n, "qd")?;

@@ -1,6 +1,7 @@
-//! `dynsym eval` on kinematic trees and the `joints` key: `--rnea` loads a URDF's whole tree
-//! (no `--tip`) and agrees with Pinocchio 4.1 on Solo12 (`tests/data/reference/`), `joints`
-//! names the coordinates in q order, and what takes chains only yet says so.
+//! `dynsym eval` on kinematic trees and the `joints` key: `eval` loads a URDF's whole tree (no
+//! `--tip`); `--rnea` agrees with Pinocchio 4.1 on Solo12 (`tests/data/reference/`) and the
+//! generated expressions with it; `joints` names the coordinates in q order; the commands that
+//! take one chain yet say so.
 
 use assert_cmd::Command;
 use serde_json::Value;
@@ -101,25 +102,46 @@ fn rnea_takes_the_whole_tree_and_agrees_with_pinocchio() {
 }
 
 #[test]
-fn what_takes_chains_only_says_so() {
+fn the_generated_expressions_take_the_tree_and_the_other_commands_a_chain() {
     let file = data("trees/solo12.urdf");
-    let zeros = list(&[0.0; 12]);
-    let err = failure(&["eval", &file, "--q", &zeros]);
+    let q = "0.1,-0.4,0.8,-0.2,0.5,-0.9,0.3,0.6,-1.1,-0.1,-0.7,1.2";
+    let qd = "0.5,1,-1,0.2,-0.3,0.4,1,-0.5,0.6,0.1,0.2,-0.8";
+    let rnea = json(&["eval", &file, "--rnea", "--q", q, "--qd", qd, "--qdd", qd]);
+    let generated = json(&["eval", &file, "--q", q, "--qd", qd, "--qdd", qd]);
+    assert_eq!(generated["joints"], rnea["joints"]);
+    for key in ["D", "Cqd", "g", "tau"] {
+        let e = rel_err(&numbers(&generated[key]), &numbers(&rnea[key]));
+        assert!(e < 1e-12, "{key}: {e:e}");
+    }
+    // The regressor and the derivatives groups on the tree: Y π = tau.
+    let with = json(&[
+        "eval",
+        &file,
+        "--q",
+        q,
+        "--qd",
+        qd,
+        "--qdd",
+        qd,
+        "--with",
+        "regressor,derivatives",
+    ]);
+    let (y, pi) = (numbers(&with["Y"]), numbers(&with["parameters"]));
+    let tau: Vec<f64> = y
+        .chunks(pi.len())
+        .map(|row| row.iter().zip(&pi).map(|(a, b)| a * b).sum())
+        .collect();
+    assert!(rel_err(&tau, &numbers(&rnea["tau"])) < 1e-12);
+    assert_eq!(with["base_parameters"], 68);
+    assert_eq!(numbers(&with["Minv"]).len(), 144);
+    // The other commands cut one chain yet, and say where the whole tree is taken.
+    let err = failure(&["rust", &file]);
     assert!(
         err.contains("branches at link `base_link`")
             && err.contains("--tip FL_FOOT")
-            && err.contains("`dynsym eval --rnea` takes the whole tree"),
+            && err.contains("`dynsym eval` takes the whole tree"),
         "{err}"
     );
-    for group in ["regressor", "derivatives"] {
-        let err = failure(&["eval", &file, "--rnea", "--with", group, "--q", &zeros]);
-        assert!(
-            err.contains(&format!(
-                "`--with {group}` comes from the generated expressions"
-            )) && err.contains("--tip"),
-            "{err}"
-        );
-    }
 }
 
 #[test]

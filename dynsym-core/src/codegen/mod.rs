@@ -73,11 +73,6 @@ pub enum Error {
     /// A `base_*` function was asked for, and the robot's base parameters are past the rank
     /// analysis' limit ([`crate::regressor::check_rank_size`]).
     RankTooLarge(crate::regressor::RankTooLarge),
-    /// The robot is a kinematic tree: the generated functions take a serial chain only yet.
-    Tree {
-        /// The robot's name.
-        robot: String,
-    },
     /// A `base_*` function was asked for, and this build of the core leaves out the rank
     /// analysis that finds the base parameters (its `base-parameters` feature: the derive's
     /// default).
@@ -130,10 +125,6 @@ impl std::fmt::Display for Error {
                 )
             }
             Error::RankTooLarge(e) => write!(f, "{e}"),
-            Error::Tree { robot } => write!(
-                f,
-                "`{robot}` is a kinematic tree, and the generated functions take a serial chain only yet\n  help: cut one serial chain from it (a URDF's `--tip LINK`, the derive's `tip = \"LINK\"`); `dynsym eval --rnea` takes the whole tree"
-            ),
             Error::NoBaseParameters { function } => write!(
                 f,
                 "`{function}` needs the robot's base parameters, which the derive finds only with dynsym's `base-parameters` feature (it builds nalgebra into the derive)\n  help: in Cargo.toml, `dynsym = {{ version = \"…\", features = [\"base-parameters\"] }}` (or the path you use, with `features = [\"base-parameters\"]`); or leave `{function}` out of `functions = \"…\"` (`all` includes it)"
@@ -785,11 +776,6 @@ impl Functions {
     /// constant overflows `f64`.
     pub fn with(pool: &mut Pool, robot: &Robot, options: &Options) -> Result<Functions, Error> {
         let mode = options.mode;
-        if !robot.is_serial() {
-            return Err(Error::Tree {
-                robot: robot.name.clone(),
-            });
-        }
         if mode == Mode::Symbolic
             && let Some(p) = robot.parameters.iter().find(|p| {
                 crate::robot::yaml::is_rust_keyword(&p.name)

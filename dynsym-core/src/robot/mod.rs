@@ -127,7 +127,7 @@ pub fn load_reporting(path: &Path, options: &LoadOptions, symbolic: bool) -> Res
                     file,
                     line: 0,
                     column: 0,
-                    message: "a tip and locked joints apply to URDF descriptions only; a YAML description is a chain already".into(),
+                    message: "a tip and locked joints apply to URDF descriptions only; a YAML description is its links as written".into(),
                     help: Some("remove --tip and --lock".into()),
                 })));
             }

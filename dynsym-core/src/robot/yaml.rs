@@ -245,6 +245,10 @@ struct RawFrame {
 #[serde(deny_unknown_fields)]
 struct RawLink {
     name: Spanned<String>,
+    /// The link its joint hangs from: an earlier link's name, `base` or null (`~`: the
+    /// immobile base); absent: the link before it (the base for the first).
+    #[serde(default, deserialize_with = "present")]
+    parent: Option<Spanned<Option<String>>>,
     joint: Spanned<String>,
     dh: Option<Spanned<RawDh>>,
     mdh: Option<Spanned<RawDh>>,
@@ -258,6 +262,11 @@ struct RawLink {
     armature: Option<Scalar>,
     viscous: Option<Scalar>,
     coulomb: Option<Scalar>,
+}
+
+/// A field that is there, null (`~`) included: `Some` (absent, `#[serde(default)]` gives `None`).
+fn present<'de, D: Deserializer<'de>>(d: D) -> Result<Option<Spanned<Option<String>>>, D::Error> {
+    Spanned::<Option<String>>::deserialize(d).map(Some)
 }
 
 #[derive(Debug, Deserialize)]
@@ -446,9 +455,10 @@ impl Validator<'_> {
                     Some("give every link a unique name".into()),
                 ));
             }
+            let parent = self.parent(&raw_link, &links, &link_index)?;
             link_index.insert(raw_link.name.value.clone(), links.len());
             let mut link = self.link(raw_link, &scope)?;
-            link.parent = links.len().checked_sub(1);
+            link.parent = parent;
             total_mass += link.mass.eval(&scope.values);
             links.push(link);
         }
@@ -480,6 +490,54 @@ impl Validator<'_> {
 
     /// The `frames:` list: each attached to a link or the base, its name unique and no link's,
     /// its pose constant.
+    /// The index of a link's `parent` among the links before it (`None`: the base), the link
+    /// before it when the description names none.
+    fn parent(
+        &self,
+        raw: &RawLink,
+        links: &[Link],
+        link_index: &rustc_hash::FxHashMap<String, usize>,
+    ) -> Result<Option<usize>, Error> {
+        let Some(parent) = &raw.parent else {
+            return Ok(links.len().checked_sub(1));
+        };
+        let name = &raw.name.value;
+        let Some(p) = parent.value.as_deref() else {
+            return Ok(None);
+        };
+        if let Some(&i) = link_index.get(p) {
+            return Ok(Some(i));
+        }
+        if p == "base" {
+            return Ok(None);
+        }
+        let (message, help) = if p == name {
+            (
+                format!("link `{name}` names itself as its `parent`"),
+                "`parent` is an earlier link's name, or `base` (or `~`) for the immobile base"
+                    .to_owned(),
+            )
+        } else if let Some(near) = links
+            .iter()
+            .map(|k| k.name.as_str())
+            .filter(|k| within_two_edits(k, p))
+            .min_by_key(|k| edit_distance(k, p))
+        {
+            (
+                format!("link `{name}`: its `parent` `{p}` is not a link listed before it"),
+                format!(
+                    "did you mean `{near}`? A parent is listed before its children; `base` (or `~`) is the immobile base"
+                ),
+            )
+        } else {
+            (
+                format!("link `{name}`: its `parent` `{p}` is not a link listed before it"),
+                "list every link after its parent (its joint hangs from it), or give `base` (or `~`) for the immobile base".to_owned(),
+            )
+        };
+        Err(self.at(&parent.referenced, message, Some(help)))
+    }
+
     fn frames(
         &self,
         raw: Vec<RawFrame>,

@@ -51,10 +51,23 @@ pub fn to_yaml(robot: &Robot, comments: &Comments) -> String {
     }
     let _ = writeln!(out, "gravity: {}", v3(&robot.gravity, false));
     out.push_str("links:\n");
+    // `base` names the immobile base, unless a link is named so: then `~` does.
+    let base = if robot.links.iter().any(|l| l.name == "base") {
+        "~"
+    } else {
+        "base"
+    };
     for (i, link) in robot.links.iter().enumerate() {
         let _ = writeln!(out, "  - name: {}", string(&link.name));
         for line in comments.links.get(i).into_iter().flatten() {
             comment(&mut out, "    ", line);
+        }
+        // Only where it is not the default (the link before), so a chain is written as before.
+        if link.parent != i.checked_sub(1) {
+            let parent = link
+                .parent
+                .map_or(base.to_owned(), |p| string(&robot.links[p].name));
+            let _ = writeln!(out, "    parent: {parent}");
         }
         let kind = match link.joint.kind {
             JointKind::Revolute => "revolute",
@@ -112,12 +125,6 @@ pub fn to_yaml(robot: &Robot, comments: &Comments) -> String {
     }
     if !robot.frames.is_empty() {
         out.push_str("frames:\n");
-        // `base` names the immobile base, unless a link is named so: then `~` does.
-        let base = if robot.links.iter().any(|l| l.name == "base") {
-            "~"
-        } else {
-            "base"
-        };
         for f in &robot.frames {
             let link = f
                 .link

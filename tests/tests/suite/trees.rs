@@ -1,12 +1,11 @@
 //! Kinematic trees on the symbolic side. The numeric Newton–Euler takes whole trees (its own
 //! tests, against Pinocchio), and so does every form of every entry of the catalogue (and the
 //! closed forms): each is built here on whole trees and held to the Newton–Euler there (the
-//! derivatives' forms to its differences). Until the loaders give trees to the commands, code
-//! generation refuses one with the fix (a tree loads only for `dynsym eval --rnea`).
+//! derivatives' forms to its differences), and the derive takes a YAML tree (`parent:`).
 
 use super::forms::{Want, error};
 use dynsym_core::codegen::catalogue::{Builder, CATALOGUE};
-use dynsym_core::codegen::{Arg, ClosedForms, Frame, Functions};
+use dynsym_core::codegen::{Arg, ClosedForms, Frame};
 use dynsym_core::expr::{ExprId, Pool, Tape};
 use dynsym_core::kinematics::Mode;
 use dynsym_core::rnea::Rnea;
@@ -39,22 +38,46 @@ const NOT_TRIED: &[&str] = &[
     "forward_dynamics_derivatives",
 ];
 
+/// A YAML tree (two arms on a turning torso, a head on the base), derived: its `parent` keys.
+#[derive(dynsym::Dynamics)]
+#[dynsym(path = "data/trees/two_arms.yaml")]
+struct TwoArms;
+
+/// The derive on a YAML tree: its generated functions against the Newton–Euler, and the
+/// branch-induced zeros of `D` exactly zero.
 #[test]
-fn generation_refuses_a_tree_with_the_fix() {
-    let robot = tree("solo12.urdf");
-    let mut pool = Pool::new();
-    let Err(err) = Functions::new(&mut pool, &robot, Mode::Numeric) else {
-        panic!("generated functions of a tree");
-    };
-    let err = err.to_string();
-    assert!(
-        err.contains("`solo` is a kinematic tree") && err.contains("--tip LINK"),
-        "{err}"
-    );
-    let options = dynsym_core::lagrange::Options {
-        mode: Mode::Numeric,
-    };
-    let _ = options;
+fn the_derive_takes_a_yaml_tree() {
+    let path = format!("{}/data/trees/two_arms.yaml", env!("CARGO_MANIFEST_DIR"));
+    let robot = dynsym_core::robot::load(std::path::Path::new(&path)).unwrap();
+    assert!(!robot.is_serial());
+    let parents: Vec<Option<usize>> = robot.links.iter().map(|l| l.parent).collect();
+    assert_eq!(parents, [None, Some(0), None, Some(1), Some(0), Some(4)]);
+    let rnea = Rnea::new(&robot, &robot.parameter_values());
+    let p = TwoArmsParams::default();
+    let mut rng = Rng::new(61);
+    for _ in 0..3 {
+        let (q, qd, qdd) = (rng.vector(6, 2.0), rng.vector(6, 1.5), rng.vector(6, 2.0));
+        let arr = |v: &[f64]| -> [f64; 6] { v.try_into().unwrap() };
+        let d = TwoArms::mass_matrix(&arr(&q), &p);
+        let want = rnea.mass_matrix(&q);
+        for i in 0..6 {
+            for j in 0..6 {
+                assert!((d[i][j] - want[i][j]).abs() <= 1e-12, "D[{i}][{j}]");
+            }
+        }
+        // The head (joint 3) is on its own branch: its row is zero but for its diagonal.
+        assert!((0..6).all(|j| j == 2 || d[2][j] == 0.0), "{:?}", d[2]);
+        let tau = TwoArms::inverse_dynamics(&arr(&q), &arr(&qd), &arr(&qdd), &p);
+        let want = rnea.torques(&q, &qd, &qdd);
+        let scale = want.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        for (a, b) in tau.iter().zip(&want) {
+            assert!((a - b).abs() <= 1e-12 * scale, "{tau:?} {want:?}");
+        }
+        let qdd_back = TwoArms::forward_dynamics(&arr(&q), &arr(&qd), &tau, &p);
+        for (a, b) in qdd_back.iter().zip(&qdd) {
+            assert!((a - b).abs() <= 1e-9, "{qdd_back:?} {qdd:?}");
+        }
+    }
 }
 
 #[test]
@@ -175,4 +198,58 @@ fn derivative_forms_on_trees() {
         .map(|f| (tree(f), Mode::Numeric))
         .into();
     super::derivatives::every_derivative_form_agrees_with_differences(&cases);
+}
+
+/// A YAML tree written back (`parent:` only where it is not the link before) reads as the same
+/// robot; the whole Solo12 tree from its URDF too.
+#[test]
+fn yaml_trees_round_trip() {
+    use dynsym_core::robot::yaml_write::{Comments, to_yaml};
+    let path = format!("{}/data/trees/two_arms.yaml", env!("CARGO_MANIFEST_DIR"));
+    let robot = dynsym_core::robot::load(std::path::Path::new(&path)).unwrap();
+    let solo = tree("solo12.urdf");
+    for robot in [robot, solo] {
+        let text = to_yaml(&robot, &Comments::default());
+        let back = dynsym_core::robot::yaml::parse(&text, "back.yaml").unwrap();
+        let parents = |r: &Robot| r.links.iter().map(|l| l.parent).collect::<Vec<_>>();
+        assert_eq!(parents(&back), parents(&robot), "{text}");
+        let (a, b) = (
+            Rnea::new(&robot, &robot.parameter_values()),
+            Rnea::new(&back, &back.parameter_values()),
+        );
+        let q: Vec<f64> = (0..robot.dof()).map(|i| 0.3 * i as f64 - 1.0).collect();
+        assert_eq!(a.mass_matrix(&q), b.mass_matrix(&q));
+    }
+    // A chain is written without a single `parent:`.
+    let chain = dynsym_tests::load("ur5");
+    assert!(!to_yaml(&chain, &Comments::default()).contains("parent:"));
+}
+
+/// A `parent` must be a link listed before, or the base: each mistake is located and fixed.
+#[test]
+fn a_bad_parent_is_refused_at_its_place() {
+    let arm = |parent: &str| {
+        format!(
+            "name: t\ngravity: [0, 0, -9.81]\nlinks:\n  - name: upper\n    joint: revolute\n    dh: {{ a: 1 }}\n    mass: 1\n    com: [0, 0, 0]\n    inertia: {{ iyy: 0.1, izz: 0.1 }}\n  - name: lower\n    parent: {parent}\n    joint: revolute\n    dh: {{ a: 1 }}\n    mass: 1\n    com: [0, 0, 0]\n    inertia: {{ iyy: 0.1, izz: 0.1 }}\n  - name: hand\n    joint: revolute\n    dh: {{ a: 1 }}\n    mass: 1\n    com: [0, 0, 0]\n    inertia: {{ iyy: 0.1, izz: 0.1 }}\n"
+        )
+    };
+    let err = |parent: &str| {
+        dynsym_core::robot::yaml::parse(&arm(parent), "t.yaml")
+            .unwrap_err()
+            .to_string()
+    };
+    let e = err("hand");
+    assert!(
+        e.contains("t.yaml:11:") && e.contains("`hand` is not a link listed before it"),
+        "{e}"
+    );
+    let e = err("lower");
+    assert!(e.contains("names itself as its `parent`"), "{e}");
+    let e = err("uper");
+    assert!(e.contains("did you mean `upper`?"), "{e}");
+    for base in ["base", "~"] {
+        let robot = dynsym_core::robot::yaml::parse(&arm(base), "t.yaml").unwrap();
+        let parents: Vec<_> = robot.links.iter().map(|l| l.parent).collect();
+        assert_eq!(parents, [None, None, Some(1)]);
+    }
 }

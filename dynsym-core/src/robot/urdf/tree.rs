@@ -224,7 +224,7 @@ impl<'u> Tree<'u> {
                             list(&leaves)
                         ),
                         Some(format!(
-                            "choose the serial chain's last link with --tip (for example --tip {}); the joints off the chain are then locked at 0, or at --lock JOINT=VALUE (`dynsym eval --rnea` takes the whole tree)",
+                            "choose the serial chain's last link with --tip (for example --tip {}); the joints off the chain are then locked at 0, or at --lock JOINT=VALUE (`dynsym eval` takes the whole tree)",
                             leaves[0]
                         )),
                     ));
