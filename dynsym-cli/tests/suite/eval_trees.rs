@@ -171,3 +171,36 @@ fn joints_name_the_coordinates_in_q_order() {
     ]);
     assert_eq!(functions["joints"], yaml["joints"]);
 }
+
+/// A YAML tree (`parent:`) goes through every command: the generated module, the programs,
+/// the closed forms and their LaTeX and text, a standalone crate; `eval` agrees with `--rnea`.
+#[test]
+fn a_yaml_tree_goes_through_every_command() {
+    let file = data("trees/two_arms.yaml");
+    for command in ["rust", "program", "derive", "latex", "text"] {
+        let out = dynsym().args([command, &file]).output().unwrap();
+        assert!(
+            out.status.success() && !out.stdout.is_empty(),
+            "{command}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let out = dynsym()
+        .args(["crate", &file, "--output"])
+        .arg(dir.path().join("two_arms"))
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let q = "0.1,-0.4,0.8,-0.2,0.5,0.05";
+    let rnea = json(&["eval", &file, "--rnea", "--q", q, "--qd", q, "--qdd", q]);
+    let generated = json(&["eval", &file, "--q", q, "--qd", q, "--qdd", q]);
+    for key in ["D", "Cqd", "g", "tau"] {
+        let e = rel_err(&numbers(&generated[key]), &numbers(&rnea[key]));
+        assert!(e < 1e-12, "{key}: {e:e}");
+    }
+}
