@@ -371,6 +371,27 @@ impl Lowered {
     }
 }
 
+/// Each body's children, in index order, from the bodies' parents (`λ(c) < c`).
+pub(crate) fn children(parent: &[Option<usize>]) -> Vec<Vec<usize>> {
+    let mut out = vec![Vec::new(); parent.len()];
+    for (c, p) in parent.iter().enumerate() {
+        if let Some(p) = p {
+            out[*p].push(c);
+        }
+    }
+    out
+}
+
+/// Per body, whether it is in body `j`'s subtree (`j` included).
+pub(crate) fn in_subtree(parent: &[Option<usize>], j: usize) -> Vec<bool> {
+    let mut inside = vec![false; parent.len()];
+    inside[j] = true;
+    for c in j + 1..parent.len() {
+        inside[c] = parent[c].is_some_and(|p| inside[p]);
+    }
+    inside
+}
+
 /// The coordinate axis a unit vector is, if it is one.
 fn axis_of(pool: &Pool, v: V3) -> Axis {
     let unit = |i: usize| {

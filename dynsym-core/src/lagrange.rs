@@ -446,11 +446,12 @@ fn composites_compact(
     own: Vec<Composite>,
 ) -> Vec<Composite> {
     let n = own.len();
+    let children = crate::kinematics::children(parent);
     let mut composite: Vec<Option<Composite>> = (0..n).map(|_| None).collect();
     for j in (0..n).rev() {
         // The children's composites moved into frame j (in a chain, the next link's), summed.
         let mut moved: Option<Composite> = None;
-        for c in (j + 1..n).filter(|&c| parent[c] == Some(j)) {
+        for &c in &children[j] {
             let outer = composite[c]
                 .as_ref()
                 .expect("a child's composite comes first");
@@ -508,6 +509,7 @@ fn composites_expanded(pool: &mut Pool, low: &Lowered, own: &[Composite]) -> Vec
     let n = own.len();
     let zero = pool.zero();
     let mut composite: Vec<Option<Composite>> = (0..n).map(|_| None).collect();
+    let children = crate::kinematics::children(&low.parent);
     let mut before = pool.work_spent();
     for j in (0..n).rev() {
         if j + 1 < n {
@@ -534,9 +536,10 @@ fn composites_expanded(pool: &mut Pool, low: &Lowered, own: &[Composite]) -> Vec
         // Depth first through j's subtree (children in index order; in a chain, j + 1, j + 2,
         // …), each body's transform from J_j composed from its parent's; a branch stops at
         // its first body past one rotation about one axis, taking that body's composite.
-        let mut stack: Vec<(usize, Composer)> = children_of(&low.parent, j)
-            .into_iter()
+        let mut stack: Vec<(usize, Composer)> = children[j]
+            .iter()
             .rev()
+            .copied()
             .map(|c| (c, Composer::new(pool, alg)))
             .collect();
         while let Some((k, mut frame)) = stack.pop() {
@@ -565,7 +568,7 @@ fn composites_expanded(pool: &mut Pool, low: &Lowered, own: &[Composite]) -> Vec
                 inertia: simplify33(pool, alg, moved.inertia),
             });
             if single {
-                for c in children_of(&low.parent, k).into_iter().rev() {
+                for &c in children[k].iter().rev() {
                     stack.push((c, frame.clone()));
                 }
             }
@@ -685,13 +688,6 @@ pub(crate) fn potential_energy(pool: &mut Pool, alg: Algebra, low: &Lowered) -> 
     }
     let p = pool.add_all(&terms);
     alg.tidy(pool, p)
-}
-
-/// The children of body `j`, in index order.
-fn children_of(parent: &[Option<usize>], j: usize) -> Vec<usize> {
-    (j + 1..parent.len())
-        .filter(|&c| parent[c] == Some(j))
-        .collect()
 }
 
 /// `c_ijk = ½ (∂d_kj/∂q_i + ∂d_ki/∂q_j − ∂d_ij/∂q_k)`.

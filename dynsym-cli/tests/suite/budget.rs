@@ -3,7 +3,7 @@
 //! the numeric derivation, `eval` (compact forms, issue 9), `eval --rnea` and the code generator
 //! work.
 
-use assert_cmd::Command;
+use crate::common::dynsym;
 
 const ROBOT: &str = r#"name: power
 parameters: { a: 0.5, b: 0.25, c: 0.125, d: 0.0625, e: 0.03125, g: 9.81 }
@@ -20,10 +20,6 @@ links:
     mass: 1
     com: [-0.5, 0, 0]
 "#;
-
-fn dynsym() -> Command {
-    Command::cargo_bin("dynsym").expect("the dynsym binary is built")
-}
 
 #[test]
 fn an_oversized_symbolic_field_is_located_and_numeric_mode_works() {

@@ -2,7 +2,7 @@
 
 use crate::common;
 
-use assert_cmd::Command;
+use crate::common::{dynsym, json, numbers};
 use serde_json::Value;
 use std::path::Path;
 
@@ -10,31 +10,9 @@ fn robot(name: &str) -> String {
     format!("{}/../robots/{name}.yaml", env!("CARGO_MANIFEST_DIR"))
 }
 
-fn dynsym() -> Command {
-    Command::cargo_bin("dynsym").expect("the dynsym binary is built")
-}
-
 /// The binary as a plain `std::process::Command`, to give it any standard output.
 fn raw() -> std::process::Command {
     std::process::Command::new(env!("CARGO_BIN_EXE_dynsym"))
-}
-
-fn json(args: &[&str]) -> Value {
-    let out = dynsym().args(args).output().unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("one JSON object")
-}
-
-fn numbers(v: &Value) -> Vec<f64> {
-    match v {
-        Value::Array(a) => a.iter().flat_map(numbers).collect(),
-        Value::Number(n) => vec![n.as_f64().unwrap()],
-        _ => panic!("not numeric: {v}"),
-    }
 }
 
 #[test]

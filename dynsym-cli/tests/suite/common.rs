@@ -1,6 +1,33 @@
 //! Shared by the modules of the CLI's tests.
 
+use assert_cmd::Command;
+use serde_json::Value;
 use std::path::Path;
+
+/// The `dynsym` binary of this build.
+pub(crate) fn dynsym() -> Command {
+    Command::cargo_bin("dynsym").expect("the dynsym binary is built")
+}
+
+/// The JSON object a successful run prints (its standard error in the failure message).
+pub(crate) fn json(args: &[&str]) -> Value {
+    let out = dynsym().args(args).output().unwrap();
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("one JSON object")
+}
+
+/// Every number of a JSON value, arrays flattened in order.
+pub(crate) fn numbers(v: &Value) -> Vec<f64> {
+    match v {
+        Value::Array(a) => a.iter().flat_map(numbers).collect(),
+        Value::Number(n) => vec![n.as_f64().unwrap()],
+        _ => panic!("not numeric: {v}"),
+    }
+}
 
 /// Runs `cargo test --offline` in a generated crate (build files under `target`) and asserts
 /// that its one recorded-values test passed.

@@ -2,15 +2,11 @@
 //! unchanged, the Newton–Euler path agreeing, `--frame` and `--frame-point`, the Panda cut at its
 //! hand, and the errors of a bad frame, point or group.
 
-use assert_cmd::Command;
+use crate::common::{dynsym, numbers};
 use serde_json::Value;
 
 fn robots(file: &str) -> String {
     format!("{}/../robots/{file}", env!("CARGO_MANIFEST_DIR"))
-}
-
-fn dynsym() -> Command {
-    Command::cargo_bin("dynsym").expect("the dynsym binary is built")
 }
 
 /// Standard output of a successful run.
@@ -64,14 +60,6 @@ fn keys(text: &str) -> Vec<String> {
         }
     }
     out
-}
-
-fn numbers(v: &Value) -> Vec<f64> {
-    match v {
-        Value::Array(a) => a.iter().flat_map(numbers).collect(),
-        Value::Number(n) => vec![n.as_f64().unwrap()],
-        _ => panic!("not numeric: {v}"),
-    }
 }
 
 fn matrix(v: &Value) -> Vec<Vec<f64>> {

@@ -3,25 +3,11 @@
 //! generated expressions with it; `joints` names the coordinates in q order; the commands that
 //! take one chain yet say so.
 
-use assert_cmd::Command;
+use crate::common::{dynsym, json, numbers, scratch};
 use serde_json::Value;
 
 fn data(file: &str) -> String {
     format!("{}/../tests/data/{file}", env!("CARGO_MANIFEST_DIR"))
-}
-
-fn dynsym() -> Command {
-    Command::cargo_bin("dynsym").expect("the dynsym binary is built")
-}
-
-fn json(args: &[&str]) -> Value {
-    let out = dynsym().args(args).output().unwrap();
-    assert!(
-        out.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("one JSON object")
 }
 
 fn failure(args: &[&str]) -> String {
@@ -29,13 +15,6 @@ fn failure(args: &[&str]) -> String {
     assert_eq!(out.status.code(), Some(1), "{args:?}");
     assert!(out.stdout.is_empty(), "{args:?}: output on failure");
     String::from_utf8_lossy(&out.stderr).into_owned()
-}
-
-fn numbers(v: &Value) -> Vec<f64> {
-    match v {
-        Value::Array(a) => a.iter().flat_map(numbers).collect(),
-        x => vec![x.as_f64().expect("a number")],
-    }
 }
 
 fn list(v: &[f64]) -> String {
@@ -185,10 +164,10 @@ fn a_yaml_tree_goes_through_every_command() {
             String::from_utf8_lossy(&out.stderr)
         );
     }
-    let dir = tempfile::tempdir().unwrap();
+    let dir = scratch("tree-crate");
     let out = dynsym()
         .args(["crate", &file, "--output"])
-        .arg(dir.path().join("two_arms"))
+        .arg(dir.join("two_arms"))
         .output()
         .unwrap();
     assert!(

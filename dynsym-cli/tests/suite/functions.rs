@@ -3,15 +3,11 @@
 
 use crate::common;
 
-use assert_cmd::Command;
+use crate::common::dynsym;
 use serde_json::Value;
 
 fn robot(name: &str) -> String {
     format!("{}/../robots/{name}.yaml", env!("CARGO_MANIFEST_DIR"))
-}
-
-fn dynsym() -> Command {
-    Command::cargo_bin("dynsym").expect("the dynsym binary is built")
 }
 
 fn run(args: &[&str]) -> (bool, String, String) {

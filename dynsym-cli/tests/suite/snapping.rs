@@ -4,11 +4,7 @@
 //! the decimals of π/2; `--quiet` and `--verbose`; no note on a command that fails.
 #![allow(clippy::approx_constant)] // published approximations of π/2 and π are the point
 
-use assert_cmd::Command;
-
-fn dynsym() -> Command {
-    Command::cargo_bin("dynsym").expect("the dynsym binary is built")
-}
+use crate::common::dynsym;
 
 fn robot(name: &str) -> String {
     format!("{}/../robots/{name}", env!("CARGO_MANIFEST_DIR"))

@@ -139,11 +139,12 @@ impl Chain {
         w.sm = vec![zero; n];
         // The subtree sums, coming back: the children's (in index order; in a chain the one
         // after), then the body's own.
+        let children_of = crate::kinematics::children(&self.parent);
         for k in self.backward() {
-            let children = self.children(k);
+            let children = &children_of[k];
             let sum = |pool: &mut Pool, w: &BaseDynamics| -> Option<(Rigid, Rigid, S6)> {
                 let mut acc: Option<(Rigid, Rigid, S6)> = None;
-                for &c in &children {
+                for &c in children {
                     acc = Some(match acc {
                         None => (w.ic[c], w.rc[c], w.muc[c]),
                         Some((i, r, m)) => (

@@ -44,13 +44,18 @@ impl Chain {
             let minus = ssub(pool, &w.rs[k], &w.sm[k]);
             g.push(shalf(pool, &minus));
         }
-        let paths: Vec<Vec<usize>> = (0..n).map(|k| self.ancestors(k)).collect();
         let mut c = Vec::with_capacity(n * n);
         for (j, gj) in g.iter().enumerate() {
+            // k on j's subtree (j on k's path), and j's path.
+            let below = crate::kinematics::in_subtree(&self.parent, j);
+            let mut path = vec![false; n];
+            for a in self.ancestors(j) {
+                path[a] = true;
+            }
             for (k, fk) in f.iter().enumerate() {
-                c.push(if j <= k && paths[k].contains(&j) {
+                c.push(if j <= k && below[k] {
                     sdot(pool, &w.axes[j], fk)
-                } else if j > k && paths[j].contains(&k) {
+                } else if j > k && path[k] {
                     let a = sdot(pool, &w.rates[k], &w.y[j]);
                     let b = sdot(pool, &w.axes[k], gj);
                     pool.add(a, b)

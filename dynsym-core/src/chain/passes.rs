@@ -1,5 +1,6 @@
 //! The passes the algorithms share: the bodies' order out and back ([`Chain::forward`],
-//! [`Chain::backward`]), a body's path to the base ([`Chain::ancestors`]), and the velocity pass
+//! [`Chain::backward`]), a body's path to the base ([`Chain::ancestors`]), the sums over
+//! subtrees ([`Chain::subtree_sums`]), and the velocity pass
 //! in the joint frames ([`Chain::velocities`]) that forward dynamics and the kinetic energy run.
 //!
 //! Every pass reads `λ(j)` (a chain is `λ(j) = j − 1`); the sums over a body's subtree are
@@ -35,18 +36,12 @@ impl Chain {
         self.forward().rev()
     }
 
-    /// Body `j`'s children, in index order.
-    pub(crate) fn children(&self, j: usize) -> Vec<usize> {
-        (j + 1..self.len())
-            .filter(|&c| self.parent[c] == Some(j))
-            .collect()
-    }
-
     /// Each body's value plus its subtree's, coming back: `x_k + Σ_c X_c` over its children `c`
     /// in index order (in a chain, `x_k + X_{k+1}`, the suffix sums), sums kept as one term.
     pub(super) fn subtree_sums(&self, pool: &mut Pool, x: &mut [S6]) {
+        let children = crate::kinematics::children(&self.parent);
         for k in self.backward() {
-            let mut children = self.children(k).into_iter();
+            let mut children = children[k].iter().copied();
             let Some(first) = children.next() else {
                 continue;
             };

@@ -51,11 +51,15 @@ impl Chain {
         let zero3 = [z, z, z];
         let p = self.passes(pool, qd, qdd, gravity, false);
         let mut out = vec![z; n * n];
+        let children = crate::kinematics::children(&self.parent);
         for col in 0..n {
             // The bodies whose motion q_col moves (its subtree), and those whose wrench it
             // changes (those and col's ancestors): the others' tangents are zero.
-            let moved: Vec<bool> = (0..n).map(|j| self.ancestors(j).contains(&col)).collect();
-            let on_path = self.ancestors(col);
+            let moved = crate::kinematics::in_subtree(&self.parent, col);
+            let mut on_path = vec![false; n];
+            for a in self.ancestors(col) {
+                on_path[a] = true;
+            }
             // Forward tangents, each from its parent's (zero for col itself).
             let (mut t_om, mut t_al, mut t_ac) = (vec![zero3; n], vec![zero3; n], vec![zero3; n]);
             for j in (col..n).filter(|&j| moved[j]) {
@@ -117,7 +121,7 @@ impl Chain {
             // Backward tangents: each body's own, plus its children's moved into its frame
             // (in a chain, the next body's), over the bodies they are not zero on.
             let mut wrench = vec![(zero3, zero3); n];
-            for j in (0..n).rev().filter(|&j| moved[j] || on_path.contains(&j)) {
+            for j in (0..n).rev().filter(|&j| moved[j] || on_path[j]) {
                 let (df, dn) = if moved[j] {
                     self.body_wrench_tangent(
                         pool,
@@ -130,9 +134,7 @@ impl Chain {
                     (zero3, zero3)
                 };
                 let (mut fs, mut ns) = (df, dn);
-                for c in (j + 1..n)
-                    .filter(|&c| self.parent[c] == Some(j) && (moved[c] || on_path.contains(&c)))
-                {
+                for &c in children[j].iter().filter(|&&c| moved[c] || on_path[c]) {
                     let (df_next, dn_next) = wrench[c];
                     let (r, t) = &self.transforms[c];
                     let mut rdf = mat_vec(pool, C, r, &df_next);
@@ -256,7 +258,6 @@ impl Chain {
         let mut dqd = vec![z; n * n];
         // Per row m: İ^C s − s ×* μ^C, paired with ṡ_j (by q) and s_j (by qd).
         let g2: Vec<S6> = (0..n).map(|m| ssub(pool, &w.rs[m], &w.sm[m])).collect();
-        let paths: Vec<Vec<usize>> = (0..n).map(|m| self.ancestors(m)).collect();
         for j in 0..n {
             let (s, sd) = (w.axes[j], w.rates[j]);
             let v_before = self.parent[j].map_or(zero, |p| w.vel[p]);
@@ -269,7 +270,8 @@ impl Chain {
                 sd.1.map(|x| times(pool, Number::int(2), x)),
             );
             // Rows of j's subtree (in a chain, m ≥ j); of its ancestors below; 0 elsewhere.
-            for m in (j..n).filter(|&m| paths[m].contains(&j)) {
+            let below = crate::kinematics::in_subtree(&self.parent, j);
+            for m in (j..n).filter(|&m| below[m]) {
                 // ∂tau_m/∂q_j = −y_m·β_j + (İ^C s − s ×* μ^C)_m·ṡ_j,
                 // ∂tau_m/∂qd_j = 2 ṡ_j·y_m + s_j·(İ^C s − s ×* μ^C)_m.
                 let a = sdot(pool, &w.y[m], &beta);
@@ -292,7 +294,8 @@ impl Chain {
                 let isd = w.ic[j].apply(pool, &two_sd);
                 let psi = sadd(pool, &isd, &w.rs[j]);
                 let psi = sadd(pool, &psi, &w.sm[j]);
-                for &m in &paths[j][..paths[j].len() - 1] {
+                let path = self.ancestors(j);
+                for &m in &path[..path.len() - 1] {
                     dq[m * n + j] = sdot(pool, &w.axes[m], &phi);
                     dqd[m * n + j] = sdot(pool, &w.axes[m], &psi);
                 }

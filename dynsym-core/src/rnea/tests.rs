@@ -1014,8 +1014,12 @@ fn tree_case(urdf: &str, reference: &str, key: Option<&str>) -> (Robot, serde_js
     let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../tests/data/");
     let path = format!("{root}trees/{urdf}");
     let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
-    let import = crate::robot::urdf::import_tree(&text, &path, &Default::default())
-        .unwrap_or_else(|e| panic!("{e}"));
+    let options = crate::robot::LoadOptions {
+        whole_tree: true,
+        ..Default::default()
+    };
+    let import =
+        crate::robot::urdf::import(&text, &path, &options).unwrap_or_else(|e| panic!("{e}"));
     let path = format!("{root}reference/{reference}");
     let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
     let mut json: serde_json::Value = serde_json::from_str(&text).expect("reference JSON");

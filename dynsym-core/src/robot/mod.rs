@@ -45,8 +45,8 @@ pub struct LoadOptions {
     pub joint_friction: bool,
     /// URDF: with no tip asked for (`tip`, `<dynsym tip>`), the whole kinematic tree, every
     /// movable joint that is not locked a coordinate, in Pinocchio's order (depth first from the
-    /// root, a link's child joints by name). For the numeric Newton–Euler (`dynsym eval
-    /// --rnea`): the symbolic derivation takes serial chains only yet.
+    /// root, a link's child joints by name). `dynsym eval` asks for it; the other commands and
+    /// the derive cut one chain of a URDF tree yet.
     pub whole_tree: bool,
 }
 

@@ -28,7 +28,8 @@ pub const MAX_ANGLE: f64 = 1e3;
 /// the reciprocal of a subnormal number such as `1e-320` overflows f64.
 pub(crate) const MIN_MAGNITUDE: f64 = 1e-100;
 
-/// A serial manipulator: links in chain order from the base, each carried by its joint.
+/// A robot: links from the base, each after its parent and carried by its joint (a serial chain,
+/// or a kinematic tree).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Robot {
     /// The robot's name.
@@ -145,8 +146,8 @@ pub struct Link {
     /// The link's name.
     pub name: String,
     /// The link its joint is attached to (Featherstone's λ): an earlier link's index, or `None`
-    /// for the immobile base. A serial chain has `parent == i.checked_sub(1)`; the loaders make
-    /// only chains today (trees are being built: the numeric Newton–Euler already takes them).
+    /// for the immobile base. A serial chain has `parent == i.checked_sub(1)`; a YAML link's
+    /// `parent:` or a URDF's whole tree ([`crate::robot::LoadOptions::whole_tree`]) make trees.
     pub parent: Option<usize>,
     /// The joint between the parent link (or the base) and this one.
     pub joint: Joint,
@@ -363,7 +364,7 @@ impl Robot {
     }
 
     /// Whether every link's parent is the link before it (the first's the base): a serial
-    /// chain, the only shape the symbolic derivation takes yet.
+    /// chain.
     pub fn is_serial(&self) -> bool {
         self.links
             .iter()

@@ -11,7 +11,7 @@
 
 use dynsym_core::codegen::catalogue::{Builder, CATALOGUE};
 use dynsym_core::codegen::{Arg, ClosedForms, Frame};
-use dynsym_core::expr::{ExprId, Pool, Tape};
+use dynsym_core::expr::{ExprId, Pool, Symbol, Tape};
 use dynsym_core::kinematics::Mode;
 use dynsym_core::rnea::Rnea;
 use dynsym_core::robot::Robot;
@@ -96,6 +96,28 @@ impl Want {
             gravity,
             scale,
         }
+    }
+}
+
+impl Want {
+    /// The pool's symbols at this state: the description's parameters at their values, then
+    /// `symbols` (of `q`, `qd`, `qdd`, `tau`, `beta`, in that order) at the state's.
+    pub(crate) fn values(&self, pool: &Pool, robot: &Robot, symbols: &[Vec<Symbol>]) -> Vec<f64> {
+        let mut values = vec![0.0; pool.symbol_count()];
+        for p in &robot.parameters {
+            if let Some(s) = pool.find_symbol(&p.name) {
+                values[s.index()] = p.value;
+            }
+        }
+        for (syms, x) in symbols
+            .iter()
+            .zip([&self.q, &self.qd, &self.qdd, &self.tau, &self.beta])
+        {
+            for (s, v) in syms.iter().zip(x) {
+                values[s.index()] = *v;
+            }
+        }
+        values
     }
 }
 
@@ -259,17 +281,7 @@ fn every_form_of_every_entry_agrees_with_the_newton_euler() {
         for _ in 0..2 {
             let (q, qd, qdd) = (rng.vector(n, 2.0), rng.vector(n, 1.5), rng.vector(n, 2.0));
             let w = Want::at(&rnea, q, qd, qdd, beta.clone());
-            let mut values = vec![0.0; pool.symbol_count()];
-            for p in &robot.parameters {
-                if let Some(s) = pool.find_symbol(&p.name) {
-                    values[s.index()] = p.value;
-                }
-            }
-            for (syms, x) in symbols.iter().zip([&w.q, &w.qd, &w.qdd, &w.tau, &w.beta]) {
-                for (s, v) in syms.iter().zip(x) {
-                    values[s.index()] = *v;
-                }
-            }
+            let values = w.values(&pool, &robot, &symbols);
             for (entry, form, roots) in &forms {
                 let got = Tape::new(&pool, roots).eval(&values);
                 assert!(

@@ -144,12 +144,7 @@ fn forms_on_trees() {
         for _ in 0..2 {
             let (q, qd, qdd) = (rng.vector(n, 2.0), rng.vector(n, 1.5), rng.vector(n, 2.0));
             let w = Want::at(&rnea, q, qd, qdd, beta.clone());
-            let mut values = vec![0.0; pool.symbol_count()];
-            for (syms, x) in symbols.iter().zip([&w.q, &w.qd, &w.qdd, &w.tau, &w.beta]) {
-                for (s, v) in syms.iter().zip(x.iter()) {
-                    values[s.index()] = *v;
-                }
-            }
+            let values = w.values(&pool, &robot, &symbols);
             for (entry, form, roots) in &forms {
                 let got = Tape::new(&pool, roots).eval(&values);
                 let e = if got.iter().all(|x| x.is_finite()) {

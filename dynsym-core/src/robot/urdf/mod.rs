@@ -153,21 +153,13 @@ pub fn parse(text: &str, file: &str, options: &LoadOptions) -> Result<Robot, Err
 
 /// Parses a URDF into the serial chain that `options` select, with a record of the conversion.
 pub fn import(text: &str, file: &str, options: &LoadOptions) -> Result<Import, Error> {
-    load(text, file, options, false)
+    load(text, file, options)
 }
 
-/// The URDF's whole kinematic tree, every free joint a coordinate in Pinocchio's order (depth
-/// first, siblings by joint name), each link's [`crate::robot::Link::parent`] its joint's
-/// parent body: what the loaders will give by default once the symbolic derivation takes
-/// trees. Today the numeric Newton–Euler's tests use it (against Pinocchio on whole trees).
-/// `options.tip` is not read.
-#[cfg_attr(not(test), allow(dead_code))]
-pub(crate) fn import_tree(text: &str, file: &str, options: &LoadOptions) -> Result<Import, Error> {
-    load(text, file, options, true)
-}
-
-/// [`import`], or with `whole` [`import_tree`].
-fn load(text: &str, file: &str, options: &LoadOptions, whole: bool) -> Result<Import, Error> {
+/// [`import`]: the chain to the tip, or the whole tree ([`LoadOptions::whole_tree`], no tip
+/// asked for), every free joint a coordinate in Pinocchio's order (depth first, sibling joints
+/// by name), each link's [`crate::robot::Link::parent`] its joint's parent body.
+fn load(text: &str, file: &str, options: &LoadOptions) -> Result<Import, Error> {
     super::check_snap_tolerance(file, options)?;
     let src = Source {
         file,
@@ -178,7 +170,7 @@ fn load(text: &str, file: &str, options: &LoadOptions, whole: bool) -> Result<Im
     let urdf = read::read(&src, options.joint_friction)?;
     let tree = tree::Tree::new(&src, &urdf)?;
     let locks = reduce::Locks::new(&src, &tree, options)?;
-    let whole = whole || options.whole_tree && options.tip.is_none() && urdf.tip.is_none();
+    let whole = options.whole_tree && options.tip.is_none() && urdf.tip.is_none();
     let chain = if whole {
         reduce::Chain::whole(&src, &tree, &locks)?
     } else {
